@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(attain VERSION 0.1.0 LANGUAGES C CXX)
+
+# The layout is the architecture: a library per room, one CLI on top.
+#   engine/  numerics (models' AD adapter, RK4 + discrete adjoint, problems, optimisers)
+#   models/  one header per system and the registry
+#   sweeps/  plans of independent tasks, the thread pool, τ* location, multi-start
+#   io/      spec parsing, the HDF5 store, the CLI
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+option(ATTAIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(ATTAIN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(toml11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_library(LBFGSB_LIBRARY NAMES lbfgsb REQUIRED)
+
+# Version and git commit, refreshed at every build (not only at configure time).
+add_custom_target(attain_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/attain_version.hpp
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/attain_version.hpp)
+
+add_subdirectory(engine)
+add_subdirectory(models)
+add_subdirectory(sweeps)
+add_subdirectory(io)
+
+if(ATTAIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ATTAIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

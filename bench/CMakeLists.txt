@@ -1,0 +1,3 @@
+add_executable(bench_gradient_cost gradient_cost.cpp)
+target_include_directories(bench_gradient_cost PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_gradient_cost PRIVATE attain_models)

@@ -1,0 +1,43 @@
+// For every model at N = 1000 control intervals: the time of one forward RK4
+// simulation (J only) and of one gradient (forward + discrete adjoint), measured
+// interleaved, with the median ratio. The foundation issue asks for ≤ 3×.
+#include <cstdio>
+#include <random>
+
+#include "bench/bench_util.hpp"
+#include "engine/problems/terminal_problem.hpp"
+#include "models/registry.hpp"
+
+int main(int argc, char** argv) {
+  using namespace attain;
+  const int reps = argc > 1 ? std::atoi(argv[1]) : 7;
+  const int N = 1000;
+  std::printf("CPU: %s; N = %d intervals, 1 RK4 step each; median of %d interleaved repetitions\n\n",
+              bench::cpu_name().c_str(), N, reps);
+  std::printf("| model | forward (µs) | gradient (µs) | gradient / forward |\n|---|---:|---:|---:|\n");
+  for (const auto& name : ModelRegistry::builtin().names()) {
+    const ModelPtr m = ModelRegistry::builtin().create(name);
+    TerminalProblemData d;
+    d.model = m;
+    d.x0 = m->info().example.x0;
+    d.target = m->info().example.target;
+    d.grid = {m->info().example.tau, N, 1};
+    const TerminalProblem problem(d);
+    std::mt19937_64 rng(1);
+    std::vector<double> u(problem.num_variables()), g(u.size());
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      std::uniform_real_distribution<double> dist(problem.lower_bounds()[k], problem.upper_bounds()[k]);
+      u[k] = 0.5 * dist(rng);
+    }
+    Rk4Workspace ws;
+    volatile double sink = 0.0;
+    auto [tf, tg] = bench::interleaved([&] { sink = sink + problem.cost(u.data(), ws); },
+                                       [&] { sink = sink + problem.cost_gradient(u.data(), g.data(), ws); },
+                                       reps);
+    std::vector<double> ratios;
+    for (std::size_t r = 0; r < tf.size(); ++r) ratios.push_back(tg[r] / tf[r]);
+    std::printf("| %s | %.1f | %.1f | %.2f |\n", name.c_str(), 1e6 * bench::median(tf),
+                1e6 * bench::median(tg), bench::median(ratios));
+  }
+  return 0;
+}

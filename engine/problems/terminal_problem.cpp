@@ -1,0 +1,104 @@
+#include "engine/problems/terminal_problem.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+
+namespace attain {
+
+TerminalProblem::TerminalProblem(TerminalProblemData data) : data_(std::move(data)) {
+  if (!data_.model) throw InputError("terminal problem: no model");
+  const ModelInfo& info = data_.model->info();
+  const auto n = static_cast<std::size_t>(info.num_states());
+  const auto m = static_cast<std::size_t>(info.num_controls());
+  if (data_.parameters.empty()) data_.parameters = info.default_parameters();
+  if (data_.weights.empty()) data_.weights.assign(n, 1.0);
+  if (data_.lower.empty()) data_.lower = info.default_lower();
+  if (data_.upper.empty()) data_.upper = info.default_upper();
+
+  const std::string model = "model '" + info.name + "'";
+  require_size("parameters", data_.parameters, info.num_parameters(), model + " parameters");
+  require_size("x0", data_.x0, static_cast<int>(n), model + " states");
+  require_size("target", data_.target, static_cast<int>(n), model + " states");
+  require_size("weights", data_.weights, static_cast<int>(n), model + " states");
+  require_size("lower", data_.lower, static_cast<int>(m), model + " controls");
+  require_size("upper", data_.upper, static_cast<int>(m), model + " controls");
+  require_finite("parameters", data_.parameters);
+  require_finite("x0", data_.x0);
+  require_finite("target", data_.target);
+  require_finite("weights", data_.weights);
+  require_finite("lower", data_.lower);
+  require_finite("upper", data_.upper);
+  for (std::size_t i = 0; i < n; ++i)
+    if (data_.weights[i] < 0.0)
+      throw InputError("weights[" + std::to_string(i) + "] = " + format_number(data_.weights[i]) +
+                       " is negative");
+  for (std::size_t c = 0; c < m; ++c)
+    if (data_.lower[c] > data_.upper[c])
+      throw InputError("control '" + info.controls[c].name + "': lower bound " +
+                       format_number(data_.lower[c]) + " is above upper bound " +
+                       format_number(data_.upper[c]));
+  validate_grid(data_.grid);
+
+  const int N = data_.grid.intervals;
+  lower_all_.resize(static_cast<std::size_t>(N) * m);
+  upper_all_.resize(static_cast<std::size_t>(N) * m);
+  for (int j = 0; j < N; ++j)
+    for (std::size_t c = 0; c < m; ++c) {
+      lower_all_[j * m + c] = data_.lower[c];
+      upper_all_[j * m + c] = data_.upper[c];
+    }
+}
+
+TerminalProblem TerminalProblem::with_tau(double tau) const {
+  TerminalProblemData d = data_;
+  d.grid.tau = tau;
+  return TerminalProblem(std::move(d));
+}
+
+TerminalProblem TerminalProblem::with_intervals(int intervals) const {
+  TerminalProblemData d = data_;
+  d.grid.intervals = intervals;
+  return TerminalProblem(std::move(d));
+}
+
+double TerminalProblem::cost(const double* u, Rk4Workspace& ws) const {
+  const Rk4Result r =
+      rk4_simulate(model(), data_.parameters.data(), data_.x0.data(), data_.grid, u, ws);
+  if (!r.finite) return std::numeric_limits<double>::infinity();
+  const int n = num_states();
+  const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
+  double J = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double e = data_.weights[i] * (xf[i] - data_.target[i]);
+    J += 0.5 * e * e;
+  }
+  return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
+}
+
+double TerminalProblem::cost_gradient(const double* u, double* grad, Rk4Workspace& ws,
+                                      double* grad_tau) const {
+  const double J = cost(u, ws);
+  if (!std::isfinite(J)) return J;
+  const int n = num_states();
+  const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
+  ws.final_costate.resize(n);
+  double* lam = ws.final_costate.data();
+  for (int i = 0; i < n; ++i) {
+    const double w = data_.weights[i];
+    lam[i] = w * w * (xf[i] - data_.target[i]);  // ψ(τ) of eq. 2.8ii, weighted
+  }
+  rk4_adjoint(model(), data_.parameters.data(), data_.grid, u, lam, ws, grad, grad_tau);
+  return J;
+}
+
+void TerminalProblem::residual(const Rk4Workspace& ws, double* r) const {
+  const int n = num_states();
+  const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
+  for (int i = 0; i < n; ++i) r[i] = data_.weights[i] * (xf[i] - data_.target[i]);
+}
+
+}  // namespace attain

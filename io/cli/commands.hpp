@@ -1,0 +1,18 @@
+// Each CLI command adds itself to the app; main() only dispatches and turns
+// errors into exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace attain::cli {
+
+void add_models_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+
+// Exit codes: 0 success, 1 a computation that could not produce its result,
+// 2 bad input (spec, arguments, data), 3 an I/O or other failure.
+inline constexpr int kExitNumericalError = 1;
+inline constexpr int kExitInputError = 2;
+inline constexpr int kExitIoError = 3;
+
+}  // namespace attain::cli

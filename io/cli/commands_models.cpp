@@ -1,0 +1,76 @@
+// `attain models`: what is registered, with names, units, defaults and bounds.
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/validate.hpp"
+#include "io/cli/commands.hpp"
+#include "models/registry.hpp"
+
+namespace attain::cli {
+
+namespace {
+
+nlohmann::json model_json(const ModelInfo& i) {
+  nlohmann::json j;
+  j["name"] = i.name;
+  j["summary"] = i.summary;
+  j["reference"] = i.reference;
+  for (const auto& s : i.states)
+    j["states"].push_back({{"name", s.name}, {"unit", s.unit}, {"description", s.description}});
+  for (const auto& c : i.controls)
+    j["controls"].push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description},
+                             {"lower", c.lower}, {"upper", c.upper}});
+  j["parameters"] = nlohmann::json::array();
+  for (const auto& p : i.parameters)
+    j["parameters"].push_back({{"name", p.name}, {"unit", p.unit},
+                               {"description", p.description}, {"default", p.default_value}});
+  j["example"] = {{"x0", i.example.x0}, {"target", i.example.target}, {"tau", i.example.tau},
+                  {"source", i.example.source}};
+  return j;
+}
+
+void print_model(const ModelInfo& i, std::ostream& os) {
+  os << i.name << " — " << i.summary << "  [" << i.reference << "]\n";
+  os << "  states (" << i.num_states() << "):\n";
+  for (const auto& s : i.states)
+    os << "    " << std::left << std::setw(12) << s.name << std::setw(18) << ("[" + s.unit + "]")
+       << s.description << '\n';
+  os << "  controls (" << i.num_controls() << "):\n";
+  for (const auto& c : i.controls)
+    os << "    " << std::left << std::setw(12) << c.name << std::setw(18) << ("[" + c.unit + "]")
+       << format_number(c.lower) << " ≤ " << c.name << " ≤ " << format_number(c.upper) << "  "
+       << c.description << '\n';
+  os << "  parameters (" << i.num_parameters() << "):\n";
+  for (const auto& p : i.parameters)
+    os << "    " << std::left << std::setw(12) << p.name << std::setw(18) << ("[" + p.unit + "]")
+       << std::setw(10) << format_number(p.default_value) << p.description << '\n';
+  os << "  example: " << i.example.source << '\n';
+}
+
+}  // namespace
+
+void add_models_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("models", "List the registered models: states, controls "
+                                           "(with bounds), parameters (with defaults).");
+  auto name = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("name", *name, "Show only this model");
+  cmd->add_flag("--json", *json, "Print one JSON array instead of text");
+  cmd->footer("Example:\n  attain models\n  attain models two_link_arm --json");
+  cmd->callback([name, json] {
+    const ModelRegistry& reg = ModelRegistry::builtin();
+    std::vector<std::string> names = name->empty() ? reg.names() : std::vector{*name};
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& n : names) {
+      const ModelPtr m = reg.create(n);  // throws InputError for an unknown name
+      if (*json)
+        all.push_back(model_json(m->info()));
+      else
+        print_model(m->info(), std::cout);
+    }
+    if (*json) std::cout << all.dump(2) << '\n';
+  });
+}
+
+}  // namespace attain::cli

@@ -1,0 +1,36 @@
+// attain: time-optimal control and multi-start identification for ODE systems.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "attain_version.hpp"
+#include "engine/errors.hpp"
+#include "io/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "attain — time-optimal control by terminal problems over a grid of final times\n"
+      "(Sellami 1988), and multi-start parameter identification.",
+      "attain"};
+  app.set_version_flag("--version", std::string(ATTAIN_VERSION));
+  app.require_subcommand(1);
+  app.footer("Example:\n  attain models\n  attain simulate cylindrical_robot --control 15,5 -o robot.csv\n"
+             "Run 'attain <command> --help' for a command's options.");
+  attain::cli::add_models_command(app);
+  attain::cli::add_simulate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const attain::InputError& e) {
+    std::cerr << "attain: error: " << e.what() << '\n';
+    return attain::cli::kExitInputError;
+  } catch (const attain::NumericalError& e) {
+    std::cerr << "attain: error: " << e.what() << '\n';
+    return attain::cli::kExitNumericalError;
+  } catch (const std::exception& e) {
+    std::cerr << "attain: error: " << e.what() << '\n';
+    return attain::cli::kExitIoError;
+  }
+  return 0;
+}

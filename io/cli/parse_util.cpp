@@ -1,0 +1,76 @@
+#include "io/cli/parse_util.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/errors.hpp"
+
+namespace attain::cli {
+
+double parse_number(const std::string& text, const std::string& what) {
+  double v = 0.0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  while (b < e && *b == ' ') ++b;
+  while (e > b && (e[-1] == ' ' || e[-1] == '\r')) --e;
+  const auto res = std::from_chars(b, e, v);
+  if (res.ec != std::errc() || res.ptr != e)
+    throw InputError(what + ": '" + text + "' is not a number");
+  if (!std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+std::vector<double> parameters_with_overrides(const ModelInfo& info,
+                                              const std::vector<std::string>& overrides) {
+  std::vector<double> p = info.default_parameters();
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos) throw InputError("--param '" + o + "' is not NAME=VALUE");
+    const std::string name = o.substr(0, eq);
+    const int idx = info.parameter_index(name);
+    if (idx < 0) {
+      std::string known;
+      for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
+      throw InputError("model '" + info.name + "' has no parameter '" + name +
+                       "' (its parameters: " + (known.empty() ? "none" : known) + ")");
+    }
+    p[idx] = parse_number(o.substr(eq + 1), "--param " + name);
+  }
+  return p;
+}
+
+std::vector<double> read_controls_csv(const std::string& path, int intervals, int m) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read controls file '" + path + "'");
+  std::vector<double> u;
+  std::string line;
+  int row = 0;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (row == 0 && line_no == 1 && !cells.empty()) {
+      double dummy = 0;
+      const auto r = std::from_chars(cells[0].data(), cells[0].data() + cells[0].size(), dummy);
+      if (r.ec != std::errc()) continue;  // header row
+    }
+    const std::string where = path + ":" + std::to_string(line_no);
+    if (static_cast<int>(cells.size()) != m)
+      throw InputError(where + ": expected " + std::to_string(m) + " control values, found " +
+                       std::to_string(cells.size()));
+    for (const auto& c : cells) u.push_back(parse_number(c, where));
+    ++row;
+  }
+  if (row != intervals)
+    throw InputError("controls file '" + path + "' has " + std::to_string(row) +
+                     " rows, but there are " + std::to_string(intervals) + " control intervals");
+  return u;
+}
+
+}  // namespace attain::cli

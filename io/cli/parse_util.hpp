@@ -1,0 +1,21 @@
+// Small parsers shared by the CLI commands; each error names what it rejects.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/model/model_info.hpp"
+
+namespace attain::cli {
+
+// The model's default parameters with NAME=VALUE overrides applied.
+std::vector<double> parameters_with_overrides(const ModelInfo& info,
+                                              const std::vector<std::string>& overrides);
+
+// A strict number: the whole text must parse and be finite.
+double parse_number(const std::string& text, const std::string& what);
+
+// N rows of m comma-separated numbers (an optional non-numeric header row first).
+std::vector<double> read_controls_csv(const std::string& path, int intervals, int m);
+
+}  // namespace attain::cli

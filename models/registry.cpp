@@ -1,0 +1,60 @@
+#include "models/registry.hpp"
+
+#include <stdexcept>
+
+#include "engine/errors.hpp"
+#include "engine/model/autodiff_model.hpp"
+#include "models/budworm.hpp"
+#include "models/cylindrical_robot.hpp"
+#include "models/double_integrator.hpp"
+#include "models/harmonic_oscillator.hpp"
+#include "models/two_link_arm.hpp"
+
+namespace attain {
+
+void ModelRegistry::add(const std::string& name, Factory factory) {
+  if (!factories_.emplace(name, std::move(factory)).second)
+    throw std::invalid_argument("model '" + name + "' is registered twice");
+}
+
+ModelPtr ModelRegistry::create(const std::string& name) const {
+  const auto it = factories_.find(name);
+  if (it == factories_.end()) {
+    std::string known;
+    for (const auto& [n, f] : factories_) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown model '" + name + "' (known models: " + known + ")");
+  }
+  return it->second();
+}
+
+bool ModelRegistry::contains(const std::string& name) const { return factories_.count(name) != 0; }
+
+std::vector<std::string> ModelRegistry::names() const {
+  std::vector<std::string> v;
+  for (const auto& [n, f] : factories_) v.push_back(n);
+  return v;
+}
+
+namespace {
+template <class M>
+void add_builtin(ModelRegistry& r) {
+  // One shared instance per model: models are immutable, so threads may share it.
+  static const ModelPtr instance = make_autodiff_model<M>();
+  r.add(instance->name(), [] { return instance; });
+}
+}  // namespace
+
+const ModelRegistry& ModelRegistry::builtin() {
+  static const ModelRegistry registry = [] {
+    ModelRegistry r;
+    add_builtin<models::CylindricalRobot>(r);
+    add_builtin<models::TwoLinkArm>(r);
+    add_builtin<models::Budworm>(r);
+    add_builtin<models::DoubleIntegrator>(r);
+    add_builtin<models::HarmonicOscillator>(r);
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace attain

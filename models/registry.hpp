@@ -1,0 +1,37 @@
+// Maps a model's name to a type-erased model, so that the CLI and the sweeps pick
+// models by name. Built-in models register themselves in builtin(); a model
+// compiled outside the engine will come in through add() from a plugin's
+// registration function (see docs/architecture.md).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/model/model.hpp"
+
+namespace attain {
+
+class ModelRegistry {
+ public:
+  using Factory = std::function<ModelPtr()>;
+
+  // Registers a factory under `name`; throws std::invalid_argument on a duplicate.
+  void add(const std::string& name, Factory factory);
+
+  // The model registered as `name`; throws InputError naming the model and listing
+  // the known ones.
+  [[nodiscard]] ModelPtr create(const std::string& name) const;
+
+  [[nodiscard]] bool contains(const std::string& name) const;
+  [[nodiscard]] std::vector<std::string> names() const;
+
+  // The registry holding every model shipped in models/.
+  static const ModelRegistry& builtin();
+
+ private:
+  std::map<std::string, Factory> factories_;
+};
+
+}  // namespace attain

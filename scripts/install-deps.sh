@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every package attain needs to build, test and plot, from Debian 12's archive.
+# Idempotent: apt-get skips what is already there. Uses sudo when not run as root.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev            # dense linear algebra, AutoDiff module for model Jacobians
+  libhdf5-dev              # results store (C++ API: libhdf5_cpp)
+  libsundials-dev          # CVODES (identification sensitivities)
+  libcli11-dev             # command-line parsing
+  libtoml11-dev            # spec files, with line numbers in errors
+  liblbfgsb-dev            # reference L-BFGS-B 3.0 (Fortran), the default optimiser
+  nlohmann-json3-dev       # `attain show --json`
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3-h5py python3-matplotlib python3-numpy   # `attain plot`, through /usr/bin/python3
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,1 @@
+# Plans of independent tasks and their execution (filled by the sweep issue).
