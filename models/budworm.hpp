@@ -11,6 +11,7 @@ struct Budworm {
   static constexpr int kStates = 3;      // budworm density, foliage, branch surface
   static constexpr int kControls = 1;    // fractional removal rate
   static constexpr int kParameters = 8;  // a, b, c, d, alpha, beta, gamma, delta
+  static constexpr bool kAutonomous = true;
 
   static ModelInfo info() {
     ModelInfo i;

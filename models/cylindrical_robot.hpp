@@ -12,6 +12,7 @@ struct CylindricalRobot {
   static constexpr int kStates = 4;      // d [m], d' [m/s], θ [rad], θ' [rad/s]
   static constexpr int kControls = 2;    // F [N], T [N m]
   static constexpr int kParameters = 5;  // m_k, m_l, d0, M_z, M_c
+  static constexpr bool kAutonomous = true;
 
   static ModelInfo info() {
     ModelInfo i;

@@ -10,6 +10,7 @@ struct DoubleIntegrator {
   static constexpr int kStates = 2;
   static constexpr int kControls = 1;
   static constexpr int kParameters = 0;
+  static constexpr bool kAutonomous = true;
 
   static ModelInfo info() {
     ModelInfo i;

@@ -11,6 +11,7 @@ struct HarmonicOscillator {
   static constexpr int kStates = 2;
   static constexpr int kControls = 1;
   static constexpr int kParameters = 1;
+  static constexpr bool kAutonomous = true;
 
   static ModelInfo info() {
     ModelInfo i;

@@ -13,6 +13,7 @@ struct TwoLinkArm {
   static constexpr int kStates = 4;      // θ1, θ1', θ2, θ2'
   static constexpr int kControls = 2;    // T1, T2 [N m]
   static constexpr int kParameters = 8;  // L1, L2, ds, ms, mh, Mf, Ms, Mh
+  static constexpr bool kAutonomous = true;
 
   static ModelInfo info() {
     ModelInfo i;

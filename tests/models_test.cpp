@@ -113,7 +113,15 @@ TEST_P(EveryModel, StateControlTimeJacobianMatchesFiniteDifferences) {
       for (int j = 0; j < nu; ++j) au[j] = fu[i + n * j];
       EXPECT_LT(testing::relative_error(ax, gx), 1e-7) << GetParam() << " row " << i << " f_x";
       EXPECT_LT(testing::relative_error(au, gu), 1e-7) << GetParam() << " row " << i << " f_u";
-      EXPECT_DOUBLE_EQ(ft[i], 0.0) << "the shipped models are autonomous";
+      // ∂f/∂t too: a model that declares kAutonomous but reads t would fail here.
+      const auto gt = testing::central_gradient(
+          [&](const std::vector<double>& t) {
+            std::vector<double> d(n);
+            m->rhs(t[0], pt.x.data(), pt.u.data(), pt.p.data(), d.data());
+            return d[i];
+          },
+          {pt.t});
+      EXPECT_NEAR(ft[i], gt[0], 1e-7 * (1.0 + std::abs(gt[0]))) << GetParam() << " row " << i << " f_t";
     }
   }
 }

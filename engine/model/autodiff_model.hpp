@@ -6,6 +6,8 @@
 //   struct MyModel {
 //     static constexpr int kStates = ..., kControls = ..., kParameters = ...;
 //     static ModelInfo info();
+//     static constexpr bool kAutonomous = true;  // optional: f does not depend on t
+//                                                // (saves one AD direction)
 //     // T: scalar of time, states and controls; P: scalar of the parameters.
 //     template <class T, class P>
 //     static void rhs(const T& t, const T* x, const T* u, const P* p, T* dx);
@@ -22,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/integrators/rk4_kernel.hpp"
 #include "engine/model/model.hpp"
 
 namespace attain {
@@ -32,6 +35,12 @@ class AutoDiffModel final : public Model {
   static constexpr int n = M::kStates;
   static constexpr int m = M::kControls;
   static constexpr int np = M::kParameters;
+  static constexpr bool autonomous = [] {
+    if constexpr (requires { M::kAutonomous; }) return M::kAutonomous;
+    return false;
+  }();
+  // AD directions for (x, u, t); t only when f depends on it.
+  static constexpr int kXU = n + m + (autonomous ? 0 : 1);
 
   AutoDiffModel() : Model(M::info()) {
     const ModelInfo& i = info();
@@ -47,42 +56,23 @@ class AutoDiffModel final : public Model {
 
   void rhs_jacobian(double t, const double* x, const double* u, const double* p, double* dx,
                     double* fx, double* fu, double* ft) const override {
-    // Directions: the n states, the m controls, then time.
-    constexpr int K = n + m + 1;
-    using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
-    std::array<Jet, n> X;
-    std::array<Jet, (m > 0 ? m : 1)> U;
-    std::array<Jet, n> DX;
-    for (int i = 0; i < n; ++i) X[i] = Jet(x[i], K, i);
-    for (int j = 0; j < m; ++j) U[j] = Jet(u[j], K, n + j);
-    const Jet T(t, K, n + m);
-    M::template rhs<Jet, double>(T, X.data(), U.data(), p, DX.data());
-    for (int i = 0; i < n; ++i) {
-      const auto& d = DX[i].derivatives();
-      dx[i] = DX[i].value();
-      for (int j = 0; j < n; ++j) fx[i + n * j] = d[j];
-      for (int j = 0; j < m; ++j) fu[i + n * j] = d[n + j];
-      ft[i] = d[n + m];
-    }
+    jacobian_xu(t, x, u, p, dx, fx, fu, ft);
   }
 
-  double rhs_vjp(double t, const double* x, const double* u, const double* p, const double* w,
-                 double* wx, double* wu) const override {
-    constexpr int K = n + m + 1;
-    using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
-    std::array<Jet, n> X;
-    std::array<Jet, (m > 0 ? m : 1)> U;
-    std::array<Jet, n> DX;
-    for (int i = 0; i < n; ++i) X[i] = Jet(x[i], K, i);
-    for (int j = 0; j < m; ++j) U[j] = Jet(u[j], K, n + j);
-    const Jet T(t, K, n + m);
-    M::template rhs<Jet, double>(T, X.data(), U.data(), p, DX.data());
-    // The derivative of the scalar wᵀ f along every direction is wᵀ [f_x f_u f_t].
-    Eigen::Matrix<double, K, 1> acc = w[0] * DX[0].derivatives();
-    for (int i = 1; i < n; ++i) acc += w[i] * DX[i].derivatives();
-    for (int j = 0; j < n; ++j) wx[j] = acc[j];
-    for (int j = 0; j < m; ++j) wu[j] = acc[n + j];
-    return acc[n + m];
+  Rk4Result simulate_rk4(const double* p, const double* x0, const TimeGrid& grid, const double* u,
+                         Rk4Workspace& ws, bool with_jacobians) const override {
+    auto eval = [p](double t, const double* X, const double* uj, double* f) {
+      M::template rhs<double, double>(t, X, uj, p, f);
+    };
+    auto eval_jac = [p](double t, const double* X, const double* uj, double* f, double* J) {
+      jacobian_xu(t, X, uj, p, f, J, J + n * n, J + n * (n + m));
+    };
+    return rk4_forward_kernel<n>(n, m, eval, eval_jac, x0, grid, u, ws, with_jacobians);
+  }
+
+  void adjoint_rk4(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
+                   double* grad_u, double* grad_tau, double* grad_x0) const override {
+    rk4_adjoint_kernel<n, m>(n, m, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
   }
 
   void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p,
@@ -104,6 +94,36 @@ class AutoDiffModel final : public Model {
       for (int j = 0; j < n; ++j) fx[i + n * j] = d[j];
       for (int k = 0; k < np; ++k) fp[i + n * k] = d[n + k];
     }
+  }
+
+ private:
+  static void jacobian_xu(double t, const double* x, const double* u, const double* p, double* dx,
+                          double* fx, double* fu, double* ft) {
+    // Directions: the n states, the m controls, then time (unless autonomous).
+    constexpr int K = kXU;
+    using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
+    std::array<Jet, n> X;
+    std::array<Jet, (m > 0 ? m : 1)> U;
+    std::array<Jet, n> DX;
+    for (int i = 0; i < n; ++i) X[i] = Jet(x[i], K, i);
+    for (int j = 0; j < m; ++j) U[j] = Jet(u[j], K, n + j);
+    const Jet T = time_jet<Jet, K>(t);
+    M::template rhs<Jet, double>(T, X.data(), U.data(), p, DX.data());
+    for (int i = 0; i < n; ++i) {
+      const auto& d = DX[i].derivatives();
+      dx[i] = DX[i].value();
+      for (int j = 0; j < n; ++j) fx[i + n * j] = d[j];
+      for (int j = 0; j < m; ++j) fu[i + n * j] = d[n + j];
+      if constexpr (autonomous) ft[i] = 0.0;
+      else ft[i] = d[n + m];
+    }
+  }
+
+  // Time as an AD variable (last direction), or a constant for autonomous models.
+  template <class Jet, int K>
+  static Jet time_jet(double t) {
+    if constexpr (autonomous) return Jet(t, Eigen::Matrix<double, K, 1>::Zero());
+    else return Jet(t, K, n + m);
   }
 };
 

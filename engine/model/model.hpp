@@ -10,6 +10,7 @@
 
 #include <memory>
 
+#include "engine/integrators/rk4_types.hpp"
 #include "engine/model/model_info.hpp"
 
 namespace attain {
@@ -35,11 +36,16 @@ class Model {
   virtual void rhs_jacobian(double t, const double* x, const double* u, const double* p,
                             double* dx, double* fx, double* fu, double* ft) const = 0;
 
-  // Vector–Jacobian product for reverse sweeps: with w (n), writes
-  // wx = f_xᵀ w (n), wu = f_uᵀ w (m), and returns wᵀ f_t. One AD pass; no
-  // Jacobian is formed.
-  virtual double rhs_vjp(double t, const double* x, const double* u, const double* p,
-                         const double* w, double* wx, double* wu) const = 0;
+  // The RK4 forward sweep (see integrators/rk4.hpp). The default calls rhs and
+  // rhs_jacobian once per stage; the AD adapter overrides it with the same
+  // kernel instantiated on the model's inlined right-hand side.
+  virtual Rk4Result simulate_rk4(const double* p, const double* x0, const TimeGrid& grid,
+                                 const double* u, Rk4Workspace& ws, bool with_jacobians) const;
+
+  // Its reverse sweep, from the Jacobians the forward sweep stored. Not
+  // model-specific: the adapter overrides it only to fix n and m at compile time.
+  virtual void adjoint_rk4(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
+                           double* grad_u, double* grad_tau, double* grad_x0) const;
 
   // dx = f and, column-major: fx (n×n) = ∂f/∂x, fp (n×np) = ∂f/∂p.
   // Used by forward sensitivities for identification.

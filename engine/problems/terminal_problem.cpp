@@ -66,8 +66,12 @@ TerminalProblem TerminalProblem::with_intervals(int intervals) const {
 }
 
 double TerminalProblem::cost(const double* u, Rk4Workspace& ws) const {
-  const Rk4Result r =
-      rk4_simulate(model(), data_.parameters.data(), data_.x0.data(), data_.grid, u, ws);
+  return simulate_cost(u, ws, false);
+}
+
+double TerminalProblem::simulate_cost(const double* u, Rk4Workspace& ws, bool with_jacobians) const {
+  const Rk4Result r = rk4_simulate(model(), data_.parameters.data(), data_.x0.data(), data_.grid,
+                                   u, ws, with_jacobians);
   if (!r.finite) return std::numeric_limits<double>::infinity();
   const int n = num_states();
   const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
@@ -81,7 +85,7 @@ double TerminalProblem::cost(const double* u, Rk4Workspace& ws) const {
 
 double TerminalProblem::cost_gradient(const double* u, double* grad, Rk4Workspace& ws,
                                       double* grad_tau) const {
-  const double J = cost(u, ws);
+  const double J = simulate_cost(u, ws, true);
   if (!std::isfinite(J)) return J;
   const int n = num_states();
   const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
@@ -91,7 +95,7 @@ double TerminalProblem::cost_gradient(const double* u, double* grad, Rk4Workspac
     const double w = data_.weights[i];
     lam[i] = w * w * (xf[i] - data_.target[i]);  // ψ(τ) of eq. 2.8ii, weighted
   }
-  rk4_adjoint(model(), data_.parameters.data(), data_.grid, u, lam, ws, grad, grad_tau);
+  rk4_adjoint(model(), data_.grid, lam, ws, grad, grad_tau);
   return J;
 }
 

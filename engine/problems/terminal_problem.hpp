@@ -55,6 +55,8 @@ class TerminalProblem {
   void residual(const Rk4Workspace& ws, double* r) const;
 
  private:
+  double simulate_cost(const double* u, Rk4Workspace& ws, bool with_jacobians) const;
+
   TerminalProblemData data_;
   std::vector<double> lower_all_, upper_all_;
 };
