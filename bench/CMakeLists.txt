@@ -1,3 +1,6 @@
 add_executable(bench_gradient_cost gradient_cost.cpp)
 target_include_directories(bench_gradient_cost PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_gradient_cost PRIVATE attain_models)
+add_executable(bench_terminal_solvers terminal_solvers.cpp)
+target_include_directories(bench_terminal_solvers PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_terminal_solvers PRIVATE attain_models)

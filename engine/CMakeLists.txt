@@ -4,6 +4,10 @@ add_library(attain_engine
   validate.cpp
   integrators/rk4.cpp
   problems/terminal_problem.cpp
+  problems/terminal_solve.cpp
+  optim/optimizer.cpp
+  optim/lbfgsb.cpp
+  optim/thesis_cg.cpp
 )
 target_include_directories(attain_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(attain_engine PUBLIC Eigen3::Eigen)
+target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${LBFGSB_LIBRARY})

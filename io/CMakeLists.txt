@@ -1,11 +1,18 @@
 add_library(attain_io
+  spec/toml_reader.cpp
+  spec/sweep_spec.cpp
+  store/h5.cpp
+  store/output_file.cpp
+  store/sweep_store.cpp
+  cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp
+  cli/commands_sweep.cpp
   cli/parse_util.cpp
 )
-target_include_directories(attain_io PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(attain_io PUBLIC attain_models CLI11::CLI11 toml11::toml11
-  nlohmann_json::nlohmann_json HDF5::HDF5 OpenMP::OpenMP_CXX)
+target_include_directories(attain_io PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 toml11::toml11
+  nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} OpenMP::OpenMP_CXX)
 add_dependencies(attain_io attain_version_header)
 
 add_executable(attain cli/main.cpp)

@@ -1,1 +1,6 @@
-# Plans of independent tasks and their execution (filled by the sweep issue).
+add_library(attain_sweeps
+  starting_controls.cpp
+  time_sweep.cpp
+  optimal_trajectory.cpp
+)
+target_link_libraries(attain_sweeps PUBLIC attain_engine PRIVATE OpenMP::OpenMP_CXX)

@@ -3,11 +3,17 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace attain::cli {
 
 void add_models_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+
+// The command line as typed, for the provenance stored in results files.
+void set_command_line(int argc, char** argv);
+const std::string& command_line();
 
 // Exit codes: 0 success, 1 a computation that could not produce its result,
 // 2 bad input (spec, arguments, data), 3 an I/O or other failure.

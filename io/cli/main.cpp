@@ -14,10 +14,12 @@ int main(int argc, char** argv) {
       "attain"};
   app.set_version_flag("--version", std::string(ATTAIN_VERSION));
   app.require_subcommand(1);
-  app.footer("Example:\n  attain models\n  attain simulate cylindrical_robot --control 15,5 -o robot.csv\n"
+  app.footer("Example:\n  attain models\n  attain sweep specs/cylindrical_robot.toml -o robot.h5\n"
              "Run 'attain <command> --help' for a command's options.");
   attain::cli::add_models_command(app);
   attain::cli::add_simulate_command(app);
+  attain::cli::add_sweep_command(app);
+  attain::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,68 @@
+// Bound-constrained minimisers used by the terminal and identification problems.
+// Every solve returns a summary saying why it stopped.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace attain {
+
+// The function to minimise over a box. Either call may return +inf (the model
+// blew up); the optimisers then treat the point as infeasible.
+class BoxObjective {
+ public:
+  virtual ~BoxObjective() = default;
+  virtual double cost(const double* x) = 0;
+  virtual double cost_gradient(const double* x, double* grad) = 0;
+};
+
+enum class StopReason {
+  kCostChange,         // |ΔJ| ≤ δ·max(|J|, 1) between iterations (thesis Step 6.iii)
+  kProjectedGradient,  // ‖projected gradient‖∞ ≤ tolerance (thesis Step 6.2)
+  kCostFloor,          // J ≤ floor: the target is reached to the accuracy asked for
+  kIterationLimit,
+  kEvaluationLimit,
+  kLineSearchFailure,  // no step along the search direction lowers J
+  kNumericalFailure,   // the cost is not finite at the starting point
+};
+
+std::string_view to_string(StopReason r);
+// Converged: the result is a (local) minimum, or the floor was reached.
+bool is_converged(StopReason r);
+
+struct OptimizerOptions {
+  int max_iterations = 3000;
+  int max_evaluations = 20000;           // cost + gradient evaluations
+  double cost_change_tolerance = 1e-14;  // δ, relative to max(|J|, 1)
+  double projected_gradient_tolerance = 1e-12;
+  double cost_floor = 0.0;  // stop as soon as J ≤ floor
+  int lbfgs_memory = 10;
+};
+
+struct OptimizerSummary {
+  StopReason reason = StopReason::kNumericalFailure;
+  double cost = 0.0;
+  int iterations = 0;
+  int cost_evaluations = 0;      // J only (line-search trials)
+  int gradient_evaluations = 0;  // J and ∇J
+  std::string message;           // the optimiser's own words, for the record
+
+  [[nodiscard]] int evaluations() const { return cost_evaluations + gradient_evaluations; }
+};
+
+// L-BFGS-B 3.0 (Zhu, Byrd, Lu, Nocedal; Morales & Nocedal 2011), Debian's
+// liblbfgsb, through its reverse-communication entry point. x: start in, result out.
+OptimizerSummary minimize_lbfgsb(BoxObjective& f, const std::vector<double>& lower,
+                                 const std::vector<double>& upper, std::vector<double>& x,
+                                 const OptimizerOptions& options);
+
+// The thesis's method (chapter II §2.5, Appendix A): conjugate gradient with the
+// Fletcher–Reeves ratio s_n = −g_n + (‖g_n‖²/‖g_{n−1}‖²) s_{n−1}, iterates clipped to
+// the bounds (Step 6), the step from Lagrange cubic interpolation through four
+// trial steps, and a restart along −g whenever s is not a descent direction.
+OptimizerSummary minimize_thesis_cg(BoxObjective& f, const std::vector<double>& lower,
+                                    const std::vector<double>& upper, std::vector<double>& x,
+                                    const OptimizerOptions& options);
+
+}  // namespace attain

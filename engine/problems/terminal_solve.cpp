@@ -1,0 +1,91 @@
+#include "engine/problems/terminal_solve.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/errors.hpp"
+
+namespace attain {
+
+std::string_view to_string(OptimizerMethod m) {
+  return m == OptimizerMethod::kLbfgsb ? "lbfgs" : "cg";
+}
+
+OptimizerMethod parse_optimizer_method(const std::string& name) {
+  if (name == "lbfgs") return OptimizerMethod::kLbfgsb;
+  if (name == "cg") return OptimizerMethod::kThesisCg;
+  throw InputError("unknown optimiser method '" + name + "' (use \"lbfgs\" or \"cg\")");
+}
+
+namespace {
+
+// J as a function of the scaled controls v = (u − centre) / half_range.
+class ScaledTerminalObjective final : public BoxObjective {
+ public:
+  ScaledTerminalObjective(const TerminalProblem& p, Rk4Workspace& ws) : p_(p), ws_(ws) {
+    const auto& lo = p.lower_bounds();
+    const auto& hi = p.upper_bounds();
+    centre_.resize(lo.size());
+    half_.resize(lo.size());
+    for (std::size_t k = 0; k < lo.size(); ++k) {
+      centre_[k] = 0.5 * (lo[k] + hi[k]);
+      half_[k] = hi[k] > lo[k] ? 0.5 * (hi[k] - lo[k]) : 1.0;
+    }
+    u_.resize(lo.size());
+    g_.resize(lo.size());
+  }
+
+  double cost(const double* v) override { return p_.cost(to_controls(v), ws_); }
+
+  double cost_gradient(const double* v, double* grad) override {
+    const double J = p_.cost_gradient(to_controls(v), g_.data(), ws_);
+    if (std::isfinite(J))
+      for (std::size_t k = 0; k < g_.size(); ++k) grad[k] = g_[k] * half_[k];
+    return J;
+  }
+
+  const double* to_controls(const double* v) {
+    for (std::size_t k = 0; k < u_.size(); ++k) u_[k] = centre_[k] + half_[k] * v[k];
+    return u_.data();
+  }
+  [[nodiscard]] double to_scaled(double u, std::size_t k) const { return (u - centre_[k]) / half_[k]; }
+  [[nodiscard]] std::vector<double> scaled_lower() const { return bound(p_.lower_bounds()); }
+  [[nodiscard]] std::vector<double> scaled_upper() const { return bound(p_.upper_bounds()); }
+
+ private:
+  [[nodiscard]] std::vector<double> bound(const std::vector<double>& b) const {
+    std::vector<double> v(b.size());
+    for (std::size_t k = 0; k < b.size(); ++k) v[k] = to_scaled(b[k], k);
+    return v;
+  }
+
+  const TerminalProblem& p_;
+  Rk4Workspace& ws_;
+  std::vector<double> centre_, half_, u_, g_;
+};
+
+}  // namespace
+
+TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<double> u0,
+                                const TerminalSolveOptions& options, Rk4Workspace& ws) {
+  if (static_cast<int>(u0.size()) != problem.num_variables())
+    throw std::invalid_argument("solve_terminal: starting control has the wrong size");
+  ScaledTerminalObjective objective(problem, ws);
+  std::vector<double> v(u0.size());
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = objective.to_scaled(u0[k], k);
+  const std::vector<double> lo = objective.scaled_lower(), hi = objective.scaled_upper();
+
+  TerminalSolution s;
+  s.summary = options.method == OptimizerMethod::kLbfgsb
+                  ? minimize_lbfgsb(objective, lo, hi, v, options.optimizer)
+                  : minimize_thesis_cg(objective, lo, hi, v, options.optimizer);
+  const double* u = objective.to_controls(v.data());
+  s.u.assign(u, u + v.size());
+  // Clipping guards against rounding in the scaling, so bounds hold exactly.
+  for (std::size_t k = 0; k < s.u.size(); ++k)
+    s.u[k] = std::clamp(s.u[k], problem.lower_bounds()[k], problem.upper_bounds()[k]);
+  s.cost = s.summary.cost;
+  return s;
+}
+
+}  // namespace attain

@@ -1,0 +1,34 @@
+// Solving one terminal problem from one starting control.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/optim/optimizer.hpp"
+#include "engine/problems/terminal_problem.hpp"
+
+namespace attain {
+
+enum class OptimizerMethod { kLbfgsb, kThesisCg };
+
+std::string_view to_string(OptimizerMethod m);
+// "lbfgs" or "cg"; throws InputError naming the value otherwise.
+OptimizerMethod parse_optimizer_method(const std::string& name);
+
+struct TerminalSolveOptions {
+  OptimizerMethod method = OptimizerMethod::kLbfgsb;
+  OptimizerOptions optimizer;
+};
+
+struct TerminalSolution {
+  std::vector<double> u;  // N·m control values, interval-major
+  double cost = 0.0;      // J(τ, u)
+  OptimizerSummary summary;
+};
+
+// Minimises J(τ, ·) from u0. The optimiser works on controls scaled to [-1, 1]
+// by their bounds, so that forces of 15 N and torques of 5 N m weigh alike.
+TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<double> u0,
+                                const TerminalSolveOptions& options, Rk4Workspace& ws);
+
+}  // namespace attain

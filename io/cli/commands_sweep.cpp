@@ -1,0 +1,93 @@
+// `attain sweep`: φ(τ) over a grid of final times, τ* located and refined.
+#include <omp.h>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "io/cli/commands.hpp"
+#include "io/spec/sweep_spec.hpp"
+#include "io/store/output_file.hpp"
+#include "io/store/sweep_store.hpp"
+#include "sweeps/optimal_trajectory.hpp"
+
+namespace attain::cli {
+
+namespace {
+
+struct SweepOptions {
+  std::string spec;
+  std::string output;
+  int threads = 0;  // 0: every core
+  std::string strategy;
+  std::string method;
+  bool overwrite = false;
+};
+
+void print_summary(const spec::SweepSpec& s, const SweepOutcome& o, const OptimalTrajectory* opt,
+                   double seconds, int threads) {
+  const ModelInfo& info = s.config.problem.model->info();
+  std::cout << s.model << ": " << o.message << '\n';
+  if (opt != nullptr) {
+    for (int c = 0; c < info.num_controls(); ++c) {
+      std::cout << "  " << info.controls[c].name << ": " << opt->switching_times[c].size()
+                << " switch(es)";
+      for (double t : opt->switching_times[c]) std::cout << ' ' << format_number(std::round(t * 1e4) / 1e4);
+      std::cout << "; " << std::round(100.0 * opt->bang_fraction[c]) << "% of intervals on a bound";
+      if (std::isfinite(opt->sign_agreement[c]))
+        std::cout << "; sign check (eq. 3.2-3.3) " << std::round(1000.0 * opt->sign_agreement[c]) / 10.0 << "%";
+      std::cout << '\n';
+    }
+  }
+  std::cout << "  " << o.tasks.size() << " terminal problems in " << format_number(std::round(seconds * 1000) / 1000)
+            << " s on " << threads << " thread(s)\n";
+}
+
+void run_sweep(const SweepOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  spec::SweepSpec s = spec::read_sweep_spec(opt.spec, ModelRegistry::builtin());
+  if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy);
+  if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method);
+  if (opt.threads < 0) throw InputError("--threads " + std::to_string(opt.threads) + " must be at least 1");
+  s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+  s.config.validate();
+  store::OutputFile out(opt.output, opt.overwrite);  // refuse before computing
+
+  const SweepOutcome outcome = run_time_sweep(s.config);
+  std::optional<OptimalTrajectory> optimal;
+  if (outcome.optimal_task >= 0) {
+    const TauResult& r = outcome.tasks[outcome.optimal_task];
+    TerminalProblemData d = s.config.problem;
+    d.grid.tau = r.tau;
+    d.grid.intervals = r.intervals;
+    optimal = compute_optimal_trajectory(TerminalProblem(d), r.u);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  store::RunInfo run{command_line(), store::utc_now_iso8601(), s.config.threads, seconds};
+  store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr);
+  out.commit();
+  print_summary(s, outcome, optimal ? &*optimal : nullptr, seconds, s.config.threads);
+  std::cout << "  results: " << opt.output << '\n';
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto o = std::make_shared<SweepOptions>();
+  auto* cmd = app.add_subcommand(
+      "sweep", "Solve the terminal problems min ½‖W(x(τ) − x_d)‖² over a grid of final times τ "
+               "concurrently, map φ(τ), locate the minimum time τ* and refine it.");
+  cmd->add_option("spec", o->spec, "Sweep spec (TOML), e.g. specs/cylindrical_robot.toml")->required();
+  cmd->add_option("-o,--output", o->output, "Results file (HDF5)")->required();
+  cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
+  cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
+  cmd->add_option("--method", o->method, "Override [solver] method: lbfgs or cg");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
+  cmd->footer("Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2");
+  cmd->callback([o] { run_sweep(*o); });
+}
+
+}  // namespace attain::cli

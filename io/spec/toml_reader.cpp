@@ -1,0 +1,182 @@
+#include "io/spec/toml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+
+namespace attain::spec {
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string type_name(const toml::value& v) {
+  std::ostringstream os;
+  os << v.type();
+  return os.str();
+}
+
+}  // namespace
+
+TableReader::TableReader(const toml::value& table, std::string name,
+                         std::shared_ptr<const std::string> file)
+    : table_(table), name_(std::move(name)), file_(std::move(file)) {}
+
+std::string TableReader::where(const std::string& key) const {
+  std::string s = *file_;
+  if (table_.is_table() && table_.contains(key))
+    s += ":" + std::to_string(table_.at(key).location().line());
+  return s + ": " + (name_.empty() ? "" : "[" + name_ + "] ") + key;
+}
+
+void TableReader::fail(const toml::value& v, const std::string& key, const std::string& msg) const {
+  throw InputError(*file_ + ":" + std::to_string(v.location().line()) + ": " +
+                   (name_.empty() ? "" : "[" + name_ + "] ") + key + ": " + msg);
+}
+
+bool TableReader::has(const std::string& key) const { return table_.contains(key); }
+
+const toml::value& TableReader::get(const std::string& key) {
+  if (!table_.contains(key))
+    throw InputError(*file_ + ": " + (name_.empty() ? "the spec" : "[" + name_ + "]") +
+                     " is missing the key '" + key + "'");
+  read_.insert(key);
+  return table_.at(key);
+}
+
+double TableReader::as_number(const toml::value& v, const std::string& key) const {
+  double d = 0.0;
+  if (v.is_floating())
+    d = v.as_floating();
+  else if (v.is_integer())
+    d = static_cast<double>(v.as_integer());
+  else
+    fail(v, key, "expected a number, found " + type_name(v));
+  if (!std::isfinite(d)) fail(v, key, "'" + format_number(d) + "' is not a finite number");
+  return d;
+}
+
+double TableReader::number(const std::string& key) { return as_number(get(key), key); }
+
+double TableReader::number_or(const std::string& key, double fallback) {
+  return has(key) ? number(key) : fallback;
+}
+
+int TableReader::integer(const std::string& key) {
+  const toml::value& v = get(key);
+  if (!v.is_integer()) fail(v, key, "expected an integer, found " + type_name(v));
+  const auto i = v.as_integer();
+  if (i < -2147483647 || i > 2147483647) fail(v, key, "integer out of range");
+  return static_cast<int>(i);
+}
+
+int TableReader::integer_or(const std::string& key, int fallback) {
+  return has(key) ? integer(key) : fallback;
+}
+
+std::string TableReader::string(const std::string& key) {
+  const toml::value& v = get(key);
+  if (!v.is_string()) fail(v, key, "expected a string, found " + type_name(v));
+  return v.as_string().str;
+}
+
+std::string TableReader::string_or(const std::string& key, const std::string& fallback) {
+  return has(key) ? string(key) : fallback;
+}
+
+std::vector<double> TableReader::numbers(const std::string& key) {
+  const toml::value& v = get(key);
+  if (!v.is_array()) fail(v, key, "expected an array of numbers, found " + type_name(v));
+  std::vector<double> out;
+  const auto& arr = v.as_array();
+  for (std::size_t i = 0; i < arr.size(); ++i)
+    out.push_back(as_number(arr[i], key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+std::vector<double> TableReader::numbers_or(const std::string& key, std::vector<double> fallback) {
+  return has(key) ? numbers(key) : std::move(fallback);
+}
+
+std::vector<std::string> TableReader::strings_or(const std::string& key,
+                                                 std::vector<std::string> fallback) {
+  if (!has(key)) return fallback;
+  const toml::value& v = get(key);
+  if (!v.is_array()) fail(v, key, "expected an array of strings, found " + type_name(v));
+  std::vector<std::string> out;
+  for (const auto& e : v.as_array()) {
+    if (!e.is_string()) fail(e, key, "expected a string, found " + type_name(e));
+    out.push_back(e.as_string().str);
+  }
+  return out;
+}
+
+std::optional<TableReader> TableReader::table(const std::string& key) {
+  if (!has(key)) return std::nullopt;
+  const toml::value& v = get(key);
+  if (!v.is_table()) fail(v, key, "expected a table, found " + type_name(v));
+  return TableReader(v, name_.empty() ? key : name_ + "." + key, file_);
+}
+
+std::vector<std::pair<std::string, double>> TableReader::all_numbers() {
+  std::vector<std::pair<std::string, double>> out;
+  std::vector<std::pair<std::size_t, std::string>> keys;  // sorted by line: file order
+  for (const auto& [k, v] : table_.as_table()) keys.emplace_back(v.location().line(), k);
+  std::sort(keys.begin(), keys.end());
+  for (const auto& [line, k] : keys) out.emplace_back(k, number(k));
+  return out;
+}
+
+void TableReader::reject_unknown_keys(const std::vector<std::string>& known) const {
+  for (const auto& [k, v] : table_.as_table()) {
+    if (read_.count(k) || std::find(known.begin(), known.end(), k) != known.end()) continue;
+    std::string suggestion;
+    std::size_t best = 3;  // suggest only near misses
+    for (const auto& cand : known) {
+      const std::size_t d = edit_distance(k, cand);
+      if (d < best) {
+        best = d;
+        suggestion = cand;
+      }
+    }
+    std::string list;
+    for (const auto& cand : known) list += (list.empty() ? "" : ", ") + cand;
+    fail(v, k, "unknown key" + (suggestion.empty() ? "" : " (did you mean '" + suggestion + "'?)") +
+                   "; known keys here: " + list);
+  }
+}
+
+SpecFile::SpecFile(const std::string& path) : path_(std::make_shared<const std::string>(path)) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read spec file '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text_ = ss.str();
+  try {
+    std::istringstream is(text_);
+    root_ = toml::parse(is, path);
+  } catch (const toml::syntax_error& e) {
+    throw InputError("spec file '" + path + "' is not valid TOML:\n" + e.what());
+  }
+}
+
+TableReader SpecFile::root() { return TableReader(root_, "", path_); }
+
+}  // namespace attain::spec

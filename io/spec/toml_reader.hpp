@@ -1,0 +1,64 @@
+// Reading a TOML spec so that every error names the file, the line, the table and
+// the key: wrong types, non-finite numbers, missing keys and — once a table has
+// been read — any key nobody asked for (a misspelling, with a suggestion).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <toml.hpp>
+#include <utility>
+#include <vector>
+
+namespace attain::spec {
+
+class TableReader {
+ public:
+  TableReader(const toml::value& table, std::string name, std::shared_ptr<const std::string> file);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  double number(const std::string& key);
+  double number_or(const std::string& key, double fallback);
+  int integer(const std::string& key);
+  int integer_or(const std::string& key, int fallback);
+  std::string string(const std::string& key);
+  std::string string_or(const std::string& key, const std::string& fallback);
+  std::vector<double> numbers(const std::string& key);
+  std::vector<double> numbers_or(const std::string& key, std::vector<double> fallback);
+  std::vector<std::string> strings_or(const std::string& key, std::vector<std::string> fallback);
+  std::optional<TableReader> table(const std::string& key);
+  // Every key of the table as a number, in file order (for [parameters]).
+  std::vector<std::pair<std::string, double>> all_numbers();
+
+  // "spec.toml:12: [sweep] tau_min: <message>", for errors found after reading.
+  [[nodiscard]] std::string where(const std::string& key) const;
+  // Throws InputError for any key that was never read, suggesting the nearest known one.
+  void reject_unknown_keys(const std::vector<std::string>& known) const;
+
+ private:
+  const toml::value& get(const std::string& key);
+  double as_number(const toml::value& v, const std::string& key) const;
+  [[noreturn]] void fail(const toml::value& v, const std::string& key, const std::string& msg) const;
+
+  const toml::value& table_;
+  std::string name_;
+  std::shared_ptr<const std::string> file_;
+  std::set<std::string> read_;
+};
+
+// The whole spec file: its text (stored verbatim in results) and its root table.
+class SpecFile {
+ public:
+  explicit SpecFile(const std::string& path);  // InputError on a missing file or bad syntax
+  [[nodiscard]] const std::string& text() const { return text_; }
+  [[nodiscard]] const std::string& path() const { return *path_; }
+  TableReader root();
+
+ private:
+  std::shared_ptr<const std::string> path_;
+  std::string text_;
+  toml::value root_;
+};
+
+}  // namespace attain::spec

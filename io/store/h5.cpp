@@ -1,0 +1,80 @@
+#include "io/store/h5.hpp"
+
+#include <algorithm>
+
+namespace attain::h5 {
+
+namespace {
+
+template <class T>
+void write_array(H5::Group& g, const std::string& name, const T* data,
+                 const std::vector<hsize_t>& shape, const H5::PredType& type, bool compress) {
+  H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
+  H5::DSetCreatPropList plist;
+  hsize_t total = 1;
+  for (hsize_t s : shape) total *= s;
+  if (compress && total > 0) {
+    std::vector<hsize_t> chunk = shape;
+    chunk[0] = 1;  // one row (one task) per chunk: a reader pulls single tasks cheaply
+    for (std::size_t i = 1; i < chunk.size(); ++i) chunk[i] = std::max<hsize_t>(1, chunk[i]);
+    plist.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    plist.setDeflate(4);
+  }
+  H5::DataSet ds = g.createDataSet(name, type, space, plist);
+  if (total > 0) ds.write(data, type);
+}
+
+H5::StrType vlen_string() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
+
+}  // namespace
+
+void write(H5::Group& g, const std::string& name, const std::vector<double>& data,
+           const std::vector<hsize_t>& shape, bool compress) {
+  write_array(g, name, data.data(), shape, H5::PredType::NATIVE_DOUBLE, compress);
+}
+
+void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
+           const std::vector<hsize_t>& shape, bool compress) {
+  write_array(g, name, data.data(), shape, H5::PredType::NATIVE_INT, compress);
+}
+
+void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data) {
+  const hsize_t n = data.size();
+  H5::DataSpace space(1, &n);
+  H5::DataSet ds = g.createDataSet(name, vlen_string(), space);
+  std::vector<const char*> ptrs;
+  for (const auto& s : data) ptrs.push_back(s.c_str());
+  if (n > 0) ds.write(ptrs.data(), vlen_string());
+}
+
+void attribute(H5::H5Object& o, const std::string& name, double v) {
+  o.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+      .write(H5::PredType::NATIVE_DOUBLE, &v);
+}
+
+void attribute(H5::H5Object& o, const std::string& name, long long v) {
+  o.createAttribute(name, H5::PredType::NATIVE_LLONG, H5::DataSpace(H5S_SCALAR))
+      .write(H5::PredType::NATIVE_LLONG, &v);
+}
+
+void attribute(H5::H5Object& o, const std::string& name, const std::string& v) {
+  o.createAttribute(name, vlen_string(), H5::DataSpace(H5S_SCALAR)).write(vlen_string(), v);
+}
+
+void attribute(H5::H5Object& o, const std::string& name, const std::vector<double>& v) {
+  const hsize_t n = v.size();
+  H5::DataSpace space(1, &n);
+  auto a = o.createAttribute(name, H5::PredType::NATIVE_DOUBLE, space);
+  if (n > 0) a.write(H5::PredType::NATIVE_DOUBLE, v.data());
+}
+
+void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::string>& v) {
+  const hsize_t n = v.size();
+  H5::DataSpace space(1, &n);
+  auto a = o.createAttribute(name, vlen_string(), space);
+  std::vector<const char*> ptrs;
+  for (const auto& s : v) ptrs.push_back(s.c_str());
+  if (n > 0) a.write(vlen_string(), ptrs.data());
+}
+
+}  // namespace attain::h5

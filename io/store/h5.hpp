@@ -1,0 +1,26 @@
+// Thin helpers over the HDF5 C++ API: datasets and attributes of doubles,
+// integers and strings. Row-major, as h5py and numpy read them.
+#pragma once
+
+#include <H5Cpp.h>
+
+#include <string>
+#include <vector>
+
+namespace attain::h5 {
+
+// Dataset of doubles with the given shape, chunked along the first axis and
+// deflate-compressed (large arrays), or contiguous (compress = false).
+void write(H5::Group& g, const std::string& name, const std::vector<double>& data,
+           const std::vector<hsize_t>& shape, bool compress = false);
+void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
+           const std::vector<hsize_t>& shape, bool compress = false);
+void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
+
+void attribute(H5::H5Object& o, const std::string& name, double v);
+void attribute(H5::H5Object& o, const std::string& name, long long v);
+void attribute(H5::H5Object& o, const std::string& name, const std::string& v);
+void attribute(H5::H5Object& o, const std::string& name, const std::vector<double>& v);
+void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::string>& v);
+
+}  // namespace attain::h5

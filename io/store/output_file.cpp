@@ -1,0 +1,39 @@
+#include "io/store/output_file.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "engine/errors.hpp"
+
+namespace attain::store {
+
+OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)) {
+  namespace fs = std::filesystem;
+  if (path_.empty()) throw InputError("no output file given (-o FILE)");
+  std::error_code ec;
+  if (fs::exists(path_, ec) && !overwrite)
+    throw InputError("output file '" + path_ + "' exists; pass --overwrite to replace it");
+  if (fs::is_directory(path_, ec)) throw InputError("output path '" + path_ + "' is a directory");
+  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  FILE* f = std::fopen(tmp_.c_str(), "wb");
+  if (f == nullptr)
+    throw InputError("cannot write output file '" + path_ + "': " + std::strerror(errno));
+  std::fclose(f);
+}
+
+OutputFile::~OutputFile() {
+  if (!committed_) std::remove(tmp_.c_str());
+}
+
+void OutputFile::commit() {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    throw std::runtime_error("cannot move '" + tmp_ + "' to '" + path_ + "': " + std::strerror(errno));
+  committed_ = true;
+}
+
+}  // namespace attain::store

@@ -1,0 +1,28 @@
+// An output file that appears only when complete: the run writes to a temporary
+// name in the same folder and renames it over the target at the end, so an
+// existing file is never left half-written and a failed run leaves nothing.
+#pragma once
+
+#include <string>
+
+namespace attain::store {
+
+class OutputFile {
+ public:
+  // Refuses (InputError) when `path` exists and !overwrite, or its folder is not
+  // writable; the check happens now, before any work.
+  OutputFile(std::string path, bool overwrite);
+  ~OutputFile();  // removes the temporary file unless commit() ran
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  [[nodiscard]] const std::string& temporary_path() const { return tmp_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  void commit();  // atomic rename onto path
+
+ private:
+  std::string path_, tmp_;
+  bool committed_ = false;
+};
+
+}  // namespace attain::store

@@ -1,0 +1,144 @@
+#include "io/store/sweep_store.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+
+#include "attain_version.hpp"
+#include "io/store/h5.hpp"
+#include "sweeps/starting_controls.hpp"
+
+namespace attain::store {
+
+std::string utc_now_iso8601() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
+                      const SweepOutcome& outcome, const OptimalTrajectory* optimal) {
+  H5::Exception::dontPrint();
+  const ModelInfo& info = spec.config.problem.model->info();
+  const int n = info.num_states(), m = info.num_controls();
+  const int N = spec.config.problem.grid.intervals;
+  const auto T = static_cast<hsize_t>(outcome.tasks.size());
+
+  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::Group root = file.openGroup("/");
+  h5::attribute(root, "attain_version", std::string(ATTAIN_VERSION));
+  h5::attribute(root, "kind", std::string("sweep"));
+  h5::attribute(root, "model", info.name);
+  h5::attribute(root, "spec", spec.text);
+  h5::attribute(root, "spec_path", spec.path);
+  h5::attribute(root, "command", run.command);
+  h5::attribute(root, "created_utc", run.created_utc);
+  h5::attribute(root, "threads", static_cast<long long>(run.threads));
+  h5::attribute(root, "wall_seconds", run.wall_seconds);
+  h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
+  std::vector<std::string> names, units;
+  for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
+  h5::attribute(root, "state_names", names);
+  h5::attribute(root, "state_units", units);
+  names.clear(), units.clear();
+  for (const auto& c : info.controls) names.push_back(c.name), units.push_back(c.unit);
+  h5::attribute(root, "control_names", names);
+  h5::attribute(root, "control_units", units);
+  h5::attribute(root, "control_lower", spec.config.problem.lower);
+  h5::attribute(root, "control_upper", spec.config.problem.upper);
+  h5::attribute(root, "x0", spec.config.problem.x0);
+  h5::attribute(root, "target", spec.config.problem.target);
+  h5::attribute(root, "weights", spec.config.problem.weights);
+
+  H5::Group g = file.createGroup("/sweep");
+  std::vector<double> tau, phi, J, wall, cpu, final_state, controls;
+  std::vector<int> id, round, intervals, iterations, evaluations, reached;
+  std::vector<std::string> status, best_start;
+  for (const TauResult& r : outcome.tasks) {
+    id.push_back(r.id);
+    round.push_back(r.round);
+    tau.push_back(r.tau);
+    intervals.push_back(r.intervals);
+    phi.push_back(r.phi);
+    J.push_back(r.J);
+    iterations.push_back(r.iterations);
+    evaluations.push_back(r.evaluations);
+    reached.push_back(r.reached ? 1 : 0);
+    status.push_back(r.status);
+    best_start.push_back(r.best_start);
+    wall.push_back(r.wall_seconds);
+    cpu.push_back(r.cpu_seconds);
+    if (r.final_state.size() == static_cast<std::size_t>(n))
+      final_state.insert(final_state.end(), r.final_state.begin(), r.final_state.end());
+    else
+      final_state.insert(final_state.end(), n, std::nan(""));
+    // Every task's control at the full resolution (a coarse one resampled exactly
+    // when N is a multiple of its N), so that one array holds them all.
+    if (r.u.empty())
+      controls.insert(controls.end(), static_cast<std::size_t>(N) * m, std::nan(""));
+    else {
+      const auto u = resample_control(r.u, r.intervals, N, m);
+      controls.insert(controls.end(), u.begin(), u.end());
+    }
+  }
+  h5::write(g, "task_id", id, {T});
+  h5::write(g, "round", round, {T});
+  h5::write(g, "tau", tau, {T});
+  h5::write(g, "intervals", intervals, {T});
+  h5::write(g, "phi", phi, {T});
+  h5::write(g, "J", J, {T});
+  h5::write(g, "iterations", iterations, {T});
+  h5::write(g, "evaluations", evaluations, {T});
+  h5::write(g, "reached", reached, {T});
+  h5::write(g, "status", status);
+  h5::write(g, "best_start", best_start);
+  h5::write(g, "wall_seconds", wall, {T});
+  h5::write(g, "cpu_seconds", cpu, {T});
+  h5::write(g, "final_state", final_state, {T, static_cast<hsize_t>(n)}, true);
+  h5::write(g, "controls", controls, {T, static_cast<hsize_t>(N), static_cast<hsize_t>(m)}, true);
+
+  const TimeSweepConfig& c = spec.config;
+  h5::attribute(g, "tau_star", outcome.tau_star);
+  h5::attribute(g, "reached", static_cast<long long>(outcome.reached ? 1 : 0));
+  h5::attribute(g, "phi_min", outcome.phi_min);
+  h5::attribute(g, "tau_at_phi_min", outcome.tau_at_phi_min);
+  h5::attribute(g, "bracket_lo", outcome.bracket_lo);
+  h5::attribute(g, "bracket_hi", outcome.bracket_hi);
+  h5::attribute(g, "optimal_task", static_cast<long long>(outcome.optimal_task));
+  h5::attribute(g, "message", outcome.message);
+  h5::attribute(g, "tau_min", c.tau_min);
+  h5::attribute(g, "tau_max", c.tau_max);
+  h5::attribute(g, "points", static_cast<long long>(c.points));
+  h5::attribute(g, "phi_tolerance", c.phi_tolerance);
+  h5::attribute(g, "refine_to", c.refine_to);
+  h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
+  h5::attribute(g, "method", std::string(to_string(c.solve.method)));
+  h5::attribute(g, "full_intervals", static_cast<long long>(N));
+
+  if (optimal != nullptr) {
+    H5::Group o = file.createGroup("/sweep/optimal");
+    const auto nodes = static_cast<hsize_t>(optimal->t.size());
+    const auto Ni = static_cast<hsize_t>(optimal->intervals);
+    h5::write(o, "t", optimal->t, {nodes});
+    h5::write(o, "x", optimal->x, {nodes, static_cast<hsize_t>(n)}, true);
+    h5::write(o, "psi", optimal->psi, {nodes, static_cast<hsize_t>(n)}, true);
+    h5::write(o, "t_interval_start", optimal->t_interval_start, {Ni});
+    h5::write(o, "u", optimal->u, {Ni, static_cast<hsize_t>(m)}, true);
+    h5::write(o, "switching_function", optimal->switching_function, {Ni, static_cast<hsize_t>(m)}, true);
+    H5::Group st = o.createGroup("switching_times");
+    for (int k = 0; k < m; ++k)
+      h5::write(st, info.controls[k].name, optimal->switching_times[k],
+                {static_cast<hsize_t>(optimal->switching_times[k].size())});
+    h5::attribute(o, "tau", optimal->tau);
+    h5::attribute(o, "bang_fraction", optimal->bang_fraction);
+    h5::attribute(o, "sign_agreement", optimal->sign_agreement);
+  }
+  file.close();
+}
+
+}  // namespace attain::store

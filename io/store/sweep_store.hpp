@@ -1,0 +1,24 @@
+// The HDF5 layout of a sweep's results (docs/results.md).
+#pragma once
+
+#include <string>
+
+#include "io/spec/sweep_spec.hpp"
+#include "sweeps/optimal_trajectory.hpp"
+#include "sweeps/time_sweep.hpp"
+
+namespace attain::store {
+
+struct RunInfo {
+  std::string command;       // the full command line
+  std::string created_utc;   // ISO 8601
+  int threads = 1;
+  double wall_seconds = 0.0;
+};
+
+void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
+                      const SweepOutcome& outcome, const OptimalTrajectory* optimal);
+
+std::string utc_now_iso8601();
+
+}  // namespace attain::store

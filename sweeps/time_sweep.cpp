@@ -1,0 +1,464 @@
+#include "sweeps/time_sweep.hpp"
+
+#include <omp.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "sweeps/starting_controls.hpp"
+
+namespace attain {
+
+std::string_view to_string(SweepStrategy s) { return s == SweepStrategy::kGrid ? "grid" : "thesis"; }
+
+SweepStrategy parse_sweep_strategy(const std::string& name) {
+  if (name == "grid") return SweepStrategy::kGrid;
+  if (name == "thesis") return SweepStrategy::kThesis;
+  throw InputError("unknown sweep strategy '" + name + "' (use \"grid\" or \"thesis\")");
+}
+
+void TimeSweepConfig::validate() const {
+  auto finite_positive = [](double v, const char* key) {
+    if (!std::isfinite(v) || v <= 0.0)
+      throw InputError(std::string(key) + " = " + format_number(v) + " must be positive and finite");
+  };
+  finite_positive(tau_min, "sweep.tau_min");
+  finite_positive(tau_max, "sweep.tau_max");
+  if (tau_min >= tau_max)
+    throw InputError("sweep.tau_min = " + format_number(tau_min) + " must be below sweep.tau_max = " +
+                     format_number(tau_max));
+  if (points < 2) throw InputError("sweep.points = " + std::to_string(points) + " must be at least 2");
+  finite_positive(phi_tolerance, "sweep.phi_tolerance");
+  finite_positive(refine_to, "sweep.refine_to");
+  if (refine_points < 1)
+    throw InputError("sweep.refine_points = " + std::to_string(refine_points) + " must be at least 1");
+  if (coarse_intervals < 0 || coarse_intervals > problem.grid.intervals)
+    throw InputError("sweep.coarse_intervals = " + std::to_string(coarse_intervals) +
+                     " must be between 0 (off) and controls.intervals = " +
+                     std::to_string(problem.grid.intervals));
+  if (threads < 1) throw InputError("threads = " + std::to_string(threads) + " must be at least 1");
+  validate_start_kinds(grid_starts, "solver.starts");
+  validate_start_kinds(refine_starts, "solver.refine_starts");
+}
+
+namespace {
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct WarmStart {
+  std::string name;  // e.g. "warm:tau=1.16"
+  std::vector<double> u;
+  int intervals;
+};
+
+struct TauTask {
+  int id;
+  int round;
+  double tau;
+  int intervals;
+  std::vector<std::string> starts;  // "warm" expands to the warm list
+  std::vector<WarmStart> warm;
+};
+
+class SweepRunner {
+ public:
+  SweepRunner(const TimeSweepConfig& c, const TaskSink& sink) : c_(c), sink_(sink) {
+    TerminalProblemData d = c.problem;
+    d.grid.tau = c.tau_max;
+    base_ = std::make_unique<TerminalProblem>(d);  // validates the problem once
+    full_n_ = base_->grid().intervals;
+    coarse_n_ = c.coarse_intervals > 0 ? c.coarse_intervals : full_n_;
+    // Stop a solve once φ is an order of magnitude inside the tolerance.
+    floor_ = 0.5 * std::pow(0.1 * c.phi_tolerance, 2);
+    if (c.solve.optimizer.cost_floor > 0.0) floor_ = c.solve.optimizer.cost_floor;
+  }
+
+  SweepOutcome run() {
+    if (c_.strategy == SweepStrategy::kGrid) run_grid();
+    else run_thesis();
+    out_.tasks = std::move(results_);
+    return std::move(out_);
+  }
+
+ private:
+  // ---- tasks and rounds --------------------------------------------------------
+
+  TauTask task(double tau, int intervals, std::vector<std::string> starts,
+               std::vector<WarmStart> warm = {}) {
+    return TauTask{next_id_++, round_, tau, intervals, std::move(starts), std::move(warm)};
+  }
+
+  WarmStart warm_from(int result_index) const {
+    const TauResult& r = results_[result_index];
+    std::ostringstream name;
+    name << "warm:tau=" << format_number(r.tau);
+    return WarmStart{name.str(), r.u, r.intervals};
+  }
+
+  TauResult solve(const TauTask& t, Rk4Workspace& ws) const {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = thread_cpu_seconds();
+    TauResult r;
+    r.id = t.id;
+    r.round = t.round;
+    r.tau = t.tau;
+    r.intervals = t.intervals;
+    try {
+      TerminalProblemData d = base_->data();
+      d.grid.tau = t.tau;
+      d.grid.intervals = t.intervals;
+      const TerminalProblem problem(d);
+      TerminalSolveOptions options = c_.solve;
+      options.optimizer.cost_floor = floor_;
+      const int m = problem.num_controls();
+
+      std::vector<std::pair<std::string, std::vector<double>>> starts;
+      for (const auto& kind : t.starts) {
+        if (kind != "warm") {
+          starts.emplace_back(kind, starting_control(problem, kind));
+          continue;
+        }
+        for (const auto& w : t.warm)
+          starts.emplace_back(w.name, resample_control(w.u, w.intervals, t.intervals, m));
+      }
+      if (starts.empty()) starts.emplace_back("zero", starting_control(problem, "zero"));
+
+      bool have = false;
+      std::string failures;
+      for (auto& [name, u0] : starts) {
+        const TerminalSolution s = solve_terminal(problem, std::move(u0), options, ws);
+        r.iterations += s.summary.iterations;
+        r.evaluations += s.summary.evaluations();
+        if (!std::isfinite(s.cost)) {
+          failures += (failures.empty() ? "" : "; ") + name + ": " +
+                      (s.summary.message.empty() ? "non-finite cost" : s.summary.message);
+          continue;
+        }
+        if (!have || s.cost < r.J) {  // ties keep the earlier start
+          have = true;
+          r.J = s.cost;
+          r.u = s.u;
+          r.reason = s.summary.reason;
+          r.best_start = name;
+        }
+        if (r.J <= floor_) break;  // no later start can matter
+      }
+      if (!have) {
+        r.failed = true;
+        r.status = "failed: " + failures;
+      } else {
+        r.phi = std::sqrt(2.0 * r.J);
+        r.reached = r.phi <= c_.phi_tolerance;
+        r.status = "ok: " + std::string(to_string(r.reason));
+        problem.cost(r.u.data(), ws);
+        const int n = problem.num_states();
+        const double* xf = ws.nodes.data() + static_cast<std::size_t>(problem.grid().steps()) * n;
+        r.final_state.assign(xf, xf + n);
+      }
+    } catch (const std::exception& e) {
+      r.failed = true;
+      r.status = std::string("failed: ") + e.what();
+    }
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    r.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return r;
+  }
+
+  // Solves a round's tasks concurrently; returns their indices in results_.
+  std::vector<int> run_round(const std::vector<TauTask>& tasks) {
+    std::vector<TauResult> done(tasks.size());
+    const int count = static_cast<int>(tasks.size());
+#pragma omp parallel num_threads(c_.threads)
+    {
+      Rk4Workspace ws;  // one per thread: the problems themselves are shared read-only
+#pragma omp for schedule(dynamic, 1)
+      for (int i = 0; i < count; ++i) {
+        done[i] = solve(tasks[i], ws);
+        if (sink_) {
+#pragma omp critical(attain_task_sink)
+          sink_(done[i]);
+        }
+      }
+    }
+    std::vector<int> idx;
+    for (auto& r : done) {
+      idx.push_back(static_cast<int>(results_.size()));
+      results_.push_back(std::move(r));
+    }
+    ++round_;
+    return idx;
+  }
+
+  int run_one(TauTask t) { return run_round({std::move(t)}).front(); }
+
+  // ---- the grid strategy -------------------------------------------------------
+
+  void run_grid() {
+    std::vector<TauTask> grid;
+    for (int i = 0; i < c_.points; ++i) {
+      const double tau = i + 1 == c_.points
+                             ? c_.tau_max
+                             : c_.tau_min + i * (c_.tau_max - c_.tau_min) / (c_.points - 1);
+      grid.push_back(task(tau, coarse_n_, c_.grid_starts));
+    }
+    const std::vector<int> g = run_round(grid);
+    int first = -1;
+    for (int i = 0; i < c_.points; ++i)
+      if (results_[g[i]].reached) {
+        first = i;
+        break;
+      }
+    if (first >= 0) refine_reached(g, first);
+    else refine_minimum(g);
+  }
+
+  // Bracket [g[lo], g[hi]] on the grid, then verify both ends at full N (moving
+  // the bracket if the coarse grid misled), then k-section to refine_to.
+  void refine_reached(const std::vector<int>& g, int first) {
+    int lo = first - 1, hi = first;
+    auto full = [&](int grid_index, std::vector<WarmStart> extra) {
+      std::vector<WarmStart> w{warm_from(g[grid_index])};
+      for (auto& e : extra) w.push_back(std::move(e));
+      std::vector<std::string> starts{"warm"};
+      starts.insert(starts.end(), c_.refine_starts.begin(), c_.refine_starts.end());
+      starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+      return task(results_[g[grid_index]].tau, full_n_, starts, std::move(w));
+    };
+    int a = -1, b = -1;  // result indices of the verified bracket ends (a = -1: none below)
+    if (coarse_n_ == full_n_) {
+      a = lo >= 0 ? g[lo] : -1;
+      b = g[hi];
+    } else {
+      std::vector<TauTask> verify{full(hi, {})};
+      if (lo >= 0) verify.push_back(full(lo, {}));
+      std::vector<int> v = run_round(verify);
+      b = v[0];
+      a = lo >= 0 ? v[1] : -1;
+      // Move right while the upper end does not reach at full N …
+      while (!results_[b].reached && hi + 1 < c_.points) {
+        a = b;
+        ++hi;
+        b = run_one(full(hi, {warm_from(a)}));
+      }
+      // … and left while the lower end does.
+      while (a >= 0 && results_[a].reached) {
+        b = a;
+        --lo;
+        a = lo >= 0 ? run_one(full(lo, {warm_from(b)})) : -1;
+      }
+      if (!results_[b].reached) {
+        out_.message = "the target is reached on the coarse grid (N = " + std::to_string(coarse_n_) +
+                       ") but not at full resolution (N = " + std::to_string(full_n_) +
+                       ") on [tau_min, tau_max]";
+        finish_not_reached();
+        return;
+      }
+    }
+    if (a < 0) {
+      out_.reached = true;
+      out_.tau_star = results_[b].tau;
+      out_.bracket_hi = out_.tau_star;
+      out_.optimal_task = b;
+      out_.message = "the target is already reached at tau_min = " + format_number(c_.tau_min) +
+                     ": tau* ≤ tau_min; lower tau_min to locate it";
+      finish_phi_min();
+      return;
+    }
+    ksection_reached(a, b);
+  }
+
+  void ksection_reached(int a, int b) {
+    while (results_[b].tau - results_[a].tau > c_.refine_to) {
+      const double ta = results_[a].tau, tb = results_[b].tau;
+      std::vector<TauTask> round;
+      for (int j = 1; j <= c_.refine_points; ++j) {
+        const double tau = ta + j * (tb - ta) / (c_.refine_points + 1);
+        std::vector<std::string> starts{"warm"};
+        for (const auto& s : c_.refine_starts)
+          if (s != "warm") starts.push_back(s);
+        round.push_back(task(tau, full_n_, starts, {warm_from(b), warm_from(a)}));
+      }
+      const std::vector<int> r = run_round(round);
+      int new_a = a, new_b = b;
+      for (int idx : r) {
+        if (results_[idx].reached) {
+          new_b = idx;
+          break;
+        }
+        new_a = idx;
+      }
+      a = new_a;
+      b = new_b;
+    }
+    out_.reached = true;
+    out_.tau_star = results_[b].tau;
+    out_.bracket_lo = results_[a].tau;
+    out_.bracket_hi = results_[b].tau;
+    out_.optimal_task = b;
+    std::ostringstream msg;
+    msg << "the target is reached: tau* = " << format_number(out_.tau_star) << " (phi ≤ "
+        << format_number(c_.phi_tolerance) << " first in [" << format_number(out_.bracket_lo) << ", "
+        << format_number(out_.bracket_hi) << "])";
+    out_.message = msg.str();
+    finish_phi_min();
+  }
+
+  // φ never reaches the tolerance on the grid: refine its first minimum at full N.
+  void refine_minimum(const std::vector<int>& g) {
+    int best = 0;
+    for (int i = 1; i < c_.points; ++i)
+      if (results_[g[i]].phi < results_[g[best]].phi) best = i;
+    double lo = results_[g[std::max(best - 1, 0)]].tau;
+    double hi = results_[g[std::min(best + 1, c_.points - 1)]].tau;
+    std::vector<WarmStart> warm{warm_from(g[best])};
+    std::vector<std::string> starts{"warm"};
+    for (const auto& s : c_.grid_starts) starts.push_back(s);
+    bool first_round = true;
+    int best_idx = -1;
+    while (first_round || hi - lo > c_.refine_to) {
+      std::vector<TauTask> round;
+      const int p = c_.refine_points;
+      for (int j = first_round ? 0 : 1; j <= (first_round ? p + 1 : p); ++j)
+        round.push_back(task(lo + j * (hi - lo) / (p + 1), full_n_, starts, warm));
+      const std::vector<int> r = run_round(round);
+      for (int idx : r)
+        if (!results_[idx].failed && (best_idx < 0 || results_[idx].phi < results_[best_idx].phi ||
+                                      (results_[idx].phi == results_[best_idx].phi &&
+                                       results_[idx].tau < results_[best_idx].tau)))
+          best_idx = idx;
+      if (best_idx < 0) break;
+      const double step = (hi - lo) / (p + 1);
+      const double center = results_[best_idx].tau;
+      lo = std::max(c_.tau_min, center - step);
+      hi = std::min(c_.tau_max, center + step);
+      warm = {warm_from(best_idx)};
+      starts = {"warm"};
+      first_round = false;
+    }
+    std::ostringstream msg;
+    msg << "the target is not reached on [tau_min, tau_max] = [" << format_number(c_.tau_min) << ", "
+        << format_number(c_.tau_max) << "]";
+    out_.message = msg.str();
+    finish_not_reached();
+  }
+
+  void finish_not_reached() {
+    out_.reached = false;
+    finish_phi_min();
+    std::ostringstream msg;
+    msg << out_.message << ": the nearest approach is m0 = " << format_number(out_.phi_min)
+        << " at tau0 = " << format_number(out_.tau_at_phi_min);
+    out_.message = msg.str();
+  }
+
+  // m0 and τ0 over every full-resolution evaluation (the grid's when it is at full N).
+  void finish_phi_min() {
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(results_.size()); ++i) {
+      const TauResult& r = results_[i];
+      if (r.failed || r.intervals != full_n_) continue;
+      if (best < 0 || r.phi < results_[best].phi ||
+          (r.phi == results_[best].phi && r.tau < results_[best].tau))
+        best = i;
+    }
+    if (best < 0) {  // only coarse results
+      for (int i = 0; i < static_cast<int>(results_.size()); ++i)
+        if (!results_[i].failed && (best < 0 || results_[i].phi < results_[best].phi)) best = i;
+    }
+    if (best < 0) {
+      out_.message += " (every terminal problem failed)";
+      return;
+    }
+    out_.phi_min = results_[best].phi;
+    out_.tau_at_phi_min = results_[best].tau;
+    if (!out_.reached) out_.optimal_task = best;
+  }
+
+  // ---- the thesis's sequential search (Step 7) ---------------------------------
+
+  void run_thesis() {
+    const double delta = (c_.tau_max - c_.tau_min) / (c_.points - 1);
+    int cur = run_one(task(c_.tau_min, full_n_, c_.grid_starts));
+    if (results_[cur].reached) {
+      out_.reached = true;
+      out_.tau_star = c_.tau_min;
+      out_.bracket_hi = c_.tau_min;
+      out_.optimal_task = cur;
+      out_.message = "the target is already reached at tau_min = " + format_number(c_.tau_min);
+      finish_phi_min();
+      return;
+    }
+    // Step τ forward by Δτ, warm-started from the previous τ, while φ decreases.
+    for (int k = 1; k < c_.points; ++k) {
+      const double tau = std::min(c_.tau_max, c_.tau_min + k * delta);
+      const int next = run_one(task(tau, full_n_, {"warm"}, {warm_from(cur)}));
+      if (results_[next].reached) {
+        ksection_sequential(cur, next);
+        return;
+      }
+      if (results_[next].phi > results_[cur].phi) break;  // past a local minimum of φ
+      cur = next;
+    }
+    // Not reached: halve Δτ around the best τ (Step 7.i–iii).
+    double step = delta;
+    while (step > c_.refine_to) {
+      step *= 0.5;
+      int best = cur;
+      for (double tau : {results_[cur].tau - step, results_[cur].tau + step}) {
+        if (tau < c_.tau_min || tau > c_.tau_max) continue;
+        const int r = run_one(task(tau, full_n_, {"warm"}, {warm_from(cur)}));
+        if (results_[r].phi < results_[best].phi) best = r;
+      }
+      cur = best;
+    }
+    out_.message = "the target is not reached on [tau_min, tau_max] = [" + format_number(c_.tau_min) +
+                   ", " + format_number(c_.tau_max) + "]";
+    finish_not_reached();
+  }
+
+  // Sequential bisection of [a, b] (φ(a) > tol ≥ φ(b)), one τ at a time.
+  void ksection_sequential(int a, int b) {
+    while (results_[b].tau - results_[a].tau > c_.refine_to) {
+      const double mid = 0.5 * (results_[a].tau + results_[b].tau);
+      const int r = run_one(task(mid, full_n_, {"warm"}, {warm_from(b), warm_from(a)}));
+      if (results_[r].reached) b = r;
+      else a = r;
+    }
+    out_.reached = true;
+    out_.tau_star = results_[b].tau;
+    out_.bracket_lo = results_[a].tau;
+    out_.bracket_hi = results_[b].tau;
+    out_.optimal_task = b;
+    out_.message = "the target is reached: tau* = " + format_number(out_.tau_star);
+    finish_phi_min();
+  }
+
+  const TimeSweepConfig& c_;
+  const TaskSink& sink_;
+  std::unique_ptr<TerminalProblem> base_;
+  int full_n_ = 0, coarse_n_ = 0;
+  double floor_ = 0.0;
+  int next_id_ = 0;
+  int round_ = 0;
+  std::vector<TauResult> results_;
+  SweepOutcome out_;
+};
+
+}  // namespace
+
+SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink) {
+  config.validate();
+  SweepRunner runner(config, sink);
+  return runner.run();
+}
+
+}  // namespace attain

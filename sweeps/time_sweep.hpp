@@ -1,0 +1,79 @@
+// The time-optimal sweep: terminal problems over a grid of final times τ, solved
+// concurrently, φ(τ) = √(2 J*(τ)) mapped, and the first τ with φ ≤ tolerance
+// (τ*) bracketed and refined by rounds of concurrent k-section. When φ never
+// reaches the tolerance, the first minimiser τ0 of φ and m0 = φ(τ0) are located
+// instead (thesis §2.3). A sweep is a sequence of rounds; each round is a list
+// of independent tasks with stable ids, solved on the thread pool.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/problems/terminal_solve.hpp"
+
+namespace attain {
+
+enum class SweepStrategy { kGrid, kThesis };
+std::string_view to_string(SweepStrategy s);
+SweepStrategy parse_sweep_strategy(const std::string& name);  // "grid" | "thesis"
+
+struct TimeSweepConfig {
+  TerminalProblemData problem;  // at full resolution N; grid.tau is ignored
+  double tau_min = 0.0;
+  double tau_max = 0.0;
+  int points = 64;
+  double phi_tolerance = 1e-4;
+  double refine_to = 1e-4;
+  int coarse_intervals = 0;  // N of the grid round; 0: the full N
+  int refine_points = 4;     // τ's per k-section round (fixed: not the thread count)
+  std::vector<std::string> grid_starts{"zero", "bang_up_down", "bang_down_up"};
+  std::vector<std::string> refine_starts{"warm"};
+  TerminalSolveOptions solve;
+  SweepStrategy strategy = SweepStrategy::kGrid;
+  int threads = 1;
+
+  // Checks every field; throws InputError naming the offending one.
+  void validate() const;
+};
+
+// One τ's terminal problem, solved: the best over its starting controls.
+struct TauResult {
+  int id = 0;     // stable: the order in which the plan created the task
+  int round = 0;  // 0: the grid; then verification and k-section rounds
+  double tau = 0.0;
+  int intervals = 0;
+  double J = std::numeric_limits<double>::quiet_NaN();
+  double phi = std::numeric_limits<double>::quiet_NaN();
+  bool reached = false;  // φ ≤ tolerance
+  bool failed = false;   // every start failed numerically
+  StopReason reason = StopReason::kNumericalFailure;
+  std::string status;      // "ok: <reason>" or "failed: <why>"
+  std::string best_start;  // which starting control gave the kept solution
+  int iterations = 0;      // summed over the starts
+  int evaluations = 0;
+  std::vector<double> u;            // N·m at `intervals`
+  std::vector<double> final_state;  // x(τ)
+  double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // thread CPU time
+};
+
+struct SweepOutcome {
+  std::vector<TauResult> tasks;  // in id order
+  bool reached = false;
+  double tau_star = std::numeric_limits<double>::quiet_NaN();
+  double bracket_lo = std::numeric_limits<double>::quiet_NaN();  // φ > tol here …
+  double bracket_hi = std::numeric_limits<double>::quiet_NaN();  // … and ≤ tol here
+  double phi_min = std::numeric_limits<double>::quiet_NaN();     // m0
+  double tau_at_phi_min = std::numeric_limits<double>::quiet_NaN();  // τ0
+  int optimal_task = -1;  // the task at τ* (or τ0), full resolution
+  std::string message;    // plain words: reached or not, and where
+};
+
+// Called once per finished task, never concurrently (the single writer).
+using TaskSink = std::function<void(const TauResult&)>;
+
+SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink = {});
+
+}  // namespace attain

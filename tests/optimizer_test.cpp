@@ -1,0 +1,106 @@
+// Both optimisers on problems with known minimisers, inside and on the bounds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/optim/optimizer.hpp"
+
+namespace attain {
+namespace {
+
+// Rosenbrock in n dimensions; with the box [-2, 0.5] the minimiser has x_0 on its
+// upper bound. Unconstrained minimum at (1, …, 1).
+class Rosenbrock final : public BoxObjective {
+ public:
+  double cost(const double* x) override {
+    double f = 0.0;
+    for (int i = 0; i + 1 < n; ++i)
+      f += 100.0 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1.0 - x[i], 2);
+    return f;
+  }
+  double cost_gradient(const double* x, double* g) override {
+    for (int i = 0; i < n; ++i) g[i] = 0.0;
+    for (int i = 0; i + 1 < n; ++i) {
+      const double r = x[i + 1] - x[i] * x[i];
+      g[i] += -400.0 * r * x[i] - 2.0 * (1.0 - x[i]);
+      g[i + 1] += 200.0 * r;
+    }
+    return cost(x);
+  }
+  int n = 4;
+};
+
+// ½ Σ (x_i − c_i)² with c outside the box for some i: the minimiser is clip(c).
+class ShiftedQuadratic final : public BoxObjective {
+ public:
+  double cost(const double* x) override {
+    double f = 0.0;
+    for (int i = 0; i < 5; ++i) f += 0.5 * (i + 1) * std::pow(x[i] - c[i], 2);
+    return f;
+  }
+  double cost_gradient(const double* x, double* g) override {
+    for (int i = 0; i < 5; ++i) g[i] = (i + 1) * (x[i] - c[i]);
+    return cost(x);
+  }
+  double c[5] = {0.3, -2.0, 2.0, 0.0, -0.7};
+};
+
+using Minimizer = OptimizerSummary (*)(BoxObjective&, const std::vector<double>&,
+                                       const std::vector<double>&, std::vector<double>&,
+                                       const OptimizerOptions&);
+
+class EveryOptimizer : public ::testing::TestWithParam<Minimizer> {};
+
+TEST_P(EveryOptimizer, FindsTheUnconstrainedRosenbrockMinimum) {
+  Rosenbrock f;
+  std::vector<double> x{-1.2, 1.0, -1.2, 1.0};
+  OptimizerOptions o;
+  o.max_iterations = 20000;
+  o.max_evaluations = 400000;
+  const auto s = GetParam()(f, std::vector<double>(4, -5.0), std::vector<double>(4, 5.0), x, o);
+  EXPECT_TRUE(is_converged(s.reason)) << to_string(s.reason) << " " << s.message;
+  for (double v : x) EXPECT_NEAR(v, 1.0, 1e-4);
+  EXPECT_LT(s.cost, 1e-8);
+}
+
+TEST_P(EveryOptimizer, StopsOnTheBoundsWhereTheMinimiserIsClipped) {
+  ShiftedQuadratic f;
+  std::vector<double> x(5, 0.9);
+  OptimizerOptions o;
+  const auto s = GetParam()(f, std::vector<double>(5, -1.0), std::vector<double>(5, 1.0), x, o);
+  EXPECT_TRUE(is_converged(s.reason)) << to_string(s.reason);
+  const double expected[5] = {0.3, -1.0, 1.0, 0.0, -0.7};
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(x[i], expected[i], 1e-6) << i;
+}
+
+TEST_P(EveryOptimizer, StopsAtTheCostFloor) {
+  ShiftedQuadratic f;
+  std::vector<double> x(5, 0.9);
+  OptimizerOptions o;
+  o.cost_floor = 2.0;  // the minimum is 0.5·2·1 + 0.5·3·1 = 2.5 > 2: never reached …
+  auto s = GetParam()(f, std::vector<double>(5, -1.0), std::vector<double>(5, 1.0), x, o);
+  EXPECT_NE(s.reason, StopReason::kCostFloor);
+  o.cost_floor = 3.0;  // … this one is.
+  x.assign(5, 0.9);
+  s = GetParam()(f, std::vector<double>(5, -1.0), std::vector<double>(5, 1.0), x, o);
+  EXPECT_EQ(s.reason, StopReason::kCostFloor);
+  EXPECT_LE(s.cost, 3.0);
+}
+
+TEST_P(EveryOptimizer, ReportsANonFiniteStartAsNumericalFailure) {
+  class Inf final : public BoxObjective {
+   public:
+    double cost(const double*) override { return INFINITY; }
+    double cost_gradient(const double*, double*) override { return INFINITY; }
+  } f;
+  std::vector<double> x(2, 0.0);
+  const auto s = GetParam()(f, {-1, -1}, {1, 1}, x, OptimizerOptions{});
+  EXPECT_EQ(s.reason, StopReason::kNumericalFailure);
+}
+
+INSTANTIATE_TEST_SUITE_P(Optimizers, EveryOptimizer,
+                         ::testing::Values(&minimize_lbfgsb, &minimize_thesis_cg),
+                         [](const auto& info) { return info.index == 0 ? "lbfgsb" : "thesis_cg"; });
+
+}  // namespace
+}  // namespace attain
