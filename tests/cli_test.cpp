@@ -68,3 +68,71 @@ TEST(Cli, UnknownCommandOrOptionFollowsCliConventions) {
 }
 
 }  // namespace
+
+#include <H5Cpp.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("attain_cli_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
+  const std::string out = temp_path("di.h5");
+  std::filesystem::remove(out);
+  const CliRun r = run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out +
+                       " --threads 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("the target is reached: tau* = "), std::string::npos) << r.output;
+  H5::H5File f(out, H5F_ACC_RDONLY);
+  H5::Group g = f.openGroup("/sweep");
+  for (const char* name : {"tau", "phi", "J", "iterations", "status", "final_state", "controls",
+                           "optimal/t", "optimal/u", "optimal/x", "optimal/psi", "optimal/switching_times/u"})
+    EXPECT_TRUE(g.nameExists(name)) << name;
+  double tau_star = 0;
+  g.openAttribute("tau_star").read(H5::PredType::NATIVE_DOUBLE, &tau_star);
+  EXPECT_NEAR(tau_star, 2.0, 0.02);
+  for (const char* attr : {"model", "spec", "attain_version", "command", "created_utc"})
+    EXPECT_TRUE(f.openGroup("/").attrExists(attr)) << attr;
+  H5::DataSet controls = g.openDataSet("controls");
+  hsize_t dims[3];
+  controls.getSpace().getSimpleExtentDims(dims);
+  EXPECT_EQ(dims[1], 200u);  // N of the spec
+  EXPECT_EQ(dims[2], 1u);
+  f.close();
+  std::filesystem::remove(out);
+}
+
+TEST(CliSweep, RefusesToOverwriteAndLeavesTheOldFileAlone) {
+  const std::string out = temp_path("keep.h5");
+  std::ofstream(out) << "precious";
+  const CliRun r = run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("exists; pass --overwrite"), std::string::npos) << r.output;
+  std::ifstream in(out);
+  std::string content;
+  in >> content;
+  EXPECT_EQ(content, "precious");
+  std::filesystem::remove(out);
+}
+
+TEST(CliSweep, ABadSpecWritesNothing) {
+  const std::string spec = temp_path("bad.toml");
+  std::ofstream(spec) << "model = \"double_integrator\"\n[problem]\nx0 = [1.0]\ntarget = [0.0, 0.0]\n"
+                         "[sweep]\ntau_min = 1\ntau_max = 2\n";
+  const std::string out = temp_path("bad.h5");
+  std::filesystem::remove(out);
+  const CliRun r = run("sweep " + spec + " -o " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(":3: [problem] x0: has 1 values"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+    EXPECT_EQ(e.path().string().find(out + ".tmp"), std::string::npos) << e.path();
+  std::filesystem::remove(spec);
+}
+
+}  // namespace

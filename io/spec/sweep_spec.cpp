@@ -111,7 +111,9 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
     validate_start_kinds(c.grid_starts, solver->where("starts"));
     c.refine_starts = solver->strings_or("refine_starts", c.refine_starts);
     validate_start_kinds(c.refine_starts, solver->where("refine_starts"));
-    solver->reject_unknown_keys({});
+    solver->reject_unknown_keys({"method", "max_iterations", "max_evaluations", "cost_change_tolerance",
+                                 "projected_gradient_tolerance", "cost_floor", "lbfgs_memory", "starts",
+                                 "refine_starts"});
   }
 
   auto sweep = root.table("sweep");
@@ -140,9 +142,10 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   } catch (const InputError& e) {
     throw InputError(sweep->where("strategy") + ": " + e.what());
   }
-  sweep->reject_unknown_keys({});
+  sweep->reject_unknown_keys({"tau_min", "tau_max", "points", "phi_tolerance", "refine_to",
+                              "refine_points", "coarse_intervals", "strategy"});
 
-  root.reject_unknown_keys({});
+  root.reject_unknown_keys({"model", "description", "parameters", "problem", "controls", "solver", "sweep"});
   d.grid.tau = c.tau_max;
   c.validate();                     // a last net: every field, named
   (void)TerminalProblem(c.problem);  // and the problem itself

@@ -54,9 +54,14 @@ void TableReader::fail(const toml::value& v, const std::string& key, const std::
 bool TableReader::has(const std::string& key) const { return table_.contains(key); }
 
 const toml::value& TableReader::get(const std::string& key) {
-  if (!table_.contains(key))
+  if (!table_.contains(key)) {
+    std::string hint;  // a key present in the file that is one typo away
+    for (const auto& [k, v] : table_.as_table())
+      if (edit_distance(k, key) <= 2)
+        hint = " (found '" + k + "' at line " + std::to_string(v.location().line()) + ": misspelt?)";
     throw InputError(*file_ + ": " + (name_.empty() ? "the spec" : "[" + name_ + "]") +
-                     " is missing the key '" + key + "'");
+                     " is missing the key '" + key + "'" + hint);
+  }
   read_.insert(key);
   return table_.at(key);
 }
@@ -144,7 +149,10 @@ std::vector<std::pair<std::string, double>> TableReader::all_numbers() {
   return out;
 }
 
-void TableReader::reject_unknown_keys(const std::vector<std::string>& known) const {
+void TableReader::reject_unknown_keys(const std::vector<std::string>& known_keys) const {
+  std::vector<std::string> known = known_keys;
+  for (const auto& k : read_)
+    if (std::find(known.begin(), known.end(), k) == known.end()) known.push_back(k);
   for (const auto& [k, v] : table_.as_table()) {
     if (read_.count(k) || std::find(known.begin(), known.end(), k) != known.end()) continue;
     std::string suggestion;

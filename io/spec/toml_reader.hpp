@@ -34,7 +34,7 @@ class TableReader {
   // "spec.toml:12: [sweep] tau_min: <message>", for errors found after reading.
   [[nodiscard]] std::string where(const std::string& key) const;
   // Throws InputError for any key that was never read, suggesting the nearest known one.
-  void reject_unknown_keys(const std::vector<std::string>& known) const;
+  void reject_unknown_keys(const std::vector<std::string>& known_keys) const;
 
  private:
   const toml::value& get(const std::string& key);

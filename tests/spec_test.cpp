@@ -1,0 +1,117 @@
+// Sweep specs: a good one parses; each bad one is refused with the key and line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine/errors.hpp"
+#include "io/spec/sweep_spec.hpp"
+
+namespace attain {
+namespace {
+
+const char* kGood = R"(model = "double_integrator"
+[problem]
+x0 = [1.0, 0.0]
+target = [0.0, 0.0]
+[controls]
+intervals = 50
+[solver]
+method = "cg"
+[sweep]
+tau_min = 0.5
+tau_max = 3.0
+points = 8
+)";
+
+std::string write_spec(const std::string& text) {
+  static int counter = 0;
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("attain_spec_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".toml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+void expect_rejected(const std::string& text, const std::vector<std::string>& fragments) {
+  const std::string path = write_spec(text);
+  try {
+    (void)spec::read_sweep_spec(path, ModelRegistry::builtin());
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const InputError& e) {
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "'" << f << "' not in: " << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(SweepSpec, ReadsAGoodSpecWithDefaults) {
+  const std::string path = write_spec(kGood);
+  const spec::SweepSpec s = spec::read_sweep_spec(path, ModelRegistry::builtin());
+  EXPECT_EQ(s.model, "double_integrator");
+  EXPECT_EQ(s.text, kGood);
+  EXPECT_EQ(s.config.points, 8);
+  EXPECT_EQ(s.config.problem.grid.intervals, 50);
+  EXPECT_EQ(s.config.solve.method, OptimizerMethod::kThesisCg);
+  EXPECT_EQ(s.config.phi_tolerance, 1e-4);
+  EXPECT_EQ(s.config.problem.lower, (std::vector<double>{-1.0}));
+  std::filesystem::remove(path);
+}
+
+TEST(SweepSpec, RejectsAMisspeltKeyWithItsLineAndASuggestion) {
+  expect_rejected(replace(kGood, "tau_min", "tau_mim"), {"missing the key 'tau_min'", "'tau_mim' at line 10"});
+  expect_rejected(replace(kGood, "[solver]", "[solver]\nmax_iteration = 5"),
+                  {"max_iteration", "did you mean 'max_iterations'"});
+  expect_rejected(replace(kGood, "model =", "modle = \"x\"\nmodel ="), {"modle", "did you mean 'model'"});
+}
+
+TEST(SweepSpec, RejectsAMissingKey) {
+  expect_rejected(replace(kGood, "tau_max = 3.0\n", ""), {"[sweep]", "missing the key 'tau_max'"});
+  expect_rejected(replace(kGood, "target = [0.0, 0.0]\n", ""), {"[problem]", "'target'"});
+}
+
+TEST(SweepSpec, RejectsAWrongVectorLength) {
+  expect_rejected(replace(kGood, "x0 = [1.0, 0.0]", "x0 = [1.0, 0.0, 2.0]"),
+                  {":3:", "x0", "has 3 values", "states number 2"});
+  expect_rejected(replace(kGood, "intervals = 50", "intervals = 50\nlower = [-1, -2]"),
+                  {"lower", "has 2 values"});
+}
+
+TEST(SweepSpec, RejectsBadSweepRanges) {
+  expect_rejected(replace(kGood, "tau_min = 0.5", "tau_min = 3.5"), {"tau_min", "must be below tau_max"});
+  expect_rejected(replace(kGood, "points = 8", "points = 1"), {"points", "at least 2"});
+  expect_rejected(replace(kGood, "tau_min = 0.5", "tau_min = 0"), {"tau_min", "positive"});
+}
+
+TEST(SweepSpec, RejectsNonFiniteAndMistypedNumbers) {
+  expect_rejected(replace(kGood, "tau_max = 3.0", "tau_max = inf"), {":11:", "tau_max", "not a finite number"});
+  expect_rejected(replace(kGood, "x0 = [1.0, 0.0]", "x0 = [1.0, nan]"), {"x0[1]", "not a finite number"});
+  expect_rejected(replace(kGood, "points = 8", "points = \"eight\""), {"points", "expected an integer"});
+}
+
+TEST(SweepSpec, RejectsUnknownModelsParametersAndMethods) {
+  expect_rejected(replace(kGood, "double_integrator", "double_integrater"),
+                  {":1:", "unknown model 'double_integrater'"});
+  expect_rejected(replace(kGood, "[problem]", "[parameters]\nomega = 2\n[problem]"),
+                  {"omega", "has no such parameter"});
+  expect_rejected(replace(kGood, "method = \"cg\"", "method = \"newton\""),
+                  {"method", "unknown optimiser method 'newton'"});
+  expect_rejected(replace(kGood, "[sweep]", "[sweep]\nstrategy = \"random\""), {"strategy", "'random'"});
+  expect_rejected(replace(kGood, "[solver]", "[solver]\nstarts = [\"zeros\"]"),
+                  {"starts", "unknown starting control 'zeros'"});
+}
+
+TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {
+  expect_rejected(replace(kGood, "intervals = 50", "intervals = 50\nlower = [2.0]"),
+                  {"lower", "control 'u' has lower bound 2 above its upper bound 1"});
+  expect_rejected(replace(kGood, "points = 8", "points = = 8"), {"not valid TOML"});
+  expect_rejected(replace(kGood, "intervals = 50", "intervals = 0"), {"intervals", "at least 1"});
+}
+
+}  // namespace
+}  // namespace attain
