@@ -1,6 +1,6 @@
 // Spruce budworm / forest system, thesis eq. (3.6), after Ludwig, Jones and Holling.
 // The thesis gives no bound for the removal rate u; we take 0 ≤ u ≤ 1 per unit time
-// (see docs/models.md).
+// (see docs/thesis-comparison.md).
 #pragma once
 
 #include "engine/model/model_info.hpp"

@@ -285,6 +285,10 @@ class SweepRunner {
         std::vector<std::string> starts{"warm"};
         for (const auto& s : c_.refine_starts)
           if (s != "warm") starts.push_back(s);
+        // Both ends warm-start, the reached one first (a solve that reaches stops
+        // there). One start alone is not enough: the problem is not convex, and
+        // measured on the cylindrical robot, b's control compressed in time missed
+        // points that a's control stretched in time reached (τ* off by 1e-3).
         round.push_back(task(tau, full_n_, starts, {warm_from(b), warm_from(a)}));
       }
       const std::vector<int> r = run_round(round);

@@ -130,7 +130,7 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   if (c.phi_tolerance <= 0.0) throw InputError(sweep->where("phi_tolerance") + ": must be positive");
   c.refine_to = sweep->number_or("refine_to", 1e-4);
   if (c.refine_to <= 0.0) throw InputError(sweep->where("refine_to") + ": must be positive");
-  c.refine_points = sweep->integer_or("refine_points", 4);
+  c.refine_points = sweep->integer_or("refine_points", c.refine_points);
   if (c.refine_points < 1) throw InputError(sweep->where("refine_points") + ": must be at least 1");
   // The grid round at a tenth of the resolution (the final bracket is solved at full N).
   const int default_coarse = d.grid.intervals >= 200 ? std::max(20, d.grid.intervals / 10) : 0;

@@ -1,0 +1,85 @@
+// The sweep job of a spec (default: specs/cylindrical_robot.toml), measured as a
+// user runs it: wall time on 1 and 2 threads interleaved (the speed-up is a ratio
+// inside one run), then lbfgs against cg and the grid against the thesis's
+// sequential search on the same problem.
+// Usage: bench_sweep_job [SPEC] [REPETITIONS]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "bench/bench_util.hpp"
+#include "io/spec/sweep_spec.hpp"
+
+namespace {
+
+using namespace attain;
+
+struct Run {
+  double seconds;
+  SweepOutcome outcome;
+};
+
+Run run(const TimeSweepConfig& c) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SweepOutcome o = run_time_sweep(c);
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), std::move(o)};
+}
+
+long evaluations(const SweepOutcome& o) {
+  long e = 0;
+  for (const auto& t : o.tasks) e += t.evaluations;
+  return e;
+}
+
+bool same(const SweepOutcome& a, const SweepOutcome& b) {
+  if (a.tasks.size() != b.tasks.size() || a.tau_star != b.tau_star) return false;
+  for (std::size_t i = 0; i < a.tasks.size(); ++i)
+    if (a.tasks[i].J != b.tasks[i].J || a.tasks[i].u != b.tasks[i].u) return false;
+  return true;
+}
+
+void row(const char* label, const Run& r) {
+  std::printf("| %s | %.3f | %zu | %ld | %.6f |\n", label, r.seconds, r.outcome.tasks.size(),
+              evaluations(r.outcome), r.outcome.reached ? r.outcome.tau_star : r.outcome.tau_at_phi_min);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : std::string(ATTAIN_SOURCE_DIR) + "/specs/cylindrical_robot.toml";
+  const int reps = argc > 2 ? std::atoi(argv[2]) : 3;
+  spec::SweepSpec s = spec::read_sweep_spec(path, ModelRegistry::builtin());
+  TimeSweepConfig c = s.config;
+  std::printf("CPU: %s; spec %s; N = %d (grid at N = %d), %d grid points, refine_to %g\n\n",
+              bench::cpu_name().c_str(), path.c_str(), c.problem.grid.intervals, c.coarse_intervals,
+              c.points, c.refine_to);
+
+  std::vector<double> t1, t2, ratio;
+  bool identical = true;
+  Run first{};
+  for (int r = 0; r < reps; ++r) {
+    c.threads = 1;
+    Run a = run(c);
+    c.threads = 2;
+    Run b = run(c);
+    identical = identical && same(a.outcome, b.outcome);
+    t1.push_back(a.seconds);
+    t2.push_back(b.seconds);
+    ratio.push_back(a.seconds / b.seconds);
+    if (r == 0) first = std::move(b);
+  }
+  std::printf("Threads (median of %d interleaved pairs): 1 thread %.3f s, 2 threads %.3f s, "
+              "speed-up %.2fx; results identical: %s\n\n",
+              reps, bench::median(t1), bench::median(t2), bench::median(ratio), identical ? "yes" : "NO");
+
+  std::printf("| run (2 threads) | wall s | terminal problems | evaluations | tau* (or tau0) |\n|---|---:|---:|---:|---:|\n");
+  row("grid, lbfgs", first);
+  c.threads = 2;
+  c.solve.method = OptimizerMethod::kThesisCg;
+  row("grid, cg", run(c));
+  c.solve.method = s.config.solve.method;
+  c.strategy = SweepStrategy::kThesis;
+  row("thesis strategy, lbfgs (sequential)", run(c));
+  return identical ? 0 : 1;
+}
