@@ -4,6 +4,7 @@ add_library(attain_io
   store/h5.cpp
   store/output_file.cpp
   store/sweep_store.cpp
+  store/sweep_journal.cpp
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <sstream>
 
@@ -41,9 +42,20 @@ void TimeSweepConfig::validate() const {
     throw InputError("sweep.coarse_intervals = " + std::to_string(coarse_intervals) +
                      " must be between 0 (off) and controls.intervals = " +
                      std::to_string(problem.grid.intervals));
+  if (coarse_intervals > 0 && problem.grid.intervals % coarse_intervals != 0)
+    throw InputError("sweep.coarse_intervals = " + std::to_string(coarse_intervals) +
+                     " must divide controls.intervals = " + std::to_string(problem.grid.intervals) +
+                     " (so that coarse controls resample exactly)");
   if (threads < 1) throw InputError("threads = " + std::to_string(threads) + " must be at least 1");
   validate_start_kinds(grid_starts, "solver.starts");
   validate_start_kinds(refine_starts, "solver.refine_starts");
+}
+
+int default_coarse_intervals(int intervals) {
+  if (intervals < 200) return 0;
+  for (int d = intervals / 10; d >= 20; --d)
+    if (intervals % d == 0) return d;
+  return 0;
 }
 
 namespace {
@@ -71,7 +83,10 @@ struct TauTask {
 
 class SweepRunner {
  public:
-  SweepRunner(const TimeSweepConfig& c, const TaskSink& sink) : c_(c), sink_(sink) {
+  SweepRunner(const TimeSweepConfig& c, const TaskSink& sink, const ResumeCache* resume)
+      : c_(c), sink_(sink) {
+    if (resume != nullptr)
+      for (const TauResult& r : *resume) cache_.emplace(r.id, &r);
     TerminalProblemData d = c.problem;
     d.grid.tau = c.tau_max;
     base_ = std::make_unique<TerminalProblem>(d);  // validates the problem once
@@ -168,20 +183,42 @@ class SweepRunner {
       r.failed = true;
       r.status = std::string("failed: ") + e.what();
     }
+    if (r.status.size() > kMaxStatusLength) r.status.resize(kMaxStatusLength);
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     r.cpu_seconds = thread_cpu_seconds() - cpu0;
     return r;
   }
 
+  // A task already done by an interrupted run, or null. The plan is a function of
+  // earlier results only, so a replay asks for the same ids with the same τ and N.
+  const TauResult* cached(const TauTask& t) const {
+    const auto it = cache_.find(t.id);
+    if (it == cache_.end()) return nullptr;
+    const TauResult& r = *it->second;
+    if (r.tau != t.tau || r.intervals != t.intervals || r.round != t.round)
+      throw InputError("cannot resume: stored task " + std::to_string(t.id) + " (tau = " +
+                       format_number(r.tau) + ", N = " + std::to_string(r.intervals) +
+                       ") is not the task this spec plans (tau = " + format_number(t.tau) +
+                       ", N = " + std::to_string(t.intervals) + ")");
+    return &r;
+  }
+
   // Solves a round's tasks concurrently; returns their indices in results_.
   std::vector<int> run_round(const std::vector<TauTask>& tasks) {
     std::vector<TauResult> done(tasks.size());
+    std::vector<char> is_cached(tasks.size(), 0);
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      if (const TauResult* r = cached(tasks[i])) {
+        done[i] = *r;
+        is_cached[i] = 1;
+      }
     const int count = static_cast<int>(tasks.size());
 #pragma omp parallel num_threads(c_.threads)
     {
       Rk4Workspace ws;  // one per thread: the problems themselves are shared read-only
 #pragma omp for schedule(dynamic, 1)
       for (int i = 0; i < count; ++i) {
+        if (is_cached[i]) continue;
         done[i] = solve(tasks[i], ws);
         if (sink_) {
 #pragma omp critical(attain_task_sink)
@@ -454,14 +491,16 @@ class SweepRunner {
   int next_id_ = 0;
   int round_ = 0;
   std::vector<TauResult> results_;
+  std::map<int, const TauResult*> cache_;
   SweepOutcome out_;
 };
 
 }  // namespace
 
-SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink) {
+SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink,
+                            const ResumeCache* resume) {
   config.validate();
-  SweepRunner runner(config, sink);
+  SweepRunner runner(config, sink, resume);
   return runner.run();
 }
 

@@ -38,6 +38,9 @@ struct TimeSweepConfig {
   void validate() const;
 };
 
+// Longest status text kept (the results store holds it in fixed-width fields).
+inline constexpr std::size_t kMaxStatusLength = 500;
+
 // One τ's terminal problem, solved: the best over its starting controls.
 struct TauResult {
   int id = 0;     // stable: the order in which the plan created the task
@@ -74,6 +77,15 @@ struct SweepOutcome {
 // Called once per finished task, never concurrently (the single writer).
 using TaskSink = std::function<void(const TauResult&)>;
 
-SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink = {});
+// Results of an interrupted run of the same config, by task id: the plan is
+// replayed and these tasks are taken as done (their numbers are kept as stored).
+using ResumeCache = std::vector<TauResult>;
+
+SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink = {},
+                            const ResumeCache* resume = nullptr);
+
+// The grid round's N when the spec gives none: the largest divisor of N up to N/10
+// (at least 20), or 0 (off) for small N.
+int default_coarse_intervals(int intervals);
 
 }  // namespace attain

@@ -2,6 +2,8 @@
 #include <omp.h>
 
 #include <chrono>
+#include <filesystem>
+#include <sstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "io/cli/commands.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
+#include "io/store/sweep_journal.hpp"
 #include "io/store/sweep_store.hpp"
 #include "sweeps/optimal_trajectory.hpp"
 
@@ -25,7 +28,23 @@ struct SweepOptions {
   std::string strategy;
   std::string method;
   bool overwrite = false;
+  bool resume = false;
 };
+
+// "line 12: 'points = 64' here, 'points = 32' in the file": the first difference.
+std::string first_difference(const std::string& now, const std::string& stored) {
+  std::istringstream a(now), b(stored);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ha = static_cast<bool>(std::getline(a, la));
+    const bool hb = static_cast<bool>(std::getline(b, lb));
+    if (!ha && !hb) return "";
+    if (!ha || !hb || la != lb)
+      return "line " + std::to_string(line) + ": '" + (ha ? la : std::string("<end of file>")) +
+             "' in the spec given now, '" + (hb ? lb : std::string("<end of file>")) +
+             "' in the spec of the interrupted run";
+  }
+}
 
 void print_summary(const spec::SweepSpec& s, const SweepOutcome& o, const OptimalTrajectory* opt,
                    double seconds, int threads) {
@@ -54,9 +73,45 @@ void run_sweep(const SweepOptions& opt) {
   if (opt.threads < 0) throw InputError("--threads " + std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   s.config.validate();
-  store::OutputFile out(opt.output, opt.overwrite);  // refuse before computing
+  namespace fs = std::filesystem;
+  const std::string journal_path = opt.output + ".partial";
+  std::error_code ec;
+  const bool have_journal = fs::exists(journal_path, ec);
+  store::SweepJournal::Contents previous;
+  if (opt.resume) {
+    if (!have_journal) {
+      if (fs::exists(opt.output, ec)) {
+        std::cout << "nothing to resume: '" << opt.output << "' is complete\n";
+        return;
+      }
+      std::cerr << "attain: no interrupted run at '" << journal_path << "'; starting afresh\n";
+    } else {
+      previous = store::SweepJournal::read(journal_path);
+      const std::string diff = first_difference(s.text, previous.header.spec_text);
+      if (!diff.empty())
+        throw InputError("cannot resume '" + opt.output + "' with a different spec: " + diff);
+      if (previous.header.strategy != to_string(s.config.strategy) ||
+          previous.header.method != to_string(s.config.solve.method))
+        throw InputError("cannot resume '" + opt.output + "': it was run with --strategy " +
+                         previous.header.strategy + " --method " + previous.header.method +
+                         ", not --strategy " + std::string(to_string(s.config.strategy)) +
+                         " --method " + std::string(to_string(s.config.solve.method)));
+    }
+  } else if (have_journal && !opt.overwrite) {
+    throw InputError("an interrupted run left '" + journal_path +
+                     "': pass --resume to continue it, or --overwrite to start over");
+  }
+  store::OutputFile out(opt.output, opt.overwrite || opt.resume);  // refuse before computing
 
-  const SweepOutcome outcome = run_time_sweep(s.config);
+  const ModelInfo& info = s.config.problem.model->info();
+  store::JournalHeader header{s.text, info.name, std::string(to_string(s.config.strategy)),
+                              std::string(to_string(s.config.solve.method)),
+                              s.config.problem.grid.intervals, info.num_states(), info.num_controls()};
+  store::SweepJournal journal(journal_path, header, previous.tasks);
+  const SweepOutcome outcome = run_time_sweep(
+      s.config, [&journal](const TauResult& r) { journal.append(r); },
+      opt.resume ? &previous.tasks : nullptr);
+  journal.close();
   std::optional<OptimalTrajectory> optimal;
   if (outcome.optimal_task >= 0) {
     const TauResult& r = outcome.tasks[outcome.optimal_task];
@@ -69,6 +124,7 @@ void run_sweep(const SweepOptions& opt) {
   store::RunInfo run{command_line(), store::utc_now_iso8601(), s.config.threads, seconds};
   store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr);
   out.commit();
+  fs::remove(journal_path, ec);
   print_summary(s, outcome, optimal ? &*optimal : nullptr, seconds, s.config.threads);
   std::cout << "  results: " << opt.output << '\n';
 }
@@ -85,8 +141,13 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
   cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lbfgs or cg");
-  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
-  cmd->footer("Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
+  cmd->add_flag("--resume", o->resume,
+                "Continue an interrupted run from OUTPUT.partial: only the missing tasks are solved");
+  cmd->footer("Every finished task is appended to OUTPUT.partial at once; OUTPUT appears when the\n"
+              "run completes. A killed run continues with --resume.\n"
+              "Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2\n"
+              "  attain sweep specs/cylindrical_robot.toml -o robot.h5 --resume");
   cmd->callback([o] { run_sweep(*o); });
 }
 

@@ -133,10 +133,12 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   c.refine_points = sweep->integer_or("refine_points", c.refine_points);
   if (c.refine_points < 1) throw InputError(sweep->where("refine_points") + ": must be at least 1");
   // The grid round at a tenth of the resolution (the final bracket is solved at full N).
-  const int default_coarse = d.grid.intervals >= 200 ? std::max(20, d.grid.intervals / 10) : 0;
-  c.coarse_intervals = sweep->integer_or("coarse_intervals", default_coarse);
+  c.coarse_intervals = sweep->integer_or("coarse_intervals", default_coarse_intervals(d.grid.intervals));
   if (c.coarse_intervals < 0 || c.coarse_intervals > d.grid.intervals)
     throw InputError(sweep->where("coarse_intervals") + ": must be between 0 (off) and [controls] intervals");
+  if (c.coarse_intervals > 0 && d.grid.intervals % c.coarse_intervals != 0)
+    throw InputError(sweep->where("coarse_intervals") + ": must divide [controls] intervals = " +
+                     std::to_string(d.grid.intervals));
   try {
     c.strategy = parse_sweep_strategy(sweep->string_or("strategy", "grid"));
   } catch (const InputError& e) {

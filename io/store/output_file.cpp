@@ -20,10 +20,13 @@ OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)
     throw InputError("output file '" + path_ + "' exists; pass --overwrite to replace it");
   if (fs::is_directory(path_, ec)) throw InputError("output path '" + path_ + "' is a directory");
   tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  // Probe now that the folder takes a file, so a bad path fails before any work;
+  // the temporary itself is written only at the end.
   FILE* f = std::fopen(tmp_.c_str(), "wb");
   if (f == nullptr)
     throw InputError("cannot write output file '" + path_ + "': " + std::strerror(errno));
   std::fclose(f);
+  std::remove(tmp_.c_str());
 }
 
 OutputFile::~OutputFile() {

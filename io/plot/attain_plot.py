@@ -1,0 +1,774 @@
+#!/usr/bin/python3
+"""Plot an attain results file (HDF5) as PNG figures.
+
+    /usr/bin/python3 io/plot/attain_plot.py OUT.h5 -o DIR
+
+Run by `attain plot OUT.h5 -o DIR`. Needs Debian's python3 with h5py, numpy and
+matplotlib (apt install python3-h5py python3-matplotlib). Only sweep files
+(root attribute kind = "sweep") are handled; their layout is docs/results.md.
+
+Writes into DIR (created when missing) only PNG files:
+  phi.png       phi(tau) over the grid and the refinement rounds, tolerance, tau* (or tau0)
+  controls.png  the optimal control per control, bounds, switching times
+  states.png    the optimal trajectory per state, x0 and the target
+  costates.png  the switching function per control (with the control on a twin axis)
+                and every costate psi
+The last three need /sweep/optimal and are skipped (with a note on stdout) without it.
+
+Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep file
+(one line on stderr starting with "attain plot: error:"); 1 on any other failure.
+"""
+
+import argparse
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib import ticker  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+PREFIX = "attain plot: error:"
+DPI = 110
+PHI_FLOOR = 1e-16  # non-positive phi is drawn here on the log axis (never happens in practice)
+
+# Colours (matplotlib's tab10) used consistently across the figures.
+C_MAIN = "#1f77b4"
+C_REFINE = "#d62728"
+C_TARGET = "#2ca02c"
+C_BOUND = "#7f7f7f"
+C_SWITCH = "#9467bd"
+C_STAR = "#000000"
+
+matplotlib.rcParams.update({
+    "font.size": 10,
+    "axes.titlesize": 10.5,
+    "axes.labelsize": 10,
+    "xtick.labelsize": 9,
+    "ytick.labelsize": 9,
+    "legend.fontsize": 8.5,
+    "legend.framealpha": 0.9,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "grid.linewidth": 0.6,
+    "axes.formatter.limits": (-3, 4),
+    "axes.formatter.use_mathtext": True,
+})
+
+
+class InputError(Exception):
+    """The input file is unreadable or is not an attain sweep file (exit 2)."""
+
+
+def fail(message, code):
+    sys.stderr.write("%s %s\n" % (PREFIX, " ".join(str(message).split())))
+    sys.exit(code)
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        fail(message, 2)
+
+
+# ---------------------------------------------------------------------------------------
+# Reading
+# ---------------------------------------------------------------------------------------
+
+def text(value):
+    """An HDF5 string attribute or element as str (h5py may give bytes or numpy scalars)."""
+    if isinstance(value, (bytes, np.bytes_)):
+        return value.decode("utf-8", "replace")
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return text(value[()])
+    return str(value)
+
+
+def texts(value, count, default):
+    """A string-array attribute as a list of `count` str, padded with default(i)."""
+    out = []
+    if value is not None:
+        arr = np.atleast_1d(np.asarray(value, dtype=object))
+        out = [text(v) for v in arr]
+    out = out[:count]
+    while len(out) < count:
+        out.append(default(len(out)))
+    return out
+
+
+def floats(value, count):
+    """A numeric attribute as a float array of length count (NaN-padded)."""
+    out = np.full(count, np.nan)
+    if value is not None:
+        try:
+            arr = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        except (TypeError, ValueError):
+            arr = np.array([])
+        k = min(count, arr.size)
+        out[:k] = arr[:k]
+    return out
+
+
+def scalar(attrs, name, default=float("nan")):
+    if name not in attrs:
+        return default
+    try:
+        return float(np.asarray(attrs[name]).ravel()[0])
+    except (TypeError, ValueError, IndexError):
+        return default
+
+
+def dataset(group, path, ndim=None):
+    """group[path][()] as a numpy array, or None when missing or not a dataset."""
+    if group is None:
+        return None
+    try:
+        obj = group.get(path)
+    except (KeyError, ValueError, OSError):
+        return None
+    if not isinstance(obj, h5py.Dataset):
+        return None
+    try:
+        arr = obj[()]
+    except (OSError, ValueError, TypeError):
+        return None
+    arr = np.asarray(arr)
+    if ndim == 1:
+        arr = arr.ravel()
+    elif ndim == 2 and arr.ndim == 1:
+        arr = arr.reshape(-1, 1)
+    return arr
+
+
+def numeric(arr):
+    if arr is None:
+        return None
+    try:
+        return np.asarray(arr, dtype=float)
+    except (TypeError, ValueError):
+        return None
+
+
+class Sweep:
+    """Everything the figures need from a sweep file, with defaults for what is missing."""
+
+    def __init__(self, f):
+        a = f.attrs
+        self.model = text(a["model"]) if "model" in a else "(unknown model)"
+        self.version = text(a["attain_version"]) if "attain_version" in a else ""
+        self.time_unit = "yr" if self.model == "budworm" else "s"
+
+        s = f.get("sweep")
+        if not isinstance(s, h5py.Group):
+            raise InputError("no /sweep group: not a complete attain sweep file")
+        sa = s.attrs
+        self.tau = numeric(dataset(s, "tau", 1))
+        self.phi = numeric(dataset(s, "phi", 1))
+        if self.tau is None or self.phi is None or self.tau.size != self.phi.size:
+            raise InputError("/sweep/tau or /sweep/phi is missing or malformed")
+        T = self.tau.size
+        rnd = numeric(dataset(s, "round", 1))
+        self.round = (rnd if rnd is not None and rnd.size == T else np.zeros(T)).astype(int)
+        status = dataset(s, "status", 1)
+        self.status = [text(v) for v in status] if status is not None and status.size == T \
+            else ["ok"] * T
+        self.failed = np.array([st.startswith("failed") for st in self.status], dtype=bool)
+
+        self.tau_star = scalar(sa, "tau_star")
+        self.reached = bool(scalar(sa, "reached", 0.0) == 1.0) and math.isfinite(self.tau_star)
+        self.phi_min = scalar(sa, "phi_min")
+        self.tau0 = scalar(sa, "tau_at_phi_min")
+        self.tol = scalar(sa, "phi_tolerance")
+        self.bracket = (scalar(sa, "bracket_lo"), scalar(sa, "bracket_hi"))
+        self.tau_min = scalar(sa, "tau_min")
+        self.tau_max = scalar(sa, "tau_max")
+
+        # Problem description (root attributes).
+        xs = dataset(s, "final_state", 2)
+        n_guess = xs.shape[1] if xs is not None and xs.ndim == 2 else 0
+        n = len(np.atleast_1d(a["state_names"])) if "state_names" in a else n_guess
+        m = len(np.atleast_1d(a["control_names"])) if "control_names" in a else 0
+
+        o = s.get("optimal")
+        self.optimal = o if isinstance(o, h5py.Group) else None
+        self.t = self.x = self.psi = self.t_start = self.u = self.sigma = None
+        self.tau_opt = float("nan")
+        if self.optimal is not None:
+            o = self.optimal
+            self.t = numeric(dataset(o, "t", 1))
+            self.x = numeric(dataset(o, "x", 2))
+            self.psi = numeric(dataset(o, "psi", 2))
+            self.t_start = numeric(dataset(o, "t_interval_start", 1))
+            self.u = numeric(dataset(o, "u", 2))
+            self.sigma = numeric(dataset(o, "switching_function", 2))
+            self.tau_opt = scalar(o.attrs, "tau")
+            if self.x is not None:
+                n = max(n, self.x.shape[1])
+            if self.u is not None:
+                m = max(m, self.u.shape[1])
+        self.n, self.m = n, m
+        self.state_names = texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1))
+        self.state_units = texts(a.get("state_units"), n, lambda i: "")
+        self.control_names = texts(a.get("control_names"), m, lambda i: "u%d" % (i + 1))
+        self.control_units = texts(a.get("control_units"), m, lambda i: "")
+        self.lower = floats(a.get("control_lower"), m)
+        self.upper = floats(a.get("control_upper"), m)
+        self.x0 = floats(a.get("x0"), n)
+        self.target = floats(a.get("target"), n)
+
+        self.switching_times = []
+        self.bang_fraction = np.full(m, np.nan)
+        self.sign_agreement = np.full(m, np.nan)
+        if self.optimal is not None:
+            o = self.optimal
+            sw = o.get("switching_times")
+            for name in self.control_names:
+                st = numeric(dataset(sw, name, 1)) if isinstance(sw, h5py.Group) else None
+                self.switching_times.append(st[np.isfinite(st)] if st is not None else None)
+            self.bang_fraction = floats(o.attrs.get("bang_fraction"), m)
+            self.sign_agreement = floats(o.attrs.get("sign_agreement"), m)
+        if not math.isfinite(self.tau_opt):
+            self.tau_opt = self.tau_star if self.reached else self.tau0
+
+    # Derived ------------------------------------------------------------------------
+    def interval_edges(self):
+        """Interval start times plus the end time τ (for step plots), or None."""
+        ts = self.t_start
+        if ts is None or ts.size == 0:
+            return None
+        end = self.tau_opt
+        if not math.isfinite(end) or end <= ts[-1]:
+            end = self.t[-1] if self.t is not None and self.t.size else ts[-1] + (
+                ts[-1] - ts[-2] if ts.size > 1 else 1.0)
+        return np.append(ts, end)
+
+    def time_label(self):
+        return "time t [%s]" % self.time_unit
+
+
+def load(path):
+    try:
+        f = h5py.File(path, "r")
+    except (OSError, ValueError) as e:
+        raise InputError("cannot read %s as HDF5: %s" % (path, e))
+    try:
+        if "kind" not in f.attrs:
+            raise InputError("%s is not an attain results file (no root attribute 'kind')" % path)
+        kind = text(f.attrs["kind"])
+        if kind != "sweep":
+            raise InputError("%s has kind '%s'; only sweep files can be plotted" % (path, kind))
+        try:
+            return Sweep(f), f
+        except InputError:
+            raise
+        except (KeyError, OSError, ValueError, TypeError) as e:
+            raise InputError("cannot read %s: %s" % (path, e))
+    except InputError:
+        f.close()
+        raise
+
+
+# ---------------------------------------------------------------------------------------
+# Helpers
+# ---------------------------------------------------------------------------------------
+
+def fmt(v, digits=6):
+    return ("%%.%dg" % digits) % v
+
+
+def label_with_unit(name, unit):
+    return "%s [%s]" % (name, unit) if unit else name
+
+
+def mathname(name):
+    """A state name as a mathtext subscript body (upright, underscores kept)."""
+    safe = "".join("\\_" if ch == "_" else ("\\" + ch if ch in "{}$%#&^~\\" else ch)
+                   for ch in name)
+    return r"\mathrm{%s}" % safe
+
+
+def step_values(edges, values):
+    """Values for ax.step(edges, ..., where='post'): the last value repeated at τ."""
+    return np.append(values, values[-1])
+
+
+def padded_limits(lo, hi, data, pad=0.08):
+    """Y limits that show the bounds lo..hi (when finite) and the data, with a margin."""
+    vals = [v for v in (lo, hi) if math.isfinite(v)]
+    d = data[np.isfinite(data)] if data is not None else np.array([])
+    if d.size:
+        vals += [float(d.min()), float(d.max())]
+    if not vals:
+        return None
+    a, b = min(vals), max(vals)
+    span = b - a if b > a else (abs(a) if a != 0 else 1.0)
+    return a - pad * span, b + pad * span
+
+
+def save(fig, out_dir, name, written):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=DPI, format="png")
+    written.append(path)
+
+
+def new_figure(width, height):
+    fig = Figure(figsize=(width, height), layout="constrained")
+    fig.get_layout_engine().set(h_pad=0.06, w_pad=0.06, hspace=0.04, wspace=0.04)
+    return fig
+
+
+def suptitle(fig, s, what):
+    fig.suptitle("%s — %s" % (s.model, what), fontsize=12, fontweight="bold")
+
+
+# ---------------------------------------------------------------------------------------
+# phi.png
+# ---------------------------------------------------------------------------------------
+
+def positive_phi(phi):
+    """phi for a log axis: NaN stays NaN (not drawn), non-positive goes to PHI_FLOOR."""
+    p = np.array(phi, dtype=float)
+    p[np.isfinite(p) & (p <= 0)] = PHI_FLOOR
+    return p
+
+
+def draw_phi(fig, ax, s, lo, hi, zoom):
+    """φ(τ) on ax for τ in [lo, hi]; returns the legend handles."""
+    tau, phi, rnd = s.tau, positive_phi(s.phi), s.round
+    unit = s.time_unit
+    handles = []
+    ok = np.isfinite(phi) & ~s.failed
+    inside = (tau >= lo) & (tau <= hi)
+
+    grid = (rnd == 0) & ok
+    order = np.argsort(tau[grid])
+    if grid.any():
+        h, = ax.plot(tau[grid][order], phi[grid][order], "-o", color=C_MAIN, ms=3.8, lw=1.3,
+                     label="grid (round 0)", zorder=3)
+        handles.append(h)
+
+    ref = (rnd > 0) & ok
+    if ref.any():
+        rounds = rnd[ref]
+        rmax = int(rounds.max())
+        label = "refinement (round 1)" if rmax == 1 else "refinement (rounds 1–%d)" % rmax
+        if zoom and rmax > 1:
+            # Colour by round, latest on top, so that the k-section's narrowing shows.
+            o = np.argsort(rounds, kind="stable")
+            sc = ax.scatter(tau[ref][o], phi[ref][o], c=rounds[o], cmap="viridis", vmin=1,
+                            vmax=rmax, marker="D", s=32, edgecolors="k", linewidths=0.6,
+                            zorder=4)
+            handles.append(Line2D([], [], ls="", marker="D", ms=5.5, mfc="#21918c", mec="k",
+                                  mew=0.6, label=label + " (colour: round)"))
+            cb = fig.colorbar(sc, ax=ax, pad=0.01, aspect=30)
+            cb.set_label("refinement round")
+            cb.set_ticks(np.unique(np.linspace(1, rmax, min(rmax, 8)).round().astype(int)))
+        else:
+            h = ax.scatter(tau[ref], phi[ref], marker="D", s=26, facecolors="none",
+                           edgecolors=C_REFINE, linewidths=1.1, zorder=4, label=label)
+            handles.append(h)
+
+    if math.isfinite(s.tol) and s.tol > 0:
+        h = ax.axhline(s.tol, ls="--", color=C_TARGET, lw=1.2, zorder=2,
+                       label="tolerance φ = %s" % fmt(s.tol, 3))
+        handles.append(h)
+
+    if s.reached:
+        label = "τ* = %s %s" % (fmt(s.tau_star, 7), unit)
+        lo_b, hi_b = s.bracket
+        if zoom and math.isfinite(lo_b) and math.isfinite(hi_b) and hi_b > lo_b:
+            if hi_b - lo_b > 0.004 * (hi - lo):
+                handles.append(ax.axvspan(lo_b, hi_b, color=C_TARGET, alpha=0.18, lw=0,
+                                          zorder=1, label="final bracket"))
+            label += "\n(final bracket [%s, %s])" % (fmt(lo_b, 7), fmt(hi_b, 7))
+        handles.append(ax.axvline(s.tau_star, color=C_STAR, lw=1.3, zorder=5, label=label))
+    elif math.isfinite(s.tau0):
+        handles.append(ax.axvline(s.tau0, color=C_STAR, lw=1.3, ls="-.", zorder=5,
+                                  label="τ0 = %s %s (nearest approach)"
+                                  % (fmt(s.tau0, 6), unit)))
+        if math.isfinite(s.phi_min) and s.phi_min > 0:
+            h, = ax.plot([s.tau0], [s.phi_min], marker="*", ms=14, color="gold", mec="k",
+                         mew=0.8, ls="", zorder=6, label="m0 = %s" % fmt(s.phi_min, 4))
+            handles.append(h)
+
+    # Y range: what is visible, plus (overview only) the tolerance and m0.
+    vis = phi[inside & ok]
+    extra = [] if zoom else [v for v in (s.tol, s.phi_min) if math.isfinite(v) and v > 0]
+    ys = np.concatenate([vis, extra]) if (vis.size or extra) else np.array([1e-8, 1.0])
+    ymin, ymax = float(ys.min()), float(ys.max())
+    if zoom and ymax < 30 * ymin:
+        # A narrow range (e.g. around a minimum that is not reached): linear reads better.
+        span = (ymax - ymin) or abs(ymax) or 1.0
+        ax.set_ylim(ymin - 0.12 * span, ymax + 0.12 * span)
+        ax.yaxis.set_major_formatter(ticker.ScalarFormatter(useOffset=False))
+    else:
+        ax.set_yscale("log")
+        ax.set_ylim(ymin / 3.0, ymax * 3.0)
+        ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
+        ax.yaxis.set_minor_locator(ticker.LogLocator(base=10, subs=np.arange(2, 10) * 0.1,
+                                                     numticks=12))
+        ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+    ax.set_xlim(lo, hi)
+
+    # Failed tasks (no φ) as crosses on the bottom edge.
+    bad = ~ok & inside
+    if bad.any():
+        ax.plot(tau[bad], np.zeros(bad.sum()), "x", color="k", ms=7, mew=1.5, clip_on=False,
+                zorder=6, transform=ax.get_xaxis_transform())
+        handles.append(Line2D([], [], ls="", marker="x", color="k", ms=7, mew=1.5,
+                              label="failed / no φ (%d)" % bad.sum()))
+
+    mark = s.tau_star if s.reached else s.tau0
+    if math.isfinite(mark) and lo <= mark <= hi:
+        ax.annotate("τ*" if s.reached else "τ0", xy=(mark, 1.0),
+                    xycoords=("data", "axes fraction"), xytext=(3, -13),
+                    textcoords="offset points", fontsize=10, fontweight="bold")
+    ax.set_xlabel("final time τ [%s]" % unit)
+    ax.set_ylabel("φ(τ) = distance to target")
+    return handles
+
+
+def zoom_range(s):
+    """The τ range of the refinement rounds (with a margin), or None."""
+    ref = (s.round > 0) & np.isfinite(s.tau)
+    if not ref.any():
+        return None
+    lo, hi = float(s.tau[ref].min()), float(s.tau[ref].max())
+    full = float(np.nanmax(s.tau) - np.nanmin(s.tau))
+    width = hi - lo
+    if width <= 0:
+        width = max(full * 0.01, abs(lo) * 1e-3, 1e-9)
+    if full > 0 and width > 0.5 * full:  # the refinement spans most of the sweep already
+        return None
+    return lo - 0.08 * width, hi + 0.08 * width
+
+
+def plot_phi(s, out_dir, written):
+    zr = zoom_range(s)
+    if zr is None:
+        fig = new_figure(9.5, 5.6)
+        axes = [fig.add_subplot(1, 1, 1)]
+    else:
+        fig = new_figure(13.5, 5.8)
+        gs = fig.add_gridspec(1, 2, width_ratios=[1.1, 1.0])
+        axes = [fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])]
+
+    fin = s.tau[np.isfinite(s.tau)]
+    lo, hi = (float(fin.min()), float(fin.max())) if fin.size else (s.tau_min, s.tau_max)
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        lo, hi = 0.0, 1.0
+    pad = 0.02 * (hi - lo) if hi > lo else 0.5
+    handles = draw_phi(fig, axes[0], s, lo - pad, hi + pad, zoom=False)
+    axes[0].set_title("all %d terminal problems" % s.tau.size)
+    if zr is not None:
+        axes[0].axvspan(zr[0], zr[1], color="#ffcc00", alpha=0.18, lw=0, zorder=0)
+        zh = draw_phi(fig, axes[1], s, zr[0], zr[1], zoom=True)
+        nvis = int(((s.tau >= zr[0]) & (s.tau <= zr[1])).sum())
+        axes[1].set_title("zoom on the refinement (%d problems; yellow band on the left)"
+                          % nvis)
+        axes[1].xaxis.set_major_locator(ticker.MaxNLocator(nbins=6))
+        axes[1].xaxis.set_major_formatter(ticker.ScalarFormatter(useOffset=False))
+        axes[1].legend(handles=zh, loc="best")
+    axes[0].legend(handles=handles, loc="best")
+    if not s.tau.size:
+        axes[0].text(0.5, 0.5, "no terminal problems in this file", ha="center",
+                     transform=axes[0].transAxes)
+
+    if s.reached:
+        verdict = "target reached, τ* = %s %s" % (fmt(s.tau_star, 7), s.time_unit)
+    elif math.isfinite(s.tau0):
+        verdict = "target not reached: nearest approach m0 = %s at τ0 = %s %s" % (
+            fmt(s.phi_min, 4), fmt(s.tau0, 6), s.time_unit)
+    else:
+        verdict = "target not reached"
+    suptitle(fig, s, "φ(τ); " + verdict)
+    save(fig, out_dir, "phi.png", written)
+
+
+# ---------------------------------------------------------------------------------------
+# controls.png
+# ---------------------------------------------------------------------------------------
+
+def control_summary(s, c):
+    parts = []
+    st = s.switching_times[c] if c < len(s.switching_times) else None
+    if st is not None:
+        if st.size == 0:
+            parts.append("no switch")
+        else:
+            shown = ", ".join(fmt(v, 4) for v in st[:6]) + (" …" if st.size > 6 else "")
+            parts.append("%d switch%s at %s %s" % (st.size, "" if st.size == 1 else "es",
+                                                    shown, s.time_unit))
+    if math.isfinite(s.bang_fraction[c]):
+        parts.append("%.1f%% of intervals on a bound" % (100 * s.bang_fraction[c]))
+    if math.isfinite(s.sign_agreement[c]):
+        parts.append("sign check %.1f%%" % (100 * s.sign_agreement[c]))
+    return "; ".join(parts)
+
+
+def draw_switches(ax, s, c, label=True):
+    st = s.switching_times[c] if c < len(s.switching_times) else None
+    if st is None or st.size == 0:
+        return None
+    lines = [ax.axvline(v, color=C_SWITCH, ls=":", lw=1.4, zorder=1,
+                        label="switching time" if (label and k == 0) else None)
+             for k, v in enumerate(st)]
+    return lines[0]
+
+
+def plot_controls(s, out_dir, written):
+    edges = s.interval_edges()
+    if s.u is None or edges is None or s.u.shape[0] != edges.size - 1:
+        return False
+    m = s.u.shape[1]
+    fig = new_figure(11.0, 1.0 + 2.7 * m)
+    axes = fig.subplots(m, 1, sharex=True, squeeze=False)[:, 0]
+    for c, ax in enumerate(axes):
+        name, unit = s.control_names[c], s.control_units[c]
+        u = s.u[:, c]
+        ax.step(edges, step_values(edges, u), where="post", color=C_MAIN, lw=1.4,
+                label="optimal %s" % name, zorder=3)
+        lo, hi = s.lower[c], s.upper[c]
+        if math.isfinite(lo):
+            ax.axhline(lo, color=C_BOUND, ls="--", lw=1.1, label="bounds", zorder=2)
+        if math.isfinite(hi):
+            ax.axhline(hi, color=C_BOUND, ls="--", lw=1.1,
+                       label=None if math.isfinite(lo) else "bounds", zorder=2)
+        draw_switches(ax, s, c)
+        lim = padded_limits(lo, hi, u, pad=0.12)
+        if lim:
+            ax.set_ylim(*lim)
+        ax.set_ylabel(label_with_unit(name, unit))
+        ax.set_title("%s: %s" % (name, control_summary(s, c)) if control_summary(s, c)
+                     else name, loc="left")
+        ax.set_xlim(edges[0], edges[-1])
+        ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
+    axes[-1].set_xlabel(s.time_label())
+    suptitle(fig, s, "optimal control at τ = %s %s" % (fmt(s.tau_opt, 7), s.time_unit)
+             + ("" if s.reached else " (τ0: target not reached)"))
+    save(fig, out_dir, "controls.png", written)
+    return True
+
+
+# ---------------------------------------------------------------------------------------
+# states.png
+# ---------------------------------------------------------------------------------------
+
+def grid_shape(k):
+    if k <= 3:
+        return k, 1
+    return int(math.ceil(k / 2.0)), 2
+
+
+def plot_states(s, out_dir, written):
+    if s.x is None or s.t is None or s.x.shape[0] != s.t.size or s.t.size == 0:
+        return False
+    n = s.x.shape[1]
+    rows, cols = grid_shape(n)
+    fig = new_figure(6.2 * cols if cols > 1 else 10.0, 0.9 + 2.6 * rows)
+    axes = fig.subplots(rows, cols, sharex=True, squeeze=False)
+    flat = list(axes.ravel())
+    for i in range(n):
+        ax = flat[i]
+        name, unit = s.state_names[i], s.state_units[i]
+        ax.plot(s.t, s.x[:, i], color=C_MAIN, lw=1.5, label="x(t)", zorder=3)
+        if math.isfinite(s.target[i]):
+            ax.axhline(s.target[i], color=C_TARGET, ls="--", lw=1.2,
+                       label="target %s" % fmt(s.target[i], 4), zorder=2)
+        if math.isfinite(s.x0[i]):
+            ax.plot([s.t[0]], [s.x0[i]], "o", ms=7, mfc="white", mec="k", mew=1.3,
+                    label="x0 = %s" % fmt(s.x0[i], 4), zorder=5, clip_on=False)
+        ax.plot([s.t[-1]], [s.x[-1, i]], "s", ms=5.5, color=C_MAIN, mec="k", mew=0.8,
+                label="x(τ) = %s" % fmt(s.x[-1, i], 5), zorder=5, clip_on=False)
+        ax.set_ylabel(label_with_unit(name, unit))
+        ax.set_xlim(s.t[0], s.t[-1])
+        lim = padded_limits(s.target[i], s.x0[i], s.x[:, i], pad=0.1)
+        if lim:
+            ax.set_ylim(*lim)
+        ax.legend(loc="best", fontsize=7.5)
+    for j in range(n, rows * cols):
+        flat[j].set_visible(False)
+    for ax in axes[-1, :]:
+        ax.set_xlabel(s.time_label())
+        ax.xaxis.set_tick_params(labelbottom=True)
+    if rows * cols > n and rows > 1:  # the hidden cell's column: label the axis above it
+        axes[-2, -1].set_xlabel(s.time_label())
+        axes[-2, -1].xaxis.set_tick_params(labelbottom=True)
+    suptitle(fig, s, "optimal trajectory at τ = %s %s" % (fmt(s.tau_opt, 7), s.time_unit))
+    save(fig, out_dir, "states.png", written)
+    return True
+
+
+# ---------------------------------------------------------------------------------------
+# costates.png
+# ---------------------------------------------------------------------------------------
+
+def mismatch_mask(s, c):
+    """Intervals where u is on a bound but not the one σ selects (u = upper where σ < 0)."""
+    if s.u is None or s.sigma is None or s.u.shape != s.sigma.shape:
+        return None
+    u, sg = s.u[:, c], s.sigma[:, c]
+    lo, hi = s.lower[c], s.upper[c]
+    if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
+        return None
+    tol = 1e-6 * (hi - lo)
+    at_hi, at_lo = np.abs(u - hi) <= tol, np.abs(u - lo) <= tol
+    return (at_hi & (sg > 0)) | (at_lo & (sg < 0))
+
+
+def shade_mask(ax, edges, mask, **kw):
+    """axvspan over runs of True in mask (one span per run); returns a handle or None."""
+    h = None
+    if mask is None or not mask.any():
+        return None
+    idx = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+    for a, b in zip(idx[0::2], idx[1::2]):
+        span = ax.axvspan(edges[a], edges[b], lw=0, **kw)
+        if h is None:
+            h = span
+            kw.pop("label", None)
+    return h
+
+
+def plot_costates(s, out_dir, written):
+    edges = s.interval_edges()
+    have_sigma = (s.sigma is not None and edges is not None
+                  and s.sigma.shape[0] == edges.size - 1)
+    have_psi = (s.psi is not None and s.t is not None and s.psi.shape[0] == s.t.size
+                and s.t.size > 0)
+    if not (have_sigma or have_psi):
+        return False
+    m = s.sigma.shape[1] if have_sigma else 0
+    n = s.psi.shape[1] if have_psi else 0
+    prow, pcol = (int(math.ceil(n / 2.0)), 2) if n > 1 else (n, 1)
+    heights = [2.8] * m + [2.2] * prow
+    fig = new_figure(12.0, 1.0 + sum(heights))
+    gs = fig.add_gridspec(m + prow, pcol, height_ratios=heights)
+    sig_axes = []
+    for c in range(m):
+        ax = fig.add_subplot(gs[c, :], sharex=sig_axes[0] if sig_axes else None)
+        sig_axes.append(ax)
+        name, unit = s.control_names[c], s.control_units[c]
+        sg = s.sigma[:, c]
+        handles = []
+        # The control, light, on a twin axis behind σ.
+        if s.u is not None and s.u.shape[0] == sg.size and c < s.u.shape[1]:
+            tw = ax.twinx()
+            tw.grid(False)
+            hl, = tw.step(edges, step_values(edges, s.u[:, c]), where="post",
+                          color="#ff7f0e", alpha=0.6, lw=1.3, label="control %s (right axis)"
+                          % name)
+            handles.append(hl)
+            lim = padded_limits(s.lower[c], s.upper[c], s.u[:, c], pad=0.12)
+            if lim:
+                tw.set_ylim(*lim)
+            tw.set_ylabel(label_with_unit(name, unit), color="#c05a00")
+            tw.tick_params(axis="y", colors="#c05a00")
+            ax.set_zorder(tw.get_zorder() + 1)  # σ in front of the twin axis
+            ax.patch.set_visible(False)
+        h, = ax.step(edges, step_values(edges, sg), where="post", color=C_MAIN, lw=1.5,
+                     label="σ_%s = ∂H/∂%s" % (name, name), zorder=3)
+        handles.insert(0, h)
+        handles.append(ax.axhline(0.0, color="k", lw=0.9, label="σ = 0", zorder=2))
+        mm = mismatch_mask(s, c)
+        hm = shade_mask(ax, edges, mm, color=C_REFINE, alpha=0.22, zorder=1,
+                        label="on the bound σ does not select")
+        if hm is not None:
+            handles.append(hm)
+        hs = draw_switches(ax, s, c)
+        if hs is not None:
+            handles.append(hs)
+        # Symmetric σ limits so that the zero line sits in the middle.
+        fin = sg[np.isfinite(sg)]
+        if fin.size:
+            amax = float(np.max(np.abs(fin))) or 1.0
+            ax.set_ylim(-1.12 * amax, 1.12 * amax)
+        ax.set_ylabel("σ_%s" % name)
+        ax.set_xlim(edges[0], edges[-1])
+        agree = s.sign_agreement[c] if c < s.sign_agreement.size else float("nan")
+        ax.set_title("switching function of %s (u = upper where σ < 0)%s" % (
+            name, "; sign check %.1f%%" % (100 * agree) if math.isfinite(agree) else ""),
+            loc="left")
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.07, 1.0),
+                  borderaxespad=0.0)
+        ax.tick_params(labelbottom=True)
+        ax.set_xlabel(s.time_label())
+
+    psi_axes = []
+    for i in range(n):
+        r, col = m + i // pcol, i % pcol
+        ax = fig.add_subplot(gs[r, col], sharex=psi_axes[0] if psi_axes else
+                             (sig_axes[0] if sig_axes else None))
+        psi_axes.append(ax)
+        name = s.state_names[i]
+        ax.plot(s.t, s.psi[:, i], color="#8c564b", lw=1.5)
+        ax.axhline(0.0, color="k", lw=0.7)
+        ax.set_ylabel(r"$\psi_{%s}$" % mathname(name))
+        ax.set_title(r"costate $\psi_{%s}$ (of %s)" % (mathname(name), name), loc="left")
+        ax.set_xlim(s.t[0], s.t[-1])
+        fin = s.psi[:, i][np.isfinite(s.psi[:, i])]
+        if fin.size and np.ptp(fin) < 1e-12 * max(1.0, np.max(np.abs(fin))):
+            # A constant costate: centre it so that it does not look like noise.
+            v = float(fin[0])
+            span = abs(v) if v != 0 else 1.0
+            ax.set_ylim(v - span, v + span)
+        last_row = (i + pcol >= n)
+        if last_row:
+            ax.set_xlabel(s.time_label())
+    if n % pcol and n > 1:
+        pass  # the empty cell stays empty
+    what = "switching functions and costates" if have_sigma and have_psi else (
+        "switching functions" if have_sigma else "costates")
+    suptitle(fig, s, "%s at τ = %s %s" % (what, fmt(s.tau_opt, 7), s.time_unit))
+    save(fig, out_dir, "costates.png", written)
+    return True
+
+
+# ---------------------------------------------------------------------------------------
+
+def main(argv=None):
+    p = Parser(prog="attain plot",
+               description="Plot an attain sweep results file (HDF5) as PNG figures.")
+    p.add_argument("input", help="results file written by `attain sweep` (HDF5)")
+    p.add_argument("-o", "--output", required=True, help="directory for the PNG files")
+    args = p.parse_args(argv)
+
+    if not os.path.isfile(args.input):
+        fail("cannot read %s: no such file" % args.input, 2)
+    try:
+        s, f = load(args.input)
+    except InputError as e:
+        fail(e, 2)
+    try:
+        os.makedirs(args.output, exist_ok=True)
+    except OSError as e:
+        f.close()
+        fail("cannot create the output directory %s: %s" % (args.output, e.strerror), 1)
+
+    written = []
+    try:
+        with f:
+            plot_phi(s, args.output, written)
+            if s.optimal is None:
+                print("attain plot: no /sweep/optimal in %s: only phi.png" % args.input)
+            else:
+                for name, fn in (("controls.png", plot_controls), ("states.png", plot_states),
+                                 ("costates.png", plot_costates)):
+                    if not fn(s, args.output, written):
+                        print("attain plot: skipped %s (its data are missing)" % name)
+    except Exception as e:  # noqa: BLE001 - report, never a traceback for the user
+        fail("plotting failed: %s: %s" % (type(e).__name__, e), 1)
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,333 @@
+#include "io/store/sweep_journal.hpp"
+
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "attain_version.hpp"
+#include "engine/errors.hpp"
+#include "sweeps/starting_controls.hpp"
+
+namespace attain::store {
+
+namespace {
+
+constexpr std::size_t kStatusWidth = kMaxStatusLength + 12;
+constexpr std::size_t kStartWidth = 96;
+
+void check(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+}
+void check_id(hid_t id, const char* what) {
+  if (id < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+}
+
+hid_t fixed_string(std::size_t width) {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, width);
+  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  return t;
+}
+
+void string_attribute(hid_t obj, const char* name, const std::string& value) {
+  const hid_t t = fixed_string(value.size() + 1);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, t, space, H5P_DEFAULT, H5P_DEFAULT);
+  check_id(a, "creating an attribute");
+  check(H5Awrite(a, t, value.c_str()), "writing an attribute");
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(t);
+}
+
+std::string read_string_attribute(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return "";
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string out;
+  if (H5Tis_variable_str(t) > 0) {
+    char* s = nullptr;
+    const hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    if (H5Aread(a, mt, &s) >= 0 && s) out = s;
+    H5free_memory(s);
+    H5Tclose(mt);
+  } else {
+    std::vector<char> buf(H5Tget_size(t) + 1, '\0');
+    H5Aread(a, t, buf.data());
+    out = buf.data();
+  }
+  H5Tclose(t);
+  H5Aclose(a);
+  return out;
+}
+
+void int_attribute(hid_t obj, const char* name, long long v) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_LLONG, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, H5T_NATIVE_LLONG, &v), "writing an attribute");
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+long long read_int_attribute(hid_t obj, const char* name) {
+  long long v = 0;
+  if (H5Aexists(obj, name) <= 0) return 0;
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_LLONG, &v);
+  H5Aclose(a);
+  return v;
+}
+
+// An extendible dataset of rows of `width` elements of `type`.
+void create_rows(hid_t file, const char* name, hid_t type, hsize_t width, const void* fill) {
+  const int rank = width > 1 ? 2 : 1;
+  hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width}, chunk[2] = {1, width};
+  const hid_t space = H5Screate_simple(rank, dims, maxdims);
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(plist, rank, chunk);
+  if (fill != nullptr) H5Pset_fill_value(plist, type, fill);
+  const hid_t ds = H5Dcreate2(file, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  check_id(ds, "creating a journal dataset");
+  H5Dclose(ds);
+  H5Pclose(plist);
+  H5Sclose(space);
+}
+
+void append_row(hid_t file, const char* name, hid_t type, hsize_t row, hsize_t width, const void* data) {
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  check_id(ds, "opening a journal dataset");
+  const int rank = width > 1 ? 2 : 1;
+  hsize_t dims[2] = {row + 1, width};
+  check(H5Dset_extent(ds, dims), "extending a journal dataset");
+  const hid_t fspace = H5Dget_space(ds);
+  hsize_t start[2] = {row, 0}, count[2] = {1, width};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  check(H5Dwrite(ds, type, mspace, fspace, H5P_DEFAULT, data), "writing a journal row");
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+}
+
+hsize_t rows_of(hid_t file, const char* name) {
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  if (ds < 0) throw InputError(std::string("the journal has no dataset '") + name + "'");
+  const hid_t space = H5Dget_space(ds);
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  H5Dclose(ds);
+  return dims[0];
+}
+
+template <class T>
+std::vector<T> read_all(hid_t file, const char* name, hid_t type, hsize_t rows, hsize_t width) {
+  std::vector<T> v(rows * width);
+  if (rows == 0) return v;
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  const hid_t fspace = H5Dget_space(ds);
+  const int rank = width > 1 ? 2 : 1;
+  hsize_t start[2] = {0, 0}, count[2] = {rows, width};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  check(H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, v.data()), "reading the journal");
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  return v;
+}
+
+// Fixed-width strings of a 1-D dataset, `width` bytes each.
+std::vector<char> read_strings(hid_t file, const char* name, std::size_t width, hsize_t rows) {
+  std::vector<char> v(rows * width + 1, '\0');
+  if (rows == 0) return v;
+  const hid_t type = fixed_string(width);
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  const hid_t fspace = H5Dget_space(ds);
+  hsize_t start[1] = {0}, count[1] = {rows};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mspace = H5Screate_simple(1, count, nullptr);
+  check(H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, v.data()), "reading the journal");
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  H5Tclose(type);
+  return v;
+}
+
+hid_t latest_format_fapl() {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  return fapl;
+}
+
+}  // namespace
+
+SweepJournal::SweepJournal(const std::string& path, const JournalHeader& header,
+                           const std::vector<TauResult>& initial)
+    : header_(header) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".new";
+  const hid_t fapl = latest_format_fapl();
+  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (f < 0) throw std::runtime_error("cannot create the journal '" + tmp + "'");
+  file_ = f;
+  string_attribute(f, "kind", "sweep_journal");
+  string_attribute(f, "attain_version", ATTAIN_VERSION);
+  string_attribute(f, "spec", header.spec_text);
+  string_attribute(f, "model", header.model);
+  string_attribute(f, "strategy", header.strategy);
+  string_attribute(f, "method", header.method);
+  int_attribute(f, "full_intervals", header.full_intervals);
+  int_attribute(f, "num_states", header.num_states);
+  int_attribute(f, "num_controls", header.num_controls);
+  const int no_task = -1;
+  create_rows(f, "task_id", H5T_NATIVE_INT, 1, &no_task);
+  for (const char* name : {"round", "intervals", "reached", "failed", "stop_reason", "iterations", "evaluations"})
+    create_rows(f, name, H5T_NATIVE_INT, 1, nullptr);
+  for (const char* name : {"tau", "J", "phi", "wall_seconds", "cpu_seconds"})
+    create_rows(f, name, H5T_NATIVE_DOUBLE, 1, nullptr);
+  create_rows(f, "final_state", H5T_NATIVE_DOUBLE, header.num_states, nullptr);
+  create_rows(f, "u", H5T_NATIVE_DOUBLE, static_cast<hsize_t>(header.full_intervals) * header.num_controls,
+              nullptr);
+  const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
+  create_rows(f, "status", st, 1, nullptr);
+  create_rows(f, "best_start", bs, 1, nullptr);
+  H5Tclose(st);
+  H5Tclose(bs);
+  check(H5Fstart_swmr_write(f), "starting SWMR mode");
+  for (const TauResult& r : initial) write_row(r);
+  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot move the journal into place at '" + path + "'");
+}
+
+SweepJournal::~SweepJournal() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void SweepJournal::close() {
+  if (file_ >= 0) {
+    H5Fclose(file_);
+    file_ = -1;
+  }
+}
+
+void SweepJournal::write_row(const TauResult& r) {
+  const hid_t f = file_;
+  const int n = header_.num_states, m = header_.num_controls, N = header_.full_intervals;
+  auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, rows_, 1, &v); };
+  auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, rows_, 1, &v); };
+  put_int("round", r.round);
+  put_int("intervals", r.intervals);
+  put_int("reached", r.reached ? 1 : 0);
+  put_int("failed", r.failed ? 1 : 0);
+  put_int("stop_reason", static_cast<int>(r.reason));
+  put_int("iterations", r.iterations);
+  put_int("evaluations", r.evaluations);
+  put_double("tau", r.tau);
+  put_double("J", r.J);
+  put_double("phi", r.phi);
+  put_double("wall_seconds", r.wall_seconds);
+  put_double("cpu_seconds", r.cpu_seconds);
+  std::vector<double> xf(n, std::nan(""));
+  if (r.final_state.size() == static_cast<std::size_t>(n)) xf = r.final_state;
+  append_row(f, "final_state", H5T_NATIVE_DOUBLE, rows_, n, xf.data());
+  std::vector<double> u(static_cast<std::size_t>(N) * m, std::nan(""));
+  if (!r.u.empty()) u = resample_control(r.u, r.intervals, N, m);
+  append_row(f, "u", H5T_NATIVE_DOUBLE, rows_, static_cast<hsize_t>(N) * m, u.data());
+  std::vector<char> status(kStatusWidth, '\0'), start(kStartWidth, '\0');
+  std::strncpy(status.data(), r.status.c_str(), kStatusWidth - 1);
+  std::strncpy(start.data(), r.best_start.c_str(), kStartWidth - 1);
+  const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
+  append_row(f, "status", st, rows_, 1, status.data());
+  append_row(f, "best_start", bs, rows_, 1, start.data());
+  H5Tclose(st);
+  H5Tclose(bs);
+  // The row counts only once its id is written, after everything else is flushed.
+  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
+  append_row(f, "task_id", H5T_NATIVE_INT, rows_, 1, &r.id);
+  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
+  ++rows_;
+}
+
+void SweepJournal::append(const TauResult& r) { write_row(r); }
+
+SweepJournal::Contents SweepJournal::read(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = latest_format_fapl();
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+  H5Pclose(fapl);
+  if (f < 0) throw InputError("'" + path + "' is not a readable attain sweep journal");
+  Contents c;
+  try {
+    if (read_string_attribute(f, "kind") != "sweep_journal")
+      throw InputError("'" + path + "' is not an attain sweep journal");
+    JournalHeader& h = c.header;
+    h.spec_text = read_string_attribute(f, "spec");
+    h.model = read_string_attribute(f, "model");
+    h.strategy = read_string_attribute(f, "strategy");
+    h.method = read_string_attribute(f, "method");
+    h.full_intervals = static_cast<int>(read_int_attribute(f, "full_intervals"));
+    h.num_states = static_cast<int>(read_int_attribute(f, "num_states"));
+    h.num_controls = static_cast<int>(read_int_attribute(f, "num_controls"));
+    const int n = h.num_states, m = h.num_controls, N = h.full_intervals;
+    hsize_t rows = rows_of(f, "task_id");
+    for (const char* name : {"round", "intervals", "reached", "failed", "stop_reason", "iterations",
+                             "evaluations", "tau", "J", "phi", "wall_seconds", "cpu_seconds",
+                             "final_state", "u", "status", "best_start"})
+      rows = std::min(rows, rows_of(f, name));
+    auto ints = [&](const char* name) { return read_all<int>(f, name, H5T_NATIVE_INT, rows, 1); };
+    auto dbls = [&](const char* name, hsize_t w) { return read_all<double>(f, name, H5T_NATIVE_DOUBLE, rows, w); };
+    const auto id = ints("task_id"), round = ints("round"), intervals = ints("intervals"),
+               reached = ints("reached"), failed = ints("failed"), reason = ints("stop_reason"),
+               iterations = ints("iterations"), evaluations = ints("evaluations");
+    const auto tau = dbls("tau", 1), J = dbls("J", 1), phi = dbls("phi", 1), wall = dbls("wall_seconds", 1),
+               cpu = dbls("cpu_seconds", 1), xf = dbls("final_state", n),
+               u = dbls("u", static_cast<hsize_t>(N) * m);
+    const auto status = read_strings(f, "status", kStatusWidth, rows);
+    const auto start = read_strings(f, "best_start", kStartWidth, rows);
+    for (hsize_t i = 0; i < rows; ++i) {
+      if (id[i] < 0) break;  // a row whose writing was cut short
+      TauResult r;
+      r.id = id[i];
+      r.round = round[i];
+      r.intervals = intervals[i];
+      r.reached = reached[i] != 0;
+      r.failed = failed[i] != 0;
+      r.reason = static_cast<StopReason>(reason[i]);
+      r.iterations = iterations[i];
+      r.evaluations = evaluations[i];
+      r.tau = tau[i];
+      r.J = J[i];
+      r.phi = phi[i];
+      r.wall_seconds = wall[i];
+      r.cpu_seconds = cpu[i];
+      r.status = std::string(status.data() + i * kStatusWidth);
+      r.best_start = std::string(start.data() + i * kStartWidth);
+      if (!r.failed) {
+        r.final_state.assign(xf.begin() + static_cast<std::ptrdiff_t>(i * n),
+                             xf.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
+        const std::vector<double> full(u.begin() + static_cast<std::ptrdiff_t>(i * N * m),
+                                       u.begin() + static_cast<std::ptrdiff_t>((i + 1) * N * m));
+        r.u = resample_control(full, N, r.intervals, m);
+      }
+      c.tasks.push_back(std::move(r));
+    }
+  } catch (...) {
+    H5Fclose(f);
+    throw;
+  }
+  H5Fclose(f);
+  return c;
+}
+
+}  // namespace attain::store

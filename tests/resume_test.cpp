@@ -1,0 +1,182 @@
+// Crash safety: a sweep killed with SIGKILL at random moments and resumed each
+// time ends with the same datasets, in the same order, as an uninterrupted run.
+#include <gtest/gtest.h>
+#include <H5Cpp.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kSpec = R"(model = "cylindrical_robot"
+[problem]
+x0 = [0.15, 0.0, 0.0, 0.0]
+target = [0.15, 0.0, 1.5707963267948966, 0.0]
+[controls]
+intervals = 200
+[sweep]
+tau_min = 0.6
+tau_max = 2.0
+points = 24
+coarse_intervals = 20
+refine_to = 1e-4
+)";
+
+pid_t start(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(ATTAIN_BINARY));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, ATTAIN_BINARY, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+// Rows in a journal left by a killed run, or -1 when it does not open.
+int journal_rows(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+  H5Pclose(fapl);
+  if (f < 0) return -1;
+  const hid_t ds = H5Dopen2(f, "task_id", H5P_DEFAULT);
+  hsize_t dims[1] = {0};
+  if (ds >= 0) {
+    const hid_t space = H5Dget_space(ds);
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    H5Sclose(space);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  return ds >= 0 ? static_cast<int>(dims[0]) : -1;
+}
+
+// Every dataset of /sweep (except per-task timings), element for element.
+void expect_same_results(const std::string& a, const std::string& b) {
+  H5::H5File fa(a, H5F_ACC_RDONLY), fb(b, H5F_ACC_RDONLY);
+  for (const char* name : {"task_id", "round", "tau", "intervals", "phi", "J", "reached", "iterations",
+                           "evaluations", "final_state", "controls", "optimal/u", "optimal/x",
+                           "optimal/psi"}) {
+    H5::DataSet da = fa.openDataSet(std::string("/sweep/") + name);
+    H5::DataSet db = fb.openDataSet(std::string("/sweep/") + name);
+    const hssize_t na = da.getSpace().getSimpleExtentNpoints(), nb = db.getSpace().getSimpleExtentNpoints();
+    ASSERT_EQ(na, nb) << name;
+    std::vector<double> va(na), vb(nb);
+    da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+    db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hssize_t i = 0; i < na; ++i)
+      if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
+        ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
+      }
+  }
+  for (const char* name : {"status", "best_start"}) {
+    H5::DataSet da = fa.openDataSet(std::string("/sweep/") + name);
+    H5::DataSet db = fb.openDataSet(std::string("/sweep/") + name);
+    const hssize_t n = da.getSpace().getSimpleExtentNpoints();
+    std::vector<char*> sa(n), sb(n);
+    H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+    da.read(sa.data(), st);
+    db.read(sb.data(), st);
+    for (hssize_t i = 0; i < n; ++i) EXPECT_STREQ(sa[i], sb[i]) << name << "[" << i << "]";
+  }
+  for (const char* attr : {"tau_star", "phi_min", "tau_at_phi_min", "bracket_lo", "bracket_hi"}) {
+    double x = 0, y = 0;
+    fa.openGroup("/sweep").openAttribute(attr).read(H5::PredType::NATIVE_DOUBLE, &x);
+    fb.openGroup("/sweep").openAttribute(attr).read(H5::PredType::NATIVE_DOUBLE, &y);
+    EXPECT_EQ(x, y) << attr;
+  }
+}
+
+TEST(Resume, SweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_resume_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string spec = (dir / "robot.toml").string();
+  std::ofstream(spec) << kSpec;
+  const std::string reference = (dir / "reference.h5").string();
+  const std::string out = (dir / "killed.h5").string();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(wait_for(start({"sweep", spec, "-o", reference, "--threads", "2"})), 0);
+  const double full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> moment(0.05, 0.9);
+  int kills = 0, max_rows = 0;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    const pid_t pid = start({"sweep", spec, "-o", out, "--threads", "2", attempt == 0 ? "--overwrite" : "--resume"});
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(moment(rng) * full_ms));
+    if (kill(pid, SIGKILL) == 0) ++kills;
+    wait_for(pid);
+    if (fs::exists(out + ".partial")) {
+      // What a killed run leaves opens, as HDF5, and holds the finished tasks.
+      const int rows = journal_rows(out + ".partial");
+      EXPECT_GE(rows, 0) << "the journal does not open after kill -9";
+      max_rows = std::max(max_rows, rows);
+    }
+  }
+  EXPECT_GT(kills, 0);
+  EXPECT_GT(max_rows, 0) << "no kill happened after a task had finished: the test tested nothing";
+  const int status = wait_for(start({"sweep", spec, "-o", out, "--threads", "1", "--resume"}));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  expect_same_results(reference, out);
+  fs::remove_all(dir);
+}
+
+TEST(Resume, RefusesADifferentSpecAndSaysWhatDiffers) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_resume_diff_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string spec = (dir / "robot.toml").string();
+  std::ofstream(spec) << kSpec;
+  const std::string out = (dir / "run.h5").string();
+  const pid_t pid = start({"sweep", spec, "-o", out, "--threads", "2"});
+  // Wait for the journal, then kill.
+  for (int i = 0; i < 400 && !fs::exists(out + ".partial"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  wait_for(pid);
+  ASSERT_TRUE(fs::exists(out + ".partial"));
+  std::string changed = kSpec;
+  changed.replace(changed.find("points = 24"), 11, "points = 25");
+  std::ofstream(spec) << changed;
+  const std::string cmd = std::string(ATTAIN_BINARY) + " sweep " + spec + " -o " + out + " --resume 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) output += buf;
+  const int st = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(st), 2) << output;
+  EXPECT_NE(output.find("different spec"), std::string::npos) << output;
+  EXPECT_NE(output.find("points = 25"), std::string::npos) << output;
+  EXPECT_TRUE(fs::exists(out + ".partial"));  // the interrupted run is kept
+  fs::remove_all(dir);
+}
+
+}  // namespace
