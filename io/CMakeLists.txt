@@ -9,6 +9,7 @@ add_library(attain_io
   cli/commands_models.cpp
   cli/commands_simulate.cpp
   cli/commands_sweep.cpp
+  cli/commands_show.cpp
   cli/parse_util.cpp
 )
 target_include_directories(attain_io PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})

@@ -88,6 +88,30 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
                        " --threads 2");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("the target is reached: tau* = "), std::string::npos) << r.output;
+  // `attain show` reads it back, in words and as JSON.
+  CliRun shown = run("show " + out);
+  EXPECT_EQ(shown.status, 0) << shown.output;
+  EXPECT_NE(shown.output.find("the target is reached: tau* = "), std::string::npos) << shown.output;
+  EXPECT_NE(shown.output.find("u switches at 1"), std::string::npos) << shown.output;
+  shown = run("show " + out + " --json");
+  EXPECT_EQ(shown.status, 0);
+  const auto at = shown.output.find("\"tau_star\": ");
+  ASSERT_NE(at, std::string::npos) << shown.output;
+  EXPECT_NEAR(std::stod(shown.output.substr(at + 12)), 2.0, 0.02) << shown.output;
+  // A truncated copy is refused with a message, not a crash.
+  {
+    std::ifstream in(out, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(out + ".cut", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  }
+  shown = run("show " + out + ".cut");
+  EXPECT_EQ(shown.status, 2) << shown.output;
+  EXPECT_NE(shown.output.find("not a complete attain results file"), std::string::npos) << shown.output;
+  std::filesystem::remove(out + ".cut");
+  shown = run("show " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml");
+  EXPECT_EQ(shown.status, 2);
+  EXPECT_NE(shown.output.find("is not an HDF5 file"), std::string::npos) << shown.output;
+
   H5::H5File f(out, H5F_ACC_RDONLY);
   H5::Group g = f.openGroup("/sweep");
   for (const char* name : {"tau", "phi", "J", "iterations", "status", "final_state", "controls",

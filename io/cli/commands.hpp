@@ -10,6 +10,7 @@ namespace attain::cli {
 void add_models_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
+void add_show_command(CLI::App& app);
 
 // The command line as typed, for the provenance stored in results files.
 void set_command_line(int argc, char** argv);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   attain::cli::add_models_command(app);
   attain::cli::add_simulate_command(app);
   attain::cli::add_sweep_command(app);
+  attain::cli::add_show_command(app);
   attain::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);

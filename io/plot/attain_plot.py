@@ -180,6 +180,8 @@ class Sweep:
         self.status = [text(v) for v in status] if status is not None and status.size == T \
             else ["ok"] * T
         self.failed = np.array([st.startswith("failed") for st in self.status], dtype=bool)
+        iv = numeric(dataset(s, "intervals", 1))
+        self.intervals = iv if iv is not None and iv.size == T else np.full(T, np.nan)
 
         self.tau_star = scalar(sa, "tau_star")
         self.reached = bool(scalar(sa, "reached", 0.0) == 1.0) and math.isfinite(self.tau_star)
@@ -283,8 +285,12 @@ def fmt(v, digits=6):
     return ("%%.%dg" % digits) % v
 
 
+def pretty_unit(unit):
+    return unit.replace("^-1", "⁻¹").replace("^2", "²").replace("^3", "³")
+
+
 def label_with_unit(name, unit):
-    return "%s [%s]" % (name, unit) if unit else name
+    return "%s [%s]" % (name, pretty_unit(unit)) if unit else name
 
 
 def mathname(name):
@@ -339,6 +345,15 @@ def positive_phi(phi):
     return p
 
 
+def intervals_note(s, mask):
+    """", N = 100" when the selected tasks share one control grid, else ""."""
+    iv = s.intervals[mask]
+    iv = iv[np.isfinite(iv)]
+    if iv.size and np.all(iv == iv[0]):
+        return ", N = %d" % int(iv[0])
+    return ""
+
+
 def draw_phi(fig, ax, s, lo, hi, zoom):
     """φ(τ) on ax for τ in [lo, hi]; returns the legend handles."""
     tau, phi, rnd = s.tau, positive_phi(s.phi), s.round
@@ -351,14 +366,15 @@ def draw_phi(fig, ax, s, lo, hi, zoom):
     order = np.argsort(tau[grid])
     if grid.any():
         h, = ax.plot(tau[grid][order], phi[grid][order], "-o", color=C_MAIN, ms=3.8, lw=1.3,
-                     label="grid (round 0)", zorder=3)
+                     label="grid (round 0%s)" % intervals_note(s, grid), zorder=3)
         handles.append(h)
 
     ref = (rnd > 0) & ok
     if ref.any():
         rounds = rnd[ref]
         rmax = int(rounds.max())
-        label = "refinement (round 1)" if rmax == 1 else "refinement (rounds 1–%d)" % rmax
+        label = ("refinement (round 1%s)" if rmax == 1 else "refinement (rounds 1–%d%%s)"
+                 % rmax) % intervals_note(s, ref)
         if zoom and rmax > 1:
             # Colour by round, latest on top, so that the k-section's narrowing shows.
             o = np.argsort(rounds, kind="stable")
@@ -369,16 +385,18 @@ def draw_phi(fig, ax, s, lo, hi, zoom):
                                   mew=0.6, label=label + " (colour: round)"))
             cb = fig.colorbar(sc, ax=ax, pad=0.01, aspect=30)
             cb.set_label("refinement round")
-            cb.set_ticks(np.unique(np.linspace(1, rmax, min(rmax, 8)).round().astype(int)))
+            cb.locator = ticker.MaxNLocator(nbins=min(rmax, 8), integer=True)
+            cb.update_ticks()
         else:
             h = ax.scatter(tau[ref], phi[ref], marker="D", s=26, facecolors="none",
                            edgecolors=C_REFINE, linewidths=1.1, zorder=4, label=label)
             handles.append(h)
 
+    tol_line = None
     if math.isfinite(s.tol) and s.tol > 0:
-        h = ax.axhline(s.tol, ls="--", color=C_TARGET, lw=1.2, zorder=2,
-                       label="tolerance φ = %s" % fmt(s.tol, 3))
-        handles.append(h)
+        tol_line = ax.axhline(s.tol, ls="--", color=C_TARGET, lw=1.2, zorder=2,
+                              label="tolerance φ = %s" % fmt(s.tol, 3))
+        handles.append(tol_line)
 
     if s.reached:
         label = "τ* = %s %s" % (fmt(s.tau_star, 7), unit)
@@ -416,6 +434,8 @@ def draw_phi(fig, ax, s, lo, hi, zoom):
                                                      numticks=12))
         ax.yaxis.set_minor_formatter(ticker.NullFormatter())
     ax.set_xlim(lo, hi)
+    if tol_line is not None and not (ax.get_ylim()[0] <= s.tol <= ax.get_ylim()[1]):
+        handles.remove(tol_line)  # off this axis (a zoom far above the target)
 
     # Failed tasks (no φ) as crosses on the bottom edge.
     bad = ~ok & inside
@@ -426,7 +446,7 @@ def draw_phi(fig, ax, s, lo, hi, zoom):
                               label="failed / no φ (%d)" % bad.sum()))
 
     mark = s.tau_star if s.reached else s.tau0
-    if math.isfinite(mark) and lo <= mark <= hi:
+    if not zoom and math.isfinite(mark) and lo <= mark <= hi:
         ax.annotate("τ*" if s.reached else "τ0", xy=(mark, 1.0),
                     xycoords=("data", "axes fraction"), xytext=(3, -13),
                     textcoords="offset points", fontsize=10, fontweight="bold")
@@ -476,10 +496,10 @@ def plot_phi(s, out_dir, written):
         axes[1].xaxis.set_major_locator(ticker.MaxNLocator(nbins=6))
         axes[1].xaxis.set_major_formatter(ticker.ScalarFormatter(useOffset=False))
         axes[1].legend(handles=zh, loc="best")
-    axes[0].legend(handles=handles, loc="best")
+    if handles:
+        axes[0].legend(handles=handles, loc="best")
     if not s.tau.size:
-        axes[0].text(0.5, 0.5, "no terminal problems in this file", ha="center",
-                     transform=axes[0].transAxes)
+        axes[0].set_title("no terminal problems in this file")
 
     if s.reached:
         verdict = "target reached, τ* = %s %s" % (fmt(s.tau_star, 7), s.time_unit)
@@ -618,9 +638,13 @@ def mismatch_mask(s, c):
     lo, hi = s.lower[c], s.upper[c]
     if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
         return None
-    tol = 1e-6 * (hi - lo)
-    at_hi, at_lo = np.abs(u - hi) <= tol, np.abs(u - lo) <= tol
-    return (at_hi & (sg > 0)) | (at_lo & (sg < 0))
+    # The same rule as the engine's sign check (sweeps/optimal_trajectory.cpp): on a bound
+    # within 1% of the range, judged where |σ| > 1e-3 max|σ|.
+    rng = hi - lo
+    at_hi, at_lo = u >= hi - 0.01 * rng, u <= lo + 0.01 * rng
+    fin = np.abs(sg[np.isfinite(sg)])
+    judged = np.abs(sg) > 1e-3 * (fin.max() if fin.size else 0.0)
+    return judged & ((at_hi & (sg > 0)) | (at_lo & (sg < 0)))
 
 
 def shade_mask(ax, edges, mask, **kw):
@@ -678,7 +702,7 @@ def plot_costates(s, out_dir, written):
         handles.insert(0, h)
         handles.append(ax.axhline(0.0, color="k", lw=0.9, label="σ = 0", zorder=2))
         mm = mismatch_mask(s, c)
-        hm = shade_mask(ax, edges, mm, color=C_REFINE, alpha=0.22, zorder=1,
+        hm = shade_mask(ax, edges, mm, color=C_REFINE, alpha=0.16, zorder=1,
                         label="on the bound σ does not select")
         if hm is not None:
             handles.append(hm)
@@ -722,8 +746,6 @@ def plot_costates(s, out_dir, written):
         last_row = (i + pcol >= n)
         if last_row:
             ax.set_xlabel(s.time_label())
-    if n % pcol and n > 1:
-        pass  # the empty cell stays empty
     what = "switching functions and costates" if have_sigma and have_psi else (
         "switching functions" if have_sigma else "costates")
     suptitle(fig, s, "%s at τ = %s %s" % (what, fmt(s.tau_opt, 7), s.time_unit))

@@ -1,0 +1,208 @@
+// `attain show`: a results file in words (or as one JSON object), read, never recomputed.
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "io/cli/commands.hpp"
+#include "io/store/sweep_journal.hpp"
+
+namespace attain::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+std::string read_string_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return "";
+  H5::Attribute a = o.openAttribute(name);
+  std::string s;
+  a.read(a.getStrType(), s);
+  return s;
+}
+
+double read_double_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return std::nan("");
+  double v = 0;
+  o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+long long read_int_attr(const H5::H5Object& o, const std::string& name) {
+  long long v = 0;
+  if (o.attrExists(name)) o.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
+  return v;
+}
+
+std::vector<std::string> read_strings_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return {};
+  H5::Attribute a = o.openAttribute(name);
+  const hssize_t n = a.getSpace().getSimpleExtentNpoints();
+  std::vector<char*> p(n);
+  H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+  a.read(st, p.data());
+  std::vector<std::string> out(p.begin(), p.end());
+  return out;
+}
+
+std::vector<double> read_doubles(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = g.openDataSet(name);
+  std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
+  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+std::vector<std::string> read_string_dataset(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = g.openDataSet(name);
+  const hssize_t n = ds.getSpace().getSimpleExtentNpoints();
+  std::vector<char*> p(n);
+  H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+  if (n > 0) ds.read(p.data(), st);
+  return {p.begin(), p.end()};
+}
+
+json sweep_summary(const H5::H5File& f) {
+  json j;
+  const H5::Group root = f.openGroup("/");
+  j["kind"] = "sweep";
+  j["model"] = read_string_attr(root, "model");
+  j["attain_version"] = read_string_attr(root, "attain_version");
+  j["created_utc"] = read_string_attr(root, "created_utc");
+  j["command"] = read_string_attr(root, "command");
+  j["threads"] = read_int_attr(root, "threads");
+  j["wall_seconds"] = read_double_attr(root, "wall_seconds");
+  const H5::Group s = f.openGroup("/sweep");
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  j["reached"] = read_int_attr(s, "reached") != 0;
+  j["tau_star"] = num(read_double_attr(s, "tau_star"));
+  j["bracket"] = {num(read_double_attr(s, "bracket_lo")), num(read_double_attr(s, "bracket_hi"))};
+  j["phi_min"] = num(read_double_attr(s, "phi_min"));
+  j["tau_at_phi_min"] = num(read_double_attr(s, "tau_at_phi_min"));
+  j["phi_tolerance"] = read_double_attr(s, "phi_tolerance");
+  j["message"] = read_string_attr(s, "message");
+  j["strategy"] = read_string_attr(s, "strategy");
+  j["method"] = read_string_attr(s, "method");
+  const auto tau = read_doubles(s, "tau"), phi = read_doubles(s, "phi"), round = read_doubles(s, "round");
+  const auto status = read_string_dataset(s, "status");
+  j["tasks"] = tau.size();
+  int failed = 0;
+  for (const auto& st : status) failed += st.rfind("failed", 0) == 0;
+  j["failed_tasks"] = failed;
+  json grid = json::array();
+  for (std::size_t i = 0; i < tau.size(); ++i)
+    if (round[i] == 0) grid.push_back({{"tau", tau[i]}, {"phi", num(phi[i])}});
+  j["grid"] = grid;
+  if (s.nameExists("optimal")) {
+    const H5::Group o = s.openGroup("optimal");
+    json opt;
+    opt["tau"] = read_double_attr(o, "tau");
+    const auto names = read_strings_attr(root, "control_names");
+    const H5::Group st = o.openGroup("switching_times");
+    for (const auto& c : names)
+      if (st.nameExists(c)) opt["switching_times"][c] = read_doubles(st, c);
+    std::vector<double> bang(names.size()), sign(names.size());
+    if (o.attrExists("bang_fraction")) o.openAttribute("bang_fraction").read(H5::PredType::NATIVE_DOUBLE, bang.data());
+    if (o.attrExists("sign_agreement")) o.openAttribute("sign_agreement").read(H5::PredType::NATIVE_DOUBLE, sign.data());
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      opt["bang_fraction"][names[c]] = bang[c];
+      opt["sign_agreement"][names[c]] = num(sign[c]);
+    }
+    j["optimal"] = opt;
+  }
+  return j;
+}
+
+void print_sweep(const json& j) {
+  std::cout << "sweep of " << j["model"].get<std::string>() << " (" << j["strategy"].get<std::string>()
+            << ", " << j["method"].get<std::string>() << "; attain " << j["attain_version"].get<std::string>()
+            << ", " << j["created_utc"].get<std::string>() << ")\n";
+  std::cout << "  " << j["message"].get<std::string>() << '\n';
+  if (!j["reached"].get<bool>())
+    std::cout << "  m0 = " << j["phi_min"] << " (least distance to the target), at tau0 = "
+              << j["tau_at_phi_min"] << '\n';
+  std::cout << "  " << j["tasks"] << " terminal problems (" << j["failed_tasks"] << " failed), "
+            << std::setprecision(3) << j["wall_seconds"].get<double>() << " s on " << j["threads"]
+            << " thread(s)\n";
+  std::cout << "  phi on the grid (tau: phi):\n";
+  int k = 0;
+  for (const auto& g : j["grid"]) {
+    std::ostringstream cell;
+    cell << std::setprecision(4) << g["tau"].get<double>() << ": ";
+    if (g["phi"].is_null()) cell << "failed";
+    else cell << std::scientific << std::setprecision(2) << g["phi"].get<double>();
+    std::cout << (k % 4 == 0 ? "    " : "") << std::left << std::setw(22) << cell.str()
+              << (k % 4 == 3 ? "\n" : "");
+    ++k;
+  }
+  if (k % 4 != 0) std::cout << '\n';
+  if (j.contains("optimal")) {
+    const json& o = j["optimal"];
+    std::cout << "  at tau = " << std::setprecision(8) << o["tau"].get<double>() << ":\n";
+    for (const auto& [name, times] : o["switching_times"].items()) {
+      std::cout << "    " << name << " switches at";
+      if (times.empty()) std::cout << " (none)";
+      for (const auto& t : times) std::cout << ' ' << std::setprecision(4) << t.get<double>();
+      std::cout << "; " << std::round(100 * o["bang_fraction"][name].get<double>()) << "% on a bound";
+      if (!o["sign_agreement"][name].is_null())
+        std::cout << "; sign check (eq. 3.2-3.3) "
+                  << std::round(1000 * o["sign_agreement"][name].get<double>()) / 10 << "%";
+      std::cout << '\n';
+    }
+  }
+}
+
+void run_show(const std::string& path, bool as_json) {
+  H5::Exception::dontPrint();
+  json j;
+  try {
+    if (!H5::H5File::isHdf5(path)) throw InputError("'" + path + "' is not an HDF5 file");
+  } catch (const H5::Exception&) {
+    throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
+  }
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    const std::string kind = read_string_attr(f.openGroup("/"), "kind");
+    if (kind == "sweep") {
+      j = sweep_summary(f);
+    } else {
+      throw InputError("'" + path + "' is not an attain results file (no 'kind' attribute)");
+    }
+  } catch (const H5::Exception& e) {
+    // An SWMR journal left by an interrupted run opens only in SWMR-read mode.
+    try {
+      const auto c = store::SweepJournal::read(path);
+      j = {{"kind", "sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.tasks.size()}};
+    } catch (const InputError&) {
+      throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
+    }
+  }
+  if (as_json) {
+    std::cout << j.dump(2) << '\n';
+  } else if (j["kind"] == "sweep_journal") {
+    std::cout << "interrupted sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
+              << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
+  } else {
+    print_sweep(j);
+  }
+}
+
+}  // namespace
+
+void add_show_command(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("show", "Summarise a results file: tau* (or m0 and tau0), phi on the "
+                                         "grid, the switching times.");
+  cmd->add_option("file", *path, "Results file (HDF5) written by attain")->required();
+  cmd->add_flag("--json", *as_json, "Print one JSON object instead of text");
+  cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star");
+  cmd->callback([path, as_json] { run_show(*path, *as_json); });
+}
+
+}  // namespace attain::cli
