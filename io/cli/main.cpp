@@ -1,4 +1,6 @@
 // attain: time-optimal control and multi-start identification for ODE systems.
+#include <H5Cpp.h>
+
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -33,6 +35,9 @@ int main(int argc, char** argv) {
     return attain::cli::kExitNumericalError;
   } catch (const std::exception& e) {
     std::cerr << "attain: error: " << e.what() << '\n';
+    return attain::cli::kExitIoError;
+  } catch (const H5::Exception& e) {  // not a std::exception: a full disk, a vanished file
+    std::cerr << "attain: error: HDF5: " << e.getFuncName() << ": " << e.getDetailMsg() << '\n';
     return attain::cli::kExitIoError;
   }
   return 0;

@@ -22,6 +22,7 @@ Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep
 import argparse
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -33,7 +34,6 @@ import numpy as np  # noqa: E402
 from matplotlib import ticker  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
 
 PREFIX = "attain plot: error:"
 DPI = 110
@@ -293,11 +293,11 @@ def label_with_unit(name, unit):
     return "%s [%s]" % (name, pretty_unit(unit)) if unit else name
 
 
-def mathname(name):
-    """A state name as a mathtext subscript body (upright, underscores kept)."""
-    safe = "".join("\\_" if ch == "_" else ("\\" + ch if ch in "{}$%#&^~\\" else ch)
-                   for ch in name)
-    return r"\mathrm{%s}" % safe
+def psi_label(name):
+    """ψ with the state name as subscript (mathtext); plain "ψ_name" for odd names."""
+    if re.fullmatch(r"[A-Za-z0-9_]+", name):
+        return r"$\psi_{\mathrm{%s}}$" % name.replace("_", r"\_")
+    return "ψ_" + name
 
 
 def step_values(edges, values):
@@ -566,8 +566,8 @@ def plot_controls(s, out_dir, written):
         if lim:
             ax.set_ylim(*lim)
         ax.set_ylabel(label_with_unit(name, unit))
-        ax.set_title("%s: %s" % (name, control_summary(s, c)) if control_summary(s, c)
-                     else name, loc="left")
+        summary = control_summary(s, c)
+        ax.set_title("%s: %s" % (name, summary) if summary else name, loc="left")
         ax.set_xlim(edges[0], edges[-1])
         ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
     axes[-1].set_xlabel(s.time_label())
@@ -734,8 +734,8 @@ def plot_costates(s, out_dir, written):
         name = s.state_names[i]
         ax.plot(s.t, s.psi[:, i], color="#8c564b", lw=1.5)
         ax.axhline(0.0, color="k", lw=0.7)
-        ax.set_ylabel(r"$\psi_{%s}$" % mathname(name))
-        ax.set_title(r"costate $\psi_{%s}$ (of %s)" % (mathname(name), name), loc="left")
+        ax.set_ylabel(psi_label(name))
+        ax.set_title("costate %s (of %s)" % (psi_label(name), name), loc="left")
         ax.set_xlim(s.t[0], s.t[-1])
         fin = s.psi[:, i][np.isfinite(s.psi[:, i])]
         if fin.size and np.ptp(fin) < 1e-12 * max(1.0, np.max(np.abs(fin))):
