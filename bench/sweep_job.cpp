@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <unistd.h>
 
 #include "bench/bench_util.hpp"
 #include "io/spec/sweep_spec.hpp"
+#include "io/store/sweep_journal.hpp"
 
 namespace {
 
@@ -20,9 +22,11 @@ struct Run {
   SweepOutcome outcome;
 };
 
-Run run(const TimeSweepConfig& c) {
+Run run(const TimeSweepConfig& c, store::SweepJournal* journal = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
-  SweepOutcome o = run_time_sweep(c);
+  TaskSink sink;
+  if (journal != nullptr) sink = [journal](const TauResult& r) { journal->append(r); };
+  SweepOutcome o = run_time_sweep(c, sink);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), std::move(o)};
 }
 
@@ -72,6 +76,24 @@ int main(int argc, char** argv) {
   std::printf("Threads (median of %d interleaved pairs): 1 thread %.3f s, 2 threads %.3f s, "
               "speed-up %.2fx; results identical: %s\n\n",
               reps, bench::median(t1), bench::median(t2), bench::median(ratio), identical ? "yes" : "NO");
+
+  // The journal's cost: the same job with and without every task appended and flushed.
+  {
+    std::vector<double> with, without;
+    const ModelInfo& info = c.problem.model->info();
+    const store::JournalHeader h{s.text, info.name, "grid", "lbfgs", c.problem.grid.intervals,
+                                 info.num_states(), info.num_controls()};
+    const std::string jpath = "/tmp/attain_bench_journal_" + std::to_string(::getpid()) + ".h5.partial";
+    for (int r = 0; r < reps; ++r) {
+      without.push_back(run(c).seconds);
+      store::SweepJournal journal(jpath, h);
+      with.push_back(run(c, &journal).seconds);
+    }
+    std::remove(jpath.c_str());
+    std::printf("Journal (2 threads, median of %d interleaved pairs): without %.3f s, with %.3f s (%+.1f%%)\n\n",
+                reps, bench::median(without), bench::median(with),
+                100.0 * (bench::median(with) / bench::median(without) - 1.0));
+  }
 
   std::printf("| run (2 threads) | wall s | terminal problems | evaluations | tau* (or tau0) |\n|---|---:|---:|---:|---:|\n");
   row("grid, lbfgs", first);

@@ -11,6 +11,7 @@ add_library(attain_io
   cli/commands_sweep.cpp
   cli/commands_show.cpp
   cli/parse_util.cpp
+  cli/progress.cpp
 )
 target_include_directories(attain_io PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 toml11::toml11

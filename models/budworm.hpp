@@ -1,5 +1,6 @@
 // Spruce budworm / forest system, thesis eq. (3.6), after Ludwig, Jones and Holling.
-// The thesis gives no bound for the removal rate u; we take 0 ≤ u ≤ 1 per unit time
+// The thesis gives no bound for the removal rate u; the model default is 0 ≤ u ≤ 1
+// per year and specs/budworm.toml widens it to 5 so that it never binds
 // (see docs/thesis-comparison.md).
 #pragma once
 

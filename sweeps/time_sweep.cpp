@@ -79,7 +79,13 @@ struct TauTask {
   int intervals;
   std::vector<std::string> starts;  // "warm" expands to the warm list
   std::vector<WarmStart> warm;
+  double polish_scale = 0.0;  // > 0: a polishing solve, J measured in these units
 };
+
+// Polishing converges J to this relative change per iteration (instead of the
+// absolute δ that the classification of τ's needs), so that the costate of a
+// nearly-reached τ is accurate enough for the sign check of eqs. 3.2–3.3.
+constexpr double kPolishTolerance = 1e-13;
 
 class SweepRunner {
  public:
@@ -134,6 +140,12 @@ class SweepRunner {
       const TerminalProblem problem(d);
       TerminalSolveOptions options = c_.solve;
       options.optimizer.cost_floor = floor_;
+      if (t.polish_scale > 0.0) {
+        options.cost_scale = t.polish_scale;
+        options.optimizer.cost_floor = floor_ / t.polish_scale;
+        options.optimizer.cost_change_tolerance = kPolishTolerance;
+        options.optimizer.max_evaluations *= 2;
+      }
       const int m = problem.num_controls();
 
       std::vector<std::pair<std::string, std::vector<double>>> starts;
@@ -173,7 +185,10 @@ class SweepRunner {
       } else {
         r.phi = std::sqrt(2.0 * r.J);
         r.reached = r.phi <= c_.phi_tolerance;
-        r.status = "ok: " + std::string(to_string(r.reason));
+        // "ok" only for a converged stop; a limit or a failed line search still
+        // leaves a usable control, but says so.
+        r.status = std::string(is_converged(r.reason) ? "ok: " : "stopped: ") +
+                   std::string(to_string(r.reason));
         problem.cost(r.u.data(), ws);
         const int n = problem.num_states();
         const double* xf = ws.nodes.data() + static_cast<std::size_t>(problem.grid().steps()) * n;
@@ -236,6 +251,17 @@ class SweepRunner {
   }
 
   int run_one(TauTask t) { return run_round({std::move(t)}).front(); }
+
+  // Re-solves task `i` from its own solution to a tight relative tolerance; returns
+  // the new task's index. The classification of τ's is not revisited.
+  int polish(int i) {
+    if (i < 0 || results_[i].failed) return i;
+    TauTask t = task(results_[i].tau, results_[i].intervals, {"warm"}, {warm_from(i)});
+    t.polish_scale = std::max(results_[i].J, floor_);
+    const int p = run_one(std::move(t));
+    if (results_[p].failed || results_[p].J > results_[i].J) return i;
+    return p;
+  }
 
   // ---- the grid strategy -------------------------------------------------------
 
@@ -345,10 +371,14 @@ class SweepRunner {
     out_.bracket_lo = results_[a].tau;
     out_.bracket_hi = results_[b].tau;
     out_.optimal_task = b;
+    out_.bracket_lo_task = polish(a);
     std::ostringstream msg;
     msg << "the target is reached: tau* = " << format_number(out_.tau_star) << " (phi ≤ "
         << format_number(c_.phi_tolerance) << " first in [" << format_number(out_.bracket_lo) << ", "
         << format_number(out_.bracket_hi) << "])";
+    if (results_[out_.bracket_lo_task].reached)
+      msg << "; polishing the lower end reached the target too, so tau* may be below "
+          << format_number(out_.bracket_lo);
     out_.message = msg.str();
     finish_phi_min();
   }
@@ -395,6 +425,10 @@ class SweepRunner {
   void finish_not_reached() {
     out_.reached = false;
     finish_phi_min();
+    if (out_.optimal_task >= 0) {
+      out_.optimal_task = polish(out_.optimal_task);
+      out_.phi_min = std::min(out_.phi_min, results_[out_.optimal_task].phi);
+    }
     std::ostringstream msg;
     msg << out_.message << ": the nearest approach is m0 = " << format_number(out_.phi_min)
         << " at tau0 = " << format_number(out_.tau_at_phi_min);
@@ -479,6 +513,7 @@ class SweepRunner {
     out_.bracket_lo = results_[a].tau;
     out_.bracket_hi = results_[b].tau;
     out_.optimal_task = b;
+    out_.bracket_lo_task = polish(a);
     out_.message = "the target is reached: tau* = " + format_number(out_.tau_star);
     finish_phi_min();
   }

@@ -52,7 +52,7 @@ struct TauResult {
   bool reached = false;  // φ ≤ tolerance
   bool failed = false;   // every start failed numerically
   StopReason reason = StopReason::kNumericalFailure;
-  std::string status;      // "ok: <reason>" or "failed: <why>"
+  std::string status;      // "ok: <reason>" (converged), "stopped: <limit>" or "failed: <why>"
   std::string best_start;  // which starting control gave the kept solution
   int iterations = 0;      // summed over the starts
   int evaluations = 0;
@@ -71,6 +71,10 @@ struct SweepOutcome {
   double phi_min = std::numeric_limits<double>::quiet_NaN();     // m0
   double tau_at_phi_min = std::numeric_limits<double>::quiet_NaN();  // τ0
   int optimal_task = -1;  // the task at τ* (or τ0), full resolution
+  // The unreached end of the final bracket: there J* > 0, so its costate is the
+  // terminal problem's (ψ(τ) = W²(x(τ) − x_d) ≠ 0) and the sign check of eqs. 3.2–3.3
+  // is meaningful; at τ* itself ψ vanishes with J.
+  int bracket_lo_task = -1;
   std::string message;    // plain words: reached or not, and where
 };
 

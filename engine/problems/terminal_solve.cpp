@@ -22,7 +22,8 @@ namespace {
 // J as a function of the scaled controls v = (u − centre) / half_range.
 class ScaledTerminalObjective final : public BoxObjective {
  public:
-  ScaledTerminalObjective(const TerminalProblem& p, Rk4Workspace& ws) : p_(p), ws_(ws) {
+  ScaledTerminalObjective(const TerminalProblem& p, Rk4Workspace& ws, double cost_scale)
+      : p_(p), ws_(ws), inv_scale_(1.0 / cost_scale) {
     const auto& lo = p.lower_bounds();
     const auto& hi = p.upper_bounds();
     centre_.resize(lo.size());
@@ -35,13 +36,13 @@ class ScaledTerminalObjective final : public BoxObjective {
     g_.resize(lo.size());
   }
 
-  double cost(const double* v) override { return p_.cost(to_controls(v), ws_); }
+  double cost(const double* v) override { return inv_scale_ * p_.cost(to_controls(v), ws_); }
 
   double cost_gradient(const double* v, double* grad) override {
     const double J = p_.cost_gradient(to_controls(v), g_.data(), ws_);
     if (std::isfinite(J))
-      for (std::size_t k = 0; k < g_.size(); ++k) grad[k] = g_[k] * half_[k];
-    return J;
+      for (std::size_t k = 0; k < g_.size(); ++k) grad[k] = inv_scale_ * g_[k] * half_[k];
+    return inv_scale_ * J;
   }
 
   const double* to_controls(const double* v) {
@@ -61,6 +62,7 @@ class ScaledTerminalObjective final : public BoxObjective {
 
   const TerminalProblem& p_;
   Rk4Workspace& ws_;
+  double inv_scale_;
   std::vector<double> centre_, half_, u_, g_;
 };
 
@@ -70,7 +72,9 @@ TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<doub
                                 const TerminalSolveOptions& options, Rk4Workspace& ws) {
   if (static_cast<int>(u0.size()) != problem.num_variables())
     throw std::invalid_argument("solve_terminal: starting control has the wrong size");
-  ScaledTerminalObjective objective(problem, ws);
+  if (!(options.cost_scale > 0.0) || !std::isfinite(options.cost_scale))
+    throw std::invalid_argument("solve_terminal: cost_scale must be positive");
+  ScaledTerminalObjective objective(problem, ws, options.cost_scale);
   std::vector<double> v(u0.size());
   for (std::size_t k = 0; k < v.size(); ++k) v[k] = objective.to_scaled(u0[k], k);
   const std::vector<double> lo = objective.scaled_lower(), hi = objective.scaled_upper();
@@ -84,6 +88,7 @@ TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<doub
   // Clipping guards against rounding in the scaling, so bounds hold exactly.
   for (std::size_t k = 0; k < s.u.size(); ++k)
     s.u[k] = std::clamp(s.u[k], problem.lower_bounds()[k], problem.upper_bounds()[k]);
+  s.summary.cost *= options.cost_scale;
   s.cost = s.summary.cost;
   return s;
 }

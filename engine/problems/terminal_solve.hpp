@@ -18,6 +18,10 @@ OptimizerMethod parse_optimizer_method(const std::string& name);
 struct TerminalSolveOptions {
   OptimizerMethod method = OptimizerMethod::kLbfgsb;
   OptimizerOptions optimizer;
+  // The optimiser minimises J / cost_scale (its cost_floor is then in those units
+  // too). The optimisers' cost-change test is relative to max(|J|, 1): a scale at
+  // the size of the J at hand makes it relative for small J.
+  double cost_scale = 1.0;
 };
 
 struct TerminalSolution {

@@ -52,16 +52,19 @@ void run_simulate(const SimulateOptions& o) {
     require_finite("--control", c);
     for (int j = 0; j < grid.intervals; ++j) u.insert(u.end(), c.begin(), c.end());
   }
-  for (int j = 0; j < grid.intervals; ++j)
-    for (int c = 0; c < m; ++c) {
+  for (int c = 0; c < m; ++c) {
+    int outside = 0, first = -1;
+    for (int j = 0; j < grid.intervals; ++j) {
       const double v = u[static_cast<std::size_t>(j) * m + c];
-      if (v < info.controls[c].lower || v > info.controls[c].upper)
-        std::cerr << "attain: warning: control '" << info.controls[c].name << "' = "
-                  << format_number(v) << " on interval " << j << " is outside the model's bounds ["
-                  << format_number(info.controls[c].lower) << ", "
-                  << format_number(info.controls[c].upper) << "]\n";
+      if (v < info.controls[c].lower || v > info.controls[c].upper) {
+        if (outside++ == 0) first = j;
+      }
     }
-
+    if (outside > 0)
+      std::cerr << "attain: warning: control '" << info.controls[c].name << "' is outside the model's bounds ["
+                << format_number(info.controls[c].lower) << ", " << format_number(info.controls[c].upper)
+                << "] on " << outside << " interval(s), the first being interval " << first << "\n";
+  }
   Rk4Workspace ws;
   const Rk4Result r = rk4_simulate(*model, p.data(), x0.data(), grid, u.data(), ws);
 

@@ -1,7 +1,10 @@
 // `attain sweep`: φ(τ) over a grid of final times, τ* located and refined.
+#include <fcntl.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <iostream>
@@ -11,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/progress.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/sweep_journal.hpp"
@@ -29,7 +33,16 @@ struct SweepOptions {
   std::string method;
   bool overwrite = false;
   bool resume = false;
+  bool progress = false;
 };
+
+// Tasks a sweep will likely run: the grid, the bracket check and the k-section rounds.
+int expected_sweep_tasks(const TimeSweepConfig& c) {
+  const double spacing = (c.tau_max - c.tau_min) / (c.points - 1);
+  const int rounds = static_cast<int>(std::ceil(std::log(std::max(spacing / c.refine_to, 1.0)) /
+                                                std::log(c.refine_points + 1.0)));
+  return c.points + 2 + rounds * c.refine_points;
+}
 
 // "line 12: 'points = 64' here, 'points = 32' in the file": the first difference.
 std::string first_difference(const std::string& now, const std::string& stored) {
@@ -46,22 +59,56 @@ std::string first_difference(const std::string& now, const std::string& stored) 
   }
 }
 
-void print_summary(const spec::SweepSpec& s, const SweepOutcome& o, const OptimalTrajectory* opt,
-                   double seconds, int threads) {
-  const ModelInfo& info = s.config.problem.model->info();
-  std::cout << s.model << ": " << o.message << '\n';
-  if (opt != nullptr) {
-    for (int c = 0; c < info.num_controls(); ++c) {
-      std::cout << "  " << info.controls[c].name << ": " << opt->switching_times[c].size()
-                << " switch(es)";
-      for (double t : opt->switching_times[c]) std::cout << ' ' << format_number(std::round(t * 1e4) / 1e4);
-      std::cout << "; " << std::round(100.0 * opt->bang_fraction[c]) << "% of intervals on a bound";
-      if (std::isfinite(opt->sign_agreement[c]))
-        std::cout << "; sign check (eq. 3.2-3.3) " << std::round(1000.0 * opt->sign_agreement[c]) / 10.0 << "%";
-      std::cout << '\n';
+// L-BFGS-B 3.0 writes a few diagnostics ("ascent direction in projection ...") to
+// Fortran unit 6 whatever iprint says. While this guard lives, descriptor 1 goes to
+// /dev/null (it stays there: gfortran flushes its buffer at exit) and attain's own
+// output goes through a saved copy of the real standard output.
+class QuietFortranStdout {
+ public:
+  QuietFortranStdout() {
+    std::fflush(stdout);
+    std::cout.flush();
+    saved_ = ::dup(STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  void print(const std::string& text) const {
+    const int fd = saved_ >= 0 ? saved_ : STDOUT_FILENO;
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t k = ::write(fd, text.data() + done, text.size() - done);
+      if (k <= 0) break;
+      done += static_cast<std::size_t>(k);
     }
   }
-  std::cout << "  " << o.tasks.size() << " terminal problems in " << format_number(std::round(seconds * 1000) / 1000)
+
+ private:
+  int saved_ = -1;
+};
+
+void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o,
+                   const OptimalTrajectory* opt, const OptimalTrajectory* below, double seconds,
+                   int threads) {
+  const ModelInfo& info = s.config.problem.model->info();
+  std::ostream& std_cout = os;
+  std_cout << s.model << ": " << o.message << '\n';
+  if (opt != nullptr) {
+    for (int c = 0; c < info.num_controls(); ++c) {
+      std_cout << "  " << info.controls[c].name << ": " << opt->switching_times[c].size()
+                << " switch(es)";
+      for (double t : opt->switching_times[c]) std_cout << ' ' << format_number(std::round(t * 1e4) / 1e4);
+      std_cout << "; " << std::round(100.0 * opt->bang_fraction[c]) << "% of intervals on a bound";
+      // The check needs the terminal problem's costate, which vanishes at τ*: take it
+      // from the unreached end of the bracket when there is one.
+      const OptimalTrajectory* check = below != nullptr ? below : opt;
+      if (std::isfinite(check->sign_agreement[c]))
+        std_cout << "; sign check (eq. 3.2-3.3) " << std::round(1000.0 * check->sign_agreement[c]) / 10.0
+                  << "% at tau = " << format_number(check->tau);
+      std_cout << '\n';
+    }
+  }
+  std_cout << "  " << o.tasks.size() << " terminal problems in " << format_number(std::round(seconds * 1000) / 1000)
             << " s on " << threads << " thread(s)\n";
 }
 
@@ -103,30 +150,44 @@ void run_sweep(const SweepOptions& opt) {
   }
   store::OutputFile out(opt.output, opt.overwrite || opt.resume);  // refuse before computing
 
+  const QuietFortranStdout quiet;
   const ModelInfo& info = s.config.problem.model->info();
   store::JournalHeader header{s.text, info.name, std::string(to_string(s.config.strategy)),
                               std::string(to_string(s.config.solve.method)),
                               s.config.problem.grid.intervals, info.num_states(), info.num_controls()};
   store::SweepJournal journal(journal_path, header, previous.tasks);
+  ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.tasks.size()),
+                        "best phi", opt.progress);
   const SweepOutcome outcome = run_time_sweep(
-      s.config, [&journal](const TauResult& r) { journal.append(r); },
+      s.config,
+      [&journal, &progress](const TauResult& r) {
+        journal.append(r);
+        progress.task_done(r.failed ? std::nan("") : r.phi);
+      },
       opt.resume ? &previous.tasks : nullptr);
   journal.close();
-  std::optional<OptimalTrajectory> optimal;
-  if (outcome.optimal_task >= 0) {
-    const TauResult& r = outcome.tasks[outcome.optimal_task];
+  progress.finish();
+  auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {
+    if (task < 0 || outcome.tasks[task].failed) return std::nullopt;
+    const TauResult& r = outcome.tasks[task];
     TerminalProblemData d = s.config.problem;
     d.grid.tau = r.tau;
     d.grid.intervals = r.intervals;
-    optimal = compute_optimal_trajectory(TerminalProblem(d), r.u);
-  }
+    return compute_optimal_trajectory(TerminalProblem(d), r.u);
+  };
+  const std::optional<OptimalTrajectory> optimal = trajectory_of(outcome.optimal_task);
+  const std::optional<OptimalTrajectory> below = trajectory_of(outcome.bracket_lo_task);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   store::RunInfo run{command_line(), store::utc_now_iso8601(), s.config.threads, seconds};
-  store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr);
+  store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr,
+                          below ? &*below : nullptr);
   out.commit();
   fs::remove(journal_path, ec);
-  print_summary(s, outcome, optimal ? &*optimal : nullptr, seconds, s.config.threads);
-  std::cout << "  results: " << opt.output << '\n';
+  std::ostringstream summary;
+  print_summary(summary, s, outcome, optimal ? &*optimal : nullptr, below ? &*below : nullptr, seconds,
+                s.config.threads);
+  summary << "  results: " << opt.output << '\n';
+  quiet.print(summary.str());
 }
 
 }  // namespace
@@ -142,6 +203,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
+  cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted run from OUTPUT.partial: only the missing tasks are solved");
   cmd->footer("Every finished task is appended to OUTPUT.partial at once; OUTPUT appears when the\n"

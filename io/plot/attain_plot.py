@@ -556,11 +556,12 @@ def plot_controls(s, out_dir, written):
         ax.step(edges, step_values(edges, u), where="post", color=C_MAIN, lw=1.4,
                 label="optimal %s" % name, zorder=3)
         lo, hi = s.lower[c], s.upper[c]
+        # Bounds in front of the control, so that they show where u sits on them.
         if math.isfinite(lo):
-            ax.axhline(lo, color=C_BOUND, ls="--", lw=1.1, label="bounds", zorder=2)
+            ax.axhline(lo, color=C_BOUND, ls=(0, (4, 3)), lw=1.1, label="bounds", zorder=4)
         if math.isfinite(hi):
-            ax.axhline(hi, color=C_BOUND, ls="--", lw=1.1,
-                       label=None if math.isfinite(lo) else "bounds", zorder=2)
+            ax.axhline(hi, color=C_BOUND, ls=(0, (4, 3)), lw=1.1,
+                       label=None if math.isfinite(lo) else "bounds", zorder=4)
         draw_switches(ax, s, c)
         lim = padded_limits(lo, hi, u, pad=0.12)
         if lim:

@@ -21,8 +21,34 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
+namespace {
+
+void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t,
+                      const ModelInfo& info) {
+  const int n = info.num_states(), m = info.num_controls();
+  H5::Group o = file.createGroup(group);
+  const auto nodes = static_cast<hsize_t>(t.t.size());
+  const auto Ni = static_cast<hsize_t>(t.intervals);
+  h5::write(o, "t", t.t, {nodes});
+  h5::write(o, "x", t.x, {nodes, static_cast<hsize_t>(n)}, true);
+  h5::write(o, "psi", t.psi, {nodes, static_cast<hsize_t>(n)}, true);
+  h5::write(o, "t_interval_start", t.t_interval_start, {Ni});
+  h5::write(o, "u", t.u, {Ni, static_cast<hsize_t>(m)}, true);
+  h5::write(o, "switching_function", t.switching_function, {Ni, static_cast<hsize_t>(m)}, true);
+  H5::Group st = o.createGroup("switching_times");
+  for (int k = 0; k < m; ++k)
+    h5::write(st, info.controls[k].name, t.switching_times[k],
+              {static_cast<hsize_t>(t.switching_times[k].size())});
+  h5::attribute(o, "tau", t.tau);
+  h5::attribute(o, "bang_fraction", t.bang_fraction);
+  h5::attribute(o, "sign_agreement", t.sign_agreement);
+}
+
+}  // namespace
+
 void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
-                      const SweepOutcome& outcome, const OptimalTrajectory* optimal) {
+                      const SweepOutcome& outcome, const OptimalTrajectory* optimal,
+                      const OptimalTrajectory* below) {
   H5::Exception::dontPrint();
   const ModelInfo& info = spec.config.problem.model->info();
   const int n = info.num_states(), m = info.num_controls();
@@ -120,24 +146,8 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   h5::attribute(g, "method", std::string(to_string(c.solve.method)));
   h5::attribute(g, "full_intervals", static_cast<long long>(N));
 
-  if (optimal != nullptr) {
-    H5::Group o = file.createGroup("/sweep/optimal");
-    const auto nodes = static_cast<hsize_t>(optimal->t.size());
-    const auto Ni = static_cast<hsize_t>(optimal->intervals);
-    h5::write(o, "t", optimal->t, {nodes});
-    h5::write(o, "x", optimal->x, {nodes, static_cast<hsize_t>(n)}, true);
-    h5::write(o, "psi", optimal->psi, {nodes, static_cast<hsize_t>(n)}, true);
-    h5::write(o, "t_interval_start", optimal->t_interval_start, {Ni});
-    h5::write(o, "u", optimal->u, {Ni, static_cast<hsize_t>(m)}, true);
-    h5::write(o, "switching_function", optimal->switching_function, {Ni, static_cast<hsize_t>(m)}, true);
-    H5::Group st = o.createGroup("switching_times");
-    for (int k = 0; k < m; ++k)
-      h5::write(st, info.controls[k].name, optimal->switching_times[k],
-                {static_cast<hsize_t>(optimal->switching_times[k].size())});
-    h5::attribute(o, "tau", optimal->tau);
-    h5::attribute(o, "bang_fraction", optimal->bang_fraction);
-    h5::attribute(o, "sign_agreement", optimal->sign_agreement);
-  }
+  if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
+  if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
   file.close();
 }
 

@@ -16,8 +16,10 @@ struct RunInfo {
   double wall_seconds = 0.0;
 };
 
+// optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null).
 void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
-                      const SweepOutcome& outcome, const OptimalTrajectory* optimal);
+                      const SweepOutcome& outcome, const OptimalTrajectory* optimal,
+                      const OptimalTrajectory* below = nullptr);
 
 std::string utc_now_iso8601();
 

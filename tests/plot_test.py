@@ -1,0 +1,213 @@
+#!/usr/bin/python3
+"""Checks io/plot/attain_plot.py (what `attain plot` runs) on real sweep files.
+
+    /usr/bin/python3 tests/plot_test.py --script io/plot/attain_plot.py \
+        --attain build/attain --specs specs [--keep DIR] [EXTRA.h5 ...]
+
+With --attain and --specs it first runs `attain sweep` on specs/double_integrator.toml
+(~0.1 s) and specs/cylindrical_robot.toml (2-4 s) with --threads 2 to get sample files;
+EXTRA.h5 files (sweep files made elsewhere) are checked as well. For every sample file
+the plot script must exit 0 and write exactly phi.png, controls.png, states.png and
+costates.png, each a real PNG (signature, readable by matplotlib) that is not blank
+(pixel standard deviation above a threshold). It must also write only phi.png for a
+sweep file without /sweep/optimal, and exit 2 with "attain plot: error:" on stderr for
+an HDF5 file that is not an attain result, for kind != "sweep", and for a non-HDF5
+file. Needs Debian's python3 (h5py, numpy, matplotlib). Exits non-zero on any failure
+and ends with the line "N passed, N failed".
+"""
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import h5py  # noqa: E402
+import matplotlib.image as mpimg  # noqa: E402
+import numpy as np  # noqa: E402
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+SWEEP_FIGURES = ["phi.png", "controls.png", "states.png", "costates.png"]
+ERROR_PREFIX = "attain plot: error:"
+MIN_STD = 0.02      # pixel standard deviation (0..1 scale) below which a figure is blank
+MIN_PIXELS = 300    # smallest acceptable width and height
+PLOT_TIMEOUT = 300  # seconds for one run of the plot script
+SWEEP_TIMEOUT = 300  # seconds for one `attain sweep`
+
+
+class Results:
+    def __init__(self):
+        self.passed = 0
+        self.failed = 0
+
+    def check(self, ok, what, detail=""):
+        if ok:
+            self.passed += 1
+            print("  ok    %s" % what)
+        else:
+            self.failed += 1
+            print("  FAIL  %s%s" % (what, (": " + detail) if detail else ""))
+        return ok
+
+
+def run(cmd, timeout):
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           stdin=subprocess.DEVNULL, timeout=timeout)
+        return p.returncode, p.stdout.decode("utf-8", "replace"), \
+            p.stderr.decode("utf-8", "replace")
+    except subprocess.TimeoutExpired:
+        return None, "", "timed out after %d s" % timeout
+    except OSError as e:
+        return None, "", str(e)
+
+
+def plot(script, h5, out_dir):
+    return run([sys.executable, script, h5, "-o", out_dir], PLOT_TIMEOUT)
+
+
+def check_png(res, path):
+    name = os.path.basename(path)
+    if not res.check(os.path.isfile(path), "%s exists" % name):
+        return
+    with open(path, "rb") as fh:
+        head = fh.read(8)
+    res.check(head == PNG_SIGNATURE, "%s starts with the PNG signature" % name, repr(head))
+    try:
+        img = mpimg.imread(path)
+    except Exception as e:  # noqa: BLE001
+        res.check(False, "%s opens with matplotlib.image.imread" % name, str(e))
+        return
+    res.check(True, "%s opens with matplotlib.image.imread" % name)
+    h, w = img.shape[:2]
+    res.check(h >= MIN_PIXELS and w >= MIN_PIXELS, "%s is %dx%d px" % (name, w, h),
+              "smaller than %d px" % MIN_PIXELS)
+    rgb = np.asarray(img, dtype=float)
+    if rgb.ndim == 3 and rgb.shape[2] == 4:
+        rgb = rgb[:, :, :3]
+    if rgb.max() > 1.0:
+        rgb = rgb / 255.0
+    std = float(rgb.std())
+    res.check(std > MIN_STD, "%s is not blank (pixel std %.3f)" % (name, std),
+              "std %.4f <= %.3f" % (std, MIN_STD))
+
+
+def check_sweep_file(res, script, h5, out_dir, expected):
+    print("%s -> %s" % (h5, out_dir))
+    rc, out, err = plot(script, h5, out_dir)
+    if not res.check(rc == 0, "plot script exits 0", "exit %s; stderr: %s" % (rc, err.strip())):
+        return
+    res.check(ERROR_PREFIX not in err, "no error on stderr", err.strip())
+    written = sorted(os.listdir(out_dir)) if os.path.isdir(out_dir) else []
+    res.check(written == sorted(expected), "writes exactly %s" % ", ".join(expected),
+              "wrote %s" % written)
+    for name in expected:
+        check_png(res, os.path.join(out_dir, name))
+
+
+def check_rejected(res, script, h5, out_dir, what):
+    print("%s (%s)" % (h5, what))
+    rc, out, err = plot(script, h5, out_dir)
+    res.check(rc == 2, "exit code 2 for %s" % what, "exit %s" % rc)
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    res.check(len(lines) == 1 and lines[0].startswith(ERROR_PREFIX),
+              "one stderr line starting with '%s'" % ERROR_PREFIX, repr(err))
+    pngs = [f for f in os.listdir(out_dir)] if os.path.isdir(out_dir) else []
+    res.check(not pngs, "writes nothing", "wrote %s" % pngs)
+
+
+def make_sweep(res, attain, spec, out):
+    print("attain sweep %s" % spec)
+    rc, out_text, err = run([attain, "sweep", spec, "-o", out, "--threads", "2"],
+                            SWEEP_TIMEOUT)
+    ok = rc == 0 and os.path.isfile(out)
+    res.check(ok, "attain sweep %s" % os.path.basename(spec),
+              "exit %s; %s" % (rc, (err or out_text).strip()[-500:]))
+    return ok
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--script", required=True, help="path of io/plot/attain_plot.py")
+    ap.add_argument("--attain", help="the attain binary (to make the sample sweep files)")
+    ap.add_argument("--specs", help="the specs folder (double_integrator.toml, ...)")
+    ap.add_argument("--keep", help="copy the figures into this folder for a look")
+    ap.add_argument("files", nargs="*", help="more sweep files (HDF5) to plot")
+    args = ap.parse_args()
+    if bool(args.attain) != bool(args.specs):
+        ap.error("--attain and --specs go together")
+    if not args.attain and not args.files:
+        ap.error("give --attain and --specs, or sweep files")
+    script = os.path.abspath(args.script)
+    if not os.path.isfile(script):
+        ap.error("no such script: %s" % args.script)
+
+    res = Results()
+    tmp = tempfile.mkdtemp(prefix="attain_plot_test.")
+    try:
+        samples = []
+        if args.attain:
+            for stem, spec in (("di", "double_integrator.toml"),
+                               ("robot", "cylindrical_robot.toml")):
+                h5 = os.path.join(tmp, stem + ".h5")
+                if make_sweep(res, os.path.abspath(args.attain),
+                              os.path.join(args.specs, spec), h5):
+                    samples.append((stem, h5))
+        for i, path in enumerate(args.files):
+            samples.append(("file%d_%s" % (i, os.path.splitext(os.path.basename(path))[0]),
+                            path))
+
+        for stem, h5 in samples:
+            check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem), SWEEP_FIGURES)
+
+        # A sweep file without /sweep/optimal (every task failed): only phi.png.
+        if samples:
+            noopt = os.path.join(tmp, "no_optimal.h5")
+            shutil.copyfile(samples[0][1], noopt)
+            with h5py.File(noopt, "a") as f:
+                if "sweep/optimal" in f:
+                    del f["sweep/optimal"]
+            check_sweep_file(res, script, noopt, os.path.join(tmp, "fig_no_optimal"),
+                             ["phi.png"])
+
+        # Files that are not attain sweep results: exit 2, one error line, no figures.
+        plain = os.path.join(tmp, "plain.h5")
+        with h5py.File(plain, "w") as f:
+            f["data"] = np.arange(10.0)
+            f.attrs["model"] = "cylindrical_robot"
+        check_rejected(res, script, plain, os.path.join(tmp, "fig_plain"),
+                       "an HDF5 file without 'kind'")
+        other = os.path.join(tmp, "identification.h5")
+        with h5py.File(other, "w") as f:
+            f.attrs["kind"] = "identification"
+        check_rejected(res, script, other, os.path.join(tmp, "fig_ident"),
+                       "kind = 'identification'")
+        text = os.path.join(tmp, "text.h5")
+        with open(text, "w") as fh:
+            fh.write("not HDF5\n")
+        check_rejected(res, script, text, os.path.join(tmp, "fig_text"), "a non-HDF5 file")
+        check_rejected(res, script, os.path.join(tmp, "missing.h5"),
+                       os.path.join(tmp, "fig_missing"), "a missing file")
+
+        if args.keep:
+            for entry in sorted(os.listdir(tmp)):
+                src = os.path.join(tmp, entry)
+                if entry.startswith("fig_") and os.path.isdir(src):
+                    dst = os.path.join(args.keep, entry[4:])
+                    shutil.rmtree(dst, ignore_errors=True)
+                    shutil.copytree(src, dst)
+            print("figures kept in %s" % args.keep)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    print("%d passed, %d failed" % (res.passed, res.failed))
+    return 0 if res.failed == 0 and res.passed > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
