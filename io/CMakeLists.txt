@@ -10,6 +10,7 @@ add_library(attain_io
   cli/commands_simulate.cpp
   cli/commands_sweep.cpp
   cli/commands_show.cpp
+  cli/commands_plot.cpp
   cli/parse_util.cpp
   cli/progress.cpp
 )
@@ -17,6 +18,7 @@ target_include_directories(attain_io PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY
 target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 toml11::toml11
   nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} OpenMP::OpenMP_CXX)
 add_dependencies(attain_io attain_version_header)
+target_compile_definitions(attain_io PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
 
 add_executable(attain cli/main.cpp)
 target_link_libraries(attain PRIVATE attain_io)

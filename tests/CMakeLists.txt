@@ -18,3 +18,10 @@ attain_test(io_test spec_test.cpp)
 attain_test(resume_test resume_test.cpp)
 target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>")
 add_dependencies(resume_test attain)
+
+# The figures, through `attain plot`: every PNG exists, opens and is not blank.
+add_test(NAME plot_figures
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py --via-attain
+          --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
+          --specs ${PROJECT_SOURCE_DIR}/specs)
+set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)

@@ -67,7 +67,12 @@ def run(cmd, timeout):
         return None, "", str(e)
 
 
+PLOT_VIA = None  # the attain binary, when the test goes through `attain plot`
+
+
 def plot(script, h5, out_dir):
+    if PLOT_VIA:
+        return run([PLOT_VIA, "plot", h5, "-o", out_dir], PLOT_TIMEOUT)
     return run([sys.executable, script, h5, "-o", out_dir], PLOT_TIMEOUT)
 
 
@@ -137,12 +142,19 @@ def main():
     ap.add_argument("--attain", help="the attain binary (to make the sample sweep files)")
     ap.add_argument("--specs", help="the specs folder (double_integrator.toml, ...)")
     ap.add_argument("--keep", help="copy the figures into this folder for a look")
+    ap.add_argument("--via-attain", action="store_true",
+                    help="run the figures through `attain plot` (the --attain binary), not the script")
     ap.add_argument("files", nargs="*", help="more sweep files (HDF5) to plot")
     args = ap.parse_args()
     if bool(args.attain) != bool(args.specs):
         ap.error("--attain and --specs go together")
     if not args.attain and not args.files:
         ap.error("give --attain and --specs, or sweep files")
+    global PLOT_VIA
+    if args.via_attain:
+        if not args.attain:
+            ap.error("--via-attain needs --attain")
+        PLOT_VIA = os.path.abspath(args.attain)
     script = os.path.abspath(args.script)
     if not os.path.isfile(script):
         ap.error("no such script: %s" % args.script)

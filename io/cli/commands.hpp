@@ -11,6 +11,12 @@ void add_models_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_show_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
+
+// Thrown by a command that has already reported its error, to exit with `code`.
+struct ExitCode {
+  int code;
+};
 
 // The command line as typed, for the provenance stored in results files.
 void set_command_line(int argc, char** argv);

@@ -22,11 +22,14 @@ int main(int argc, char** argv) {
   attain::cli::add_simulate_command(app);
   attain::cli::add_sweep_command(app);
   attain::cli::add_show_command(app);
+  attain::cli::add_plot_command(app);
   attain::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const attain::cli::ExitCode& e) {
+    return e.code;
   } catch (const attain::InputError& e) {
     std::cerr << "attain: error: " << e.what() << '\n';
     return attain::cli::kExitInputError;

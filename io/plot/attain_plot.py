@@ -20,6 +20,7 @@ Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep
 """
 
 import argparse
+import copy
 import math
 import os
 import re
@@ -200,6 +201,9 @@ class Sweep:
 
         o = s.get("optimal")
         self.optimal = o if isinstance(o, h5py.Group) else None
+        below = s.get("optimal_below")
+        self.optimal_below = below if isinstance(below, h5py.Group) else None
+        self.costate_note = ""
         self.t = self.x = self.psi = self.t_start = self.u = self.sigma = None
         self.tau_opt = float("nan")
         if self.optimal is not None:
@@ -238,6 +242,33 @@ class Sweep:
             self.sign_agreement = floats(o.attrs.get("sign_agreement"), m)
         if not math.isfinite(self.tau_opt):
             self.tau_opt = self.tau_star if self.reached else self.tau0
+
+    def costate_view(self):
+        """The view for the costate figure: /sweep/optimal_below when the file has it.
+
+        At τ* the terminal problem is solved (J ≈ 0), so its costate ψ(τ) = W²(x(τ) − x_d)
+        vanishes and the switching function is noise; at the unreached end of the final
+        bracket J* > 0 and the minimum principle (eqs. 3.2–3.3) can be read off.
+        """
+        o = self.optimal_below
+        if o is None:
+            return self
+        v = copy.copy(self)
+        v.t = numeric(dataset(o, "t", 1))
+        v.psi = numeric(dataset(o, "psi", 2))
+        v.t_start = numeric(dataset(o, "t_interval_start", 1))
+        v.u = numeric(dataset(o, "u", 2))
+        v.sigma = numeric(dataset(o, "switching_function", 2))
+        v.tau_opt = scalar(o.attrs, "tau")
+        sw = o.get("switching_times")
+        v.switching_times = []
+        for name in self.control_names:
+            st = numeric(dataset(sw, name, 1)) if isinstance(sw, h5py.Group) else None
+            v.switching_times.append(st[np.isfinite(st)] if st is not None else None)
+        v.bang_fraction = floats(o.attrs.get("bang_fraction"), self.m)
+        v.sign_agreement = floats(o.attrs.get("sign_agreement"), self.m)
+        v.costate_note = " (nearest unreached τ: there J* > 0 and ψ ≠ 0)"
+        return v
 
     # Derived ------------------------------------------------------------------------
     def interval_edges(self):
@@ -749,7 +780,7 @@ def plot_costates(s, out_dir, written):
             ax.set_xlabel(s.time_label())
     what = "switching functions and costates" if have_sigma and have_psi else (
         "switching functions" if have_sigma else "costates")
-    suptitle(fig, s, "%s at τ = %s %s" % (what, fmt(s.tau_opt, 7), s.time_unit))
+    suptitle(fig, s, "%s at τ = %s %s%s" % (what, fmt(s.tau_opt, 7), s.time_unit, s.costate_note))
     save(fig, out_dir, "costates.png", written)
     return True
 
@@ -782,9 +813,10 @@ def main(argv=None):
             if s.optimal is None:
                 print("attain plot: no /sweep/optimal in %s: only phi.png" % args.input)
             else:
-                for name, fn in (("controls.png", plot_controls), ("states.png", plot_states),
-                                 ("costates.png", plot_costates)):
-                    if not fn(s, args.output, written):
+                for name, fn, view in (("controls.png", plot_controls, s),
+                                       ("states.png", plot_states, s),
+                                       ("costates.png", plot_costates, s.costate_view())):
+                    if not fn(view, args.output, written):
                         print("attain plot: skipped %s (its data are missing)" % name)
     except Exception as e:  # noqa: BLE001 - report, never a traceback for the user
         fail("plotting failed: %s: %s" % (type(e).__name__, e), 1)
