@@ -144,7 +144,8 @@ class SweepRunner {
         options.cost_scale = t.polish_scale;
         options.optimizer.cost_floor = floor_ / t.polish_scale;
         options.optimizer.cost_change_tolerance = kPolishTolerance;
-        options.optimizer.max_evaluations *= 2;
+        // Enough for the switching structure; polishing is for the costate, not for τ*.
+        options.optimizer.max_evaluations = std::min(options.optimizer.max_evaluations, 800);
       }
       const int m = problem.num_controls();
 

@@ -27,7 +27,7 @@ struct TimeSweepConfig {
   double phi_tolerance = 1e-4;
   double refine_to = 1e-4;
   int coarse_intervals = 0;  // N of the grid round; 0: the full N
-  int refine_points = 2;     // τ's per k-section round (fixed: not the thread count)
+  int refine_points = 4;     // τ's per k-section round (fixed: not the thread count)
   std::vector<std::string> grid_starts{"zero", "bang_up_down", "bang_down_up"};
   std::vector<std::string> refine_starts{"warm"};
   TerminalSolveOptions solve;
