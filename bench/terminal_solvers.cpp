@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
     d.target = m->info().example.target;
     d.grid = {tau, N, 1};
     const TerminalProblem problem(d);
-    for (OptimizerMethod method : {OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
+    for (OptimizerMethod method :
+         {OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg, OptimizerMethod::kProjectedLm}) {
       TerminalSolveOptions o;
       o.method = method;
       o.optimizer.cost_floor = 5e-11;

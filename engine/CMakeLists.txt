@@ -8,6 +8,7 @@ add_library(attain_engine
   optim/optimizer.cpp
   optim/lbfgsb.cpp
   optim/thesis_cg.cpp
+  optim/projected_lm.cpp
 )
 target_include_directories(attain_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${LBFGSB_LIBRARY})

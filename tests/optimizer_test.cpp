@@ -104,3 +104,62 @@ INSTANTIATE_TEST_SUITE_P(Optimizers, EveryOptimizer,
 
 }  // namespace
 }  // namespace attain
+
+namespace attain {
+namespace {
+
+// r(x) = A x − b with 2 residuals and 4 variables in [-1, 1]^4.
+class LinearResiduals final : public BoxLeastSquares {
+ public:
+  explicit LinearResiduals(std::vector<double> b) : b_(std::move(b)) {}
+  [[nodiscard]] int num_residuals() const override { return 2; }
+  double cost(const double* x) override {
+    double r[2];
+    eval(x, r);
+    return 0.5 * (r[0] * r[0] + r[1] * r[1]);
+  }
+  double residual_jacobian(const double* x, double* r, double* S) override {
+    eval(x, r);
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < 4; ++k) S[i * 4 + k] = A[i][k];
+    return 0.5 * (r[0] * r[0] + r[1] * r[1]);
+  }
+
+ private:
+  void eval(const double* x, double* r) const {
+    for (int i = 0; i < 2; ++i) {
+      r[i] = -b_[i];
+      for (int k = 0; k < 4; ++k) r[i] += A[i][k] * x[k];
+    }
+  }
+  static constexpr double A[2][4] = {{1, 1, 0, 0}, {0, 0, 1, 1}};
+  std::vector<double> b_;
+};
+
+TEST(ProjectedLm, ReachesAReachableTargetExactly) {
+  LinearResiduals f({1.0, -0.5});  // x0 + x1 = 1, x2 + x3 = -0.5: feasible
+  std::vector<double> x(4, 0.9);
+  OptimizerOptions o;
+  o.cost_floor = 1e-20;
+  const auto s = minimize_projected_lm(f, std::vector<double>(4, -1.0), std::vector<double>(4, 1.0), x, o);
+  EXPECT_TRUE(is_converged(s.reason)) << to_string(s.reason);
+  EXPECT_LT(s.cost, 1e-20);
+  EXPECT_NEAR(x[0] + x[1], 1.0, 1e-10);
+  EXPECT_NEAR(x[2] + x[3], -0.5, 1e-10);
+  EXPECT_LT(s.iterations, 10);  // Gauss–Newton on a linear problem
+}
+
+TEST(ProjectedLm, StopsOnTheBoundsWhenTheTargetIsOutOfReach) {
+  LinearResiduals f({3.0, 0.0});  // x0 + x1 ≤ 2 < 3: the nearest point has x0 = x1 = 1
+  std::vector<double> x{0.0, -0.5, 0.3, 0.3};
+  OptimizerOptions o;
+  const auto s = minimize_projected_lm(f, std::vector<double>(4, -1.0), std::vector<double>(4, 1.0), x, o);
+  EXPECT_TRUE(is_converged(s.reason)) << to_string(s.reason);
+  EXPECT_NEAR(x[0], 1.0, 1e-12);
+  EXPECT_NEAR(x[1], 1.0, 1e-12);
+  EXPECT_NEAR(x[2] + x[3], 0.0, 1e-8);
+  EXPECT_NEAR(s.cost, 0.5, 1e-10);
+}
+
+}  // namespace
+}  // namespace attain

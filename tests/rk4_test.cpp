@@ -157,3 +157,33 @@ TEST(Adjoint, FinalCostateIsTheWeightedTerminalResidual) {
 
 }  // namespace
 }  // namespace attain
+
+namespace attain {
+namespace {
+
+TEST(TerminalProblem, ResidualJacobianMatchesFiniteDifferences) {
+  for (const std::string name : {"cylindrical_robot", "budworm", "two_link_arm"}) {
+    Case c = example_case(name, 8, 2, 5u);
+    const int n = c.problem.num_states();
+    const std::size_t V = c.u.size();
+    Rk4Workspace ws;
+    std::vector<double> r(n), S(n * V);
+    const double J = c.problem.residual_jacobian(c.u.data(), r.data(), S.data(), ws);
+    ASSERT_TRUE(std::isfinite(J));
+    for (int i = 0; i < n; ++i) {
+      const auto fd = testing::central_gradient(
+          [&](const std::vector<double>& u) {
+            std::vector<double> ri(n);
+            c.problem.cost(u.data(), ws);
+            c.problem.residual(ws, ri.data());
+            return ri[i];
+          },
+          c.u);
+      const std::vector<double> row(S.begin() + i * V, S.begin() + (i + 1) * V);
+      EXPECT_LT(testing::relative_error(row, fd), 1e-6) << name << " row " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace attain

@@ -73,7 +73,7 @@ TEST(TimeSweep, HarmonicOscillatorMinimumTimeMatchesTheSynthesis) {
   EXPECT_NEAR(oscillator_minimum_time(1.0), 1.8234765819369751, 1e-12);
 }
 
-TEST(TimeSweep, ThesisStrategyAndCgFindTheSameMinimumTime) {
+TEST(TimeSweep, ThesisStrategyCgAndLmFindTheSameMinimumTime) {
   TimeSweepConfig c = config("double_integrator", {1.0, 0.0}, {0.0, 0.0}, 0.5, 4.0, 60);
   c.strategy = SweepStrategy::kThesis;
   const SweepOutcome thesis = run_time_sweep(c);
@@ -84,6 +84,10 @@ TEST(TimeSweep, ThesisStrategyAndCgFindTheSameMinimumTime) {
   const SweepOutcome cg = run_time_sweep(c);
   ASSERT_TRUE(cg.reached) << cg.message;
   EXPECT_NEAR(cg.tau_star, 2.0, c.refine_to + 2.0 / 60);
+  c.solve.method = OptimizerMethod::kProjectedLm;
+  const SweepOutcome lm = run_time_sweep(c);
+  ASSERT_TRUE(lm.reached) << lm.message;
+  EXPECT_NEAR(lm.tau_star, 2.0, c.refine_to + 2.0 / 60);
 }
 
 TEST(TimeSweep, UnreachableTargetReportsTheNearestApproach) {

@@ -17,6 +17,16 @@ class BoxObjective {
   virtual double cost_gradient(const double* x, double* grad) = 0;
 };
 
+// A least-squares function J(x) = ½‖r(x)‖² with few residuals, over a box.
+class BoxLeastSquares {
+ public:
+  virtual ~BoxLeastSquares() = default;
+  [[nodiscard]] virtual int num_residuals() const = 0;
+  virtual double cost(const double* x) = 0;  // ½‖r‖², +inf when infeasible
+  // r (num_residuals) and S = ∂r/∂x (num_residuals × n, row-major); returns ½‖r‖².
+  virtual double residual_jacobian(const double* x, double* r, double* S) = 0;
+};
+
 enum class StopReason {
   kCostChange,         // |ΔJ| ≤ δ·max(|J|, 1) between iterations (thesis Step 6.iii)
   kProjectedGradient,  // ‖projected gradient‖∞ ≤ tolerance (thesis Step 6.2)
@@ -64,5 +74,15 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& f, const std::vector<double>& low
 OptimizerSummary minimize_thesis_cg(BoxObjective& f, const std::vector<double>& lower,
                                     const std::vector<double>& upper, std::vector<double>& x,
                                     const OptimizerOptions& options);
+
+// Projected Levenberg–Marquardt for least squares with fewer residuals than
+// variables (Kanzow, Yamashita & Fukushima 2004): on the variables not held by an
+// active bound, the step is −S_Fᵀ(S_F S_Fᵀ + μI)⁻¹ r — an n × n solve, the
+// minimum-norm Gauss–Newton step as μ → 0 — clipped to the box; μ follows the gain
+// ratio (Nielsen's rule). When the target is reachable this converges
+// quadratically to r = 0.
+OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<double>& lower,
+                                       const std::vector<double>& upper, std::vector<double>& x,
+                                       const OptimizerOptions& options);
 
 }  // namespace attain

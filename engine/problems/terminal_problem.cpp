@@ -106,3 +106,24 @@ void TerminalProblem::residual(const Rk4Workspace& ws, double* r) const {
 }
 
 }  // namespace attain
+
+namespace attain {
+
+double TerminalProblem::residual_jacobian(const double* u, double* r, double* S,
+                                          Rk4Workspace& ws) const {
+  const double J = simulate_cost(u, ws, true);
+  if (!std::isfinite(J)) return J;
+  residual(ws, r);
+  const int n = num_states();
+  const std::size_t V = static_cast<std::size_t>(num_variables());
+  ws.final_costate.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    // ∂r_i/∂x(τ) = W_i e_i: the reverse sweep seeded there gives row i of S.
+    std::fill(ws.final_costate.begin(), ws.final_costate.end(), 0.0);
+    ws.final_costate[i] = data_.weights[i];
+    rk4_adjoint(model(), data_.grid, ws.final_costate.data(), ws, S + i * V);
+  }
+  return J;
+}
+
+}  // namespace attain

@@ -54,6 +54,10 @@ class TerminalProblem {
   // Residual r = W (x(τ) − x_d) of the trajectory currently in ws.
   void residual(const Rk4Workspace& ws, double* r) const;
 
+  // r and its Jacobian S = ∂r/∂u (n × N·m, row-major) from one forward sweep and n
+  // reverse sweeps (one per residual). Returns J = ½‖r‖², +inf on a blow-up.
+  double residual_jacobian(const double* u, double* r, double* S, Rk4Workspace& ws) const;
+
  private:
   double simulate_cost(const double* u, Rk4Workspace& ws, bool with_jacobians) const;
 

@@ -8,19 +8,25 @@
 namespace attain {
 
 std::string_view to_string(OptimizerMethod m) {
-  return m == OptimizerMethod::kLbfgsb ? "lbfgs" : "cg";
+  switch (m) {
+    case OptimizerMethod::kLbfgsb: return "lbfgs";
+    case OptimizerMethod::kThesisCg: return "cg";
+    case OptimizerMethod::kProjectedLm: return "lm";
+  }
+  return "unknown";
 }
 
 OptimizerMethod parse_optimizer_method(const std::string& name) {
   if (name == "lbfgs") return OptimizerMethod::kLbfgsb;
   if (name == "cg") return OptimizerMethod::kThesisCg;
-  throw InputError("unknown optimiser method '" + name + "' (use \"lbfgs\" or \"cg\")");
+  if (name == "lm") return OptimizerMethod::kProjectedLm;
+  throw InputError("unknown optimiser method '" + name + "' (use \"lbfgs\", \"cg\" or \"lm\")");
 }
 
 namespace {
 
 // J as a function of the scaled controls v = (u − centre) / half_range.
-class ScaledTerminalObjective final : public BoxObjective {
+class ScaledTerminalObjective final : public BoxObjective, public BoxLeastSquares {
  public:
   ScaledTerminalObjective(const TerminalProblem& p, Rk4Workspace& ws, double cost_scale)
       : p_(p), ws_(ws), inv_scale_(1.0 / cost_scale) {
@@ -45,6 +51,23 @@ class ScaledTerminalObjective final : public BoxObjective {
     return inv_scale_ * J;
   }
 
+  [[nodiscard]] int num_residuals() const override { return p_.num_states(); }
+
+  // r/√scale and ∂(r/√scale)/∂v, so that ½‖r‖² is J / scale as for the other methods.
+  double residual_jacobian(const double* v, double* r, double* S) override {
+    const std::size_t V = u_.size();
+    const int n = p_.num_states();
+    S_.resize(static_cast<std::size_t>(n) * V);
+    const double J = p_.residual_jacobian(to_controls(v), r, S_.data(), ws_);
+    if (!std::isfinite(J)) return J;
+    const double f = std::sqrt(inv_scale_);
+    for (int i = 0; i < n; ++i) {
+      r[i] *= f;
+      for (std::size_t k = 0; k < V; ++k) S[i * V + k] = f * S_[i * V + k] * half_[k];
+    }
+    return inv_scale_ * J;
+  }
+
   const double* to_controls(const double* v) {
     for (std::size_t k = 0; k < u_.size(); ++k) u_[k] = centre_[k] + half_[k] * v[k];
     return u_.data();
@@ -63,7 +86,7 @@ class ScaledTerminalObjective final : public BoxObjective {
   const TerminalProblem& p_;
   Rk4Workspace& ws_;
   double inv_scale_;
-  std::vector<double> centre_, half_, u_, g_;
+  std::vector<double> centre_, half_, u_, g_, S_;
 };
 
 }  // namespace
@@ -80,9 +103,17 @@ TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<doub
   const std::vector<double> lo = objective.scaled_lower(), hi = objective.scaled_upper();
 
   TerminalSolution s;
-  s.summary = options.method == OptimizerMethod::kLbfgsb
-                  ? minimize_lbfgsb(objective, lo, hi, v, options.optimizer)
-                  : minimize_thesis_cg(objective, lo, hi, v, options.optimizer);
+  switch (options.method) {
+    case OptimizerMethod::kLbfgsb:
+      s.summary = minimize_lbfgsb(objective, lo, hi, v, options.optimizer);
+      break;
+    case OptimizerMethod::kThesisCg:
+      s.summary = minimize_thesis_cg(objective, lo, hi, v, options.optimizer);
+      break;
+    case OptimizerMethod::kProjectedLm:
+      s.summary = minimize_projected_lm(objective, lo, hi, v, options.optimizer);
+      break;
+  }
   const double* u = objective.to_controls(v.data());
   s.u.assign(u, u + v.size());
   // Clipping guards against rounding in the scaling, so bounds hold exactly.

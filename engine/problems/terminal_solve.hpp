@@ -9,10 +9,10 @@
 
 namespace attain {
 
-enum class OptimizerMethod { kLbfgsb, kThesisCg };
+enum class OptimizerMethod { kLbfgsb, kThesisCg, kProjectedLm };
 
 std::string_view to_string(OptimizerMethod m);
-// "lbfgs" or "cg"; throws InputError naming the value otherwise.
+// "lbfgs", "cg" or "lm"; throws InputError naming the value otherwise.
 OptimizerMethod parse_optimizer_method(const std::string& name);
 
 struct TerminalSolveOptions {
