@@ -87,6 +87,13 @@ struct TauTask {
 // nearly-reached τ is accurate enough for the sign check of eqs. 3.2–3.3.
 constexpr double kPolishTolerance = 1e-13;
 
+// φ below this many tolerances counts as a near miss, solved to a relative tolerance.
+constexpr double kNearMiss = 30.0;
+
+// How much closer than uniform the k-section points cluster around a secant
+// estimate of τ*.
+constexpr double kGuidedShrink = 4.0;
+
 class SweepRunner {
  public:
   SweepRunner(const TimeSweepConfig& c, const TaskSink& sink, const ResumeCache* resume)
@@ -180,6 +187,26 @@ class SweepRunner {
         }
         if (r.J <= floor_) break;  // no later start can matter
       }
+      // A near miss is where the classification of τ is decided, and where the
+      // optimisers' absolute cost-change test stops too early (J is tiny): continue
+      // from the best start to a relative tolerance before calling τ unreached.
+      if (have && t.polish_scale == 0.0 && r.J > floor_ &&
+          std::sqrt(2.0 * r.J) < kNearMiss * c_.phi_tolerance) {
+        TerminalSolveOptions tight = options;
+        tight.cost_scale = r.J;
+        tight.optimizer.cost_floor = floor_ / r.J;
+        tight.optimizer.cost_change_tolerance = kPolishTolerance;
+        tight.optimizer.max_evaluations = std::min(tight.optimizer.max_evaluations, 800);
+        const TerminalSolution s = solve_terminal(problem, r.u, tight, ws);
+        r.iterations += s.summary.iterations;
+        r.evaluations += s.summary.evaluations();
+        if (std::isfinite(s.cost) && s.cost < r.J) {
+          r.J = s.cost;
+          r.u = s.u;
+          r.reason = s.summary.reason;
+          r.best_start += "+polish";
+        }
+      }
       if (!have) {
         r.failed = true;
         r.status = "failed: " + failures;
@@ -257,6 +284,7 @@ class SweepRunner {
   // the new task's index. The classification of τ's is not revisited.
   int polish(int i) {
     if (i < 0 || results_[i].failed) return i;
+    if (results_[i].phi < kNearMiss * c_.phi_tolerance) return i;  // polished in its own task
     TauTask t = task(results_[i].tau, results_[i].intervals, {"warm"}, {warm_from(i)});
     t.polish_scale = std::max(results_[i].J, floor_);
     const int p = run_one(std::move(t));
@@ -337,15 +365,39 @@ class SweepRunner {
       finish_phi_min();
       return;
     }
-    ksection_reached(a, b);
+    ksection_reached(a, b, lo >= 1 ? g[lo - 1] : -1);
   }
 
-  void ksection_reached(int a, int b) {
+  // τ's for one k-section round inside (τ_a, τ_b). With a secant estimate of where
+  // φ crosses the tolerance (through a and the unreached point `prev` before it) the
+  // points cluster around the estimate, kGuidedShrink times closer than uniform
+  // spacing; without one (or after a round that missed) they are uniform.
+  std::vector<double> ksection_points(int a, int prev, int b, bool guided) const {
+    const int p = c_.refine_points;
+    const double ta = results_[a].tau, tb = results_[b].tau, w = tb - ta;
+    std::vector<double> taus;
+    if (guided && prev >= 0) {
+      const double fa = results_[a].phi, fp = results_[prev].phi, tp = results_[prev].tau;
+      if (tp < ta && fp > fa && fa > c_.phi_tolerance) {
+        const double slope = (fp - fa) / (ta - tp);
+        const double h = w / (p + 1) / kGuidedShrink;
+        const double half = 0.5 * (p + 1) * h;
+        const double guess = std::clamp(ta + (fa - c_.phi_tolerance) / slope, ta + half, tb - half);
+        for (int j = 1; j <= p; ++j) taus.push_back(guess + (j - 0.5 * (p + 1)) * h);
+        return taus;
+      }
+    }
+    for (int j = 1; j <= p; ++j) taus.push_back(ta + j * w / (p + 1));
+    return taus;
+  }
+
+  // prev: an unreached τ below a (or -1), for the secant estimate.
+  void ksection_reached(int a, int b, int prev = -1) {
+    bool guided = true;
     while (results_[b].tau - results_[a].tau > c_.refine_to) {
-      const double ta = results_[a].tau, tb = results_[b].tau;
+      const double width = results_[b].tau - results_[a].tau;
       std::vector<TauTask> round;
-      for (int j = 1; j <= c_.refine_points; ++j) {
-        const double tau = ta + j * (tb - ta) / (c_.refine_points + 1);
+      for (double tau : ksection_points(a, prev, b, guided)) {
         std::vector<std::string> starts{"warm"};
         for (const auto& s : c_.refine_starts)
           if (s != "warm") starts.push_back(s);
@@ -356,16 +408,20 @@ class SweepRunner {
         round.push_back(task(tau, full_n_, starts, {warm_from(b), warm_from(a)}));
       }
       const std::vector<int> r = run_round(round);
-      int new_a = a, new_b = b;
+      int new_a = a, new_b = b, new_prev = prev;
       for (int idx : r) {
         if (results_[idx].reached) {
           new_b = idx;
           break;
         }
+        new_prev = new_a;
         new_a = idx;
       }
+      // A guided round that missed the crossing leaves a wide bracket: go uniform once.
+      guided = results_[new_b].tau - results_[new_a].tau <= width / (c_.refine_points + 1);
       a = new_a;
       b = new_b;
+      prev = new_prev;
     }
     out_.reached = true;
     out_.tau_star = results_[b].tau;

@@ -92,7 +92,9 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   CliRun shown = run("show " + out);
   EXPECT_EQ(shown.status, 0) << shown.output;
   EXPECT_NE(shown.output.find("the target is reached: tau* = "), std::string::npos) << shown.output;
-  EXPECT_NE(shown.output.find("u switches at 1"), std::string::npos) << shown.output;
+  const auto sw = shown.output.find("u switches at ");
+  ASSERT_NE(sw, std::string::npos) << shown.output;
+  EXPECT_NEAR(std::stod(shown.output.substr(sw + 14)), 1.0, 0.01) << shown.output;  // τ*/2
   shown = run("show " + out + " --json");
   EXPECT_EQ(shown.status, 0);
   const auto at = shown.output.find("\"tau_star\": ");
