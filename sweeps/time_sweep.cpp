@@ -423,6 +423,11 @@ class SweepRunner {
       b = new_b;
       prev = new_prev;
     }
+    finish_reached(a, b);
+  }
+
+  // The final bracket [a, b]: φ(a) > tol ≥ φ(b), b − a ≤ refine_to.
+  void finish_reached(int a, int b) {
     out_.reached = true;
     out_.tau_star = results_[b].tau;
     out_.bracket_lo = results_[a].tau;
@@ -565,14 +570,7 @@ class SweepRunner {
       if (results_[r].reached) b = r;
       else a = r;
     }
-    out_.reached = true;
-    out_.tau_star = results_[b].tau;
-    out_.bracket_lo = results_[a].tau;
-    out_.bracket_hi = results_[b].tau;
-    out_.optimal_task = b;
-    out_.bracket_lo_task = polish(a);
-    out_.message = "the target is reached: tau* = " + format_number(out_.tau_star);
-    finish_phi_min();
+    finish_reached(a, b);
   }
 
   const TimeSweepConfig& c_;

@@ -20,4 +20,16 @@ bool is_converged(StopReason r) {
          r == StopReason::kCostFloor;
 }
 
+bool stop_at_floor_or_limit(double J, const OptimizerOptions& options, OptimizerSummary& summary) {
+  if (J <= options.cost_floor)
+    summary.reason = StopReason::kCostFloor;
+  else if (summary.iterations >= options.max_iterations)
+    summary.reason = StopReason::kIterationLimit;
+  else if (summary.evaluations() >= options.max_evaluations)
+    summary.reason = StopReason::kEvaluationLimit;
+  else
+    return false;
+  return true;
+}
+
 }  // namespace attain

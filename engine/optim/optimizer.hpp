@@ -61,6 +61,10 @@ struct OptimizerSummary {
   [[nodiscard]] int evaluations() const { return cost_evaluations + gradient_evaluations; }
 };
 
+// The stop rules every optimiser shares: J at the floor, the iteration and the
+// evaluation limits. Sets summary.reason and returns true when one applies.
+bool stop_at_floor_or_limit(double J, const OptimizerOptions& options, OptimizerSummary& summary);
+
 // L-BFGS-B 3.0 (Zhu, Byrd, Lu, Nocedal; Morales & Nocedal 2011), Debian's
 // liblbfgsb, through its reverse-communication entry point. x: start in, result out.
 OptimizerSummary minimize_lbfgsb(BoxObjective& f, const std::vector<double>& lower,

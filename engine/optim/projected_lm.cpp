@@ -33,18 +33,7 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
   }
   double mu = -1.0, nu = 2.0;
   for (;;) {
-    if (J <= options.cost_floor) {
-      summary.reason = StopReason::kCostFloor;
-      break;
-    }
-    if (summary.iterations >= options.max_iterations) {
-      summary.reason = StopReason::kIterationLimit;
-      break;
-    }
-    if (summary.evaluations() >= options.max_evaluations) {
-      summary.reason = StopReason::kEvaluationLimit;
-      break;
-    }
+    if (stop_at_floor_or_limit(J, options, summary)) break;
     // Free variables: those not pressed against a bound by the gradient g = Sᵀ r.
     const VectorXd g = St * r;
     double pg = 0.0;

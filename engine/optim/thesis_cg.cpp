@@ -100,22 +100,11 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
   bool just_restarted = false;
 
   for (;;) {
-    if (J <= options.cost_floor) {
-      summary.reason = StopReason::kCostFloor;
-      break;
-    }
-    if (ginf <= options.projected_gradient_tolerance) {
+    if (J > options.cost_floor && ginf <= options.projected_gradient_tolerance) {
       summary.reason = StopReason::kProjectedGradient;
       break;
     }
-    if (summary.iterations >= options.max_iterations) {
-      summary.reason = StopReason::kIterationLimit;
-      break;
-    }
-    if (summary.evaluations() >= options.max_evaluations) {
-      summary.reason = StopReason::kEvaluationLimit;
-      break;
-    }
+    if (stop_at_floor_or_limit(J, options, summary)) break;
     // Step 5: the conjugate direction, restarted when it is not a descent direction.
     const bool restart = summary.iterations == 0 || since_restart >= static_cast<int>(n);
     const double beta = restart ? 0.0 : gnorm2 / gnorm2_previous;
