@@ -5,10 +5,13 @@ add_library(attain_engine
   integrators/rk4.cpp
   problems/terminal_problem.cpp
   problems/terminal_solve.cpp
+  integrators/input_signal.cpp
+  integrators/cvodes_sensitivity.cpp
+  problems/identification_problem.cpp
   optim/optimizer.cpp
   optim/lbfgsb.cpp
   optim/thesis_cg.cpp
   optim/projected_lm.cpp
 )
 target_include_directories(attain_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${LBFGSB_LIBRARY})
+target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${LBFGSB_LIBRARY} SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -15,6 +15,7 @@ target_compile_definitions(cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>
 add_dependencies(cli_test attain)
 attain_test(sweeps_test time_sweep_test.cpp)
 attain_test(io_test spec_test.cpp)
+attain_test(identification_test identification_test.cpp)
 attain_test(resume_test resume_test.cpp)
 target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>")
 add_dependencies(resume_test attain)

@@ -1,0 +1,135 @@
+#include "engine/problems/identification_problem.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+
+namespace attain {
+
+IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data_(std::move(d)) {
+  if (!data_.model) throw InputError("identification: no model");
+  const ModelInfo& info = data_.model->info();
+  const int n = info.num_states();
+  const std::string of_model = "model '" + info.name + "'";
+  if (data_.parameters.empty()) data_.parameters = info.default_parameters();
+  require_size("parameters", data_.parameters, info.num_parameters(), of_model + " parameters");
+  require_size("x0", data_.x0, n, of_model + " states");
+  require_finite("x0", data_.x0);
+  if (data_.input.num_controls() != info.num_controls())
+    throw InputError("the input has " + std::to_string(data_.input.num_controls()) + " controls, " +
+                     of_model + " has " + std::to_string(info.num_controls()));
+  Observations& o = data_.data;
+  const std::size_t K = o.t.size();
+  if (K == 0) throw InputError("the data hold no observation");
+  if (o.y.size() != K * n)
+    throw InputError("the data have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) +
+                     " times of " + std::to_string(n) + " states");
+  require_finite("data times", o.t);
+  require_finite("data values", o.y);
+  for (std::size_t k = 0; k < K; ++k) {
+    if (o.t[k] < 0.0) throw InputError("data time " + format_number(o.t[k]) + " is negative");
+    if (k > 0 && !(o.t[k] > o.t[k - 1]))
+      throw InputError("data times must increase: t = " + format_number(o.t[k]) + " follows " +
+                       format_number(o.t[k - 1]) + " (row " + std::to_string(k + 1) + ")");
+  }
+  if (o.weights.empty()) o.weights.assign(n, 1.0);
+  require_size("weights", o.weights, n, of_model + " states");
+  require_finite("weights", o.weights);
+  if (data_.estimated.empty()) throw InputError("no parameter to estimate");
+  for (const auto& e : data_.estimated) {
+    if (e.index < 0 || e.index >= info.num_parameters())
+      throw InputError(of_model + " has no parameter '" + e.name + "'");
+    if (!std::isfinite(e.lower) || !std::isfinite(e.upper) || e.lower > e.upper)
+      throw InputError("parameter '" + e.name + "': bounds [" + format_number(e.lower) + ", " +
+                       format_number(e.upper) + "] are not an interval");
+    if (e.scale == ParameterScale::kLog && e.lower <= 0.0)
+      throw InputError("parameter '" + e.name + "': a log-scale bound must be positive (lower = " +
+                       format_number(e.lower) + ")");
+    indices_.push_back(e.index);
+  }
+  sqrt_w_.assign(K, 1.0);
+  if (o.integral && K > 1)
+    for (std::size_t k = 0; k < K; ++k) {
+      const double left = k > 0 ? o.t[k] - o.t[k - 1] : 0.0;
+      const double right = k + 1 < K ? o.t[k + 1] - o.t[k] : 0.0;
+      sqrt_w_[k] = std::sqrt(0.5 * (left + right));
+    }
+}
+
+std::vector<double> IdentificationProblem::theta_lower() const {
+  std::vector<double> v;
+  for (const auto& e : data_.estimated) v.push_back(e.scale == ParameterScale::kLog ? std::log(e.lower) : e.lower);
+  return v;
+}
+
+std::vector<double> IdentificationProblem::theta_upper() const {
+  std::vector<double> v;
+  for (const auto& e : data_.estimated) v.push_back(e.scale == ParameterScale::kLog ? std::log(e.upper) : e.upper);
+  return v;
+}
+
+std::vector<double> IdentificationProblem::alpha_from_theta(const std::vector<double>& theta) const {
+  std::vector<double> a(theta.size());
+  for (std::size_t j = 0; j < theta.size(); ++j)
+    a[j] = data_.estimated[j].scale == ParameterScale::kLog ? std::exp(theta[j]) : theta[j];
+  return a;
+}
+
+std::vector<double> IdentificationProblem::theta_from_alpha(const std::vector<double>& alpha) const {
+  std::vector<double> t(alpha.size());
+  for (std::size_t j = 0; j < alpha.size(); ++j)
+    t[j] = data_.estimated[j].scale == ParameterScale::kLog ? std::log(alpha[j]) : alpha[j];
+  return t;
+}
+
+std::vector<double> IdentificationProblem::full_parameters(const std::vector<double>& alpha) const {
+  std::vector<double> p = data_.parameters;
+  for (std::size_t j = 0; j < alpha.size(); ++j) p[indices_[j]] = alpha[j];
+  return p;
+}
+
+std::unique_ptr<SensitivityIntegrator> IdentificationProblem::make_integrator() const {
+  return std::make_unique<SensitivityIntegrator>(data_.model, indices_, data_.cvodes);
+}
+
+double IdentificationProblem::residuals(const double* theta, double* r, double* S,
+                                        SensitivityIntegrator& integrator, std::string* why) const {
+  const int n = num_states(), q = num_parameters();
+  const std::size_t K = data_.data.t.size();
+  const std::vector<double> alpha = alpha_from_theta(std::vector<double>(theta, theta + q));
+  const std::vector<double> p = full_parameters(alpha);
+  thread_local std::vector<double> x, sens;
+  x.resize(K * n);
+  if (S != nullptr) sens.resize(K * n * q);
+  IntegrationStatus st;
+  try {
+    st = integrator.integrate(p.data(), data_.x0.data(), data_.input, data_.data.t, x.data(),
+                              S != nullptr ? sens.data() : nullptr);
+  } catch (const std::exception& e) {
+    st.ok = false;
+    st.message = e.what();
+  }
+  if (!st.ok) {
+    if (why != nullptr) *why = st.message;
+    return std::numeric_limits<double>::infinity();
+  }
+  double J = 0.0;
+  for (std::size_t k = 0; k < K; ++k)
+    for (int i = 0; i < n; ++i) {
+      const double w = sqrt_w_[k] * data_.data.weights[i];
+      const std::size_t row = k * n + i;
+      r[row] = w * (x[row] - data_.data.y[row]);
+      J += 0.5 * r[row] * r[row];
+      if (S != nullptr)
+        for (int j = 0; j < q; ++j) {
+          // ∂α/∂θ = α on a log scale.
+          const double chain = data_.estimated[j].scale == ParameterScale::kLog ? alpha[j] : 1.0;
+          S[row * q + j] = w * sens[row * q + j] * chain;
+        }
+    }
+  return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace attain
