@@ -1,15 +1,18 @@
 add_library(attain_io
   spec/toml_reader.cpp
   spec/sweep_spec.cpp
+  spec/identify_spec.cpp
   store/h5.cpp
   store/output_file.cpp
   store/sweep_store.cpp
   store/sweep_journal.cpp
+  store/identify_store.cpp
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp
   cli/commands_sweep.cpp
   cli/commands_show.cpp
+  cli/commands_identify.cpp
   cli/commands_plot.cpp
   cli/parse_util.cpp
   cli/progress.cpp

@@ -26,3 +26,5 @@ add_test(NAME plot_figures
           --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
+attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
+target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -37,29 +37,37 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
     // Free variables: those not pressed against a bound by the gradient g = Sᵀ r.
     const VectorXd g = St * r;
     double pg = 0.0;
-    MatrixXd A = MatrixXd::Zero(n, n);
+    std::vector<int> F;
     for (int k = 0; k < V; ++k) {
       const bool held = (x[k] <= lower[k] && g[k] > 0.0) || (x[k] >= upper[k] && g[k] < 0.0);
       free_var[k] = !held;
       if (held) continue;
+      F.push_back(k);
       pg = std::max(pg, std::abs(g[k]));
-      A.noalias() += St.row(k).transpose() * St.row(k);
     }
     if (pg <= options.projected_gradient_tolerance) {
       summary.reason = StopReason::kProjectedGradient;
       break;
     }
+    // The damped step on the free variables, −(S_FᵀS_F + μI)⁻¹ S_Fᵀ r, solved in
+    // whichever space is smaller: variables (identification: many residuals) or
+    // residuals (terminal problems: n residuals, N·m controls), −S_Fᵀ(S_F S_Fᵀ + μI)⁻¹ r.
+    const int nf = static_cast<int>(F.size());
+    MatrixXd StF(nf, n);
+    for (int i = 0; i < nf; ++i) StF.row(i) = St.row(F[i]);
+    const bool variable_space = nf <= n;
+    const MatrixXd A = variable_space ? MatrixXd(StF * StF.transpose()) : MatrixXd(StF.transpose() * StF);
     const double scale = std::max(A.diagonal().maxCoeff(), std::numeric_limits<double>::min());
     if (mu < 0.0) mu = 1e-3 * scale;
-    mu = std::max(mu, 1e-14 * scale);  // keeps A + μI well conditioned when rank(S_F) < n
-
-    Eigen::LLT<MatrixXd> llt(A + mu * MatrixXd::Identity(n, n));
-    const VectorXd y = llt.solve(r);
+    mu = std::max(mu, 1e-14 * scale);  // keeps A + μI well conditioned when S_F is rank-deficient
+    const Eigen::LLT<MatrixXd> llt(A + mu * MatrixXd::Identity(A.rows(), A.cols()));
+    const VectorXd step = variable_space ? VectorXd(-llt.solve(StF * r)) : VectorXd(-StF * llt.solve(r));
     // The clipped step d, and the model's prediction of the decrease it brings.
+    trial = x;
     VectorXd Sd = VectorXd::Zero(n);
-    for (int k = 0; k < V; ++k) {
-      const double step = free_var[k] ? -St.row(k).dot(y) : 0.0;
-      trial[k] = std::clamp(x[k] + step, lower[k], upper[k]);
+    for (int i = 0; i < nf; ++i) {
+      const int k = F[i];
+      trial[k] = std::clamp(x[k] + step[i], lower[k], upper[k]);
       Sd.noalias() += (trial[k] - x[k]) * St.row(k).transpose();
     }
     // J − ½‖r + S d‖², written without the cancellation of the difference.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
@@ -130,6 +131,25 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
         }
     }
   return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
+}
+
+std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
+                                            const std::vector<double>& parameters,
+                                            const std::vector<double>& times,
+                                            const std::vector<double>& sigma, std::uint64_t seed) {
+  const int n = setup.model->num_states();
+  SensitivityIntegrator integrator(setup.model, {}, setup.cvodes);
+  std::vector<double> y(times.size() * n);
+  const IntegrationStatus st =
+      integrator.integrate(parameters.data(), setup.x0.data(), setup.input, times, y.data(), nullptr);
+  if (!st.ok) throw InputError("synthesising the data failed: " + st.message);
+  if (!sigma.empty()) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (std::size_t k = 0; k < times.size(); ++k)
+      for (int i = 0; i < n; ++i) y[k * n + i] += sigma[i] * normal(rng);
+  }
+  return y;
 }
 
 }  // namespace attain

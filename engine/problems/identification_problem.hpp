@@ -7,6 +7,7 @@
 // θ = α for a linear-scale parameter, θ = ln α for a log-scale one.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,14 @@ struct IdentificationProblemData {
   std::vector<EstimatedParameter> estimated;
   CvodesOptions cvodes;
 };
+
+// Synthetic data: x(t_k) under `parameters` (all of the model's), plus Gaussian
+// noise of standard deviation sigma[i] per state from a generator seeded by `seed`
+// alone (so the data can be regenerated). Row-major K × n.
+std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
+                                            const std::vector<double>& parameters,
+                                            const std::vector<double>& times,
+                                            const std::vector<double>& sigma, std::uint64_t seed);
 
 class IdentificationProblem {
  public:

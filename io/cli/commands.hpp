@@ -12,6 +12,7 @@ void add_simulate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_show_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
+void add_identify_command(CLI::App& app);
 
 // Thrown by a command that has already reported its error, to exit with `code`.
 struct ExitCode {

@@ -1,0 +1,80 @@
+// `attain identify`: multi-start parameter identification.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "io/cli/commands.hpp"
+#include "io/cli/progress.hpp"
+#include "io/spec/identify_spec.hpp"
+#include "io/store/identify_store.hpp"
+#include "io/store/output_file.hpp"
+
+namespace attain::cli {
+
+namespace {
+
+struct IdentifyOptions {
+  std::string spec, output, method;
+  int threads = 0;
+  bool overwrite = false, progress = false;
+};
+
+void run_identify(const IdentifyOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, ModelRegistry::builtin());
+  if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method);
+  if (opt.threads < 0) throw InputError("--threads " + std::to_string(opt.threads) + " must be at least 1");
+  s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+  store::OutputFile out(opt.output, opt.overwrite);
+  if (!s.write_data.empty()) spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
+
+  ProgressLine progress(s.config.starts, "best cost", opt.progress);
+  const MultiStartOutcome o =
+      run_multistart(s.config, [&progress](const StartResult& r) { progress.task_done(r.failed ? std::nan("") : r.cost); });
+  progress.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  store::write_identify_file(out.temporary_path(), s, {command_line(), store::utc_now_iso8601(), s.config.threads, seconds}, o);
+  out.commit();
+
+  int failed = 0;
+  for (const auto& r : o.starts) failed += r.failed;
+  std::cout << s.model << ": " << o.starts.size() << " starts (" << failed << " failed) in "
+            << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
+  if (o.best_start >= 0) {
+    std::cout << "  best cost " << format_number(o.best_cost) << ", reached by " << o.starts_at_best
+              << " start(s); " << o.optima << " distinct optima\n  best estimate:";
+    const auto& e = s.config.problem.estimated;
+    for (std::size_t j = 0; j < e.size(); ++j)
+      std::cout << ' ' << e[j].name << " = " << format_number(o.starts[o.best_start].alpha[j]);
+    std::cout << '\n';
+    std::istringstream lines(o.identifiability.summary);
+    std::string line;
+    while (std::getline(lines, line)) std::cout << "  " << line << '\n';
+  }
+  std::cout << "  data: " << s.data_source << "\n  results: " << opt.output << '\n';
+}
+
+}  // namespace
+
+void add_identify_command(CLI::App& app) {
+  auto o = std::make_shared<IdentifyOptions>();
+  auto* cmd = app.add_subcommand(
+      "identify", "Estimate model parameters from observed trajectories from many starting points at once; "
+                  "group the optima and report which parameters the data determine.");
+  cmd->add_option("spec", o->spec, "Identification spec (TOML), e.g. specs/identify_cylindrical_robot.toml")->required();
+  cmd->add_option("-o,--output", o->output, "Results file (HDF5)")->required();
+  cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
+  cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
+  cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
+  cmd->footer("Example:\n  attain identify specs/identify_cylindrical_robot.toml -o robot_id.h5 --threads 2");
+  cmd->callback([o] { run_identify(*o); });
+}
+
+}  // namespace attain::cli

@@ -1,0 +1,288 @@
+#include "io/spec/identify_spec.hpp"
+
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "io/cli/parse_util.hpp"
+#include "io/spec/toml_reader.hpp"
+
+namespace attain::spec {
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+Observations read_observations_h5(const std::string& path, const std::string& dataset, int n) {
+  H5::Exception::dontPrint();
+  Observations o;
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    H5::DataSet ds = f.openDataSet(dataset);
+    hsize_t dims[2] = {0, 0};
+    if (ds.getSpace().getSimpleExtentNdims() != 2) throw InputError("data: '" + dataset + "' in '" + path + "' is not a 2-D table");
+    ds.getSpace().getSimpleExtentDims(dims);
+    if (static_cast<int>(dims[1]) != n + 1)
+      throw InputError("data: '" + dataset + "' has " + std::to_string(dims[1]) + " columns; expected t and " +
+                       std::to_string(n) + " states");
+    std::vector<double> v(dims[0] * dims[1]);
+    ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hsize_t k = 0; k < dims[0]; ++k) {
+      o.t.push_back(v[k * dims[1]]);
+      for (int i = 0; i < n; ++i) o.y.push_back(v[k * dims[1] + 1 + i]);
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError("data: cannot read dataset '" + dataset + "' from '" + path + "': " + e.getDetailMsg());
+  }
+  return o;
+}
+
+}  // namespace
+
+Observations read_observations_csv(const std::string& path, const ModelInfo& info) {
+  std::ifstream in(path);
+  if (!in) throw InputError("data: cannot read '" + path + "'");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError("data: '" + path + "' is empty");
+  const auto header = split_csv(line);
+  const int n = info.num_states();
+  std::string expected = "t";
+  for (const auto& s : info.states) expected += "," + s.name;
+  bool ok = static_cast<int>(header.size()) == n + 1 && header[0] == "t";
+  for (int i = 0; ok && i < n; ++i) ok = header[i + 1] == info.states[i].name;
+  if (!ok)
+    throw InputError("data: the header of '" + path + "' is '" + line + "'; model '" + info.name +
+                     "' needs '" + expected + "'");
+  Observations o;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split_csv(line);
+    const std::string where = path + ":" + std::to_string(row);
+    if (static_cast<int>(cells.size()) != n + 1)
+      throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " + std::to_string(n + 1));
+    o.t.push_back(cli::parse_number(cells[0], where + " t"));
+    for (int i = 0; i < n; ++i) o.y.push_back(cli::parse_number(cells[i + 1], where + " " + info.states[i].name));
+  }
+  return o;
+}
+
+void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info) {
+  std::ofstream out(path);
+  if (!out) throw InputError("cannot write the data to '" + path + "'");
+  out << "t";
+  for (const auto& s : info.states) out << ',' << s.name;
+  out << '\n';
+  const int n = info.num_states();
+  for (std::size_t k = 0; k < o.t.size(); ++k) {
+    out << format_number(o.t[k]);
+    for (int i = 0; i < n; ++i) out << ',' << format_number(o.y[k * n + i]);
+    out << '\n';
+  }
+  if (!out) throw InputError("writing the data to '" + path + "' failed");
+}
+
+IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry) {
+  SpecFile file(path);
+  TableReader root = file.root();
+  IdentifySpec s;
+  s.path = path;
+  s.text = file.text();
+  s.model = root.string("model");
+  (void)root.string_or("description", "");
+  ModelPtr model;
+  try {
+    model = registry.create(s.model);
+  } catch (const InputError& e) {
+    throw InputError(root.where("model") + ": " + e.what());
+  }
+  const ModelInfo& info = model->info();
+  const int n = info.num_states(), m = info.num_controls();
+  const std::string of_model = "model '" + info.name + "'";
+  MultiStartConfig& c = s.config;
+  IdentificationProblemData& d = c.problem;
+  d.model = model;
+  d.parameters = info.default_parameters();
+  auto set_parameters = [&](TableReader& t, std::vector<double>& p) {
+    for (const auto& [name, value] : t.all_numbers()) {
+      const int idx = info.parameter_index(name);
+      if (idx < 0) throw InputError(t.where(name) + ": " + of_model + " has no such parameter");
+      p[idx] = value;
+    }
+  };
+  if (auto params = root.table("parameters")) set_parameters(*params, d.parameters);
+
+  auto problem = root.table("problem");
+  if (!problem) throw InputError(path + ": the spec has no [problem] table (x0)");
+  d.x0 = problem->numbers("x0");
+  if (static_cast<int>(d.x0.size()) != n)
+    throw InputError(problem->where("x0") + ": has " + std::to_string(d.x0.size()) + " values, but " + of_model +
+                     " states number " + std::to_string(n));
+  problem->reject_unknown_keys({"x0"});
+
+  auto est = root.table("estimate");
+  if (!est) throw InputError(path + ": the spec has no [estimate] table (names, lower, upper)");
+  std::vector<std::string> names = est->strings_or("names", {});
+  if (names.empty()) throw InputError(est->where("names") + ": give at least one parameter to estimate");
+  const std::vector<double> lower = est->numbers("lower"), upper = est->numbers("upper");
+  const std::vector<std::string> scales = est->strings_or("scale", std::vector<std::string>(names.size(), "linear"));
+  for (const auto* v : {&lower, &upper})
+    if (v->size() != names.size())
+      throw InputError(est->where(v == &lower ? "lower" : "upper") + ": has " + std::to_string(v->size()) +
+                       " values for " + std::to_string(names.size()) + " names");
+  if (scales.size() != names.size())
+    throw InputError(est->where("scale") + ": has " + std::to_string(scales.size()) + " values for " +
+                     std::to_string(names.size()) + " names");
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    const int idx = info.parameter_index(names[j]);
+    if (idx < 0) {
+      std::string known;
+      for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
+      throw InputError(est->where("names") + ": " + of_model + " has no parameter '" + names[j] +
+                       "' (its parameters: " + known + ")");
+    }
+    if (scales[j] != "linear" && scales[j] != "log")
+      throw InputError(est->where("scale") + ": '" + scales[j] + "' is neither \"linear\" nor \"log\"");
+    if (lower[j] > upper[j])
+      throw InputError(est->where("lower") + ": parameter '" + names[j] + "' has lower bound " +
+                       format_number(lower[j]) + " above its upper bound " + format_number(upper[j]));
+    if (scales[j] == "log" && lower[j] <= 0.0)
+      throw InputError(est->where("lower") + ": parameter '" + names[j] +
+                       "' is on a log scale, so its lower bound must be positive (it is " + format_number(lower[j]) + ")");
+    d.estimated.push_back({names[j], idx, lower[j], upper[j],
+                           scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear});
+  }
+  est->reject_unknown_keys({"names", "lower", "upper", "scale"});
+
+  // The known input u(t).
+  auto input = root.table("input");
+  if (m == 0) {
+    d.input = InputSignal::constant({});
+  } else {
+    if (!input) throw InputError(path + ": the spec has no [input] table (the known u(t))");
+    const std::string kind = input->string_or("kind", "piecewise_constant");
+    try {
+      if (kind == "constant") {
+        d.input = InputSignal::constant(input->numbers("value"));
+        input->reject_unknown_keys({"kind", "value"});
+      } else if (kind == "piecewise_constant") {
+        const std::vector<double> times = input->numbers("times");
+        const std::vector<double> flat = input->numbers("values");
+        d.input = InputSignal::piecewise_constant(times, flat, m);
+        input->reject_unknown_keys({"kind", "times", "values"});
+      } else if (kind == "sines") {
+        d.input = InputSignal::sines(input->numbers("offset"), input->numbers("amplitude"),
+                                     input->numbers("frequency"), input->numbers("phase"));
+        input->reject_unknown_keys({"kind", "offset", "amplitude", "frequency", "phase"});
+      } else {
+        throw InputError("kind '" + kind + "' is not \"constant\", \"piecewise_constant\" or \"sines\"");
+      }
+    } catch (const InputError& e) {
+      throw InputError(path + ": [input] " + e.what());
+    }
+    if (d.input.num_controls() != m)
+      throw InputError(path + ": [input] gives " + std::to_string(d.input.num_controls()) + " controls; " +
+                       of_model + " has " + std::to_string(m));
+  }
+
+  auto cv = root.table("cvodes");
+  if (cv) {
+    d.cvodes.rtol = cv->number_or("rtol", d.cvodes.rtol);
+    d.cvodes.atol = cv->number_or("atol", d.cvodes.atol);
+    const std::string method = cv->string_or("method", "bdf");
+    if (method != "bdf" && method != "adams") throw InputError(cv->where("method") + ": use \"bdf\" or \"adams\"");
+    d.cvodes.bdf = method == "bdf";
+    if (!(d.cvodes.rtol > 0) || !(d.cvodes.atol > 0)) throw InputError(path + ": [cvodes] tolerances must be positive");
+    cv->reject_unknown_keys({"rtol", "atol", "method"});
+  }
+
+  // The data: a file, or synthesized from true parameters.
+  auto data = root.table("data");
+  if (!data) throw InputError(path + ": the spec has no [data] table (file = … or synthesize = true)");
+  const std::string file_name = data->string_or("file", "");
+  if (!file_name.empty()) {
+    // Relative to the spec's folder, so a study moves as one folder.
+    std::string full = file_name;
+    const auto slash = path.find_last_of('/');
+    if (file_name.front() != '/' && slash != std::string::npos) full = path.substr(0, slash + 1) + file_name;
+    const std::string dataset = data->string_or("dataset", "");
+    d.data = dataset.empty() ? read_observations_csv(full, info) : read_observations_h5(full, dataset, n);
+    s.data_source = dataset.empty() ? full : full + ":" + dataset;
+  } else {
+    std::vector<double> truth = d.parameters;
+    if (auto t = data->table("true_parameters")) set_parameters(*t, truth);
+    const double t_end = data->number("t_end");
+    const int samples = data->integer("samples");
+    if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
+    if (samples < 1) throw InputError(data->where("samples") + ": must be at least 1");
+    std::vector<double> sigma = data->numbers_or("noise", {});
+    if (!sigma.empty() && static_cast<int>(sigma.size()) != n)
+      throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
+    const int seed = data->integer_or("seed", 1);
+    for (int k = 1; k <= samples; ++k) d.data.t.push_back(t_end * k / samples);
+    d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed));
+    s.data_source = "synthesized from the true parameters (noise seed " + std::to_string(seed) + ")";
+    s.write_data = data->string_or("write", "");
+  }
+  d.data.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
+  if (static_cast<int>(d.data.weights.size()) != n)
+    throw InputError(data->where("weights") + ": one weight per state (" + std::to_string(n) + ")");
+  d.data.integral = data->string_or("form", "sum") == "integral";
+  data->reject_unknown_keys({"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write",
+                             "weights", "form"});
+
+  if (auto ms = root.table("multistart")) {
+    c.starts = ms->integer_or("starts", c.starts);
+    if (c.starts < 1) throw InputError(ms->where("starts") + ": must be at least 1");
+    c.sampler = ms->string_or("sampler", c.sampler);
+    c.seed = static_cast<std::uint64_t>(ms->integer_or("seed", 1));
+    c.cost_tolerance = ms->number_or("cost_tolerance", c.cost_tolerance);
+    c.cost_floor = ms->number_or("cost_floor", c.cost_floor);
+    c.distance_tolerance = ms->number_or("distance_tolerance", c.distance_tolerance);
+    c.rank_tolerance = ms->number_or("rank_tolerance", c.rank_tolerance);
+    ms->reject_unknown_keys({"starts", "sampler", "seed", "cost_tolerance", "cost_floor", "distance_tolerance",
+                             "rank_tolerance"});
+  }
+  c.optimizer.cost_floor = 1e-20;
+  if (auto solver = root.table("solver")) {
+    try {
+      c.method = parse_optimizer_method(solver->string_or("method", "lm"));
+    } catch (const InputError& e) {
+      throw InputError(solver->where("method") + ": " + e.what());
+    }
+    OptimizerOptions& o = c.optimizer;
+    o.max_iterations = solver->integer_or("max_iterations", o.max_iterations);
+    o.max_evaluations = solver->integer_or("max_evaluations", o.max_evaluations);
+    o.cost_change_tolerance = solver->number_or("cost_change_tolerance", o.cost_change_tolerance);
+    o.projected_gradient_tolerance = solver->number_or("projected_gradient_tolerance", o.projected_gradient_tolerance);
+    o.cost_floor = solver->number_or("cost_floor", o.cost_floor);
+    solver->reject_unknown_keys({"method", "max_iterations", "max_evaluations", "cost_change_tolerance",
+                                 "projected_gradient_tolerance", "cost_floor"});
+  }
+  root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes", "data",
+                            "multistart", "solver"});
+  try {
+    c.validate();
+    (void)IdentificationProblem(d);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return s;
+}
+
+}  // namespace attain::spec

@@ -1,0 +1,26 @@
+// The identification spec (TOML): what `attain identify` reads. See docs/specs.md.
+#pragma once
+
+#include <string>
+
+#include "models/registry.hpp"
+#include "sweeps/multistart.hpp"
+
+namespace attain::spec {
+
+struct IdentifySpec {
+  std::string path;
+  std::string text;  // verbatim, stored in the results file
+  std::string model;
+  MultiStartConfig config;
+  std::string data_source;  // "synthesized (seed …)" or the file read
+  std::string write_data;   // a CSV to write the (synthesized) data to, or empty
+};
+
+IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry);
+
+// CSV with a header `t,<state names…>` (names must match the model's, in order).
+Observations read_observations_csv(const std::string& path, const ModelInfo& info);
+void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info);
+
+}  // namespace attain::spec

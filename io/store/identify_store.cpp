@@ -1,0 +1,110 @@
+#include "io/store/identify_store.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+
+#include "attain_version.hpp"
+#include "io/store/h5.hpp"
+
+namespace attain::store {
+
+void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
+                         const MultiStartOutcome& o) {
+  H5::Exception::dontPrint();
+  const IdentificationProblemData& d = spec.config.problem;
+  const ModelInfo& info = d.model->info();
+  const int n = info.num_states();
+  const auto q = static_cast<hsize_t>(d.estimated.size());
+  const auto S = static_cast<hsize_t>(o.starts.size());
+
+  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::Group root = file.openGroup("/");
+  h5::attribute(root, "attain_version", std::string(ATTAIN_VERSION));
+  h5::attribute(root, "kind", std::string("identify"));
+  h5::attribute(root, "model", info.name);
+  h5::attribute(root, "spec", spec.text);
+  h5::attribute(root, "spec_path", spec.path);
+  h5::attribute(root, "command", run.command);
+  h5::attribute(root, "created_utc", run.created_utc);
+  h5::attribute(root, "threads", static_cast<long long>(run.threads));
+  h5::attribute(root, "wall_seconds", run.wall_seconds);
+  h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
+  std::vector<std::string> names, units;
+  for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
+  h5::attribute(root, "state_names", names);
+  h5::attribute(root, "state_units", units);
+
+  H5::Group g = file.createGroup("/identify");
+  std::vector<std::string> pnames, pscales, status;
+  std::vector<double> lower, upper;
+  for (const auto& e : d.estimated) {
+    pnames.push_back(e.name);
+    pscales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
+    lower.push_back(e.lower);
+    upper.push_back(e.upper);
+  }
+  std::vector<double> starts, estimates, cost, wall, cpu;
+  std::vector<int> iterations, evaluations, optimum, id;
+  for (const StartResult& s : o.starts) {
+    id.push_back(s.id);
+    starts.insert(starts.end(), s.alpha0.begin(), s.alpha0.end());
+    if (s.alpha.size() == q) estimates.insert(estimates.end(), s.alpha.begin(), s.alpha.end());
+    else estimates.insert(estimates.end(), q, std::nan(""));
+    cost.push_back(s.cost);
+    status.push_back(s.status);
+    iterations.push_back(s.iterations);
+    evaluations.push_back(s.evaluations);
+    wall.push_back(s.wall_seconds);
+    cpu.push_back(s.cpu_seconds);
+  }
+  for (int k : o.optimum) optimum.push_back(k);
+  h5::write(g, "start_id", id, {S});
+  h5::write(g, "starts", starts, {S, q}, true);
+  h5::write(g, "estimates", estimates, {S, q}, true);
+  h5::write(g, "cost", cost, {S});
+  h5::write(g, "status", status);
+  h5::write(g, "iterations", iterations, {S});
+  h5::write(g, "evaluations", evaluations, {S});
+  h5::write(g, "optimum", optimum, {S});
+  h5::write(g, "wall_seconds", wall, {S});
+  h5::write(g, "cpu_seconds", cpu, {S});
+  h5::attribute(g, "parameter_names", pnames);
+  h5::attribute(g, "parameter_scales", pscales);
+  h5::attribute(g, "lower", lower);
+  h5::attribute(g, "upper", upper);
+  h5::attribute(g, "best_cost", o.best_cost);
+  h5::attribute(g, "best_start", static_cast<long long>(o.best_start));
+  h5::attribute(g, "starts_at_best", static_cast<long long>(o.starts_at_best));
+  h5::attribute(g, "optima", static_cast<long long>(o.optima));
+  h5::attribute(g, "rank", static_cast<long long>(o.identifiability.rank));
+  h5::attribute(g, "summary", o.identifiability.summary);
+  h5::attribute(g, "method", std::string(to_string(spec.config.method)));
+  h5::attribute(g, "sampler", spec.config.sampler);
+  h5::attribute(g, "seed", static_cast<long long>(spec.config.seed));
+  h5::attribute(g, "data_source", spec.data_source);
+
+  H5::Group id_group = file.createGroup("/identify/identifiability");
+  const IdentifiabilityReport& r = o.identifiability;
+  h5::write(id_group, "singular_values", r.singular_values, {static_cast<hsize_t>(r.singular_values.size())});
+  auto write_matrix = [&](const char* name, const Eigen::MatrixXd& M) {
+    std::vector<double> v(static_cast<std::size_t>(M.rows() * M.cols()));
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      for (Eigen::Index j = 0; j < M.cols(); ++j) v[i * M.cols() + j] = M(i, j);
+    h5::write(id_group, name, v, {static_cast<hsize_t>(M.rows()), static_cast<hsize_t>(M.cols())});
+  };
+  write_matrix("null_space", r.null_space);
+  write_matrix("identifiable", r.identifiable);
+  h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
+
+  // The data as used, so that the study can be rerun from this file alone.
+  H5::Group data = file.createGroup("/identify/data");
+  const auto K = static_cast<hsize_t>(d.data.t.size());
+  h5::write(data, "t", d.data.t, {K});
+  h5::write(data, "y", d.data.y, {K, static_cast<hsize_t>(n)}, true);
+  h5::attribute(data, "weights", d.data.weights);
+  h5::attribute(data, "form", std::string(d.data.integral ? "integral" : "sum"));
+  file.close();
+}
+
+}  // namespace attain::store

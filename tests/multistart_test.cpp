@@ -1,0 +1,105 @@
+// Multi-start identification on the thesis's examples, where the answer is known:
+// the robot's 2-dimensional set of equally good parameters, the budworm's case B.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/spec/identify_spec.hpp"
+#include "models/registry.hpp"
+#include "sweeps/multistart.hpp"
+
+namespace attain {
+namespace {
+
+spec::IdentifySpec load(const std::string& name) {
+  return spec::read_identify_spec(std::string(ATTAIN_SOURCE_DIR) + "/specs/" + name, ModelRegistry::builtin());
+}
+
+// The combinations eq. 3.1 depends on: m_k + m_l, m_l·d0, M_z + M_c + m_l·d0².
+Eigen::Matrix<double, 3, 5> robot_combination_gradients(const std::vector<double>& a) {
+  const double ml = a[1], d0 = a[2];
+  Eigen::Matrix<double, 3, 5> C;
+  C << 1, 1, 0, 0, 0,  //
+      0, d0, ml, 0, 0,  //
+      0, d0 * d0, 2 * ml * d0, 1, 1;
+  return C;
+}
+
+Eigen::Vector3d robot_combinations(const std::vector<double>& a) {
+  return {a[0] + a[1], a[1] * a[2], a[3] + a[4] + a[1] * a[2] * a[2]};
+}
+
+TEST(MultiStart, CylindricalRobotHasATwoDimensionalSetOfEquallyGoodParameters) {
+  spec::IdentifySpec s = load("identify_cylindrical_robot.toml");
+  s.config.starts = 24;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  int good = 0;
+  for (const auto& r : o.starts) good += !r.failed && r.cost < 1e-10;
+  EXPECT_GE(good, 22) << "starts reaching J < 1e-10";
+  // The engine finds the rank by itself …
+  EXPECT_EQ(o.identifiability.rank, 3);
+  ASSERT_EQ(o.identifiability.null_space.cols(), 2);
+  // … and its null space is orthogonal to the gradients of the three combinations.
+  const auto C = robot_combination_gradients(o.starts[o.best_start].alpha);
+  EXPECT_LT((C * o.identifiability.null_space).cwiseAbs().maxCoeff(), 1e-6);
+  // Every start at the best optimum has the true combinations, though the parameters differ.
+  const Eigen::Vector3d truth = robot_combinations({3.7, 4.6, 0.37, 0.28, 0.09});
+  double spread_m_k = 0.0;
+  for (std::size_t i = 0; i < o.starts.size(); ++i) {
+    if (o.optimum[i] != 0) continue;
+    EXPECT_LT((robot_combinations(o.starts[i].alpha) - truth).norm(), 1e-4) << "start " << i;
+    spread_m_k = std::max(spread_m_k, std::abs(o.starts[i].alpha[0] - 3.7));
+  }
+  EXPECT_GT(spread_m_k, 0.5) << "the starts should spread over the set, not all find the truth";
+}
+
+TEST(MultiStart, TheThesisTable41EndPointsLieOnTheSet) {
+  // Table 4.1 (a)-(c): m_k, m_l, d0, M_z, M_c at the last iteration.
+  const Eigen::Vector3d truth = robot_combinations({3.7, 4.6, 0.37, 0.28, 0.09});
+  const std::vector<std::vector<double>> table{{3.885, 4.414, 0.3855, 0.1888, 0.1517},
+                                               {2.614, 5.686, 0.2993, 0.3951, 0.09513},
+                                               {4.592, 3.708, 0.4590, 0.1657, 0.0527}};
+  for (std::size_t r = 0; r < table.size(); ++r) {
+    const Eigen::Vector3d c = robot_combinations(table[r]);
+    // To the four digits the thesis prints (relative rounding ≤ 2.5e-4 per combination).
+    for (int k = 0; k < 3; ++k) {
+      // Row (a) misses M_z + M_c + m_l·d0² by 0.33 %: its printed M_z or M_c is off
+      // (a misprint, or the run had not converged); see docs/thesis-comparison.md.
+      const double tolerance = (r == 0 && k == 2) ? 4e-3 : 2.5e-4;
+      EXPECT_NEAR(c[k] / truth[k], 1.0, tolerance) << "row " << r << ", combination " << k;
+    }
+  }
+}
+
+TEST(MultiStart, BudwormCaseBIsRecoveredToTheThesisPrecision) {
+  spec::IdentifySpec s = load("identify_budworm_B.toml");
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  const auto& a = o.starts[o.best_start].alpha;  // a, beta, gamma
+  EXPECT_NEAR(a[0], 0.5, 0.5e-5);     // the thesis: .50001
+  EXPECT_NEAR(a[1], 1e-3, 1e-3 * 1e-4);
+  EXPECT_NEAR(a[2], 1.0, 3e-5);      // the thesis: 1.00003
+  EXPECT_EQ(o.identifiability.rank, 3);
+}
+
+TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
+  spec::IdentifySpec s = load("identify_budworm_B.toml");
+  s.config.starts = 8;
+  s.config.threads = 1;
+  const MultiStartOutcome one = run_multistart(s.config);
+  s.config.threads = 2;
+  const MultiStartOutcome two = run_multistart(s.config);
+  ASSERT_EQ(one.starts.size(), two.starts.size());
+  for (std::size_t i = 0; i < one.starts.size(); ++i) {
+    EXPECT_EQ(one.starts[i].alpha0, two.starts[i].alpha0);
+    EXPECT_EQ(one.starts[i].alpha, two.starts[i].alpha);
+    EXPECT_EQ(one.starts[i].cost, two.starts[i].cost);
+  }
+  EXPECT_EQ(one.optimum, two.optimum);
+}
+
+}  // namespace
+}  // namespace attain
