@@ -115,3 +115,75 @@ TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {
 
 }  // namespace
 }  // namespace attain
+
+#include "io/spec/identify_spec.hpp"
+
+namespace attain {
+namespace {
+
+const char* kIdentify = R"(model = "harmonic_oscillator"
+[problem]
+x0 = [1.0, 0.0]
+[input]
+kind = "constant"
+value = [0.5]
+[data]
+file = "DATA"
+[estimate]
+names = ["omega"]
+lower = [0.5]
+upper = [2.0]
+scale = ["log"]
+[multistart]
+starts = 4
+)";
+
+const char* kCsv = "t,x1,x2\n0.5,0.9,-0.4\n1.0,0.7,-0.8\n1.5,0.4,-1.0\n";
+
+void expect_identify_rejected(std::string spec_text, const std::string& csv,
+                              const std::vector<std::string>& fragments) {
+  const std::string data = write_spec(csv);
+  spec_text.replace(spec_text.find("DATA"), 4, data);
+  const std::string path = write_spec(spec_text);
+  try {
+    (void)spec::read_identify_spec(path, ModelRegistry::builtin());
+    ADD_FAILURE() << "accepted:\n" << spec_text << "\n" << csv;
+  } catch (const InputError& e) {
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "'" << f << "' not in: " << e.what();
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(data);
+}
+
+TEST(IdentifySpec, ReadsAGoodSpecWithACsvFile) {
+  const std::string data = write_spec(kCsv);
+  std::string text = kIdentify;
+  text.replace(text.find("DATA"), 4, data);
+  const std::string path = write_spec(text);
+  const spec::IdentifySpec s = spec::read_identify_spec(path, ModelRegistry::builtin());
+  EXPECT_EQ(s.config.problem.data.t, (std::vector<double>{0.5, 1.0, 1.5}));
+  EXPECT_EQ(s.config.problem.estimated[0].scale, ParameterScale::kLog);
+  EXPECT_EQ(s.config.starts, 4);
+  std::filesystem::remove(path);
+  std::filesystem::remove(data);
+}
+
+TEST(IdentifySpec, RejectsBadData) {
+  expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,nan,-0.4\n", {"x1", "not a finite number"});
+  expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,0.9,-0.4\n0.5,0.7,-0.8\n", {"data times must increase"});
+  expect_identify_rejected(kIdentify, "t,x1,velocity\n0.5,0.9,-0.4\n", {"header", "needs 't,x1,x2'"});
+  expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,0.9\n", {":2:", "2 columns"});
+}
+
+TEST(IdentifySpec, RejectsBadParametersAndStarts) {
+  std::string s = kIdentify;
+  expect_identify_rejected(replace(s, "names = [\"omega\"]", "names = [\"omgea\"]"), kCsv, {"no parameter 'omgea'"});
+  expect_identify_rejected(replace(s, "lower = [0.5]", "lower = [3.0]"), kCsv, {"lower bound 3 above its upper bound 2"});
+  expect_identify_rejected(replace(s, "lower = [0.5]", "lower = [0.0]"), kCsv, {"log scale", "must be positive"});
+  expect_identify_rejected(replace(s, "starts = 4", "starts = 0"), kCsv, {"starts", "at least 1"});
+  expect_identify_rejected(replace(s, "scale = [\"log\"]", "scale = [\"logarithmic\"]"), kCsv, {"'logarithmic'"});
+}
+
+}  // namespace
+}  // namespace attain

@@ -157,6 +157,61 @@ void print_sweep(const json& j) {
   }
 }
 
+json identify_summary(const H5::H5File& f) {
+  json j;
+  const H5::Group root = f.openGroup("/");
+  j["kind"] = "identify";
+  j["model"] = read_string_attr(root, "model");
+  j["attain_version"] = read_string_attr(root, "attain_version");
+  j["created_utc"] = read_string_attr(root, "created_utc");
+  j["command"] = read_string_attr(root, "command");
+  j["threads"] = read_int_attr(root, "threads");
+  j["wall_seconds"] = read_double_attr(root, "wall_seconds");
+  const H5::Group g = f.openGroup("/identify");
+  const auto names = read_strings_attr(g, "parameter_names");
+  j["parameter_names"] = names;
+  j["best_cost"] = read_double_attr(g, "best_cost");
+  j["starts_at_best"] = read_int_attr(g, "starts_at_best");
+  j["optima"] = read_int_attr(g, "optima");
+  j["rank"] = read_int_attr(g, "rank");
+  j["summary"] = read_string_attr(g, "summary");
+  j["method"] = read_string_attr(g, "method");
+  j["data_source"] = read_string_attr(g, "data_source");
+  const auto cost = read_doubles(g, "cost");
+  const auto status = read_string_dataset(g, "status");
+  j["starts"] = cost.size();
+  int failed = 0;
+  for (const auto& st : status) failed += st.rfind("failed", 0) == 0;
+  j["failed_starts"] = failed;
+  const long long best = read_int_attr(g, "best_start");
+  if (best >= 0) {
+    const auto est = read_doubles(g, "estimates");
+    json b;
+    for (std::size_t k = 0; k < names.size(); ++k) b[names[k]] = est[best * names.size() + k];
+    j["best_estimate"] = b;
+  }
+  j["singular_values"] = read_doubles(g.openGroup("identifiability"), "singular_values");
+  return j;
+}
+
+void print_identify(const json& j) {
+  std::cout << "identification of " << j["model"].get<std::string>() << " (" << j["method"].get<std::string>()
+            << "; attain " << j["attain_version"].get<std::string>() << ", " << j["created_utc"].get<std::string>()
+            << ")\n";
+  std::cout << "  " << j["starts"] << " starts (" << j["failed_starts"] << " failed); best cost "
+            << j["best_cost"] << ", reached by " << j["starts_at_best"] << " start(s); " << j["optima"]
+            << " distinct optima\n";
+  if (j.contains("best_estimate")) {
+    std::cout << "  best estimate:";
+    for (const auto& [k, v] : j["best_estimate"].items()) std::cout << ' ' << k << " = " << v;
+    std::cout << '\n';
+  }
+  std::istringstream lines(j["summary"].get<std::string>());
+  std::string line;
+  while (std::getline(lines, line)) std::cout << "  " << line << '\n';
+  std::cout << "  data: " << j["data_source"].get<std::string>() << '\n';
+}
+
 void run_show(const std::string& path, bool as_json) {
   H5::Exception::dontPrint();
   json j;
@@ -170,6 +225,8 @@ void run_show(const std::string& path, bool as_json) {
     const std::string kind = read_string_attr(f.openGroup("/"), "kind");
     if (kind == "sweep") {
       j = sweep_summary(f);
+    } else if (kind == "identify") {
+      j = identify_summary(f);
     } else {
       throw InputError("'" + path + "' is not an attain results file (no 'kind' attribute)");
     }
@@ -187,6 +244,8 @@ void run_show(const std::string& path, bool as_json) {
   } else if (j["kind"] == "sweep_journal") {
     std::cout << "interrupted sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
               << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
+  } else if (j["kind"] == "identify") {
+    print_identify(j);
   } else {
     print_sweep(j);
   }
@@ -197,8 +256,9 @@ void run_show(const std::string& path, bool as_json) {
 void add_show_command(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
-  auto* cmd = app.add_subcommand("show", "Summarise a results file: tau* (or m0 and tau0), phi on the "
-                                         "grid, the switching times.");
+  auto* cmd = app.add_subcommand("show", "Summarise a results file: for a sweep tau* (or m0 and tau0), phi "
+                                         "on the grid, the switching times; for an identification the best "
+                                         "cost, the optima, the rank and the identifiable combinations.");
   cmd->add_option("file", *path, "Results file (HDF5) written by attain")->required();
   cmd->add_flag("--json", *as_json, "Print one JSON object instead of text");
   cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star");
