@@ -1,0 +1,61 @@
+// The robot's 5-parameter identification (noise-free synthetic data, 200 samples)
+// from many starts: wall time on 2 and 1 threads (same run, so a ratio), the share
+// of starts reaching J < 1e-10, and each local method's share and time per start.
+// Usage: bench_identify_job [STARTS] [STARTS_PER_METHOD]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "bench/bench_util.hpp"
+#include "io/spec/identify_spec.hpp"
+
+namespace {
+
+using namespace attain;
+
+struct Run {
+  double seconds;
+  MultiStartOutcome outcome;
+};
+
+Run run(const MultiStartConfig& c) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MultiStartOutcome o = run_multistart(c);
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), std::move(o)};
+}
+
+double share_converged(const MultiStartOutcome& o) {
+  int good = 0;
+  for (const auto& s : o.starts) good += !s.failed && s.cost < 1e-10;
+  return static_cast<double>(good) / static_cast<double>(o.starts.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int starts = argc > 1 ? std::atoi(argv[1]) : 1000;
+  const int per_method = argc > 2 ? std::atoi(argv[2]) : 40;
+  spec::IdentifySpec s = spec::read_identify_spec(
+      std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml", ModelRegistry::builtin());
+  MultiStartConfig c = s.config;
+  std::printf("CPU: %s; cylindrical robot, 5 parameters, %zu samples, noise-free\n\n", bench::cpu_name().c_str(),
+              c.problem.data.t.size());
+  c.starts = starts;
+  c.threads = 2;
+  const Run two = run(c);
+  c.threads = 1;
+  const Run one = run(c);
+  std::printf("%d starts (lm): 2 threads %.2f s, 1 thread %.2f s, speed-up %.2fx; J < 1e-10: %.1f %%\n\n", starts,
+              two.seconds, one.seconds, one.seconds / two.seconds, 100.0 * share_converged(two.outcome));
+  std::printf("| method | starts | J < 1e-10 | seconds per start (1 thread) | evaluations per start |\n|---|---:|---:|---:|---:|\n");
+  c.starts = per_method;
+  for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
+    c.method = m;
+    const Run r = run(c);
+    long ev = 0;
+    for (const auto& st : r.outcome.starts) ev += st.evaluations;
+    std::printf("| %s | %d | %.0f %% | %.3f | %.0f |\n", std::string(to_string(m)).c_str(), per_method,
+                100.0 * share_converged(r.outcome), r.seconds / per_method, static_cast<double>(ev) / per_method);
+  }
+  return 0;
+}
