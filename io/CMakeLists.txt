@@ -7,6 +7,7 @@ add_library(attain_io
   store/sweep_store.cpp
   store/sweep_journal.cpp
   store/identify_store.cpp
+  store/identify_journal.cpp
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp

@@ -123,7 +123,8 @@ StartResult solve_start(const IdentificationProblem& problem, const MultiStartCo
 
 }  // namespace
 
-MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sink) {
+MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sink,
+                                 const std::vector<StartResult>* resume) {
   c.validate();
   const IdentificationProblem problem(c.problem);
   const int q = problem.num_parameters();
@@ -131,12 +132,22 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
 
   MultiStartOutcome out;
   out.starts.resize(c.starts);
+  std::vector<char> done(c.starts, 0);
+  if (resume != nullptr)
+    for (const StartResult& r : *resume) {
+      if (r.id < 0 || r.id >= c.starts)
+        throw InputError("cannot resume: stored start " + std::to_string(r.id) + " is not one of this spec's " +
+                         std::to_string(c.starts) + " starts");
+      out.starts[r.id] = r;
+      done[r.id] = 1;
+    }
 #pragma omp parallel num_threads(c.threads)
   {
     // Each thread owns its CVODES memory; the problem and model are shared read-only.
     std::unique_ptr<SensitivityIntegrator> integrator = problem.make_integrator();
 #pragma omp for schedule(dynamic, 1)
     for (int i = 0; i < c.starts; ++i) {
+      if (done[i]) continue;
       out.starts[i] = solve_start(problem, c, i, sampler.point(i), *integrator);
       if (sink) {
 #pragma omp critical(attain_start_sink)

@@ -60,6 +60,9 @@ struct MultiStartOutcome {
 // Called once per finished start, never concurrently.
 using StartSink = std::function<void(const StartResult&)>;
 
-MultiStartOutcome run_multistart(const MultiStartConfig& config, const StartSink& sink = {});
+// resume: starts finished by an interrupted run of the same config (any order):
+// they are taken as they are, the others are solved.
+MultiStartOutcome run_multistart(const MultiStartConfig& config, const StartSink& sink = {},
+                                 const std::vector<StartResult>* resume = nullptr);
 
 }  // namespace attain

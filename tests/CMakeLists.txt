@@ -17,7 +17,7 @@ attain_test(sweeps_test time_sweep_test.cpp)
 attain_test(io_test spec_test.cpp)
 attain_test(identification_test identification_test.cpp)
 attain_test(resume_test resume_test.cpp)
-target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>")
+target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(resume_test attain)
 
 # The figures, through `attain plot`: every PNG exists, opens and is not blank.

@@ -59,14 +59,14 @@ int wait_for(pid_t pid) {
 }
 
 // Rows in a journal left by a killed run, or -1 when it does not open.
-int journal_rows(const std::string& path) {
+int journal_rows(const std::string& path, const char* id_column = "task_id") {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
   H5Pclose(fapl);
   if (f < 0) return -1;
-  const hid_t ds = H5Dopen2(f, "task_id", H5P_DEFAULT);
+  const hid_t ds = H5Dopen2(f, id_column, H5P_DEFAULT);
   hsize_t dims[1] = {0};
   if (ds >= 0) {
     const hid_t space = H5Dget_space(ds);
@@ -147,6 +147,51 @@ TEST(Resume, SweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   EXPECT_FALSE(fs::exists(out + ".partial"));
   expect_same_results(reference, out);
+  fs::remove_all(dir);
+}
+
+TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_resume_id_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("starts = 100"), 12, "starts = 24");
+  const std::string spec = (dir / "robot_id.toml").string();
+  std::ofstream(spec) << text;
+  const std::string reference = (dir / "reference.h5").string();
+  const std::string out = (dir / "killed.h5").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(wait_for(start({"identify", spec, "-o", reference, "--threads", "2"})), 0);
+  const double full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> moment(0.1, 0.9);
+  int max_rows = 0;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const pid_t pid = start({"identify", spec, "-o", out, "--threads", "2", attempt == 0 ? "--overwrite" : "--resume"});
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(moment(rng) * full_ms));
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    if (fs::exists(out + ".partial")) max_rows = std::max(max_rows, journal_rows(out + ".partial", "start_id"));
+  }
+  EXPECT_GT(max_rows, 0) << "no kill happened after a start had finished";
+  const int status = wait_for(start({"identify", spec, "-o", out, "--threads", "1", "--resume"}));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  H5::H5File fa(reference, H5F_ACC_RDONLY), fb(out, H5F_ACC_RDONLY);
+  for (const char* name : {"start_id", "starts", "estimates", "cost", "iterations", "evaluations", "optimum",
+                           "identifiability/singular_values", "identifiability/null_space"}) {
+    H5::DataSet da = fa.openDataSet(std::string("/identify/") + name), db = fb.openDataSet(std::string("/identify/") + name);
+    const hssize_t n = da.getSpace().getSimpleExtentNpoints();
+    ASSERT_EQ(n, db.getSpace().getSimpleExtentNpoints()) << name;
+    std::vector<double> va(n), vb(n);
+    da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+    db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hssize_t i = 0; i < n; ++i)
+      if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
+        ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
+      }
+  }
   fs::remove_all(dir);
 }
 

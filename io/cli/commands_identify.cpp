@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "io/cli/commands.hpp"
 #include "io/cli/progress.hpp"
 #include "io/spec/identify_spec.hpp"
+#include "io/store/identify_journal.hpp"
 #include "io/store/identify_store.hpp"
 #include "io/store/output_file.hpp"
 
@@ -22,7 +24,7 @@ namespace {
 struct IdentifyOptions {
   std::string spec, output, method;
   int threads = 0;
-  bool overwrite = false, progress = false;
+  bool overwrite = false, progress = false, resume = false;
 };
 
 void run_identify(const IdentifyOptions& opt) {
@@ -31,16 +33,43 @@ void run_identify(const IdentifyOptions& opt) {
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method);
   if (opt.threads < 0) throw InputError("--threads " + std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
-  store::OutputFile out(opt.output, opt.overwrite);
+  namespace fs = std::filesystem;
+  const std::string journal_path = opt.output + ".partial";
+  std::error_code ec;
+  const bool have_journal = fs::exists(journal_path, ec);
+  store::IdentifyJournal::Contents previous;
+  if (opt.resume && have_journal) {
+    previous = store::IdentifyJournal::read(journal_path);
+    if (previous.header.spec_text != s.text || previous.header.method != to_string(s.config.method))
+      throw InputError("cannot resume '" + opt.output + "': the spec (or --method) differs from the interrupted run's");
+  } else if (opt.resume && fs::exists(opt.output, ec)) {
+    std::cout << "nothing to resume: '" << opt.output << "' is complete\n";
+    return;
+  } else if (!opt.resume && have_journal && !opt.overwrite) {
+    throw InputError("an interrupted run left '" + journal_path +
+                     "': pass --resume to continue it, or --overwrite to start over");
+  }
+  store::OutputFile out(opt.output, opt.overwrite || opt.resume);
   if (!s.write_data.empty()) spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
 
-  ProgressLine progress(s.config.starts, "best cost", opt.progress);
-  const MultiStartOutcome o =
-      run_multistart(s.config, [&progress](const StartResult& r) { progress.task_done(r.failed ? std::nan("") : r.cost); });
+  store::IdentifyJournal journal(journal_path,
+                                 {s.text, s.model, std::string(to_string(s.config.method)),
+                                  static_cast<int>(s.config.problem.estimated.size())},
+                                 previous.starts);
+  ProgressLine progress(s.config.starts - static_cast<int>(previous.starts.size()), "best cost", opt.progress);
+  const MultiStartOutcome o = run_multistart(
+      s.config,
+      [&](const StartResult& r) {
+        journal.append(r);
+        progress.task_done(r.failed ? std::nan("") : r.cost);
+      },
+      opt.resume ? &previous.starts : nullptr);
+  journal.close();
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   store::write_identify_file(out.temporary_path(), s, {command_line(), store::utc_now_iso8601(), s.config.threads, seconds}, o);
   out.commit();
+  fs::remove(journal_path, ec);
 
   int failed = 0;
   for (const auto& r : o.starts) failed += r.failed;
@@ -73,6 +102,7 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
+  cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial: only the missing starts are solved");
   cmd->footer("Example:\n  attain identify specs/identify_cylindrical_robot.toml -o robot_id.h5 --threads 2");
   cmd->callback([o] { run_identify(*o); });
 }

@@ -1,0 +1,166 @@
+// Helpers for the journals: HDF5 files in SWMR mode made of extendible tables,
+// one row appended (and flushed) per finished task. The C API, for H5Fstart_swmr_write
+// and fixed-width strings (variable-length data is not SWMR-safe).
+#pragma once
+
+#include <hdf5.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/errors.hpp"
+
+namespace attain::store::swmr {
+
+
+
+inline void check(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+}
+inline void check_id(hid_t id, const char* what) {
+  if (id < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+}
+
+inline hid_t fixed_string(std::size_t width) {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, width);
+  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  return t;
+}
+
+inline void string_attribute(hid_t obj, const char* name, const std::string& value) {
+  const hid_t t = fixed_string(value.size() + 1);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, t, space, H5P_DEFAULT, H5P_DEFAULT);
+  check_id(a, "creating an attribute");
+  check(H5Awrite(a, t, value.c_str()), "writing an attribute");
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(t);
+}
+
+inline std::string read_string_attribute(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return "";
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string out;
+  if (H5Tis_variable_str(t) > 0) {
+    char* s = nullptr;
+    const hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    if (H5Aread(a, mt, &s) >= 0 && s) out = s;
+    H5free_memory(s);
+    H5Tclose(mt);
+  } else {
+    std::vector<char> buf(H5Tget_size(t) + 1, '\0');
+    H5Aread(a, t, buf.data());
+    out = buf.data();
+  }
+  H5Tclose(t);
+  H5Aclose(a);
+  return out;
+}
+
+inline void int_attribute(hid_t obj, const char* name, long long v) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_LLONG, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, H5T_NATIVE_LLONG, &v), "writing an attribute");
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+inline long long read_int_attribute(hid_t obj, const char* name) {
+  long long v = 0;
+  if (H5Aexists(obj, name) <= 0) return 0;
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_LLONG, &v);
+  H5Aclose(a);
+  return v;
+}
+
+// An extendible dataset of rows of `width` elements of `type`.
+inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width, const void* fill) {
+  const int rank = width > 1 ? 2 : 1;
+  hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width}, chunk[2] = {1, width};
+  const hid_t space = H5Screate_simple(rank, dims, maxdims);
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(plist, rank, chunk);
+  if (fill != nullptr) H5Pset_fill_value(plist, type, fill);
+  const hid_t ds = H5Dcreate2(file, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  check_id(ds, "creating a journal dataset");
+  H5Dclose(ds);
+  H5Pclose(plist);
+  H5Sclose(space);
+}
+
+inline void append_row(hid_t file, const char* name, hid_t type, hsize_t row, hsize_t width, const void* data) {
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  check_id(ds, "opening a journal dataset");
+  const int rank = width > 1 ? 2 : 1;
+  hsize_t dims[2] = {row + 1, width};
+  check(H5Dset_extent(ds, dims), "extending a journal dataset");
+  const hid_t fspace = H5Dget_space(ds);
+  hsize_t start[2] = {row, 0}, count[2] = {1, width};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  check(H5Dwrite(ds, type, mspace, fspace, H5P_DEFAULT, data), "writing a journal row");
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+}
+
+inline hsize_t rows_of(hid_t file, const char* name) {
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  if (ds < 0) throw InputError(std::string("the journal has no dataset '") + name + "'");
+  const hid_t space = H5Dget_space(ds);
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  H5Dclose(ds);
+  return dims[0];
+}
+
+template <class T>
+std::vector<T> read_all(hid_t file, const char* name, hid_t type, hsize_t rows, hsize_t width) {
+  std::vector<T> v(rows * width);
+  if (rows == 0) return v;
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  const hid_t fspace = H5Dget_space(ds);
+  const int rank = width > 1 ? 2 : 1;
+  hsize_t start[2] = {0, 0}, count[2] = {rows, width};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  check(H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, v.data()), "reading the journal");
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  return v;
+}
+
+// Fixed-width strings of a 1-D dataset, `width` bytes each.
+inline std::vector<char> read_strings(hid_t file, const char* name, std::size_t width, hsize_t rows) {
+  std::vector<char> v(rows * width + 1, '\0');
+  if (rows == 0) return v;
+  const hid_t type = fixed_string(width);
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  const hid_t fspace = H5Dget_space(ds);
+  hsize_t start[1] = {0}, count[1] = {rows};
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mspace = H5Screate_simple(1, count, nullptr);
+  check(H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, v.data()), "reading the journal");
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  H5Tclose(type);
+  return v;
+}
+
+inline hid_t latest_format_fapl() {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  return fapl;
+}
+
+
+}  // namespace attain::store::swmr
