@@ -104,6 +104,26 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::write(data, "y", d.data.y, {K, static_cast<hsize_t>(n)}, true);
   h5::attribute(data, "weights", d.data.weights);
   h5::attribute(data, "form", std::string(d.data.integral ? "integral" : "sum"));
+
+  // The fitted trajectory at the best estimate, on a fine grid and at the data times.
+  if (o.best_start >= 0) {
+    const IdentificationProblem problem(d);
+    const std::vector<double> p = problem.full_parameters(o.starts[o.best_start].alpha);
+    std::vector<double> fine;
+    const double t_end = d.data.t.back();
+    for (int k = 0; k <= 400; ++k) fine.push_back(t_end * k / 400.0);
+    try {
+      const auto x_fine = synthesize_observations(d, p, fine, {}, 0);
+      const auto x_data = synthesize_observations(d, p, d.data.t, {}, 0);
+      H5::Group fit = file.createGroup("/identify/fit");
+      h5::write(fit, "t", fine, {static_cast<hsize_t>(fine.size())});
+      h5::write(fit, "x", x_fine, {static_cast<hsize_t>(fine.size()), static_cast<hsize_t>(n)});
+      h5::write(fit, "x_at_data", x_data, {K, static_cast<hsize_t>(n)});
+      h5::attribute(fit, "start", static_cast<long long>(o.best_start));
+    } catch (const std::exception&) {
+      // A best estimate that cannot be re-integrated leaves the fit out; the rest stands.
+    }
+  }
   file.close();
 }
 
