@@ -12,6 +12,7 @@
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/progress.hpp"
+#include "io/cli/quiet_stdout.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/store/identify_journal.hpp"
 #include "io/store/identify_store.hpp"
@@ -52,6 +53,7 @@ void run_identify(const IdentifyOptions& opt) {
   store::OutputFile out(opt.output, opt.overwrite || opt.resume);
   if (!s.write_data.empty()) spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
 
+  const QuietFortranStdout quiet;
   store::IdentifyJournal journal(journal_path,
                                  {s.text, s.model, std::string(to_string(s.config.method)),
                                   static_cast<int>(s.config.problem.estimated.size())},
@@ -73,20 +75,23 @@ void run_identify(const IdentifyOptions& opt) {
 
   int failed = 0;
   for (const auto& r : o.starts) failed += r.failed;
-  std::cout << s.model << ": " << o.starts.size() << " starts (" << failed << " failed) in "
+  std::ostringstream report;
+  std::ostream& std_cout = report;
+  std_cout << s.model << ": " << o.starts.size() << " starts (" << failed << " failed) in "
             << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
   if (o.best_start >= 0) {
-    std::cout << "  best cost " << format_number(o.best_cost) << ", reached by " << o.starts_at_best
+    std_cout << "  best cost " << format_number(o.best_cost) << ", reached by " << o.starts_at_best
               << " start(s); " << o.optima << " distinct optima\n  best estimate:";
     const auto& e = s.config.problem.estimated;
     for (std::size_t j = 0; j < e.size(); ++j)
-      std::cout << ' ' << e[j].name << " = " << format_number(o.starts[o.best_start].alpha[j]);
-    std::cout << '\n';
+      std_cout << ' ' << e[j].name << " = " << format_number(o.starts[o.best_start].alpha[j]);
+    std_cout << '\n';
     std::istringstream lines(o.identifiability.summary);
     std::string line;
-    while (std::getline(lines, line)) std::cout << "  " << line << '\n';
+    while (std::getline(lines, line)) std_cout << "  " << line << '\n';
   }
-  std::cout << "  data: " << s.data_source << "\n  results: " << opt.output << '\n';
+  std_cout << "  data: " << s.data_source << "\n  results: " << opt.output << '\n';
+  quiet.print(report.str());
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/progress.hpp"
+#include "io/cli/quiet_stdout.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/sweep_journal.hpp"
@@ -58,34 +59,6 @@ std::string first_difference(const std::string& now, const std::string& stored) 
              "' in the spec of the interrupted run";
   }
 }
-
-// L-BFGS-B 3.0 writes a few diagnostics ("ascent direction in projection ...") to
-// Fortran unit 6 whatever iprint says. While this guard lives, descriptor 1 goes to
-// /dev/null (it stays there: gfortran flushes its buffer at exit) and attain's own
-// output goes through a saved copy of the real standard output.
-class QuietFortranStdout {
- public:
-  QuietFortranStdout() {
-    std::fflush(stdout);
-    std::cout.flush();
-    saved_ = ::dup(STDOUT_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
-    if (null >= 0) ::close(null);
-  }
-  void print(const std::string& text) const {
-    const int fd = saved_ >= 0 ? saved_ : STDOUT_FILENO;
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t k = ::write(fd, text.data() + done, text.size() - done);
-      if (k <= 0) break;
-      done += static_cast<std::size_t>(k);
-    }
-  }
-
- private:
-  int saved_ = -1;
-};
 
 void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o,
                    const OptimalTrajectory* opt, const OptimalTrajectory* below, double seconds,
