@@ -11,6 +11,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
 #include "io/spec/identify_spec.hpp"
@@ -41,8 +42,11 @@ void run_identify(const IdentifyOptions& opt) {
   store::IdentifyJournal::Contents previous;
   if (opt.resume && have_journal) {
     previous = store::IdentifyJournal::read(journal_path);
-    if (previous.header.spec_text != s.text || previous.header.method != to_string(s.config.method))
-      throw InputError("cannot resume '" + opt.output + "': the spec (or --method) differs from the interrupted run's");
+    const std::string diff = first_difference(s.text, previous.header.spec_text);
+    if (!diff.empty()) throw InputError("cannot resume '" + opt.output + "' with a different spec: " + diff);
+    if (previous.header.method != to_string(s.config.method))
+      throw InputError("cannot resume '" + opt.output + "': it was run with --method " + previous.header.method +
+                       ", not --method " + std::string(to_string(s.config.method)));
   } else if (opt.resume && fs::exists(opt.output, ec)) {
     std::cout << "nothing to resume: '" << opt.output << "' is complete\n";
     return;

@@ -14,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
 #include "io/spec/sweep_spec.hpp"
@@ -45,20 +46,6 @@ int expected_sweep_tasks(const TimeSweepConfig& c) {
   return c.points + 2 + rounds * c.refine_points;
 }
 
-// "line 12: 'points = 64' here, 'points = 32' in the file": the first difference.
-std::string first_difference(const std::string& now, const std::string& stored) {
-  std::istringstream a(now), b(stored);
-  std::string la, lb;
-  for (int line = 1;; ++line) {
-    const bool ha = static_cast<bool>(std::getline(a, la));
-    const bool hb = static_cast<bool>(std::getline(b, lb));
-    if (!ha && !hb) return "";
-    if (!ha || !hb || la != lb)
-      return "line " + std::to_string(line) + ": '" + (ha ? la : std::string("<end of file>")) +
-             "' in the spec given now, '" + (hb ? lb : std::string("<end of file>")) +
-             "' in the spec of the interrupted run";
-  }
-}
 
 void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o,
                    const OptimalTrajectory* opt, const OptimalTrajectory* below, double seconds,

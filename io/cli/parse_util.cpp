@@ -73,4 +73,18 @@ std::vector<double> read_controls_csv(const std::string& path, int intervals, in
   return u;
 }
 
+std::string first_difference(const std::string& now, const std::string& stored) {
+  std::istringstream a(now), b(stored);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ha = static_cast<bool>(std::getline(a, la));
+    const bool hb = static_cast<bool>(std::getline(b, lb));
+    if (!ha && !hb) return "";
+    if (!ha || !hb || la != lb)
+      return "line " + std::to_string(line) + ": '" + (ha ? la : std::string("<end of file>")) +
+             "' in the spec given now, '" + (hb ? lb : std::string("<end of file>")) +
+             "' in the spec of the interrupted run";
+  }
+}
+
 }  // namespace attain::cli

@@ -18,4 +18,8 @@ double parse_number(const std::string& text, const std::string& what);
 // N rows of m comma-separated numbers (an optional non-numeric header row first).
 std::vector<double> read_controls_csv(const std::string& path, int intervals, int m);
 
+// "line 12: 'points = 64' in the spec given now, 'points = 32' in the spec of the
+// interrupted run": the first difference between two spec texts, or "" when equal.
+std::string first_difference(const std::string& now, const std::string& stored);
+
 }  // namespace attain::cli

@@ -295,10 +295,11 @@ def load(path):
         if "kind" not in f.attrs:
             raise InputError("%s is not an attain results file (no root attribute 'kind')" % path)
         kind = text(f.attrs["kind"])
-        if kind != "sweep":
-            raise InputError("%s has kind '%s'; only sweep files can be plotted" % (path, kind))
+        if kind not in ("sweep", "identify"):
+            raise InputError("%s has kind '%s'; only sweep and identify files can be plotted"
+                             % (path, kind))
         try:
-            return Sweep(f), f
+            return (Sweep(f) if kind == "sweep" else Identify(f)), f
         except InputError:
             raise
         except (KeyError, OSError, ValueError, TypeError) as e:
@@ -786,6 +787,498 @@ def plot_costates(s, out_dir, written):
 
 
 # ---------------------------------------------------------------------------------------
+# Identification files (kind = "identify")
+# ---------------------------------------------------------------------------------------
+
+C_BEST = "#d62728"     # the best optimum (and the best estimate)
+C_FAILED = "#444444"
+# Colours of the other optima (1, 2, …): tab10 without red; later optima share grey.
+C_OPTIMA = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+            "#bcbd22"]
+C_OTHER = "#9a9a9a"
+COST_FLOOR = 1e-300    # non-positive costs are drawn here on the log axis
+FIT_MARKERS = 60       # at most this many data markers per panel of fit.png
+
+
+def true_parameters(spec, names):
+    """The spec's [data.true_parameters] for `names` (NaN where not given), or None.
+
+    Only files whose data were synthesised from known parameters have them; the spec is
+    the TOML text in the root attribute `spec`.
+    """
+    if not spec:
+        return None
+    try:
+        import tomllib
+        doc = tomllib.loads(spec)
+    except Exception:  # noqa: BLE001 - no tomllib (Python < 3.11) or odd text: no marks
+        return None
+    tp = doc.get("data", {}).get("true_parameters") if isinstance(doc, dict) else None
+    if not isinstance(tp, dict):
+        return None
+    out = np.array([float(tp[n]) if isinstance(tp.get(n), (int, float)) else np.nan
+                    for n in names])
+    return out if np.isfinite(out).any() else None
+
+
+class Identify:
+    """Everything the identification figures need, with defaults for what is missing."""
+
+    def __init__(self, f):
+        a = f.attrs
+        self.model = text(a["model"]) if "model" in a else "(unknown model)"
+        self.time_unit = "yr" if self.model == "budworm" else "s"
+        g = f.get("identify")
+        if not isinstance(g, h5py.Group):
+            raise InputError("no /identify group: not a complete attain identification file")
+        ga = g.attrs
+        self.cost = numeric(dataset(g, "cost", 1))
+        self.estimates = numeric(dataset(g, "estimates", 2))
+        if self.cost is None or self.estimates is None or \
+                self.estimates.shape[0] != self.cost.size:
+            raise InputError("/identify/cost or /identify/estimates is missing or malformed")
+        S, q = self.estimates.shape
+        self.S, self.q = S, q
+        sid = numeric(dataset(g, "start_id", 1))
+        self.start_id = sid.astype(int) if sid is not None and sid.size == S else np.arange(S)
+        status = dataset(g, "status", 1)
+        self.status = [text(v) for v in status] if status is not None and status.size == S \
+            else ["ok"] * S
+        opt = numeric(dataset(g, "optimum", 1))
+        self.failed = np.array([st.startswith("failed") for st in self.status], dtype=bool)
+        self.failed |= ~np.isfinite(self.cost)  # the engine writes inf (or NaN) for these
+        if opt is not None and opt.size == S:
+            opt = np.where(np.isfinite(opt), opt, -1).astype(int)
+            self.failed |= opt < 0
+        else:  # no optimum column: one optimum per distinct cost is too fine; best only
+            fin = self.cost[~self.failed]
+            best = fin.min() if fin.size else np.nan
+            opt = np.where(self.cost <= best * (1 + 1e-3) + 1e-300, 0, 1)
+        opt[self.failed] = -1
+        self.optimum = opt
+        self.stopped = np.array([st.startswith("stopped") for st in self.status], dtype=bool)
+
+        self.names = texts(ga.get("parameter_names"), q, lambda i: "p%d" % (i + 1))
+        self.scales = texts(ga.get("parameter_scales"), q, lambda i: "linear")
+        self.lower = floats(ga.get("lower"), q)
+        self.upper = floats(ga.get("upper"), q)
+        self.rank = int(scalar(ga, "rank", -1))
+        self.best_cost = scalar(ga, "best_cost")
+        ok_cost = self.cost[~self.failed]
+        if not math.isfinite(self.best_cost) and ok_cost.size:
+            self.best_cost = float(ok_cost.min())
+        bs = scalar(ga, "best_start")
+        self.best = None  # row index of the best start
+        if math.isfinite(bs):
+            rows = np.flatnonzero(self.start_id == int(bs))
+            self.best = int(rows[0]) if rows.size else None
+        if self.best is None and ok_cost.size:
+            self.best = int(np.flatnonzero(~self.failed)[np.argmin(ok_cost)])
+        self.at_best = int((self.optimum == 0).sum())
+        self.summary = text(ga["summary"]) if "summary" in ga else ""
+        self.truth = true_parameters(text(a["spec"]) if "spec" in a else "", self.names)
+
+        d = g.get("data")
+        self.t_data = numeric(dataset(d, "t", 1)) if isinstance(d, h5py.Group) else None
+        self.y_data = numeric(dataset(d, "y", 2)) if isinstance(d, h5py.Group) else None
+        fit = g.get("fit")
+        self.fit = fit if isinstance(fit, h5py.Group) else None
+        self.t_fit = self.x_fit = self.x_at_data = None
+        if self.fit is not None:
+            self.t_fit = numeric(dataset(fit, "t", 1))
+            self.x_fit = numeric(dataset(fit, "x", 2))
+            self.x_at_data = numeric(dataset(fit, "x_at_data", 2))
+        n = len(np.atleast_1d(a["state_names"])) if "state_names" in a else 0
+        for arr in (self.y_data, self.x_fit):
+            if arr is not None and arr.ndim == 2:
+                n = max(n, arr.shape[1])
+        self.n = n
+        self.state_names = texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1))
+        self.state_units = texts(a.get("state_units"), n, lambda i: "")
+
+    def headline(self):
+        """'N starts, k at the best cost, rank r of q' (for the titles)."""
+        parts = ["%d start%s" % (self.S, "" if self.S == 1 else "s"),
+                 "%d at the best cost" % self.at_best]
+        if self.rank >= 0:
+            parts.append("rank %d of %d" % (self.rank, self.q))
+        return ", ".join(parts)
+
+    def failed_note(self):
+        """One line about the failed starts (with the most common reason), or ""."""
+        k = int(self.failed.sum())
+        if not k:
+            return ""
+        reasons = {}
+        for st, bad in zip(self.status, self.failed):
+            if bad:
+                # "failed: CVODES: CV_TOO_MUCH_WORK at t = 0.53" -> "CVODES: CV_TOO_MUCH_WORK"
+                r = re.sub(r"\s+at t = \S+$", "", st.split(":", 1)[1].strip()
+                           if st.startswith("failed") else "no finite cost")
+                reasons[r] = reasons.get(r, 0) + 1
+        top = sorted(reasons.items(), key=lambda kv: -kv[1])[0]
+        more = "" if len(reasons) == 1 else "; %d other reason%s" % (
+            len(reasons) - 1, "" if len(reasons) == 2 else "s")
+        return "%d of %d starts failed (%d× %s%s)" % (k, self.S, top[1], top[0], more)
+
+
+def id_suptitle(fig, s, what):
+    fig.suptitle("%s — %s" % (s.model, what), fontsize=12, fontweight="bold")
+
+
+def unit_label(name, unit):
+    """Like label_with_unit, but a dimensionless unit ("1", "-") is left out."""
+    return label_with_unit(name, "" if unit.strip() in ("1", "-", "—") else unit)
+
+
+def optimum_colour(k):
+    if k == 0:
+        return C_BEST
+    return C_OPTIMA[k - 1] if k - 1 < len(C_OPTIMA) else C_OTHER
+
+
+# waterfall.png -------------------------------------------------------------------------
+
+def plot_waterfall(s, out_dir, written):
+    fig = new_figure(11.0, 5.8)
+    ax = fig.add_subplot(1, 1, 1)
+    ok = ~s.failed
+    order = np.flatnonzero(ok)[np.argsort(s.cost[ok], kind="stable")]
+    rank = np.arange(1, order.size + 1)
+    cost = s.cost[order].copy()
+    pos = cost[cost > 0]
+    floor = float(pos.min()) / 10.0 if pos.size else 1.0
+    clipped = cost <= 0
+    cost[clipped] = max(floor, COST_FLOOR)
+
+    handles = []
+    if order.size > 1:
+        ax.plot(rank, cost, "-", color="#bbbbbb", lw=0.8, zorder=2)
+    opts = s.optimum[order]
+    lumped = [k for k in np.unique(opts) if optimum_colour(k) == C_OTHER]
+    for k in np.unique(opts):
+        sel = opts == k
+        c = optimum_colour(k)
+        st = s.stopped[order] & sel
+        for mask, hollow in ((sel & ~st, False), (st, True)):
+            if mask.any():
+                ax.scatter(rank[mask], cost[mask], s=30 if order.size <= 60 else 20,
+                           facecolors="none" if hollow else c, edgecolors=c if hollow else "k",
+                           linewidths=1.0 if hollow else 0.4, zorder=4 if k == 0 else 3)
+        if c == C_OTHER and k != lumped[0]:
+            continue
+        if c == C_OTHER:
+            nk = int(np.isin(opts, lumped).sum())
+            label = "optima %d–%d: %d start%s" % (lumped[0], lumped[-1], nk,
+                                                 "" if nk == 1 else "s")
+        else:
+            nk = int(sel.sum())
+            jk = float(np.min(s.cost[order][sel]))
+            label = "%s: %d start%s, J = %s" % ("best optimum" if k == 0 else "optimum %d" % k,
+                                                nk, "" if nk == 1 else "s", fmt(jk, 4))
+        handles.append(Line2D([], [], ls="", marker="o", ms=6, mfc=c, mec="k", mew=0.4,
+                              label=label))
+    if s.stopped[ok].any():
+        handles.append(Line2D([], [], ls="", marker="o", ms=6, mfc="none", mec="k", mew=1.0,
+                              label="hollow: stopped (%d)" % int(s.stopped[ok].sum())))
+    if clipped.any():
+        handles.append(Line2D([], [], ls="", marker="", label="%d cost%s ≤ 0 drawn at %s"
+                              % (clipped.sum(), "" if clipped.sum() == 1 else "s",
+                                 fmt(cost[clipped][0], 3))))
+
+    nf = int(s.failed.sum())
+    if nf:
+        xf = np.arange(order.size + 1, s.S + 1)
+        ax.plot(xf, np.ones(nf), "x", color=C_FAILED, ms=6, mew=1.4, clip_on=False,
+                zorder=6, transform=ax.get_xaxis_transform())
+        handles.append(Line2D([], [], ls="", marker="x", color=C_FAILED, ms=6, mew=1.4,
+                              label="failed: %d (no cost; top edge)" % nf))
+
+    ax.set_yscale("log")
+    if cost.size:
+        lo, hi = float(cost.min()), float(cost.max())
+        if hi < 10 * lo:  # less than a decade: pad by a factor so that ticks are labelled
+            mid = math.sqrt(lo * hi)
+            lo, hi = min(lo, mid / 3.2), max(hi, mid * 3.2)
+        ax.set_ylim(lo / 2.5, hi * 2.5)
+        if math.log10(hi / lo) > 12:
+            ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=10))
+        ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+    ax.set_xlim(0.3, s.S + 0.7)
+    ax.xaxis.set_major_locator(ticker.MaxNLocator(nbins=12, integer=True, min_n_ticks=2))
+    ax.set_xlabel("start (sorted by final cost)")
+    ax.set_ylabel("final cost J")
+    if handles:
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                  borderaxespad=0.0, title="colour: optimum")
+    if not order.size:
+        ax.text(0.5, 0.5, "no start has a finite cost", transform=ax.transAxes,
+                ha="center", va="center")
+    id_suptitle(fig, s, "waterfall: " + s.headline())
+    save(fig, out_dir, "waterfall.png", written)
+    return True
+
+
+# estimates.png -------------------------------------------------------------------------
+
+class Axis:
+    """How one parameter is drawn: its values mapped to the axis, scale and label."""
+
+    def __init__(self, name, scale, values, best):
+        self.name = name
+        fin = values[np.isfinite(values)]
+        ref = best if math.isfinite(best) else (float(np.median(fin)) if fin.size else 0.0)
+        spread = float(np.ptp(fin)) if fin.size else 0.0
+        self.mode = "linear"
+        self.ref = ref
+        if fin.size > 1 and ref != 0 and spread <= 1e-3 * abs(ref):
+            # The starts agree to better than 0.1 %: show the relative deviation instead
+            # of axis labels that all read the same number.
+            self.mode = "relative"
+        elif scale == "log" and fin.size and fin.min() > 0:
+            self.mode = "log"
+        self.label = name if self.mode != "relative" else "%s / %s − 1" % (name, fmt(ref, 6))
+
+    def map(self, v):
+        v = np.asarray(v, dtype=float)
+        return v / self.ref - 1.0 if self.mode == "relative" else v
+
+    def limits(self, values):
+        v = values[np.isfinite(values)]
+        if self.mode == "log":
+            v = v[v > 0]
+        if not v.size:
+            return None
+        lo, hi = float(v.min()), float(v.max())
+        if self.mode == "log":
+            if hi <= lo * 1.0000001:
+                return lo / 1.5, hi * 1.5
+            f = (hi / lo) ** 0.06
+            return lo / f, hi * f
+        span = hi - lo
+        if span <= 0:
+            span = abs(lo) * 0.1 if lo != 0 else 1.0
+        return lo - 0.06 * span, hi + 0.06 * span
+
+    def bins(self, values, count):
+        lim = self.limits(values)
+        if lim is None:
+            return count
+        if self.mode == "log":
+            return np.logspace(math.log10(lim[0]), math.log10(lim[1]), count + 1)
+        return np.linspace(lim[0], lim[1], count + 1)
+
+    def apply(self, axis, lim):
+        """Scale, limits, locator and formatter on an x or y axis (axis = ax.xaxis, …)."""
+        setter = axis.axes.set_xscale if axis is axis.axes.xaxis else axis.axes.set_yscale
+        setter("log" if self.mode == "log" else "linear")
+        if lim is not None:
+            (axis.axes.set_xlim if axis is axis.axes.xaxis else axis.axes.set_ylim)(*lim)
+        if self.mode == "log":
+            axis.set_major_locator(ticker.LogLocator(base=10, numticks=4))
+            axis.set_minor_formatter(ticker.NullFormatter())
+        else:
+            axis.set_major_locator(ticker.MaxNLocator(nbins=4, min_n_ticks=2))
+            axis.set_major_formatter(ticker.FuncFormatter(
+                lambda v, _pos: "0" if v == 0 else "%.3g" % v))
+
+
+def identifiability_text(s, width):
+    """The summary's identifiability part (not the per-parameter spread), wrapped."""
+    import textwrap
+    lines = []
+    for ln in s.summary.splitlines():
+        if ln.startswith("Spread across"):
+            break
+        if ln.strip():
+            lines += textwrap.wrap(ln, width=width, subsequent_indent="   ") or [""]
+    return "\n".join(lines)
+
+
+def plot_estimates(s, out_dir, written):
+    sel = np.flatnonzero(s.optimum == 0)
+    if not sel.size:
+        return False
+    q = s.q
+    E = s.estimates[sel]
+    best = s.estimates[s.best] if s.best is not None else np.full(q, np.nan)
+    truth = s.truth
+    axes_info = [Axis(s.names[i], s.scales[i], E[:, i], best[i]) for i in range(q)]
+    mapped = np.column_stack([axes_info[i].map(E[:, i]) for i in range(q)])
+    mbest = np.array([axes_info[i].map(best[i]) for i in range(q)])
+    mtrue = np.array([axes_info[i].map(truth[i]) for i in range(q)]) if truth is not None \
+        else None
+    lims = []
+    for i in range(q):
+        v = mapped[:, i]
+        extra = [mbest[i]] + ([mtrue[i]] if mtrue is not None else [])
+        lims.append(axes_info[i].limits(np.concatenate([v, np.array(extra, dtype=float)])))
+    nb = int(min(25, max(6, round(2 * math.sqrt(sel.size)))))
+
+    small = q >= 6
+    tick_size = 6.5 if small else 8
+    label_size = 8.5 if small else 10
+    ms = 9 if sel.size > 60 else 14
+    side = min(15.0, max(6.0, 1.6 * q + 1.4))
+    fig = new_figure(side if q > 1 else 7.5, side if q > 1 else 4.8)
+    gs = fig.add_gridspec(q, q)
+    grid = [[None] * q for _ in range(q)]
+    marks = []
+    for i in range(q):
+        for j in range(i + 1):
+            ax = fig.add_subplot(gs[i, j], sharex=grid[j][j] if i > j else None,
+                                 sharey=grid[i][0] if (j > 0 and i > 0 and j < i) else None)
+            grid[i][j] = ax
+            ax.tick_params(labelsize=tick_size, length=2.5, pad=1.5)
+            if i == j:  # histogram of parameter i
+                ax.hist(mapped[:, i], bins=axes_info[i].bins(np.concatenate(
+                    [mapped[:, i], [mbest[i]]]), nb), color="#7fa7cf", edgecolor="#2a5d8f",
+                    lw=0.6)
+                axes_info[i].apply(ax.xaxis, lims[i])
+                ax.axvline(mbest[i], color=C_BEST, lw=1.4, zorder=4)
+                if mtrue is not None and math.isfinite(mtrue[i]):
+                    ax.axvline(mtrue[i], color="k", lw=1.1, ls="--", zorder=5)
+                ax.set_yticks([])
+                ax.grid(False, axis="y")
+                ax.set_title(s.names[i] + (" (log)" if axes_info[i].mode == "log" else ""),
+                             fontsize=label_size, pad=2)
+            else:  # parameter j (x) against parameter i (y)
+                ax.scatter(mapped[:, j], mapped[:, i], s=ms, color=C_MAIN, alpha=0.75,
+                           edgecolors="none", zorder=3)
+                ax.plot([mbest[j]], [mbest[i]], marker="*", ms=11 if not small else 9,
+                        color=C_BEST, mec="k", mew=0.6, ls="", zorder=5)
+                if mtrue is not None and math.isfinite(mtrue[i]) and math.isfinite(mtrue[j]):
+                    ax.plot([mtrue[j]], [mtrue[i]], marker="o", ms=7 if not small else 6,
+                            mfc="none", mec="k", mew=1.3, ls="", zorder=6)
+                if j == 0:
+                    axes_info[i].apply(ax.yaxis, lims[i])
+            if i < q - 1:
+                ax.tick_params(labelbottom=False)
+            else:
+                ax.set_xlabel(axes_info[j].label, fontsize=label_size)
+                for lab in ax.get_xticklabels():
+                    lab.set_rotation(30 if small else 0)
+            if j > 0 and i != j:
+                ax.tick_params(labelleft=False)
+            if j == 0 and i > 0:
+                ax.set_ylabel(axes_info[i].label, fontsize=label_size)
+    if q > 1:
+        for ax in grid[q - 1]:
+            for lab in ax.get_xticklabels():
+                lab.set_rotation(30 if small else 0)
+                lab.set_ha("right" if small else "center")
+
+    # Legend and the identifiability summary in the empty upper triangle.
+    handles = [Line2D([], [], ls="", marker="o", ms=5, color=C_MAIN,
+                      label="estimate of one start (best optimum: %d)" % sel.size),
+               Line2D([], [], ls="", marker="*", ms=10, color=C_BEST, mec="k", mew=0.6,
+                      label="best estimate (start %d)" % (s.start_id[s.best]
+                                                          if s.best is not None else -1))]
+    if mtrue is not None:
+        handles.append(Line2D([], [], ls="", marker="o", ms=7, mfc="none", mec="k", mew=1.3,
+                              label="true parameters of the synthetic data (dashed in the "
+                              "histograms)"))
+    if q > 1:
+        rows = max(1, q // 2)
+        box = fig.add_subplot(gs[0:rows, q - rows:])
+        box.axis("off")
+        box.legend(handles=handles, loc="upper right", fontsize=8.5 if not small else 8,
+                   borderaxespad=0.0)
+        width_in = side * rows / q
+        chars = max(30, int(width_in * 72 / (0.56 * 8.5)))
+        txt = identifiability_text(s, chars)
+        if txt:
+            box.text(1.0, 0.55 if q <= 3 else 0.72, txt, transform=box.transAxes,
+                     ha="right", va="top", fontsize=8.5 if q > 3 else 7.5, family="sans-serif",
+                     linespacing=1.35)
+    else:
+        grid[0][0].legend(handles=handles, loc="upper right", fontsize=8)
+    modes = [a.mode for a in axes_info]
+    note = ""
+    if "relative" in modes:
+        note = "; axes “/ x − 1”: the starts agree to better than 0.1 %"
+    id_suptitle(fig, s, "estimates of the %d start%s at the best optimum (J ≈ %s)%s" % (
+        sel.size, "" if sel.size == 1 else "s", fmt(s.best_cost, 3), note))
+    save(fig, out_dir, "estimates.png", written)
+    return True
+
+
+# fit.png -------------------------------------------------------------------------------
+
+def plot_fit(s, out_dir, written):
+    t, x = s.t_fit, s.x_fit
+    if t is None or x is None or x.ndim != 2 or x.shape[0] != t.size or t.size == 0:
+        return False
+    n = x.shape[1]
+    td, yd = s.t_data, s.y_data
+    have_data = td is not None and yd is not None and yd.ndim == 2 and yd.shape[0] == td.size
+    xd = s.x_at_data
+    rows, cols = grid_shape(n)
+    fig = new_figure(6.2 * cols if cols > 1 else 10.0, 0.9 + 2.6 * rows)
+    axes = fig.subplots(rows, cols, sharex=True, squeeze=False)
+    flat = list(axes.ravel())
+    for i in range(n):
+        ax = flat[i]
+        name, unit = s.state_names[i], s.state_units[i]
+        ax.plot(t, x[:, i], color=C_MAIN, lw=1.5, zorder=3, label="fit at the best estimate")
+        title = name
+        if have_data and i < yd.shape[1]:
+            ok = np.isfinite(td) & np.isfinite(yd[:, i])
+            idx = np.flatnonzero(ok)
+            if idx.size:
+                step = int(math.ceil(idx.size / float(FIT_MARKERS)))
+                shown = idx[::step]
+                label = "data (%d samples)" % idx.size if step == 1 else \
+                    "data (every %s of %d samples)" % (
+                        {2: "2nd", 3: "3rd"}.get(step, "%dth" % step), idx.size)
+                ax.plot(td[shown], yd[shown, i], "o", ms=4.2, mfc="white", mec="#d62728",
+                        mew=1.1, zorder=4, label=label)
+                if xd is not None and xd.shape == yd.shape:
+                    r = yd[idx, i] - xd[idx, i]
+                    r = r[np.isfinite(r)]
+                    if r.size:
+                        title = "%s: RMS residual %s%s" % (
+                            name, fmt(float(np.sqrt(np.mean(r * r))), 3),
+                            (" " + pretty_unit(unit)) if unit and unit != "1" else "")
+        ax.set_title(title, loc="left")
+        ax.set_ylabel(unit_label(name, unit))
+        ax.set_xlim(min(t[0], td[0]) if have_data and td.size else t[0],
+                    max(t[-1], td[-1]) if have_data and td.size else t[-1])
+        ax.legend(loc="best", fontsize=7.5)
+    for j in range(n, rows * cols):
+        flat[j].set_visible(False)
+    xlabel = "time t [%s]" % s.time_unit
+    for ax in axes[-1, :]:
+        ax.set_xlabel(xlabel)
+        ax.xaxis.set_tick_params(labelbottom=True)
+    if rows * cols > n and rows > 1:
+        axes[-2, -1].set_xlabel(xlabel)
+        axes[-2, -1].xaxis.set_tick_params(labelbottom=True)
+    start = ""
+    if s.fit is not None and "start" in s.fit.attrs:
+        start = "start %d, " % int(scalar(s.fit.attrs, "start"))
+    elif s.best is not None:
+        start = "start %d, " % s.start_id[s.best]
+    id_suptitle(fig, s, "fit at the best estimate (%sJ = %s) against the data" % (
+        start, fmt(s.best_cost, 4)))
+    save(fig, out_dir, "fit.png", written)
+    return True
+
+
+def plot_identify(s, path, out_dir, written):
+    plot_waterfall(s, out_dir, written)
+    if not plot_estimates(s, out_dir, written):
+        print("attain plot: skipped estimates.png (no start reached the best optimum)")
+    if s.fit is None:
+        print("attain plot: no /identify/fit in %s: skipped fit.png" % path)
+    elif not plot_fit(s, out_dir, written):
+        print("attain plot: skipped fit.png (its data are missing)")
+    note = s.failed_note()
+    if note:
+        print("attain plot: " + note)
+
+
+# ---------------------------------------------------------------------------------------
 
 def main(argv=None):
     p = Parser(prog="attain plot",
@@ -809,6 +1302,20 @@ def main(argv=None):
     written = []
     try:
         with f:
+            if isinstance(s, Identify):
+                plot_identify(s, args.input, args.output, written)
+            else:
+                plot_sweep(s, args, written)
+    except Exception as e:  # noqa: BLE001 - report, never a traceback for the user
+        fail("plotting failed: %s: %s" % (type(e).__name__, e), 1)
+    for path in written:
+        print(path)
+    return 0
+
+
+def plot_sweep(s, args, written):
+    if True:
+        if True:
             plot_phi(s, args.output, written)
             if s.optimal is None:
                 print("attain plot: no /sweep/optimal in %s: only phi.png" % args.input)
