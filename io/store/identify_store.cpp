@@ -1,10 +1,7 @@
 #include "io/store/identify_store.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 
-#include "attain_version.hpp"
 #include "io/store/h5.hpp"
 
 namespace attain::store {
@@ -20,20 +17,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
 
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
-  h5::attribute(root, "attain_version", std::string(ATTAIN_VERSION));
-  h5::attribute(root, "kind", std::string("identify"));
-  h5::attribute(root, "model", info.name);
-  h5::attribute(root, "spec", spec.text);
-  h5::attribute(root, "spec_path", spec.path);
-  h5::attribute(root, "command", run.command);
-  h5::attribute(root, "created_utc", run.created_utc);
-  h5::attribute(root, "threads", static_cast<long long>(run.threads));
-  h5::attribute(root, "wall_seconds", run.wall_seconds);
-  h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
-  std::vector<std::string> names, units;
-  for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
-  h5::attribute(root, "state_names", names);
-  h5::attribute(root, "state_units", units);
+  write_provenance(root, "identify", info, spec.text, spec.path, run);
 
   H5::Group g = file.createGroup("/identify");
   std::vector<std::string> pnames, pscales, status;

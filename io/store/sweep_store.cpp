@@ -21,6 +21,24 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
+void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
+                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run) {
+  h5::attribute(root, "attain_version", std::string(ATTAIN_VERSION));
+  h5::attribute(root, "kind", kind);
+  h5::attribute(root, "model", info.name);
+  h5::attribute(root, "spec", spec_text);
+  h5::attribute(root, "spec_path", spec_path);
+  h5::attribute(root, "command", run.command);
+  h5::attribute(root, "created_utc", run.created_utc);
+  h5::attribute(root, "threads", static_cast<long long>(run.threads));
+  h5::attribute(root, "wall_seconds", run.wall_seconds);
+  h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
+  std::vector<std::string> names, units;
+  for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
+  h5::attribute(root, "state_names", names);
+  h5::attribute(root, "state_units", units);
+}
+
 namespace {
 
 void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t,
@@ -57,21 +75,8 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
 
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
-  h5::attribute(root, "attain_version", std::string(ATTAIN_VERSION));
-  h5::attribute(root, "kind", std::string("sweep"));
-  h5::attribute(root, "model", info.name);
-  h5::attribute(root, "spec", spec.text);
-  h5::attribute(root, "spec_path", spec.path);
-  h5::attribute(root, "command", run.command);
-  h5::attribute(root, "created_utc", run.created_utc);
-  h5::attribute(root, "threads", static_cast<long long>(run.threads));
-  h5::attribute(root, "wall_seconds", run.wall_seconds);
-  h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
+  write_provenance(root, "sweep", info, spec.text, spec.path, run);
   std::vector<std::string> names, units;
-  for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
-  h5::attribute(root, "state_names", names);
-  h5::attribute(root, "state_units", units);
-  names.clear(), units.clear();
   for (const auto& c : info.controls) names.push_back(c.name), units.push_back(c.unit);
   h5::attribute(root, "control_names", names);
   h5::attribute(root, "control_units", units);

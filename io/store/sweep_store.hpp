@@ -1,6 +1,8 @@
 // The HDF5 layout of a sweep's results (docs/results.md).
 #pragma once
 
+#include <H5Cpp.h>
+
 #include <string>
 
 #include "io/spec/sweep_spec.hpp"
@@ -22,5 +24,9 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
                       const OptimalTrajectory* below = nullptr);
 
 std::string utc_now_iso8601();
+
+// The root attributes every results file carries (docs/results.md, "provenance").
+void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
+                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run);
 
 }  // namespace attain::store
