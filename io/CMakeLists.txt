@@ -1,5 +1,6 @@
 add_library(attain_io
   spec/toml_reader.cpp
+  spec/spec_common.cpp
   spec/sweep_spec.cpp
   spec/identify_spec.cpp
   store/h5.cpp

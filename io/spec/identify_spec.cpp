@@ -9,6 +9,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/parse_util.hpp"
+#include "io/spec/spec_common.hpp"
 #include "io/spec/toml_reader.hpp"
 
 namespace attain::spec {
@@ -103,14 +104,9 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   IdentifySpec s;
   s.path = path;
   s.text = file.text();
-  s.model = root.string("model");
+  const ModelPtr model = read_model(root, registry);
+  s.model = model->name();
   (void)root.string_or("description", "");
-  ModelPtr model;
-  try {
-    model = registry.create(s.model);
-  } catch (const InputError& e) {
-    throw InputError(root.where("model") + ": " + e.what());
-  }
   const ModelInfo& info = model->info();
   const int n = info.num_states(), m = info.num_controls();
   const std::string of_model = "model '" + info.name + "'";
@@ -118,14 +114,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   IdentificationProblemData& d = c.problem;
   d.model = model;
   d.parameters = info.default_parameters();
-  auto set_parameters = [&](TableReader& t, std::vector<double>& p) {
-    for (const auto& [name, value] : t.all_numbers()) {
-      const int idx = info.parameter_index(name);
-      if (idx < 0) throw InputError(t.where(name) + ": " + of_model + " has no such parameter");
-      p[idx] = value;
-    }
-  };
-  if (auto params = root.table("parameters")) set_parameters(*params, d.parameters);
+  if (auto params = root.table("parameters")) read_parameter_overrides(*params, info, d.parameters);
 
   auto problem = root.table("problem");
   if (!problem) throw InputError(path + ": the spec has no [problem] table (x0)");
@@ -225,7 +214,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
     s.data_source = dataset.empty() ? full : full + ":" + dataset;
   } else {
     std::vector<double> truth = d.parameters;
-    if (auto t = data->table("true_parameters")) set_parameters(*t, truth);
+    if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, truth);
     const double t_end = data->number("t_end");
     const int samples = data->integer("samples");
     if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");

@@ -2,6 +2,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
+#include "io/spec/spec_common.hpp"
 #include "io/spec/toml_reader.hpp"
 #include "sweeps/starting_controls.hpp"
 
@@ -24,14 +25,9 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   SweepSpec s;
   s.path = path;
   s.text = file.text();
-  s.model = root.string("model");
+  const ModelPtr model = read_model(root, registry);
+  s.model = model->name();
   (void)root.string_or("description", "");
-  ModelPtr model;
-  try {
-    model = registry.create(s.model);
-  } catch (const InputError& e) {
-    throw InputError(root.where("model") + ": " + e.what());
-  }
   const ModelInfo& info = model->info();
   const int n = info.num_states(), m = info.num_controls();
   const std::string of_model = "model '" + info.name + "'";
@@ -40,18 +36,7 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   TerminalProblemData& d = c.problem;
   d.model = model;
   d.parameters = info.default_parameters();
-  if (auto params = root.table("parameters")) {
-    for (const auto& [name, value] : params->all_numbers()) {
-      const int idx = info.parameter_index(name);
-      if (idx < 0) {
-        std::string known;
-        for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
-        throw InputError(params->where(name) + ": " + of_model + " has no such parameter (its parameters: " +
-                         (known.empty() ? "none" : known) + ")");
-      }
-      d.parameters[idx] = value;
-    }
-  }
+  if (auto params = root.table("parameters")) read_parameter_overrides(*params, info, d.parameters);
 
   auto problem = root.table("problem");
   if (!problem) throw InputError(path + ": the spec has no [problem] table (x0, target)");
