@@ -1,19 +1,24 @@
 #!/usr/bin/python3
-"""Checks io/plot/attain_plot.py (what `attain plot` runs) on real sweep files.
+"""Checks io/plot/attain_plot.py (what `attain plot` runs) on real sweep and
+identification files.
 
     /usr/bin/python3 tests/plot_test.py --script io/plot/attain_plot.py \
-        --attain build/attain --specs specs [--keep DIR] [EXTRA.h5 ...]
+        --attain build/attain --specs specs [--via-attain] [--keep DIR] [EXTRA.h5 ...]
 
 With --attain and --specs it first runs `attain sweep` on specs/double_integrator.toml
-(~0.1 s) and specs/cylindrical_robot.toml (2-4 s) with --threads 2 to get sample files;
-EXTRA.h5 files (sweep files made elsewhere) are checked as well. For every sample file
-the plot script must exit 0 and write exactly phi.png, controls.png, states.png and
-costates.png, each a real PNG (signature, readable by matplotlib) that is not blank
-(pixel standard deviation above a threshold). It must also write only phi.png for a
-sweep file without /sweep/optimal, and exit 2 with "attain plot: error:" on stderr for
-an HDF5 file that is not an attain result, for kind != "sweep", and for a non-HDF5
-file. Needs Debian's python3 (h5py, numpy, matplotlib). Exits non-zero on any failure
-and ends with the line "N passed, N failed".
+(~0.1 s) and specs/cylindrical_robot.toml (2-4 s), and `attain identify` on
+specs/identify_budworm_B.toml (~0.5 s), with --threads 2 to get sample files; EXTRA.h5
+files (sweep or identification files made elsewhere, told apart by their root attribute
+kind) are checked as well. For every sweep file the plot script must exit 0 and write
+exactly phi.png, controls.png, states.png and costates.png; for every identification
+file exactly waterfall.png, estimates.png and fit.png; each a real PNG (signature,
+readable by matplotlib, at least 300 px a side) that is not blank (pixel standard
+deviation above a threshold). It must also write only phi.png for a sweep file without
+/sweep/optimal, only waterfall.png and estimates.png for an identification file without
+/identify/fit, and exit 2 with "attain plot: error:" on stderr for an HDF5 file that is
+not an attain result, for an unknown kind ("bogus"), and for a non-HDF5 file. Needs
+Debian's python3 (h5py, numpy, matplotlib). Exits non-zero on any failure and ends with
+the line "N passed, N failed".
 """
 
 import argparse
@@ -33,11 +38,12 @@ import numpy as np  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SWEEP_FIGURES = ["phi.png", "controls.png", "states.png", "costates.png"]
+IDENTIFY_FIGURES = ["waterfall.png", "estimates.png", "fit.png"]
 ERROR_PREFIX = "attain plot: error:"
 MIN_STD = 0.02      # pixel standard deviation (0..1 scale) below which a figure is blank
 MIN_PIXELS = 300    # smallest acceptable width and height
 PLOT_TIMEOUT = 300  # seconds for one run of the plot script
-SWEEP_TIMEOUT = 300  # seconds for one `attain sweep`
+SWEEP_TIMEOUT = 300  # seconds for one `attain sweep` or `attain identify`
 
 
 class Results:
@@ -126,30 +132,42 @@ def check_rejected(res, script, h5, out_dir, what):
     res.check(not pngs, "writes nothing", "wrote %s" % pngs)
 
 
-def make_sweep(res, attain, spec, out):
-    print("attain sweep %s" % spec)
-    rc, out_text, err = run([attain, "sweep", spec, "-o", out, "--threads", "2"],
+def make_sample(res, attain, command, spec, out):
+    """`attain sweep|identify SPEC -o OUT --threads 2`; True when OUT was written."""
+    print("attain %s %s" % (command, spec))
+    rc, out_text, err = run([attain, command, spec, "-o", out, "--threads", "2"],
                             SWEEP_TIMEOUT)
     ok = rc == 0 and os.path.isfile(out)
-    res.check(ok, "attain sweep %s" % os.path.basename(spec),
+    res.check(ok, "attain %s %s" % (command, os.path.basename(spec)),
               "exit %s; %s" % (rc, (err or out_text).strip()[-500:]))
     return ok
+
+
+def file_kind(path):
+    """The root attribute kind of an HDF5 file ("sweep" when it cannot be read)."""
+    try:
+        with h5py.File(path, "r") as f:
+            kind = f.attrs.get("kind", "sweep")
+    except (OSError, ValueError):
+        return "sweep"
+    return kind.decode() if isinstance(kind, bytes) else str(kind)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--script", required=True, help="path of io/plot/attain_plot.py")
-    ap.add_argument("--attain", help="the attain binary (to make the sample sweep files)")
+    ap.add_argument("--attain", help="the attain binary (to make the sample files)")
     ap.add_argument("--specs", help="the specs folder (double_integrator.toml, ...)")
     ap.add_argument("--keep", help="copy the figures into this folder for a look")
     ap.add_argument("--via-attain", action="store_true",
                     help="run the figures through `attain plot` (the --attain binary), not the script")
-    ap.add_argument("files", nargs="*", help="more sweep files (HDF5) to plot")
+    ap.add_argument("files", nargs="*",
+                    help="more sweep or identification files (HDF5) to plot")
     args = ap.parse_args()
     if bool(args.attain) != bool(args.specs):
         ap.error("--attain and --specs go together")
     if not args.attain and not args.files:
-        ap.error("give --attain and --specs, or sweep files")
+        ap.error("give --attain and --specs, or result files")
     global PLOT_VIA
     if args.via_attain:
         if not args.attain:
@@ -162,20 +180,36 @@ def main():
     res = Results()
     tmp = tempfile.mkdtemp(prefix="attain_plot_test.")
     try:
-        samples = []
+        samples = []     # sweep files
+        id_samples = []  # identification files
         if args.attain:
-            for stem, spec in (("di", "double_integrator.toml"),
-                               ("robot", "cylindrical_robot.toml")):
+            for stem, command, spec, into in (
+                    ("di", "sweep", "double_integrator.toml", samples),
+                    ("robot", "sweep", "cylindrical_robot.toml", samples),
+                    ("bw_id", "identify", "identify_budworm_B.toml", id_samples)):
                 h5 = os.path.join(tmp, stem + ".h5")
-                if make_sweep(res, os.path.abspath(args.attain),
-                              os.path.join(args.specs, spec), h5):
-                    samples.append((stem, h5))
+                if make_sample(res, os.path.abspath(args.attain), command,
+                               os.path.join(args.specs, spec), h5):
+                    into.append((stem, h5))
         for i, path in enumerate(args.files):
-            samples.append(("file%d_%s" % (i, os.path.splitext(os.path.basename(path))[0]),
-                            path))
+            stem = "file%d_%s" % (i, os.path.splitext(os.path.basename(path))[0])
+            (id_samples if file_kind(path) == "identify" else samples).append((stem, path))
 
         for stem, h5 in samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem), SWEEP_FIGURES)
+        for stem, h5 in id_samples:
+            check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
+                             IDENTIFY_FIGURES)
+
+        # An identification file without /identify/fit: no fit.png.
+        if id_samples:
+            nofit = os.path.join(tmp, "id_no_fit.h5")
+            shutil.copyfile(id_samples[0][1], nofit)
+            with h5py.File(nofit, "a") as f:
+                if "identify/fit" in f:
+                    del f["identify/fit"]
+            check_sweep_file(res, script, nofit, os.path.join(tmp, "fig_id_no_fit"),
+                             ["waterfall.png", "estimates.png"])
 
         # A sweep file without /sweep/optimal (every task failed): only phi.png.
         if samples:
@@ -194,11 +228,15 @@ def main():
             f.attrs["model"] = "cylindrical_robot"
         check_rejected(res, script, plain, os.path.join(tmp, "fig_plain"),
                        "an HDF5 file without 'kind'")
-        other = os.path.join(tmp, "identification.h5")
+        other = os.path.join(tmp, "bogus.h5")
         with h5py.File(other, "w") as f:
-            f.attrs["kind"] = "identification"
-        check_rejected(res, script, other, os.path.join(tmp, "fig_ident"),
-                       "kind = 'identification'")
+            f.attrs["kind"] = "bogus"
+        check_rejected(res, script, other, os.path.join(tmp, "fig_bogus"), "kind = 'bogus'")
+        empty_id = os.path.join(tmp, "empty_identify.h5")
+        with h5py.File(empty_id, "w") as f:
+            f.attrs["kind"] = "identify"
+        check_rejected(res, script, empty_id, os.path.join(tmp, "fig_empty_identify"),
+                       "kind = 'identify' without /identify")
         text = os.path.join(tmp, "text.h5")
         with open(text, "w") as fh:
             fh.write("not HDF5\n")

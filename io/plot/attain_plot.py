@@ -4,10 +4,11 @@
     /usr/bin/python3 io/plot/attain_plot.py OUT.h5 -o DIR
 
 Run by `attain plot OUT.h5 -o DIR`. Needs Debian's python3 with h5py, numpy and
-matplotlib (apt install python3-h5py python3-matplotlib). Only sweep files
-(root attribute kind = "sweep") are handled; their layout is docs/results.md.
+matplotlib (apt install python3-h5py python3-matplotlib). Handles sweep files (root
+attribute kind = "sweep") and identification files (kind = "identify"); their layouts
+are in docs/results.md.
 
-Writes into DIR (created when missing) only PNG files:
+Writes into DIR (created when missing) only PNG files. For a sweep file:
   phi.png       phi(tau) over the grid and the refinement rounds, tolerance, tau* (or tau0)
   controls.png  the optimal control per control, bounds, switching times
   states.png    the optimal trajectory per state, x0 and the target
@@ -15,8 +16,20 @@ Writes into DIR (created when missing) only PNG files:
                 and every costate psi
 The last three need /sweep/optimal and are skipped (with a note on stdout) without it.
 
-Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep file
-(one line on stderr starting with "attain plot: error:"); 1 on any other failure.
+For an identification file:
+  waterfall.png  the final cost of every start, sorted (log axis), coloured by optimum;
+                 failed starts as crosses at the top
+  estimates.png  pairs plot of the estimates of the best optimum's starts (histograms on
+                 the diagonal), the best estimate and, for synthetic data, the true
+                 parameters marked; shows the non-identifiable set
+  fit.png        the trajectory at the best estimate (/identify/fit) against the data,
+                 one panel per state
+fit.png needs /identify/fit and is skipped (with a note on stdout) without it; a note
+on stdout also counts the failed starts.
+
+Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep or
+identification file (one line on stderr starting with "attain plot: error:"); 1 on any
+other failure.
 """
 
 import argparse
@@ -65,7 +78,7 @@ matplotlib.rcParams.update({
 
 
 class InputError(Exception):
-    """The input file is unreadable or is not an attain sweep file (exit 2)."""
+    """The input file is unreadable or is not an attain sweep/identify file (exit 2)."""
 
 
 def fail(message, code):
@@ -989,21 +1002,24 @@ def plot_waterfall(s, out_dir, written):
     nf = int(s.failed.sum())
     if nf:
         xf = np.arange(order.size + 1, s.S + 1)
-        ax.plot(xf, np.ones(nf), "x", color=C_FAILED, ms=6, mew=1.4, clip_on=False,
+        ax.plot(xf, np.full(nf, 0.975), "x", color=C_FAILED, ms=6, mew=1.4, clip_on=False,
                 zorder=6, transform=ax.get_xaxis_transform())
         handles.append(Line2D([], [], ls="", marker="x", color=C_FAILED, ms=6, mew=1.4,
-                              label="failed: %d (no cost; top edge)" % nf))
+                              label="failed: %d (no cost; at the top)" % nf))
 
     ax.set_yscale("log")
     if cost.size:
         lo, hi = float(cost.min()), float(cost.max())
-        if hi < 10 * lo:  # less than a decade: pad by a factor so that ticks are labelled
-            mid = math.sqrt(lo * hi)
-            lo, hi = min(lo, mid / 3.2), max(hi, mid * 3.2)
-        ax.set_ylim(lo / 2.5, hi * 2.5)
-        if math.log10(hi / lo) > 12:
+        decades = math.log10(hi / lo)
+        top = hi * (40.0 if nf else 2.5) if decades > 1.5 else hi * (2.0 if nf else 1.25)
+        ax.set_ylim(lo / (2.5 if decades > 1.5 else 1.25), top)
+        if decades > 12:
             ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=10))
-        ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+        if decades > 1.5:
+            ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+        else:  # within a decade or so: label the minor ticks (2, 3, … × 10^k) as well
+            ax.yaxis.set_minor_formatter(ticker.LogFormatterSciNotation(
+                labelOnlyBase=False, minor_thresholds=(2, 1.0)))
     ax.set_xlim(0.3, s.S + 0.7)
     ax.xaxis.set_major_locator(ticker.MaxNLocator(nbins=12, integer=True, min_n_ticks=2))
     ax.set_xlabel("start (sorted by final cost)")
@@ -1031,13 +1047,18 @@ class Axis:
         spread = float(np.ptp(fin)) if fin.size else 0.0
         self.mode = "linear"
         self.ref = ref
-        if fin.size > 1 and ref != 0 and spread <= 1e-3 * abs(ref):
+        if fin.size and ref != 0 and spread <= 1e-3 * abs(ref):
             # The starts agree to better than 0.1 %: show the relative deviation instead
             # of axis labels that all read the same number.
             self.mode = "relative"
-        elif scale == "log" and fin.size and fin.min() > 0:
-            self.mode = "log"
-        self.label = name if self.mode != "relative" else "%s / %s − 1" % (name, fmt(ref, 6))
+        elif scale == "log" and fin.size and fin.min() > 0 and fin.max() >= 3 * fin.min():
+            self.mode = "log"  # (over less than a factor 3 a log axis only hides the ticks)
+        digits = 6
+        if self.mode == "relative":  # enough digits that the reference is the best estimate
+            rel = spread / abs(ref)
+            digits = 12 if rel <= 0 else int(min(12, max(6, math.ceil(-math.log10(rel)) + 1)))
+        self.label = name if self.mode != "relative" else "%s / %s − 1" % (name,
+                                                                             fmt(ref, digits))
 
     def map(self, v):
         v = np.asarray(v, dtype=float)
@@ -1060,8 +1081,8 @@ class Axis:
             span = abs(lo) * 0.1 if lo != 0 else 1.0
         return lo - 0.06 * span, hi + 0.06 * span
 
-    def bins(self, values, count):
-        lim = self.limits(values)
+    def bins(self, lim, count):
+        """count histogram bins over the axis limits lim (equal widths on the axis)."""
         if lim is None:
             return count
         if self.mode == "log":
@@ -1075,12 +1096,28 @@ class Axis:
         if lim is not None:
             (axis.axes.set_xlim if axis is axis.axes.xaxis else axis.axes.set_ylim)(*lim)
         if self.mode == "log":
-            axis.set_major_locator(ticker.LogLocator(base=10, numticks=4))
+            if lim is not None and lim[1] < 100 * lim[0]:  # under two decades: 1, 2, 5 × 10^k
+                axis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0),
+                                                         numticks=6))
+                axis.set_major_formatter(ticker.FuncFormatter(lambda v, _pos: "%.3g" % v))
+            else:
+                axis.set_major_locator(ticker.LogLocator(base=10, numticks=4))
             axis.set_minor_formatter(ticker.NullFormatter())
         else:
             axis.set_major_locator(ticker.MaxNLocator(nbins=4, min_n_ticks=2))
-            axis.set_major_formatter(ticker.FuncFormatter(
-                lambda v, _pos: "0" if v == 0 else "%.3g" % v))
+            axis.set_major_formatter(ticker.FuncFormatter(tick_text(axis)))
+
+
+def tick_text(axis):
+    """A tick formatter with as many digits as the tick spacing needs (no offset text)."""
+    def f(v, _pos):
+        lo, hi = axis.get_view_interval()
+        step = abs(hi - lo) / 4.0 or 1.0
+        if v == 0 or abs(v) < 1e-9 * step:
+            return "0"
+        digits = int(min(12, max(3, math.ceil(math.log10(abs(v) / step)) + 2)))
+        return "%.*g" % (digits, v)
+    return f
 
 
 def identifiability_text(s, width):
@@ -1108,22 +1145,37 @@ def plot_estimates(s, out_dir, written):
     mbest = np.array([axes_info[i].map(best[i]) for i in range(q)])
     mtrue = np.array([axes_info[i].map(truth[i]) for i in range(q)]) if truth is not None \
         else None
-    lims = []
+    # Limits from the estimates (and the best one). The true parameters widen them only
+    # when near; far off (the budworm's starts agree to 1e-8, the noise moves them 1e-5
+    # from the truth) they would squeeze the starts into one pixel, so they are listed.
+    lims, true_off = [], np.zeros(q, dtype=bool)
     for i in range(q):
-        v = mapped[:, i]
-        extra = [mbest[i]] + ([mtrue[i]] if mtrue is not None else [])
-        lims.append(axes_info[i].limits(np.concatenate([v, np.array(extra, dtype=float)])))
+        v = np.concatenate([mapped[:, i], [mbest[i]]])
+        lim = axes_info[i].limits(v)
+        if mtrue is not None and math.isfinite(mtrue[i]) and lim is not None:
+            log = axes_info[i].mode == "log"
+            if log and mtrue[i] <= 0:
+                true_off[i] = True
+            else:
+                tr = math.log10(mtrue[i]) if log else mtrue[i]
+                a, b = (math.log10(lim[0]), math.log10(lim[1])) if log else lim
+                if a - 0.5 * (b - a) <= tr <= b + 0.5 * (b - a):
+                    lim = axes_info[i].limits(np.append(v, mtrue[i]))
+                else:
+                    true_off[i] = True
+        lims.append(lim)
+    if mtrue is not None:
+        mtrue = np.where(true_off, np.nan, mtrue)
     nb = int(min(25, max(6, round(2 * math.sqrt(sel.size)))))
 
     small = q >= 6
     tick_size = 6.5 if small else 8
     label_size = 8.5 if small else 10
     ms = 9 if sel.size > 60 else 14
-    side = min(15.0, max(6.0, 1.6 * q + 1.4))
-    fig = new_figure(side if q > 1 else 7.5, side if q > 1 else 4.8)
+    side = min(15.0, max(8.0, 1.6 * q + 1.4))
+    fig = new_figure(side if q > 1 else 9.5, side if q > 1 else 4.8)
     gs = fig.add_gridspec(q, q)
     grid = [[None] * q for _ in range(q)]
-    marks = []
     for i in range(q):
         for j in range(i + 1):
             ax = fig.add_subplot(gs[i, j], sharex=grid[j][j] if i > j else None,
@@ -1131,13 +1183,18 @@ def plot_estimates(s, out_dir, written):
             grid[i][j] = ax
             ax.tick_params(labelsize=tick_size, length=2.5, pad=1.5)
             if i == j:  # histogram of parameter i
-                ax.hist(mapped[:, i], bins=axes_info[i].bins(np.concatenate(
-                    [mapped[:, i], [mbest[i]]]), nb), color="#7fa7cf", edgecolor="#2a5d8f",
-                    lw=0.6)
+                ax.hist(mapped[:, i], bins=axes_info[i].bins(lims[i], nb), color="#7fa7cf",
+                        edgecolor="#2a5d8f", lw=0.6)
                 axes_info[i].apply(ax.xaxis, lims[i])
                 ax.axvline(mbest[i], color=C_BEST, lw=1.4, zorder=4)
                 if mtrue is not None and math.isfinite(mtrue[i]):
                     ax.axvline(mtrue[i], color="k", lw=1.1, ls="--", zorder=5)
+                if true_off[i]:
+                    ax.text(0.03, 0.97, "true %s = %s\n(off this axis)" % (
+                        s.names[i], fmt(truth[i], 6)), transform=ax.transAxes, ha="left",
+                        va="top", fontsize=tick_size, zorder=10,
+                        bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="#999999",
+                                  alpha=0.9))
                 ax.set_yticks([])
                 ax.grid(False, axis="y")
                 ax.set_title(s.names[i] + (" (log)" if axes_info[i].mode == "log" else ""),
@@ -1170,33 +1227,42 @@ def plot_estimates(s, out_dir, written):
 
     # Legend and the identifiability summary in the empty upper triangle.
     handles = [Line2D([], [], ls="", marker="o", ms=5, color=C_MAIN,
-                      label="estimate of one start (best optimum: %d)" % sel.size),
+                      label="one start's estimate (%d at the best optimum)" % sel.size),
                Line2D([], [], ls="", marker="*", ms=10, color=C_BEST, mec="k", mew=0.6,
                       label="best estimate (start %d)" % (s.start_id[s.best]
                                                           if s.best is not None else -1))]
     if mtrue is not None:
         handles.append(Line2D([], [], ls="", marker="o", ms=7, mfc="none", mec="k", mew=1.3,
-                              label="true parameters of the synthetic data (dashed in the "
-                              "histograms)"))
+                              label="true parameters (histograms: dashed)"))
     if q > 1:
-        rows = max(1, q // 2)
-        box = fig.add_subplot(gs[0:rows, q - rows:])
-        box.axis("off")
-        box.legend(handles=handles, loc="upper right", fontsize=8.5 if not small else 8,
-                   borderaxespad=0.0)
-        width_in = side * rows / q
-        chars = max(30, int(width_in * 72 / (0.56 * 8.5)))
-        txt = identifiability_text(s, chars)
-        if txt:
-            box.text(1.0, 0.55 if q <= 3 else 0.72, txt, transform=box.transAxes,
-                     ha="right", va="top", fontsize=8.5 if q > 3 else 7.5, family="sans-serif",
-                     linespacing=1.35)
+        # Row 0 right of the diagonal holds the legend; below it, the block of rows 1..a
+        # and columns a+1..q-1 (all above the diagonal) holds the summary. The legend and
+        # the text take no part in the layout, so that the panels keep their grid.
+        lbox = fig.add_subplot(gs[0, 1:])
+        lbox.axis("off")
+        leg = lbox.legend(handles=handles, loc="upper left", fontsize=8 if small else 8.5,
+                          borderaxespad=0.0, bbox_to_anchor=(0.04, 1.0))
+        leg.set_in_layout(False)
+        a = (q - 1) // 2
+        if a >= 1:
+            tbox = fig.add_subplot(gs[1:a + 1, a + 1:])
+            tbox.axis("off")
+            tbox.set_in_layout(False)  # (in the layout, it widens the gaps of its cells)
+            fs = 8.5 if q > 3 else 7.5
+            width_in = 0.85 * side * (q - a - 1) / q  # less the labels and gaps
+            chars = max(28, int(width_in * 72 / (0.62 * fs)))
+            txt = identifiability_text(s, chars)
+            if txt:
+                tt = tbox.text(0.02, 1.0, txt, transform=tbox.transAxes, ha="left",
+                               va="top", fontsize=fs, linespacing=1.35)
+                tt.set_in_layout(False)
     else:
-        grid[0][0].legend(handles=handles, loc="upper right", fontsize=8)
+        grid[0][0].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                          borderaxespad=0.0, fontsize=8)
     modes = [a.mode for a in axes_info]
     note = ""
     if "relative" in modes:
-        note = "; axes “/ x − 1”: the starts agree to better than 0.1 %"
+        note = "\n(axes “p / p̂ − 1”: relative deviation from the best estimate p̂)"
     id_suptitle(fig, s, "estimates of the %d start%s at the best optimum (J ≈ %s)%s" % (
         sel.size, "" if sel.size == 1 else "s", fmt(s.best_cost, 3), note))
     save(fig, out_dir, "estimates.png", written)
@@ -1282,8 +1348,10 @@ def plot_identify(s, path, out_dir, written):
 
 def main(argv=None):
     p = Parser(prog="attain plot",
-               description="Plot an attain sweep results file (HDF5) as PNG figures.")
-    p.add_argument("input", help="results file written by `attain sweep` (HDF5)")
+               description="Plot an attain sweep or identification results file (HDF5) "
+                           "as PNG figures.")
+    p.add_argument("input", help="results file written by `attain sweep` or "
+                                 "`attain identify` (HDF5)")
     p.add_argument("-o", "--output", required=True, help="directory for the PNG files")
     args = p.parse_args(argv)
 
@@ -1314,22 +1382,15 @@ def main(argv=None):
 
 
 def plot_sweep(s, args, written):
-    if True:
-        if True:
-            plot_phi(s, args.output, written)
-            if s.optimal is None:
-                print("attain plot: no /sweep/optimal in %s: only phi.png" % args.input)
-            else:
-                for name, fn, view in (("controls.png", plot_controls, s),
-                                       ("states.png", plot_states, s),
-                                       ("costates.png", plot_costates, s.costate_view())):
-                    if not fn(view, args.output, written):
-                        print("attain plot: skipped %s (its data are missing)" % name)
-    except Exception as e:  # noqa: BLE001 - report, never a traceback for the user
-        fail("plotting failed: %s: %s" % (type(e).__name__, e), 1)
-    for path in written:
-        print(path)
-    return 0
+    plot_phi(s, args.output, written)
+    if s.optimal is None:
+        print("attain plot: no /sweep/optimal in %s: only phi.png" % args.input)
+        return
+    for name, fn, view in (("controls.png", plot_controls, s),
+                           ("states.png", plot_states, s),
+                           ("costates.png", plot_costates, s.costate_view())):
+        if not fn(view, args.output, written):
+            print("attain plot: skipped %s (its data are missing)" % name)
 
 
 if __name__ == "__main__":

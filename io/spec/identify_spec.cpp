@@ -225,7 +225,9 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
     const int seed = data->integer_or("seed", 1);
     for (int k = 1; k <= samples; ++k) d.data.t.push_back(t_end * k / samples);
     d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed));
-    s.data_source = "synthesized from the true parameters (noise seed " + std::to_string(seed) + ")";
+    s.data_source = sigma.empty() ? std::string("synthesized from the true parameters, noise-free")
+                                  : "synthesized from the true parameters, Gaussian noise (seed " +
+                                        std::to_string(seed) + ")";
     s.write_data = data->string_or("write", "");
   }
   d.data.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
