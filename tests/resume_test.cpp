@@ -104,7 +104,11 @@ void expect_same_results(const std::string& a, const std::string& b) {
     H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
     da.read(sa.data(), st);
     db.read(sb.data(), st);
-    for (hssize_t i = 0; i < n; ++i) EXPECT_STREQ(sa[i], sb[i]) << name << "[" << i << "]";
+    for (hssize_t i = 0; i < n; ++i) {
+      EXPECT_STREQ(sa[i], sb[i]) << name << "[" << i << "]";
+      H5free_memory(sa[i]);  // variable-length strings are HDF5's allocations
+      H5free_memory(sb[i]);
+    }
   }
   for (const char* attr : {"tau_star", "phi_min", "tau_at_phi_min", "bracket_lo", "bracket_hi"}) {
     double x = 0, y = 0;

@@ -47,7 +47,11 @@ std::vector<std::string> read_strings_attr(const H5::H5Object& o, const std::str
   std::vector<char*> p(n);
   H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
   a.read(st, p.data());
-  std::vector<std::string> out(p.begin(), p.end());
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.emplace_back(c != nullptr ? c : "");
+    H5free_memory(c);  // HDF5 allocated each variable-length string
+  }
   return out;
 }
 
@@ -64,7 +68,12 @@ std::vector<std::string> read_string_dataset(const H5::Group& g, const std::stri
   std::vector<char*> p(n);
   H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
   if (n > 0) ds.read(p.data(), st);
-  return {p.begin(), p.end()};
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.emplace_back(c != nullptr ? c : "");
+    H5free_memory(c);  // HDF5 allocated each variable-length string
+  }
+  return out;
 }
 
 json sweep_summary(const H5::H5File& f) {
