@@ -11,6 +11,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/store/identify_journal.hpp"
 #include "io/store/sweep_journal.hpp"
 
 namespace attain::cli {
@@ -245,7 +246,12 @@ void run_show(const std::string& path, bool as_json) {
       const auto c = store::SweepJournal::read(path);
       j = {{"kind", "sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.tasks.size()}};
     } catch (const InputError&) {
-      throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
+      try {
+        const auto c = store::IdentifyJournal::read(path);
+        j = {{"kind", "identify_journal"}, {"model", c.header.model}, {"tasks_done", c.starts.size()}};
+      } catch (const InputError&) {
+        throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
+      }
     }
   }
   if (as_json) {
@@ -253,6 +259,9 @@ void run_show(const std::string& path, bool as_json) {
   } else if (j["kind"] == "sweep_journal") {
     std::cout << "interrupted sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
               << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
+  } else if (j["kind"] == "identify_journal") {
+    std::cout << "interrupted identification of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
+              << " starts finished; continue with 'attain identify SPEC -o OUT --resume'\n";
   } else if (j["kind"] == "identify") {
     print_identify(j);
   } else {
