@@ -77,16 +77,22 @@ std::vector<std::string> read_string_dataset(const H5::Group& g, const std::stri
   return out;
 }
 
-json sweep_summary(const H5::H5File& f) {
+// The root attributes every results file carries (store::write_provenance writes them).
+json provenance(const H5::Group& root, const std::string& kind) {
   json j;
-  const H5::Group root = f.openGroup("/");
-  j["kind"] = "sweep";
+  j["kind"] = kind;
   j["model"] = read_string_attr(root, "model");
   j["attain_version"] = read_string_attr(root, "attain_version");
   j["created_utc"] = read_string_attr(root, "created_utc");
   j["command"] = read_string_attr(root, "command");
   j["threads"] = read_int_attr(root, "threads");
   j["wall_seconds"] = read_double_attr(root, "wall_seconds");
+  return j;
+}
+
+json sweep_summary(const H5::H5File& f) {
+  const H5::Group root = f.openGroup("/");
+  json j = provenance(root, "sweep");
   const H5::Group s = f.openGroup("/sweep");
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   j["reached"] = read_int_attr(s, "reached") != 0;
@@ -168,15 +174,8 @@ void print_sweep(const json& j) {
 }
 
 json identify_summary(const H5::H5File& f) {
-  json j;
   const H5::Group root = f.openGroup("/");
-  j["kind"] = "identify";
-  j["model"] = read_string_attr(root, "model");
-  j["attain_version"] = read_string_attr(root, "attain_version");
-  j["created_utc"] = read_string_attr(root, "created_utc");
-  j["command"] = read_string_attr(root, "command");
-  j["threads"] = read_int_attr(root, "threads");
-  j["wall_seconds"] = read_double_attr(root, "wall_seconds");
+  json j = provenance(root, "identify");
   const H5::Group g = f.openGroup("/identify");
   const auto names = read_strings_attr(g, "parameter_names");
   j["parameter_names"] = names;

@@ -119,9 +119,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   auto problem = root.table("problem");
   if (!problem) throw InputError(path + ": the spec has no [problem] table (x0)");
   d.x0 = problem->numbers("x0");
-  if (static_cast<int>(d.x0.size()) != n)
-    throw InputError(problem->where("x0") + ": has " + std::to_string(d.x0.size()) + " values, but " + of_model +
-                     " states number " + std::to_string(n));
+  require_length(*problem, "x0", d.x0, n, of_model + " states");
   problem->reject_unknown_keys({"x0"});
 
   auto est = root.table("estimate");

@@ -26,4 +26,11 @@ void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::ve
   }
 }
 
+void require_length(TableReader& t, const std::string& key, const std::vector<double>& v,
+                    int expected, const std::string& what) {
+  if (static_cast<int>(v.size()) != expected)
+    throw InputError(t.where(key) + ": has " + std::to_string(v.size()) + " values, but " + what +
+                     " number " + std::to_string(expected));
+}
+
 }  // namespace attain::spec

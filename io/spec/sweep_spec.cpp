@@ -8,17 +8,6 @@
 
 namespace attain::spec {
 
-namespace {
-
-void require_length(TableReader& t, const std::string& key, const std::vector<double>& v,
-                    int expected, const std::string& what) {
-  if (static_cast<int>(v.size()) != expected)
-    throw InputError(t.where(key) + ": has " + std::to_string(v.size()) + " values, but " + what +
-                     " number " + std::to_string(expected));
-}
-
-}  // namespace
-
 SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry) {
   SpecFile file(path);
   TableReader root = file.root();
