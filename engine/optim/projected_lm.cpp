@@ -20,7 +20,6 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
   MatrixXd St(V, n);
   VectorXd r(n), r_trial(n);
   std::vector<double> trial(V);
-  std::vector<char> free_var(V);
   OptimizerSummary summary;
 
   double J = f.residual_jacobian(x.data(), r.data(), St.data());
@@ -40,7 +39,6 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
     std::vector<int> F;
     for (int k = 0; k < V; ++k) {
       const bool held = (x[k] <= lower[k] && g[k] > 0.0) || (x[k] >= upper[k] && g[k] < 0.0);
-      free_var[k] = !held;
       if (held) continue;
       F.push_back(k);
       pg = std::max(pg, std::abs(g[k]));
@@ -52,23 +50,54 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
     // The damped step on the free variables, −(S_FᵀS_F + μI)⁻¹ S_Fᵀ r, solved in
     // whichever space is smaller: variables (identification: many residuals) or
     // residuals (terminal problems: n residuals, N·m controls), −S_Fᵀ(S_F S_Fᵀ + μI)⁻¹ r.
-    const int nf = static_cast<int>(F.size());
-    MatrixXd StF(nf, n);
-    for (int i = 0; i < nf; ++i) StF.row(i) = St.row(F[i]);
-    const bool variable_space = nf <= n;
-    const MatrixXd A = variable_space ? MatrixXd(StF * StF.transpose()) : MatrixXd(StF.transpose() * StF);
-    const double scale = std::max(A.diagonal().maxCoeff(), std::numeric_limits<double>::min());
-    if (mu < 0.0) mu = 1e-3 * scale;
-    mu = std::max(mu, 1e-14 * scale);  // keeps A + μI well conditioned when S_F is rank-deficient
-    const Eigen::LLT<MatrixXd> llt(A + mu * MatrixXd::Identity(A.rows(), A.cols()));
-    const VectorXd step = variable_space ? VectorXd(-llt.solve(StF * r)) : VectorXd(-StF * llt.solve(r));
-    // The clipped step d, and the model's prediction of the decrease it brings.
+    // A variable the step would push past its bound is put on the bound, leaves F,
+    // and the step is solved again for the rest from r + S d (its move included).
+    // Merely clipping the step instead leaves the rest of it aimed at a point that
+    // is no longer reachable: measured on the robot's identification, it made the
+    // trial fail again and again near a bound and tripled the iterations.
+    double scale = 0.0;
     trial = x;
     VectorXd Sd = VectorXd::Zero(n);
-    for (int i = 0; i < nf; ++i) {
-      const int k = F[i];
-      trial[k] = std::clamp(x[k] + step[i], lower[k], upper[k]);
-      Sd.noalias() += (trial[k] - x[k]) * St.row(k).transpose();
+    for (int pass = 0; !F.empty(); ++pass) {
+      const int nf = static_cast<int>(F.size());
+      MatrixXd StF(nf, n);
+      for (int i = 0; i < nf; ++i) StF.row(i) = St.row(F[i]);
+      const VectorXd rd = r + Sd;
+      const bool variable_space = nf <= n;
+      const MatrixXd A = variable_space ? MatrixXd(StF * StF.transpose()) : MatrixXd(StF.transpose() * StF);
+      if (pass == 0) {
+        scale = std::max(A.diagonal().maxCoeff(), std::numeric_limits<double>::min());
+        if (mu < 0.0) mu = 1e-3 * scale;
+        mu = std::max(mu, 1e-14 * scale);  // keeps A + μI well conditioned when S_F is rank-deficient
+      }
+      const Eigen::LLT<MatrixXd> llt(A + mu * MatrixXd::Identity(A.rows(), A.cols()));
+      const VectorXd step = variable_space ? VectorXd(-llt.solve(StF * rd)) : VectorXd(-StF * llt.solve(rd));
+      std::vector<int> still_free;
+      std::vector<char> clipped(nf, 0);
+      bool crossed = false;
+      for (int i = 0; i < nf; ++i) {
+        const int k = F[i];
+        const double to = x[k] + step[i];
+        if (to < lower[k] || to > upper[k]) {
+          crossed = true;
+          clipped[i] = 1;
+          trial[k] = std::clamp(to, lower[k], upper[k]);
+          Sd.noalias() += (trial[k] - x[k]) * St.row(k).transpose();
+        } else {
+          still_free.push_back(k);
+        }
+      }
+      // The last pass, or no bound crossed: the free variables take their step.
+      if (!crossed || pass + 1 >= 8 || still_free.empty()) {
+        for (int i = 0; i < nf; ++i) {
+          const int k = F[i];
+          if (clipped[i]) continue;
+          trial[k] = x[k] + step[i];
+          Sd.noalias() += step[i] * St.row(k).transpose();
+        }
+        break;
+      }
+      F = std::move(still_free);
     }
     // J − ½‖r + S d‖², written without the cancellation of the difference.
     const double predicted = -(r.dot(Sd) + 0.5 * Sd.squaredNorm());
