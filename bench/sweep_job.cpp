@@ -1,7 +1,7 @@
 // The sweep job of a spec (default: specs/cylindrical_robot.toml), measured as a
 // user runs it: wall time on 1 and 2 threads interleaved (the speed-up is a ratio
-// inside one run), then lbfgs against cg and the grid against the thesis's
-// sequential search on the same problem.
+// inside one run), then the three optimisers (lm, lbfgs, cg) and the grid against
+// the thesis's sequential search on the same problem.
 // Usage: bench_sweep_job [SPEC] [REPETITIONS]
 #include <chrono>
 #include <cstdio>
@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
   {
     std::vector<double> with, without;
     const ModelInfo& info = c.problem.model->info();
-    const store::JournalHeader h{s.text, info.name, "grid", "lbfgs", c.problem.grid.intervals,
+    const store::JournalHeader h{s.text, info.name, "grid", std::string(to_string(c.solve.method)),
+                                 c.problem.grid.intervals,
                                  info.num_states(), info.num_controls()};
     const std::string jpath = "/tmp/attain_bench_journal_" + std::to_string(::getpid()) + ".h5.partial";
     for (int r = 0; r < reps; ++r) {
@@ -96,12 +97,18 @@ int main(int argc, char** argv) {
   }
 
   std::printf("| run (2 threads) | wall s | terminal problems | evaluations | tau* (or tau0) |\n|---|---:|---:|---:|---:|\n");
-  row("grid, lbfgs", first);
   c.threads = 2;
-  c.solve.method = OptimizerMethod::kThesisCg;
-  row("grid, cg", run(c));
+  for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
+    c.solve.method = m;
+    const std::string label = "grid, " + std::string(to_string(m));
+    if (m == s.config.solve.method)
+      row(label.c_str(), first);
+    else
+      row(label.c_str(), run(c));
+  }
   c.solve.method = s.config.solve.method;
   c.strategy = SweepStrategy::kThesis;
-  row("thesis strategy, lbfgs (sequential)", run(c));
+  const std::string label = "thesis strategy, " + std::string(to_string(c.solve.method)) + " (sequential)";
+  row(label.c_str(), run(c));
   return identical ? 0 : 1;
 }

@@ -26,5 +26,10 @@ add_test(NAME plot_figures
           --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
+# The identification file read the way pyPESTO's HDF5 reader reads it.
+add_test(NAME pypesto_layout
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pypesto_layout_test.py
+          --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
+set_tests_properties(pypesto_layout PROPERTIES TIMEOUT 300)
 attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -58,8 +58,10 @@ TEST(Cvodes, MatchesFineRk4UnderAPiecewiseConstantInput) {
 }
 
 TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
+  for (const bool adams_fixed_point : {false, true})
   for (const std::string model : {"cylindrical_robot", "budworm"}) {
     IdentificationProblemData d = robot_problem();
+    d.cvodes.bdf = d.cvodes.newton = !adams_fixed_point;
     if (model == "budworm") {
       d.model = ModelRegistry::builtin().create("budworm");
       d.x0 = {10000.0, 0.2, 3000.0};
@@ -80,7 +82,8 @@ TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
     const std::vector<double> theta = p.theta_from_alpha(alpha);
     const int R = p.num_residuals(), q = p.num_parameters();
     std::vector<double> r(R), S(R * q);
-    ASSERT_TRUE(std::isfinite(p.residuals(theta.data(), r.data(), S.data(), *integrator))) << model;
+    const std::string label = model + (adams_fixed_point ? " (Adams, fixed point)" : " (BDF, Newton)");
+    ASSERT_TRUE(std::isfinite(p.residuals(theta.data(), r.data(), S.data(), *integrator))) << label;
     for (int j = 0; j < q; ++j) {
       std::vector<double> fd(R), col(R);
       std::vector<double> tp = theta, tm = theta;
@@ -94,7 +97,7 @@ TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
         fd[i] = (rp[i] - rm[i]) / (2 * h);
         col[i] = S[i * q + j];
       }
-      EXPECT_LT(testing::relative_error(col, fd), 1e-5) << model << " parameter " << j;
+      EXPECT_LT(testing::relative_error(col, fd), 1e-5) << label << " parameter " << j;
     }
   }
 }

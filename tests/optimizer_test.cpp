@@ -149,6 +149,20 @@ TEST(ProjectedLm, ReachesAReachableTargetExactly) {
   EXPECT_LT(s.iterations, 10);  // Gauss–Newton on a linear problem
 }
 
+TEST(ProjectedLm, PutsAVariableOnItsBoundAndSolvesForTheRestInTheSameStep) {
+  // x0 + x1 = 1.9 from x0 = 0.95: the least-norm step would take x0 to 1.425; x0
+  // goes onto its bound 1 and x1 takes the rest (0.9, less the damping's share),
+  // so one step nearly reaches it. Clipping the step alone would leave x0 + x1 = 1.475.
+  LinearResiduals f({1.9, 0.0});
+  std::vector<double> x{0.95, 0.0, 0.0, 0.0};
+  OptimizerOptions o;
+  o.max_iterations = 1;
+  const auto s = minimize_projected_lm(f, std::vector<double>(4, -1.0), std::vector<double>(4, 1.0), x, o);
+  EXPECT_EQ(s.iterations, 1);
+  EXPECT_EQ(x[0], 1.0);
+  EXPECT_NEAR(x[0] + x[1], 1.9, 1e-2);
+}
+
 TEST(ProjectedLm, StopsOnTheBoundsWhenTheTargetIsOutOfReach) {
   LinearResiduals f({3.0, 0.0});  // x0 + x1 ≤ 2 < 3: the nearest point has x0 = x1 = 1
   std::vector<double> x{0.0, -0.5, 0.3, 0.3};

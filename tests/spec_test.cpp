@@ -185,5 +185,19 @@ TEST(IdentifySpec, RejectsBadParametersAndStarts) {
   expect_identify_rejected(replace(s, "scale = [\"log\"]", "scale = [\"logarithmic\"]"), kCsv, {"'logarithmic'"});
 }
 
+TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
+  const std::string data = write_spec(kCsv);
+  std::string text = std::string(kIdentify) + "[cvodes]\nmethod = \"adams\"\niteration = \"fixed_point\"\n";
+  text.replace(text.find("DATA"), 4, data);
+  const std::string path = write_spec(text);
+  const spec::IdentifySpec good = spec::read_identify_spec(path, ModelRegistry::builtin());
+  EXPECT_FALSE(good.config.problem.cvodes.bdf);
+  EXPECT_FALSE(good.config.problem.cvodes.newton);
+  std::filesystem::remove(path);
+  std::filesystem::remove(data);
+  expect_identify_rejected(std::string(kIdentify) + "[cvodes]\niteration = \"functional\"\n", kCsv,
+                           {"iteration", ":17:", "newton", "fixed_point"});
+}
+
 }  // namespace
 }  // namespace attain

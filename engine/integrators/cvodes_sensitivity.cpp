@@ -4,6 +4,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@ struct SensitivityIntegrator::Impl {
   N_Vector* yS = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
+  SUNNonlinearSolver NLS = nullptr, NLS_sens = nullptr;  // fixed-point iterations only
   bool sens_initialised = false;
 
   // Per integration: the parameters, the input, the current segment's value.
@@ -41,6 +43,8 @@ struct SensitivityIntegrator::Impl {
     if (yS != nullptr) N_VDestroyVectorArray(yS, q);
     if (mem != nullptr) CVodeFree(&mem);
     if (LS != nullptr) SUNLinSolFree(LS);
+    if (NLS != nullptr) SUNNonlinSolFree(NLS);
+    if (NLS_sens != nullptr) SUNNonlinSolFree(NLS_sens);
     if (A != nullptr) SUNMatDestroy(A);
     if (y != nullptr) N_VDestroy(y);
     if (ctx != nullptr) SUNContext_Free(&ctx);
@@ -150,6 +154,8 @@ SensitivityIntegrator::SensitivityIntegrator(ModelPtr model, std::vector<int> se
 
   check(SUNContext_Create(nullptr, &s.ctx), "SUNContext_Create");
   s.y = N_VNew_Serial(s.n, s.ctx);
+  // Fused vector operations: one loop where CVODES would call several (~10 % here).
+  N_VEnableFusedOps_Serial(s.y, SUNTRUE);
   N_VConst(0.0, s.y);
   s.mem = CVodeCreate(options.bdf ? CV_BDF : CV_ADAMS, s.ctx);
   if (s.mem == nullptr || s.y == nullptr) throw std::runtime_error("CVODES: out of memory");
@@ -157,10 +163,16 @@ SensitivityIntegrator::SensitivityIntegrator(ModelPtr model, std::vector<int> se
   check(CVodeSStolerances(s.mem, options.rtol, options.atol), "CVodeSStolerances");
   check(CVodeSetUserData(s.mem, &s), "CVodeSetUserData");
   check(CVodeSetMaxNumSteps(s.mem, options.max_steps), "CVodeSetMaxNumSteps");
-  s.A = SUNDenseMatrix(s.n, s.n, s.ctx);
-  s.LS = SUNLinSol_Dense(s.y, s.A, s.ctx);
-  check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver");
-  check(CVodeSetJacFn(s.mem, jacobian_callback), "CVodeSetJacFn");
+  if (options.newton) {
+    s.A = SUNDenseMatrix(s.n, s.n, s.ctx);
+    s.LS = SUNLinSol_Dense(s.y, s.A, s.ctx);
+    check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(s.mem, jacobian_callback), "CVodeSetJacFn");
+  } else {
+    s.NLS = SUNNonlinSol_FixedPoint(s.y, 0, s.ctx);
+    if (s.NLS == nullptr) throw std::runtime_error("CVODES: out of memory");
+    check(CVodeSetNonlinearSolver(s.mem, s.NLS), "CVodeSetNonlinearSolver");
+  }
   CVodeSetErrHandlerFn(s.mem, [](int, const char*, const char*, char*, void*) {}, nullptr);
   if (s.q > 0) {
     s.yS = N_VCloneVectorArray(s.q, s.y);
@@ -202,6 +214,11 @@ IntegrationStatus SensitivityIntegrator::integrate(const double* p, const double
     }
     if (!s.sens_initialised) {
       check(CVodeSensInit(s.mem, q, CV_STAGGERED, sensitivity_callback, s.yS), "CVodeSensInit");
+      if (!s.options.newton) {
+        s.NLS_sens = SUNNonlinSol_FixedPointSens(q, s.y, 0, s.ctx);
+        if (s.NLS_sens == nullptr) throw std::runtime_error("CVODES: out of memory");
+        check(CVodeSetNonlinearSolverSensStg(s.mem, s.NLS_sens), "CVodeSetNonlinearSolverSensStg");
+      }
       s.sens_initialised = true;
     } else {
       check(CVodeSensReInit(s.mem, CV_STAGGERED, s.yS), "CVodeSensReInit");

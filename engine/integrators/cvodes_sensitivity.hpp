@@ -20,6 +20,9 @@ struct CvodesOptions {
   double rtol = 1e-8;
   double atol = 1e-10;
   bool bdf = true;  // false: Adams–Moulton
+  // Newton iterations with the AD Jacobian (stiff problems), or fixed-point
+  // (functional) iterations: no Jacobian, no linear solve, for non-stiff problems.
+  bool newton = true;
   long max_steps = 100000;
 };
 

@@ -16,7 +16,7 @@ std::string_view to_string(OptimizerMethod m);
 OptimizerMethod parse_optimizer_method(const std::string& name);
 
 struct TerminalSolveOptions {
-  OptimizerMethod method = OptimizerMethod::kLbfgsb;
+  OptimizerMethod method = OptimizerMethod::kProjectedLm;
   OptimizerOptions optimizer;
   // The optimiser minimises J / cost_scale (its cost_floor is then in those units
   // too). The optimisers' cost-change test is relative to max(|J|, 1): a scale at

@@ -161,7 +161,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Results file (HDF5)")->required();
   cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
   cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
-  cmd->add_option("--method", o->method, "Override [solver] method: lbfgs, cg or lm");
+  cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->add_flag("--resume", o->resume,

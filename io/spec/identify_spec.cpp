@@ -194,8 +194,12 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
     const std::string method = cv->string_or("method", "bdf");
     if (method != "bdf" && method != "adams") throw InputError(cv->where("method") + ": use \"bdf\" or \"adams\"");
     d.cvodes.bdf = method == "bdf";
+    const std::string iteration = cv->string_or("iteration", "newton");
+    if (iteration != "newton" && iteration != "fixed_point")
+      throw InputError(cv->where("iteration") + ": use \"newton\" or \"fixed_point\"");
+    d.cvodes.newton = iteration == "newton";
     if (!(d.cvodes.rtol > 0) || !(d.cvodes.atol > 0)) throw InputError(path + ": [cvodes] tolerances must be positive");
-    cv->reject_unknown_keys({"rtol", "atol", "method"});
+    cv->reject_unknown_keys({"rtol", "atol", "method", "iteration"});
   }
 
   // The data: a file, or synthesized from true parameters.

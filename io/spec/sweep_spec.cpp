@@ -64,7 +64,7 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
 
   if (auto solver = root.table("solver")) {
     try {
-      c.solve.method = parse_optimizer_method(solver->string_or("method", "lbfgs"));
+      c.solve.method = parse_optimizer_method(solver->string_or("method", "lm"));
     } catch (const InputError& e) {
       throw InputError(solver->where("method") + ": " + e.what());
     }

@@ -1,10 +1,54 @@
 #include "io/store/identify_store.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "io/store/h5.hpp"
 
 namespace attain::store {
+
+namespace {
+
+// The starts again in pyPESTO's result layout (pypesto.store.read_result reads
+// /problem and /optimization/results/{id}), so that its waterfall and parameter
+// plots load the file. x, x0, lb and ub are on the search scale θ (natural log
+// for log-scale parameters), as pyPESTO keeps them on its optimiser's scale.
+void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const MultiStartOutcome& o) {
+  const IdentificationProblem problem(spec.config.problem);
+  const std::vector<double> lb = problem.theta_lower(), ub = problem.theta_upper();
+  const auto q = static_cast<hsize_t>(lb.size());
+  std::vector<std::string> names;
+  for (const auto& e : spec.config.problem.estimated) names.push_back(e.name);
+
+  H5::Group pr = file.createGroup("/problem");
+  h5::write(pr, "lb", lb, {q});
+  h5::write(pr, "ub", ub, {q});
+  h5::write(pr, "lb_full", lb, {q});
+  h5::write(pr, "ub_full", ub, {q});
+  h5::write(pr, "x_names", names);
+  h5::attribute(pr, "dim", static_cast<long long>(q));
+  h5::attribute(pr, "dim_full", static_cast<long long>(q));
+
+  file.createGroup("/optimization");
+  H5::Group results = file.createGroup("/optimization/results");
+  const std::string optimizer = "attain " + std::string(to_string(spec.config.method));
+  for (const StartResult& s : o.starts) {
+    H5::Group g = results.createGroup(std::to_string(s.id));
+    const std::vector<double> x =
+        s.alpha.size() == q ? problem.theta_from_alpha(s.alpha) : std::vector<double>(q, std::nan(""));
+    h5::write(g, "x", x, {q});
+    h5::write(g, "x0", problem.theta_from_alpha(s.alpha0), {q});
+    h5::attribute(g, "id", std::to_string(s.id));
+    h5::attribute(g, "fval", s.failed ? std::numeric_limits<double>::infinity() : s.cost);
+    h5::attribute(g, "n_fval", static_cast<long long>(s.evaluations));
+    h5::attribute(g, "exitflag", static_cast<long long>(s.failed ? -1 : static_cast<int>(s.reason)));
+    h5::attribute(g, "time", s.wall_seconds);
+    h5::attribute(g, "message", s.status);
+    h5::attribute(g, "optimizer", optimizer);
+  }
+}
+
+}  // namespace
 
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
                          const MultiStartOutcome& o) {
@@ -80,6 +124,8 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   write_matrix("null_space", r.null_space);
   write_matrix("identifiable", r.identifiable);
   h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
+
+  write_pypesto_layout(file, spec, o);
 
   // The data as used, so that the study can be rerun from this file alone.
   H5::Group data = file.createGroup("/identify/data");
