@@ -1,7 +1,8 @@
 // The robot's 5-parameter identification (noise-free synthetic data, 200 samples)
 // from many starts: wall time on 2 and 1 threads (same run, so a ratio), the share
 // of starts reaching J < 1e-10, and each local method's share and time per start.
-// Usage: bench_identify_job [STARTS] [STARTS_PER_METHOD]
+// The thread comparison is the median of REPETITIONS interleaved pairs (1, 2 threads).
+// Usage: bench_identify_job [STARTS] [STARTS_PER_METHOD] [REPETITIONS]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -35,18 +36,29 @@ double share_converged(const MultiStartOutcome& o) {
 int main(int argc, char** argv) {
   const int starts = argc > 1 ? std::atoi(argv[1]) : 1000;
   const int per_method = argc > 2 ? std::atoi(argv[2]) : 40;
+  const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
   spec::IdentifySpec s = spec::read_identify_spec(
       std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml", ModelRegistry::builtin());
   MultiStartConfig c = s.config;
   std::printf("CPU: %s; cylindrical robot, 5 parameters, %zu samples, noise-free\n\n", bench::cpu_name().c_str(),
               c.problem.data.t.size());
   c.starts = starts;
-  c.threads = 2;
-  const Run two = run(c);
-  c.threads = 1;
-  const Run one = run(c);
-  std::printf("%d starts (lm): 2 threads %.2f s, 1 thread %.2f s, speed-up %.2fx; J < 1e-10: %.1f %%\n\n", starts,
-              two.seconds, one.seconds, one.seconds / two.seconds, 100.0 * share_converged(two.outcome));
+  std::vector<double> t1, t2, ratio;
+  double converged = 0.0;
+  for (int r = 0; r < reps; ++r) {
+    c.threads = 1;
+    const Run one = run(c);
+    c.threads = 2;
+    const Run two = run(c);
+    t1.push_back(one.seconds);
+    t2.push_back(two.seconds);
+    ratio.push_back(one.seconds / two.seconds);
+    converged = share_converged(two.outcome);
+  }
+  std::printf("%d starts (%s; median of %d interleaved pairs): 2 threads %.2f s, 1 thread %.2f s, "
+              "speed-up %.2fx; J < 1e-10: %.1f %%\n\n",
+              starts, std::string(to_string(c.method)).c_str(), reps, bench::median(t2), bench::median(t1),
+              bench::median(ratio), 100.0 * converged);
   std::printf("| method | starts | J < 1e-10 | seconds per start (1 thread) | evaluations per start |\n|---|---:|---:|---:|---:|\n");
   c.starts = per_method;
   for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {

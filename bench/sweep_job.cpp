@@ -30,6 +30,12 @@ Run run(const TimeSweepConfig& c, store::SweepJournal* journal = nullptr) {
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), std::move(o)};
 }
 
+double task_seconds(const SweepOutcome& o) {
+  double s = 0.0;
+  for (const auto& t : o.tasks) s += t.wall_seconds;
+  return s;
+}
+
 long evaluations(const SweepOutcome& o) {
   long e = 0;
   for (const auto& t : o.tasks) e += t.evaluations;
@@ -59,7 +65,7 @@ int main(int argc, char** argv) {
               bench::cpu_name().c_str(), path.c_str(), c.problem.grid.intervals, c.coarse_intervals,
               c.points, c.refine_to);
 
-  std::vector<double> t1, t2, ratio;
+  std::vector<double> t1, t2, ratio, work1, work2;
   bool identical = true;
   Run first{};
   for (int r = 0; r < reps; ++r) {
@@ -71,11 +77,18 @@ int main(int argc, char** argv) {
     t1.push_back(a.seconds);
     t2.push_back(b.seconds);
     ratio.push_back(a.seconds / b.seconds);
+    work1.push_back(task_seconds(a.outcome));
+    work2.push_back(task_seconds(b.outcome));
     if (r == 0) first = std::move(b);
   }
   std::printf("Threads (median of %d interleaved pairs): 1 thread %.3f s, 2 threads %.3f s, "
               "speed-up %.2fx; results identical: %s\n\n",
               reps, bench::median(t1), bench::median(t2), bench::median(ratio), identical ? "yes" : "NO");
+  // The terminal problems' own time, summed: what is left of the wall time on one
+  // thread is serial (planning, the optimal trajectory); a larger sum on two threads
+  // means each problem ran slower beside the other (shared caches, clock).
+  std::printf("Terminal problems' summed time: 1 thread %.3f s, 2 threads %.3f s\n\n", bench::median(work1),
+              bench::median(work2));
 
   // The journal's cost: the same job with and without every task appended and flushed.
   {

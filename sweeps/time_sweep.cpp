@@ -314,9 +314,13 @@ class SweepRunner {
   }
 
   // Bracket [g[lo], g[hi]] on the grid, then verify both ends at full N (moving
-  // the bracket if the coarse grid misled), then k-section to refine_to.
+  // the bracket if the coarse grid misled), then k-section to refine_to. The first
+  // k-section round runs beside the verification, placed by the coarse grid's φ and
+  // warm-started from its controls: one synchronisation fewer, and a round with
+  // more tasks than threads. Its results count only when the coarse bracket holds.
   void refine_reached(const std::vector<int>& g, int first) {
     int lo = first - 1, hi = first;
+    const int below = lo >= 1 ? g[lo - 1] : -1;  // an unreached τ below the bracket, for the secant
     auto full = [&](int grid_index, std::vector<WarmStart> extra) {
       std::vector<WarmStart> w{warm_from(g[grid_index])};
       for (auto& e : extra) w.push_back(std::move(e));
@@ -326,15 +330,22 @@ class SweepRunner {
       return task(results_[g[grid_index]].tau, full_n_, starts, std::move(w));
     };
     int a = -1, b = -1;  // result indices of the verified bracket ends (a = -1: none below)
+    std::vector<int> early;  // the first k-section round, when it ran beside the verification
     if (coarse_n_ == full_n_) {
       a = lo >= 0 ? g[lo] : -1;
       b = g[hi];
     } else {
       std::vector<TauTask> verify{full(hi, {})};
-      if (lo >= 0) verify.push_back(full(lo, {}));
+      if (lo >= 0) {
+        verify.push_back(full(lo, {}));
+        if (results_[g[hi]].tau - results_[g[lo]].tau > c_.refine_to)
+          for (TauTask& t : ksection_round(g[lo], below, g[hi], true)) verify.push_back(std::move(t));
+      }
       std::vector<int> v = run_round(verify);
       b = v[0];
       a = lo >= 0 ? v[1] : -1;
+      const bool bracket_holds = results_[b].reached && (a < 0 || !results_[a].reached);
+      if (bracket_holds) early.assign(v.begin() + std::min<std::ptrdiff_t>(2, v.size()), v.end());
       // Move right while the upper end does not reach at full N …
       while (!results_[b].reached && hi + 1 < c_.points) {
         a = b;
@@ -365,7 +376,46 @@ class SweepRunner {
       finish_phi_min();
       return;
     }
-    ksection_reached(a, b, lo >= 1 ? g[lo - 1] : -1);
+    int prev = lo >= 1 ? g[lo - 1] : -1;
+    bool guided = true;
+    if (!early.empty()) guided = narrow(early, a, b, prev);
+    ksection_reached(a, b, prev, guided);
+  }
+
+  // One k-section round's tasks inside (τ_a, τ_b), warm-started from both ends.
+  std::vector<TauTask> ksection_round(int a, int prev, int b, bool guided) {
+    std::vector<TauTask> round;
+    for (double tau : ksection_points(a, prev, b, guided)) {
+      std::vector<std::string> starts{"warm"};
+      for (const auto& s : c_.refine_starts)
+        if (s != "warm") starts.push_back(s);
+      // Both ends warm-start, the reached one first (a solve that reaches stops
+      // there). One start alone is not enough: the problem is not convex, and
+      // measured on the cylindrical robot, b's control compressed in time missed
+      // points that a's control stretched in time reached (τ* off by 1e-3).
+      round.push_back(task(tau, full_n_, starts, {warm_from(b), warm_from(a)}));
+    }
+    return round;
+  }
+
+  // The bracket [a, b] after a k-section round r (ascending τ inside it): b becomes
+  // the first point that reaches, a the last one before it. Returns whether the
+  // round narrowed it as a round should (else the next one goes uniform).
+  bool narrow(const std::vector<int>& r, int& a, int& b, int& prev) const {
+    const double width = results_[b].tau - results_[a].tau;
+    int new_a = a, new_b = b, new_prev = prev;
+    for (int idx : r) {
+      if (results_[idx].reached) {
+        new_b = idx;
+        break;
+      }
+      new_prev = new_a;
+      new_a = idx;
+    }
+    a = new_a;
+    b = new_b;
+    prev = new_prev;
+    return results_[b].tau - results_[a].tau <= width / (c_.refine_points + 1);
   }
 
   // τ's for one k-section round inside (τ_a, τ_b). With a secant estimate of where
@@ -392,36 +442,11 @@ class SweepRunner {
   }
 
   // prev: an unreached τ below a (or -1), for the secant estimate.
-  void ksection_reached(int a, int b, int prev = -1) {
-    bool guided = true;
+  void ksection_reached(int a, int b, int prev = -1, bool guided = true) {
     while (results_[b].tau - results_[a].tau > c_.refine_to) {
-      const double width = results_[b].tau - results_[a].tau;
-      std::vector<TauTask> round;
-      for (double tau : ksection_points(a, prev, b, guided)) {
-        std::vector<std::string> starts{"warm"};
-        for (const auto& s : c_.refine_starts)
-          if (s != "warm") starts.push_back(s);
-        // Both ends warm-start, the reached one first (a solve that reaches stops
-        // there). One start alone is not enough: the problem is not convex, and
-        // measured on the cylindrical robot, b's control compressed in time missed
-        // points that a's control stretched in time reached (τ* off by 1e-3).
-        round.push_back(task(tau, full_n_, starts, {warm_from(b), warm_from(a)}));
-      }
-      const std::vector<int> r = run_round(round);
-      int new_a = a, new_b = b, new_prev = prev;
-      for (int idx : r) {
-        if (results_[idx].reached) {
-          new_b = idx;
-          break;
-        }
-        new_prev = new_a;
-        new_a = idx;
-      }
+      const std::vector<int> r = run_round(ksection_round(a, prev, b, guided));
       // A guided round that missed the crossing leaves a wide bracket: go uniform once.
-      guided = results_[new_b].tau - results_[new_a].tau <= width / (c_.refine_points + 1);
-      a = new_a;
-      b = new_b;
-      prev = new_prev;
+      guided = narrow(r, a, b, prev);
     }
     finish_reached(a, b);
   }
