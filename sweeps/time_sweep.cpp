@@ -4,6 +4,9 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
+#include <limits>
+#include <memory>
 #include <chrono>
 #include <map>
 #include <cmath>
@@ -132,7 +135,79 @@ class SweepRunner {
     return WarmStart{name.str(), r.u, r.intervals};
   }
 
-  TauResult solve(const TauTask& t, Rk4Workspace& ws) const {
+  // ---- one task = several starting controls, each its own work item -----------
+
+  // One starting control's solve.
+  struct StartOutcome {
+    std::string name;
+    TerminalSolution solution;
+    std::string error;  // why the cost is not finite
+    double wall_seconds = 0.0, cpu_seconds = 0.0;
+  };
+
+  TerminalProblem problem_for(const TauTask& t) const {
+    TerminalProblemData d = base_->data();
+    d.grid.tau = t.tau;
+    d.grid.intervals = t.intervals;
+    return TerminalProblem(d);
+  }
+
+  TerminalSolveOptions options_for(const TauTask& t) const {
+    TerminalSolveOptions options = c_.solve;
+    options.optimizer.cost_floor = floor_;
+    if (t.polish_scale > 0.0) {
+      options.cost_scale = t.polish_scale;
+      options.optimizer.cost_floor = floor_ / t.polish_scale;
+      options.optimizer.cost_change_tolerance = kPolishTolerance;
+      // Enough for the switching structure; polishing is for the costate, not for τ*.
+      options.optimizer.max_evaluations = std::min(options.optimizer.max_evaluations, 800);
+    }
+    return options;
+  }
+
+  // The task's starting controls in order: (kind, index into t.warm for "warm").
+  static std::vector<std::pair<std::string, int>> start_list(const TauTask& t) {
+    std::vector<std::pair<std::string, int>> list;
+    for (const auto& kind : t.starts) {
+      if (kind != "warm") {
+        list.emplace_back(kind, -1);
+        continue;
+      }
+      for (std::size_t w = 0; w < t.warm.size(); ++w) list.emplace_back("warm", static_cast<int>(w));
+    }
+    if (list.empty()) list.emplace_back("zero", -1);
+    return list;
+  }
+
+  StartOutcome solve_start(const TauTask& t, const std::pair<std::string, int>& start, Rk4Workspace& ws) const {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = thread_cpu_seconds();
+    StartOutcome o;
+    o.name = start.second >= 0 ? t.warm[start.second].name : start.first;
+    o.solution.cost = std::numeric_limits<double>::infinity();
+    try {
+      const TerminalProblem problem = problem_for(t);
+      std::vector<double> u0 =
+          start.second >= 0 ? resample_control(t.warm[start.second].u, t.warm[start.second].intervals, t.intervals,
+                                               problem.num_controls())
+                            : starting_control(problem, start.first);
+      o.solution = solve_terminal(problem, std::move(u0), options_for(t), ws);
+      if (!std::isfinite(o.solution.cost))
+        o.error = o.solution.summary.message.empty() ? "non-finite cost" : o.solution.summary.message;
+    } catch (const std::exception& e) {
+      o.solution.cost = std::numeric_limits<double>::infinity();
+      o.error = e.what();
+    }
+    o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    o.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return o;
+  }
+
+  // The task's result from its starts' outcomes: the first start that reaches the
+  // floor, or else the least J (ties keep the earlier start). Starts after the
+  // first that reached do not count, whether they ran or not, so the result is
+  // the one a sequential run over the starts gives, whatever the thread count.
+  TauResult finish(const TauTask& t, std::vector<StartOutcome>& starts, Rk4Workspace& ws) const {
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = thread_cpu_seconds();
     TauResult r;
@@ -140,59 +215,37 @@ class SweepRunner {
     r.round = t.round;
     r.tau = t.tau;
     r.intervals = t.intervals;
+    for (const StartOutcome& o : starts) {
+      r.wall_seconds += o.wall_seconds;
+      r.cpu_seconds += o.cpu_seconds;
+    }
     try {
-      TerminalProblemData d = base_->data();
-      d.grid.tau = t.tau;
-      d.grid.intervals = t.intervals;
-      const TerminalProblem problem(d);
-      TerminalSolveOptions options = c_.solve;
-      options.optimizer.cost_floor = floor_;
-      if (t.polish_scale > 0.0) {
-        options.cost_scale = t.polish_scale;
-        options.optimizer.cost_floor = floor_ / t.polish_scale;
-        options.optimizer.cost_change_tolerance = kPolishTolerance;
-        // Enough for the switching structure; polishing is for the costate, not for τ*.
-        options.optimizer.max_evaluations = std::min(options.optimizer.max_evaluations, 800);
-      }
-      const int m = problem.num_controls();
-
-      std::vector<std::pair<std::string, std::vector<double>>> starts;
-      for (const auto& kind : t.starts) {
-        if (kind != "warm") {
-          starts.emplace_back(kind, starting_control(problem, kind));
-          continue;
-        }
-        for (const auto& w : t.warm)
-          starts.emplace_back(w.name, resample_control(w.u, w.intervals, t.intervals, m));
-      }
-      if (starts.empty()) starts.emplace_back("zero", starting_control(problem, "zero"));
-
       bool have = false;
       std::string failures;
-      for (auto& [name, u0] : starts) {
-        const TerminalSolution s = solve_terminal(problem, std::move(u0), options, ws);
+      for (StartOutcome& o : starts) {
+        const TerminalSolution& s = o.solution;
         r.iterations += s.summary.iterations;
         r.evaluations += s.summary.evaluations();
         if (!std::isfinite(s.cost)) {
-          failures += (failures.empty() ? "" : "; ") + name + ": " +
-                      (s.summary.message.empty() ? "non-finite cost" : s.summary.message);
+          failures += (failures.empty() ? "" : "; ") + o.name + ": " + o.error;
           continue;
         }
-        if (!have || s.cost < r.J) {  // ties keep the earlier start
+        if (!have || s.cost < r.J) {
           have = true;
           r.J = s.cost;
           r.u = s.u;
           r.reason = s.summary.reason;
-          r.best_start = name;
+          r.best_start = o.name;
         }
         if (r.J <= floor_) break;  // no later start can matter
       }
+      const TerminalProblem problem = problem_for(t);
       // A near miss is where the classification of τ is decided, and where the
       // optimisers' absolute cost-change test stops too early (J is tiny): continue
       // from the best start to a relative tolerance before calling τ unreached.
       if (have && t.polish_scale == 0.0 && r.J > floor_ &&
           std::sqrt(2.0 * r.J) < kNearMiss * c_.phi_tolerance) {
-        TerminalSolveOptions tight = options;
+        TerminalSolveOptions tight = options_for(t);
         tight.cost_scale = r.J;
         tight.optimizer.cost_floor = floor_ / r.J;
         tight.optimizer.cost_change_tolerance = kPolishTolerance;
@@ -227,8 +280,8 @@ class SweepRunner {
       r.status = std::string("failed: ") + e.what();
     }
     if (r.status.size() > kMaxStatusLength) r.status.resize(kMaxStatusLength);
-    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    r.cpu_seconds = thread_cpu_seconds() - cpu0;
+    r.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    r.cpu_seconds += thread_cpu_seconds() - cpu0;
     return r;
   }
 
@@ -246,26 +299,59 @@ class SweepRunner {
     return &r;
   }
 
-  // Solves a round's tasks concurrently; returns their indices in results_.
+  // Solves a round's tasks concurrently; returns their indices in results_. The
+  // work items are (task, starting control) pairs, every task's first start before
+  // any task's second, so that a round of few tasks still keeps every thread busy,
+  // and a later start is mostly begun after an earlier one of its task is known to
+  // have reached (it is then skipped). The thread finishing a task's last item
+  // assembles the task's result and hands it to the sink.
   std::vector<int> run_round(const std::vector<TauTask>& tasks) {
-    std::vector<TauResult> done(tasks.size());
-    std::vector<char> is_cached(tasks.size(), 0);
-    for (std::size_t i = 0; i < tasks.size(); ++i)
+    const int count = static_cast<int>(tasks.size());
+    std::vector<TauResult> done(count);
+    std::vector<char> is_cached(count, 0);
+    std::vector<std::vector<std::pair<std::string, int>>> lists(count);
+    std::vector<std::vector<StartOutcome>> outcomes(count);
+    auto first_reached = std::make_unique<std::atomic<int>[]>(count);
+    auto remaining = std::make_unique<std::atomic<int>[]>(count);
+    std::vector<std::pair<int, int>> items;
+    std::size_t most = 0;
+    for (int i = 0; i < count; ++i) {
       if (const TauResult* r = cached(tasks[i])) {
         done[i] = *r;
         is_cached[i] = 1;
+        continue;
       }
-    const int count = static_cast<int>(tasks.size());
+      lists[i] = start_list(tasks[i]);
+      outcomes[i].resize(lists[i].size());
+      first_reached[i] = std::numeric_limits<int>::max();
+      remaining[i] = static_cast<int>(lists[i].size());
+      most = std::max(most, lists[i].size());
+    }
+    for (std::size_t j = 0; j < most; ++j)
+      for (int i = 0; i < count; ++i)
+        if (!is_cached[i] && j < lists[i].size()) items.emplace_back(i, static_cast<int>(j));
+    const int work = static_cast<int>(items.size());
 #pragma omp parallel num_threads(c_.threads)
     {
       Rk4Workspace ws;  // one per thread: the problems themselves are shared read-only
 #pragma omp for schedule(dynamic, 1)
-      for (int i = 0; i < count; ++i) {
-        if (is_cached[i]) continue;
-        done[i] = solve(tasks[i], ws);
-        if (sink_) {
+      for (int k = 0; k < work; ++k) {
+        const auto [i, j] = items[k];
+        if (first_reached[i].load(std::memory_order_acquire) > j) {
+          outcomes[i][j] = solve_start(tasks[i], lists[i][j], ws);
+          if (outcomes[i][j].solution.cost <= floor_) {
+            int seen = first_reached[i].load(std::memory_order_relaxed);
+            while (j < seen && !first_reached[i].compare_exchange_weak(seen, j, std::memory_order_acq_rel)) {
+            }
+          }
+        }
+        // The last item of task i: every outcome of i is written (acq_rel orders them).
+        if (remaining[i].fetch_sub(1, std::memory_order_acq_rel) == 1) {
+          done[i] = finish(tasks[i], outcomes[i], ws);
+          if (sink_) {
 #pragma omp critical(attain_task_sink)
-          sink_(done[i]);
+            sink_(done[i]);
+          }
         }
       }
     }
