@@ -203,6 +203,21 @@ IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
     }
   }
 
+  // The rank is structure; the starts are practice. A parameter the rank calls
+  // determined may still wander over equally good starts when the smallest
+  // determined singular value is tiny (budworm case A: c and d, whose ratio alone
+  // matters while d·x3² ≫ x1²).
+  std::vector<std::string> loose;
+  if (!best_optimum_estimates.empty())
+    for (Eigen::Index j = 0; j < p; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const bool determined = rank == p || report.null_space.row(j).norm() <= 1e-6;
+      if (determined && report.relative_spread[jj] > IdentifiabilityReport::kWeakSpread) {
+        report.weakly_determined.push_back(names[jj]);
+        loose.push_back(names[jj] + " (" + short_number(100.0 * report.relative_spread[jj]) + " %)");
+      }
+    }
+
   // ---- the summary ----
   std::ostringstream out;
   std::vector<std::string> values;
@@ -213,7 +228,8 @@ IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
   if (rank == p) {
     out << "The data determine " << (p == 1 ? "the parameter" : "all " + std::to_string(p) + " parameters")
         << " " << numbers << ".\n";
-    out << "Fully identifiable: every parameter is determined by the data.\n";
+    if (loose.empty()) out << "Fully identifiable: every parameter is determined by the data.\n";
+    else out << "Identifiable in principle (full rank), but not every parameter in practice:\n";
   } else if (rank == 0) {
     out << "The data determine none of the " << counted(pi, "parameter", "parameters") << " " << numbers
         << ": the fit does not depend on them.\n";
@@ -238,6 +254,14 @@ IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
       else
         out << "These move together without changing the fit: " << text << "\n";
     }
+  }
+  if (!loose.empty() && rank >= 1) {
+    int terms = 0;
+    const double s_weak = report.singular_values[static_cast<std::size_t>(rank - 1)];
+    out << "Weakly determined: " << join(loose, ", ")
+        << " vary across the best optimum's equally good starts. The weakest determined direction, "
+        << describe_direction(V.col(rank - 1), names, &terms) << ", has singular value " << short_number(s_weak)
+        << " (" << short_number(s_weak / s_max) << " of the largest).\n";
   }
   if (!best_optimum_estimates.empty()) {
     out << "Spread across the best optimum's "

@@ -39,6 +39,10 @@ struct IdentifiabilityReport {
   Eigen::MatrixXd null_space;           // p × (p − rank): orthonormal, the non-identifiable directions
   std::vector<double> spread;           // per parameter: max − min over the given estimates (empty when none are given)
   std::vector<double> relative_spread;  // spread / max(|median|, tiny) (empty when none are given)
+  // Parameters the rank calls determined (alone) whose relative spread across the
+  // best optimum's starts still exceeds kWeakSpread: determined in principle, not in practice.
+  std::vector<std::string> weakly_determined;
+  static constexpr double kWeakSpread = 0.01;
   std::string summary;                  // plain words, several lines
 };
 

@@ -68,7 +68,8 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
     for (int j = 0; j < q_; ++j) theta_[j] = lo_[j] + v[j] * range(j);
     return theta_.data();
   }
-  [[nodiscard]] double range(int j) const { return hi_[j] > lo_[j] ? hi_[j] - lo_[j] : 1.0; }
+  // Zero for equal bounds: the parameter is held at its value, whatever v is.
+  [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
   [[nodiscard]] const std::string& why() const { return why_; }
 
  private:

@@ -158,6 +158,24 @@ TEST(AnalyseIdentifiability, FullyIdentifiable) {
   EXPECT_EQ(r.summary.find("Not determined"), std::string::npos) << r.summary;
 }
 
+TEST(AnalyseIdentifiability, FullRankButAParameterWandersIsWeaklyDetermined) {
+  // c's column is 1e-7 of the others: above the rank tolerance, yet the starts
+  // at the best optimum disagree on c by 50 % while a and b agree.
+  Eigen::MatrixXd S = random_matrix(50, 3, 5);
+  S.col(2) *= 1e-7;
+  const std::vector<std::vector<double>> estimates{{1.0, 2.0, 0.8}, {1.0, 2.0, 1.2}, {1.0, 2.0, 1.0}};
+  const IdentifiabilityReport r = analyse_identifiability(S, {"a", "b", "c"}, estimates);
+  EXPECT_EQ(r.rank, 3);
+  EXPECT_EQ(r.weakly_determined, (std::vector<std::string>{"c"}));
+  EXPECT_EQ(r.summary.find("Fully identifiable"), std::string::npos) << r.summary;
+  EXPECT_NE(r.summary.find("Weakly determined: c (40 %)"), std::string::npos) << r.summary;
+  // The same starts agreeing on c: fully identifiable after all.
+  const IdentifiabilityReport agreed =
+      analyse_identifiability(S, {"a", "b", "c"}, {{1.0, 2.0, 1.0}, {1.0, 2.0, 1.0 + 1e-6}});
+  EXPECT_TRUE(agreed.weakly_determined.empty());
+  EXPECT_NE(agreed.summary.find("Fully identifiable"), std::string::npos) << agreed.summary;
+}
+
 TEST(AnalyseIdentifiability, ZeroSensitivitiesDetermineNothing) {
   const IdentifiabilityReport r = analyse_identifiability(Eigen::MatrixXd::Zero(10, 3), {"a", "b", "c"}, {});
   EXPECT_EQ(r.rank, 0);

@@ -85,6 +85,33 @@ TEST(MultiStart, BudwormCaseBIsRecoveredToTheThesisPrecision) {
   EXPECT_EQ(o.identifiability.rank, 3);
 }
 
+TEST(MultiStart, BudwormCaseADeterminesCOverDButNotCAndD) {
+  // c·x1²/(d·x3² + x1²) ≈ (c/d)·x1²/x3² while d·x3² ≫ x1²: the data pin down c/d
+  // (true 0.105), and c and d only weakly. The other six parameters are recovered.
+  spec::IdentifySpec s = load("identify_budworm_A.toml");
+  s.config.starts = 16;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  EXPECT_LT(o.best_cost, 1e-10);
+  EXPECT_EQ(o.identifiability.weakly_determined, (std::vector<std::string>{"c", "d"}));
+  const auto& best = o.starts[o.best_start].alpha;
+  const std::vector<double> truth{0.5, 300, 10.5, 100, 1, 1e-3, 1, 3e4};
+  for (int j : {0, 4, 5, 6, 7}) EXPECT_NEAR(best[j] / truth[j], 1.0, 1e-5) << "parameter " << j;
+  EXPECT_NEAR(best[2] / best[3], 0.105, 0.02);
+}
+
+TEST(MultiStart, EqualBoundsHoldAParameterFixed) {
+  spec::IdentifySpec s = load("identify_budworm_B.toml");
+  s.config.starts = 4;
+  s.config.problem.estimated[2].lower = s.config.problem.estimated[2].upper = 1.0;  // gamma
+  const MultiStartOutcome o = run_multistart(s.config);
+  for (const auto& r : o.starts) {
+    EXPECT_EQ(r.alpha0[2], 1.0);
+    EXPECT_EQ(r.alpha[2], 1.0);
+  }
+}
+
 TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
   spec::IdentifySpec s = load("identify_budworm_B.toml");
   s.config.starts = 8;

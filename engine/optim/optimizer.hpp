@@ -27,6 +27,7 @@ class BoxLeastSquares {
   virtual double residual_jacobian(const double* x, double* r, double* S) = 0;
 };
 
+// The numbers are stored (pyPESTO's exitflag, docs/results.md): append, never reorder.
 enum class StopReason {
   kCostChange,         // |ΔJ| ≤ δ·max(|J|, 1) between iterations (thesis Step 6.iii)
   kProjectedGradient,  // ‖projected gradient‖∞ ≤ tolerance (thesis Step 6.2)

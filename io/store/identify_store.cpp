@@ -124,6 +124,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   write_matrix("null_space", r.null_space);
   write_matrix("identifiable", r.identifiable);
   h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
+  h5::attribute(id_group, "weakly_determined", r.weakly_determined);
 
   write_pypesto_layout(file, spec, o);
 
