@@ -27,6 +27,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(SUNDIALS 6 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -42,15 +42,32 @@ IdentifyJournal::IdentifyJournal(const std::string& path, const IdentifyJournalH
   create_rows(f, "status", st, 1, nullptr);
   H5Tclose(st);
   check(H5Fstart_swmr_write(f), "starting SWMR mode");
-  for (const StartResult& r : initial) append(r);
+  write_rows(initial);
   check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot move the journal into place at '" + path + "'");
+  writer_ = std::make_unique<BackgroundWriter<StartResult>>(
+      [this](const std::vector<StartResult>& rows) { write_rows(rows); });
 }
 
-IdentifyJournal::~IdentifyJournal() { close(); }
+IdentifyJournal::~IdentifyJournal() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
 
 void IdentifyJournal::close() {
+  if (writer_) {
+    auto writer = std::move(writer_);
+    try {
+      writer->stop();
+    } catch (...) {
+      H5Fclose(file_);
+      file_ = -1;
+      throw;
+    }
+  }
   if (file_ >= 0) {
     H5Fclose(file_);
     file_ = -1;
@@ -58,10 +75,24 @@ void IdentifyJournal::close() {
 }
 
 void IdentifyJournal::append(const StartResult& r) {
+  if (writer_) writer_->push(r);
+}
+
+void IdentifyJournal::write_rows(const std::vector<StartResult>& rows) {
+  if (rows.empty()) return;
+  for (std::size_t k = 0; k < rows.size(); ++k) write_data(rows[k], rows_ + k);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    append_row(file_, "start_id", H5T_NATIVE_INT, rows_ + k, 1, &rows[k].id);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+  rows_ += rows.size();
+}
+
+void IdentifyJournal::write_data(const StartResult& r, unsigned long long row) {
   const hid_t f = file_;
   const auto q = static_cast<hsize_t>(header_.num_parameters);
-  auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, rows_, 1, &v); };
-  auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, rows_, 1, &v); };
+  auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, row, 1, &v); };
+  auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, row, 1, &v); };
   put_int("failed", r.failed ? 1 : 0);
   put_int("stop_reason", static_cast<int>(r.reason));
   put_int("iterations", r.iterations);
@@ -72,18 +103,13 @@ void IdentifyJournal::append(const StartResult& r) {
   std::vector<double> a0(q, std::nan("")), a(q, std::nan(""));
   if (r.alpha0.size() == q) a0 = r.alpha0;
   if (r.alpha.size() == q) a = r.alpha;
-  append_row(f, "alpha0", H5T_NATIVE_DOUBLE, rows_, q, a0.data());
-  append_row(f, "alpha", H5T_NATIVE_DOUBLE, rows_, q, a.data());
+  append_row(f, "alpha0", H5T_NATIVE_DOUBLE, row, q, a0.data());
+  append_row(f, "alpha", H5T_NATIVE_DOUBLE, row, q, a.data());
   std::vector<char> status(kStatusWidth, '\0');
   std::strncpy(status.data(), r.status.c_str(), kStatusWidth - 1);
   const hid_t st = fixed_string(kStatusWidth);
-  append_row(f, "status", st, rows_, 1, status.data());
+  append_row(f, "status", st, row, 1, status.data());
   H5Tclose(st);
-  // The row counts only once its id is written, after everything else is flushed.
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
-  append_row(f, "start_id", H5T_NATIVE_INT, rows_, 1, &r.id);
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
-  ++rows_;
 }
 
 IdentifyJournal::Contents IdentifyJournal::read(const std::string& path) {

@@ -57,10 +57,11 @@ SweepJournal::SweepJournal(const std::string& path, const JournalHeader& header,
   H5Tclose(st);
   H5Tclose(bs);
   check(H5Fstart_swmr_write(f), "starting SWMR mode");
-  for (const TauResult& r : initial) write_row(r);
+  write_rows(initial);
   check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot move the journal into place at '" + path + "'");
+  writer_ = std::make_unique<BackgroundWriter<TauResult>>([this](const std::vector<TauResult>& rows) { write_rows(rows); });
 }
 
 SweepJournal::~SweepJournal() {
@@ -71,17 +72,37 @@ SweepJournal::~SweepJournal() {
 }
 
 void SweepJournal::close() {
+  if (writer_) {
+    auto writer = std::move(writer_);
+    try {
+      writer->stop();
+    } catch (...) {
+      H5Fclose(file_);
+      file_ = -1;
+      throw;
+    }
+  }
   if (file_ >= 0) {
     H5Fclose(file_);
     file_ = -1;
   }
 }
 
-void SweepJournal::write_row(const TauResult& r) {
+void SweepJournal::write_rows(const std::vector<TauResult>& rows) {
+  if (rows.empty()) return;
+  for (std::size_t k = 0; k < rows.size(); ++k) write_data(rows[k], rows_ + k);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    append_row(file_, "task_id", H5T_NATIVE_INT, rows_ + k, 1, &rows[k].id);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+  rows_ += rows.size();
+}
+
+void SweepJournal::write_data(const TauResult& r, unsigned long long row) {
   const hid_t f = file_;
   const int n = header_.num_states, m = header_.num_controls, N = header_.full_intervals;
-  auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, rows_, 1, &v); };
-  auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, rows_, 1, &v); };
+  auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, row, 1, &v); };
+  auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, row, 1, &v); };
   put_int("round", r.round);
   put_int("intervals", r.intervals);
   put_int("reached", r.reached ? 1 : 0);
@@ -96,26 +117,23 @@ void SweepJournal::write_row(const TauResult& r) {
   put_double("cpu_seconds", r.cpu_seconds);
   std::vector<double> xf(n, std::nan(""));
   if (r.final_state.size() == static_cast<std::size_t>(n)) xf = r.final_state;
-  append_row(f, "final_state", H5T_NATIVE_DOUBLE, rows_, n, xf.data());
+  append_row(f, "final_state", H5T_NATIVE_DOUBLE, row, n, xf.data());
   std::vector<double> u(static_cast<std::size_t>(N) * m, std::nan(""));
   if (!r.u.empty()) u = resample_control(r.u, r.intervals, N, m);
-  append_row(f, "u", H5T_NATIVE_DOUBLE, rows_, static_cast<hsize_t>(N) * m, u.data());
+  append_row(f, "u", H5T_NATIVE_DOUBLE, row, static_cast<hsize_t>(N) * m, u.data());
   std::vector<char> status(kStatusWidth, '\0'), start(kStartWidth, '\0');
   std::strncpy(status.data(), r.status.c_str(), kStatusWidth - 1);
   std::strncpy(start.data(), r.best_start.c_str(), kStartWidth - 1);
   const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
-  append_row(f, "status", st, rows_, 1, status.data());
-  append_row(f, "best_start", bs, rows_, 1, start.data());
+  append_row(f, "status", st, row, 1, status.data());
+  append_row(f, "best_start", bs, row, 1, start.data());
   H5Tclose(st);
   H5Tclose(bs);
-  // The row counts only once its id is written, after everything else is flushed.
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
-  append_row(f, "task_id", H5T_NATIVE_INT, rows_, 1, &r.id);
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
-  ++rows_;
 }
 
-void SweepJournal::append(const TauResult& r) { write_row(r); }
+void SweepJournal::append(const TauResult& r) {
+  if (writer_) writer_->push(r);
+}
 
 SweepJournal::Contents SweepJournal::read(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

@@ -1,13 +1,15 @@
 // The journal of a running sweep: OUT.h5.partial, an HDF5 file in SWMR mode to
-// which every finished task is appended and flushed at once, by one writer.
+// which every finished task is appended and flushed by one writer thread.
 // A run killed at any moment (kill -9 included) leaves it readable with every
 // task whose row was complete; `attain sweep --resume` reads it back. When the
 // run completes, the sorted results file OUT.h5 replaces it.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "io/store/background_writer.hpp"
 #include "sweeps/time_sweep.hpp"
 
 namespace attain::store {
@@ -32,7 +34,10 @@ class SweepJournal {
   SweepJournal(const SweepJournal&) = delete;
   SweepJournal& operator=(const SweepJournal&) = delete;
 
-  void append(const TauResult& r);  // one row, flushed before returning
+  // Queues one row; the writer thread appends and flushes it, with whatever else
+  // finished meanwhile, moments later. Never throws (it runs inside OpenMP regions).
+  void append(const TauResult& r);
+  // Writes what is queued and closes the file; rethrows a write error.
   void close();
 
   struct Contents {
@@ -43,11 +48,14 @@ class SweepJournal {
   static Contents read(const std::string& path);
 
  private:
-  void write_row(const TauResult& r);
+  // Appends rows; each counts only once its id is written, after the rest is flushed.
+  void write_rows(const std::vector<TauResult>& rows);
+  void write_data(const TauResult& r, unsigned long long row);
 
   long long file_ = -1;
   JournalHeader header_;
   unsigned long long rows_ = 0;
+  std::unique_ptr<BackgroundWriter<TauResult>> writer_;
 };
 
 }  // namespace attain::store

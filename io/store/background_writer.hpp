@@ -1,0 +1,90 @@
+// The single writer of a journal: compute threads hand finished rows to push(),
+// which only queues them; one thread of its own writes whatever has queued up as
+// one batch (so one pair of flushes serves every row that finished meanwhile) and
+// is the only thread that touches the file while the run goes on. A write error
+// stops the writer; push() then drops rows (it runs inside OpenMP regions, where an
+// exception must not escape) and stop() rethrows the error on the caller's thread.
+#pragma once
+
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace attain::store {
+
+template <class Row>
+class BackgroundWriter {
+ public:
+  using WriteBatch = std::function<void(const std::vector<Row>&)>;
+
+  explicit BackgroundWriter(WriteBatch write) : write_(std::move(write)), thread_([this] { loop(); }) {}
+  ~BackgroundWriter() {
+    try {
+      stop();
+    } catch (...) {
+      // Reported by an explicit stop(); a destructor during unwinding stays quiet.
+    }
+  }
+  BackgroundWriter(const BackgroundWriter&) = delete;
+  BackgroundWriter& operator=(const BackgroundWriter&) = delete;
+
+  void push(Row row) noexcept {
+    try {
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (error_ || stopping_) return;
+        queue_.push_back(std::move(row));
+      }
+      wake_.notify_one();
+    } catch (...) {
+      // Out of memory while queueing: the row is lost to the journal (a resume
+      // recomputes it), the run goes on.
+    }
+  }
+
+  // Writes everything queued, ends the thread, rethrows a write error.
+  void stop() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      std::vector<Row> batch;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // stopping, and nothing left to write
+        batch.swap(queue_);
+      }
+      try {
+        write_(batch);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        queue_.clear();
+        return;
+      }
+    }
+  }
+
+  WriteBatch write_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<Row> queue_;
+  bool stopping_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts once everything above exists
+};
+
+}  // namespace attain::store
