@@ -35,6 +35,8 @@ tau_max = 2.0
 points = 24
 coarse_intervals = 20
 refine_to = 1e-4
+[solver]
+method = "lbfgs"  # 0.6 s instead of lm's 0.1 s, mostly start-up: long enough to be killed mid-way
 )";
 
 pid_t start(const std::vector<std::string>& args) {
@@ -159,7 +161,7 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   fs::create_directories(dir);
   std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text.replace(text.find("starts = 100"), 12, "starts = 24");
+  text.replace(text.find("starts = 100"), 12, "starts = 60");  // ~0.6 s: killed mid-way, not at start-up
   const std::string spec = (dir / "robot_id.toml").string();
   std::ofstream(spec) << text;
   const std::string reference = (dir / "reference.h5").string();

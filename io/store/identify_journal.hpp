@@ -6,10 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "io/store/background_writer.hpp"
 #include "sweeps/multistart.hpp"
 
 namespace attain::store {
+
+template <class Row>
+class JournalFile;
 
 struct IdentifyJournalHeader {
   std::string spec_text;
@@ -38,14 +40,7 @@ class IdentifyJournal {
   static Contents read(const std::string& path);
 
  private:
-  // Appends rows; each counts only once its id is written, after the rest is flushed.
-  void write_rows(const std::vector<StartResult>& rows);
-  void write_data(const StartResult& r, unsigned long long row);
-
-  long long file_ = -1;
-  IdentifyJournalHeader header_;
-  unsigned long long rows_ = 0;
-  std::unique_ptr<BackgroundWriter<StartResult>> writer_;
+  std::unique_ptr<JournalFile<StartResult>> file_;
 };
 
 }  // namespace attain::store

@@ -1,4 +1,5 @@
 #include "io/store/sweep_journal.hpp"
+#include "io/store/journal_file.hpp"
 #include "io/store/swmr_rows.hpp"
 
 #include <hdf5.h>
@@ -24,127 +25,75 @@ constexpr std::size_t kStartWidth = 96;
 using namespace swmr;
 
 SweepJournal::SweepJournal(const std::string& path, const JournalHeader& header,
-                           const std::vector<TauResult>& initial)
-    : header_(header) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const std::string tmp = path + ".new";
-  const hid_t fapl = latest_format_fapl();
-  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-  H5Pclose(fapl);
-  if (f < 0) throw std::runtime_error("cannot create the journal '" + tmp + "'");
-  file_ = f;
-  string_attribute(f, "kind", "sweep_journal");
-  string_attribute(f, "attain_version", ATTAIN_VERSION);
-  string_attribute(f, "spec", header.spec_text);
-  string_attribute(f, "model", header.model);
-  string_attribute(f, "strategy", header.strategy);
-  string_attribute(f, "method", header.method);
-  int_attribute(f, "full_intervals", header.full_intervals);
-  int_attribute(f, "num_states", header.num_states);
-  int_attribute(f, "num_controls", header.num_controls);
-  const int no_task = -1;
-  create_rows(f, "task_id", H5T_NATIVE_INT, 1, &no_task);
-  for (const char* name : {"round", "intervals", "reached", "failed", "stop_reason", "iterations", "evaluations"})
-    create_rows(f, name, H5T_NATIVE_INT, 1, nullptr);
-  for (const char* name : {"tau", "J", "phi", "wall_seconds", "cpu_seconds"})
-    create_rows(f, name, H5T_NATIVE_DOUBLE, 1, nullptr);
-  create_rows(f, "final_state", H5T_NATIVE_DOUBLE, header.num_states, nullptr);
-  create_rows(f, "u", H5T_NATIVE_DOUBLE, static_cast<hsize_t>(header.full_intervals) * header.num_controls,
-              nullptr);
-  const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
-  create_rows(f, "status", st, 1, nullptr);
-  create_rows(f, "best_start", bs, 1, nullptr);
-  H5Tclose(st);
-  H5Tclose(bs);
-  check(H5Fstart_swmr_write(f), "starting SWMR mode");
-  write_rows(initial);
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the journal");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot move the journal into place at '" + path + "'");
-  writer_ = std::make_unique<BackgroundWriter<TauResult>>([this](const std::vector<TauResult>& rows) { write_rows(rows); });
+                           const std::vector<TauResult>& initial) {
+  const int n = header.num_states, m = header.num_controls, N = header.full_intervals;
+  auto setup = [&](hid_t f) {
+    string_attribute(f, "kind", "sweep_journal");
+    string_attribute(f, "attain_version", ATTAIN_VERSION);
+    string_attribute(f, "spec", header.spec_text);
+    string_attribute(f, "model", header.model);
+    string_attribute(f, "strategy", header.strategy);
+    string_attribute(f, "method", header.method);
+    int_attribute(f, "full_intervals", header.full_intervals);
+    int_attribute(f, "num_states", header.num_states);
+    int_attribute(f, "num_controls", header.num_controls);
+    const int no_task = -1;
+    create_rows(f, "task_id", H5T_NATIVE_INT, 1, &no_task);
+    for (const char* name : {"round", "intervals", "reached", "failed", "stop_reason", "iterations", "evaluations"})
+      create_rows(f, name, H5T_NATIVE_INT, 1, nullptr);
+    for (const char* name : {"tau", "J", "phi", "wall_seconds", "cpu_seconds"})
+      create_rows(f, name, H5T_NATIVE_DOUBLE, 1, nullptr);
+    create_rows(f, "final_state", H5T_NATIVE_DOUBLE, n, nullptr);
+    create_rows(f, "u", H5T_NATIVE_DOUBLE, static_cast<hsize_t>(N) * m, nullptr);
+    const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
+    create_rows(f, "status", st, 1, nullptr);
+    create_rows(f, "best_start", bs, 1, nullptr);
+    H5Tclose(st);
+    H5Tclose(bs);
+  };
+  auto write_data = [n, m, N](hid_t f, const TauResult& r, hsize_t row) {
+    auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, row, 1, &v); };
+    auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, row, 1, &v); };
+    put_int("round", r.round);
+    put_int("intervals", r.intervals);
+    put_int("reached", r.reached ? 1 : 0);
+    put_int("failed", r.failed ? 1 : 0);
+    put_int("stop_reason", static_cast<int>(r.reason));
+    put_int("iterations", r.iterations);
+    put_int("evaluations", r.evaluations);
+    put_double("tau", r.tau);
+    put_double("J", r.J);
+    put_double("phi", r.phi);
+    put_double("wall_seconds", r.wall_seconds);
+    put_double("cpu_seconds", r.cpu_seconds);
+    std::vector<double> xf(n, std::nan(""));
+    if (r.final_state.size() == static_cast<std::size_t>(n)) xf = r.final_state;
+    append_row(f, "final_state", H5T_NATIVE_DOUBLE, row, n, xf.data());
+    std::vector<double> u(static_cast<std::size_t>(N) * m, std::nan(""));
+    if (!r.u.empty()) u = resample_control(r.u, r.intervals, N, m);
+    append_row(f, "u", H5T_NATIVE_DOUBLE, row, static_cast<hsize_t>(N) * m, u.data());
+    std::vector<char> status(kStatusWidth, '\0'), start(kStartWidth, '\0');
+    std::strncpy(status.data(), r.status.c_str(), kStatusWidth - 1);
+    std::strncpy(start.data(), r.best_start.c_str(), kStartWidth - 1);
+    const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
+    append_row(f, "status", st, row, 1, status.data());
+    append_row(f, "best_start", bs, row, 1, start.data());
+    H5Tclose(st);
+    H5Tclose(bs);
+  };
+  file_ = std::make_unique<JournalFile<TauResult>>(path, "task_id", setup, write_data,
+                                                   [](const TauResult& r) { return r.id; }, initial);
 }
 
-SweepJournal::~SweepJournal() {
-  try {
-    close();
-  } catch (...) {
-  }
-}
+SweepJournal::~SweepJournal() = default;
 
-void SweepJournal::close() {
-  if (writer_) {
-    auto writer = std::move(writer_);
-    try {
-      writer->stop();
-    } catch (...) {
-      H5Fclose(file_);
-      file_ = -1;
-      throw;
-    }
-  }
-  if (file_ >= 0) {
-    H5Fclose(file_);
-    file_ = -1;
-  }
-}
+void SweepJournal::append(const TauResult& r) { file_->append(r); }
 
-void SweepJournal::write_rows(const std::vector<TauResult>& rows) {
-  if (rows.empty()) return;
-  for (std::size_t k = 0; k < rows.size(); ++k) write_data(rows[k], rows_ + k);
-  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    append_row(file_, "task_id", H5T_NATIVE_INT, rows_ + k, 1, &rows[k].id);
-  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
-  rows_ += rows.size();
-}
-
-void SweepJournal::write_data(const TauResult& r, unsigned long long row) {
-  const hid_t f = file_;
-  const int n = header_.num_states, m = header_.num_controls, N = header_.full_intervals;
-  auto put_int = [&](const char* name, int v) { append_row(f, name, H5T_NATIVE_INT, row, 1, &v); };
-  auto put_double = [&](const char* name, double v) { append_row(f, name, H5T_NATIVE_DOUBLE, row, 1, &v); };
-  put_int("round", r.round);
-  put_int("intervals", r.intervals);
-  put_int("reached", r.reached ? 1 : 0);
-  put_int("failed", r.failed ? 1 : 0);
-  put_int("stop_reason", static_cast<int>(r.reason));
-  put_int("iterations", r.iterations);
-  put_int("evaluations", r.evaluations);
-  put_double("tau", r.tau);
-  put_double("J", r.J);
-  put_double("phi", r.phi);
-  put_double("wall_seconds", r.wall_seconds);
-  put_double("cpu_seconds", r.cpu_seconds);
-  std::vector<double> xf(n, std::nan(""));
-  if (r.final_state.size() == static_cast<std::size_t>(n)) xf = r.final_state;
-  append_row(f, "final_state", H5T_NATIVE_DOUBLE, row, n, xf.data());
-  std::vector<double> u(static_cast<std::size_t>(N) * m, std::nan(""));
-  if (!r.u.empty()) u = resample_control(r.u, r.intervals, N, m);
-  append_row(f, "u", H5T_NATIVE_DOUBLE, row, static_cast<hsize_t>(N) * m, u.data());
-  std::vector<char> status(kStatusWidth, '\0'), start(kStartWidth, '\0');
-  std::strncpy(status.data(), r.status.c_str(), kStatusWidth - 1);
-  std::strncpy(start.data(), r.best_start.c_str(), kStartWidth - 1);
-  const hid_t st = fixed_string(kStatusWidth), bs = fixed_string(kStartWidth);
-  append_row(f, "status", st, row, 1, status.data());
-  append_row(f, "best_start", bs, row, 1, start.data());
-  H5Tclose(st);
-  H5Tclose(bs);
-}
-
-void SweepJournal::append(const TauResult& r) {
-  if (writer_) writer_->push(r);
-}
+void SweepJournal::close() { file_->close(); }
 
 SweepJournal::Contents SweepJournal::read(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const hid_t fapl = latest_format_fapl();
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
-  H5Pclose(fapl);
-  if (f < 0) throw InputError("'" + path + "' is not a readable attain sweep journal");
-  Contents c;
-  try {
-    if (read_string_attribute(f, "kind") != "sweep_journal")
-      throw InputError("'" + path + "' is not an attain sweep journal");
+  return read_journal(path, "sweep_journal", "sweep journal", [&](hid_t f) {
+    Contents c;
     JournalHeader& h = c.header;
     h.spec_text = read_string_attribute(f, "spec");
     h.model = read_string_attribute(f, "model");
@@ -196,12 +145,8 @@ SweepJournal::Contents SweepJournal::read(const std::string& path) {
       }
       c.tasks.push_back(std::move(r));
     }
-  } catch (...) {
-    H5Fclose(f);
-    throw;
-  }
-  H5Fclose(f);
-  return c;
+    return c;
+  });
 }
 
 }  // namespace attain::store

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "io/store/background_writer.hpp"
 #include "sweeps/time_sweep.hpp"
 
 namespace attain::store {
+
+template <class Row>
+class JournalFile;
 
 struct JournalHeader {
   std::string spec_text;
@@ -48,14 +50,7 @@ class SweepJournal {
   static Contents read(const std::string& path);
 
  private:
-  // Appends rows; each counts only once its id is written, after the rest is flushed.
-  void write_rows(const std::vector<TauResult>& rows);
-  void write_data(const TauResult& r, unsigned long long row);
-
-  long long file_ = -1;
-  JournalHeader header_;
-  unsigned long long rows_ = 0;
-  std::unique_ptr<BackgroundWriter<TauResult>> writer_;
+  std::unique_ptr<JournalFile<TauResult>> file_;
 };
 
 }  // namespace attain::store
