@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <limits>
-#include <memory>
 #include <chrono>
-#include <map>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -139,6 +139,7 @@ class SweepRunner {
 
   // One starting control's solve.
   struct StartOutcome {
+    bool ran = false;  // false: skipped, an earlier start of the task had reached
     std::string name;
     TerminalSolution solution;
     std::string error;  // why the cost is not finite
@@ -183,6 +184,7 @@ class SweepRunner {
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = thread_cpu_seconds();
     StartOutcome o;
+    o.ran = true;
     o.name = start.second >= 0 ? t.warm[start.second].name : start.first;
     o.solution.cost = std::numeric_limits<double>::infinity();
     try {
@@ -207,7 +209,7 @@ class SweepRunner {
   // floor, or else the least J (ties keep the earlier start). Starts after the
   // first that reached do not count, whether they ran or not, so the result is
   // the one a sequential run over the starts gives, whatever the thread count.
-  TauResult finish(const TauTask& t, std::vector<StartOutcome>& starts, Rk4Workspace& ws) const {
+  TauResult finish(const TauTask& t, const std::vector<StartOutcome>& starts, Rk4Workspace& ws) const {
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = thread_cpu_seconds();
     TauResult r;
@@ -222,7 +224,8 @@ class SweepRunner {
     try {
       bool have = false;
       std::string failures;
-      for (StartOutcome& o : starts) {
+      for (const StartOutcome& o : starts) {
+        if (!o.ran) continue;  // (only after the start that reached, where the loop has stopped)
         const TerminalSolution& s = o.solution;
         r.iterations += s.summary.iterations;
         r.evaluations += s.summary.evaluations();
