@@ -57,6 +57,14 @@ struct TwoLinkArm {
     const T a = u[0] - u[1] + M3 * w * w * s;   // {u1 - u2 + M3 (x2 + x4)^2 sin x3}
     const T b = u[1] - M3 * x[1] * x[1] * s;    // {u2 - M3 x2^2 sin x3}
     const T det = M4 * M2 - M3 * M3 * c * c;
+    // det is the mass matrix's determinant, positive for any physical arm. Where it
+    // is not (parameters an identification tries, with M3² cos² x3 ≥ M2·M4), eq. 3.5
+    // means nothing: NaN makes the integrator call the point infeasible at once
+    // instead of integrating into the singularity until it gives up.
+    if (!(det > 0.0)) {
+      for (int i = 0; i < kStates; ++i) dx[i] = T(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
     dx[0] = x[1];
     dx[1] = (M4 * a - M3 * b * c) / det;
     dx[2] = x[3];

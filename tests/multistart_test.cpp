@@ -101,6 +101,32 @@ TEST(MultiStart, BudwormCaseADeterminesCOverDButNotCAndD) {
   EXPECT_NEAR(best[2] / best[3], 0.105, 0.02);
 }
 
+TEST(MultiStart, TwoLinkArmDeterminesThreeCombinationsAndRejectsUnphysicalStarts) {
+  // Eq. 3.5 depends on the 8 parameters only through M2, M3, M4; a start whose mass
+  // matrix is not positive definite (M3² cos² x3 ≥ M2·M4) is outside the model and
+  // must fail with that reason, not settle in an unphysical "optimum".
+  spec::IdentifySpec s = load("identify_two_link_arm.toml");
+  s.config.starts = 16;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  EXPECT_LT(o.best_cost, 1e-10);
+  EXPECT_EQ(o.identifiability.rank, 3);
+  int failed = 0;
+  for (const auto& r : o.starts) {
+    if (r.failed) {
+      ++failed;
+      EXPECT_NE(r.status.find("outside the model's domain"), std::string::npos) << r.status;
+      continue;
+    }
+    const auto& a = r.alpha;  // L1, L2, ds, ms, mh, Mf, Ms, Mh
+    const double M2 = a[5] + a[0] * a[0] * (a[3] + a[4]), M3 = a[0] * (a[2] * a[3] + a[1] * a[4]);
+    const double M4 = a[6] + a[1] * a[1] * a[4] + a[7];
+    EXPECT_GT(M2 * M4 - M3 * M3, 0.0) << "start " << r.id << " ended with a singular mass matrix";
+  }
+  EXPECT_GT(failed, 0) << "the Sobol box holds unphysical points; none was drawn";
+}
+
 TEST(MultiStart, EqualBoundsHoldAParameterFixed) {
   spec::IdentifySpec s = load("identify_budworm_B.toml");
   s.config.starts = 4;

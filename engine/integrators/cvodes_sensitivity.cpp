@@ -126,6 +126,24 @@ int sensitivity_callback(int Ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Ve
   }
 }
 
+// Why an integration stopped, in the user's terms where CVODES's flag has one.
+std::string failure_message(int flag, double t) {
+  const std::string code = std::string(" (CVODES: ") + CVodeGetReturnFlagName(flag) + ")";
+  switch (flag) {
+    case CV_FIRST_RHSFUNC_ERR:
+      return "the model's right-hand side is not finite at the initial state: the parameters lie outside "
+             "the model's domain" + code;
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_RHSFUNC_FAIL:
+      return "the model's right-hand side stays non-finite near t = " + std::to_string(t) + code;
+    case CV_TOO_MUCH_WORK:
+      return "the integration needs more than the allowed steps before t = " + std::to_string(t) +
+             " (stiff, or heading into a singularity)" + code;
+    default:
+      return "the integration failed at t = " + std::to_string(t) + code;
+  }
+}
+
 void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODES: ") + what + " failed (flag " + std::to_string(flag) + ")");
 }
@@ -245,7 +263,7 @@ IntegrationStatus SensitivityIntegrator::integrate(const double* p, const double
         const int flag = CVode(s.mem, b, s.y, &t, CV_NORMAL);
         if (flag < 0) {
           status.ok = false;
-          status.message = s.error.empty() ? std::string("CVODES: ") + CVodeGetReturnFlagName(flag) + " at t = " + std::to_string(t) : s.error;
+          status.message = s.error.empty() ? failure_message(flag, t) : s.error;
           return status;
         }
         if (with_sens) CVodeGetSens(s.mem, &t, s.yS);
@@ -259,7 +277,7 @@ IntegrationStatus SensitivityIntegrator::integrate(const double* p, const double
       const int flag = CVode(s.mem, tk, s.y, &t, CV_NORMAL);
       if (flag < 0) {
         status.ok = false;
-        status.message = s.error.empty() ? std::string("CVODES: ") + CVodeGetReturnFlagName(flag) + " at t = " + std::to_string(t) : s.error;
+        status.message = s.error.empty() ? failure_message(flag, t) : s.error;
         return status;
       }
       if (with_sens) CVodeGetSens(s.mem, &t, s.yS);
