@@ -61,14 +61,11 @@ struct TwoLinkArm {
     // is not (parameters an identification tries, with M3² cos² x3 ≥ M2·M4), eq. 3.5
     // means nothing: NaN makes the integrator call the point infeasible at once
     // instead of integrating into the singularity until it gives up.
-    if (!(det > 0.0)) {
-      for (int i = 0; i < kStates; ++i) dx[i] = T(std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
+    const double domain = det > 0.0 ? 1.0 : std::numeric_limits<double>::quiet_NaN();
     dx[0] = x[1];
-    dx[1] = (M4 * a - M3 * b * c) / det;
+    dx[1] = (M4 * a - M3 * b * c) / det * domain;
     dx[2] = x[3];
-    dx[3] = ((M2 + M3 * c) * b - (M4 + M3 * c) * a) / det;
+    dx[3] = ((M2 + M3 * c) * b - (M4 + M3 * c) * a) / det * domain;
   }
 };
 
