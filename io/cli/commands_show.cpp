@@ -18,7 +18,7 @@ namespace attain::cli {
 
 namespace {
 
-using json = nlohmann::json;
+using json = nlohmann::ordered_json;  // keys in the order written: parameters as in the spec
 
 std::string read_string_attr(const H5::H5Object& o, const std::string& name) {
   if (!o.attrExists(name)) return "";
