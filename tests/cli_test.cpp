@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace {
@@ -159,6 +160,47 @@ TEST(CliSweep, ABadSpecWritesNothing) {
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
     EXPECT_EQ(e.path().string().find(out + ".tmp"), std::string::npos) << e.path();
   std::filesystem::remove(spec);
+}
+
+// A full disk, for the journal (written by its own thread) and for the results
+// file: exit code 3 with the system's words, no results file, and --resume ends
+// the run once there is room. Needs a small tmpfs (root); skipped where mount fails.
+TEST(CliStore, AFullDiskIsAnIoErrorAndTheRunResumesOnceThereIsRoom) {
+  const std::string dir = temp_path("small_fs");
+  std::filesystem::create_directories(dir);
+  auto sh = [](const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); };
+  if (sh("mount -t tmpfs -o size=300k tmpfs " + dir) != 0) {
+    std::filesystem::remove(dir);
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root)";
+  }
+  struct Unmount {
+    std::string dir;
+    ~Unmount() {
+      (void)std::system(("umount " + dir + " >/dev/null 2>&1").c_str());
+      std::filesystem::remove(dir);
+    }
+  } unmount{dir};
+  struct Case {
+    const char* command;
+    const char* spec;
+    const char* size;  // small enough to fill: the sweep's journal, the identification's results
+  };
+  for (const Case& c : {Case{"sweep", "cylindrical_robot.toml", "300k"}, Case{"identify", "identify_budworm_B.toml", "40k"}}) {
+    for (const auto& e : std::filesystem::directory_iterator(dir)) std::filesystem::remove(e.path());
+    ASSERT_EQ(sh("mount -o remount,size=" + std::string(c.size) + " " + dir), 0);
+    const std::string out = dir + "/" + c.command + ".h5";
+    const std::string args = std::string(c.command) + " " + ATTAIN_SOURCE_DIR + "/specs/" + c.spec + " -o " + out +
+                             " --threads 2";
+    const CliRun full = run(args);
+    EXPECT_EQ(full.status, 3) << c.command << ": " << full.output;
+    EXPECT_NE(full.output.find("No space left on device"), std::string::npos) << c.command << ": " << full.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.command;
+    ASSERT_EQ(sh("mount -o remount,size=50M " + dir), 0);
+    const CliRun resumed = run(args + " --resume");
+    EXPECT_EQ(resumed.status, 0) << c.command << ": " << resumed.output;
+    EXPECT_TRUE(std::filesystem::exists(out)) << c.command;
+    EXPECT_FALSE(std::filesystem::exists(out + ".partial")) << c.command;
+  }
 }
 
 }  // namespace

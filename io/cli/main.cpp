@@ -2,12 +2,14 @@
 #include <H5Cpp.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
 #include "attain_version.hpp"
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
+#include "io/store/h5.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -41,8 +43,14 @@ int main(int argc, char** argv) {
     std::cerr << "attain: error: " << e.what() << '\n';
     return attain::cli::kExitIoError;
   } catch (const H5::Exception& e) {  // not a std::exception: a full disk, a vanished file
-    std::cerr << "attain: error: HDF5: " << e.getFuncName() << ": " << e.getDetailMsg() << '\n';
-    return attain::cli::kExitIoError;
+    const std::string cause = attain::h5::system_cause();
+    std::cerr << "attain: error: HDF5: " << e.getFuncName() << ": " << e.getDetailMsg()
+              << (cause.empty() ? "" : ": " + cause) << '\n';
+    // After a failed close (a full disk) HDF5's own teardown at exit can crash
+    // (seen: H5close → H5G_close segfaults), which would hide this exit code. Every
+    // file of ours is closed or abandoned by now: leave without that teardown.
+    std::cout.flush();
+    std::_Exit(attain::cli::kExitIoError);
   }
   return 0;
 }

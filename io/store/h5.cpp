@@ -1,6 +1,7 @@
 #include "io/store/h5.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace attain::h5 {
 
@@ -75,6 +76,26 @@ void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::
   std::vector<const char*> ptrs;
   for (const auto& s : v) ptrs.push_back(s.c_str());
   if (n > 0) a.write(vlen_string(), ptrs.data());
+}
+
+std::string system_cause() {
+  // The low-level write or open records errno's text in its description as
+  // "... error message = 'No space left on device', ...".
+  std::string cause;
+  auto visit = [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+    static constexpr const char* kKey = "error message = '";
+    if (e->desc != nullptr) {
+      const char* at = std::strstr(e->desc, kKey);
+      if (at != nullptr) {
+        at += std::strlen(kKey);
+        const char* end = std::strchr(at, '\'');
+        if (end != nullptr) *static_cast<std::string*>(data) = std::string(at, end);
+      }
+    }
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, visit, &cause);
+  return cause;
 }
 
 }  // namespace attain::h5

@@ -23,4 +23,8 @@ void attribute(H5::H5Object& o, const std::string& name, const std::string& v);
 void attribute(H5::H5Object& o, const std::string& name, const std::vector<double>& v);
 void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::string>& v);
 
+// The operating system's words for the last HDF5 failure on this thread ("No
+// space left on device"), read off HDF5's error stack; empty when it holds none.
+std::string system_cause();
+
 }  // namespace attain::h5

@@ -155,6 +155,10 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
       // A best estimate that cannot be re-integrated leaves the fit out; the rest stands.
     }
   }
+  // With groups still open, close() only lets go of the file and the writing
+  // happens later, in destructors that cannot report a full disk: flush first,
+  // so that a failure throws here, before the file is renamed into place.
+  file.flush(H5F_SCOPE_GLOBAL);
   file.close();
 }
 

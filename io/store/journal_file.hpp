@@ -79,6 +79,9 @@ class JournalFile {
   void write_rows(const std::vector<Row>& rows) {
     using namespace swmr;
     if (rows.empty()) return;
+    // HDF5 prints its error stack unless told not to, per thread (Debian's build is
+    // thread-safe): this may be the writer thread's first HDF5 call. Errors throw.
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     for (std::size_t k = 0; k < rows.size(); ++k) write_data_(file_, rows[k], rows_ + k);
     check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
     for (std::size_t k = 0; k < rows.size(); ++k) {

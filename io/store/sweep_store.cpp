@@ -153,6 +153,10 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
+  // With groups still open, close() only lets go of the file and the writing
+  // happens later, in destructors that cannot report a full disk: flush first,
+  // so that a failure throws here, before the file is renamed into place.
+  file.flush(H5F_SCOPE_GLOBAL);
   file.close();
 }
 

@@ -10,16 +10,21 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "io/store/h5.hpp"
 
 namespace attain::store::swmr {
 
 
 
+[[noreturn]] inline void fail(const char* what) {
+  const std::string cause = h5::system_cause();
+  throw std::runtime_error(std::string("HDF5 error while ") + what + (cause.empty() ? "" : ": " + cause));
+}
 inline void check(herr_t status, const char* what) {
-  if (status < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+  if (status < 0) fail(what);
 }
 inline void check_id(hid_t id, const char* what) {
-  if (id < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+  if (id < 0) fail(what);
 }
 
 inline hid_t fixed_string(std::size_t width) {
@@ -104,10 +109,13 @@ inline void append_row(hid_t file, const char* name, hid_t type, hsize_t row, hs
   hsize_t start[2] = {row, 0}, count[2] = {1, width};
   H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
   const hid_t mspace = H5Screate_simple(rank, count, nullptr);
-  check(H5Dwrite(ds, type, mspace, fspace, H5P_DEFAULT, data), "writing a journal row");
+  const herr_t written = H5Dwrite(ds, type, mspace, fspace, H5P_DEFAULT, data);
   H5Sclose(mspace);
   H5Sclose(fspace);
-  H5Dclose(ds);
+  // Closing writes the dataset's cached chunks: on a full disk this is where it fails.
+  const herr_t closed = H5Dclose(ds);
+  check(written, "writing a journal row");
+  check(closed, "writing a journal row");
 }
 
 inline hsize_t rows_of(hid_t file, const char* name) {
