@@ -24,4 +24,11 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A sweep or multi-start run that stopped early because its caller asked it to
+// (its journal can no longer be written): the work done so far is in the journal.
+class RunStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace attain

@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -125,7 +126,7 @@ StartResult solve_start(const IdentificationProblem& problem, const MultiStartCo
 }  // namespace
 
 MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sink,
-                                 const std::vector<StartResult>* resume) {
+                                 const std::vector<StartResult>* resume, const std::function<bool()>& stop) {
   c.validate();
   const IdentificationProblem problem(c.problem);
   const int q = problem.num_parameters();
@@ -142,6 +143,7 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
       out.starts[r.id] = r;
       done[r.id] = 1;
     }
+  std::atomic<bool> stopped{false};
 #pragma omp parallel num_threads(c.threads)
   {
     // Each thread owns its CVODES memory; the problem and model are shared read-only.
@@ -149,6 +151,10 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
 #pragma omp for schedule(dynamic, 1)
     for (int i = 0; i < c.starts; ++i) {
       if (done[i]) continue;
+      if (stopped.load(std::memory_order_relaxed) || (stop && stop())) {
+        stopped.store(true, std::memory_order_relaxed);
+        continue;  // no exception may leave the parallel region
+      }
       out.starts[i] = solve_start(problem, c, i, sampler.point(i), *integrator);
       if (sink) {
 #pragma omp critical(attain_start_sink)
@@ -156,6 +162,7 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
       }
     }
   }
+  if (stopped) throw RunStopped("the identification was stopped before all starts were solved");
 
   // Optima: in the unit box, so that the distance tolerance means the same for every parameter.
   std::vector<double> costs;

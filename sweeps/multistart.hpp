@@ -62,7 +62,10 @@ using StartSink = std::function<void(const StartResult&)>;
 
 // resume: starts finished by an interrupted run of the same config (any order):
 // they are taken as they are, the others are solved.
+// stop: asked before each start, from any thread; true ends the run with RunStopped
+// once the starts under way are finished.
 MultiStartOutcome run_multistart(const MultiStartConfig& config, const StartSink& sink = {},
-                                 const std::vector<StartResult>* resume = nullptr);
+                                 const std::vector<StartResult>* resume = nullptr,
+                                 const std::function<bool()>& stop = {});
 
 }  // namespace attain

@@ -99,8 +99,8 @@ constexpr double kGuidedShrink = 4.0;
 
 class SweepRunner {
  public:
-  SweepRunner(const TimeSweepConfig& c, const TaskSink& sink, const ResumeCache* resume)
-      : c_(c), sink_(sink) {
+  SweepRunner(const TimeSweepConfig& c, const TaskSink& sink, const ResumeCache* resume, const StopRequest& stop)
+      : c_(c), sink_(sink), stop_(stop) {
     if (resume != nullptr)
       for (const TauResult& r : *resume) cache_.emplace(r.id, &r);
     TerminalProblemData d = c.problem;
@@ -334,11 +334,16 @@ class SweepRunner {
       for (int i = 0; i < count; ++i)
         if (!is_cached[i] && j < lists[i].size()) items.emplace_back(i, static_cast<int>(j));
     const int work = static_cast<int>(items.size());
+    std::atomic<bool> stopped{false};
 #pragma omp parallel num_threads(c_.threads)
     {
       Rk4Workspace ws;  // one per thread: the problems themselves are shared read-only
 #pragma omp for schedule(dynamic, 1)
       for (int k = 0; k < work; ++k) {
+        if (stopped.load(std::memory_order_relaxed) || (stop_ && stop_())) {
+          stopped.store(true, std::memory_order_relaxed);
+          continue;  // no exception may leave the parallel region
+        }
         const auto [i, j] = items[k];
         if (first_reached[i].load(std::memory_order_acquire) > j) {
           outcomes[i][j] = solve_start(tasks[i], lists[i][j], ws);
@@ -358,6 +363,7 @@ class SweepRunner {
         }
       }
     }
+    if (stopped) throw RunStopped("the sweep was stopped after " + std::to_string(results_.size()) + " earlier tasks");
     std::vector<int> idx;
     for (auto& r : done) {
       idx.push_back(static_cast<int>(results_.size()));
@@ -689,6 +695,7 @@ class SweepRunner {
 
   const TimeSweepConfig& c_;
   const TaskSink& sink_;
+  const StopRequest& stop_;
   std::unique_ptr<TerminalProblem> base_;
   int full_n_ = 0, coarse_n_ = 0;
   double floor_ = 0.0;
@@ -702,9 +709,9 @@ class SweepRunner {
 }  // namespace
 
 SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink,
-                            const ResumeCache* resume) {
+                            const ResumeCache* resume, const StopRequest& stop) {
   config.validate();
-  SweepRunner runner(config, sink, resume);
+  SweepRunner runner(config, sink, resume, stop);
   return runner.run();
 }
 

@@ -85,8 +85,12 @@ using TaskSink = std::function<void(const TauResult&)>;
 // replayed and these tasks are taken as done (their numbers are kept as stored).
 using ResumeCache = std::vector<TauResult>;
 
+// Asked before each terminal problem, from any thread: true stops the run, which
+// then throws RunStopped once the problems under way are finished.
+using StopRequest = std::function<bool()>;
+
 SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink = {},
-                            const ResumeCache* resume = nullptr);
+                            const ResumeCache* resume = nullptr, const StopRequest& stop = {});
 
 // The grid round's N when the spec gives none: the largest divisor of N up to N/10
 // (at least 20), or 0 (off) for small N.

@@ -2,8 +2,10 @@
 // the robot's 2-dimensional set of equally good parameters, the budworm's case B.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
+#include "engine/errors.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "models/registry.hpp"
 #include "sweeps/multistart.hpp"
@@ -136,6 +138,18 @@ TEST(MultiStart, EqualBoundsHoldAParameterFixed) {
     EXPECT_EQ(r.alpha0[2], 1.0);
     EXPECT_EQ(r.alpha[2], 1.0);
   }
+}
+
+TEST(MultiStart, AStopRequestEndsTheRunWithRunStopped) {
+  spec::IdentifySpec s = load("identify_budworm_B.toml");
+  s.config.starts = 12;
+  s.config.threads = 2;
+  std::atomic<int> seen{0};
+  EXPECT_THROW(run_multistart(
+                   s.config, [&seen](const StartResult&) { ++seen; }, nullptr, [&seen] { return seen.load() >= 2; }),
+               RunStopped);
+  EXPECT_GE(seen.load(), 2);
+  EXPECT_LT(seen.load(), 12);
 }
 
 TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {

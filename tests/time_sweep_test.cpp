@@ -2,9 +2,11 @@
 // not-reached case, numerical failure in one task, and thread-count independence.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
+#include "engine/errors.hpp"
 #include "engine/model/autodiff_model.hpp"
 #include "models/registry.hpp"
 #include "sweeps/optimal_trajectory.hpp"
@@ -88,6 +90,16 @@ TEST(TimeSweep, ThesisStrategyCgAndLmFindTheSameMinimumTime) {
   const SweepOutcome lm = run_time_sweep(c);
   ASSERT_TRUE(lm.reached) << lm.message;
   EXPECT_NEAR(lm.tau_star, 2.0, c.refine_to + 2.0 / 60);
+}
+
+TEST(TimeSweep, AStopRequestEndsTheRunWithRunStopped) {
+  TimeSweepConfig c = config("double_integrator", {1.0, 0.0}, {0.0, 0.0}, 0.2, 4.0, 100);
+  const int all = static_cast<int>(run_time_sweep(c).tasks.size());
+  std::atomic<int> seen{0};
+  const TaskSink count = [&seen](const TauResult&) { ++seen; };
+  EXPECT_THROW(run_time_sweep(c, count, nullptr, [&seen] { return seen.load() >= 3; }), RunStopped);
+  EXPECT_GE(seen.load(), 3);
+  EXPECT_LT(seen.load(), all);
 }
 
 TEST(TimeSweep, UnreachableTargetReportsTheNearestApproach) {

@@ -63,13 +63,23 @@ void run_identify(const IdentifyOptions& opt) {
                                   static_cast<int>(s.config.problem.estimated.size())},
                                  previous.starts);
   ProgressLine progress(s.config.starts - static_cast<int>(previous.starts.size()), "best cost", opt.progress);
-  const MultiStartOutcome o = run_multistart(
-      s.config,
-      [&](const StartResult& r) {
-        journal.append(r);
-        progress.task_done(r.failed ? std::nan("") : r.cost);
-      },
-      opt.resume ? &previous.starts : nullptr);
+  const MultiStartOutcome o = [&] {
+    try {
+      return run_multistart(
+          s.config,
+          [&](const StartResult& r) {
+            journal.append(r);
+            progress.task_done(r.failed ? std::nan("") : r.cost);
+          },
+          opt.resume ? &previous.starts : nullptr,
+          // A journal that cannot be written (a full disk) ends the run early.
+          [&journal] { return journal.failed(); });
+    } catch (const RunStopped&) {
+      progress.finish();
+      journal.close();  // throws the write error that stopped the run
+      throw;
+    }
+  }();
   journal.close();
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -118,13 +118,23 @@ void run_sweep(const SweepOptions& opt) {
   store::SweepJournal journal(journal_path, header, previous.tasks);
   ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.tasks.size()),
                         "best phi", opt.progress);
-  const SweepOutcome outcome = run_time_sweep(
-      s.config,
-      [&journal, &progress](const TauResult& r) {
-        journal.append(r);
-        progress.task_done(r.failed ? std::nan("") : r.phi);
-      },
-      opt.resume ? &previous.tasks : nullptr);
+  const SweepOutcome outcome = [&] {
+    try {
+      return run_time_sweep(
+          s.config,
+          [&journal, &progress](const TauResult& r) {
+            journal.append(r);
+            progress.task_done(r.failed ? std::nan("") : r.phi);
+          },
+          opt.resume ? &previous.tasks : nullptr,
+          // A journal that cannot be written (a full disk) ends the run early.
+          [&journal] { return journal.failed(); });
+    } catch (const RunStopped&) {
+      progress.finish();
+      journal.close();  // throws the write error that stopped the run
+      throw;
+    }
+  }();
   journal.close();
   progress.finish();
   auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {

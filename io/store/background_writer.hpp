@@ -6,6 +6,7 @@
 // exception must not escape) and stop() rethrows the error on the caller's thread.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -46,6 +47,9 @@ class BackgroundWriter {
     }
   }
 
+  // Whether a write has failed (the run may as well stop); safe from any thread.
+  [[nodiscard]] bool failed() const noexcept { return failed_.load(std::memory_order_relaxed); }
+
   // Writes everything queued, ends the thread, rethrows a write error.
   void stop() {
     {
@@ -72,6 +76,7 @@ class BackgroundWriter {
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex_);
         error_ = std::current_exception();
+        failed_.store(true, std::memory_order_relaxed);
         queue_.clear();
         return;
       }
@@ -84,6 +89,7 @@ class BackgroundWriter {
   std::vector<Row> queue_;
   bool stopping_ = false;
   std::exception_ptr error_;
+  std::atomic<bool> failed_{false};
   std::thread thread_;  // last: starts once everything above exists
 };
 

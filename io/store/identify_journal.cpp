@@ -68,6 +68,8 @@ void IdentifyJournal::append(const StartResult& r) { file_->append(r); }
 
 void IdentifyJournal::close() { file_->close(); }
 
+bool IdentifyJournal::failed() const noexcept { return file_->failed(); }
+
 IdentifyJournal::Contents IdentifyJournal::read(const std::string& path) {
   return read_journal(path, "identify_journal", "identification journal", [&](hid_t f) {
     Contents c;

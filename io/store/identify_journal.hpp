@@ -30,6 +30,8 @@ class IdentifyJournal {
 
   // Queues one row for the writer thread; never throws (it runs inside OpenMP regions).
   void append(const StartResult& r);
+  // Whether a write has failed (the run may stop early); safe from any thread.
+  [[nodiscard]] bool failed() const noexcept;
   // Writes what is queued and closes the file; rethrows a write error.
   void close();
 

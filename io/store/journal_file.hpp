@@ -63,6 +63,9 @@ class JournalFile {
     if (writer_) writer_->push(row);
   }
 
+  // Whether writing has failed; close() then rethrows the error. Any thread.
+  [[nodiscard]] bool failed() const noexcept { return writer_ && writer_->failed(); }
+
   // Writes what is queued and closes the file; rethrows a write error.
   void close() {
     std::unique_ptr<BackgroundWriter<Row>> writer = std::move(writer_);

@@ -91,6 +91,8 @@ void SweepJournal::append(const TauResult& r) { file_->append(r); }
 
 void SweepJournal::close() { file_->close(); }
 
+bool SweepJournal::failed() const noexcept { return file_->failed(); }
+
 SweepJournal::Contents SweepJournal::read(const std::string& path) {
   return read_journal(path, "sweep_journal", "sweep journal", [&](hid_t f) {
     Contents c;

@@ -39,6 +39,8 @@ class SweepJournal {
   // Queues one row; the writer thread appends and flushes it, with whatever else
   // finished meanwhile, moments later. Never throws (it runs inside OpenMP regions).
   void append(const TauResult& r);
+  // Whether a write has failed (the run may stop early); safe from any thread.
+  [[nodiscard]] bool failed() const noexcept;
   // Writes what is queued and closes the file; rethrows a write error.
   void close();
 
