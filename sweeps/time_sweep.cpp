@@ -439,10 +439,15 @@ class SweepRunner {
       std::vector<int> v = run_round(verify);
       b = v[0];
       a = lo >= 0 ? v[1] : -1;
-      const bool bracket_holds = results_[b].reached && (a < 0 || !results_[a].reached);
-      if (bracket_holds) early.assign(v.begin() + std::min<std::ptrdiff_t>(2, v.size()), v.end());
-      // Move right while the upper end does not reach at full N …
-      while (!results_[b].reached && hi + 1 < c_.points) {
+      early.assign(v.begin() + std::min<std::ptrdiff_t>(2, v.size()), v.end());
+      // The early points count whenever the lower end stays unreached at full N and
+      // something in (τ_a, τ_b] reaches: the upper end, or else an early point
+      // (narrow() then makes the first that reached the new upper end).
+      const bool inside_reaches =
+          results_[b].reached || std::any_of(early.begin(), early.end(), [&](int i) { return results_[i].reached; });
+      if (a < 0 || results_[a].reached || !inside_reaches) early.clear();
+      // Move right while the upper end does not reach at full N (and no early point did) …
+      while (early.empty() && !results_[b].reached && hi + 1 < c_.points) {
         a = b;
         ++hi;
         b = run_one(full(hi, {warm_from(a)}));
@@ -453,7 +458,7 @@ class SweepRunner {
         --lo;
         a = lo >= 0 ? run_one(full(lo, {warm_from(b)})) : -1;
       }
-      if (!results_[b].reached) {
+      if (early.empty() && !results_[b].reached) {
         out_.message = "the target is reached on the coarse grid (N = " + std::to_string(coarse_n_) +
                        ") but not at full resolution (N = " + std::to_string(full_n_) +
                        ") on [tau_min, tau_max]";

@@ -11,6 +11,19 @@
 #include "io/cli/commands.hpp"
 #include "io/store/h5.hpp"
 
+namespace {
+
+// After a failed close (a full disk) HDF5's own teardown at exit can crash (seen:
+// H5close → H5G_close segfaults), which would hide the exit code. Every file of
+// ours is closed or abandoned when this runs: leave without that teardown.
+[[noreturn]] void exit_without_hdf5_teardown(int code) {
+  std::cout.flush();
+  std::cerr.flush();
+  std::_Exit(code);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "attain — time-optimal control by terminal problems over a grid of final times\n"
@@ -39,18 +52,14 @@ int main(int argc, char** argv) {
   } catch (const attain::NumericalError& e) {
     std::cerr << "attain: error: " << e.what() << '\n';
     return attain::cli::kExitNumericalError;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // I/O: a journal that cannot be written, …
     std::cerr << "attain: error: " << e.what() << '\n';
-    return attain::cli::kExitIoError;
+    exit_without_hdf5_teardown(attain::cli::kExitIoError);
   } catch (const H5::Exception& e) {  // not a std::exception: a full disk, a vanished file
     const std::string cause = attain::h5::system_cause();
     std::cerr << "attain: error: HDF5: " << e.getFuncName() << ": " << e.getDetailMsg()
               << (cause.empty() ? "" : ": " + cause) << '\n';
-    // After a failed close (a full disk) HDF5's own teardown at exit can crash
-    // (seen: H5close → H5G_close segfaults), which would hide this exit code. Every
-    // file of ours is closed or abandoned by now: leave without that teardown.
-    std::cout.flush();
-    std::_Exit(attain::cli::kExitIoError);
+    exit_without_hdf5_teardown(attain::cli::kExitIoError);
   }
   return 0;
 }

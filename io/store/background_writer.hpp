@@ -33,12 +33,12 @@ class BackgroundWriter {
   BackgroundWriter(const BackgroundWriter&) = delete;
   BackgroundWriter& operator=(const BackgroundWriter&) = delete;
 
-  void push(Row row) noexcept {
+  void push(const Row& row) noexcept {
     try {
       {
         const std::lock_guard<std::mutex> lock(mutex_);
         if (error_ || stopping_) return;
-        queue_.push_back(std::move(row));
+        queue_.push_back(row);  // the copy, too, inside the try
       }
       wake_.notify_one();
     } catch (...) {

@@ -38,15 +38,16 @@ class JournalFile {
       check(H5Fstart_swmr_write(file_), "starting SWMR mode");
       write_rows(initial);
       check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+      writer_ = std::make_unique<BackgroundWriter<Row>>([this](const std::vector<Row>& rows) { write_rows(rows); });
       if (std::rename(tmp.c_str(), path.c_str()) != 0)
         throw std::runtime_error("cannot move the journal into place at '" + path + "'");
     } catch (...) {
+      writer_.reset();
       H5Fclose(file_);
       file_ = -1;
       std::remove(tmp.c_str());
       throw;
     }
-    writer_ = std::make_unique<BackgroundWriter<Row>>([this](const std::vector<Row>& rows) { write_rows(rows); });
   }
   ~JournalFile() {
     try {
@@ -75,7 +76,7 @@ class JournalFile {
       close_file();
       throw;
     }
-    close_file();
+    if (close_file() < 0) swmr::fail("closing the journal");
   }
 
  private:
@@ -95,9 +96,10 @@ class JournalFile {
     rows_ += rows.size();
   }
 
-  void close_file() {
-    if (file_ >= 0) H5Fclose(file_);
+  herr_t close_file() {
+    const herr_t status = file_ >= 0 ? H5Fclose(file_) : 0;
     file_ = -1;
+    return status;
   }
 
   std::string id_column_;

@@ -16,8 +16,8 @@ namespace attain::store::swmr {
 
 
 
-[[noreturn]] inline void fail(const char* what) {
-  const std::string cause = h5::system_cause();
+// The cause must be read at once: the next HDF5 API call clears the error stack.
+[[noreturn]] inline void fail(const char* what, std::string cause = h5::system_cause()) {
   throw std::runtime_error(std::string("HDF5 error while ") + what + (cause.empty() ? "" : ": " + cause));
 }
 inline void check(herr_t status, const char* what) {
@@ -27,6 +27,28 @@ inline void check_id(hid_t id, const char* what) {
   if (id < 0) fail(what);
 }
 
+// Closes an HDF5 C handle when it goes out of scope, also when a check throws, so
+// that a failed write leaves no object open (which would keep the file open).
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() { release(); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  [[nodiscard]] hid_t get() const { return id_; }
+  // Closes now and returns the close's status (where cached data is written).
+  herr_t release() {
+    herr_t status = 0;
+    if (id_ >= 0) status = close_(id_);
+    id_ = -1;
+    return status;
+  }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
 inline hid_t fixed_string(std::size_t width) {
   const hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, width);
@@ -35,14 +57,11 @@ inline hid_t fixed_string(std::size_t width) {
 }
 
 inline void string_attribute(hid_t obj, const char* name, const std::string& value) {
-  const hid_t t = fixed_string(value.size() + 1);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t a = H5Acreate2(obj, name, t, space, H5P_DEFAULT, H5P_DEFAULT);
-  check_id(a, "creating an attribute");
-  check(H5Awrite(a, t, value.c_str()), "writing an attribute");
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(t);
+  const Handle t(fixed_string(value.size() + 1), H5Tclose);
+  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Handle a(H5Acreate2(obj, name, t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  check_id(a.get(), "creating an attribute");
+  check(H5Awrite(a.get(), t.get(), value.c_str()), "writing an attribute");
 }
 
 inline std::string read_string_attribute(hid_t obj, const char* name) {
@@ -68,11 +87,10 @@ inline std::string read_string_attribute(hid_t obj, const char* name) {
 }
 
 inline void int_attribute(hid_t obj, const char* name, long long v) {
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_LLONG, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, H5T_NATIVE_LLONG, &v), "writing an attribute");
-  H5Aclose(a);
-  H5Sclose(space);
+  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Handle a(H5Acreate2(obj, name, H5T_NATIVE_LLONG, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  check_id(a.get(), "creating an attribute");
+  check(H5Awrite(a.get(), H5T_NATIVE_LLONG, &v), "writing an attribute");
 }
 
 inline long long read_int_attribute(hid_t obj, const char* name) {
@@ -88,34 +106,27 @@ inline long long read_int_attribute(hid_t obj, const char* name) {
 inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width, const void* fill) {
   const int rank = width > 1 ? 2 : 1;
   hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width}, chunk[2] = {1, width};
-  const hid_t space = H5Screate_simple(rank, dims, maxdims);
-  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-  H5Pset_chunk(plist, rank, chunk);
-  if (fill != nullptr) H5Pset_fill_value(plist, type, fill);
-  const hid_t ds = H5Dcreate2(file, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-  check_id(ds, "creating a journal dataset");
-  H5Dclose(ds);
-  H5Pclose(plist);
-  H5Sclose(space);
+  const Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
+  const Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_chunk(plist.get(), rank, chunk);
+  if (fill != nullptr) H5Pset_fill_value(plist.get(), type, fill);
+  const Handle ds(H5Dcreate2(file, name, type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT), H5Dclose);
+  check_id(ds.get(), "creating a journal dataset");
 }
 
 inline void append_row(hid_t file, const char* name, hid_t type, hsize_t row, hsize_t width, const void* data) {
-  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
-  check_id(ds, "opening a journal dataset");
+  Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+  check_id(ds.get(), "opening a journal dataset");
   const int rank = width > 1 ? 2 : 1;
   hsize_t dims[2] = {row + 1, width};
-  check(H5Dset_extent(ds, dims), "extending a journal dataset");
-  const hid_t fspace = H5Dget_space(ds);
+  check(H5Dset_extent(ds.get(), dims), "extending a journal dataset");
+  const Handle fspace(H5Dget_space(ds.get()), H5Sclose);
   hsize_t start[2] = {row, 0}, count[2] = {1, width};
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  const hid_t mspace = H5Screate_simple(rank, count, nullptr);
-  const herr_t written = H5Dwrite(ds, type, mspace, fspace, H5P_DEFAULT, data);
-  H5Sclose(mspace);
-  H5Sclose(fspace);
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const Handle mspace(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (H5Dwrite(ds.get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) fail("writing a journal row");
   // Closing writes the dataset's cached chunks: on a full disk this is where it fails.
-  const herr_t closed = H5Dclose(ds);
-  check(written, "writing a journal row");
-  check(closed, "writing a journal row");
+  if (ds.release() < 0) fail("writing a journal row");
 }
 
 inline hsize_t rows_of(hid_t file, const char* name) {
