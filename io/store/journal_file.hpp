@@ -32,7 +32,10 @@ class JournalFile {
     const hid_t fapl = latest_format_fapl();
     file_ = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     H5Pclose(fapl);
-    if (file_ < 0) throw std::runtime_error("cannot create the journal '" + tmp + "'");
+    if (file_ < 0) {
+      const std::string cause = h5::system_cause();
+      throw std::runtime_error("cannot create the journal '" + tmp + "'" + (cause.empty() ? "" : ": " + cause));
+    }
     try {
       setup(file_);
       check(H5Fstart_swmr_write(file_), "starting SWMR mode");
