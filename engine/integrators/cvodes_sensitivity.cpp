@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace attain {
@@ -127,8 +128,15 @@ int sensitivity_callback(int Ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Ve
 }
 
 // Why an integration stopped, in the user's terms where CVODES's flag has one.
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);  // malloc'd: ours to free
+  std::string out = name != nullptr ? name : std::to_string(flag);
+  std::free(name);
+  return out;
+}
+
 std::string failure_message(int flag, double t) {
-  const std::string code = std::string(" (CVODES: ") + CVodeGetReturnFlagName(flag) + ")";
+  const std::string code = " (CVODES: " + flag_name(flag) + ")";
   switch (flag) {
     case CV_FIRST_RHSFUNC_ERR:
       return "the model's right-hand side is not finite at the initial state: the parameters lie outside "
