@@ -11,6 +11,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/journaled_run.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
@@ -63,24 +64,11 @@ void run_identify(const IdentifyOptions& opt) {
                                   static_cast<int>(s.config.problem.estimated.size())},
                                  previous.starts);
   ProgressLine progress(s.config.starts - static_cast<int>(previous.starts.size()), "best cost", opt.progress);
-  const MultiStartOutcome o = [&] {
-    try {
-      return run_multistart(
-          s.config,
-          [&](const StartResult& r) {
-            journal.append(r);
-            progress.task_done(r.failed ? std::nan("") : r.cost);
-          },
-          opt.resume ? &previous.starts : nullptr,
-          // A journal that cannot be written (a full disk) ends the run early.
-          [&journal] { return journal.failed(); });
-    } catch (const RunStopped&) {
-      progress.finish();
-      journal.close();  // throws the write error that stopped the run
-      throw;
-    }
-  }();
-  journal.close();
+  const MultiStartOutcome o = run_journaled(
+      journal, progress, [](const StartResult& r) { return r.cost; },
+      [&](const StartSink& sink, const std::function<bool()>& stop) {
+        return run_multistart(s.config, sink, opt.resume ? &previous.starts : nullptr, stop);
+      });
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   store::write_identify_file(out.temporary_path(), s, {command_line(), store::utc_now_iso8601(), s.config.threads, seconds}, o);

@@ -14,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/journaled_run.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
@@ -118,24 +119,11 @@ void run_sweep(const SweepOptions& opt) {
   store::SweepJournal journal(journal_path, header, previous.tasks);
   ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.tasks.size()),
                         "best phi", opt.progress);
-  const SweepOutcome outcome = [&] {
-    try {
-      return run_time_sweep(
-          s.config,
-          [&journal, &progress](const TauResult& r) {
-            journal.append(r);
-            progress.task_done(r.failed ? std::nan("") : r.phi);
-          },
-          opt.resume ? &previous.tasks : nullptr,
-          // A journal that cannot be written (a full disk) ends the run early.
-          [&journal] { return journal.failed(); });
-    } catch (const RunStopped&) {
-      progress.finish();
-      journal.close();  // throws the write error that stopped the run
-      throw;
-    }
-  }();
-  journal.close();
+  const SweepOutcome outcome = run_journaled(
+      journal, progress, [](const TauResult& r) { return r.phi; },
+      [&](const TaskSink& sink, const StopRequest& stop) {
+        return run_time_sweep(s.config, sink, opt.resume ? &previous.tasks : nullptr, stop);
+      });
   progress.finish();
   auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {
     if (task < 0 || outcome.tasks[task].failed) return std::nullopt;
