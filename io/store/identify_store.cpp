@@ -13,8 +13,8 @@ namespace {
 // /problem and /optimization/results/{id}), so that its waterfall and parameter
 // plots load the file. x, x0, lb and ub are on the search scale θ (natural log
 // for log-scale parameters), as pyPESTO keeps them on its optimiser's scale.
-void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const MultiStartOutcome& o) {
-  const IdentificationProblem problem(spec.config.problem);
+void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const IdentificationProblem& problem,
+                          const MultiStartOutcome& o) {
   const std::vector<double> lb = problem.theta_lower(), ub = problem.theta_upper();
   const auto q = static_cast<hsize_t>(lb.size());
   std::vector<std::string> names;
@@ -126,7 +126,8 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
   h5::attribute(id_group, "weakly_determined", r.weakly_determined);
 
-  write_pypesto_layout(file, spec, o);
+  const IdentificationProblem problem(d);
+  write_pypesto_layout(file, spec, problem, o);
 
   // The data as used, so that the study can be rerun from this file alone.
   H5::Group data = file.createGroup("/identify/data");
@@ -138,7 +139,6 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
 
   // The fitted trajectory at the best estimate, on a fine grid and at the data times.
   if (o.best_start >= 0) {
-    const IdentificationProblem problem(d);
     const std::vector<double> p = problem.full_parameters(o.starts[o.best_start].alpha);
     std::vector<double> fine;
     const double t_end = d.data.t.back();
