@@ -27,7 +27,7 @@ Run run(const MultiStartConfig& c) {
 
 double share_converged(const MultiStartOutcome& o) {
   int good = 0;
-  for (const auto& s : o.starts) good += !s.failed && s.cost < 1e-10;
+  for (const auto& s : o.starts) good += !s.status.failed() && s.cost < 1e-10;
   return static_cast<double>(good) / static_cast<double>(o.starts.size());
 }
 

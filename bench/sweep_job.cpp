@@ -11,7 +11,7 @@
 
 #include "bench/bench_util.hpp"
 #include "io/spec/sweep_spec.hpp"
-#include "io/store/sweep_journal.hpp"
+#include "io/store/result_rows.hpp"
 
 namespace {
 
@@ -94,13 +94,13 @@ int main(int argc, char** argv) {
   {
     std::vector<double> with, without;
     const ModelInfo& info = c.problem.model->info();
-    const store::JournalHeader h{s.text, info.name, "grid", std::string(to_string(c.solve.method)),
-                                 c.problem.grid.intervals,
-                                 info.num_states(), info.num_controls()};
+    const store::SweepDims dims{info.num_states(), info.num_controls(), c.problem.grid.intervals};
+    const store::JournalHeader h =
+        store::sweep_journal_header(s.text, info.name, "grid", std::string(to_string(c.solve.method)), dims);
     const std::string jpath = "/tmp/attain_bench_journal_" + std::to_string(::getpid()) + ".h5.partial";
     for (int r = 0; r < reps; ++r) {
       without.push_back(run(c).seconds);
-      store::SweepJournal journal(jpath, h);
+      store::SweepJournal journal(jpath, h, store::tau_result_schema(dims), {});
       with.push_back(run(c, &journal).seconds);
     }
     std::remove(jpath.c_str());

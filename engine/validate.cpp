@@ -31,10 +31,26 @@ void validate_grid(const TimeGrid& grid) {
   if (!std::isfinite(grid.tau) || grid.tau <= 0.0)
     throw InputError("final time tau = " + format_number(grid.tau) + " must be positive and finite");
   if (grid.intervals < 1)
-    throw InputError("intervals = " + std::to_string(grid.intervals) + " must be at least 1");
+    throw InputError("controls.intervals", std::to_string(grid.intervals) + " must be at least 1");
   if (grid.steps_per_interval < 1)
-    throw InputError("steps_per_interval = " + std::to_string(grid.steps_per_interval) +
-                     " must be at least 1");
+    throw InputError("controls.steps_per_interval", std::to_string(grid.steps_per_interval) + " must be at least 1");
+}
+
+}  // namespace attain
+
+namespace attain {
+
+std::string list_choices(const std::vector<std::string>& allowed) {
+  std::string s;
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + ("\"" + allowed[i] + "\"");
+  return s;
+}
+
+void require_choice(const std::string& field, const std::string& value, const std::vector<std::string>& allowed) {
+  for (const auto& a : allowed)
+    if (value == a) return;
+  throw InputError(field, "'" + value + "' is not one of " + list_choices(allowed));
 }
 
 }  // namespace attain

@@ -6,9 +6,9 @@ add_library(attain_io
   store/h5.cpp
   store/output_file.cpp
   store/sweep_store.cpp
-  store/sweep_journal.cpp
+  store/result_rows.cpp
+  store/table_io.cpp
   store/identify_store.cpp
-  store/identify_journal.cpp
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp

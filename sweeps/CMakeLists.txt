@@ -1,9 +1,21 @@
+# Plans of independent tasks run in rounds on the campaign layer's executor.
+#   campaign/        the round executor and the typed task status every run shares
+#   time_sweep/      the time-optimal sweep over τ (tasks, bracket arithmetic, strategies)
+#   identification/  multi-start identification, start sampling, identifiability
 add_library(attain_sweeps
-  starting_controls.cpp
-  time_sweep.cpp
-  optimal_trajectory.cpp
-  start_sampler.cpp
-  identifiability.cpp
-  multistart.cpp
+  campaign/round_executor.cpp
+  campaign/task_status.cpp
+  time_sweep/time_sweep.cpp
+  time_sweep/tau_task.cpp
+  time_sweep/bracket.cpp
+  time_sweep/sweep_plan.cpp
+  time_sweep/outcome.cpp
+  time_sweep/grid_strategy.cpp
+  time_sweep/thesis_strategy.cpp
+  time_sweep/starting_controls.cpp
+  time_sweep/optimal_trajectory.cpp
+  identification/start_sampler.cpp
+  identification/identifiability.cpp
+  identification/multistart.cpp
 )
 target_link_libraries(attain_sweeps PUBLIC attain_engine PRIVATE OpenMP::OpenMP_CXX)

@@ -12,12 +12,14 @@
 #include <vector>
 
 #include "engine/problems/terminal_solve.hpp"
+#include "sweeps/campaign/task_status.hpp"
 
 namespace attain {
 
 enum class SweepStrategy { kGrid, kThesis };
 std::string_view to_string(SweepStrategy s);
-SweepStrategy parse_sweep_strategy(const std::string& name);  // "grid" | "thesis"
+// "grid" | "thesis"; InputError naming `field` and the allowed values otherwise.
+SweepStrategy parse_sweep_strategy(const std::string& name, const std::string& field = "sweep.strategy");
 
 struct TimeSweepConfig {
   TerminalProblemData problem;  // at full resolution N; grid.tau is ignored
@@ -38,28 +40,21 @@ struct TimeSweepConfig {
   void validate() const;
 };
 
-// Longest status text kept (the results store holds it in fixed-width fields).
-inline constexpr std::size_t kMaxStatusLength = 500;
-
-// One τ's terminal problem, solved: the best over its starting controls.
-struct TauResult {
-  int id = 0;     // stable: the order in which the plan created the task
+// One τ's terminal problem, solved: the best over its starting controls. Its
+// id, status (ok: converged; stopped: a limit; failed: every start failed
+// numerically) and timing are the TaskRecord's.
+struct TauResult : TaskRecord {
   int round = 0;  // 0: the grid; then verification and k-section rounds
   double tau = 0.0;
   int intervals = 0;
   double J = std::numeric_limits<double>::quiet_NaN();
   double phi = std::numeric_limits<double>::quiet_NaN();
-  bool reached = false;  // φ ≤ tolerance
-  bool failed = false;   // every start failed numerically
-  StopReason reason = StopReason::kNumericalFailure;
-  std::string status;      // "ok: <reason>" (converged), "stopped: <limit>" or "failed: <why>"
+  bool reached = false;    // φ ≤ tolerance
   std::string best_start;  // which starting control gave the kept solution
   int iterations = 0;      // summed over the starts
   int evaluations = 0;
   std::vector<double> u;            // N·m at `intervals`
   std::vector<double> final_state;  // x(τ)
-  double wall_seconds = 0.0;
-  double cpu_seconds = 0.0;  // thread CPU time
 };
 
 struct SweepOutcome {

@@ -47,7 +47,7 @@ TEST(Cli, BadInputIsAClearErrorWithExitCode2) {
   for (const Case& c : {
            Case{"simulate no_such_model", "unknown model 'no_such_model'"},
            Case{"simulate double_integrator --tau 0", "tau = 0 must be positive"},
-           Case{"simulate double_integrator --intervals 0", "intervals = 0 must be at least 1"},
+           Case{"simulate double_integrator --intervals 0", "--intervals: 0 must be at least 1"},
            Case{"simulate double_integrator --x0 1,2,3", "--x0 has 3 values"},
            Case{"simulate double_integrator --control 1,2", "--control has 2 values"},
            Case{"simulate harmonic_oscillator --param omega=abc", "'abc' is not a number"},

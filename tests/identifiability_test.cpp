@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
-#include "sweeps/identifiability.hpp"
+#include "sweeps/identification/identifiability.hpp"
 
 namespace attain {
 namespace {

@@ -8,7 +8,7 @@
 #include "engine/errors.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "models/registry.hpp"
-#include "sweeps/multistart.hpp"
+#include "sweeps/identification/multistart.hpp"
 
 namespace attain {
 namespace {
@@ -38,7 +38,7 @@ TEST(MultiStart, CylindricalRobotHasATwoDimensionalSetOfEquallyGoodParameters) {
   const MultiStartOutcome o = run_multistart(s.config);
   ASSERT_GE(o.best_start, 0);
   int good = 0;
-  for (const auto& r : o.starts) good += !r.failed && r.cost < 1e-10;
+  for (const auto& r : o.starts) good += !r.status.failed() && r.cost < 1e-10;
   EXPECT_GE(good, 22) << "starts reaching J < 1e-10";
   // The engine finds the rank by itself …
   EXPECT_EQ(o.identifiability.rank, 3);
@@ -116,9 +116,9 @@ TEST(MultiStart, TwoLinkArmDeterminesThreeCombinationsAndRejectsUnphysicalStarts
   EXPECT_EQ(o.identifiability.rank, 3);
   int failed = 0;
   for (const auto& r : o.starts) {
-    if (r.failed) {
+    if (r.status.failed()) {
       ++failed;
-      EXPECT_NE(r.status.find("outside the model's domain"), std::string::npos) << r.status;
+      EXPECT_NE(r.status.message.find("outside the model's domain"), std::string::npos) << r.status.text();
       continue;
     }
     const auto& a = r.alpha;  // L1, L2, ds, ms, mh, Mf, Ms, Mh

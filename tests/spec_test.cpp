@@ -100,10 +100,10 @@ TEST(SweepSpec, RejectsUnknownModelsParametersAndMethods) {
   expect_rejected(replace(kGood, "[problem]", "[parameters]\nomega = 2\n[problem]"),
                   {"omega", "has no such parameter"});
   expect_rejected(replace(kGood, "method = \"cg\"", "method = \"newton\""),
-                  {"method", "unknown optimiser method 'newton'"});
+                  {":8: [solver] method: 'newton' is not one of \"lm\", \"lbfgs\" or \"cg\""});
   expect_rejected(replace(kGood, "[sweep]", "[sweep]\nstrategy = \"random\""), {"strategy", "'random'"});
   expect_rejected(replace(kGood, "[solver]", "[solver]\nstarts = [\"zeros\"]"),
-                  {"starts", "unknown starting control 'zeros'"});
+                  {"[solver] starts: 'zeros' is not one of", "\"bang_up_down\""});
 }
 
 TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "engine/errors.hpp"
-#include "sweeps/start_sampler.hpp"
+#include "sweeps/identification/start_sampler.hpp"
 
 namespace attain {
 namespace {
@@ -155,7 +155,7 @@ TEST(StartSampler, ParsesAndNamesTheKinds) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("halton"), std::string::npos) << message;
-    EXPECT_NE(message.find("sobol, lhs, uniform"), std::string::npos) << message;
+    EXPECT_NE(message.find("multistart.sampler: 'halton' is not one of \"sobol\", \"lhs\" or \"uniform\""), std::string::npos) << message;
   }
 }
 

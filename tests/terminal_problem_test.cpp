@@ -66,10 +66,10 @@ TEST(TerminalProblemInput, RejectsNonPositiveOrNonFiniteFinalTime) {
 TEST(TerminalProblemInput, RejectsTooFewIntervals) {
   auto d = robot();
   d.grid.intervals = 0;
-  expect_input_error(d, "intervals = 0");
+  expect_input_error(d, "controls.intervals: 0 must be at least 1");
   d = robot();
   d.grid.steps_per_interval = 0;
-  expect_input_error(d, "steps_per_interval = 0");
+  expect_input_error(d, "controls.steps_per_interval: 0 must be at least 1");
 }
 
 TEST(TerminalProblemInput, RejectsInvertedBounds) {

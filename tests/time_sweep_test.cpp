@@ -9,7 +9,7 @@
 #include "engine/errors.hpp"
 #include "engine/model/autodiff_model.hpp"
 #include "models/registry.hpp"
-#include "sweeps/optimal_trajectory.hpp"
+#include "sweeps/time_sweep/optimal_trajectory.hpp"
 #include "sweeps/time_sweep.hpp"
 
 namespace attain {
@@ -149,9 +149,10 @@ TEST(TimeSweep, ABlowUpIsATaskStatusAndTheSweepGoesOn) {
   const SweepOutcome o = run_time_sweep(c);
   int failed = 0, ok = 0;
   for (const auto& r : o.tasks) {
-    if (r.failed) {
+    if (r.status.failed()) {
       ++failed;
-      EXPECT_EQ(r.status.rfind("failed:", 0), 0u) << r.status;
+      EXPECT_EQ(r.status.kind, TaskKind::kFailed);
+      EXPECT_EQ(r.status.text().rfind("failed:", 0), 0u) << r.status.text();
       EXPECT_GT(r.tau, 1.0);  // only past the blow-up time
     } else {
       ++ok;
@@ -191,7 +192,7 @@ TEST(TimeSweepConfig, RejectsBadValuesNamingTheKey) {
         try {
           c.validate();
         } catch (const std::exception& e) {
-          EXPECT_NE(std::string(e.what()).find("tau_min = 2 must be below sweep.tau_max = 1"),
+          EXPECT_NE(std::string(e.what()).find("sweep.tau_min: 2 must be below tau_max = 1"),
                     std::string::npos)
               << e.what();
           throw;

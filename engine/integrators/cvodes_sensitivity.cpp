@@ -1,4 +1,6 @@
 #include "engine/integrators/cvodes_sensitivity.hpp"
+#include "engine/validate.hpp"
+#include "engine/errors.hpp"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
@@ -13,6 +15,13 @@
 #include <stdexcept>
 
 namespace attain {
+
+void CvodesOptions::validate() const {
+  if (!std::isfinite(rtol) || rtol <= 0.0) throw InputError("cvodes.rtol", format_number(rtol) + " must be positive");
+  if (!std::isfinite(atol) || atol <= 0.0) throw InputError("cvodes.atol", format_number(atol) + " must be positive");
+  if (max_steps < 1) throw InputError("cvodes.max_steps", std::to_string(max_steps) + " must be at least 1");
+}
+
 
 struct SensitivityIntegrator::Impl {
   ModelPtr model;

@@ -24,6 +24,8 @@ struct CvodesOptions {
   // (functional) iterations: no Jacobian, no linear solve, for non-stiff problems.
   bool newton = true;
   long max_steps = 100000;
+
+  void validate() const;  // InputError naming "cvodes.rtol", ...
 };
 
 struct IntegrationStatus {

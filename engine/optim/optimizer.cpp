@@ -1,5 +1,10 @@
 #include "engine/optim/optimizer.hpp"
 
+#include <cmath>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+
 namespace attain {
 
 std::string_view to_string(StopReason r) {
@@ -18,6 +23,21 @@ std::string_view to_string(StopReason r) {
 bool is_converged(StopReason r) {
   return r == StopReason::kCostChange || r == StopReason::kProjectedGradient ||
          r == StopReason::kCostFloor;
+}
+
+void OptimizerOptions::validate(const std::string& table) const {
+  auto at_least_one = [&](int v, const char* key) {
+    if (v < 1) throw InputError(table + "." + key, std::to_string(v) + " must be at least 1");
+  };
+  auto non_negative = [&](double v, const char* key) {
+    if (!std::isfinite(v) || v < 0.0) throw InputError(table + "." + key, format_number(v) + " must be a non-negative number");
+  };
+  at_least_one(max_iterations, "max_iterations");
+  at_least_one(max_evaluations, "max_evaluations");
+  at_least_one(lbfgs_memory, "lbfgs_memory");
+  non_negative(cost_change_tolerance, "cost_change_tolerance");
+  non_negative(projected_gradient_tolerance, "projected_gradient_tolerance");
+  non_negative(cost_floor, "cost_floor");
 }
 
 bool stop_at_floor_or_limit(double J, const OptimizerOptions& options, OptimizerSummary& summary) {

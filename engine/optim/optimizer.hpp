@@ -49,6 +49,9 @@ struct OptimizerOptions {
   double projected_gradient_tolerance = 1e-12;
   double cost_floor = 0.0;  // stop as soon as J ≤ floor
   int lbfgs_memory = 10;
+
+  // Checks every field; InputError names it as `table.key` ("solver.max_iterations").
+  void validate(const std::string& table) const;
 };
 
 struct OptimizerSummary {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/errors.hpp"
+#include "engine/validate.hpp"
 
 namespace attain {
 
@@ -16,11 +17,10 @@ std::string_view to_string(OptimizerMethod m) {
   return "unknown";
 }
 
-OptimizerMethod parse_optimizer_method(const std::string& name) {
-  if (name == "lbfgs") return OptimizerMethod::kLbfgsb;
-  if (name == "cg") return OptimizerMethod::kThesisCg;
-  if (name == "lm") return OptimizerMethod::kProjectedLm;
-  throw InputError("unknown optimiser method '" + name + "' (use \"lbfgs\", \"cg\" or \"lm\")");
+OptimizerMethod parse_optimizer_method(const std::string& name, const std::string& field) {
+  return parse_choice<OptimizerMethod>(
+      field, name,
+      {{"lm", OptimizerMethod::kProjectedLm}, {"lbfgs", OptimizerMethod::kLbfgsb}, {"cg", OptimizerMethod::kThesisCg}});
 }
 
 namespace {

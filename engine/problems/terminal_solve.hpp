@@ -12,8 +12,8 @@ namespace attain {
 enum class OptimizerMethod { kLbfgsb, kThesisCg, kProjectedLm };
 
 std::string_view to_string(OptimizerMethod m);
-// "lbfgs", "cg" or "lm"; throws InputError naming the value otherwise.
-OptimizerMethod parse_optimizer_method(const std::string& name);
+// "lm", "lbfgs" or "cg"; throws InputError naming `field` and the value otherwise.
+OptimizerMethod parse_optimizer_method(const std::string& name, const std::string& field = "solver.method");
 
 struct TerminalSolveOptions {
   OptimizerMethod method = OptimizerMethod::kProjectedLm;

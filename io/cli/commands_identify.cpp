@@ -16,7 +16,7 @@
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
 #include "io/spec/identify_spec.hpp"
-#include "io/store/identify_journal.hpp"
+#include "io/store/result_rows.hpp"
 #include "io/store/identify_store.hpp"
 #include "io/store/output_file.hpp"
 
@@ -33,50 +33,41 @@ struct IdentifyOptions {
 void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   spec::IdentifySpec s = spec::read_identify_spec(opt.spec, ModelRegistry::builtin());
-  if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method);
-  if (opt.threads < 0) throw InputError("--threads " + std::to_string(opt.threads) + " must be at least 1");
+  if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
+  if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
-  namespace fs = std::filesystem;
-  const std::string journal_path = opt.output + ".partial";
-  std::error_code ec;
-  const bool have_journal = fs::exists(journal_path, ec);
-  store::IdentifyJournal::Contents previous;
-  if (opt.resume && have_journal) {
-    previous = store::IdentifyJournal::read(journal_path);
-    const std::string diff = first_difference(s.text, previous.header.spec_text);
-    if (!diff.empty()) throw InputError("cannot resume '" + opt.output + "' with a different spec: " + diff);
-    if (previous.header.method != to_string(s.config.method))
-      throw InputError("cannot resume '" + opt.output + "': it was run with --method " + previous.header.method +
-                       ", not --method " + std::string(to_string(s.config.method)));
-  } else if (opt.resume && fs::exists(opt.output, ec)) {
-    std::cout << "nothing to resume: '" << opt.output << "' is complete\n";
-    return;
-  } else if (!opt.resume && have_journal && !opt.overwrite) {
-    throw InputError("an interrupted run left '" + journal_path +
-                     "': pass --resume to continue it, or --overwrite to start over");
-  }
+  const int q = static_cast<int>(s.config.problem.estimated.size());
+  const store::JournalHeader header =
+      store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q);
+  const auto previous_or_done =
+      previous_run<StartResult>(opt.output, opt.resume, opt.overwrite, header, store::read_identify_journal);
+  if (!previous_or_done) return;
+  const store::IdentifyJournal::Contents& previous = *previous_or_done;
   store::OutputFile out(opt.output, opt.overwrite || opt.resume);
   if (!s.write_data.empty()) spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
 
   const QuietFortranStdout quiet;
-  store::IdentifyJournal journal(journal_path,
-                                 {s.text, s.model, std::string(to_string(s.config.method)),
-                                  static_cast<int>(s.config.problem.estimated.size())},
-                                 previous.starts);
-  ProgressLine progress(s.config.starts - static_cast<int>(previous.starts.size()), "best cost", opt.progress);
+  const std::string journal_path = opt.output + ".partial";
+  store::IdentifyJournal journal(journal_path, header, store::start_result_schema(q), previous.rows);
+  ProgressLine progress(s.config.starts - static_cast<int>(previous.rows.size()), "best cost", opt.progress);
   const MultiStartOutcome o = run_journaled(
       journal, progress, [](const StartResult& r) { return r.cost; },
       [&](const StartSink& sink, const std::function<bool()>& stop) {
-        return run_multistart(s.config, sink, opt.resume ? &previous.starts : nullptr, stop);
+        return run_multistart(s.config, sink, &previous.rows, stop);
       });
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  store::write_identify_file(out.temporary_path(), s, {command_line(), store::utc_now_iso8601(), s.config.threads, seconds}, o);
+  const IdentificationFit fit = compute_fit(s.config.problem, o);
+  const SearchScaleView search_scale = search_scale_view(s.config.problem, o);
+  store::write_identify_file(out.temporary_path(), s,
+                             {command_line(), store::utc_now_iso8601(), s.config.threads, seconds}, o, fit,
+                             search_scale);
   out.commit();
-  fs::remove(journal_path, ec);
+  std::error_code ec;
+  std::filesystem::remove(journal_path, ec);
 
   int failed = 0;
-  for (const auto& r : o.starts) failed += r.failed;
+  for (const auto& r : o.starts) failed += r.status.failed();
   std::ostringstream report;
   std::ostream& std_cout = report;
   std_cout << s.model << ": " << o.starts.size() << " starts (" << failed << " failed) in "

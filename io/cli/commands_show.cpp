@@ -11,8 +11,9 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
-#include "io/store/identify_journal.hpp"
-#include "io/store/sweep_journal.hpp"
+#include "io/store/h5.hpp"
+#include "io/store/result_rows.hpp"
+#include "io/store/table_io.hpp"
 
 namespace attain::cli {
 
@@ -56,27 +57,6 @@ std::vector<std::string> read_strings_attr(const H5::H5Object& o, const std::str
   return out;
 }
 
-std::vector<double> read_doubles(const H5::Group& g, const std::string& name) {
-  H5::DataSet ds = g.openDataSet(name);
-  std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
-  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-  return v;
-}
-
-std::vector<std::string> read_string_dataset(const H5::Group& g, const std::string& name) {
-  H5::DataSet ds = g.openDataSet(name);
-  const hssize_t n = ds.getSpace().getSimpleExtentNpoints();
-  std::vector<char*> p(n);
-  H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
-  if (n > 0) ds.read(p.data(), st);
-  std::vector<std::string> out;
-  for (char* c : p) {
-    out.emplace_back(c != nullptr ? c : "");
-    H5free_memory(c);  // HDF5 allocated each variable-length string
-  }
-  return out;
-}
-
 // The root attributes every results file carries (store::write_provenance writes them).
 json provenance(const H5::Group& root, const std::string& kind) {
   json j;
@@ -104,15 +84,18 @@ json sweep_summary(const H5::H5File& f) {
   j["message"] = read_string_attr(s, "message");
   j["strategy"] = read_string_attr(s, "strategy");
   j["method"] = read_string_attr(s, "method");
-  const auto tau = read_doubles(s, "tau"), phi = read_doubles(s, "phi"), round = read_doubles(s, "round");
-  const auto status = read_string_dataset(s, "status");
-  j["tasks"] = tau.size();
+  // The rows by the schema the file was written with (sizes from its attributes).
+  const store::SweepDims dims{static_cast<int>(read_strings_attr(root, "state_names").size()),
+                              static_cast<int>(read_strings_attr(root, "control_names").size()),
+                              static_cast<int>(read_int_attr(s, "full_intervals"))};
+  const std::vector<TauResult> rows = store::read_table(s, store::tau_result_schema(dims));
+  j["tasks"] = rows.size();
   int failed = 0;
-  for (const auto& st : status) failed += st.rfind("failed", 0) == 0;
+  for (const TauResult& r : rows) failed += r.status.failed();
   j["failed_tasks"] = failed;
   json grid = json::array();
-  for (std::size_t i = 0; i < tau.size(); ++i)
-    if (round[i] == 0) grid.push_back({{"tau", tau[i]}, {"phi", num(phi[i])}});
+  for (const TauResult& r : rows)
+    if (r.round == 0) grid.push_back({{"tau", r.tau}, {"phi", num(r.phi)}});
   j["grid"] = grid;
   if (s.nameExists("optimal")) {
     const H5::Group o = s.openGroup("optimal");
@@ -121,7 +104,7 @@ json sweep_summary(const H5::H5File& f) {
     const auto names = read_strings_attr(root, "control_names");
     const H5::Group st = o.openGroup("switching_times");
     for (const auto& c : names)
-      if (st.nameExists(c)) opt["switching_times"][c] = read_doubles(st, c);
+      if (st.nameExists(c)) opt["switching_times"][c] = h5::read_doubles(st, c);
     std::vector<double> bang(names.size()), sign(names.size());
     if (o.attrExists("bang_fraction")) o.openAttribute("bang_fraction").read(H5::PredType::NATIVE_DOUBLE, bang.data());
     if (o.attrExists("sign_agreement")) o.openAttribute("sign_agreement").read(H5::PredType::NATIVE_DOUBLE, sign.data());
@@ -186,20 +169,22 @@ json identify_summary(const H5::H5File& f) {
   j["summary"] = read_string_attr(g, "summary");
   j["method"] = read_string_attr(g, "method");
   j["data_source"] = read_string_attr(g, "data_source");
-  const auto cost = read_doubles(g, "cost");
-  const auto status = read_string_dataset(g, "status");
-  j["starts"] = cost.size();
+  const std::vector<StartResult> rows =
+      store::read_table(g, store::start_result_schema(static_cast<int>(names.size())));
+  j["starts"] = rows.size();
   int failed = 0;
-  for (const auto& st : status) failed += st.rfind("failed", 0) == 0;
+  for (const StartResult& r : rows) failed += r.status.failed();
   j["failed_starts"] = failed;
   const long long best = read_int_attr(g, "best_start");
-  if (best >= 0) {
-    const auto est = read_doubles(g, "estimates");
+  if (best >= static_cast<long long>(rows.size()))
+    throw InputError("the results file is inconsistent: best_start = " + std::to_string(best) + " but it holds " +
+                     std::to_string(rows.size()) + " starts");
+  if (best >= 0 && rows[best].alpha.size() == names.size()) {
     json b;
-    for (std::size_t k = 0; k < names.size(); ++k) b[names[k]] = est[best * names.size() + k];
+    for (std::size_t k = 0; k < names.size(); ++k) b[names[k]] = rows[best].alpha[k];
     j["best_estimate"] = b;
   }
-  j["singular_values"] = read_doubles(g.openGroup("identifiability"), "singular_values");
+  j["singular_values"] = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
   return j;
 }
 
@@ -242,12 +227,12 @@ void run_show(const std::string& path, bool as_json) {
   } catch (const H5::Exception& e) {
     // An SWMR journal left by an interrupted run opens only in SWMR-read mode.
     try {
-      const auto c = store::SweepJournal::read(path);
-      j = {{"kind", "sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.tasks.size()}};
+      const auto c = store::read_sweep_journal(path);
+      j = {{"kind", "sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
     } catch (const InputError&) {
       try {
-        const auto c = store::IdentifyJournal::read(path);
-        j = {{"kind", "identify_journal"}, {"model", c.header.model}, {"tasks_done", c.starts.size()}};
+        const auto c = store::read_identify_journal(path);
+        j = {{"kind", "identify_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
       } catch (const InputError&) {
         throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
       }

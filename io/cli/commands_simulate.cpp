@@ -35,6 +35,9 @@ void run_simulate(const SimulateOptions& o) {
   const int m = info.num_controls();
 
   const TimeGrid grid{o.tau.value_or(info.example.tau), o.intervals, o.steps_per_interval};
+  if (grid.intervals < 1) throw InputError("--intervals", std::to_string(grid.intervals) + " must be at least 1");
+  if (grid.steps_per_interval < 1)
+    throw InputError("--steps-per-interval", std::to_string(grid.steps_per_interval) + " must be at least 1");
   validate_grid(grid);
 
   std::vector<double> x0 = o.x0.empty() ? info.example.x0 : o.x0;

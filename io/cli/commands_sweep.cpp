@@ -20,9 +20,9 @@
 #include "io/cli/quiet_stdout.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
-#include "io/store/sweep_journal.hpp"
+#include "io/store/result_rows.hpp"
 #include "io/store/sweep_store.hpp"
-#include "sweeps/optimal_trajectory.hpp"
+#include "sweeps/time_sweep/optimal_trajectory.hpp"
 
 namespace attain::cli {
 
@@ -76,57 +76,35 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   spec::SweepSpec s = spec::read_sweep_spec(opt.spec, ModelRegistry::builtin());
-  if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy);
-  if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method);
-  if (opt.threads < 0) throw InputError("--threads " + std::to_string(opt.threads) + " must be at least 1");
+  if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy, "--strategy");
+  if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method, "--method");
+  if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   s.config.validate();
-  namespace fs = std::filesystem;
-  const std::string journal_path = opt.output + ".partial";
-  std::error_code ec;
-  const bool have_journal = fs::exists(journal_path, ec);
-  store::SweepJournal::Contents previous;
-  if (opt.resume) {
-    if (!have_journal) {
-      if (fs::exists(opt.output, ec)) {
-        std::cout << "nothing to resume: '" << opt.output << "' is complete\n";
-        return;
-      }
-      std::cerr << "attain: no interrupted run at '" << journal_path << "'; starting afresh\n";
-    } else {
-      previous = store::SweepJournal::read(journal_path);
-      const std::string diff = first_difference(s.text, previous.header.spec_text);
-      if (!diff.empty())
-        throw InputError("cannot resume '" + opt.output + "' with a different spec: " + diff);
-      if (previous.header.strategy != to_string(s.config.strategy) ||
-          previous.header.method != to_string(s.config.solve.method))
-        throw InputError("cannot resume '" + opt.output + "': it was run with --strategy " +
-                         previous.header.strategy + " --method " + previous.header.method +
-                         ", not --strategy " + std::string(to_string(s.config.strategy)) +
-                         " --method " + std::string(to_string(s.config.solve.method)));
-    }
-  } else if (have_journal && !opt.overwrite) {
-    throw InputError("an interrupted run left '" + journal_path +
-                     "': pass --resume to continue it, or --overwrite to start over");
-  }
+  const ModelInfo& info = s.config.problem.model->info();
+  const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
+  const store::JournalHeader header =
+      store::sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
+                                  std::string(to_string(s.config.solve.method)), dims);
+  const auto previous_or_done =
+      previous_run<TauResult>(opt.output, opt.resume, opt.overwrite, header, store::read_sweep_journal);
+  if (!previous_or_done) return;
+  const store::SweepJournal::Contents& previous = *previous_or_done;
   store::OutputFile out(opt.output, opt.overwrite || opt.resume);  // refuse before computing
 
   const QuietFortranStdout quiet;
-  const ModelInfo& info = s.config.problem.model->info();
-  store::JournalHeader header{s.text, info.name, std::string(to_string(s.config.strategy)),
-                              std::string(to_string(s.config.solve.method)),
-                              s.config.problem.grid.intervals, info.num_states(), info.num_controls()};
-  store::SweepJournal journal(journal_path, header, previous.tasks);
-  ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.tasks.size()),
+  const std::string journal_path = opt.output + ".partial";
+  store::SweepJournal journal(journal_path, header, store::tau_result_schema(dims), previous.rows);
+  ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.rows.size()),
                         "best phi", opt.progress);
   const SweepOutcome outcome = run_journaled(
       journal, progress, [](const TauResult& r) { return r.phi; },
       [&](const TaskSink& sink, const StopRequest& stop) {
-        return run_time_sweep(s.config, sink, opt.resume ? &previous.tasks : nullptr, stop);
+        return run_time_sweep(s.config, sink, &previous.rows, stop);
       });
   progress.finish();
   auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {
-    if (task < 0 || outcome.tasks[task].failed) return std::nullopt;
+    if (task < 0 || outcome.tasks[task].status.failed()) return std::nullopt;
     const TauResult& r = outcome.tasks[task];
     TerminalProblemData d = s.config.problem;
     d.grid.tau = r.tau;
@@ -140,7 +118,8 @@ void run_sweep(const SweepOptions& opt) {
   store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr,
                           below ? &*below : nullptr);
   out.commit();
-  fs::remove(journal_path, ec);
+  std::error_code ec;
+  std::filesystem::remove(journal_path, ec);
   std::ostringstream summary;
   print_summary(summary, s, outcome, optimal ? &*optimal : nullptr, below ? &*below : nullptr, seconds,
                 s.config.threads);

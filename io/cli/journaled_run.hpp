@@ -1,14 +1,62 @@
-// A run whose every finished row goes to the journal and the progress line, and
-// which a journal that can no longer be written (a full disk) stops early: the
-// sweep and the identification commands share it.
+// What the sweep and the identification commands share around their run: the
+// decision to start afresh, resume or refuse (an interrupted run's journal, a
+// finished file), the journal and progress line every finished row goes to, and
+// the early stop when the journal can no longer be written (a full disk).
 #pragma once
 
 #include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "engine/errors.hpp"
+#include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
+#include "io/store/journal.hpp"
 
 namespace attain::cli {
+
+// The rows an interrupted run left for this one, or nullopt when there is nothing
+// to do (the output is complete and --resume was asked). `read` reads the journal.
+// Refuses (InputError) a journal without --resume or --overwrite, and a resume
+// whose spec or settings differ from the journal's, naming the first difference.
+template <class Row, class Read>
+std::optional<typename store::Journal<Row>::Contents> previous_run(const std::string& output, bool resume,
+                                                                   bool overwrite, const store::JournalHeader& now,
+                                                                   Read read) {
+  namespace fs = std::filesystem;
+  const std::string journal_path = output + ".partial";
+  std::error_code ec;
+  typename store::Journal<Row>::Contents previous;
+  if (!fs::exists(journal_path, ec)) {
+    if (resume && fs::exists(output, ec)) {
+      std::cout << "nothing to resume: '" << output << "' is complete\n";
+      return std::nullopt;
+    }
+    if (resume) std::cerr << "attain: no interrupted run at '" << journal_path << "'; starting afresh\n";
+    return previous;
+  }
+  if (!resume) {
+    if (!overwrite)
+      throw InputError("an interrupted run left '" + journal_path +
+                       "': pass --resume to continue it, or --overwrite to start over");
+    return previous;
+  }
+  previous = read(journal_path);
+  const std::string diff = first_difference(now.spec_text, previous.header.spec_text);
+  if (!diff.empty()) throw InputError("cannot resume '" + output + "' with a different spec: " + diff);
+  std::string was, is;
+  for (std::size_t k = 0; k < now.settings.size(); ++k) {
+    const auto& [key, value] = now.settings[k];
+    const std::string stored = k < previous.header.settings.size() ? previous.header.settings[k].second : "";
+    was += (was.empty() ? "--" : " --") + key + " " + stored;
+    is += (is.empty() ? "--" : " --") + key + " " + value;
+  }
+  if (was != is) throw InputError("cannot resume '" + output + "': it was run with " + was + ", not " + is);
+  return previous;
+}
 
 // run(sink, stop) calls the engine with that sink and stop request; value_of(row)
 // is what the progress line shows (the row's φ or cost). Closes the journal; when
@@ -20,7 +68,7 @@ auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, R
       return run(
           [&](const auto& row) {
             journal.append(row);
-            progress.task_done(row.failed ? std::nan("") : value_of(row));
+            progress.task_done(row.status.failed() ? std::nan("") : value_of(row));
           },
           [&journal] { return journal.failed(); });
     } catch (const RunStopped&) {

@@ -104,17 +104,16 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   IdentifySpec s;
   s.path = path;
   s.text = file.text();
-  const ModelPtr model = read_model(root, registry);
+  const SpecHeader header = read_spec_header(root, registry);
+  const ModelPtr& model = header.model;
   s.model = model->name();
-  (void)root.string_or("description", "");
   const ModelInfo& info = model->info();
   const int n = info.num_states(), m = info.num_controls();
   const std::string of_model = "model '" + info.name + "'";
   MultiStartConfig& c = s.config;
   IdentificationProblemData& d = c.problem;
   d.model = model;
-  d.parameters = info.default_parameters();
-  if (auto params = root.table("parameters")) read_parameter_overrides(*params, info, d.parameters);
+  d.parameters = header.parameters;
 
   auto problem = root.table("problem");
   if (!problem) throw InputError(path + ": the spec has no [problem] table (x0)");
@@ -127,7 +126,8 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   std::vector<std::string> names = est->strings_or("names", {});
   if (names.empty()) throw InputError(est->where("names") + ": give at least one parameter to estimate");
   const std::vector<double> lower = est->numbers("lower"), upper = est->numbers("upper");
-  const std::vector<std::string> scales = est->strings_or("scale", std::vector<std::string>(names.size(), "linear"));
+  const std::vector<std::string> scales =
+      est->choices("scale", {"linear", "log"}, std::vector<std::string>(names.size(), "linear"));
   for (const auto* v : {&lower, &upper})
     if (v->size() != names.size())
       throw InputError(est->where(v == &lower ? "lower" : "upper") + ": has " + std::to_string(v->size()) +
@@ -143,8 +143,9 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
       throw InputError(est->where("names") + ": " + of_model + " has no parameter '" + names[j] +
                        "' (its parameters: " + known + ")");
     }
-    if (scales[j] != "linear" && scales[j] != "log")
-      throw InputError(est->where("scale") + ": '" + scales[j] + "' is neither \"linear\" nor \"log\"");
+    for (std::size_t k = 0; k < j; ++k)
+      if (names[k] == names[j])
+        throw InputError(est->where("names") + ": parameter '" + names[j] + "' is named twice");
     if (lower[j] > upper[j])
       throw InputError(est->where("lower") + ": parameter '" + names[j] + "' has lower bound " +
                        format_number(lower[j]) + " above its upper bound " + format_number(upper[j]));
@@ -162,7 +163,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
     d.input = InputSignal::constant({});
   } else {
     if (!input) throw InputError(path + ": the spec has no [input] table (the known u(t))");
-    const std::string kind = input->string_or("kind", "piecewise_constant");
+    const std::string kind = input->choice("kind", {"constant", "piecewise_constant", "sines"}, "piecewise_constant");
     try {
       if (kind == "constant") {
         d.input = InputSignal::constant(input->numbers("value"));
@@ -176,8 +177,6 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
         d.input = InputSignal::sines(input->numbers("offset"), input->numbers("amplitude"),
                                      input->numbers("frequency"), input->numbers("phase"));
         input->reject_unknown_keys({"kind", "offset", "amplitude", "frequency", "phase"});
-      } else {
-        throw InputError("kind '" + kind + "' is not \"constant\", \"piecewise_constant\" or \"sines\"");
       }
     } catch (const InputError& e) {
       throw InputError(path + ": [input] " + e.what());
@@ -191,15 +190,10 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   if (cv) {
     d.cvodes.rtol = cv->number_or("rtol", d.cvodes.rtol);
     d.cvodes.atol = cv->number_or("atol", d.cvodes.atol);
-    const std::string method = cv->string_or("method", "bdf");
-    if (method != "bdf" && method != "adams") throw InputError(cv->where("method") + ": use \"bdf\" or \"adams\"");
-    d.cvodes.bdf = method == "bdf";
-    const std::string iteration = cv->string_or("iteration", "newton");
-    if (iteration != "newton" && iteration != "fixed_point")
-      throw InputError(cv->where("iteration") + ": use \"newton\" or \"fixed_point\"");
-    d.cvodes.newton = iteration == "newton";
-    if (!(d.cvodes.rtol > 0) || !(d.cvodes.atol > 0)) throw InputError(path + ": [cvodes] tolerances must be positive");
+    d.cvodes.bdf = cv->choice("method", {"bdf", "adams"}, "bdf") == "bdf";
+    d.cvodes.newton = cv->choice("iteration", {"newton", "fixed_point"}, "newton") == "newton";
     cv->reject_unknown_keys({"rtol", "atol", "method", "iteration"});
+    file.validate([&] { d.cvodes.validate(); });  // before the data are synthesised with it
   }
 
   // The data: a file, or synthesized from true parameters.
@@ -235,14 +229,13 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   d.data.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
   if (static_cast<int>(d.data.weights.size()) != n)
     throw InputError(data->where("weights") + ": one weight per state (" + std::to_string(n) + ")");
-  d.data.integral = data->string_or("form", "sum") == "integral";
+  d.data.integral = data->choice("form", {"sum", "integral"}, "sum") == "integral";
   data->reject_unknown_keys({"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write",
                              "weights", "form"});
 
   if (auto ms = root.table("multistart")) {
     c.starts = ms->integer_or("starts", c.starts);
-    if (c.starts < 1) throw InputError(ms->where("starts") + ": must be at least 1");
-    c.sampler = ms->string_or("sampler", c.sampler);
+    c.sampler = ms->choice("sampler", {"sobol", "lhs", "uniform"}, c.sampler);
     c.seed = static_cast<std::uint64_t>(ms->integer_or("seed", 1));
     c.cost_tolerance = ms->number_or("cost_tolerance", c.cost_tolerance);
     c.cost_floor = ms->number_or("cost_floor", c.cost_floor);
@@ -252,29 +245,14 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
                              "rank_tolerance"});
   }
   c.optimizer.cost_floor = 1e-20;
-  if (auto solver = root.table("solver")) {
-    try {
-      c.method = parse_optimizer_method(solver->string_or("method", "lm"));
-    } catch (const InputError& e) {
-      throw InputError(solver->where("method") + ": " + e.what());
-    }
-    OptimizerOptions& o = c.optimizer;
-    o.max_iterations = solver->integer_or("max_iterations", o.max_iterations);
-    o.max_evaluations = solver->integer_or("max_evaluations", o.max_evaluations);
-    o.cost_change_tolerance = solver->number_or("cost_change_tolerance", o.cost_change_tolerance);
-    o.projected_gradient_tolerance = solver->number_or("projected_gradient_tolerance", o.projected_gradient_tolerance);
-    o.cost_floor = solver->number_or("cost_floor", o.cost_floor);
-    solver->reject_unknown_keys({"method", "max_iterations", "max_evaluations", "cost_change_tolerance",
-                                 "projected_gradient_tolerance", "cost_floor"});
-  }
+  if (auto solver = root.table("solver")) solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
   root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes", "data",
                             "multistart", "solver"});
-  try {
+  // Every range in one place: the options' own validate(), located in the file here.
+  file.validate([&] {
     c.validate();
     (void)IdentificationProblem(d);
-  } catch (const InputError& e) {
-    throw InputError(path + ": " + e.what());
-  }
+  });
   return s;
 }
 

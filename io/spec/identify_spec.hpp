@@ -4,7 +4,7 @@
 #include <string>
 
 #include "models/registry.hpp"
-#include "sweeps/multistart.hpp"
+#include "sweeps/identification/multistart.hpp"
 
 namespace attain::spec {
 

@@ -4,13 +4,30 @@
 
 namespace attain::spec {
 
-ModelPtr read_model(TableReader& root, const ModelRegistry& registry) {
+SpecHeader read_spec_header(TableReader& root, const ModelRegistry& registry) {
+  SpecHeader h;
   const std::string name = root.string("model");
   try {
-    return registry.create(name);
+    h.model = registry.create(name);
   } catch (const InputError& e) {
     throw InputError(root.where("model") + ": " + e.what());
   }
+  (void)root.string_or("description", "");
+  h.parameters = h.model->info().default_parameters();
+  if (auto params = root.table("parameters")) read_parameter_overrides(*params, h.model->info(), h.parameters);
+  return h;
+}
+
+std::vector<std::string> read_solver_table(TableReader& solver, OptimizerMethod& method, OptimizerOptions& o) {
+  method = parse_optimizer_method(solver.choice("method", {"lm", "lbfgs", "cg"}, std::string(to_string(method))));
+  o.max_iterations = solver.integer_or("max_iterations", o.max_iterations);
+  o.max_evaluations = solver.integer_or("max_evaluations", o.max_evaluations);
+  o.cost_change_tolerance = solver.number_or("cost_change_tolerance", o.cost_change_tolerance);
+  o.projected_gradient_tolerance = solver.number_or("projected_gradient_tolerance", o.projected_gradient_tolerance);
+  o.cost_floor = solver.number_or("cost_floor", o.cost_floor);
+  o.lbfgs_memory = solver.integer_or("lbfgs_memory", o.lbfgs_memory);
+  return {"method", "max_iterations", "max_evaluations", "cost_change_tolerance", "projected_gradient_tolerance",
+          "cost_floor", "lbfgs_memory"};
 }
 
 void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::vector<double>& p) {

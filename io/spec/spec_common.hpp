@@ -3,13 +3,25 @@
 
 #include <vector>
 
+#include "engine/optim/optimizer.hpp"
+#include "engine/problems/terminal_solve.hpp"
 #include "io/spec/toml_reader.hpp"
 #include "models/registry.hpp"
 
 namespace attain::spec {
 
-// The model named by the root key `model`; InputError with its line otherwise.
-ModelPtr read_model(TableReader& root, const ModelRegistry& registry);
+// What every spec begins with: `model` (by name; InputError with its line when
+// unknown), an optional `description`, and [parameters] overriding the model's defaults.
+struct SpecHeader {
+  ModelPtr model;
+  std::vector<double> parameters;  // the model's full vector
+};
+SpecHeader read_spec_header(TableReader& root, const ModelRegistry& registry);
+
+// The [solver] table both spec kinds share: method and the optimiser's options
+// (ranges are checked by OptimizerOptions::validate). Returns the keys it read,
+// for reject_unknown_keys together with a spec kind's own.
+std::vector<std::string> read_solver_table(TableReader& solver, OptimizerMethod& method, OptimizerOptions& options);
 
 // NAME = VALUE overrides in `table`, written into p (the model's full vector).
 void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::vector<double>& p);

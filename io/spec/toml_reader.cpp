@@ -133,6 +133,32 @@ std::vector<std::string> TableReader::strings_or(const std::string& key,
   return out;
 }
 
+std::string TableReader::choice(const std::string& key, const std::vector<std::string>& allowed,
+                                const std::string& fallback) {
+  if (!has(key)) return fallback;
+  std::string value = string(key);
+  try {
+    require_choice(key, value, allowed);
+  } catch (const InputError& e) {
+    fail(table_.at(key), key, e.detail());
+  }
+  return value;
+}
+
+std::vector<std::string> TableReader::choices(const std::string& key, const std::vector<std::string>& allowed,
+                                              std::vector<std::string> fallback) {
+  if (!has(key)) return fallback;
+  std::vector<std::string> values = strings_or(key, {});
+  for (const auto& v : values) {
+    try {
+      require_choice(key, v, allowed);
+    } catch (const InputError& e) {
+      fail(table_.at(key), key, e.detail());
+    }
+  }
+  return values;
+}
+
 std::optional<TableReader> TableReader::table(const std::string& key) {
   if (!has(key)) return std::nullopt;
   const toml::value& v = get(key);
@@ -186,5 +212,23 @@ SpecFile::SpecFile(const std::string& path) : path_(std::make_shared<const std::
 }
 
 TableReader SpecFile::root() { return TableReader(root_, "", path_); }
+
+InputError SpecFile::located(const InputError& e) const {
+  const std::string& field = e.field();
+  if (field.empty()) return InputError(*path_ + ": " + e.what());
+  // "table.key" or "key" (a root key), either with an optional "[i]"; the line is the key's.
+  std::string table, key = field.substr(0, field.find('['));
+  const auto dot = key.find('.');
+  if (dot != std::string::npos) {
+    table = key.substr(0, dot);
+    key = key.substr(dot + 1);
+  }
+  const std::string suffix = field.substr(std::min(field.size(), field.find('[')));
+  std::string where = *path_;
+  const toml::value* t = &root_;
+  if (!table.empty()) t = root_.is_table() && root_.contains(table) ? &root_.at(table) : nullptr;
+  if (t != nullptr && t->is_table() && t->contains(key)) where += ":" + std::to_string(t->at(key).location().line());
+  return InputError(where + ": " + (table.empty() ? "" : "[" + table + "] ") + key + suffix + ": " + e.detail());
+}
 
 }  // namespace attain::spec

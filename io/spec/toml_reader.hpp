@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/errors.hpp"
+
 namespace attain::spec {
 
 class TableReader {
@@ -27,6 +29,11 @@ class TableReader {
   std::vector<double> numbers(const std::string& key);
   std::vector<double> numbers_or(const std::string& key, std::vector<double> fallback);
   std::vector<std::string> strings_or(const std::string& key, std::vector<std::string> fallback);
+  // An enumerated key: its value must be one of `allowed` (the error lists them).
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback);
+  // An array of enumerated values, each one of `allowed`.
+  std::vector<std::string> choices(const std::string& key, const std::vector<std::string>& allowed,
+                                   std::vector<std::string> fallback);
   std::optional<TableReader> table(const std::string& key);
   // Every key of the table as a number, in file order (for [parameters]).
   std::vector<std::pair<std::string, double>> all_numbers();
@@ -54,6 +61,19 @@ class SpecFile {
   [[nodiscard]] const std::string& text() const { return text_; }
   [[nodiscard]] const std::string& path() const { return *path_; }
   TableReader root();
+
+  // Runs check() — an options struct's validate(), a problem's constructor — and
+  // turns an InputError naming a field ("sweep.tau_min", "solver.starts") into one
+  // naming the file, the line and the key: "spec.toml:12: [sweep] tau_min: ...".
+  template <class Check>
+  void validate(Check&& check) const {
+    try {
+      check();
+    } catch (const InputError& e) {
+      throw located(e);
+    }
+  }
+  [[nodiscard]] InputError located(const InputError& e) const;
 
  private:
   std::shared_ptr<const std::string> path_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "engine/errors.hpp"
+
 namespace attain::h5 {
 
 namespace {
@@ -76,6 +78,51 @@ void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::
   std::vector<const char*> ptrs;
   for (const auto& s : v) ptrs.push_back(s.c_str());
   if (n > 0) a.write(vlen_string(), ptrs.data());
+}
+
+namespace {
+
+H5::DataSet open_dataset(const H5::Group& g, const std::string& name) {
+  if (!g.nameExists(name)) throw attain::InputError("the results file has no dataset '" + name + "'");
+  return g.openDataSet(name);
+}
+
+}  // namespace
+
+std::vector<double> read_doubles(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = open_dataset(g, name);
+  std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
+  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+std::vector<int> read_ints(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = open_dataset(g, name);
+  std::vector<int> v(ds.getSpace().getSimpleExtentNpoints());
+  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_INT);
+  return v;
+}
+
+std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = open_dataset(g, name);
+  const hssize_t n = ds.getSpace().getSimpleExtentNpoints();
+  std::vector<char*> p(n, nullptr);
+  if (n > 0) ds.read(p.data(), vlen_string());
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.emplace_back(c != nullptr ? c : "");
+    H5free_memory(c);  // HDF5 allocated each variable-length string
+  }
+  return out;
+}
+
+hsize_t rows_of(const H5::Group& g, const std::string& name) {
+  H5::DataSpace space = open_dataset(g, name).getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  if (rank < 1) return 1;
+  std::vector<hsize_t> dims(rank);
+  space.getSimpleExtentDims(dims.data());
+  return dims[0];
 }
 
 std::string system_cause() {

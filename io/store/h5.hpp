@@ -23,6 +23,14 @@ void attribute(H5::H5Object& o, const std::string& name, const std::string& v);
 void attribute(H5::H5Object& o, const std::string& name, const std::vector<double>& v);
 void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::string>& v);
 
+// Whole datasets back, any shape, flattened row-major; InputError naming the
+// dataset when it is missing.
+std::vector<double> read_doubles(const H5::Group& g, const std::string& name);
+std::vector<int> read_ints(const H5::Group& g, const std::string& name);
+std::vector<std::string> read_strings(const H5::Group& g, const std::string& name);
+// The first dimension of a dataset: how many rows it holds.
+hsize_t rows_of(const H5::Group& g, const std::string& name);
+
 // The operating system's words for the last HDF5 failure on this thread ("No
 // space left on device"), read off HDF5's error stack; empty when it holds none.
 std::string system_cause();

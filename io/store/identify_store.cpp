@@ -4,6 +4,8 @@
 #include <limits>
 
 #include "io/store/h5.hpp"
+#include "io/store/result_rows.hpp"
+#include "io/store/table_io.hpp"
 
 namespace attain::store {
 
@@ -13,18 +15,17 @@ namespace {
 // /problem and /optimization/results/{id}), so that its waterfall and parameter
 // plots load the file. x, x0, lb and ub are on the search scale θ (natural log
 // for log-scale parameters), as pyPESTO keeps them on its optimiser's scale.
-void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const IdentificationProblem& problem,
+void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const SearchScaleView& v,
                           const MultiStartOutcome& o) {
-  const std::vector<double> lb = problem.theta_lower(), ub = problem.theta_upper();
-  const auto q = static_cast<hsize_t>(lb.size());
+  const auto q = static_cast<hsize_t>(v.lower.size());
   std::vector<std::string> names;
   for (const auto& e : spec.config.problem.estimated) names.push_back(e.name);
 
   H5::Group pr = file.createGroup("/problem");
-  h5::write(pr, "lb", lb, {q});
-  h5::write(pr, "ub", ub, {q});
-  h5::write(pr, "lb_full", lb, {q});
-  h5::write(pr, "ub_full", ub, {q});
+  h5::write(pr, "lb", v.lower, {q});
+  h5::write(pr, "ub", v.upper, {q});
+  h5::write(pr, "lb_full", v.lower, {q});
+  h5::write(pr, "ub_full", v.upper, {q});
   h5::write(pr, "x_names", names);
   h5::attribute(pr, "dim", static_cast<long long>(q));
   h5::attribute(pr, "dim_full", static_cast<long long>(q));
@@ -32,18 +33,17 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
   file.createGroup("/optimization");
   H5::Group results = file.createGroup("/optimization/results");
   const std::string optimizer = "attain " + std::string(to_string(spec.config.method));
-  for (const StartResult& s : o.starts) {
+  for (std::size_t k = 0; k < o.starts.size(); ++k) {
+    const StartResult& s = o.starts[k];
     H5::Group g = results.createGroup(std::to_string(s.id));
-    const std::vector<double> x =
-        s.alpha.size() == q ? problem.theta_from_alpha(s.alpha) : std::vector<double>(q, std::nan(""));
-    h5::write(g, "x", x, {q});
-    h5::write(g, "x0", problem.theta_from_alpha(s.alpha0), {q});
+    h5::write(g, "x", v.x[k], {q});
+    h5::write(g, "x0", v.x0[k], {q});
     h5::attribute(g, "id", std::to_string(s.id));
-    h5::attribute(g, "fval", s.failed ? std::numeric_limits<double>::infinity() : s.cost);
+    h5::attribute(g, "fval", s.status.failed() ? std::numeric_limits<double>::infinity() : s.cost);
     h5::attribute(g, "n_fval", static_cast<long long>(s.evaluations));
-    h5::attribute(g, "exitflag", static_cast<long long>(s.failed ? -1 : static_cast<int>(s.reason)));
+    h5::attribute(g, "exitflag", static_cast<long long>(s.status.failed() ? -1 : static_cast<int>(s.status.reason)));
     h5::attribute(g, "time", s.wall_seconds);
-    h5::attribute(g, "message", s.status);
+    h5::attribute(g, "message", s.status.text());
     h5::attribute(g, "optimizer", optimizer);
   }
 }
@@ -51,7 +51,7 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
 }  // namespace
 
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
-                         const MultiStartOutcome& o) {
+                         const MultiStartOutcome& o, const IdentificationFit& fit, const SearchScaleView& search_scale) {
   H5::Exception::dontPrint();
   const IdentificationProblemData& d = spec.config.problem;
   const ModelInfo& info = d.model->info();
@@ -64,7 +64,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   write_provenance(root, "identify", info, spec.text, spec.path, run);
 
   H5::Group g = file.createGroup("/identify");
-  std::vector<std::string> pnames, pscales, status;
+  std::vector<std::string> pnames, pscales;
   std::vector<double> lower, upper;
   for (const auto& e : d.estimated) {
     pnames.push_back(e.name);
@@ -72,31 +72,9 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
     lower.push_back(e.lower);
     upper.push_back(e.upper);
   }
-  std::vector<double> starts, estimates, cost, wall, cpu;
-  std::vector<int> iterations, evaluations, optimum, id;
-  for (const StartResult& s : o.starts) {
-    id.push_back(s.id);
-    starts.insert(starts.end(), s.alpha0.begin(), s.alpha0.end());
-    if (s.alpha.size() == q) estimates.insert(estimates.end(), s.alpha.begin(), s.alpha.end());
-    else estimates.insert(estimates.end(), q, std::nan(""));
-    cost.push_back(s.cost);
-    status.push_back(s.status);
-    iterations.push_back(s.iterations);
-    evaluations.push_back(s.evaluations);
-    wall.push_back(s.wall_seconds);
-    cpu.push_back(s.cpu_seconds);
-  }
-  for (int k : o.optimum) optimum.push_back(k);
-  h5::write(g, "start_id", id, {S});
-  h5::write(g, "starts", starts, {S, q}, true);
-  h5::write(g, "estimates", estimates, {S, q}, true);
-  h5::write(g, "cost", cost, {S});
-  h5::write(g, "status", status);
-  h5::write(g, "iterations", iterations, {S});
-  h5::write(g, "evaluations", evaluations, {S});
-  h5::write(g, "optimum", optimum, {S});
-  h5::write(g, "wall_seconds", wall, {S});
-  h5::write(g, "cpu_seconds", cpu, {S});
+  write_table(g, start_result_schema(static_cast<int>(q)), o.starts,
+              {{"optimum", "int", 1, "the optimum the start belongs to: 0 = the best, -1 = failed"}});
+  h5::write(g, "optimum", o.optimum, {S});
   h5::attribute(g, "parameter_names", pnames);
   h5::attribute(g, "parameter_scales", pscales);
   h5::attribute(g, "lower", lower);
@@ -126,8 +104,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
   h5::attribute(id_group, "weakly_determined", r.weakly_determined);
 
-  const IdentificationProblem problem(d);
-  write_pypesto_layout(file, spec, problem, o);
+  write_pypesto_layout(file, spec, search_scale, o);
 
   // The data as used, so that the study can be rerun from this file alone.
   H5::Group data = file.createGroup("/identify/data");
@@ -138,22 +115,12 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::attribute(data, "form", std::string(d.data.integral ? "integral" : "sum"));
 
   // The fitted trajectory at the best estimate, on a fine grid and at the data times.
-  if (o.best_start >= 0) {
-    const std::vector<double> p = problem.full_parameters(o.starts[o.best_start].alpha);
-    std::vector<double> fine;
-    const double t_end = d.data.t.back();
-    for (int k = 0; k <= 400; ++k) fine.push_back(t_end * k / 400.0);
-    try {
-      const auto x_fine = synthesize_observations(d, p, fine, {}, 0);
-      const auto x_data = synthesize_observations(d, p, d.data.t, {}, 0);
-      H5::Group fit = file.createGroup("/identify/fit");
-      h5::write(fit, "t", fine, {static_cast<hsize_t>(fine.size())});
-      h5::write(fit, "x", x_fine, {static_cast<hsize_t>(fine.size()), static_cast<hsize_t>(n)});
-      h5::write(fit, "x_at_data", x_data, {K, static_cast<hsize_t>(n)});
-      h5::attribute(fit, "start", static_cast<long long>(o.best_start));
-    } catch (const std::exception&) {
-      // A best estimate that cannot be re-integrated leaves the fit out; the rest stands.
-    }
+  if (fit.start >= 0) {
+    H5::Group f = file.createGroup("/identify/fit");
+    h5::write(f, "t", fit.t, {static_cast<hsize_t>(fit.t.size())});
+    h5::write(f, "x", fit.x, {static_cast<hsize_t>(fit.t.size()), static_cast<hsize_t>(n)});
+    h5::write(f, "x_at_data", fit.x_at_data, {K, static_cast<hsize_t>(n)});
+    h5::attribute(f, "start", static_cast<long long>(fit.start));
   }
   // With groups still open, close() only lets go of the file and the writing
   // happens later, in destructors that cannot report a full disk: flush first,

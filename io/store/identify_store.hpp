@@ -8,7 +8,11 @@
 
 namespace attain::store {
 
+// Writes what was computed, nothing more: the starts, the optima and the
+// identifiability in the outcome, the fitted trajectory, and the starts on the
+// search scale for pyPESTO's layout.
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
-                         const MultiStartOutcome& outcome);
+                         const MultiStartOutcome& outcome, const IdentificationFit& fit,
+                         const SearchScaleView& search_scale);
 
 }  // namespace attain::store

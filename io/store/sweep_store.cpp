@@ -8,7 +8,8 @@
 
 #include "attain_version.hpp"
 #include "io/store/h5.hpp"
-#include "sweeps/starting_controls.hpp"
+#include "io/store/result_rows.hpp"
+#include "io/store/table_io.hpp"
 
 namespace attain::store {
 
@@ -71,7 +72,6 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   const ModelInfo& info = spec.config.problem.model->info();
   const int n = info.num_states(), m = info.num_controls();
   const int N = spec.config.problem.grid.intervals;
-  const auto T = static_cast<hsize_t>(outcome.tasks.size());
 
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
@@ -87,51 +87,7 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   h5::attribute(root, "weights", spec.config.problem.weights);
 
   H5::Group g = file.createGroup("/sweep");
-  std::vector<double> tau, phi, J, wall, cpu, final_state, controls;
-  std::vector<int> id, round, intervals, iterations, evaluations, reached;
-  std::vector<std::string> status, best_start;
-  for (const TauResult& r : outcome.tasks) {
-    id.push_back(r.id);
-    round.push_back(r.round);
-    tau.push_back(r.tau);
-    intervals.push_back(r.intervals);
-    phi.push_back(r.phi);
-    J.push_back(r.J);
-    iterations.push_back(r.iterations);
-    evaluations.push_back(r.evaluations);
-    reached.push_back(r.reached ? 1 : 0);
-    status.push_back(r.status);
-    best_start.push_back(r.best_start);
-    wall.push_back(r.wall_seconds);
-    cpu.push_back(r.cpu_seconds);
-    if (r.final_state.size() == static_cast<std::size_t>(n))
-      final_state.insert(final_state.end(), r.final_state.begin(), r.final_state.end());
-    else
-      final_state.insert(final_state.end(), n, std::nan(""));
-    // Every task's control at the full resolution (a coarse one resampled exactly
-    // when N is a multiple of its N), so that one array holds them all.
-    if (r.u.empty())
-      controls.insert(controls.end(), static_cast<std::size_t>(N) * m, std::nan(""));
-    else {
-      const auto u = resample_control(r.u, r.intervals, N, m);
-      controls.insert(controls.end(), u.begin(), u.end());
-    }
-  }
-  h5::write(g, "task_id", id, {T});
-  h5::write(g, "round", round, {T});
-  h5::write(g, "tau", tau, {T});
-  h5::write(g, "intervals", intervals, {T});
-  h5::write(g, "phi", phi, {T});
-  h5::write(g, "J", J, {T});
-  h5::write(g, "iterations", iterations, {T});
-  h5::write(g, "evaluations", evaluations, {T});
-  h5::write(g, "reached", reached, {T});
-  h5::write(g, "status", status);
-  h5::write(g, "best_start", best_start);
-  h5::write(g, "wall_seconds", wall, {T});
-  h5::write(g, "cpu_seconds", cpu, {T});
-  h5::write(g, "final_state", final_state, {T, static_cast<hsize_t>(n)}, true);
-  h5::write(g, "controls", controls, {T, static_cast<hsize_t>(N), static_cast<hsize_t>(m)}, true);
+  write_table(g, tau_result_schema({n, m, N}), outcome.tasks);
 
   const TimeSweepConfig& c = spec.config;
   h5::attribute(g, "tau_star", outcome.tau_star);

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "io/spec/sweep_spec.hpp"
-#include "sweeps/optimal_trajectory.hpp"
+#include "sweeps/time_sweep/optimal_trajectory.hpp"
 #include "sweeps/time_sweep.hpp"
 
 namespace attain::store {

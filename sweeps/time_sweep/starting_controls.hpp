@@ -24,7 +24,7 @@ inline const std::vector<std::string>& known_start_kinds() {
 }
 
 // Throws InputError for an unknown kind, naming it.
-void validate_start_kinds(const std::vector<std::string>& kinds, const std::string& key);
+void validate_start_kinds(const std::vector<std::string>& kinds, const std::string& field);
 
 std::vector<double> starting_control(const TerminalProblem& problem, const std::string& kind);
 

@@ -21,7 +21,7 @@ namespace attain {
 enum class SamplerKind { kSobol, kLatinHypercube, kUniform };
 
 // "sobol", "lhs", "uniform"; InputError for anything else, listing the valid names.
-SamplerKind parse_sampler_kind(const std::string& name);
+SamplerKind parse_sampler_kind(const std::string& name, const std::string& field = "multistart.sampler");
 std::string_view to_string(SamplerKind kind);
 
 class StartSampler {

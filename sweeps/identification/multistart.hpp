@@ -14,7 +14,8 @@
 #include "engine/optim/optimizer.hpp"
 #include "engine/problems/identification_problem.hpp"
 #include "engine/problems/terminal_solve.hpp"
-#include "sweeps/identifiability.hpp"
+#include "sweeps/campaign/task_status.hpp"
+#include "sweeps/identification/identifiability.hpp"
 
 namespace attain {
 
@@ -34,17 +35,13 @@ struct MultiStartConfig {
   void validate() const;  // InputError naming the field
 };
 
-struct StartResult {
-  int id = 0;
+// One start's local solve; its id, status and timing are the TaskRecord's.
+struct StartResult : TaskRecord {
   std::vector<double> alpha0;  // the starting point
-  std::vector<double> alpha;   // the estimate
+  std::vector<double> alpha;   // the estimate (empty when the start failed before it had one)
   double cost = std::numeric_limits<double>::quiet_NaN();
-  bool failed = false;
-  StopReason reason = StopReason::kNumericalFailure;
-  std::string status;  // "ok: …", "stopped: …" or "failed: …"
   int iterations = 0;
   int evaluations = 0;
-  double wall_seconds = 0.0, cpu_seconds = 0.0;
 };
 
 struct MultiStartOutcome {
@@ -56,6 +53,25 @@ struct MultiStartOutcome {
   int starts_at_best = 0;
   IdentifiabilityReport identifiability;  // at the best start, w.r.t. θ
 };
+
+// The model integrated at the best estimate, to draw it against the data: on a
+// fine grid over [0, last data time] and at the data times.
+struct IdentificationFit {
+  int start = -1;  // the start whose estimate it is; -1: none (no best start, or it cannot be integrated)
+  std::vector<double> t;          // the fine grid
+  std::vector<double> x;          // t.size() × n
+  std::vector<double> x_at_data;  // data times × n
+};
+IdentificationFit compute_fit(const IdentificationProblemData& problem, const MultiStartOutcome& outcome);
+
+// The starts on the optimiser's search scale θ (α, or ln α for a log-scale
+// parameter), as pyPESTO keeps them: the box, and per start x0 and x (NaN where
+// the start has no estimate).
+struct SearchScaleView {
+  std::vector<double> lower, upper;
+  std::vector<std::vector<double>> x0, x;
+};
+SearchScaleView search_scale_view(const IdentificationProblemData& problem, const MultiStartOutcome& outcome);
 
 // Called once per finished start, never concurrently.
 using StartSink = std::function<void(const StartResult&)>;

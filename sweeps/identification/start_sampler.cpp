@@ -1,7 +1,7 @@
 // Starting points for multi-start: scrambled Sobol', Latin hypercube, uniform.
 // All randomness comes from splitmix64 / xoshiro256** seeded by hashes of
 // (purpose, seed, coordinate[, index]), so no point depends on another call.
-#include "sweeps/start_sampler.hpp"
+#include "sweeps/identification/start_sampler.hpp"
 
 #include <array>
 #include <bit>
@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "engine/errors.hpp"
+#include "engine/validate.hpp"
 
 namespace attain {
 namespace {
@@ -212,11 +213,10 @@ double in_stratum(int stratum, double offset, int count) {
 
 }  // namespace
 
-SamplerKind parse_sampler_kind(const std::string& name) {
-  if (name == "sobol") return SamplerKind::kSobol;
-  if (name == "lhs") return SamplerKind::kLatinHypercube;
-  if (name == "uniform") return SamplerKind::kUniform;
-  throw InputError("unknown start sampler \"" + name + "\" (valid: sobol, lhs, uniform)");
+SamplerKind parse_sampler_kind(const std::string& name, const std::string& field) {
+  return parse_choice<SamplerKind>(
+      field, name,
+      {{"sobol", SamplerKind::kSobol}, {"lhs", SamplerKind::kLatinHypercube}, {"uniform", SamplerKind::kUniform}});
 }
 
 std::string_view to_string(SamplerKind kind) {

@@ -1,4 +1,4 @@
-#include "sweeps/optimal_trajectory.hpp"
+#include "sweeps/time_sweep/optimal_trajectory.hpp"
 
 #include <algorithm>
 #include <cmath>

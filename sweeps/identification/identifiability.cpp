@@ -1,6 +1,6 @@
 // Grouping multi-start results into optima, and the SVD of the sensitivity
 // matrix at the best one, told in plain words.
-#include "sweeps/identifiability.hpp"
+#include "sweeps/identification/identifiability.hpp"
 
 #include <algorithm>
 #include <cmath>

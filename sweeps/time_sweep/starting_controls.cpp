@@ -1,21 +1,15 @@
-#include "sweeps/starting_controls.hpp"
+#include "sweeps/time_sweep/starting_controls.hpp"
 
 #include <algorithm>
 
 #include "engine/errors.hpp"
+#include "engine/validate.hpp"
 
 namespace attain {
 
-void validate_start_kinds(const std::vector<std::string>& kinds, const std::string& key) {
-  if (kinds.empty()) throw InputError(key + " is empty: give at least one starting control");
-  for (const auto& k : kinds) {
-    const auto& known = known_start_kinds();
-    if (std::find(known.begin(), known.end(), k) == known.end()) {
-      std::string list;
-      for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
-      throw InputError(key + ": unknown starting control '" + k + "' (known: " + list + ")");
-    }
-  }
+void validate_start_kinds(const std::vector<std::string>& kinds, const std::string& field) {
+  if (kinds.empty()) throw InputError(field, "is empty: give at least one starting control");
+  for (const auto& k : kinds) require_choice(field, k, known_start_kinds());
 }
 
 std::vector<double> starting_control(const TerminalProblem& problem, const std::string& kind) {
@@ -39,7 +33,7 @@ std::vector<double> starting_control(const TerminalProblem& problem, const std::
       else if (kind == "bang_down_up")
         u[k] = first_half ? lo[k] : hi[k];
       else
-        throw std::invalid_argument("starting_control: '" + kind + "' is not a fixed pattern");
+        ATTAIN_ASSERT(false, "starting_control: '" + kind + "' is not a fixed pattern");
     }
   return u;
 }

@@ -1,0 +1,252 @@
+// The journal of a running campaign: OUT.h5.partial, an HDF5 file in SWMR mode
+// with one extendible dataset per column of the row schema, to which every
+// finished task is appended and flushed by one writer thread. A run killed at any
+// moment (kill -9 included) leaves it readable with every row whose id was
+// written; `--resume` reads it back. When the run completes, the sorted results
+// file OUT.h5 replaces it.
+//
+// The file is created under a temporary name, given its header, its columns and
+// the rows carried over by a resume, and only then moved into place, so that the
+// path always holds a valid journal.
+#pragma once
+
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "attain_version.hpp"
+#include "io/store/background_writer.hpp"
+#include "io/store/row_schema.hpp"
+#include "io/store/swmr_rows.hpp"
+
+namespace attain::store {
+
+// What a journal says of its run besides its rows.
+struct JournalHeader {
+  std::string kind;  // "sweep_journal" or "identify_journal"
+  std::string spec_text;
+  std::string model;
+  std::vector<std::pair<std::string, std::string>> settings;  // command-line choices a resume must repeat
+  std::vector<std::pair<std::string, long long>> sizes;       // what the columns' widths are made of
+
+  [[nodiscard]] long long size(const std::string& name) const {
+    for (const auto& [k, v] : sizes)
+      if (k == name) return v;
+    return 0;
+  }
+};
+
+template <class Row>
+class Journal {
+ public:
+  Journal(const std::string& path, JournalHeader header, Schema<Row> schema, const std::vector<Row>& initial)
+      : header_(std::move(header)), schema_(std::move(schema)) {
+    using namespace swmr;
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    const std::string tmp = path + ".new";
+    const hid_t fapl = latest_format_fapl();
+    file_ = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    if (file_ < 0) {
+      const std::string cause = h5::system_cause();
+      throw std::runtime_error("cannot create the journal '" + tmp + "'" + (cause.empty() ? "" : ": " + cause));
+    }
+    try {
+      write_header();
+      check(H5Fstart_swmr_write(file_), "starting SWMR mode");
+      write_rows(initial);
+      check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+      writer_ = std::make_unique<BackgroundWriter<Row>>([this](const std::vector<Row>& rows) { write_rows(rows); });
+      if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        throw std::runtime_error("cannot move the journal into place at '" + path + "'");
+    } catch (...) {
+      writer_.reset();
+      H5Fclose(file_);
+      file_ = -1;
+      std::remove(tmp.c_str());
+      throw;
+    }
+  }
+  ~Journal() {
+    try {
+      close();
+    } catch (...) {
+      // An explicit close() reports write errors; a destructor during unwinding stays quiet.
+    }
+  }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  // Queues a row for the writer thread, which appends and flushes it with whatever
+  // else finished meanwhile. Never throws (it runs inside OpenMP regions).
+  void append(const Row& row) noexcept {
+    if (writer_) writer_->push(row);
+  }
+
+  // Whether writing has failed (the run may stop early); close() then rethrows. Any thread.
+  [[nodiscard]] bool failed() const noexcept { return writer_ && writer_->failed(); }
+
+  // Writes what is queued and closes the file; rethrows a write error.
+  void close() {
+    std::unique_ptr<BackgroundWriter<Row>> writer = std::move(writer_);
+    try {
+      if (writer) writer->stop();
+    } catch (...) {
+      close_file();
+      throw;
+    }
+    if (close_file() < 0) swmr::fail("closing the journal");
+  }
+
+  struct Contents {
+    JournalHeader header;
+    std::vector<Row> rows;  // in the order they finished
+  };
+
+  // Reads a journal left by a finished or killed run. `expected` names its kind,
+  // settings and sizes (their values are read from the file); schema_for makes the
+  // schema from the sizes read. InputError when `path` is not such a journal.
+  static Contents read(const std::string& path, const JournalHeader& expected, const std::string& what,
+                       const std::function<Schema<Row>(const JournalHeader&)>& schema_for);
+
+ private:
+  void write_header() {
+    using namespace swmr;
+    string_attribute(file_, "kind", header_.kind);
+    string_attribute(file_, "attain_version", ATTAIN_VERSION);
+    string_attribute(file_, "spec", header_.spec_text);
+    string_attribute(file_, "model", header_.model);
+    for (const auto& [k, v] : header_.settings) string_attribute(file_, k.c_str(), v);
+    for (const auto& [k, v] : header_.sizes) int_attribute(file_, k.c_str(), v);
+    for (std::size_t c = 0; c < schema_.size(); ++c) {
+      const Column<Row>& col = schema_[c];
+      const int no_row = -1;  // the id's fill value: a row whose writing was cut short
+      switch (col.type) {
+        case ColumnType::kInt: create_rows(file_, col.name.c_str(), H5T_NATIVE_INT, 1, c == 0 ? &no_row : nullptr); break;
+        case ColumnType::kDouble: create_rows(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, col.width(), nullptr); break;
+        case ColumnType::kString: {
+          const Handle t(fixed_string(col.string_width), H5Tclose);
+          create_rows(file_, col.name.c_str(), t.get(), 1, nullptr);
+          break;
+        }
+      }
+    }
+  }
+
+  void write_cell(const Column<Row>& col, const Row& row, hsize_t index) {
+    using namespace swmr;
+    switch (col.type) {
+      case ColumnType::kInt: {
+        const int v = col.get_int(row);
+        append_row(file_, col.name.c_str(), H5T_NATIVE_INT, index, 1, &v);
+        break;
+      }
+      case ColumnType::kDouble: {
+        std::vector<double> v(col.width());
+        col.get_doubles(row, v.data());
+        append_row(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, index, col.width(), v.data());
+        break;
+      }
+      case ColumnType::kString: {
+        std::vector<char> text(col.string_width, '\0');
+        const std::string s = col.get_string(row);
+        s.copy(text.data(), std::min(s.size(), col.string_width - 1));
+        const Handle t(fixed_string(col.string_width), H5Tclose);
+        append_row(file_, col.name.c_str(), t.get(), index, 1, text.data());
+        break;
+      }
+    }
+  }
+
+  // Data rows, flush, ids, flush: a row counts once its id is there.
+  void write_rows(const std::vector<Row>& rows) {
+    using namespace swmr;
+    if (rows.empty()) return;
+    // HDF5 prints its error stack unless told not to, per thread (Debian's build is
+    // thread-safe): this may be the writer thread's first HDF5 call. Errors throw.
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      for (std::size_t c = 1; c < schema_.size(); ++c) write_cell(schema_[c], rows[k], rows_ + k);
+    check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+    for (std::size_t k = 0; k < rows.size(); ++k) write_cell(schema_.front(), rows[k], rows_ + k);
+    check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
+    rows_ += rows.size();
+  }
+
+  herr_t close_file() {
+    const herr_t status = file_ >= 0 ? H5Fclose(file_) : 0;
+    file_ = -1;
+    return status;
+  }
+
+  JournalHeader header_;
+  Schema<Row> schema_;
+  hid_t file_ = -1;
+  hsize_t rows_ = 0;
+  std::unique_ptr<BackgroundWriter<Row>> writer_;  // last: its thread uses everything above
+};
+
+template <class Row>
+typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, const JournalHeader& expected,
+                                                   const std::string& what,
+                                                   const std::function<Schema<Row>(const JournalHeader&)>& schema_for) {
+  using namespace swmr;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = latest_format_fapl();
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+  H5Pclose(fapl);
+  if (f < 0) throw InputError("'" + path + "' is not a readable attain " + what);
+  const Handle file(f, H5Fclose);
+  if (read_string_attribute(f, "kind") != expected.kind) throw InputError("'" + path + "' is not an attain " + what);
+  Contents c;
+  c.header = expected;
+  c.header.spec_text = read_string_attribute(f, "spec");
+  c.header.model = read_string_attribute(f, "model");
+  for (auto& [k, v] : c.header.settings) v = read_string_attribute(f, k.c_str());
+  for (auto& [k, v] : c.header.sizes) v = read_int_attribute(f, k.c_str());
+  const Schema<Row> schema = schema_for(c.header);
+  hsize_t rows = rows_of(f, schema.front().name.c_str());
+  for (const Column<Row>& col : schema) rows = std::min(rows, rows_of(f, col.name.c_str()));
+  c.rows.resize(rows);
+  std::vector<char> row_complete(rows, 1);
+  for (const Column<Row>& col : schema) {
+    const char* name = col.name.c_str();
+    switch (col.type) {
+      case ColumnType::kInt: {
+        const auto v = read_all<int>(f, name, H5T_NATIVE_INT, rows, 1);
+        for (hsize_t i = 0; i < rows; ++i) {
+          if (&col == &schema.front() && v[i] < 0) row_complete[i] = 0;
+          if (row_complete[i]) col.set_int(c.rows[i], v[i]);
+        }
+        break;
+      }
+      case ColumnType::kDouble: {
+        const hsize_t w = col.width();
+        const auto v = read_all<double>(f, name, H5T_NATIVE_DOUBLE, rows, w);
+        for (hsize_t i = 0; i < rows; ++i)
+          if (row_complete[i]) col.set_doubles(c.rows[i], v.data() + i * w);
+        break;
+      }
+      case ColumnType::kString: {
+        const auto v = read_strings(f, name, col.string_width, rows);
+        for (hsize_t i = 0; i < rows; ++i)
+          if (row_complete[i]) {
+            const char* text = v.data() + i * col.string_width;
+            col.set_string(c.rows[i], std::string(text, strnlen(text, col.string_width)));
+          }
+        break;
+      }
+    }
+  }
+  // Rows after the first cut short are dropped with it (the writer appends in order).
+  hsize_t complete = 0;
+  while (complete < rows && row_complete[complete]) ++complete;
+  c.rows.resize(complete);
+  return c;
+}
+
+}  // namespace attain::store

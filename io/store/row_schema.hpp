@@ -1,0 +1,103 @@
+// One schema per kind of result row: a table of columns (name, type, shape of
+// one row's value, meaning, getter, setter) from which the journal is created,
+// appended to and read back, the final results file is written, and `attain
+// show` reads — and which is itself written into every file (a `columns`
+// dataset beside the columns), so that the plot script and Python users read
+// the columns by that table rather than by a copy of it.
+//
+// The first column is the row's id: the journal writes it last, after the rest
+// of the row is flushed, so a row counts once its id is there. Setters run in
+// column order and may read what earlier columns have set (the control is
+// resampled to the row's own N, which the `intervals` column gave).
+#pragma once
+
+#include <hdf5.h>
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace attain::store {
+
+enum class ColumnType { kInt, kDouble, kString };
+std::string_view to_string(ColumnType t);  // "int", "double", "string"
+
+template <class Row>
+struct Column {
+  std::string name;
+  ColumnType type = ColumnType::kDouble;
+  std::vector<hsize_t> shape;  // of one row's value: {} a scalar, {n}, {N, m}
+  std::string description;
+  std::size_t string_width = 0;  // kString: the journal's fixed width in bytes, NUL included
+
+  std::function<int(const Row&)> get_int;
+  std::function<void(Row&, int)> set_int;
+  std::function<void(const Row&, double* out)> get_doubles;  // width() values
+  std::function<void(Row&, const double* in)> set_doubles;
+  std::function<std::string(const Row&)> get_string;
+  std::function<void(Row&, const std::string&)> set_string;
+
+  [[nodiscard]] hsize_t width() const {
+    hsize_t w = 1;
+    for (hsize_t s : shape) w *= s;
+    return w;
+  }
+};
+
+template <class Row>
+using Schema = std::vector<Column<Row>>;
+
+template <class Row>
+Column<Row> int_column(std::string name, std::string description, std::function<int(const Row&)> get,
+                       std::function<void(Row&, int)> set) {
+  Column<Row> c{std::move(name), ColumnType::kInt, {}, std::move(description)};
+  c.get_int = std::move(get);
+  c.set_int = std::move(set);
+  return c;
+}
+
+template <class Row>
+Column<Row> double_column(std::string name, std::string description, std::function<double(const Row&)> get,
+                          std::function<void(Row&, double)> set) {
+  Column<Row> c{std::move(name), ColumnType::kDouble, {}, std::move(description)};
+  c.get_doubles = [get = std::move(get)](const Row& r, double* out) { *out = get(r); };
+  c.set_doubles = [set = std::move(set)](Row& r, const double* in) { set(r, *in); };
+  return c;
+}
+
+template <class Row>
+Column<Row> array_column(std::string name, std::string description, std::vector<hsize_t> shape,
+                         std::function<void(const Row&, double*)> get, std::function<void(Row&, const double*)> set) {
+  Column<Row> c{std::move(name), ColumnType::kDouble, std::move(shape), std::move(description)};
+  c.get_doubles = std::move(get);
+  c.set_doubles = std::move(set);
+  return c;
+}
+
+template <class Row>
+Column<Row> string_column(std::string name, std::string description, std::size_t width,
+                          std::function<std::string(const Row&)> get, std::function<void(Row&, const std::string&)> set) {
+  Column<Row> c{std::move(name), ColumnType::kString, {}, std::move(description), width};
+  c.get_string = std::move(get);
+  c.set_string = std::move(set);
+  return c;
+}
+
+// What the `columns` dataset holds per column (written and read by h5.cpp).
+struct ColumnEntry {
+  std::string name;
+  std::string type;  // to_string(ColumnType)
+  long long width = 1;
+  std::string description;
+};
+
+template <class Row>
+std::vector<ColumnEntry> column_entries(const Schema<Row>& schema) {
+  std::vector<ColumnEntry> entries;
+  for (const Column<Row>& c : schema)
+    entries.push_back({c.name, std::string(to_string(c.type)), static_cast<long long>(c.width()), c.description});
+  return entries;
+}
+
+}  // namespace attain::store

@@ -1,0 +1,95 @@
+// A schema's rows in a results file (HDF5 C++ API): one dataset per column,
+// row-major, (rows,) for a scalar, (rows, shape...) otherwise, strings of
+// variable length; and the `columns` dataset that describes them.
+#pragma once
+
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "engine/errors.hpp"
+#include "io/store/h5.hpp"
+#include "io/store/row_schema.hpp"
+
+namespace attain::store {
+
+// The `columns` dataset: a compound table (name, type, width, description), one entry per column.
+void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries);
+std::vector<ColumnEntry> read_column_entries(const H5::Group& g);  // empty when the group has none
+
+template <class Row>
+void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>& rows,
+                 std::vector<ColumnEntry> extra_entries = {}) {
+  const auto T = static_cast<hsize_t>(rows.size());
+  for (const Column<Row>& c : schema) {
+    switch (c.type) {
+      case ColumnType::kInt: {
+        std::vector<int> v;
+        for (const Row& r : rows) v.push_back(c.get_int(r));
+        h5::write(g, c.name, v, {T});
+        break;
+      }
+      case ColumnType::kDouble: {
+        const hsize_t w = c.width();
+        std::vector<double> v(static_cast<std::size_t>(T * w));
+        for (hsize_t i = 0; i < T; ++i) c.get_doubles(rows[i], v.data() + i * w);
+        std::vector<hsize_t> shape{T};
+        shape.insert(shape.end(), c.shape.begin(), c.shape.end());
+        h5::write(g, c.name, v, shape, !c.shape.empty());  // arrays chunked by row and compressed
+        break;
+      }
+      case ColumnType::kString: {
+        std::vector<std::string> v;
+        for (const Row& r : rows) v.push_back(c.get_string(r));
+        h5::write(g, c.name, v);
+        break;
+      }
+    }
+  }
+  std::vector<ColumnEntry> entries = column_entries(schema);
+  entries.insert(entries.end(), extra_entries.begin(), extra_entries.end());
+  write_column_entries(g, entries);
+}
+
+// The rows back; InputError when a column is missing, of another width, or of
+// another length than the first.
+template <class Row>
+std::vector<Row> read_table(const H5::Group& g, const Schema<Row>& schema) {
+  if (schema.empty()) return {};
+  const hsize_t T = h5::rows_of(g, schema.front().name);
+  std::vector<Row> rows(T);
+  for (const Column<Row>& c : schema) {
+    if (h5::rows_of(g, c.name) != T)
+      throw InputError("the results file is inconsistent: '" + c.name + "' has " +
+                       std::to_string(h5::rows_of(g, c.name)) + " rows, '" + schema.front().name + "' " +
+                       std::to_string(T));
+    switch (c.type) {
+      case ColumnType::kInt: {
+        const std::vector<int> v = h5::read_ints(g, c.name);
+        if (v.size() != T) throw InputError("the results file is inconsistent: '" + c.name + "' is not one value per row");
+        for (hsize_t i = 0; i < T; ++i) c.set_int(rows[i], v[i]);
+        break;
+      }
+      case ColumnType::kDouble: {
+        const hsize_t w = c.width();
+        const std::vector<double> v = h5::read_doubles(g, c.name);
+        if (v.size() != T * w)
+          throw InputError("the results file is inconsistent: '" + c.name + "' holds " + std::to_string(v.size()) +
+                           " values for " + std::to_string(T) + " rows of " + std::to_string(w));
+        for (hsize_t i = 0; i < T; ++i) c.set_doubles(rows[i], v.data() + i * w);
+        break;
+      }
+      case ColumnType::kString: {
+        const std::vector<std::string> v = h5::read_strings(g, c.name);
+        if (v.size() != T) throw InputError("the results file is inconsistent: '" + c.name + "' is not one text per row");
+        for (hsize_t i = 0; i < T; ++i) c.set_string(rows[i], v[i]);
+        break;
+      }
+    }
+  }
+  return rows;
+}
+
+}  // namespace attain::store

@@ -1,0 +1,241 @@
+#include "sweeps/identification/multistart.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "sweeps/campaign/round_executor.hpp"
+#include "sweeps/identification/start_sampler.hpp"
+
+namespace attain {
+
+void MultiStartConfig::validate() const {
+  if (starts < 1) throw InputError("multistart.starts", std::to_string(starts) + " must be at least 1");
+  (void)parse_sampler_kind(sampler, "multistart.sampler");
+  if (threads < 1) throw InputError("threads", std::to_string(threads) + " must be at least 1");
+  const std::pair<double, const char*> tolerances[] = {{cost_tolerance, "multistart.cost_tolerance"},
+                                                       {cost_floor, "multistart.cost_floor"},
+                                                       {distance_tolerance, "multistart.distance_tolerance"},
+                                                       {rank_tolerance, "multistart.rank_tolerance"}};
+  for (const auto& [v, field] : tolerances)
+    if (!(v >= 0.0) || !std::isfinite(v)) throw InputError(field, format_number(v) + " must be a non-negative number");
+  optimizer.validate("solver");
+  problem.cvodes.validate();
+}
+
+namespace {
+
+// J(θ) with θ mapped from v ∈ [0, 1]^q (the box, per parameter): all parameters
+// weigh alike for the optimiser, whatever their units or scales.
+class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
+ public:
+  UnitBoxObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator)
+      : p_(p), integrator_(integrator), lo_(p.theta_lower()), hi_(p.theta_upper()) {
+    q_ = p.num_parameters();
+    R_ = p.num_residuals();
+    theta_.resize(q_);
+    r_.resize(R_);
+    S_.resize(static_cast<std::size_t>(R_) * q_);
+  }
+  [[nodiscard]] int num_residuals() const override { return R_; }
+
+  double cost(const double* v) override { return p_.residuals(to_theta(v), r_.data(), nullptr, integrator_, &why_); }
+
+  double cost_gradient(const double* v, double* g) override {
+    const double J = p_.residuals(to_theta(v), r_.data(), S_.data(), integrator_, &why_);
+    if (!std::isfinite(J)) return J;
+    for (int j = 0; j < q_; ++j) {
+      double acc = 0.0;
+      for (int i = 0; i < R_; ++i) acc += S_[static_cast<std::size_t>(i) * q_ + j] * r_[i];
+      g[j] = acc * range(j);
+    }
+    return J;
+  }
+
+  double residual_jacobian(const double* v, double* r, double* S) override {
+    const double J = p_.residuals(to_theta(v), r, S, integrator_, &why_);
+    if (std::isfinite(J))
+      for (int i = 0; i < R_; ++i)
+        for (int j = 0; j < q_; ++j) S[static_cast<std::size_t>(i) * q_ + j] *= range(j);
+    return J;
+  }
+
+  const double* to_theta(const double* v) {
+    for (int j = 0; j < q_; ++j) theta_[j] = lo_[j] + v[j] * range(j);
+    return theta_.data();
+  }
+  // Zero for equal bounds: the parameter is held at its value, whatever v is.
+  [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
+  [[nodiscard]] const std::string& why() const { return why_; }
+
+ private:
+  const IdentificationProblem& p_;
+  SensitivityIntegrator& integrator_;
+  std::vector<double> lo_, hi_, theta_, r_, S_;
+  int q_ = 0, R_ = 0;
+  std::string why_;
+};
+
+// One start as a campaign task: a single part, the local solve from its point.
+struct StartTask {
+  int id = 0;
+  std::vector<double> v0;  // in the unit box
+};
+
+class StartSolver {
+ public:
+  using Task = StartTask;
+  using Part = StartResult;
+  using Result = StartResult;
+  using Scratch = std::unique_ptr<SensitivityIntegrator>;  // each thread owns its CVODES memory
+
+  StartSolver(const IdentificationProblem& problem, const MultiStartConfig& config) : problem_(problem), c_(config) {}
+
+  [[nodiscard]] int task_id(const StartTask& t) const { return t.id; }
+  [[nodiscard]] int parts(const StartTask&) const { return 1; }
+  [[nodiscard]] Scratch make_scratch() const { return problem_.make_integrator(); }
+  [[nodiscard]] bool settles(const StartResult&) const { return false; }
+  [[nodiscard]] StartResult assemble(const StartTask&, std::vector<std::optional<StartResult>>& parts, Scratch&) const {
+    return std::move(*parts.front());
+  }
+  void check_resumed(const StartTask& t, const StartResult& r) const {
+    if (static_cast<int>(r.alpha0.size()) != problem_.num_parameters())
+      throw InputError("cannot resume: stored start " + std::to_string(t.id) + " has " +
+                       std::to_string(r.alpha0.size()) + " parameters, this spec estimates " +
+                       std::to_string(problem_.num_parameters()));
+  }
+
+  [[nodiscard]] StartResult solve_part(const StartTask& t, int, Scratch& integrator) const {
+    StartResult r;
+    r.id = t.id;
+    UnitBoxObjective f(problem_, *integrator);
+    const int q = problem_.num_parameters();
+    {
+      const double* theta = f.to_theta(t.v0.data());
+      r.alpha0 = problem_.alpha_from_theta(std::vector<double>(theta, theta + q));
+    }
+    std::vector<double> v = t.v0;
+    const std::vector<double> lo(q, 0.0), hi(q, 1.0);
+    try {
+      OptimizerSummary s;
+      switch (c_.method) {
+        case OptimizerMethod::kLbfgsb: s = minimize_lbfgsb(f, lo, hi, v, c_.optimizer); break;
+        case OptimizerMethod::kThesisCg: s = minimize_thesis_cg(f, lo, hi, v, c_.optimizer); break;
+        case OptimizerMethod::kProjectedLm: s = minimize_projected_lm(f, lo, hi, v, c_.optimizer); break;
+      }
+      const double* theta = f.to_theta(v.data());
+      r.alpha = problem_.alpha_from_theta(std::vector<double>(theta, theta + q));
+      r.cost = s.cost;
+      r.iterations = s.iterations;
+      r.evaluations = s.evaluations();
+      r.status = std::isfinite(s.cost)
+                     ? TaskStatus::finished(s.reason)
+                     : TaskStatus::failure(f.why().empty() ? std::string(to_string(s.reason)) : f.why(), s.reason);
+    } catch (const std::exception& e) {
+      r.status = TaskStatus::failure(e.what());
+    }
+    return r;
+  }
+
+ private:
+  const IdentificationProblem& problem_;
+  const MultiStartConfig& c_;
+};
+
+}  // namespace
+
+MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sink,
+                                 const std::vector<StartResult>* resume, const std::function<bool()>& stop) {
+  c.validate();
+  const IdentificationProblem problem(c.problem);
+  const int q = problem.num_parameters();
+  const StartSampler sampler(parse_sampler_kind(c.sampler), q, c.starts, c.seed);
+
+  if (resume != nullptr)
+    for (const StartResult& r : *resume)
+      if (r.id < 0 || r.id >= c.starts)
+        throw InputError("cannot resume: stored start " + std::to_string(r.id) + " is not one of this spec's " +
+                         std::to_string(c.starts) + " starts");
+  std::vector<StartTask> tasks;
+  for (int i = 0; i < c.starts; ++i) tasks.push_back({i, sampler.point(i)});
+  campaign::Campaign<StartResult> campaign({c.threads, sink, resume, stop});
+  MultiStartOutcome out;
+  out.starts = campaign.run_round(StartSolver(problem, c), tasks);
+
+  // Optima: in the unit box, so that the distance tolerance means the same for every parameter.
+  std::vector<double> costs;
+  std::vector<std::vector<double>> scaled;
+  const std::vector<double> lo = problem.theta_lower(), hi = problem.theta_upper();
+  for (const StartResult& s : out.starts) {
+    costs.push_back(s.status.failed() ? std::nan("") : s.cost);
+    std::vector<double> v(q, 0.0);
+    if (!s.status.failed()) {
+      const std::vector<double> th = problem.theta_from_alpha(s.alpha);
+      for (int j = 0; j < q; ++j) v[j] = hi[j] > lo[j] ? (th[j] - lo[j]) / (hi[j] - lo[j]) : 0.0;
+    }
+    scaled.push_back(std::move(v));
+  }
+  out.optimum = group_optima(costs, scaled, c.cost_tolerance, c.cost_floor, c.distance_tolerance);
+  for (int i = 0; i < c.starts; ++i) {
+    out.optima = std::max(out.optima, out.optimum[i] + 1);
+    if (out.optimum[i] == 0) {
+      ++out.starts_at_best;
+      if (out.best_start < 0 || costs[i] < costs[out.best_start]) out.best_start = i;
+    }
+  }
+  if (out.best_start < 0) return out;
+  out.best_cost = out.starts[out.best_start].cost;
+
+  // S at the best start, with respect to θ, for the rank and the null space.
+  auto integrator = problem.make_integrator();
+  const std::vector<double> theta = problem.theta_from_alpha(out.starts[out.best_start].alpha);
+  const int R = problem.num_residuals();
+  std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
+  if (std::isfinite(problem.residuals(theta.data(), r.data(), S.data(), *integrator))) {
+    Eigen::MatrixXd M(R, q);
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < q; ++j) M(i, j) = S[static_cast<std::size_t>(i) * q + j];
+    std::vector<std::string> names;
+    for (const auto& e : problem.data().estimated) names.push_back(e.name);
+    std::vector<std::vector<double>> best_estimates;
+    for (int i = 0; i < c.starts; ++i)
+      if (out.optimum[i] == 0) best_estimates.push_back(out.starts[i].alpha);
+    out.identifiability = analyse_identifiability(M, names, best_estimates, c.rank_tolerance);
+  }
+  return out;
+}
+
+IdentificationFit compute_fit(const IdentificationProblemData& d, const MultiStartOutcome& o) {
+  IdentificationFit fit;
+  if (o.best_start < 0 || d.data.t.empty()) return fit;
+  const IdentificationProblem problem(d);
+  const std::vector<double> p = problem.full_parameters(o.starts[o.best_start].alpha);
+  const double t_end = d.data.t.back();
+  for (int k = 0; k <= 400; ++k) fit.t.push_back(t_end * k / 400.0);
+  try {
+    fit.x = synthesize_observations(d, p, fit.t, {}, 0);
+    fit.x_at_data = synthesize_observations(d, p, d.data.t, {}, 0);
+    fit.start = o.best_start;
+  } catch (const std::exception&) {
+    // A best estimate that cannot be re-integrated has no fit; the rest of the results stand.
+    fit = IdentificationFit{};
+  }
+  return fit;
+}
+
+SearchScaleView search_scale_view(const IdentificationProblemData& d, const MultiStartOutcome& o) {
+  const IdentificationProblem problem(d);
+  SearchScaleView v;
+  v.lower = problem.theta_lower();
+  v.upper = problem.theta_upper();
+  const std::size_t q = v.lower.size();
+  for (const StartResult& s : o.starts) {
+    v.x0.push_back(problem.theta_from_alpha(s.alpha0));
+    v.x.push_back(s.alpha.size() == q ? problem.theta_from_alpha(s.alpha) : std::vector<double>(q, std::nan("")));
+  }
+  return v;
+}
+
+}  // namespace attain

@@ -1,0 +1,71 @@
+// The time sweep's entry point and its options. The pieces: tau_task (one τ's
+// terminal problem as a campaign task), bracket (the k-section arithmetic on
+// plain data), sweep_plan and outcome (the run's state and how it ends), and the
+// two search strategies.
+#include "sweeps/time_sweep.hpp"
+
+#include <cmath>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "sweeps/time_sweep/starting_controls.hpp"
+#include "sweeps/time_sweep/sweep_plan.hpp"
+
+namespace attain {
+
+std::string_view to_string(SweepStrategy s) { return s == SweepStrategy::kGrid ? "grid" : "thesis"; }
+
+SweepStrategy parse_sweep_strategy(const std::string& name, const std::string& field) {
+  return parse_choice<SweepStrategy>(field, name, {{"grid", SweepStrategy::kGrid}, {"thesis", SweepStrategy::kThesis}});
+}
+
+void TimeSweepConfig::validate() const {
+  auto positive = [](double v, const char* field) {
+    if (!std::isfinite(v) || v <= 0.0) throw InputError(field, format_number(v) + " must be positive and finite");
+  };
+  if (problem.grid.intervals < 1)
+    throw InputError("controls.intervals", std::to_string(problem.grid.intervals) + " must be at least 1");
+  if (problem.grid.steps_per_interval < 1)
+    throw InputError("controls.steps_per_interval",
+                     std::to_string(problem.grid.steps_per_interval) + " must be at least 1");
+  positive(tau_min, "sweep.tau_min");
+  positive(tau_max, "sweep.tau_max");
+  if (tau_min >= tau_max)
+    throw InputError("sweep.tau_min",
+                     format_number(tau_min) + " must be below tau_max = " + format_number(tau_max));
+  if (points < 2) throw InputError("sweep.points", std::to_string(points) + " must be at least 2");
+  positive(phi_tolerance, "sweep.phi_tolerance");
+  positive(refine_to, "sweep.refine_to");
+  if (refine_points < 1) throw InputError("sweep.refine_points", std::to_string(refine_points) + " must be at least 1");
+  if (coarse_intervals < 0 || coarse_intervals > problem.grid.intervals)
+    throw InputError("sweep.coarse_intervals", std::to_string(coarse_intervals) +
+                                                   " must be between 0 (off) and controls.intervals = " +
+                                                   std::to_string(problem.grid.intervals));
+  if (coarse_intervals > 0 && problem.grid.intervals % coarse_intervals != 0)
+    throw InputError("sweep.coarse_intervals", std::to_string(coarse_intervals) + " must divide controls.intervals = " +
+                                                   std::to_string(problem.grid.intervals) +
+                                                   " (so that coarse controls resample exactly)");
+  if (threads < 1) throw InputError("threads", std::to_string(threads) + " must be at least 1");
+  validate_start_kinds(grid_starts, "solver.starts");
+  validate_start_kinds(refine_starts, "solver.refine_starts");
+  solve.optimizer.validate("solver");
+}
+
+int default_coarse_intervals(int intervals) {
+  if (intervals < 200) return 0;
+  for (int d = intervals / 10; d >= 20; --d)
+    if (intervals % d == 0) return d;
+  return 0;
+}
+
+SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume,
+                            const StopRequest& stop) {
+  config.validate();
+  time_sweep::SweepPlan plan(config, sink, resume, stop);
+  const auto strategy = config.strategy == SweepStrategy::kThesis ? time_sweep::make_thesis_strategy()
+                                                                  : time_sweep::make_grid_strategy();
+  strategy->run(plan);
+  return plan.take_outcome();
+}
+
+}  // namespace attain
