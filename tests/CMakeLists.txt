@@ -26,6 +26,9 @@ add_test(NAME plot_figures
           --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
+# The plot package's readers and figure functions on small synthetic results files.
+add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_unit_test.py)
+set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
 # The identification file read the way pyPESTO's HDF5 reader reads it.
 add_test(NAME pypesto_layout
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pypesto_layout_test.py

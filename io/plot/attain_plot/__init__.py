@@ -1,0 +1,10 @@
+"""Figures of attain results files (HDF5), as run by `attain plot FILE -o DIR`.
+
+    readers           load(path) -> Sweep | Identify (plain objects; the file is closed)
+    style             sizes, colours, labels, saving (sets matplotlib's rcParams)
+    sweep_figures     phi_figure, controls_figure, states_figure, costates_figure
+    identify_figures  waterfall, estimates_figure, fit_figure
+    cli               main(argv): the command line
+
+Every figure function draws on a given Axes (ax=) or Figure (fig=), or makes its own.
+"""

@@ -1,0 +1,115 @@
+"""`attain plot FILE -o DIR`: the figures of a results file as PNG files in DIR.
+
+For a sweep file phi.png, and (with /sweep/optimal) controls.png, states.png and
+costates.png; for an identification file waterfall.png, estimates.png and (with
+/identify/fit) fit.png. A figure whose data are missing is skipped with a note on stdout;
+the paths written are printed last.
+
+Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep or
+identification file (one line on stderr starting with "attain plot: error:"); 1 on any
+other failure.
+"""
+
+import argparse
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, never a window
+
+from . import identify_figures, sweep_figures  # noqa: E402
+from .readers import Identify, InputError, load  # noqa: E402
+from .style import MissingData, save  # noqa: E402
+
+PREFIX = "attain plot: error:"
+
+
+def fail(message, code):
+    sys.stderr.write("%s %s\n" % (PREFIX, " ".join(str(message).split())))
+    sys.exit(code)
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        fail(message, 2)
+
+
+def note(message):
+    print("attain plot: " + message)
+
+
+def figure_of(drawn):
+    """The Figure of what a figure function returned (a Figure, or Axes)."""
+    return drawn if hasattr(drawn, "savefig") else drawn.figure
+
+
+def write_figure(function, result, out_dir, name, written):
+    """Draw function(result) and save it as out_dir/name; False when its data are missing."""
+    try:
+        drawn = function(result)
+    except MissingData:
+        return False
+    written.append(save(figure_of(drawn), out_dir, name))
+    return True
+
+
+def plot_sweep(sweep, path, out_dir, written):
+    write_figure(sweep_figures.phi_figure, sweep, out_dir, "phi.png", written)
+    if sweep.optimal is None:
+        note("no /sweep/optimal in %s: only phi.png" % path)
+        return
+    for name, function in (("controls.png", sweep_figures.controls_figure),
+                           ("states.png", sweep_figures.states_figure),
+                           ("costates.png", sweep_figures.costates_figure)):
+        if not write_figure(function, sweep, out_dir, name, written):
+            note("skipped %s (its data are missing)" % name)
+
+
+def plot_identify(identify, path, out_dir, written):
+    write_figure(identify_figures.waterfall, identify, out_dir, "waterfall.png", written)
+    if not write_figure(identify_figures.estimates_figure, identify, out_dir,
+                        "estimates.png", written):
+        note("skipped estimates.png (no start reached the best optimum)")
+    if identify.fit is None:
+        note("no /identify/fit in %s: skipped fit.png" % path)
+    elif not write_figure(identify_figures.fit_figure, identify, out_dir, "fit.png",
+                          written):
+        note("skipped fit.png (its data are missing)")
+    failed = identify.failed_note()
+    if failed:
+        note(failed)
+
+
+def main(argv=None):
+    p = Parser(prog="attain plot",
+               description="Plot an attain sweep or identification results file (HDF5) "
+                           "as PNG figures.")
+    p.add_argument("input", help="results file written by `attain sweep` or "
+                                 "`attain identify` (HDF5)")
+    p.add_argument("-o", "--output", required=True, help="directory for the PNG files")
+    args = p.parse_args(argv)
+
+    if not os.path.isfile(args.input):
+        fail("cannot read %s: no such file" % args.input, 2)
+    try:
+        result = load(args.input)
+    except InputError as e:
+        fail(e, 2)
+    try:
+        os.makedirs(args.output, exist_ok=True)
+    except OSError as e:
+        fail("cannot create the output directory %s: %s" % (args.output, e.strerror), 1)
+
+    written = []
+    try:
+        if isinstance(result, Identify):
+            plot_identify(result, args.input, args.output, written)
+        else:
+            plot_sweep(result, args.input, args.output, written)
+    except Exception as e:  # noqa: BLE001 - report, never a traceback for the user
+        fail("plotting failed: %s: %s" % (type(e).__name__, e), 1)
+    for path in written:
+        print(path)
+    return 0

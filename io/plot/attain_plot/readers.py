@@ -1,0 +1,668 @@
+"""Read an attain results file (HDF5) into plain objects: Sweep and Identify.
+
+Everything the figures use is read while the file is open, and the file is closed again:
+the objects hold numpy arrays, lists of str and numbers only, so that a figure can be
+drawn from a result read from any file (or built in memory) without HDF5 at hand. The
+layouts are in docs/results.md.
+
+The per-row columns of /sweep and /identify are read by the group's `columns` table when
+the file has one (fields name, type, width, description; every listed name is a dataset
+of that group with one row per task), else by the datasets' names (files written before
+the table).
+"""
+
+import math
+import re
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+import h5py
+import numpy as np
+
+KINDS = ("sweep", "identify")
+
+# The optimiser's stop reasons (the `stop_reason` column, pyPESTO's `exitflag`).
+STOP_REASONS = {
+    0: "cost change",
+    1: "projected gradient",
+    2: "cost floor",
+    3: "iteration limit",
+    4: "evaluation limit",
+    5: "line-search failure",
+    6: "numerical failure",
+}
+CONVERGED_STOP_REASONS = (0, 1, 2)
+LIMIT_STOP_REASONS = (3, 4, 5)  # "stopped": a limit was hit before convergence
+
+
+class InputError(Exception):
+    """The input file is unreadable or is not an attain sweep/identify file (exit 2)."""
+
+
+# ---------------------------------------------------------------------------------------
+# HDF5 values as plain Python/numpy values
+# ---------------------------------------------------------------------------------------
+
+def text(value):
+    """An HDF5 string attribute or element as str (h5py may give bytes or numpy scalars)."""
+    if isinstance(value, (bytes, np.bytes_)):
+        return value.decode("utf-8", "replace")
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return text(value[()])
+    return str(value)
+
+
+def texts(value, count, default):
+    """A string-array attribute as a list of `count` str, padded with default(i)."""
+    out = []
+    if value is not None:
+        arr = np.atleast_1d(np.asarray(value, dtype=object))
+        out = [text(v) for v in arr]
+    out = out[:count]
+    while len(out) < count:
+        out.append(default(len(out)))
+    return out
+
+
+def floats(value, count):
+    """A numeric attribute as a float array of length count (NaN-padded)."""
+    out = np.full(count, np.nan)
+    if value is not None:
+        try:
+            arr = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        except (TypeError, ValueError):
+            arr = np.array([])
+        k = min(count, arr.size)
+        out[:k] = arr[:k]
+    return out
+
+
+def scalar(attrs, name, default=float("nan")):
+    if name not in attrs:
+        return default
+    try:
+        return float(np.asarray(attrs[name]).ravel()[0])
+    except (TypeError, ValueError, IndexError):
+        return default
+
+
+def dataset(group, path, ndim=None):
+    """group[path][()] as a numpy array, or None when missing or not a dataset."""
+    if group is None:
+        return None
+    try:
+        obj = group.get(path)
+    except (KeyError, ValueError, OSError):
+        return None
+    if not isinstance(obj, h5py.Dataset):
+        return None
+    try:
+        arr = obj[()]
+    except (OSError, ValueError, TypeError):
+        return None
+    arr = np.asarray(arr)
+    if ndim == 1:
+        arr = arr.ravel()
+    elif ndim == 2 and arr.ndim == 1:
+        arr = arr.reshape(-1, 1)
+    return arr
+
+
+def numeric(arr):
+    if arr is None:
+        return None
+    try:
+        return np.asarray(arr, dtype=float)
+    except (TypeError, ValueError):
+        return None
+
+
+def subgroup(group, name):
+    obj = group.get(name) if group is not None else None
+    return obj if isinstance(obj, h5py.Group) else None
+
+
+# ---------------------------------------------------------------------------------------
+# Row columns, by the `columns` table or (older files) by name
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Column:
+    """One entry of a row group's `columns` table."""
+    name: str
+    type: str    # "int", "double" or "string"
+    width: int   # values per row
+    description: str = ""
+
+
+def column_table(group):
+    """The group's `columns` table as {name: Column}, or None when it has none (older
+    files) or it is not a compound dataset with at least name, type and width."""
+    obj = group.get("columns")
+    if not isinstance(obj, h5py.Dataset) or obj.dtype.names is None:
+        return None
+    fields = obj.dtype.names
+    if not all(k in fields for k in ("name", "type", "width")):
+        return None
+    table = {}
+    for row in np.atleast_1d(obj[()]):
+        name = text(row["name"])
+        table[name] = Column(name, text(row["type"]), int(row["width"]),
+                             text(row["description"]) if "description" in fields else "")
+    return table
+
+
+class RowColumns:
+    """The per-row columns of /sweep or /identify.
+
+    With a `columns` table, a column is a dataset the table lists, decoded by its type
+    and checked against its width (a column the table leaves out is absent). Without
+    one, a column is the dataset of that name. A column that is missing or does not fit
+    (wrong type, row count or width) reads as None, and the reader uses its default.
+    """
+
+    def __init__(self, group):
+        self.group = group
+        self.table = column_table(group)
+
+    def has(self, name):
+        if self.table is not None and name not in self.table:
+            return False
+        return isinstance(self.group.get(name), h5py.Dataset)
+
+    def _declared(self, name):
+        return self.table.get(name) if self.table is not None else None
+
+    def _raw(self, name):
+        if self.table is not None and name not in self.table:
+            return None
+        return dataset(self.group, name)
+
+    def numbers(self, name, rows=None, per_row=False):
+        """A numeric column as floats: shape (rows,), or (rows, width) with per_row."""
+        col = self._declared(name)
+        if col is not None and col.type not in ("int", "double"):
+            return None
+        arr = numeric(self._raw(name))
+        if arr is None or arr.ndim == 0:
+            return None
+        if arr.ndim == 1:
+            arr = arr.reshape(-1, 1)
+        else:
+            arr = arr.reshape(arr.shape[0], -1)  # (rows, N, m) -> (rows, N*m)
+        if rows is not None and arr.shape[0] != rows:
+            return None
+        if col is not None and arr.shape[0] and arr.shape[1] != col.width:
+            return None
+        if per_row:
+            return arr
+        return arr[:, 0] if arr.shape[1] == 1 else None
+
+    def ints(self, name, rows=None):
+        """An integer column (rows,) as int, NaN read as -1; None when missing."""
+        arr = self.numbers(name, rows)
+        if arr is None:
+            return None
+        return np.where(np.isfinite(arr), arr, -1).astype(int)
+
+    def strings(self, name, rows=None):
+        """A string column as a list of str; None when missing."""
+        col = self._declared(name)
+        if col is not None and col.type != "string":
+            return None
+        arr = self._raw(name)
+        if arr is None:
+            return None
+        arr = arr.ravel()
+        if rows is not None and arr.size != rows:
+            return None
+        return [text(v) for v in arr]
+
+
+def classify_rows(columns, rows, status):
+    """(failed, stopped, stop_reason) masks/values for the rows of a row group.
+
+    failed: the `failed` column when the file has it, else the status text's "failed"
+    prefix (older files). stopped (a limit was hit): not failed, and stop_reason in
+    LIMIT_STOP_REASONS when the file has that column, else a status starting "stopped".
+    stop_reason is the int column or None.
+    """
+    flag = columns.ints("failed", rows)
+    if flag is not None:
+        failed = flag != 0
+    else:
+        failed = np.array([st.startswith("failed") for st in status], dtype=bool)
+    stop_reason = columns.ints("stop_reason", rows)
+    if stop_reason is not None:
+        stopped = np.isin(stop_reason, LIMIT_STOP_REASONS)
+    else:
+        stopped = np.array([st.startswith("stopped") for st in status], dtype=bool)
+    return failed, stopped & ~failed, stop_reason
+
+
+def read_time_unit(attrs, model):
+    """The root attribute time_unit; files without it: "yr" for the budworm, else "s"."""
+    if "time_unit" in attrs:
+        unit = text(attrs["time_unit"]).strip()
+        if unit:
+            return unit
+    return "yr" if model == "budworm" else "s"
+
+
+# ---------------------------------------------------------------------------------------
+# Sweep files
+# ---------------------------------------------------------------------------------------
+
+@dataclass
+class Trajectory:
+    """/sweep/optimal (or /sweep/optimal_below): one solved terminal problem in time."""
+    tau: float = float("nan")
+    t: Optional[np.ndarray] = None                 # RK4 nodes, S+1
+    x: Optional[np.ndarray] = None                 # (S+1) x n
+    psi: Optional[np.ndarray] = None               # (S+1) x n
+    t_interval_start: Optional[np.ndarray] = None  # N
+    u: Optional[np.ndarray] = None                 # N x m
+    switching_function: Optional[np.ndarray] = None  # N x m
+    switching_times: List[Optional[np.ndarray]] = field(default_factory=list)  # per control
+    bang_fraction: np.ndarray = field(default_factory=lambda: np.array([]))
+    sign_agreement: np.ndarray = field(default_factory=lambda: np.array([]))
+
+    def interval_edges(self):
+        """Interval start times plus the end time τ (for step plots), or None."""
+        ts = self.t_interval_start
+        if ts is None or ts.size == 0:
+            return None
+        end = self.tau
+        if not math.isfinite(end) or end <= ts[-1]:
+            end = self.t[-1] if self.t is not None and self.t.size else ts[-1] + (
+                ts[-1] - ts[-2] if ts.size > 1 else 1.0)
+        return np.append(ts, end)
+
+    def switches(self, c):
+        """The switching times of control c (finite ones), or None when not recorded."""
+        return self.switching_times[c] if c < len(self.switching_times) else None
+
+
+def read_trajectory(group, control_names, m):
+    sw = subgroup(group, "switching_times")
+    switching_times = []
+    for name in control_names:
+        st = numeric(dataset(sw, name, 1)) if sw is not None else None
+        switching_times.append(st[np.isfinite(st)] if st is not None else None)
+    return Trajectory(
+        tau=scalar(group.attrs, "tau"),
+        t=numeric(dataset(group, "t", 1)),
+        x=numeric(dataset(group, "x", 2)),
+        psi=numeric(dataset(group, "psi", 2)),
+        t_interval_start=numeric(dataset(group, "t_interval_start", 1)),
+        u=numeric(dataset(group, "u", 2)),
+        switching_function=numeric(dataset(group, "switching_function", 2)),
+        switching_times=switching_times,
+        bang_fraction=floats(group.attrs.get("bang_fraction"), m),
+        sign_agreement=floats(group.attrs.get("sign_agreement"), m))
+
+
+@dataclass
+class Sweep:
+    """Everything the sweep figures need, with defaults for what the file lacks."""
+    tau: np.ndarray
+    phi: np.ndarray
+    model: str = "(unknown model)"
+    version: str = ""
+    time_unit: str = "s"
+    round: Optional[np.ndarray] = None         # 0 = the grid, then refinement rounds
+    status: Optional[List[str]] = None
+    failed: Optional[np.ndarray] = None        # bool per task
+    stopped: Optional[np.ndarray] = None       # bool per task: a limit was hit
+    stop_reason: Optional[np.ndarray] = None   # int per task, or None (older files)
+    intervals: Optional[np.ndarray] = None     # N per task
+    tau_star: float = float("nan")
+    reached: bool = False
+    phi_min: float = float("nan")
+    tau0: float = float("nan")                 # τ at phi_min
+    tol: float = float("nan")
+    bracket: tuple = (float("nan"), float("nan"))
+    tau_min: float = float("nan")
+    tau_max: float = float("nan")
+    state_names: List[str] = field(default_factory=list)
+    state_units: List[str] = field(default_factory=list)
+    control_names: List[str] = field(default_factory=list)
+    control_units: List[str] = field(default_factory=list)
+    lower: np.ndarray = field(default_factory=lambda: np.array([]))  # control bounds
+    upper: np.ndarray = field(default_factory=lambda: np.array([]))
+    x0: np.ndarray = field(default_factory=lambda: np.array([]))
+    target: np.ndarray = field(default_factory=lambda: np.array([]))
+    optimal: Optional[Trajectory] = None        # at τ* (or τ0)
+    optimal_below: Optional[Trajectory] = None  # at the unreached end of the final bracket
+
+    def __post_init__(self):
+        T = self.tau.size
+        if self.round is None:
+            self.round = np.zeros(T, dtype=int)
+        if self.status is None:
+            self.status = ["ok"] * T
+        if self.failed is None:
+            self.failed = np.array([st.startswith("failed") for st in self.status], dtype=bool)
+        if self.stopped is None:
+            self.stopped = np.array([st.startswith("stopped") for st in self.status],
+                                    dtype=bool) & ~self.failed
+        if self.intervals is None:
+            self.intervals = np.full(T, np.nan)
+
+    @property
+    def n(self):
+        return len(self.state_names)
+
+    @property
+    def m(self):
+        return len(self.control_names)
+
+    @property
+    def tau_opt(self):
+        """τ of /sweep/optimal (τ* when reached, else τ0)."""
+        if self.optimal is not None and math.isfinite(self.optimal.tau):
+            return self.optimal.tau
+        return self.tau_star if self.reached else self.tau0
+
+    def costate_trajectory(self):
+        """(trajectory, note) for the costate figure: /sweep/optimal_below when present.
+
+        At τ* the terminal problem is solved (J ≈ 0), so its costate ψ(τ) = W²(x(τ) − x_d)
+        vanishes and the switching function is noise; at the unreached end of the final
+        bracket J* > 0 and the minimum principle (eqs. 3.2–3.3) can be read off.
+        """
+        if self.optimal_below is None:
+            return self.optimal, ""
+        return self.optimal_below, " (nearest unreached τ: there J* > 0 and ψ ≠ 0)"
+
+    def time_label(self):
+        return "time t [%s]" % self.time_unit
+
+
+def read_sweep(f):
+    a = f.attrs
+    model = text(a["model"]) if "model" in a else "(unknown model)"
+    s = subgroup(f, "sweep")
+    if s is None:
+        raise InputError("no /sweep group: not a complete attain sweep file")
+    sa = s.attrs
+    columns = RowColumns(s)
+    tau = columns.numbers("tau")
+    phi = columns.numbers("phi")
+    if tau is None or phi is None or tau.size != phi.size:
+        raise InputError("/sweep/tau or /sweep/phi is missing or malformed")
+    T = tau.size
+    rnd = columns.ints("round", T)
+    status = columns.strings("status", T) or ["ok"] * T
+    failed, stopped, stop_reason = classify_rows(columns, T, status)
+
+    # The problem's size: root attributes, else the data.
+    final_state = columns.numbers("final_state", T, per_row=True)
+    n_guess = final_state.shape[1] if final_state is not None else 0
+    n = len(np.atleast_1d(a["state_names"])) if "state_names" in a else n_guess
+    m = len(np.atleast_1d(a["control_names"])) if "control_names" in a else 0
+    optimal_group = subgroup(s, "optimal")
+    if optimal_group is not None:
+        x = dataset(optimal_group, "x", 2)
+        u = dataset(optimal_group, "u", 2)
+        if x is not None:
+            n = max(n, x.shape[1])
+        if u is not None:
+            m = max(m, u.shape[1])
+    control_names = texts(a.get("control_names"), m, lambda i: "u%d" % (i + 1))
+
+    tau_star = scalar(sa, "tau_star")
+    below_group = subgroup(s, "optimal_below")
+    return Sweep(
+        tau=tau, phi=phi, model=model,
+        version=text(a["attain_version"]) if "attain_version" in a else "",
+        time_unit=read_time_unit(a, model),
+        round=rnd if rnd is not None else np.zeros(T, dtype=int),
+        status=status, failed=failed, stopped=stopped, stop_reason=stop_reason,
+        intervals=columns.numbers("intervals", T),
+        tau_star=tau_star,
+        reached=bool(scalar(sa, "reached", 0.0) == 1.0) and math.isfinite(tau_star),
+        phi_min=scalar(sa, "phi_min"),
+        tau0=scalar(sa, "tau_at_phi_min"),
+        tol=scalar(sa, "phi_tolerance"),
+        bracket=(scalar(sa, "bracket_lo"), scalar(sa, "bracket_hi")),
+        tau_min=scalar(sa, "tau_min"),
+        tau_max=scalar(sa, "tau_max"),
+        state_names=texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1)),
+        state_units=texts(a.get("state_units"), n, lambda i: ""),
+        control_names=control_names,
+        control_units=texts(a.get("control_units"), m, lambda i: ""),
+        lower=floats(a.get("control_lower"), m),
+        upper=floats(a.get("control_upper"), m),
+        x0=floats(a.get("x0"), n),
+        target=floats(a.get("target"), n),
+        optimal=read_trajectory(optimal_group, control_names, m)
+        if optimal_group is not None else None,
+        optimal_below=read_trajectory(below_group, control_names, m)
+        if below_group is not None else None)
+
+
+# ---------------------------------------------------------------------------------------
+# Identification files
+# ---------------------------------------------------------------------------------------
+
+def true_parameters(spec, names):
+    """The spec's [data.true_parameters] for `names` (NaN where not given), or None.
+
+    Only files whose data were synthesised from known parameters have them; the spec is
+    the TOML text in the root attribute `spec`.
+    """
+    if not spec:
+        return None
+    try:
+        import tomllib
+        doc = tomllib.loads(spec)
+    except Exception:  # noqa: BLE001 - no tomllib (Python < 3.11) or odd text: no marks
+        return None
+    tp = doc.get("data", {}).get("true_parameters") if isinstance(doc, dict) else None
+    if not isinstance(tp, dict):
+        return None
+    out = np.array([float(tp[n]) if isinstance(tp.get(n), (int, float)) else np.nan
+                    for n in names])
+    return out if np.isfinite(out).any() else None
+
+
+@dataclass
+class Fit:
+    """/identify/fit: the trajectory at the best estimate."""
+    t: Optional[np.ndarray] = None
+    x: Optional[np.ndarray] = None
+    x_at_data: Optional[np.ndarray] = None  # x at the data's times, K x n
+    start: Optional[int] = None             # the start it belongs to
+
+
+@dataclass
+class Identify:
+    """Everything the identification figures need, with defaults for what is missing.
+
+    failed rows have optimum -1; `best` is the row index of the best start (or None).
+    """
+    cost: np.ndarray
+    estimates: np.ndarray                  # S x q
+    optimum: np.ndarray                    # 0 = best, 1 = next, ...; -1 = failed
+    failed: np.ndarray                     # bool per start
+    model: str = "(unknown model)"
+    time_unit: str = "s"
+    start_id: Optional[np.ndarray] = None
+    status: Optional[List[str]] = None
+    stopped: Optional[np.ndarray] = None   # bool per start: a limit was hit
+    stop_reason: Optional[np.ndarray] = None
+    names: List[str] = field(default_factory=list)
+    scales: List[str] = field(default_factory=list)
+    lower: Optional[np.ndarray] = None
+    upper: Optional[np.ndarray] = None
+    rank: int = -1
+    best_cost: float = float("nan")
+    best: Optional[int] = None
+    summary: str = ""
+    truth: Optional[np.ndarray] = None     # true parameters (synthetic data), or None
+    t_data: Optional[np.ndarray] = None
+    y_data: Optional[np.ndarray] = None
+    fit: Optional[Fit] = None
+    state_names: List[str] = field(default_factory=list)
+    state_units: List[str] = field(default_factory=list)
+
+    def __post_init__(self):
+        S, q = self.estimates.shape
+        if self.start_id is None:
+            self.start_id = np.arange(S)
+        if self.status is None:
+            self.status = ["ok"] * S
+        if self.stopped is None:
+            self.stopped = np.zeros(S, dtype=bool)
+        if not self.names:
+            self.names = ["p%d" % (i + 1) for i in range(q)]
+        if not self.scales:
+            self.scales = ["linear"] * q
+
+    @property
+    def S(self):
+        return self.cost.size
+
+    @property
+    def q(self):
+        return self.estimates.shape[1]
+
+    @property
+    def n(self):
+        return len(self.state_names)
+
+    @property
+    def at_best(self):
+        return int((self.optimum == 0).sum())
+
+    def headline(self):
+        """'N starts, k at the best cost, rank r of q' (for the titles)."""
+        parts = ["%d start%s" % (self.S, "" if self.S == 1 else "s"),
+                 "%d at the best cost" % self.at_best]
+        if self.rank >= 0:
+            parts.append("rank %d of %d" % (self.rank, self.q))
+        return ", ".join(parts)
+
+    def failure_reason(self, row):
+        # "failed: CVODES: CV_TOO_MUCH_WORK at t = 0.53" -> "CVODES: CV_TOO_MUCH_WORK"
+        st = self.status[row]
+        if st.startswith("failed"):
+            reason = st.split(":", 1)[1].strip() if ":" in st else "failed"
+        elif not math.isfinite(self.cost[row]):
+            reason = "no finite cost"
+        elif self.stop_reason is not None and self.stop_reason[row] == 6:
+            reason = STOP_REASONS[6]
+        else:  # flagged failed by the `failed` column only: its status is all there is
+            reason = st or "failed"
+        return re.sub(r"\s+at t = \S+$", "", reason)
+
+    def failed_note(self):
+        """One line about the failed starts (with the most common reason), or ""."""
+        k = int(self.failed.sum())
+        if not k:
+            return ""
+        reasons = {}
+        for row in np.flatnonzero(self.failed):
+            r = self.failure_reason(row)
+            reasons[r] = reasons.get(r, 0) + 1
+        top = sorted(reasons.items(), key=lambda kv: -kv[1])[0]
+        more = "" if len(reasons) == 1 else "; %d other reason%s" % (
+            len(reasons) - 1, "" if len(reasons) == 2 else "s")
+        return "%d of %d starts failed (%d× %s%s)" % (k, self.S, top[1], top[0], more)
+
+
+def read_identify(f):
+    a = f.attrs
+    model = text(a["model"]) if "model" in a else "(unknown model)"
+    g = subgroup(f, "identify")
+    if g is None:
+        raise InputError("no /identify group: not a complete attain identification file")
+    ga = g.attrs
+    columns = RowColumns(g)
+    cost = columns.numbers("cost")
+    estimates = columns.numbers("estimates", per_row=True)
+    if cost is None or estimates is None or estimates.shape[0] != cost.size:
+        raise InputError("/identify/cost or /identify/estimates is missing or malformed")
+    S, q = estimates.shape
+    start_id = columns.ints("start_id", S)
+    status = columns.strings("status", S) or ["ok"] * S
+    failed, stopped, stop_reason = classify_rows(columns, S, status)
+    failed |= ~np.isfinite(cost)  # the engine writes inf (or NaN) for these
+    optimum = columns.ints("optimum", S)
+    if optimum is not None:
+        failed |= optimum < 0
+    else:  # no optimum column: one optimum per distinct cost is too fine; best only
+        fin = cost[~failed]
+        best = fin.min() if fin.size else np.nan
+        optimum = np.where(cost <= best * (1 + 1e-3) + 1e-300, 0, 1)
+    optimum[failed] = -1
+    stopped &= ~failed
+    if start_id is None:
+        start_id = np.arange(S)
+
+    names = texts(ga.get("parameter_names"), q, lambda i: "p%d" % (i + 1))
+    best_cost = scalar(ga, "best_cost")
+    ok_cost = cost[~failed]
+    if not math.isfinite(best_cost) and ok_cost.size:
+        best_cost = float(ok_cost.min())
+    best_start = scalar(ga, "best_start")
+    best = None  # row index of the best start
+    if math.isfinite(best_start):
+        rows = np.flatnonzero(start_id == int(best_start))
+        best = int(rows[0]) if rows.size else None
+    if best is None and ok_cost.size:
+        best = int(np.flatnonzero(~failed)[np.argmin(ok_cost)])
+
+    data = subgroup(g, "data")
+    t_data = numeric(dataset(data, "t", 1)) if data is not None else None
+    y_data = numeric(dataset(data, "y", 2)) if data is not None else None
+    fit_group = subgroup(g, "fit")
+    fit = None
+    if fit_group is not None:
+        fit = Fit(t=numeric(dataset(fit_group, "t", 1)),
+                  x=numeric(dataset(fit_group, "x", 2)),
+                  x_at_data=numeric(dataset(fit_group, "x_at_data", 2)),
+                  start=int(scalar(fit_group.attrs, "start"))
+                  if math.isfinite(scalar(fit_group.attrs, "start")) else None)
+    n = len(np.atleast_1d(a["state_names"])) if "state_names" in a else 0
+    for arr in (y_data, fit.x if fit is not None else None):
+        if arr is not None and arr.ndim == 2:
+            n = max(n, arr.shape[1])
+
+    return Identify(
+        cost=cost, estimates=estimates, optimum=optimum, failed=failed, model=model,
+        time_unit=read_time_unit(a, model), start_id=start_id, status=status,
+        stopped=stopped, stop_reason=stop_reason, names=names,
+        scales=texts(ga.get("parameter_scales"), q, lambda i: "linear"),
+        lower=floats(ga.get("lower"), q), upper=floats(ga.get("upper"), q),
+        rank=int(scalar(ga, "rank", -1)), best_cost=best_cost, best=best,
+        summary=text(ga["summary"]) if "summary" in ga else "",
+        truth=true_parameters(text(a["spec"]) if "spec" in a else "", names),
+        t_data=t_data, y_data=y_data, fit=fit,
+        state_names=texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1)),
+        state_units=texts(a.get("state_units"), n, lambda i: ""))
+
+
+# ---------------------------------------------------------------------------------------
+
+def load(path):
+    """The results file at path as a Sweep or an Identify; InputError when it is not one."""
+    try:
+        f = h5py.File(path, "r")
+    except (OSError, ValueError) as e:
+        raise InputError("cannot read %s as HDF5: %s" % (path, e))
+    with f:
+        if "kind" not in f.attrs:
+            raise InputError("%s is not an attain results file (no root attribute 'kind')"
+                             % path)
+        kind = text(f.attrs["kind"])
+        if kind not in KINDS:
+            raise InputError("%s has kind '%s'; only sweep and identify files can be plotted"
+                             % (path, kind))
+        try:
+            return read_sweep(f) if kind == "sweep" else read_identify(f)
+        except InputError:
+            raise
+        except (KeyError, OSError, ValueError, TypeError) as e:
+            raise InputError("cannot read %s: %s" % (path, e))
