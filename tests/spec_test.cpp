@@ -88,6 +88,14 @@ TEST(SweepSpec, RejectsBadSweepRanges) {
   expect_rejected(replace(kGood, "tau_min = 0.5", "tau_min = 0"), {"tau_min", "positive"});
 }
 
+TEST(SweepSpec, LocatesTheOptionsOwnChecksAtTheirLine) {
+  expect_rejected(replace(kGood, "points = 8", "points = 8\nrefine_to = -1.0"), {":13: [sweep] refine_to", "positive"});
+  expect_rejected(replace(kGood, "method = \"cg\"", "method = \"cg\"\nlbfgs_memory = 0"),
+                  {":9: [solver] lbfgs_memory: 0 must be at least 1"});
+  expect_rejected(replace(kGood, "intervals = 50", "intervals = 50\nsteps_per_interval = 0"),
+                  {":7: [controls] steps_per_interval: 0 must be at least 1"});
+}
+
 TEST(SweepSpec, RejectsNonFiniteAndMistypedNumbers) {
   expect_rejected(replace(kGood, "tau_max = 3.0", "tau_max = inf"), {":11:", "tau_max", "not a finite number"});
   expect_rejected(replace(kGood, "x0 = [1.0, 0.0]", "x0 = [1.0, nan]"), {"x0[1]", "not a finite number"});
@@ -197,6 +205,43 @@ TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
   std::filesystem::remove(data);
   expect_identify_rejected(std::string(kIdentify) + "[cvodes]\niteration = \"functional\"\n", kCsv,
                            {"iteration", ":17:", "newton", "fixed_point"});
+}
+
+// Every range is checked by the options' own validate(), and the reader puts the
+// file, line and key on it: the identification [solver] table too, which once
+// was not range-checked.
+TEST(IdentifySpec, RangeChecksTheSolverTableAtItsLine) {
+  const std::string s = std::string(kIdentify) + "[solver]\nmethod = \"lbfgs\"\nmax_iterations = 0\n";
+  expect_identify_rejected(s, kCsv, {":18: [solver] max_iterations: 0 must be at least 1"});
+  const std::string t = std::string(kIdentify) + "[solver]\ncost_change_tolerance = -1.0\n";
+  expect_identify_rejected(t, kCsv, {":17: [solver] cost_change_tolerance", "non-negative"});
+  const std::string u = std::string(kIdentify) + "[solver]\nmethod = \"bfgs\"\n";
+  expect_identify_rejected(u, kCsv, {":17: [solver] method: 'bfgs' is not one of \"lm\", \"lbfgs\" or \"cg\""});
+}
+
+TEST(IdentifySpec, RejectsEveryMisspeltEnumeratedValueListingTheAllowedOnes) {
+  std::string s = kIdentify;
+  // `form = "intgral"` once silently meant "sum".
+  expect_identify_rejected(replace(s, "file = \"DATA\"", "file = \"DATA\"\nform = \"intgral\""), kCsv,
+                           {"[data] form: 'intgral' is not one of \"sum\" or \"integral\""});
+  expect_identify_rejected(replace(s, "starts = 4", "starts = 4\nsampler = \"halton\""), kCsv,
+                           {"[multistart] sampler: 'halton' is not one of \"sobol\", \"lhs\" or \"uniform\""});
+  expect_identify_rejected(replace(s, "kind = \"constant\"", "kind = \"step\""), kCsv,
+                           {"[input] kind: 'step' is not one of"});
+  expect_identify_rejected(std::string(kIdentify) + "[cvodes]\nmethod = \"rk45\"\n", kCsv,
+                           {"[cvodes] method: 'rk45' is not one of \"bdf\" or \"adams\""});
+}
+
+TEST(IdentifySpec, RejectsAParameterNamedTwiceAndBadTolerances) {
+  std::string s = kIdentify;
+  s = replace(s, "names = [\"omega\"]", "names = [\"omega\", \"omega\"]");
+  s = replace(s, "lower = [0.5]", "lower = [0.5, 0.5]");
+  s = replace(s, "upper = [2.0]", "upper = [2.0, 2.0]");
+  s = replace(s, "scale = [\"log\"]", "scale = [\"log\", \"log\"]");
+  expect_identify_rejected(s, kCsv, {"[estimate] names", "'omega' is named twice"});
+  expect_identify_rejected(std::string(kIdentify) + "[cvodes]\nrtol = 0.0\n", kCsv, {":17: [cvodes] rtol", "positive"});
+  expect_identify_rejected(replace(kIdentify, "starts = 4", "starts = 4\ndistance_tolerance = -0.5"), kCsv,
+                           {"[multistart] distance_tolerance", "non-negative"});
 }
 
 }  // namespace

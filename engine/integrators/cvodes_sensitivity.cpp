@@ -179,7 +179,7 @@ SensitivityIntegrator::SensitivityIntegrator(ModelPtr model, std::vector<int> se
   s.np = s.model->num_parameters();
   s.q = static_cast<int>(s.sens.size());
   for (int j : s.sens)
-    if (j < 0 || j >= s.np) throw std::invalid_argument("SensitivityIntegrator: parameter index out of range");
+    ATTAIN_ASSERT(j >= 0 && j < s.np, "SensitivityIntegrator: parameter index out of range");
   s.u.assign(std::max(s.m, 1), 0.0);
   s.fx.resize(static_cast<std::size_t>(s.n) * s.n);
   s.fu.resize(static_cast<std::size_t>(s.n) * std::max(s.m, 1));
@@ -271,8 +271,7 @@ IntegrationStatus SensitivityIntegrator::integrate(const double* p, const double
   double t = 0.0;
   for (std::size_t k = 0; k < times.size(); ++k) {
     const double tk = times[k];
-    if (tk < 0.0 || (k > 0 && tk < times[k - 1]))
-      throw std::invalid_argument("SensitivityIntegrator: output times must be non-negative and increasing");
+    ATTAIN_ASSERT(tk >= 0.0 && (k == 0 || tk >= times[k - 1]), "output times must be non-negative and increasing");
     // Cross every jump before tk, restarting there.
     while (segment < static_cast<int>(stops.size()) && stops[segment] <= tk) {
       const double b = stops[segment];

@@ -93,10 +93,8 @@ class ScaledTerminalObjective final : public BoxObjective, public BoxLeastSquare
 
 TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<double> u0,
                                 const TerminalSolveOptions& options, Rk4Workspace& ws) {
-  if (static_cast<int>(u0.size()) != problem.num_variables())
-    throw std::invalid_argument("solve_terminal: starting control has the wrong size");
-  if (!(options.cost_scale > 0.0) || !std::isfinite(options.cost_scale))
-    throw std::invalid_argument("solve_terminal: cost_scale must be positive");
+  ATTAIN_ASSERT(static_cast<int>(u0.size()) == problem.num_variables(), "the starting control has the wrong size");
+  ATTAIN_ASSERT(options.cost_scale > 0.0 && std::isfinite(options.cost_scale), "cost_scale must be positive");
   ScaledTerminalObjective objective(problem, ws, options.cost_scale);
   std::vector<double> v(u0.size());
   for (std::size_t k = 0; k < v.size(); ++k) v[k] = objective.to_scaled(u0[k], k);

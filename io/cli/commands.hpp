@@ -24,9 +24,11 @@ void set_command_line(int argc, char** argv);
 const std::string& command_line();
 
 // Exit codes: 0 success, 1 a computation that could not produce its result,
-// 2 bad input (spec, arguments, data), 3 an I/O or other failure.
+// 2 bad input (spec, arguments, data), 3 an I/O or other failure, 4 an internal
+// error (a broken invariant of attain itself: a bug to report).
 inline constexpr int kExitNumericalError = 1;
 inline constexpr int kExitInputError = 2;
 inline constexpr int kExitIoError = 3;
+inline constexpr int kExitInternalError = 4;
 
 }  // namespace attain::cli

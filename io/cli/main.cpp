@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
   } catch (const attain::NumericalError& e) {
     std::cerr << "attain: error: " << e.what() << '\n';
     return attain::cli::kExitNumericalError;
+  } catch (const std::logic_error& e) {  // InternalError (ATTAIN_ASSERT) and the library's own logic errors
+    std::cerr << "attain: internal error: " << e.what()
+              << "\n  (this is a bug in attain, not in your input: please report it with the command and spec)\n";
+    exit_without_hdf5_teardown(attain::cli::kExitInternalError);
   } catch (const std::exception& e) {  // I/O: a journal that cannot be written, …
     std::cerr << "attain: error: " << e.what() << '\n';
     exit_without_hdf5_teardown(attain::cli::kExitIoError);

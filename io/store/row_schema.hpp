@@ -51,7 +51,10 @@ using Schema = std::vector<Column<Row>>;
 template <class Row>
 Column<Row> int_column(std::string name, std::string description, std::function<int(const Row&)> get,
                        std::function<void(Row&, int)> set) {
-  Column<Row> c{std::move(name), ColumnType::kInt, {}, std::move(description)};
+  Column<Row> c;
+  c.name = std::move(name);
+  c.type = ColumnType::kInt;
+  c.description = std::move(description);
   c.get_int = std::move(get);
   c.set_int = std::move(set);
   return c;
@@ -60,7 +63,9 @@ Column<Row> int_column(std::string name, std::string description, std::function<
 template <class Row>
 Column<Row> double_column(std::string name, std::string description, std::function<double(const Row&)> get,
                           std::function<void(Row&, double)> set) {
-  Column<Row> c{std::move(name), ColumnType::kDouble, {}, std::move(description)};
+  Column<Row> c;
+  c.name = std::move(name);
+  c.description = std::move(description);
   c.get_doubles = [get = std::move(get)](const Row& r, double* out) { *out = get(r); };
   c.set_doubles = [set = std::move(set)](Row& r, const double* in) { set(r, *in); };
   return c;
@@ -69,7 +74,10 @@ Column<Row> double_column(std::string name, std::string description, std::functi
 template <class Row>
 Column<Row> array_column(std::string name, std::string description, std::vector<hsize_t> shape,
                          std::function<void(const Row&, double*)> get, std::function<void(Row&, const double*)> set) {
-  Column<Row> c{std::move(name), ColumnType::kDouble, std::move(shape), std::move(description)};
+  Column<Row> c;
+  c.name = std::move(name);
+  c.shape = std::move(shape);
+  c.description = std::move(description);
   c.get_doubles = std::move(get);
   c.set_doubles = std::move(set);
   return c;
@@ -78,7 +86,11 @@ Column<Row> array_column(std::string name, std::string description, std::vector<
 template <class Row>
 Column<Row> string_column(std::string name, std::string description, std::size_t width,
                           std::function<std::string(const Row&)> get, std::function<void(Row&, const std::string&)> set) {
-  Column<Row> c{std::move(name), ColumnType::kString, {}, std::move(description), width};
+  Column<Row> c;
+  c.name = std::move(name);
+  c.type = ColumnType::kString;
+  c.description = std::move(description);
+  c.string_width = width;
   c.get_string = std::move(get);
   c.set_string = std::move(set);
   return c;

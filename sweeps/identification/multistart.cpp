@@ -133,7 +133,9 @@ class StartSolver {
       r.status = std::isfinite(s.cost)
                      ? TaskStatus::finished(s.reason)
                      : TaskStatus::failure(f.why().empty() ? std::string(to_string(s.reason)) : f.why(), s.reason);
-    } catch (const std::exception& e) {
+    } catch (const InternalError&) {
+    throw;  // a bug: not a task's numerical trouble
+  } catch (const std::exception& e) {
       r.status = TaskStatus::failure(e.what());
     }
     return r;

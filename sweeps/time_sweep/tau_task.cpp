@@ -76,6 +76,8 @@ StartOutcome TauTaskSolver::solve_part(const TauTask& t, int part, Rk4Workspace&
     o.solution = solve_terminal(problem, std::move(u0), options_for(t), ws);
     if (!std::isfinite(o.solution.cost))
       o.error = o.solution.summary.message.empty() ? "non-finite cost" : o.solution.summary.message;
+  } catch (const InternalError&) {
+    throw;  // a bug: not a task's numerical trouble
   } catch (const std::exception& e) {
     o.solution.cost = std::numeric_limits<double>::infinity();
     o.error = e.what();
@@ -148,6 +150,8 @@ TauResult TauTaskSolver::assemble(const TauTask& t, std::vector<std::optional<St
       const double* xf = ws.nodes.data() + static_cast<std::size_t>(problem.grid().steps()) * n;
       r.final_state.assign(xf, xf + n);
     }
+  } catch (const InternalError&) {
+    throw;  // a bug: not a task's numerical trouble
   } catch (const std::exception& e) {
     r.status = TaskStatus::failure(e.what(), reason);
   }
