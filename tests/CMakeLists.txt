@@ -36,3 +36,7 @@ add_test(NAME pypesto_layout
 set_tests_properties(pypesto_layout PROPERTIES TIMEOUT 300)
 attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The headline runs against tests/answers/*.out (values with stated tolerances).
+attain_test(answers_test answers_test.cpp)
+target_compile_definitions(answers_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(answers_test attain)
