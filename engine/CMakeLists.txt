@@ -1,6 +1,5 @@
 add_library(attain_engine
   model/model_info.cpp
-  model/model.cpp
   validate.cpp
   integrators/rk4.cpp
   problems/terminal_problem.cpp

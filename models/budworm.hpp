@@ -19,6 +19,7 @@ struct Budworm {
     i.name = "budworm";
     i.summary = "spruce budworm, foliage and branch surface of a forest";
     i.reference = "Sellami (1988) eq. 3.6; Ludwig, Jones & Holling";
+    i.time_unit = "yr";  // the thesis's budworm time is in years
     i.states = {{"B", "larvae/acre", "average budworm density"},
                 {"E", "1", "fraction of foliage on the trees (1 = healthy forest)"},
                 {"S", "branch area/acre", "average branch surface area per acre"}};

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "engine/errors.hpp"
-#include "engine/model/autodiff_model.hpp"
+#include "engine/compiled_model.hpp"
 #include "models/budworm.hpp"
 #include "models/cylindrical_robot.hpp"
 #include "models/double_integrator.hpp"
@@ -39,6 +39,8 @@ namespace {
 template <class M>
 void add_builtin(ModelRegistry& r) {
   // One shared instance per model: models are immutable, so threads may share it.
+  // make_autodiff_model<M> pairs the AD dynamics with the RK4 integrator compiled
+  // for M (the fast path; see engine/compiled_model.hpp).
   static const ModelPtr instance = make_autodiff_model<M>();
   r.add(instance->name(), [] { return instance; });
 }

@@ -1,5 +1,6 @@
-// Maps a model's name to a type-erased model, so that the CLI and the sweeps pick
-// models by name. Built-in models register themselves in builtin(); a model
+// Maps a model's name to a type-erased model (a ModelPtr: the dynamics with their
+// RK4 integrator, see engine/compiled_model.hpp), so that the CLI and the sweeps
+// pick models by name. Built-in models register themselves in builtin(); a model
 // compiled outside the engine will come in through add() from a plugin's
 // registration function (see docs/architecture.md).
 #pragma once
@@ -9,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/model/model.hpp"
+#include "engine/compiled_model.hpp"
 
 namespace attain {
 

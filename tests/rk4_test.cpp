@@ -8,7 +8,7 @@
 #include "engine/integrators/rk4.hpp"
 #include "engine/problems/terminal_problem.hpp"
 #include "models/registry.hpp"
-#include "engine/model/autodiff_model.hpp"
+#include "engine/compiled_model.hpp"
 #include "support/finite_difference.hpp"
 #include "support/forced_pendulum.hpp"
 
@@ -183,6 +183,84 @@ TEST(TerminalProblem, ResidualJacobianMatchesFiniteDifferences) {
       EXPECT_LT(testing::relative_error(row, fd), 1e-6) << name << " row " << i;
     }
   }
+}
+
+// make_autodiff_model's compiled integrator and the generic one over the same
+// Model's virtual interface run the same kernels on the same arithmetic: the same
+// trajectory, costate and gradient, bit for bit as long as the compiler contracts
+// no multiply-add differently in the inlined and the virtual right-hand side
+// (no FMA in the default x86-64 build; otherwise to rounding).
+TEST(Rk4, CompiledAndGenericIntegratorsAgree) {
+  for (const auto& name : registry_with_test_models().names()) {
+    Case c = example_case(name, 12, 2, 3u);
+    const ModelPtr compiled = c.problem.data().model;
+    TerminalProblemData d = c.problem.data();
+    d.model = ModelPtr(compiled.dynamics());  // a bare Model: the generic integrator
+    const TerminalProblem generic(d);
+    ASSERT_NE(&generic.integrator(), &c.problem.integrator());
+    Rk4Workspace wc, wg;
+    std::vector<double> gc(c.u.size()), gg(c.u.size());
+    double tc = 0.0, tg = 0.0;
+    const double Jc = c.problem.cost_gradient(c.u.data(), gc.data(), wc, &tc);
+    const double Jg = generic.cost_gradient(c.u.data(), gg.data(), wg, &tg);
+    ASSERT_TRUE(std::isfinite(Jc)) << name;
+#ifdef __FMA__
+    EXPECT_NEAR(Jg, Jc, 1e-12 * std::abs(Jc)) << name;
+    EXPECT_LT(testing::relative_error(gg, gc), 1e-10) << name;
+#else
+    EXPECT_EQ(Jg, Jc) << name;
+    EXPECT_EQ(tg, tc) << name;
+    EXPECT_EQ(wg.nodes, wc.nodes) << name;
+    EXPECT_EQ(wg.costate, wc.costate) << name;
+    EXPECT_EQ(gg, gc) << name;
+#endif
+  }
+}
+
+// A model that implements only the virtual interface (as a plugin would) gets
+// the generic integrator when it becomes a ModelPtr.
+TEST(Rk4, ABareModelRunsThroughTheGenericIntegrator) {
+  class Decay final : public Model {
+   public:
+    Decay() : Model(info_()) {}
+    void rhs(double, const double* x, const double* u, const double*, double* dx) const override {
+      dx[0] = -x[0] + u[0];
+    }
+    void rhs_jacobian(double, const double* x, const double* u, const double*, double* dx,
+                      double* fx, double* fu, double* ft) const override {
+      dx[0] = -x[0] + u[0];
+      fx[0] = -1.0;
+      fu[0] = 1.0;
+      ft[0] = 0.0;
+    }
+    void rhs_parameter_jacobian(double, const double* x, const double* u, const double*,
+                                double* dx, double* fx, double*) const override {
+      dx[0] = -x[0] + u[0];
+      fx[0] = -1.0;
+    }
+
+   private:
+    static ModelInfo info_() {
+      ModelInfo i;
+      i.name = "decay";
+      i.states = {{"x", "1", ""}};
+      i.controls = {{{"u", "1", ""}, -1.0, 1.0}};
+      return i;
+    }
+  };
+  TerminalProblemData d;
+  d.model = std::make_shared<const Decay>();
+  d.x0 = {1.0};
+  d.target = {0.0};
+  d.grid = TimeGrid{1.0, 4, 2};
+  const TerminalProblem problem(d);
+  const std::vector<double> u{0.1, -0.2, 0.3, 0.0};
+  Rk4Workspace ws;
+  std::vector<double> g(u.size());
+  ASSERT_TRUE(std::isfinite(problem.cost_gradient(u.data(), g.data(), ws)));
+  const auto fd = testing::central_gradient(
+      [&](const std::vector<double>& v) { return problem.cost(v.data(), ws); }, u);
+  EXPECT_LT(testing::relative_error(g, fd), 1e-6);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "engine/errors.hpp"
-#include "engine/model/autodiff_model.hpp"
+#include "engine/compiled_model.hpp"
 #include "models/registry.hpp"
 #include "sweeps/optimal_trajectory.hpp"
 #include "sweeps/time_sweep.hpp"

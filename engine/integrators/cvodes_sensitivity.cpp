@@ -15,7 +15,7 @@
 namespace attain {
 
 struct SensitivityIntegrator::Impl {
-  ModelPtr model;
+  DynamicsPtr model;
   std::vector<int> sens;
   CvodesOptions options;
   int n = 0, m = 0, np = 0, q = 0;
@@ -158,7 +158,7 @@ void check(int flag, const char* what) {
 
 }  // namespace
 
-SensitivityIntegrator::SensitivityIntegrator(ModelPtr model, std::vector<int> sens_params,
+SensitivityIntegrator::SensitivityIntegrator(DynamicsPtr model, std::vector<int> sens_params,
                                              CvodesOptions options)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;

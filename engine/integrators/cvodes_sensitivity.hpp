@@ -35,7 +35,7 @@ struct IntegrationStatus {
 class SensitivityIntegrator {
  public:
   // sens_params: indices into the model's parameter vector.
-  SensitivityIntegrator(ModelPtr model, std::vector<int> sens_params, CvodesOptions options);
+  SensitivityIntegrator(DynamicsPtr model, std::vector<int> sens_params, CvodesOptions options);
   ~SensitivityIntegrator();
   SensitivityIntegrator(const SensitivityIntegrator&) = delete;
   SensitivityIntegrator& operator=(const SensitivityIntegrator&) = delete;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/integrators/rk4_kernel.hpp"
+
 namespace attain {
 
 void Rk4Workspace::resize(int n, int m, int steps, bool with_jacobians) {
@@ -23,17 +25,72 @@ void Rk4Workspace::resize(int n, int m, int steps, bool with_jacobians) {
   stage_bar.resize(n);
 }
 
+void Rk4Integrator::adjoint(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
+                            double* grad_u, double* grad_tau, double* grad_x0) const {
+  if (!ws.has_jacobians)
+    throw std::logic_error("rk4_adjoint: the forward sweep did not store its Jacobians");
+  reverse_sweep(grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
+}
+
+namespace {
+
+// The kernels over a Model's virtual calls, sizes at run time.
+Rk4Result generic_simulate(const Model& model, const double* p, const double* x0,
+                           const TimeGrid& grid, const double* u, Rk4Workspace& ws,
+                           bool with_jacobians) {
+  const int n = model.num_states();
+  const int m = model.num_controls();
+  auto eval = [&](double t, const double* X, const double* uj, double* f) {
+    model.rhs(t, X, uj, p, f);
+  };
+  auto eval_jac = [&](double t, const double* X, const double* uj, double* f, double* J) {
+    model.rhs_jacobian(t, X, uj, p, f, J, J + n * n, J + n * (n + m));
+  };
+  return rk4_forward_kernel<0>(n, m, eval, eval_jac, x0, grid, u, ws, with_jacobians);
+}
+
+void generic_reverse_sweep(const Model& model, const TimeGrid& grid, const double* lambda_final,
+                           Rk4Workspace& ws, double* grad_u, double* grad_tau, double* grad_x0) {
+  rk4_adjoint_kernel<0, 0>(model.num_states(), model.num_controls(), grid, lambda_final, ws,
+                           grad_u, grad_tau, grad_x0);
+}
+
+class GenericRk4 final : public Rk4Integrator {
+ public:
+  explicit GenericRk4(DynamicsPtr model) : model_(std::move(model)) {}
+
+  Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid, const double* u,
+                     Rk4Workspace& ws, bool with_jacobians) const override {
+    return generic_simulate(*model_, p, x0, grid, u, ws, with_jacobians);
+  }
+
+ private:
+  void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
+                     double* grad_u, double* grad_tau, double* grad_x0) const override {
+    generic_reverse_sweep(*model_, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
+  }
+
+  DynamicsPtr model_;
+};
+
+}  // namespace
+
+Rk4IntegratorPtr make_generic_rk4(DynamicsPtr model) {
+  if (!model) throw std::invalid_argument("make_generic_rk4: no model");
+  return std::make_shared<const GenericRk4>(std::move(model));
+}
+
 Rk4Result rk4_simulate(const Model& model, const double* p, const double* x0,
                        const TimeGrid& grid, const double* u, Rk4Workspace& ws,
                        bool with_jacobians) {
-  return model.simulate_rk4(p, x0, grid, u, ws, with_jacobians);
+  return generic_simulate(model, p, x0, grid, u, ws, with_jacobians);
 }
 
 void rk4_adjoint(const Model& model, const TimeGrid& grid, const double* lambda_final,
                  Rk4Workspace& ws, double* grad_u, double* grad_tau, double* grad_x0) {
   if (!ws.has_jacobians)
     throw std::logic_error("rk4_adjoint: the forward sweep did not store its Jacobians");
-  model.adjoint_rk4(grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
+  generic_reverse_sweep(model, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
 }
 
 }  // namespace attain

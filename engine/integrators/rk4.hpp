@@ -8,25 +8,60 @@
 // discretisation of the continuous costate equation), so the gradient it returns
 // is the exact gradient of the discretised cost: with respect to every control
 // value, the initial state and the final time τ (through h).
+//
+// The integrator is built on the Model (the dynamics); the Model knows nothing of
+// it. Two implementations of one interface, both instantiations of the kernels in
+// rk4_kernel.hpp, so they compute the same arithmetic:
+//   - generic (here, make_generic_rk4): any Model, one virtual rhs / rhs_jacobian
+//     call per stage, sizes at run time;
+//   - compiled (rk4_compiled.hpp, CompiledRk4<M>): an AutoDiffModel<M>'s
+//     right-hand side inlined, n and m known at compile time.
+// Which one a problem uses is decided where the model is made (see
+// engine/compiled_model.hpp).
 #pragma once
+
+#include <memory>
 
 #include "engine/integrators/rk4_types.hpp"
 #include "engine/model/model.hpp"
 
 namespace attain {
 
-// Integrates x' = f(t, x, u, p) from x0 under the controls u (interval-major:
-// u[j*m + c] is control c on interval j). Fills ws.nodes and ws.slopes, and with
-// `with_jacobians` the stage Jacobians that rk4_adjoint needs.
+class Rk4Integrator {
+ public:
+  virtual ~Rk4Integrator() = default;
+
+  // Integrates x' = f(t, x, u, p) from x0 under the controls u (interval-major:
+  // u[j*m + c] is control c on interval j). Fills ws.nodes and ws.slopes, and with
+  // `with_jacobians` the stage Jacobians that adjoint needs.
+  virtual Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid,
+                             const double* u, Rk4Workspace& ws, bool with_jacobians) const = 0;
+
+  // Reverse sweep after simulate(..., with_jacobians = true) on the same grid. It
+  // reads only the workspace (trajectory, slopes, stage Jacobians). lambda_final
+  // is ∂J/∂x(τ). Writes ∂J/∂u (size N*m) to grad_u, and optionally ∂J/∂τ and
+  // ∂J/∂x0 (size n). Fills ws.costate. Throws std::logic_error when the forward
+  // sweep stored no Jacobians.
+  void adjoint(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws, double* grad_u,
+               double* grad_tau = nullptr, double* grad_x0 = nullptr) const;
+
+ private:
+  virtual void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
+                             double* grad_u, double* grad_tau, double* grad_x0) const = 0;
+};
+
+using Rk4IntegratorPtr = std::shared_ptr<const Rk4Integrator>;
+
+// The generic integrator over `model`'s virtual interface (it shares ownership).
+Rk4IntegratorPtr make_generic_rk4(DynamicsPtr model);
+
+// One-off integrations of a bare Model through the generic path (the CLI's
+// `simulate`, tests). The problems go through their ModelPtr's integrator instead.
 Rk4Result rk4_simulate(const Model& model, const double* p, const double* x0,
                        const TimeGrid& grid, const double* u, Rk4Workspace& ws,
                        bool with_jacobians = false);
-
-// Reverse sweep after rk4_simulate(..., with_jacobians = true) on the same grid.
-// It reads only the workspace (trajectory, slopes, stage Jacobians). lambda_final is
-// ∂J/∂x(τ). Writes ∂J/∂u (size N*m) to grad_u, and optionally ∂J/∂τ and
-// ∂J/∂x0 (size n). Fills ws.costate.
-void rk4_adjoint(const Model& model, const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws, double* grad_u,
-                 double* grad_tau = nullptr, double* grad_x0 = nullptr);
+void rk4_adjoint(const Model& model, const TimeGrid& grid, const double* lambda_final,
+                 Rk4Workspace& ws, double* grad_u, double* grad_tau = nullptr,
+                 double* grad_x0 = nullptr);
 
 }  // namespace attain

@@ -1,7 +1,8 @@
 // The RK4 forward sweep as a template over how one stage is evaluated, so that
-// the AD adapter can instantiate it with the model's right-hand side inlined and
-// its dimensions known at compile time (no virtual call per stage). The generic
-// Model::simulate_rk4 instantiates the same code with virtual calls.
+// the compiled integrator (rk4_compiled.hpp) can instantiate it with the model's
+// right-hand side inlined and its dimensions known at compile time (no virtual
+// call per stage). The generic integrator (rk4.cpp) instantiates the same code
+// with virtual calls.
 #pragma once
 
 #include <algorithm>

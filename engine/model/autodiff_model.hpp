@@ -14,6 +14,9 @@
 //   };
 // Inside rhs, write `using std::sin;` before calling sin so that the AutoDiff
 // overloads are found for Jet scalars.
+//
+// This is the dynamics only. make_autodiff_model<M>() (engine/compiled_model.hpp)
+// pairs it with the RK4 integrator compiled for M.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,7 +27,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/integrators/rk4_kernel.hpp"
 #include "engine/model/model.hpp"
 
 namespace attain {
@@ -59,22 +61,6 @@ class AutoDiffModel final : public Model {
     jacobian_xu(t, x, u, p, dx, fx, fu, ft);
   }
 
-  Rk4Result simulate_rk4(const double* p, const double* x0, const TimeGrid& grid, const double* u,
-                         Rk4Workspace& ws, bool with_jacobians) const override {
-    auto eval = [p](double t, const double* X, const double* uj, double* f) {
-      M::template rhs<double, double>(t, X, uj, p, f);
-    };
-    auto eval_jac = [p](double t, const double* X, const double* uj, double* f, double* J) {
-      jacobian_xu(t, X, uj, p, f, J, J + n * n, J + n * (n + m));
-    };
-    return rk4_forward_kernel<n>(n, m, eval, eval_jac, x0, grid, u, ws, with_jacobians);
-  }
-
-  void adjoint_rk4(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
-                   double* grad_u, double* grad_tau, double* grad_x0) const override {
-    rk4_adjoint_kernel<n, m>(n, m, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
-  }
-
   void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p,
                               double* dx, double* fx, double* fp) const override {
     constexpr int K = n + np;
@@ -96,7 +82,9 @@ class AutoDiffModel final : public Model {
     }
   }
 
- private:
+  // f and [f_x | f_u | f_t] with the sizes fixed at compile time and rhs inlined:
+  // what rhs_jacobian computes, callable without the virtual interface (the
+  // compiled RK4 integrator, engine/integrators/rk4_compiled.hpp, calls it per stage).
   static void jacobian_xu(double t, const double* x, const double* u, const double* p, double* dx,
                           double* fx, double* fu, double* ft) {
     // Directions: the n states, the m controls, then time (unless autonomous).
@@ -119,6 +107,7 @@ class AutoDiffModel final : public Model {
     }
   }
 
+ private:
   // Time as an AD variable (last direction), or a constant for autonomous models.
   template <class Jet, int K>
   static Jet time_jet(double t) {
@@ -126,10 +115,5 @@ class AutoDiffModel final : public Model {
     else return Jet(t, K, n + m);
   }
 };
-
-template <class M>
-ModelPtr make_autodiff_model() {
-  return std::make_shared<const AutoDiffModel<M>>();
-}
 
 }  // namespace attain

@@ -1,4 +1,6 @@
-// The type-erased model the engine works with.
+// The type-erased model the engine works with: the dynamics only (f, its
+// Jacobians and the ModelInfo). Integrators are built on top of it (see
+// engine/integrators/); nothing here knows about them.
 //
 // A model is written once, as a templated right-hand side (see models/); the
 // adapter in autodiff_model.hpp turns it into this interface, with the
@@ -10,7 +12,6 @@
 
 #include <memory>
 
-#include "engine/integrators/rk4_types.hpp"
 #include "engine/model/model_info.hpp"
 
 namespace attain {
@@ -36,17 +37,6 @@ class Model {
   virtual void rhs_jacobian(double t, const double* x, const double* u, const double* p,
                             double* dx, double* fx, double* fu, double* ft) const = 0;
 
-  // The RK4 forward sweep (see integrators/rk4.hpp). The default calls rhs and
-  // rhs_jacobian once per stage; the AD adapter overrides it with the same
-  // kernel instantiated on the model's inlined right-hand side.
-  virtual Rk4Result simulate_rk4(const double* p, const double* x0, const TimeGrid& grid,
-                                 const double* u, Rk4Workspace& ws, bool with_jacobians) const;
-
-  // Its reverse sweep, from the Jacobians the forward sweep stored. Not
-  // model-specific: the adapter overrides it only to fix n and m at compile time.
-  virtual void adjoint_rk4(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
-                           double* grad_u, double* grad_tau, double* grad_x0) const;
-
   // dx = f and, column-major: fx (n×n) = ∂f/∂x, fp (n×np) = ∂f/∂p.
   // Used by forward sensitivities for identification.
   virtual void rhs_parameter_jacobian(double t, const double* x, const double* u,
@@ -57,6 +47,8 @@ class Model {
   ModelInfo info_;
 };
 
-using ModelPtr = std::shared_ptr<const Model>;
+// Shared ownership of the dynamics alone. What the problems hold is a ModelPtr
+// (engine/compiled_model.hpp): the dynamics paired with their RK4 integrator.
+using DynamicsPtr = std::shared_ptr<const Model>;
 
 }  // namespace attain

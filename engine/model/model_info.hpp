@@ -36,6 +36,7 @@ struct ModelInfo {
   std::string name;
   std::string summary;  // one line
   std::string reference;
+  std::string time_unit = "s";  // of t and of the final time τ
   std::vector<NamedQuantity> states;
   std::vector<Control> controls;
   std::vector<Parameter> parameters;

@@ -92,7 +92,7 @@ std::vector<double> IdentificationProblem::full_parameters(const std::vector<dou
 }
 
 std::unique_ptr<SensitivityIntegrator> IdentificationProblem::make_integrator() const {
-  return std::make_unique<SensitivityIntegrator>(data_.model, indices_, data_.cvodes);
+  return std::make_unique<SensitivityIntegrator>(data_.model.dynamics(), indices_, data_.cvodes);
 }
 
 double IdentificationProblem::residuals(const double* theta, double* r, double* S,
@@ -138,7 +138,7 @@ std::vector<double> synthesize_observations(const IdentificationProblemData& set
                                             const std::vector<double>& times,
                                             const std::vector<double>& sigma, std::uint64_t seed) {
   const int n = setup.model->num_states();
-  SensitivityIntegrator integrator(setup.model, {}, setup.cvodes);
+  SensitivityIntegrator integrator(setup.model.dynamics(), {}, setup.cvodes);
   std::vector<double> y(times.size() * n);
   const IntegrationStatus st =
       integrator.integrate(parameters.data(), setup.x0.data(), setup.input, times, y.data(), nullptr);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/compiled_model.hpp"
 #include "engine/integrators/cvodes_sensitivity.hpp"
 #include "engine/model/model.hpp"
 

@@ -70,8 +70,8 @@ double TerminalProblem::cost(const double* u, Rk4Workspace& ws) const {
 }
 
 double TerminalProblem::simulate_cost(const double* u, Rk4Workspace& ws, bool with_jacobians) const {
-  const Rk4Result r = rk4_simulate(model(), data_.parameters.data(), data_.x0.data(), data_.grid,
-                                   u, ws, with_jacobians);
+  const Rk4Result r = integrator().simulate(data_.parameters.data(), data_.x0.data(), data_.grid,
+                                            u, ws, with_jacobians);
   if (!r.finite) return std::numeric_limits<double>::infinity();
   const int n = num_states();
   const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
@@ -95,7 +95,7 @@ double TerminalProblem::cost_gradient(const double* u, double* grad, Rk4Workspac
     const double w = data_.weights[i];
     lam[i] = w * w * (xf[i] - data_.target[i]);  // ψ(τ) of eq. 2.8ii, weighted
   }
-  rk4_adjoint(model(), data_.grid, lam, ws, grad, grad_tau);
+  integrator().adjoint(data_.grid, lam, ws, grad, grad_tau);
   return J;
 }
 
@@ -121,7 +121,7 @@ double TerminalProblem::residual_jacobian(const double* u, double* r, double* S,
     // ∂r_i/∂x(τ) = W_i e_i: the reverse sweep seeded there gives row i of S.
     std::fill(ws.final_costate.begin(), ws.final_costate.end(), 0.0);
     ws.final_costate[i] = data_.weights[i];
-    rk4_adjoint(model(), data_.grid, ws.final_costate.data(), ws, S + i * V);
+    integrator().adjoint(data_.grid, ws.final_costate.data(), ws, S + i * V);
   }
   return J;
 }

@@ -6,13 +6,14 @@
 
 #include <vector>
 
+#include "engine/compiled_model.hpp"
 #include "engine/integrators/rk4.hpp"
 #include "engine/model/model.hpp"
 
 namespace attain {
 
 struct TerminalProblemData {
-  ModelPtr model;
+  ModelPtr model;                  // the dynamics and the RK4 integrator that runs them
   std::vector<double> parameters;  // p, one value per model parameter
   std::vector<double> x0;
   std::vector<double> target;      // x_d
@@ -28,6 +29,7 @@ class TerminalProblem {
   explicit TerminalProblem(TerminalProblemData data);
 
   [[nodiscard]] const Model& model() const { return *data_.model; }
+  [[nodiscard]] const Rk4Integrator& integrator() const { return data_.model.rk4(); }
   [[nodiscard]] const TerminalProblemData& data() const { return data_; }
   [[nodiscard]] const TimeGrid& grid() const { return data_.grid; }
   [[nodiscard]] int num_states() const { return model().num_states(); }

@@ -16,6 +16,7 @@ nlohmann::json model_json(const ModelInfo& i) {
   j["name"] = i.name;
   j["summary"] = i.summary;
   j["reference"] = i.reference;
+  j["time_unit"] = i.time_unit;
   for (const auto& s : i.states)
     j["states"].push_back({{"name", s.name}, {"unit", s.unit}, {"description", s.description}});
   for (const auto& c : i.controls)
@@ -32,6 +33,7 @@ nlohmann::json model_json(const ModelInfo& i) {
 
 void print_model(const ModelInfo& i, std::ostream& os) {
   os << i.name << " — " << i.summary << "  [" << i.reference << "]\n";
+  os << "  time unit: " << i.time_unit << '\n';
   os << "  states (" << i.num_states() << "):\n";
   for (const auto& s : i.states)
     os << "    " << std::left << std::setw(12) << s.name << std::setw(18) << ("[" + s.unit + "]")
