@@ -41,6 +41,33 @@ add_custom_target(attain_version_header
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/attain_version.hpp)
 
+# Include walls. Each library's include path exposes only its own folder, and a
+# library sees another's only by linking it, so the rules are the link graph:
+#   engine  -> engine (+ Eigen, SUNDIALS, lbfgsb)
+#   models  -> engine, models
+#   sweeps  -> engine, models, sweeps (never io)
+#   io      -> everything
+# A forbidden include ("io/..." in sweeps/, "sweeps/..." in engine/) then fails to
+# compile. The root of library <room> is ${ATTAIN_INCLUDE_ROOTS}/<room>, holding a
+# single entry: a symbolic link <room> -> the source folder. A link rather than a
+# copy: it is made at configure time, so a fresh clone needs nothing more, and it
+# follows every edit, so incremental builds never read a stale header (a copy
+# would need a copy step per header and still shows the copy in diagnostics).
+# The tests (linking attain_io) see every room, plus tests/; the benchmarks keep
+# ${PROJECT_SOURCE_DIR} for bench/. Both sit above everything, so nothing is lost.
+# tests/include_walls/ proves each wall with a build that must fail.
+# Not covered: a "../" relative include walks out of any root; none is used.
+set(ATTAIN_INCLUDE_ROOTS ${CMAKE_BINARY_DIR}/include_roots)
+function(attain_include_root target room)
+  set(root ${ATTAIN_INCLUDE_ROOTS}/${room})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${room} ${root}/${room} RESULT failed SYMBOLIC)
+  if(failed)
+    message(FATAL_ERROR "cannot link ${root}/${room} -> ${PROJECT_SOURCE_DIR}/${room}: ${failed}")
+  endif()
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+
 add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(sweeps)

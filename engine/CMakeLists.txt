@@ -12,5 +12,5 @@ add_library(attain_engine
   optim/thesis_cg.cpp
   optim/projected_lm.cpp
 )
-target_include_directories(attain_engine PUBLIC ${PROJECT_SOURCE_DIR})
+attain_include_root(attain_engine engine)
 target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${LBFGSB_LIBRARY} SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -19,7 +19,8 @@ add_library(attain_io
   cli/parse_util.cpp
   cli/progress.cpp
 )
-target_include_directories(attain_io PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+attain_include_root(attain_io io)
+target_include_directories(attain_io PUBLIC ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 toml11::toml11
   nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} OpenMP::OpenMP_CXX Threads::Threads)
 add_dependencies(attain_io attain_version_header)

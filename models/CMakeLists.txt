@@ -1,2 +1,3 @@
 add_library(attain_models registry.cpp)
+attain_include_root(attain_models models)
 target_link_libraries(attain_models PUBLIC attain_engine)

@@ -6,4 +6,6 @@ add_library(attain_sweeps
   identifiability.cpp
   multistart.cpp
 )
-target_link_libraries(attain_sweeps PUBLIC attain_engine PRIVATE OpenMP::OpenMP_CXX)
+attain_include_root(attain_sweeps sweeps)
+# models: allowed to sweeps by the layering (none of its files needs it yet).
+target_link_libraries(attain_sweeps PUBLIC attain_engine attain_models PRIVATE OpenMP::OpenMP_CXX)

@@ -33,3 +33,59 @@ add_test(NAME pypesto_layout
 set_tests_properties(pypesto_layout PROPERTIES TIMEOUT 300)
 attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The include walls (see the top-level CMakeLists.txt). Each source under
+# include_walls/ is compiled as an object library outside `all`, with the include
+# path of the library it stands for, by a test that runs the build:
+#   <lib>_includes_<room>: a forbidden include; the build must fail (WILL_FAIL);
+#   <lib>_includes_<room>_seen_from_io: the same source with attain_io's include
+#     path, which sees everything; must build, so the failure above is the wall's
+#     and not a typo or a broken header;
+#   <lib>_allowed: the library's own include path with allowed includes; must build.
+# RESOURCE_LOCK: the builds share the build tree, so they run one at a time.
+function(attain_include_wall name library source will_fail)
+  add_library(include_wall_${name} OBJECT EXCLUDE_FROM_ALL ${source})
+  # The include directories the library's own sources are compiled with (its own and
+  # those its links bring), without building the library first.
+  target_include_directories(include_wall_${name} PRIVATE
+                             $<TARGET_PROPERTY:${library},INCLUDE_DIRECTORIES>)
+  add_test(NAME include_wall.${name}
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target include_wall_${name})
+  set_tests_properties(include_wall.${name} PROPERTIES WILL_FAIL ${will_fail}
+                       RESOURCE_LOCK attain_build_tree LABELS include_walls TIMEOUT 300)
+endfunction()
+
+foreach(wall engine:engine_includes_sweeps engine:engine_includes_io engine:engine_includes_models
+             sweeps:sweeps_includes_io models:models_includes_sweeps)
+  string(REPLACE ":" ";" wall ${wall})
+  list(GET wall 0 lib)
+  list(GET wall 1 name)
+  attain_include_wall(${name} attain_${lib} include_walls/${name}.cpp TRUE)
+  attain_include_wall(${name}_seen_from_io attain_io include_walls/${name}.cpp FALSE)
+endforeach()
+foreach(lib engine models sweeps)
+  attain_include_wall(${lib}_allowed attain_${lib} include_walls/${lib}_allowed.cpp FALSE)
+endforeach()
+
+# Every header of engine/, models/ and sweeps/ compiled on its own with its
+# library's include path: the walls then also hold for a header that no .cpp of
+# its library includes (a model not yet registered, a header-only helper), and
+# each header is self-contained. One generated one-line source per header.
+foreach(lib engine models sweeps)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
+       ${PROJECT_SOURCE_DIR}/${lib}/*.hpp)
+  set(sources)
+  foreach(header ${headers})
+    string(MAKE_C_IDENTIFIER ${header} id)
+    set(source ${CMAKE_CURRENT_BINARY_DIR}/include_walls/${id}.cpp)
+    file(CONFIGURE OUTPUT ${source} CONTENT "#include \"${header}\"\n")  # rewritten only on change
+    list(APPEND sources ${source})
+  endforeach()
+  add_library(include_wall_${lib}_headers OBJECT EXCLUDE_FROM_ALL ${sources})
+  target_include_directories(include_wall_${lib}_headers PRIVATE
+                             $<TARGET_PROPERTY:attain_${lib},INCLUDE_DIRECTORIES>)
+  add_test(NAME include_wall.${lib}_headers
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target include_wall_${lib}_headers -j 2)
+  set_tests_properties(include_wall.${lib}_headers PROPERTIES
+                       RESOURCE_LOCK attain_build_tree LABELS include_walls TIMEOUT 600)
+endforeach()

@@ -1,0 +1,3 @@
+// Must not compile with attain_engine's include path: engine/ includes nothing outside engine/.
+#include "engine/errors.hpp"
+#include "io/cli/progress.hpp"

@@ -1,0 +1,3 @@
+// Must not compile with attain_models' include path: models/ includes only engine/ and models/.
+#include "models/double_integrator.hpp"
+#include "sweeps/start_sampler.hpp"

@@ -1,0 +1,4 @@
+// Must compile with attain_sweeps' include path: the control for the sweeps wall.
+#include "engine/errors.hpp"
+#include "models/double_integrator.hpp"
+#include "sweeps/start_sampler.hpp"

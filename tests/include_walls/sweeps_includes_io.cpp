@@ -1,0 +1,3 @@
+// Must not compile with attain_sweeps' include path: sweeps/ never includes io/.
+#include "sweeps/start_sampler.hpp"
+#include "io/cli/progress.hpp"
