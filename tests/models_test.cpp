@@ -168,7 +168,7 @@ TEST(ModelRegistry, AcceptsAModelAddedAtRunTime) {
   r.add("copy", [] { return ModelRegistry::builtin().create("double_integrator"); });
   EXPECT_TRUE(r.contains("copy"));
   EXPECT_EQ(r.create("copy")->num_states(), 2);
-  EXPECT_THROW(r.add("copy", [] { return ModelPtr{}; }), std::invalid_argument);
+  EXPECT_THROW(r.add("copy", [] { return ModelPtr{}; }), InternalError);
 }
 
 }  // namespace

@@ -217,6 +217,12 @@ void run_show(const std::string& path, bool as_json) {
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);
     const std::string kind = read_string_attr(f.openGroup("/"), "kind");
+    const std::string group = kind == "sweep" ? "/sweep" : "/identify";
+    if ((kind == "sweep" || kind == "identify") && f.nameExists(group) &&
+        store::read_column_entries(f.openGroup(group)).empty())
+      throw InputError("'" + path + "' was written by attain " + read_string_attr(f.openGroup("/"), "attain_version") +
+                       ", before results files described their columns; this attain reads files from 0.2 on "
+                       "(rerun the spec, or read it with h5py)");
     if (kind == "sweep") {
       j = sweep_summary(f);
     } else if (kind == "identify") {

@@ -69,7 +69,7 @@ void run_simulate(const SimulateOptions& o) {
                 << "] on " << outside << " interval(s), the first being interval " << first << "\n";
   }
   Rk4Workspace ws;
-  const Rk4Result r = rk4_simulate(*model, p.data(), x0.data(), grid, u.data(), ws);
+  const Rk4Result r = model.rk4().simulate(p.data(), x0.data(), grid, u.data(), ws, false);
 
   std::ofstream file;
   std::ostream* os = &std::cout;

@@ -34,6 +34,7 @@ void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo&
   h5::attribute(root, "threads", static_cast<long long>(run.threads));
   h5::attribute(root, "wall_seconds", run.wall_seconds);
   h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
+  h5::attribute(root, "time_unit", info.time_unit);
   std::vector<std::string> names, units;
   for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
   h5::attribute(root, "state_names", names);
