@@ -16,15 +16,14 @@ std::string format_number(double v) {
 void require_size(const std::string& field, const std::vector<double>& v, int expected,
                   const std::string& what_it_matches) {
   if (static_cast<int>(v.size()) != expected)
-    throw InputError(field + " has " + std::to_string(v.size()) + " values, but " +
-                     what_it_matches + " number " + std::to_string(expected));
+    throw InputError(field, "has " + std::to_string(v.size()) + " values, but " + what_it_matches + " number " +
+                                std::to_string(expected));
 }
 
 void require_finite(const std::string& field, const std::vector<double>& v) {
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
-      throw InputError(field + "[" + std::to_string(i) + "] = " + format_number(v[i]) +
-                       " is not a finite number");
+      throw InputError(field + "[" + std::to_string(i) + "]", format_number(v[i]) + " is not a finite number");
 }
 
 void validate_grid(const TimeGrid& grid) {

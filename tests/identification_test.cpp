@@ -113,7 +113,7 @@ TEST(IdentificationInput, RejectsBadDataAndParameters) {
   };
   auto d = robot_problem();
   d.data.y[7] = std::nan("");
-  expect_error(d, "data values[7] = nan");
+  expect_error(d, "data values[7]: nan is not a finite number");
   d = robot_problem();
   d.data.t[3] = d.data.t[2];
   expect_error(d, "data times must increase");
@@ -122,13 +122,16 @@ TEST(IdentificationInput, RejectsBadDataAndParameters) {
   expect_error(d, "the data have 79 values");
   d = robot_problem();
   d.estimated[0].lower = 30.0;
-  expect_error(d, "'m_k': bounds [30, 20]");
+  expect_error(d, "estimate.lower: parameter 'm_k' has lower bound 30 above its upper bound 20");
   d = robot_problem();
   d.estimated[2].lower = 0.0;
-  expect_error(d, "log-scale bound must be positive");
+  expect_error(d, "is on a log scale, so its lower bound must be positive");
   d = robot_problem();
   d.estimated.clear();
-  expect_error(d, "no parameter to estimate");
+  expect_error(d, "estimate.names: give at least one parameter to estimate");
+  d = robot_problem();
+  d.estimated.push_back(d.estimated[1]);
+  expect_error(d, "estimate.names: parameter '" + d.estimated[1].name + "' is named twice");
 }
 
 }  // namespace

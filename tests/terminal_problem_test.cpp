@@ -41,16 +41,16 @@ TEST(TerminalProblemInput, AcceptsAGoodProblemAndFillsDefaults) {
 TEST(TerminalProblemInput, RejectsWrongLengths) {
   auto d = robot();
   d.x0 = {0.15, 0, 0};
-  expect_input_error(d, "x0 has 3 values");
+  expect_input_error(d, "problem.x0: has 3 values");
   d = robot();
   d.target.push_back(1.0);
-  expect_input_error(d, "target has 5 values");
+  expect_input_error(d, "problem.target: has 5 values");
   d = robot();
   d.lower = {-1.0};
-  expect_input_error(d, "lower has 1 values");
+  expect_input_error(d, "controls.lower: has 1 values");
   d = robot();
   d.parameters = {1.0};
-  expect_input_error(d, "parameters has 1 values");
+  expect_input_error(d, "parameters: has 1 values");
 }
 
 TEST(TerminalProblemInput, RejectsNonPositiveOrNonFiniteFinalTime) {
@@ -76,16 +76,16 @@ TEST(TerminalProblemInput, RejectsInvertedBounds) {
   auto d = robot();
   d.lower = {-15, 6};
   d.upper = {15, 5};
-  expect_input_error(d, "control 'T': lower bound 6 is above upper bound 5");
+  expect_input_error(d, "controls.lower: control 'T' has lower bound 6 above its upper bound 5");
 }
 
 TEST(TerminalProblemInput, RejectsNonFiniteValues) {
   auto d = robot();
   d.x0[2] = std::numeric_limits<double>::infinity();
-  expect_input_error(d, "x0[2] = inf");
+  expect_input_error(d, "problem.x0[2]: inf is not a finite number");
   d = robot();
   d.weights = {1, 1, -1, 1};
-  expect_input_error(d, "weights[2] = -1");
+  expect_input_error(d, "problem.weights[2]: -1: weights must not be negative");
 }
 
 }  // namespace

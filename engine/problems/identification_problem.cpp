@@ -16,8 +16,9 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
   const std::string of_model = "model '" + info.name + "'";
   if (data_.parameters.empty()) data_.parameters = info.default_parameters();
   require_size("parameters", data_.parameters, info.num_parameters(), of_model + " parameters");
-  require_size("x0", data_.x0, n, of_model + " states");
-  require_finite("x0", data_.x0);
+  // Fields as the identification spec names them, so that its reader can say where they are.
+  require_size("problem.x0", data_.x0, n, of_model + " states");
+  require_finite("problem.x0", data_.x0);
   if (data_.input.num_controls() != info.num_controls())
     throw InputError("the input has " + std::to_string(data_.input.num_controls()) + " controls, " +
                      of_model + " has " + std::to_string(info.num_controls()));
@@ -36,18 +37,23 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
                        format_number(o.t[k - 1]) + " (row " + std::to_string(k + 1) + ")");
   }
   if (o.weights.empty()) o.weights.assign(n, 1.0);
-  require_size("weights", o.weights, n, of_model + " states");
-  require_finite("weights", o.weights);
-  if (data_.estimated.empty()) throw InputError("no parameter to estimate");
-  for (const auto& e : data_.estimated) {
+  require_size("data.weights", o.weights, n, of_model + " states");
+  require_finite("data.weights", o.weights);
+  if (data_.estimated.empty()) throw InputError("estimate.names", "give at least one parameter to estimate");
+  for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
+    const EstimatedParameter& e = data_.estimated[j];
     if (e.index < 0 || e.index >= info.num_parameters())
-      throw InputError(of_model + " has no parameter '" + e.name + "'");
+      throw InputError("estimate.names", of_model + " has no parameter '" + e.name + "'");
+    for (std::size_t k = 0; k < j; ++k)
+      if (data_.estimated[k].index == e.index)
+        throw InputError("estimate.names", "parameter '" + e.name + "' is named twice");
     if (!std::isfinite(e.lower) || !std::isfinite(e.upper) || e.lower > e.upper)
-      throw InputError("parameter '" + e.name + "': bounds [" + format_number(e.lower) + ", " +
-                       format_number(e.upper) + "] are not an interval");
+      throw InputError("estimate.lower", "parameter '" + e.name + "' has lower bound " + format_number(e.lower) +
+                                             " above its upper bound " + format_number(e.upper));
     if (e.scale == ParameterScale::kLog && e.lower <= 0.0)
-      throw InputError("parameter '" + e.name + "': a log-scale bound must be positive (lower = " +
-                       format_number(e.lower) + ")");
+      throw InputError("estimate.lower", "parameter '" + e.name +
+                                             "' is on a log scale, so its lower bound must be positive (it is " +
+                                             format_number(e.lower) + ")");
     indices_.push_back(e.index);
   }
   sqrt_w_.assign(K, 1.0);
@@ -138,6 +144,13 @@ std::vector<double> synthesize_observations(const IdentificationProblemData& set
                                             const std::vector<double>& times,
                                             const std::vector<double>& sigma, std::uint64_t seed) {
   const int n = setup.model->num_states();
+  const std::string of_model = "model '" + setup.model->name() + "'";
+  require_size("problem.x0", setup.x0, n, of_model + " states");
+  require_finite("problem.x0", setup.x0);
+  require_size("parameters", parameters, setup.model->num_parameters(), of_model + " parameters");
+  if (setup.input.num_controls() != setup.model->num_controls())
+    throw InputError("input", "gives " + std::to_string(setup.input.num_controls()) + " controls; " + of_model +
+                                  " has " + std::to_string(setup.model->num_controls()));
   SensitivityIntegrator integrator(setup.model.dynamics(), {}, setup.cvodes);
   std::vector<double> y(times.size() * n);
   const IntegrationStatus st =

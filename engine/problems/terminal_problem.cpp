@@ -20,27 +20,28 @@ TerminalProblem::TerminalProblem(TerminalProblemData data) : data_(std::move(dat
   if (data_.upper.empty()) data_.upper = info.default_upper();
 
   const std::string model = "model '" + info.name + "'";
+  // Fields as the sweep spec names them, so that its reader can say where they are.
   require_size("parameters", data_.parameters, info.num_parameters(), model + " parameters");
-  require_size("x0", data_.x0, static_cast<int>(n), model + " states");
-  require_size("target", data_.target, static_cast<int>(n), model + " states");
-  require_size("weights", data_.weights, static_cast<int>(n), model + " states");
-  require_size("lower", data_.lower, static_cast<int>(m), model + " controls");
-  require_size("upper", data_.upper, static_cast<int>(m), model + " controls");
+  require_size("problem.x0", data_.x0, static_cast<int>(n), model + " states");
+  require_size("problem.target", data_.target, static_cast<int>(n), model + " states");
+  require_size("problem.weights", data_.weights, static_cast<int>(n), model + " states");
+  require_size("controls.lower", data_.lower, static_cast<int>(m), model + " controls");
+  require_size("controls.upper", data_.upper, static_cast<int>(m), model + " controls");
   require_finite("parameters", data_.parameters);
-  require_finite("x0", data_.x0);
-  require_finite("target", data_.target);
-  require_finite("weights", data_.weights);
-  require_finite("lower", data_.lower);
-  require_finite("upper", data_.upper);
+  require_finite("problem.x0", data_.x0);
+  require_finite("problem.target", data_.target);
+  require_finite("problem.weights", data_.weights);
+  require_finite("controls.lower", data_.lower);
+  require_finite("controls.upper", data_.upper);
   for (std::size_t i = 0; i < n; ++i)
     if (data_.weights[i] < 0.0)
-      throw InputError("weights[" + std::to_string(i) + "] = " + format_number(data_.weights[i]) +
-                       " is negative");
+      throw InputError("problem.weights[" + std::to_string(i) + "]",
+                       format_number(data_.weights[i]) + ": weights must not be negative");
   for (std::size_t c = 0; c < m; ++c)
     if (data_.lower[c] > data_.upper[c])
-      throw InputError("control '" + info.controls[c].name + "': lower bound " +
-                       format_number(data_.lower[c]) + " is above upper bound " +
-                       format_number(data_.upper[c]));
+      throw InputError("controls.lower", "control '" + info.controls[c].name + "' has lower bound " +
+                                             format_number(data_.lower[c]) + " above its upper bound " +
+                                             format_number(data_.upper[c]));
   validate_grid(data_.grid);
 
   const int N = data_.grid.intervals;

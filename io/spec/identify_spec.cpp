@@ -117,8 +117,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
 
   auto problem = root.table("problem");
   if (!problem) throw InputError(path + ": the spec has no [problem] table (x0)");
-  d.x0 = problem->numbers("x0");
-  require_length(*problem, "x0", d.x0, n, of_model + " states");
+  d.x0 = problem->numbers("x0");  // its length is the problem's to check
   problem->reject_unknown_keys({"x0"});
 
   auto est = root.table("estimate");
@@ -135,6 +134,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   if (scales.size() != names.size())
     throw InputError(est->where("scale") + ": has " + std::to_string(scales.size()) + " values for " +
                      std::to_string(names.size()) + " names");
+  // Bounds, scales and repeated names are the problem's to check (IdentificationProblem, below).
   for (std::size_t j = 0; j < names.size(); ++j) {
     const int idx = info.parameter_index(names[j]);
     if (idx < 0) {
@@ -143,15 +143,6 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
       throw InputError(est->where("names") + ": " + of_model + " has no parameter '" + names[j] +
                        "' (its parameters: " + known + ")");
     }
-    for (std::size_t k = 0; k < j; ++k)
-      if (names[k] == names[j])
-        throw InputError(est->where("names") + ": parameter '" + names[j] + "' is named twice");
-    if (lower[j] > upper[j])
-      throw InputError(est->where("lower") + ": parameter '" + names[j] + "' has lower bound " +
-                       format_number(lower[j]) + " above its upper bound " + format_number(upper[j]));
-    if (scales[j] == "log" && lower[j] <= 0.0)
-      throw InputError(est->where("lower") + ": parameter '" + names[j] +
-                       "' is on a log scale, so its lower bound must be positive (it is " + format_number(lower[j]) + ")");
     d.estimated.push_back({names[j], idx, lower[j], upper[j],
                            scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear});
   }
@@ -220,15 +211,13 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
       throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
     const int seed = data->integer_or("seed", 1);
     for (int k = 1; k <= samples; ++k) d.data.t.push_back(t_end * k / samples);
-    d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed));
+    file.validate([&] { d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed)); });
     s.data_source = sigma.empty() ? std::string("synthesized from the true parameters, noise-free")
                                   : "synthesized from the true parameters, Gaussian noise (seed " +
                                         std::to_string(seed) + ")";
     s.write_data = data->string_or("write", "");
   }
   d.data.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
-  if (static_cast<int>(d.data.weights.size()) != n)
-    throw InputError(data->where("weights") + ": one weight per state (" + std::to_string(n) + ")");
   d.data.integral = data->choice("form", {"sum", "integral"}, "sum") == "integral";
   data->reject_unknown_keys({"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write",
                              "weights", "form"});

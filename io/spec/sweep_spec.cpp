@@ -18,8 +18,7 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   const ModelPtr& model = header.model;
   s.model = model->name();
   const ModelInfo& info = model->info();
-  const int n = info.num_states(), m = info.num_controls();
-  const std::string of_model = "model '" + info.name + "'";
+  const int n = info.num_states();
 
   TimeSweepConfig& c = s.config;
   TerminalProblemData& d = c.problem;
@@ -28,14 +27,10 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
 
   auto problem = root.table("problem");
   if (!problem) throw InputError(path + ": the spec has no [problem] table (x0, target)");
+  // Lengths, signs and bounds are the problem's to check (TerminalProblem, below).
   d.x0 = problem->numbers("x0");
-  require_length(*problem, "x0", d.x0, n, of_model + " states");
   d.target = problem->numbers("target");
-  require_length(*problem, "target", d.target, n, of_model + " states");
   d.weights = problem->numbers_or("weights", std::vector<double>(n, 1.0));
-  require_length(*problem, "weights", d.weights, n, of_model + " states");
-  for (double w : d.weights)
-    if (w < 0.0) throw InputError(problem->where("weights") + ": weights must not be negative");
   problem->reject_unknown_keys({"x0", "target", "weights"});
 
   d.lower = info.default_lower();
@@ -44,14 +39,7 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   d.grid.steps_per_interval = 1;
   if (auto controls = root.table("controls")) {
     d.lower = controls->numbers_or("lower", d.lower);
-    require_length(*controls, "lower", d.lower, m, of_model + " controls");
     d.upper = controls->numbers_or("upper", d.upper);
-    require_length(*controls, "upper", d.upper, m, of_model + " controls");
-    for (int k = 0; k < m; ++k)
-      if (d.lower[k] > d.upper[k])
-        throw InputError(controls->where(controls->has("lower") ? "lower" : "upper") + ": control '" +
-                         info.controls[k].name + "' has lower bound " + format_number(d.lower[k]) +
-                         " above its upper bound " + format_number(d.upper[k]));
     d.grid.intervals = controls->integer_or("intervals", d.grid.intervals);
     d.grid.steps_per_interval = controls->integer_or("steps_per_interval", 1);
     controls->reject_unknown_keys({"lower", "upper", "intervals", "steps_per_interval"});
