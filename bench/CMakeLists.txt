@@ -1,6 +1,7 @@
 add_executable(bench_gradient_cost gradient_cost.cpp)
 target_include_directories(bench_gradient_cost PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(bench_gradient_cost PRIVATE attain_models)
+target_link_libraries(bench_gradient_cost PRIVATE attain_io)
+set_target_properties(bench_gradient_cost PROPERTIES ENABLE_EXPORTS ON)  # model libraries call into the engine
 add_executable(bench_terminal_solvers terminal_solvers.cpp)
 target_include_directories(bench_terminal_solvers PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_terminal_solvers PRIVATE attain_models)

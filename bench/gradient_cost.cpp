@@ -1,22 +1,31 @@
 // For every model at N = 1000 control intervals: the time of one forward RK4
 // simulation (J only) and of one gradient (forward + discrete adjoint), measured
 // interleaved, with the median ratio. The foundation issue asks for ≤ 3×.
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
 #include "bench/bench_util.hpp"
 #include "engine/problems/terminal_problem.hpp"
+#include "io/models/model_builder.hpp"
+#include "models/plugin_loader.hpp"
 #include "models/registry.hpp"
 
+// Usage: bench_gradient_cost [REPETITIONS] [MODEL_LIBRARY.so ...]: the built-in
+// models, then those of the libraries (an inline model's is in the cache that
+// `attain sweep` names when it compiles one).
 int main(int argc, char** argv) {
   using namespace attain;
   const int reps = argc > 1 ? std::atoi(argv[1]) : 7;
+  ModelRegistry registry = ModelRegistry::builtin();
+  add_model_libraries(registry, std::vector<std::string>(argv + std::min(argc, 2), argv + argc),
+                      model_build::this_build());
   const int N = 1000;
   std::printf("CPU: %s; N = %d intervals, 1 RK4 step each; median of %d interleaved repetitions\n\n",
               bench::cpu_name().c_str(), N, reps);
   std::printf("| model | forward (µs) | gradient (µs) | gradient / forward |\n|---|---:|---:|---:|\n");
-  for (const auto& name : ModelRegistry::builtin().names()) {
-    const ModelPtr m = ModelRegistry::builtin().create(name);
+  for (const auto& name : registry.names()) {
+    const ModelPtr m = registry.create(name);
     TerminalProblemData d;
     d.model = m;
     d.x0 = m->info().example.x0;

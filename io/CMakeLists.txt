@@ -1,6 +1,7 @@
 add_library(attain_io
   spec/toml_reader.cpp
   spec/spec_common.cpp
+  spec/inline_model_spec.cpp
   spec/sweep_spec.cpp
   spec/identify_spec.cpp
   store/h5.cpp
@@ -18,6 +19,9 @@ add_library(attain_io
   cli/commands_plot.cpp
   cli/parse_util.cpp
   cli/progress.cpp
+  cli/model_libraries.cpp
+  cli/commands_model_tools.cpp
+  models/model_builder.cpp
 )
 attain_include_root(attain_io io)
 target_include_directories(attain_io PUBLIC ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
@@ -25,6 +29,13 @@ target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 
   nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} OpenMP::OpenMP_CXX Threads::Threads)
 add_dependencies(attain_io attain_version_header)
 target_compile_definitions(attain_io PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
+# What `attain build-model` compiles model libraries with: this build's compiler and headers.
+get_target_property(ATTAIN_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(GET ATTAIN_EIGEN_DIRS 0 ATTAIN_EIGEN_DIR)
+set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ATTAIN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER}\";ATTAIN_HEADERS_DIR=\"${PROJECT_SOURCE_DIR}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
 
 add_executable(attain cli/main.cpp)
 target_link_libraries(attain PRIVATE attain_io)
+# Model libraries (models/plugin.hpp) call into the engine's non-inline code.
+set_target_properties(attain PROPERTIES ENABLE_EXPORTS ON)

@@ -12,8 +12,8 @@
 
 namespace attain {
 
-void ModelRegistry::add(const std::string& name, Factory factory) {
-  if (!factories_.emplace(name, std::move(factory)).second)
+void ModelRegistry::add(const std::string& name, Factory factory, std::string origin) {
+  if (!factories_.emplace(name, Entry{std::move(factory), std::move(origin)}).second)
     throw InternalError("model '" + name + "' is registered twice");
 }
 
@@ -24,7 +24,12 @@ ModelPtr ModelRegistry::create(const std::string& name) const {
     for (const auto& [n, f] : factories_) known += (known.empty() ? "" : ", ") + n;
     throw InputError("unknown model '" + name + "' (known models: " + known + ")");
   }
-  return it->second();
+  return it->second.factory();
+}
+
+std::string ModelRegistry::origin(const std::string& name) const {
+  const auto it = factories_.find(name);
+  return it == factories_.end() ? "" : it->second.origin;
 }
 
 bool ModelRegistry::contains(const std::string& name) const { return factories_.count(name) != 0; }

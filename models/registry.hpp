@@ -20,20 +20,26 @@ class ModelRegistry {
 
   // Registers a factory under `name`; throws InternalError on a duplicate (a
   // plugin's mistake, not the user's input).
-  void add(const std::string& name, Factory factory);
+  // `origin` says where the model comes from ("built-in", a library's path).
+  void add(const std::string& name, Factory factory, std::string origin = "built-in");
 
   // The model registered as `name`; throws InputError naming the model and listing
   // the known ones.
   [[nodiscard]] ModelPtr create(const std::string& name) const;
 
   [[nodiscard]] bool contains(const std::string& name) const;
+  [[nodiscard]] std::string origin(const std::string& name) const;
   [[nodiscard]] std::vector<std::string> names() const;
 
   // The registry holding every model shipped in models/.
   static const ModelRegistry& builtin();
 
  private:
-  std::map<std::string, Factory> factories_;
+  struct Entry {
+    Factory factory;
+    std::string origin;
+  };
+  std::map<std::string, Entry> factories_;
 };
 
 }  // namespace attain

@@ -96,3 +96,11 @@ foreach(lib engine models sweeps)
   set_tests_properties(include_wall.${lib}_headers PROPERTIES
                        RESOURCE_LOCK attain_build_tree LABELS include_walls TIMEOUT 600)
 endforeach()
+attain_test(inline_model_test inline_model_test.cpp)
+# Models of one's own: `attain build-model`, inline models through the cache, check-model.
+attain_test(model_plugins_test model_plugins_test.cpp)
+get_target_property(ATTAIN_TEST_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(GET ATTAIN_TEST_EIGEN_DIRS 0 ATTAIN_TEST_EIGEN_DIR)
+target_compile_definitions(model_plugins_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>"
+  ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ATTAIN_CXX="${CMAKE_CXX_COMPILER}" ATTAIN_EIGEN_DIR="${ATTAIN_TEST_EIGEN_DIR}")
+add_dependencies(model_plugins_test attain)

@@ -13,6 +13,7 @@ void add_sweep_command(CLI::App& app);
 void add_show_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_identify_command(CLI::App& app);
+void add_model_tools_commands(CLI::App& app);  // build-model, check-model
 
 // Thrown by a command that has already reported its error, to exit with `code`.
 struct ExitCode {

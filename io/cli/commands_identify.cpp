@@ -11,6 +11,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/model_libraries.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
@@ -28,11 +29,12 @@ struct IdentifyOptions {
   std::string spec, output, method;
   int threads = 0;
   bool overwrite = false, progress = false, resume = false;
+  std::vector<std::string> models;  // libraries to load
 };
 
 void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, ModelRegistry::builtin());
+  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.models));
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
@@ -85,6 +87,11 @@ void run_identify(const IdentifyOptions& opt) {
   }
   std_cout << "  data: " << s.data_source << "\n  results: " << opt.output << '\n';
   quiet.print(report.str());
+  // A file of failures is kept (it says why), but the run produced no estimate: exit 1.
+  if (failed == static_cast<int>(o.starts.size())) {
+    std::cerr << "attain: every start failed; the first: " << o.starts.front().status.text() << '\n';
+    throw ExitCode{kExitNumericalError};
+  }
 }
 
 }  // namespace
@@ -102,6 +109,7 @@ void add_identify_command(CLI::App& app) {
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial: only the missing starts are solved");
   cmd->footer("Example:\n  attain identify specs/identify_cylindrical_robot.toml -o robot_id.h5 --threads 2");
+  add_models_option(cmd, o->models);
   cmd->callback([o] { run_identify(*o); });
 }
 

@@ -5,6 +5,7 @@
 
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/model_libraries.hpp"
 #include "models/registry.hpp"
 
 namespace attain::cli {
@@ -59,17 +60,22 @@ void add_models_command(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   cmd->add_option("name", *name, "Show only this model");
   cmd->add_flag("--json", *json, "Print one JSON array instead of text");
-  cmd->footer("Example:\n  attain models\n  attain models two_link_arm --json");
-  cmd->callback([name, json] {
-    const ModelRegistry& reg = ModelRegistry::builtin();
+  auto libraries = std::make_shared<std::vector<std::string>>();
+  add_models_option(cmd, *libraries);
+  cmd->footer("Example:\n  attain models\n  attain models two_link_arm --json\n  attain models --models libpendulum.so");
+  cmd->callback([name, json, libraries] {
+    const ModelRegistry reg = command_registry(*libraries);
     std::vector<std::string> names = name->empty() ? reg.names() : std::vector{*name};
     nlohmann::json all = nlohmann::json::array();
     for (const auto& n : names) {
       const ModelPtr m = reg.create(n);  // throws InputError for an unknown name
-      if (*json)
+      if (*json) {
         all.push_back(model_json(m->info()));
-      else
+        all.back()["origin"] = reg.origin(n);
+      } else {
         print_model(m->info(), std::cout);
+        if (reg.origin(n) != "built-in") std::cout << "  loaded from " << reg.origin(n) << '\n';
+      }
     }
     if (*json) std::cout << all.dump(2) << '\n';
   });

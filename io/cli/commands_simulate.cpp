@@ -9,6 +9,7 @@
 #include "engine/integrators/rk4.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
 #include "models/registry.hpp"
 
@@ -26,10 +27,11 @@ struct SimulateOptions {
   std::string controls_file;
   std::vector<std::string> params;
   std::string output = "-";
+  std::vector<std::string> models;  // libraries to load
 };
 
 void run_simulate(const SimulateOptions& o) {
-  const ModelPtr model = ModelRegistry::builtin().create(o.model);
+  const ModelPtr model = command_registry(o.models).create(o.model);
   const ModelInfo& info = model->info();
   const int n = info.num_states();
   const int m = info.num_controls();
@@ -131,6 +133,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output CSV file ('-' for standard output)")
       ->capture_default_str();
   cmd->footer("Example:\n  attain simulate cylindrical_robot --tau 1.16 --control 15,5 --param m_l=2.0 -o robot.csv");
+  add_models_option(cmd, o->models);
   cmd->callback([o] { run_simulate(*o); });
 }
 

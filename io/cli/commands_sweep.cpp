@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/model_libraries.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
@@ -37,6 +39,7 @@ struct SweepOptions {
   bool overwrite = false;
   bool resume = false;
   bool progress = false;
+  std::vector<std::string> models;  // libraries to load
 };
 
 // Tasks a sweep will likely run: the grid, the bracket check and the k-section rounds.
@@ -75,7 +78,7 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
 
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  spec::SweepSpec s = spec::read_sweep_spec(opt.spec, ModelRegistry::builtin());
+  spec::SweepSpec s = spec::read_sweep_spec(opt.spec, command_registry(opt.models));
   if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy, "--strategy");
   if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method, "--method");
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
@@ -125,6 +128,11 @@ void run_sweep(const SweepOptions& opt) {
                 s.config.threads);
   summary << "  results: " << opt.output << '\n';
   quiet.print(summary.str());
+  // A file of failures is kept (it says why), but the run produced no result: exit 1.
+  if (std::all_of(outcome.tasks.begin(), outcome.tasks.end(), [](const TauResult& r) { return r.status.failed(); })) {
+    std::cerr << "attain: every terminal problem failed; the first: " << outcome.tasks.front().status.text() << '\n';
+    throw ExitCode{kExitNumericalError};
+  }
 }
 
 }  // namespace
@@ -147,6 +155,7 @@ void add_sweep_command(CLI::App& app) {
               "run completes. A killed run continues with --resume.\n"
               "Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2\n"
               "  attain sweep specs/cylindrical_robot.toml -o robot.h5 --resume");
+  add_models_option(cmd, o->models);
   cmd->callback([o] { run_sweep(*o); });
 }
 

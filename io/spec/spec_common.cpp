@@ -1,21 +1,56 @@
 #include "io/spec/spec_common.hpp"
 
 #include "engine/errors.hpp"
+#include "io/models/model_builder.hpp"
+#include "io/spec/inline_model_spec.hpp"
+#include "models/plugin_loader.hpp"
 
 namespace attain::spec {
 
+namespace {
+
+// `model = "libpendulum.so"` or a path: a model library rather than a model's name.
+bool names_a_library(const std::string& model) {
+  return model.find('/') != std::string::npos || (model.size() > 3 && model.compare(model.size() - 3, 3, ".so") == 0);
+}
+
+// A library named by a spec, relative to the spec's folder.
+ModelPtr load_library_model(const std::string& path, const std::string& spec_path, const ModelRegistry& registry) {
+  std::string full = path;
+  const auto slash = spec_path.find_last_of('/');
+  if (path.front() != '/' && slash != std::string::npos) full = spec_path.substr(0, slash + 1) + path;
+  ModelPtr model = load_model_library(full, model_build::this_build());
+  if (registry.contains(model->name()) && registry.origin(model->name()) == "built-in")
+    throw InputError("the library '" + full + "' defines '" + model->name() +
+                     "', which is the name of a built-in model: rename it");
+  return model;
+}
+
+}  // namespace
+
 SpecHeader read_spec_header(TableReader& root, const ModelRegistry& registry) {
   SpecHeader h;
-  const std::string name = root.string("model");
-  try {
-    h.model = registry.create(name);
-  } catch (const InputError& e) {
-    throw InputError(root.where("model") + ": " + e.what());
+  if (root.is_table("model")) {
+    auto table = root.table("model");
+    h.model = read_inline_model(*table, registry);
+  } else {
+    const std::string name = root.string("model");
+    try {
+      h.model = names_a_library(name) ? load_library_model(name, root.file(), registry) : registry.create(name);
+    } catch (const InputError& e) {
+      throw InputError(root.where("model") + ": " + e.what());
+    }
   }
   (void)root.string_or("description", "");
   h.parameters = h.model->info().default_parameters();
   if (auto params = root.table("parameters")) read_parameter_overrides(*params, h.model->info(), h.parameters);
   return h;
+}
+
+ModelPtr read_spec_model(const std::string& path, const ModelRegistry& registry) {
+  SpecFile file(path);
+  TableReader root = file.root();
+  return read_spec_header(root, registry).model;
 }
 
 std::vector<std::string> read_solver_table(TableReader& solver, OptimizerMethod& method, OptimizerOptions& o) {

@@ -18,6 +18,9 @@ struct SpecHeader {
 };
 SpecHeader read_spec_header(TableReader& root, const ModelRegistry& registry);
 
+// The model a spec file names or defines (the rest of the spec is not read).
+ModelPtr read_spec_model(const std::string& path, const ModelRegistry& registry);
+
 // The [solver] table both spec kinds share: method and the optimiser's options
 // (ranges are checked by OptimizerOptions::validate). Returns the keys it read,
 // for reject_unknown_keys together with a spec kind's own.

@@ -53,6 +53,8 @@ void TableReader::fail(const toml::value& v, const std::string& key, const std::
 
 bool TableReader::has(const std::string& key) const { return table_.contains(key); }
 
+bool TableReader::is_table(const std::string& key) const { return table_.contains(key) && table_.at(key).is_table(); }
+
 const toml::value& TableReader::get(const std::string& key) {
   if (!table_.contains(key)) {
     std::string hint;  // a key present in the file that is one typo away

@@ -20,6 +20,11 @@ class TableReader {
   TableReader(const toml::value& table, std::string name, std::shared_ptr<const std::string> file);
 
   [[nodiscard]] bool has(const std::string& key) const;
+  [[nodiscard]] bool is_table(const std::string& key) const;
+  // The raw value of a key (marked as read), for readers of structured values.
+  const toml::value& value(const std::string& key) { return get(key); }
+  [[nodiscard]] const std::string& file() const { return *file_; }
+  [[nodiscard]] const std::string& name() const { return name_; }
   double number(const std::string& key);
   double number_or(const std::string& key, double fallback);
   int integer(const std::string& key);

@@ -124,9 +124,14 @@ class GridStrategy final : public SearchStrategy {
   // φ never reaches the tolerance on the grid: refine its first minimum at full N.
   static void refine_minimum(SweepPlan& plan, const std::vector<int>& g) {
     const TimeSweepConfig& c = plan.config();
-    int best = 0;
-    for (int i = 1; i < c.points; ++i)
-      if (plan.result(g[i]).phi < plan.result(g[best]).phi) best = i;
+    int best = -1;  // the grid point nearest the target; failed points never are
+    for (int i = 0; i < c.points; ++i)
+      if (!plan.point(g[i]).failed && (best < 0 || plan.result(g[i]).phi < plan.result(g[best]).phi)) best = i;
+    if (best < 0) {
+      plan.finish_not_reached("no terminal problem of the grid could be solved on [tau_min, tau_max] = [" +
+                              format_number(c.tau_min) + ", " + format_number(c.tau_max) + "]");
+      return;
+    }
     bracket::MinimumWindow window{plan.result(g[std::max(best - 1, 0)]).tau,
                                   plan.result(g[std::min(best + 1, c.points - 1)]).tau};
     std::vector<WarmStart> warm{plan.warm_from(g[best])};

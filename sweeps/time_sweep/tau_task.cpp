@@ -69,6 +69,13 @@ StartOutcome TauTaskSolver::solve_part(const TauTask& t, int part, Rk4Workspace&
   o.solution.cost = std::numeric_limits<double>::infinity();
   try {
     const TerminalProblem problem = problem_for(t);
+    if (start.warm_index >= 0) {
+      const WarmStart& w = t.warm[start.warm_index];
+      if (w.u.size() != static_cast<std::size_t>(w.intervals) * problem.num_controls()) {
+        o.error = "no control to start from (the task it comes from failed)";
+        return o;
+      }
+    }
     std::vector<double> u0 = start.warm_index >= 0
                                  ? resample_control(t.warm[start.warm_index].u, t.warm[start.warm_index].intervals,
                                                     t.intervals, problem.num_controls())

@@ -1,0 +1,136 @@
+#include "io/models/model_builder.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "attain_version.hpp"
+#include "engine/errors.hpp"
+
+namespace attain::model_build {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? v : fallback;
+}
+
+// The command that builds a model library, without its input and output.
+std::vector<std::string> compile_command() {
+  std::vector<std::string> cmd{env_or("ATTAIN_CXX", ATTAIN_CXX_COMPILER), "-std=c++20", "-O3", "-DNDEBUG", "-fPIC",
+                               "-shared", "-fvisibility=hidden",
+                               "-I" + env_or("ATTAIN_INCLUDE_DIR", ATTAIN_HEADERS_DIR), "-I" ATTAIN_EIGEN_INCLUDE_DIR,
+                               std::string("-DATTAIN_PLUGIN_ENGINE_BUILD=\"") + ATTAIN_VERSION + "\""};
+  return cmd;
+}
+
+// Runs argv with stdout and stderr to `log`; returns the exit status (-1: could not start).
+int run(const std::vector<std::string>& argv, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    FILE* out = std::freopen(log.c_str(), "w", stdout);
+    if (out == nullptr || dup2(fileno(stdout), STDERR_FILENO) < 0) _exit(127);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::fprintf(stderr, "cannot run %s\n", args[0]);
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The compiler's first error lines (with their context lines dropped): what a
+// user needs, instead of the whole log.
+std::string first_errors(const std::string& log, int most = 4) {
+  std::ifstream in(log);
+  std::string line, out;
+  int found = 0;
+  while (std::getline(in, line) && found < most)
+    if (line.find("error") != std::string::npos) {
+      out += "\n  " + line;
+      ++found;
+    }
+  return out;
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+PluginBuild this_build() { return {ATTAIN_VERSION, __VERSION__}; }
+
+std::string cache_folder() {
+  if (const char* dir = std::getenv("ATTAIN_CACHE_DIR"); dir != nullptr && *dir != '\0') return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0')
+    return std::string(xdg) + "/attain";
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') return std::string(home) + "/.cache/attain";
+  return (fs::temp_directory_path() / ("attain-cache-" + std::to_string(getuid()))).string();
+}
+
+void build_library(const std::string& source, const std::string& output) {
+  std::error_code ec;
+  if (!fs::is_regular_file(source, ec)) throw InputError("build-model: no such file '" + source + "'");
+  const std::string tmp = output + ".building." + std::to_string(getpid());
+  const std::string log = output + ".log";
+  std::vector<std::string> cmd = compile_command();
+  cmd.insert(cmd.end(), {source, "-o", tmp});
+  const int status = run(cmd, log);
+  if (status != 0) {
+    fs::remove(tmp, ec);
+    if (status == 127 || status < 0)
+      throw InputError("build-model: cannot run the compiler '" + cmd.front() + "' (set ATTAIN_CXX to one)");
+    throw InputError("'" + source + "' does not compile:" + first_errors(log) + "\n  (the whole log: " + log + ")");
+  }
+  fs::rename(tmp, output, ec);
+  if (ec) throw std::runtime_error("cannot move the built library to '" + output + "': " + ec.message());
+  fs::remove(log, ec);
+}
+
+std::string cached_library(const std::string& source_text, const std::string& model_name, bool* compiled) {
+  std::string key_text = source_text + '\n' + ATTAIN_VERSION + '\n' + __VERSION__;
+  for (const auto& a : compile_command()) key_text += '\n' + a;
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(key_text)));
+  const fs::path dir = fs::path(cache_folder()) / "models";
+  const fs::path library = dir / (model_name + "-" + hash + ".so");
+  std::error_code ec;
+  if (compiled != nullptr) *compiled = false;
+  if (fs::is_regular_file(library, ec)) return library.string();
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create the model cache '" + dir.string() + "': " + ec.message());
+  const fs::path source = dir / (model_name + "-" + hash + ".cpp");
+  {
+    const std::string tmp = source.string() + "." + std::to_string(getpid());
+    std::ofstream out(tmp);
+    out << source_text;
+    if (!out) throw InputError("cannot write to the model cache '" + dir.string() + "'");
+    out.close();
+    fs::rename(tmp, source, ec);
+  }
+  build_library(source.string(), library.string());
+  if (compiled != nullptr) *compiled = true;
+  return library.string();
+}
+
+}  // namespace attain::model_build

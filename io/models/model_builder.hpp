@@ -1,0 +1,31 @@
+// Turning C++ model sources into loadable libraries: `attain build-model`, and the
+// cache behind inline models. The compiler and flags are the ones attain itself
+// was built with (their ABI must match: the model crosses the library boundary as
+// a ModelPtr), the headers this attain's own.
+#pragma once
+
+#include <string>
+
+#include "models/plugin_loader.hpp"
+
+namespace attain::model_build {
+
+// This attain's version and compiler: what a library must have been built with.
+PluginBuild this_build();
+
+// Compiles `source` into the shared library `output` (through a temporary name, so
+// `output` is never half-written). InputError when the compiler fails: its first
+// errors, and where the whole log is.
+void build_library(const std::string& source, const std::string& output);
+
+// The library built from `source_text` (the generated source of an inline model),
+// from the cache when this text was built before by this attain: the cache key is a
+// hash of the text, the attain build and the compiler command. `compiled` tells
+// whether it had to be built now. The cache is $ATTAIN_CACHE_DIR, else
+// $XDG_CACHE_HOME/attain, else ~/.cache/attain.
+std::string cached_library(const std::string& source_text, const std::string& model_name, bool* compiled = nullptr);
+
+// Where the cache is.
+std::string cache_folder();
+
+}  // namespace attain::model_build

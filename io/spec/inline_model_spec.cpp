@@ -1,0 +1,166 @@
+#include "io/spec/inline_model_spec.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "engine/errors.hpp"
+#include "io/models/model_builder.hpp"
+#include "models/inline/codegen.hpp"
+#include "models/inline/expression.hpp"
+#include "models/plugin_loader.hpp"
+
+namespace attain::spec {
+
+namespace {
+
+[[noreturn]] void fail_at(const std::string& file, const toml::value& v, const std::string& what,
+                          const std::string& message) {
+  throw InputError(file + ":" + std::to_string(v.location().line()) + ": [model] " + what + ": " + message);
+}
+
+std::string string_field(const std::string& file, const toml::value& t, const char* key, const std::string& what,
+                         const std::string& fallback = "") {
+  if (!t.contains(key)) return fallback;
+  const toml::value& v = t.at(key);
+  if (!v.is_string()) fail_at(file, v, what + "." + key, "expected a string");
+  return v.as_string().str;
+}
+
+double number_field(const std::string& file, const toml::value& t, const char* key, const std::string& what) {
+  if (!t.contains(key)) fail_at(file, t, what, std::string("is missing '") + key + "'");
+  const toml::value& v = t.at(key);
+  double d = 0.0;
+  if (v.is_floating()) d = v.as_floating();
+  else if (v.is_integer()) d = static_cast<double>(v.as_integer());
+  else fail_at(file, v, what + "." + key, "expected a number");
+  if (!std::isfinite(d)) fail_at(file, v, what + "." + key, "is not a finite number");
+  return d;
+}
+
+void reject_other_keys(const std::string& file, const toml::value& t, const std::vector<std::string>& known,
+                       const std::string& what) {
+  for (const auto& [k, v] : t.as_table())
+    if (std::find(known.begin(), known.end(), k) == known.end()) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      fail_at(file, v, what, "unknown key '" + k + "' (known: " + list + ")");
+    }
+}
+
+// states = ["x1", ...] or [{name = "x1", unit = "m", description = "..."}, ...]
+std::vector<NamedQuantity> read_states(TableReader& t) {
+  const toml::value& v = t.value("states");
+  if (!v.is_array() || v.as_array().empty()) fail_at(t.file(), v, "states", "expected a non-empty array of names");
+  std::vector<NamedQuantity> out;
+  for (const auto& e : v.as_array()) {
+    if (e.is_string()) {
+      out.push_back({e.as_string().str, "1", ""});
+    } else if (e.is_table()) {
+      reject_other_keys(t.file(), e, {"name", "unit", "description"}, "states");
+      out.push_back({string_field(t.file(), e, "name", "states"), string_field(t.file(), e, "unit", "states", "1"),
+                     string_field(t.file(), e, "description", "states")});
+      if (out.back().name.empty()) fail_at(t.file(), e, "states", "a state needs a name");
+    } else {
+      fail_at(t.file(), e, "states", "expected a name or {name = ..., unit = ...}");
+    }
+  }
+  return out;
+}
+
+// controls = [{name = "u", lower = -1, upper = 1, unit = "N"}, ...]
+std::vector<Control> read_controls(TableReader& t) {
+  if (!t.has("controls")) return {};
+  const toml::value& v = t.value("controls");
+  if (!v.is_array()) fail_at(t.file(), v, "controls", "expected an array of {name, lower, upper}");
+  std::vector<Control> out;
+  for (const auto& e : v.as_array()) {
+    if (!e.is_table()) fail_at(t.file(), e, "controls", "expected {name = ..., lower = ..., upper = ...}");
+    reject_other_keys(t.file(), e, {"name", "lower", "upper", "unit", "description"}, "controls");
+    Control c;
+    c.name = string_field(t.file(), e, "name", "controls");
+    c.unit = string_field(t.file(), e, "unit", "controls", "1");
+    c.description = string_field(t.file(), e, "description", "controls");
+    c.lower = number_field(t.file(), e, "lower", "controls");
+    c.upper = number_field(t.file(), e, "upper", "controls");
+    if (c.lower > c.upper) fail_at(t.file(), e, "controls", "control '" + c.name + "' has lower above upper");
+    out.push_back(c);
+  }
+  return out;
+}
+
+// parameters = {a = 1.4, b = 0.14}, in the order written.
+std::vector<Parameter> read_parameters(TableReader& t) {
+  if (!t.has("parameters")) return {};
+  const toml::value& v = t.value("parameters");
+  if (!v.is_table()) fail_at(t.file(), v, "parameters", "expected a table of name = default value");
+  std::vector<std::pair<std::pair<std::uint_least32_t, std::uint_least32_t>, std::string>> order;
+  for (const auto& [k, e] : v.as_table()) order.push_back({{e.location().line(), e.location().column()}, k});
+  std::sort(order.begin(), order.end());
+  std::vector<Parameter> out;
+  for (const auto& [where, k] : order) {
+    Parameter p;
+    p.name = k;
+    p.unit = "1";
+    const toml::value& e = v.at(k);
+    if (e.is_floating()) p.default_value = e.as_floating();
+    else if (e.is_integer()) p.default_value = static_cast<double>(e.as_integer());
+    else fail_at(t.file(), e, "parameters." + k, "expected a number");
+    if (!std::isfinite(p.default_value)) fail_at(t.file(), e, "parameters." + k, "is not a finite number");
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
+  inline_model::InlineModel m;
+  m.spec_path = t.file();
+  m.name = t.string("name");
+  if (registry.contains(m.name))
+    throw InputError(t.where("name") + ": '" + m.name + "' is the name of a " +
+                     (registry.origin(m.name) == "built-in" ? std::string("built-in model") : "loaded model") +
+                     ": give the inline model a name of its own");
+  m.time_unit = t.string_or("time_unit", "s");
+  m.states = read_states(t);
+  m.controls = read_controls(t);
+  m.parameters = read_parameters(t);
+  const toml::value& rhs = t.value("rhs");
+  if (!rhs.is_array()) fail_at(t.file(), rhs, "rhs", "expected an array of expressions, one per state");
+  for (const auto& e : rhs.as_array()) {
+    if (!e.is_string()) fail_at(t.file(), e, "rhs", "expected an expression in quotes");
+    // The column of the text after the opening quote.
+    m.rhs.push_back({e.as_string().str, static_cast<int>(e.location().line()),
+                     static_cast<int>(e.location().column())});
+  }
+  if (m.rhs.size() != m.states.size())
+    fail_at(t.file(), rhs, "rhs", "has " + std::to_string(m.rhs.size()) + " expressions for " +
+                                      std::to_string(m.states.size()) + " states");
+  t.reject_unknown_keys({"name", "states", "controls", "parameters", "time_unit", "rhs"});
+
+  std::string source;
+  try {
+    source = inline_model::generate_model_source(m);
+  } catch (const inline_model::InlineModelError&) {
+    throw;  // located already: file, line and column of the offending token
+  } catch (const inline_model::DeclarationError& e) {
+    throw InputError(t.where("states") + ": " + e.what());
+  }
+  bool compiled = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string library;
+  try {
+    library = model_build::cached_library(source, m.name, &compiled);
+  } catch (const InputError& e) {
+    throw InputError(t.where("rhs") + ": the model's equations do not compile: " + e.what());
+  }
+  if (compiled)
+    std::cerr << "attain: compiled the inline model '" << m.name << "' in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s (cached as "
+              << library << ")\n";
+  return load_model_library(library, model_build::this_build());
+}
+
+}  // namespace attain::spec

@@ -1,0 +1,250 @@
+// Models of one's own, through the CLI as a user meets them: a C++ file built
+// with `attain build-model`, equations in a spec compiled through the cache, the
+// derivative checks, and every way loading one can go wrong.
+#include <gtest/gtest.h>
+
+#include <H5Cpp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/store/h5.hpp"
+
+namespace attain {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+// A folder of its own per test, with its own model cache.
+class ModelPlugins : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("attain_plugins_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    setenv("ATTAIN_CACHE_DIR", (dir_ / "cache").c_str(), 1);
+    unsetenv("ATTAIN_MODEL_PATH");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliRun attain(const std::string& args) const {
+    const std::string log = (dir_ / "out.txt").string();
+    const std::string cmd = std::string(ATTAIN_BINARY) + " " + args + " > " + log + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  static std::string source(const std::string& rel) { return std::string(ATTAIN_SOURCE_DIR) + "/" + rel; }
+
+  static double tau_star(const std::string& file) {
+    H5::H5File f(file, H5F_ACC_RDONLY);
+    double v = std::nan("");
+    f.openGroup("/sweep").openAttribute("tau_star").read(H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
+  }
+
+  fs::path dir_;
+};
+
+// The inline double integrator: rest to rest over distance 1 with |u| <= 1 takes
+// 2 (bang-bang, one switch at 1), the closed form the test compares with.
+std::string inline_double_integrator(const std::string& second_rhs = "u", const std::string& name = "inline_di") {
+  return "[model]\nname = \"" + name + "\"\nstates = [\"pos\", \"vel\"]\n"
+         "controls = [{name = \"u\", lower = -1, upper = 1}]\n"
+         "rhs = [\"vel\", \"" + second_rhs + "\"]\n"
+         "[problem]\nx0 = [1.0, 0.0]\ntarget = [0.0, 0.0]\n[controls]\nintervals = 200\n"
+         "[sweep]\ntau_min = 0.5\ntau_max = 3.0\npoints = 11\n";
+}
+
+TEST_F(ModelPlugins, ACppFileBuildsLoadsChecksAndSweeps) {
+  const std::string lib = path("libpendulum.so");
+  CliRun r = attain("build-model " + source("examples/pendulum.cpp") + " -o " + lib);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("model 'damped_pendulum'"), std::string::npos) << r.output;
+
+  r = attain("models --models " + lib + " damped_pendulum");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("loaded from " + lib), std::string::npos) << r.output;
+
+  r = attain("check-model damped_pendulum --models " + lib);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("all derivatives agree"), std::string::npos) << r.output;
+
+  // With gravity and damping off the pendulum is a double integrator: rest to rest
+  // over 0.5 rad with |u| <= 1 takes 2·sqrt(0.5) (the spec names the library
+  // relative to its own folder).
+  std::string spec;
+  {
+    std::ifstream in(source("examples/pendulum_sweep.toml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    spec = ss.str();
+  }
+  spec.replace(spec.find("[problem]"), 9, "[parameters]\ng_over_l = 0.0\nc = 0.0\n[problem]");
+  r = attain("sweep " + write("pendulum.toml", spec) + " -o " + path("p.h5"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(tau_star(path("p.h5")), 2.0 * std::sqrt(0.5), 2e-3) << r.output;
+
+  // And an identification, with the library found on ATTAIN_MODEL_PATH: both
+  // parameters from noise-free swings under a sine torque.
+  setenv("ATTAIN_MODEL_PATH", dir_.c_str(), 1);
+  r = attain("identify " +
+             write("pendulum_id.toml",
+                   "model = \"damped_pendulum\"\n[problem]\nx0 = [0.3, 0.0]\n"
+                   "[input]\nkind = \"sines\"\noffset = [0.0]\namplitude = [0.5]\nfrequency = [0.7]\nphase = [0.0]\n"
+                   "[data]\nt_end = 8.0\nsamples = 40\n[data.true_parameters]\ng_over_l = 2.0\nc = 0.3\n"
+                   "[estimate]\nnames = [\"g_over_l\", \"c\"]\nlower = [0.1, 0.01]\nupper = [10.0, 2.0]\n"
+                   "scale = [\"log\", \"log\"]\n[multistart]\nstarts = 8\n") +
+             " -o " + path("pid.h5"));
+  unsetenv("ATTAIN_MODEL_PATH");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("rank 2 of 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("g_over_l = 2"), std::string::npos) << r.output;
+}
+
+TEST_F(ModelPlugins, EquationsInTheSpecCompileOnceAndGiveTheClosedForm) {
+  const std::string spec = write("di.toml", inline_double_integrator());
+  CliRun r = attain("sweep " + spec + " -o " + path("di.h5"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("compiled the inline model 'inline_di'"), std::string::npos) << r.output;
+  EXPECT_NEAR(tau_star(path("di.h5")), 2.0, 2e-3);
+  // A second run compiles nothing.
+  r = attain("sweep " + spec + " -o " + path("di.h5") + " --overwrite");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("compiled"), std::string::npos) << r.output;
+  // A changed expression is another model: it is compiled again, and gives the same τ*.
+  r = attain("sweep " + write("di2.toml", inline_double_integrator("1.0*u")) + " -o " + path("di2.h5"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("compiled the inline model"), std::string::npos) << r.output;
+  EXPECT_EQ(tau_star(path("di2.h5")), tau_star(path("di.h5")));
+  // check-model takes the spec of an inline model (from the cache now).
+  r = attain("check-model " + spec);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("derivatives of inline_di"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("all derivatives agree"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("compiled"), std::string::npos) << r.output;
+}
+
+TEST_F(ModelPlugins, TheInlineRobotIsTheBuiltInRobotBitForBit) {
+  CliRun a = attain("sweep " + source("tests/specs/inline_cylindrical_robot.toml") + " -o " + path("inline.h5") +
+                 " --threads 2");
+  ASSERT_EQ(a.status, 0) << a.output;
+  CliRun b = attain("sweep " + source("specs/cylindrical_robot.toml") + " -o " + path("builtin.h5") + " --threads 2");
+  ASSERT_EQ(b.status, 0) << b.output;
+  H5::H5File fa(path("inline.h5"), H5F_ACC_RDONLY), fb(path("builtin.h5"), H5F_ACC_RDONLY);
+  const H5::Group ga = fa.openGroup("/sweep"), gb = fb.openGroup("/sweep");
+  for (const char* column : {"tau", "phi", "J", "controls", "final_state"})
+    EXPECT_EQ(h5::read_doubles(ga, column), h5::read_doubles(gb, column)) << column;
+  EXPECT_EQ(h5::read_ints(ga, "evaluations"), h5::read_ints(gb, "evaluations"));
+  EXPECT_EQ(tau_star(path("inline.h5")), tau_star(path("builtin.h5")));
+}
+
+TEST_F(ModelPlugins, AnInlineModelIdentifiesFromCsvData) {
+  // The example's data were made from a = 1, b = 0.1, c = 1.5, d = 0.075 with noise 0.2.
+  CliRun r = attain("identify " + source("examples/identify_lotka_volterra.toml") + " -o " + path("lv.h5"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("rank 4 of 4"), std::string::npos) << r.output;
+  H5::H5File f(path("lv.h5"), H5F_ACC_RDONLY);
+  const H5::Group g = f.openGroup("/identify");
+  long long best = -1;
+  g.openAttribute("best_start").read(H5::PredType::NATIVE_LLONG, &best);
+  const std::vector<double> est = h5::read_doubles(g, "estimates");
+  const double truth[4] = {1.0, 0.1, 1.5, 0.075};
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(est[best * 4 + j], truth[j], 0.05 * truth[j]) << "parameter " << j;
+}
+
+TEST_F(ModelPlugins, BadEquationsAreRefusedBeforeCompilingWithTheLineAndToken) {
+  struct Case {
+    std::string rhs, fragment;
+  };
+  for (const Case& c : {Case{"u + omgea", "unknown name 'omgea'"}, Case{"u; x", "';'"},
+                        Case{"system(u)", "unknown function 'system'"}, Case{"(u", "parenthes"},
+                        Case{"pos = u", "'='"}, Case{"sin(u, u)", "sin"}}) {
+    const CliRun r = attain("sweep " + write("bad.toml", inline_double_integrator(c.rhs)) + " -o " + path("bad.h5"));
+    EXPECT_EQ(r.status, 2) << c.rhs << "\n" << r.output;
+    EXPECT_NE(r.output.find("bad.toml:5"), std::string::npos) << c.rhs << "\n" << r.output;  // the rhs line
+    EXPECT_NE(r.output.find(c.fragment), std::string::npos) << c.rhs << "\n" << r.output;
+    EXPECT_EQ(r.output.find("compiled"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("bad.h5")));
+  }
+  // A name a built-in model has is refused.
+  const CliRun clash = attain("sweep " + write("clash.toml", inline_double_integrator("u", "double_integrator")) +
+                           " -o " + path("c.h5"));
+  EXPECT_EQ(clash.status, 2) << clash.output;
+  EXPECT_NE(clash.output.find("built-in model"), std::string::npos) << clash.output;
+}
+
+TEST_F(ModelPlugins, ADivisionByZeroAtRunTimeIsATaskStatusNotACrash) {
+  const CliRun r = attain("sweep " + write("div.toml", inline_double_integrator("u/(pos - pos)")) + " -o " + path("d.h5"));
+  EXPECT_EQ(r.status, 1) << r.output;  // a computation that could not produce its result: never a crash
+  EXPECT_NE(r.output.find("every terminal problem failed"), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(path("d.h5"))) << r.output;
+  H5::H5File f(path("d.h5"), H5F_ACC_RDONLY);
+  const std::vector<int> failed = h5::read_ints(f.openGroup("/sweep"), "failed");
+  int n = 0;
+  for (int v : failed) n += v;
+  EXPECT_GT(n, 0);
+}
+
+TEST_F(ModelPlugins, LibrariesThatAreNotModelsOrForAnotherBuildAreRefused) {
+  // Not a library at all.
+  std::ofstream(path("fake.so")) << "not a library";
+  CliRun r = attain("models --models " + path("fake.so"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("is not a shared library"), std::string::npos) << r.output;
+  // A library without the attain symbols.
+  const std::string flags = std::string(" -std=c++20 -shared -fPIC -I") + ATTAIN_SOURCE_DIR + " -I" ATTAIN_EIGEN_DIR;
+  ASSERT_EQ(std::system((std::string(ATTAIN_CXX) + flags + " " + source("tests/plugins/not_a_model.cpp") + " -o " +
+                         path("libplain.so")).c_str()),
+            0);
+  r = attain("models --models " + path("libplain.so"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("is not an attain model"), std::string::npos) << r.output;
+  // A model built for another attain.
+  ASSERT_EQ(std::system((std::string(ATTAIN_CXX) + flags + " -DATTAIN_PLUGIN_ENGINE_BUILD='\"0.0.1\"' " +
+                         source("examples/pendulum.cpp") + " -o " + path("libold.so")).c_str()),
+            0);
+  r = attain("models --models " + path("libold.so"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("was built for attain 0.0.1"), std::string::npos) << r.output;
+  // A plugin whose model has a built-in's name.
+  std::ifstream in(source("examples/pendulum.cpp"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string clash = ss.str();
+  clash.replace(clash.find("\"damped_pendulum\""), 17, "\"double_integrator\"");
+  ASSERT_EQ(attain("build-model " + write("clash.cpp", clash) + " -o " + path("libclash.so")).status, 0);
+  r = attain("models --models " + path("libclash.so"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("that name is taken"), std::string::npos) << r.output;
+}
+
+TEST_F(ModelPlugins, CheckModelCatchesAModelThatIsNotWhatItClaims) {
+  const std::string lib = path("libclock.so");
+  ASSERT_EQ(attain("build-model " + source("tests/plugins/clock_dependent.cpp") + " -o " + lib).status, 0);
+  const CliRun r = attain("check-model claims_autonomous --models " + lib);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("df/dt (AD)"), std::string::npos);
+  EXPECT_NE(r.output.find("FAILED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("f depends on t"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace attain
