@@ -191,6 +191,25 @@ TEST_F(ModelPlugins, BadEquationsAreRefusedBeforeCompilingWithTheLineAndToken) {
   EXPECT_NE(clash.output.find("built-in model"), std::string::npos) << clash.output;
 }
 
+TEST_F(ModelPlugins, ACompilerErrorNamesTheSpecLineNotAWallOfOutput) {
+  // A compiler that refuses everything, saying so at the place the generated code's
+  // #line directive points to, as g++ does for an error in an equation.
+  const std::string compiler = write("refusing_compiler.sh",
+                                     "#!/bin/sh\nfor a; do case $a in *.cpp) src=$a;; esac; done\n"
+                                     "where=$(grep '^#line' \"$src\" | sed -n '2s/#line \\([0-9]*\\) \"\\(.*\\)\"/\\2:\\1/p')\n"
+                                     "i=0; while [ $i -lt 200 ]; do echo \"note: noise $i\"; i=$((i+1)); done\n"
+                                     "echo \"$where:12: error: no matching function for call\" >&2\nexit 1\n");
+  fs::permissions(compiler, fs::perms::owner_all);
+  setenv("ATTAIN_CXX", compiler.c_str(), 1);
+  const CliRun r = attain("sweep " + write("di.toml", inline_double_integrator("u")) + " -o " + path("di.h5"));
+  unsetenv("ATTAIN_CXX");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("do not compile"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("di.toml:5:12: error: no matching function"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("noise 100"), std::string::npos) << "the compiler's whole output reached the user";
+  EXPECT_FALSE(fs::exists(path("di.h5")));
+}
+
 TEST_F(ModelPlugins, ADivisionByZeroAtRunTimeIsATaskStatusNotACrash) {
   const CliRun r = attain("sweep " + write("div.toml", inline_double_integrator("u/(pos - pos)")) + " -o " + path("d.h5"));
   EXPECT_EQ(r.status, 1) << r.output;  // a computation that could not produce its result: never a crash
