@@ -32,7 +32,7 @@ void compare(DerivativeCheck& c, std::vector<double> z, int outputs,
              const std::function<double(int, int)>& analytic, const std::vector<std::string>& input_names) {
   std::vector<double> f0(outputs), fp(outputs), fm(outputs), fp2(outputs), fm2(outputs);
   if (!f(z, f0)) {
-    c.note = "not finite at the check point";
+    c.note = "not finite at a check point (outside the model's domain?)";
     c.passed = false;
     return;
   }
@@ -64,7 +64,8 @@ void compare(DerivativeCheck& c, std::vector<double> z, int outputs,
       }
     }
   }
-  c.passed = c.worst_ratio <= 1.0;
+  // Every point must pass; a point outside the model's domain (not finite) fails it.
+  c.passed = c.passed && c.worst_ratio <= 1.0;
 }
 
 }  // namespace
@@ -123,8 +124,15 @@ ModelCheckReport check_model(const ModelPtr& model, int points, std::uint64_t se
   // A model that declares itself autonomous reports ∂f/∂t = 0: a nonzero
   // difference then fails the t row, and this says why.
   if (!ft.passed) ft.note += "; if the model is declared autonomous, f depends on t after all";
-  report.checks = {fx, fu, ft, fpar};
-  if (m == 0) report.checks.erase(report.checks.begin() + 1);
+  report.checks = {fx};
+  if (m > 0) report.checks.push_back(fu);
+  report.checks.push_back(ft);
+  if (np > 0) report.checks.push_back(fpar);
+  for (DerivativeCheck& c : report.checks)
+    if (c.compared == 0 && c.passed) {
+      c.passed = false;
+      c.note = "nothing compared: every step left the model's domain";
+    }
 
   // The RK4 adjoint: ∂J/∂u, ∂J/∂τ and ∂J/∂x0 of a small terminal problem.
   TerminalProblemData d;

@@ -48,7 +48,8 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
     refuse("is not an attain model (it lacks attain_plugin_info or attain_plugin_make_model: build it with "
            "ATTAIN_MODEL(...) and 'attain build-model')");
   const plugin::Info* info = info_fn();
-  if (info == nullptr || info->interface_version != plugin::kInterfaceVersion)
+  if (info == nullptr || info->engine_build == nullptr || info->compiler == nullptr ||
+      info->interface_version != plugin::kInterfaceVersion)
     refuse("was built for plugin interface " + std::to_string(info != nullptr ? info->interface_version : -1) +
            ", this attain has " + std::to_string(plugin::kInterfaceVersion) + ": rebuild it with 'attain build-model'");
   if (expected.engine_build != info->engine_build)
@@ -58,11 +59,15 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
     refuse("was built with the compiler '" + std::string(info->compiler) + "', this attain with '" +
            expected.compiler + "': rebuild it with 'attain build-model'");
   ModelPtr model;
+  std::string failure;
   try {
     make_fn(&model);
   } catch (const std::exception& e) {
-    refuse(std::string("failed to make its model: ") + e.what());
+    failure = e.what();  // copied: the exception's code is in the library, closed only after the handler
+  } catch (...) {
+    failure = "an exception that is not a std::exception";
   }
+  if (!failure.empty()) refuse("failed to make its model: " + failure);
   if (!model) refuse("made no model");
   return model;  // the handle stays open: the model's code is in it
 }

@@ -1,7 +1,9 @@
 // Loading model libraries (see models/plugin.hpp) into a registry, with every
-// check made before the library's code runs: that the file is a shared library,
-// that it exports the attain plugin symbols, and that it was built for this
-// plugin interface, this attain and this compiler. Each failure is an InputError
+// check made before the library's model is made: that the file is a shared
+// library, that it loads (every symbol resolved at once), that it exports the
+// attain plugin symbols, and that it was built for this plugin interface, this
+// attain (version and headers) and this compiler. (Loading runs the library's
+// static initialisers, which a model library has none of worth speaking of.) Each failure is an InputError
 // naming the file; nothing is registered. A loaded library stays loaded for the
 // life of the process (its models' code lives in it).
 #pragma once

@@ -165,6 +165,15 @@ TEST(RoundExecutor, AClientExceptionReachesTheCallerNotTerminate) {
   EXPECT_THROW((void)c.run_round(client, tasks()), std::runtime_error);
 }
 
+TEST(RoundExecutor, ASinkThatThrowsReachesTheCaller) {
+  FakeClient client;
+  Campaign<FakeResult> c({2, [](const FakeResult& r) {
+                            if (r.id == 3) throw std::runtime_error("the sink failed");
+                          },
+                          nullptr, {}});
+  EXPECT_THROW((void)c.run_round(client, tasks()), std::runtime_error);
+}
+
 TEST(TaskStatus, TextAndRecordRoundTrip) {
   const TaskStatus ok = TaskStatus::finished(StopReason::kCostFloor);
   EXPECT_EQ(ok.kind, TaskKind::kOk);
@@ -181,6 +190,12 @@ TEST(TaskStatus, TextAndRecordRoundTrip) {
     EXPECT_EQ(back.text(), s.text());
   }
   EXPECT_EQ(TaskStatus::failure(std::string(2000, 'x')).text().size(), kMaxStatusLength);
+  // Cut at a character boundary: "τ" is two bytes, and half of one is not UTF-8.
+  std::string taus;
+  while (taus.size() < 1000) taus += "τ";
+  const std::string cut = TaskStatus::failure("x" + taus).text();  // "failed: x" is 9 bytes: 500 splits a τ
+  EXPECT_EQ(cut.size(), kMaxStatusLength - 1);
+  EXPECT_EQ(cut.substr(cut.size() - 2), "τ");
   EXPECT_THROW((void)TaskStatus::from_record(false, 99, "ok"), InputError);
 }
 

@@ -348,6 +348,7 @@ struct InlineForcedOscillator {
     dx[0] = x[1];
 #line 13 "specs/forced.toml"
     dx[1] = ((((-(::attain::inline_model::ipow<2>(p[0]))) * x[0]) + u[0]) + (p[1] * sin(t)));
+#line 45 "<generated model code>"
   }
 };
 

@@ -62,8 +62,8 @@ void add_model_tools_commands(CLI::App& app) {
                      "ATTAIN_MODEL(Struct), see models/plugin.hpp) into a library attain loads.");
   build->add_option("source", *source, "The model's C++ file")->required();
   build->add_option("-o,--output", *output, "The library to write, e.g. libpendulum.so")->required();
-  build->footer("Example:\n  attain build-model examples/pendulum.cpp -o libpendulum.so\n"
-                "  attain sweep examples/pendulum_sweep.toml -o pendulum.h5 --models libpendulum.so");
+  build->footer("Example:\n  attain build-model examples/pendulum.cpp -o examples/libpendulum.so\n"
+                "  attain sweep examples/pendulum_sweep.toml -o pendulum.h5   # model = \"libpendulum.so\", next to the spec");
   build->callback([source, output] { run_build_model(*source, *output); });
 
   auto name = std::make_shared<std::string>();

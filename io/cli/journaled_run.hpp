@@ -45,6 +45,9 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
     return previous;
   }
   previous = read(journal_path);
+  if (previous.header.model != now.model)
+    throw InputError("cannot resume '" + output + "': it was run with the model '" + previous.header.model +
+                     "', this spec has '" + now.model + "'");
   const std::string diff = first_difference(now.spec_text, previous.header.spec_text);
   if (!diff.empty()) throw InputError("cannot resume '" + output + "' with a different spec: " + diff);
   std::string was, is;

@@ -1,5 +1,6 @@
 #include "io/models/model_builder.hpp"
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,7 +31,7 @@ std::vector<std::string> compile_command() {
   std::vector<std::string> cmd{env_or("ATTAIN_CXX", ATTAIN_CXX_COMPILER), "-std=c++20", "-O3", "-DNDEBUG", "-fPIC",
                                "-shared", "-fvisibility=hidden",
                                "-I" + env_or("ATTAIN_INCLUDE_DIR", ATTAIN_HEADERS_DIR), "-I" ATTAIN_EIGEN_INCLUDE_DIR,
-                               std::string("-DATTAIN_PLUGIN_ENGINE_BUILD=\"") + ATTAIN_VERSION + "\""};
+                               "-DATTAIN_PLUGIN_ENGINE_BUILD=\"" + this_build().engine_build + "\""};
   return cmd;
 }
 
@@ -78,7 +79,7 @@ std::uint64_t fnv1a(const std::string& text) {
 
 }  // namespace
 
-PluginBuild this_build() { return {ATTAIN_VERSION, __VERSION__}; }
+PluginBuild this_build() { return {ATTAIN_VERSION "+headers." ATTAIN_HEADERS_HASH, __VERSION__}; }
 
 std::string cache_folder() {
   if (const char* dir = std::getenv("ATTAIN_CACHE_DIR"); dir != nullptr && *dir != '\0') return dir;
@@ -88,11 +89,11 @@ std::string cache_folder() {
   return (fs::temp_directory_path() / ("attain-cache-" + std::to_string(getuid()))).string();
 }
 
-void build_library(const std::string& source, const std::string& output) {
+void build_library(const std::string& source, const std::string& output, std::string log) {
   std::error_code ec;
   if (!fs::is_regular_file(source, ec)) throw InputError("build-model: no such file '" + source + "'");
   const std::string tmp = output + ".building." + std::to_string(getpid());
-  const std::string log = output + ".log";
+  if (log.empty()) log = output + ".log";
   std::vector<std::string> cmd = compile_command();
   cmd.insert(cmd.end(), {source, "-o", tmp});
   const int status = run(cmd, log);
@@ -100,7 +101,7 @@ void build_library(const std::string& source, const std::string& output) {
     fs::remove(tmp, ec);
     if (status == 127 || status < 0)
       throw InputError("build-model: cannot run the compiler '" + cmd.front() + "' (set ATTAIN_CXX to one)");
-    throw InputError("'" + source + "' does not compile:" + first_errors(log) + "\n  (the whole log: " + log + ")");
+    throw CompileError("'" + source + "' does not compile:" + first_errors(log) + "\n  (the whole log: " + log + ")");
   }
   fs::rename(tmp, output, ec);
   if (ec) throw std::runtime_error("cannot move the built library to '" + output + "': " + ec.message());
@@ -108,7 +109,7 @@ void build_library(const std::string& source, const std::string& output) {
 }
 
 std::string cached_library(const std::string& source_text, const std::string& model_name, bool* compiled) {
-  std::string key_text = source_text + '\n' + ATTAIN_VERSION + '\n' + __VERSION__;
+  std::string key_text = source_text + '\n' + this_build().engine_build + '\n' + __VERSION__;
   for (const auto& a : compile_command()) key_text += '\n' + a;
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(key_text)));
@@ -117,8 +118,18 @@ std::string cached_library(const std::string& source_text, const std::string& mo
   std::error_code ec;
   if (compiled != nullptr) *compiled = false;
   if (fs::is_regular_file(library, ec)) return library.string();
-  fs::create_directories(dir, ec);
+  if (!fs::exists(dir, ec)) {
+    fs::create_directories(dir, ec);
+    fs::permissions(dir, fs::perms::owner_all, ec);  // 0700: only this user's libraries in it
+  }
   if (ec) throw InputError("cannot create the model cache '" + dir.string() + "': " + ec.message());
+  // Libraries in the cache are loaded and run: refuse a folder that someone else
+  // owns or may write to (a planted library), as ssh does for its keys.
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || st.st_uid != getuid() || (st.st_mode & (S_IWGRP | S_IWOTH)) != 0)
+    throw InputError("the model cache '" + dir.string() +
+                     "' is not a folder of yours that only you can write to: fix its owner and mode (chmod 700), "
+                     "or set ATTAIN_CACHE_DIR");
   const fs::path source = dir / (model_name + "-" + hash + ".cpp");
   {
     const std::string tmp = source.string() + "." + std::to_string(getpid());
@@ -128,7 +139,7 @@ std::string cached_library(const std::string& source_text, const std::string& mo
     out.close();
     fs::rename(tmp, source, ec);
   }
-  build_library(source.string(), library.string());
+  build_library(source.string(), library.string(), source.string() + ".log");
   if (compiled != nullptr) *compiled = true;
   return library.string();
 }

@@ -10,13 +10,21 @@
 
 namespace attain::model_build {
 
-// This attain's version and compiler: what a library must have been built with.
+// This attain's version (with a hash of its engine and model headers) and compiler:
+// what a library must have been built with.
 PluginBuild this_build();
 
+// The compiler refused the source (as opposed to: it could not be run).
+class CompileError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // Compiles `source` into the shared library `output` (through a temporary name, so
-// `output` is never half-written). InputError when the compiler fails: its first
-// errors, and where the whole log is.
-void build_library(const std::string& source, const std::string& output);
+// `output` is never half-written). CompileError when the compiler fails: its first
+// errors, and where the whole log is (`log`, default OUTPUT.log); InputError when
+// it cannot be run.
+void build_library(const std::string& source, const std::string& output, std::string log = "");
 
 // The library built from `source_text` (the generated source of an inline model),
 // from the cache when this text was built before by this attain: the cache key is a

@@ -1,6 +1,7 @@
 #include "io/spec/inline_model_spec.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -119,6 +120,14 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
   inline_model::InlineModel m;
   m.spec_path = t.file();
   m.name = t.string("name");
+  // The name is a registry key and part of the cache's file names: an identifier.
+  const bool identifier = !m.name.empty() && m.name.size() <= 64 && std::isalpha(static_cast<unsigned char>(m.name[0])) &&
+                          std::all_of(m.name.begin(), m.name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!identifier)
+    throw InputError(t.where("name") + ": '" + m.name +
+                     "' is not a model name: a letter, then letters, digits or '_' (at most 64)");
   if (registry.contains(m.name))
     throw InputError(t.where("name") + ": '" + m.name + "' is the name of a " +
                      (registry.origin(m.name) == "built-in" ? std::string("built-in model") : "loaded model") +
@@ -146,14 +155,20 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
   } catch (const inline_model::InlineModelError&) {
     throw;  // located already: file, line and column of the offending token
   } catch (const inline_model::DeclarationError& e) {
-    throw InputError(t.where("states") + ": " + e.what());
+    // At the list that declares the name.
+    std::string key = "states";
+    for (const auto& c : m.controls)
+      if (c.name == e.name()) key = "controls";
+    for (const auto& p : m.parameters)
+      if (p.name == e.name()) key = "parameters";
+    throw InputError(t.where(key) + ": " + e.what());
   }
   bool compiled = false;
   const auto t0 = std::chrono::steady_clock::now();
   std::string library;
   try {
     library = model_build::cached_library(source, m.name, &compiled);
-  } catch (const InputError& e) {
+  } catch (const model_build::CompileError& e) {
     throw InputError(t.where("rhs") + ": the model's equations do not compile: " + e.what());
   }
   if (compiled)

@@ -3,6 +3,8 @@
 // one `dx[i] = ...;` per state, then the plugin's ATTAIN_MODEL line.
 #include "models/inline/codegen.hpp"
 
+#include <algorithm>
+
 #include <cctype>
 #include <cstdio>
 #include <sstream>
@@ -161,6 +163,12 @@ std::string generate_model_source(const InlineModel& model) {
     const Equation& equation = model.rhs[i];
     if (equation.line > 0) out << "#line " << equation.line << " " << string_literal(model.spec_path) << "\n";
     out << "    dx[" << i << "] = " << right_hand_sides[i] << ";\n";
+  }
+  // Back to the generated file for what follows, so that a message about it (an
+  // instantiation note at ATTAIN_MODEL) does not point into the spec.
+  if (!model.rhs.empty() && model.rhs.back().line > 0) {
+    const std::string so_far = out.str();
+    out << "#line " << std::count(so_far.begin(), so_far.end(), '\n') + 2 << " \"<generated model code>\"\n";
   }
   out << "  }\n"
       << "};\n"

@@ -181,8 +181,17 @@ std::vector<Result> Campaign<Result>::run_round(const Client& client,
           r.cpu_seconds = cpu + (thread_cpu_seconds() - cpu0);
           done[i] = std::move(r);
           if (options_.sink) {
+            // No exception may leave a critical section (GCC terminates): catch it inside.
+            std::exception_ptr sink_error;
 #pragma omp critical(attain_campaign_sink)
-            options_.sink(done[i]);
+            {
+              try {
+                options_.sink(done[i]);
+              } catch (...) {
+                sink_error = std::current_exception();
+              }
+            }
+            if (sink_error) std::rethrow_exception(sink_error);
           }
         }
       } catch (...) {

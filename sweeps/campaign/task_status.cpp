@@ -19,7 +19,12 @@ std::string TaskStatus::text() const {
     case TaskKind::kStopped: s = "stopped: " + std::string(to_string(reason)); break;
     case TaskKind::kFailed: s = "failed: " + message; break;
   }
-  if (s.size() > kMaxStatusLength) s.resize(kMaxStatusLength);
+  if (s.size() > kMaxStatusLength) {
+    std::size_t cut = kMaxStatusLength;
+    // Not inside a UTF-8 character: back off over continuation bytes (10xxxxxx).
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0u) == 0x80u) --cut;
+    s.resize(cut);
+  }
   return s;
 }
 

@@ -28,7 +28,8 @@ class ThesisStrategy final : public SearchStrategy {
         bisect(plan, cur, next);
         return;
       }
-      if (plan.result(next).phi > plan.result(cur).phi) break;  // past a local minimum of φ
+      // Past a local minimum of φ, or a τ that could not be solved (NaN compares false).
+      if (plan.point(next).failed || plan.result(next).phi > plan.result(cur).phi) break;
       cur = next;
     }
     // Not reached: halve Δτ around the best τ (Step 7.i–iii).
