@@ -60,12 +60,18 @@ TEST(Cli, BadInputIsAClearErrorWithExitCode2) {
   }
 }
 
-TEST(Cli, UnknownCommandOrOptionFollowsCliConventions) {
+TEST(Cli, UnknownCommandOrOptionIsBadInputWithExitCode2) {
   CliRun r = run("frobnicate");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2) << r.output;
   r = run("simulate double_integrator --no-such-option");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--no-such-option"), std::string::npos);
+  r = run("sweep");  // a required argument missing
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = run("sweep --help");
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = run("--version");
+  EXPECT_EQ(r.status, 0) << r.output;
 }
 
 }  // namespace

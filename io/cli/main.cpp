@@ -44,7 +44,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints help and version and its own parse errors; a bad command line is
+    // bad input, exit code 2, like every other (not CLI11's 104–114).
+    const int cli11_code = app.exit(e);
+    return cli11_code == 0 ? 0 : attain::cli::kExitInputError;
   } catch (const attain::cli::ExitCode& e) {
     return e.code;
   } catch (const attain::InputError& e) {
