@@ -18,6 +18,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 option(ATTAIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ATTAIN_MPI "Build the MPI runner (mpirun -np R attain sweep|identify ...); needs libopenmpi-dev" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(ATTAIN_SANITIZE)

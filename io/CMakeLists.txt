@@ -35,6 +35,14 @@ list(GET ATTAIN_EIGEN_DIRS 0 ATTAIN_EIGEN_DIR)
 set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITIONS
   "ATTAIN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER}\";ATTAIN_HEADERS_DIR=\"${PROJECT_SOURCE_DIR}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
 
+# Across MPI ranks (docs/cluster.md): optional; the default build needs no MPI.
+if(ATTAIN_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_sources(attain_io PRIVATE mpi/mpi_run.cpp)
+  target_compile_definitions(attain_io PUBLIC ATTAIN_WITH_MPI)
+  target_link_libraries(attain_io PUBLIC MPI::MPI_CXX)
+endif()
+
 add_executable(attain cli/main.cpp)
 target_link_libraries(attain PRIVATE attain_io)
 # Model libraries (models/plugin.hpp) call into the engine's non-inline code.

@@ -13,6 +13,7 @@ packages=(
   liblbfgsb-dev            # reference L-BFGS-B 3.0 (Fortran), the default optimiser
   nlohmann-json3-dev       # `attain show --json`
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin   # the optional MPI build (-DATTAIN_MPI=ON), tested by scripts/test.sh
   python3-h5py python3-matplotlib python3-numpy   # `attain plot`, through /usr/bin/python3
 )
 

@@ -14,6 +14,11 @@
 #include "engine/problems/terminal_solve.hpp"
 #include "sweeps/campaign/task_status.hpp"
 
+namespace attain::campaign {
+template <class Result>
+class RemoteSolver;
+}
+
 namespace attain {
 
 enum class SweepStrategy { kGrid, kThesis };
@@ -84,8 +89,14 @@ using ResumeCache = std::vector<TauResult>;
 // then throws RunStopped once the problems under way are finished.
 using StopRequest = std::function<bool()>;
 
+// remote: solve the tasks on other MPI ranks (io/mpi) instead of these threads.
 SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink = {},
-                            const ResumeCache* resume = nullptr, const StopRequest& stop = {});
+                            const ResumeCache* resume = nullptr, const StopRequest& stop = {},
+                            campaign::RemoteSolver<TauResult>* remote = nullptr);
+
+// What a remote rank does with the tasks it is sent (packed by the coordinator's
+// run_time_sweep): solves them as one round on config.threads threads.
+std::vector<TauResult> solve_packed_tau_tasks(const TimeSweepConfig& config, const std::vector<std::string>& packed);
 
 // The grid round's N when the spec gives none: the largest divisor of N up to N/10
 // (at least 20), or 0 (off) for small N.

@@ -16,6 +16,9 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
+#ifdef ATTAIN_WITH_MPI
+#include "io/mpi/mpi_coordinator.hpp"
+#endif
 #include "io/spec/identify_spec.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/identify_store.hpp"
@@ -39,6 +42,16 @@ void run_identify(const IdentifyOptions& opt) {
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   const int q = static_cast<int>(s.config.problem.estimated.size());
+#ifdef ATTAIN_WITH_MPI
+  // Across ranks: every rank has read and checked the same spec; all but rank 0 serve starts.
+  if (mpi::Session::active() && mpi::Session::rank() != 0) {
+    const auto schema = store::start_result_schema(q);
+    mpi::serve(s.config.threads, [&](const std::vector<std::string>& batch) {
+      return mpi::pack_rows(schema, solve_packed_starts(s.config, batch));
+    });
+    return;
+  }
+#endif
   const store::JournalHeader header =
       store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q);
   const auto previous_or_done =
@@ -52,18 +65,46 @@ void run_identify(const IdentifyOptions& opt) {
   const std::string journal_path = opt.output + ".partial";
   store::IdentifyJournal journal(journal_path, header, store::start_result_schema(q), previous.rows);
   ProgressLine progress(s.config.starts - static_cast<int>(previous.rows.size()), "best cost", opt.progress);
+  store::RunInfo run;
+#ifdef ATTAIN_WITH_MPI
+  std::unique_ptr<mpi::Transport> transport;
+  std::unique_ptr<mpi::Coordinator<StartResult>> coordinator;
+  if (mpi::Session::active()) {
+    transport = std::make_unique<mpi::Transport>();
+    coordinator = std::make_unique<mpi::Coordinator<StartResult>>(*transport, store::start_result_schema(q),
+                                                                   [](const StartResult& r) { return r.id; });
+  }
+#endif
   const MultiStartOutcome o = run_journaled(
       journal, progress, [](const StartResult& r) { return r.cost; },
       [&](const StartSink& sink, const std::function<bool()>& stop) {
+#ifdef ATTAIN_WITH_MPI
+        return run_multistart(s.config, sink, &previous.rows, stop, coordinator.get());
+#else
         return run_multistart(s.config, sink, &previous.rows, stop);
+#endif
       });
+#ifdef ATTAIN_WITH_MPI
+  if (coordinator) {
+    mpi::Session::release_workers();
+    run.ranks = transport->layout().ranks;
+    run.rank_threads = transport->layout().threads;
+    run.rank_threads[0] = s.config.threads;
+    run.rank_hosts = transport->layout().hosts;
+    run.task_rank.assign(o.starts.size(), -1);
+    for (const auto& [id, rank] : coordinator->task_ranks())
+      if (id >= 0 && id < static_cast<int>(run.task_rank.size())) run.task_rank[id] = rank;
+  }
+#endif
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const IdentificationFit fit = compute_fit(s.config.problem, o);
   const SearchScaleView search_scale = search_scale_view(s.config.problem, o);
-  store::write_identify_file(out.temporary_path(), s,
-                             {command_line(), store::utc_now_iso8601(), s.config.threads, seconds}, o, fit,
-                             search_scale);
+  run.command = command_line();
+  run.created_utc = store::utc_now_iso8601();
+  run.threads = s.config.threads;
+  run.wall_seconds = seconds;
+  store::write_identify_file(out.temporary_path(), s, run, o, fit, search_scale);
   out.commit();
   std::error_code ec;
   std::filesystem::remove(journal_path, ec);

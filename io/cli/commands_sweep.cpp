@@ -20,6 +20,9 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
+#ifdef ATTAIN_WITH_MPI
+#include "io/mpi/mpi_coordinator.hpp"
+#endif
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/result_rows.hpp"
@@ -86,6 +89,16 @@ void run_sweep(const SweepOptions& opt) {
   s.config.validate();
   const ModelInfo& info = s.config.problem.model->info();
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
+#ifdef ATTAIN_WITH_MPI
+  // Across ranks: every rank has read and checked the same spec; all but rank 0 serve tasks.
+  if (mpi::Session::active() && mpi::Session::rank() != 0) {
+    const auto schema = store::tau_result_schema(dims);
+    mpi::serve(s.config.threads, [&](const std::vector<std::string>& batch) {
+      return mpi::pack_rows(schema, solve_packed_tau_tasks(s.config, batch));
+    });
+    return;
+  }
+#endif
   const store::JournalHeader header =
       store::sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
                                   std::string(to_string(s.config.solve.method)), dims);
@@ -100,11 +113,37 @@ void run_sweep(const SweepOptions& opt) {
   store::SweepJournal journal(journal_path, header, store::tau_result_schema(dims), previous.rows);
   ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.rows.size()),
                         "best phi", opt.progress);
+  store::RunInfo run;
+#ifdef ATTAIN_WITH_MPI
+  std::unique_ptr<mpi::Transport> transport;
+  std::unique_ptr<mpi::Coordinator<TauResult>> coordinator;
+  if (mpi::Session::active()) {
+    transport = std::make_unique<mpi::Transport>();
+    coordinator = std::make_unique<mpi::Coordinator<TauResult>>(*transport, store::tau_result_schema(dims),
+                                                                 [](const TauResult& r) { return r.id; });
+  }
+#endif
   const SweepOutcome outcome = run_journaled(
       journal, progress, [](const TauResult& r) { return r.phi; },
       [&](const TaskSink& sink, const StopRequest& stop) {
+#ifdef ATTAIN_WITH_MPI
+        return run_time_sweep(s.config, sink, &previous.rows, stop, coordinator.get());
+#else
         return run_time_sweep(s.config, sink, &previous.rows, stop);
+#endif
       });
+#ifdef ATTAIN_WITH_MPI
+  if (coordinator) {
+    mpi::Session::release_workers();
+    run.ranks = transport->layout().ranks;
+    run.rank_threads = transport->layout().threads;
+    run.rank_threads[0] = s.config.threads;
+    run.rank_hosts = transport->layout().hosts;
+    run.task_rank.assign(outcome.tasks.size(), -1);
+    for (const auto& [id, rank] : coordinator->task_ranks())
+      if (id >= 0 && id < static_cast<int>(run.task_rank.size())) run.task_rank[id] = rank;
+  }
+#endif
   progress.finish();
   auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {
     if (task < 0 || outcome.tasks[task].status.failed()) return std::nullopt;
@@ -117,7 +156,10 @@ void run_sweep(const SweepOptions& opt) {
   const std::optional<OptimalTrajectory> optimal = trajectory_of(outcome.optimal_task);
   const std::optional<OptimalTrajectory> below = trajectory_of(outcome.bracket_lo_task);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  store::RunInfo run{command_line(), store::utc_now_iso8601(), s.config.threads, seconds};
+  run.command = command_line();
+  run.created_utc = store::utc_now_iso8601();
+  run.threads = s.config.threads;
+  run.wall_seconds = seconds;
   store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr,
                           below ? &*below : nullptr);
   out.commit();

@@ -35,6 +35,13 @@ void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo&
   h5::attribute(root, "wall_seconds", run.wall_seconds);
   h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
   h5::attribute(root, "time_unit", info.time_unit);
+  if (run.ranks > 1) {
+    h5::attribute(root, "mpi_ranks", static_cast<long long>(run.ranks));
+    h5::attribute(root, "mpi_threads", std::vector<double>(run.rank_threads.begin(), run.rank_threads.end()));
+    h5::attribute(root, "mpi_hosts", run.rank_hosts);
+    H5::Group m = root.createGroup("mpi");
+    h5::write(m, "task_rank", run.task_rank, {static_cast<hsize_t>(run.task_rank.size())});
+  }
   std::vector<std::string> names, units;
   for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
   h5::attribute(root, "state_names", names);

@@ -16,6 +16,12 @@ struct RunInfo {
   std::string created_utc;   // ISO 8601
   int threads = 1;
   double wall_seconds = 0.0;
+  // A run across MPI ranks (ranks > 1): written as the root attributes mpi_ranks,
+  // mpi_threads, mpi_hosts and the dataset /mpi/task_rank; absent otherwise.
+  int ranks = 1;
+  std::vector<int> rank_threads;
+  std::vector<std::string> rank_hosts;
+  std::vector<int> task_rank;  // by task id: the rank that solved it (-1: taken from the journal)
 };
 
 // optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null).

@@ -67,6 +67,19 @@ concept RoundClient = requires(const C& c, const typename C::Task& task, typenam
   c.check_resumed(task, result);
 };
 
+// Whole tasks solved elsewhere — on other MPI ranks (io/mpi). The executor hands
+// over a round's packed tasks (Client::pack_task) and receives their results, in
+// any order, on the calling thread.
+template <class Result>
+class RemoteSolver {
+ public:
+  virtual ~RemoteSolver() = default;
+  // done(k, result) for each packed_tasks[k] as it finishes; stop() is asked while
+  // waiting. Throws (naming the rank) when a rank fails or falls silent.
+  virtual void solve(const std::vector<std::string>& packed_tasks,
+                     const std::function<void(std::size_t, Result)>& done, const StopRequest& stop) = 0;
+};
+
 template <class Result>
 class Campaign {
  public:
@@ -77,6 +90,7 @@ class Campaign {
     Sink sink;                               // may be empty
     const std::vector<Result>* resume = nullptr;  // rows of an interrupted run, any order
     StopRequest stop;                        // may be empty
+    RemoteSolver<Result>* remote = nullptr;  // set: tasks are solved there, not on these threads
   };
 
   explicit Campaign(Options options) : options_(std::move(options)) {
@@ -136,6 +150,35 @@ std::vector<Result> Campaign<Result>::run_round(const Client& client,
   for (std::size_t j = 0; j < most; ++j)
     for (int i = 0; i < count; ++i)
       if (!is_resumed[i] && j < parts[i].size()) items.emplace_back(i, static_cast<int>(j));
+
+  if constexpr (requires(const typename Client::Task& t) { client.pack_task(t); }) {
+   if (options_.remote != nullptr) {
+    // Whole tasks go out (a task's parts then run on the remote rank's threads); the
+    // results, pure functions of their tasks, are the ones the threads here would give.
+    std::vector<std::string> packed;
+    std::vector<int> index;
+    for (int i = 0; i < count; ++i)
+      if (!is_resumed[i]) {
+        packed.push_back(client.pack_task(tasks[i]));
+        index.push_back(i);
+      }
+    bool stop_asked = false;
+    options_.remote->solve(
+        packed,
+        [&](std::size_t k, Result r) {
+          done[index[k]] = std::move(r);
+          if (options_.sink) options_.sink(done[index[k]]);
+        },
+        [&] { return stop_asked = stop_asked || (options_.stop && options_.stop()); });
+    if (stop_asked)
+      throw RunStopped("the run was stopped after " + std::to_string(finished_) + " tasks of earlier rounds");
+    ++rounds_;
+    finished_ += count;
+    return done;
+   }
+  } else {
+    ATTAIN_ASSERT(options_.remote == nullptr, "this kind of task cannot be solved on other ranks");
+  }
 
   const int work = static_cast<int>(items.size());
   std::atomic<bool> stopped{false};

@@ -6,6 +6,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
+#include "sweeps/campaign/bytes.hpp"
 #include "sweeps/campaign/round_executor.hpp"
 #include "sweeps/identification/start_sampler.hpp"
 
@@ -94,6 +95,20 @@ class StartSolver {
   StartSolver(const IdentificationProblem& problem, const MultiStartConfig& config) : problem_(problem), c_(config) {}
 
   [[nodiscard]] int task_id(const StartTask& t) const { return t.id; }
+  [[nodiscard]] std::string pack_task(const StartTask& t) const {
+    campaign::ByteWriter w;
+    w.i64(t.id);
+    w.f64s(t.v0);
+    return w.take();
+  }
+  static StartTask unpack_task(const std::string& bytes) {
+    campaign::ByteReader r(bytes);
+    StartTask t;
+    t.id = static_cast<int>(r.i64());
+    t.v0 = r.f64s();
+    ATTAIN_ASSERT(r.done(), "a start message has bytes left over");
+    return t;
+  }
   [[nodiscard]] int parts(const StartTask&) const { return 1; }
   [[nodiscard]] Scratch make_scratch() const { return problem_.make_integrator(); }
   [[nodiscard]] bool settles(const StartResult&) const { return false; }
@@ -148,8 +163,17 @@ class StartSolver {
 
 }  // namespace
 
+std::vector<StartResult> solve_packed_starts(const MultiStartConfig& c, const std::vector<std::string>& packed) {
+  const IdentificationProblem problem(c.problem);
+  std::vector<StartTask> tasks;
+  for (const std::string& p : packed) tasks.push_back(StartSolver::unpack_task(p));
+  campaign::Campaign<StartResult> campaign({c.threads, {}, nullptr, {}});
+  return campaign.run_round(StartSolver(problem, c), tasks);
+}
+
 MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sink,
-                                 const std::vector<StartResult>* resume, const std::function<bool()>& stop) {
+                                 const std::vector<StartResult>* resume, const std::function<bool()>& stop,
+                                 campaign::RemoteSolver<StartResult>* remote) {
   c.validate();
   const IdentificationProblem problem(c.problem);
   const int q = problem.num_parameters();
@@ -162,7 +186,7 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
                          std::to_string(c.starts) + " starts");
   std::vector<StartTask> tasks;
   for (int i = 0; i < c.starts; ++i) tasks.push_back({i, sampler.point(i)});
-  campaign::Campaign<StartResult> campaign({c.threads, sink, resume, stop});
+  campaign::Campaign<StartResult> campaign({c.threads, sink, resume, stop, remote});
   MultiStartOutcome out;
   out.starts = campaign.run_round(StartSolver(problem, c), tasks);
 

@@ -15,6 +15,11 @@
 #include "engine/problems/identification_problem.hpp"
 #include "engine/problems/terminal_solve.hpp"
 #include "sweeps/campaign/task_status.hpp"
+
+namespace attain::campaign {
+template <class Result>
+class RemoteSolver;
+}
 #include "sweeps/identification/identifiability.hpp"
 
 namespace attain {
@@ -80,8 +85,13 @@ using StartSink = std::function<void(const StartResult&)>;
 // they are taken as they are, the others are solved.
 // stop: asked before each start, from any thread; true ends the run with RunStopped
 // once the starts under way are finished.
+// remote: solve the starts on other MPI ranks (io/mpi) instead of these threads.
 MultiStartOutcome run_multistart(const MultiStartConfig& config, const StartSink& sink = {},
                                  const std::vector<StartResult>* resume = nullptr,
-                                 const std::function<bool()>& stop = {});
+                                 const std::function<bool()>& stop = {},
+                                 campaign::RemoteSolver<StartResult>* remote = nullptr);
+
+// What a remote rank does with the starts it is sent: solves them on config.threads threads.
+std::vector<StartResult> solve_packed_starts(const MultiStartConfig& config, const std::vector<std::string>& packed);
 
 }  // namespace attain

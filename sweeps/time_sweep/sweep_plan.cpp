@@ -9,15 +9,16 @@ namespace attain::time_sweep {
 namespace {
 
 campaign::Campaign<TauResult>::Options campaign_options(const TimeSweepConfig& c, const TaskSink& sink,
-                                                        const ResumeCache* resume, const StopRequest& stop) {
-  return {c.threads, sink, resume, stop};
+                                                        const ResumeCache* resume, const StopRequest& stop,
+                                                        campaign::RemoteSolver<TauResult>* remote) {
+  return {c.threads, sink, resume, stop, remote};
 }
 
 }  // namespace
 
 SweepPlan::SweepPlan(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume,
-                     const StopRequest& stop)
-    : config_(config), solver_(config), campaign_(campaign_options(config, sink, resume, stop)) {
+                     const StopRequest& stop, campaign::RemoteSolver<TauResult>* remote)
+    : config_(config), solver_(config), campaign_(campaign_options(config, sink, resume, stop, remote)) {
   coarse_n_ = config.coarse_intervals > 0 ? config.coarse_intervals : solver_.full_intervals();
 }
 

@@ -20,7 +20,8 @@ namespace attain::time_sweep {
 
 class SweepPlan {
  public:
-  SweepPlan(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume, const StopRequest& stop);
+  SweepPlan(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume, const StopRequest& stop,
+            campaign::RemoteSolver<TauResult>* remote = nullptr);
 
   [[nodiscard]] const TimeSweepConfig& config() const { return config_; }
   [[nodiscard]] int full_intervals() const { return solver_.full_intervals(); }

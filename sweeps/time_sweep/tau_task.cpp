@@ -6,6 +6,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
+#include "sweeps/campaign/bytes.hpp"
 #include "sweeps/time_sweep/starting_controls.hpp"
 
 namespace attain::time_sweep {
@@ -30,6 +31,54 @@ TauTask make_tau_task(int id, int round, double tau, int intervals, const std::v
     for (std::size_t w = 0; w < t.warm.size(); ++w) t.starts.push_back({"warm", static_cast<int>(w)});
   }
   if (t.starts.empty()) t.starts.push_back({"zero", -1});
+  return t;
+}
+
+std::string pack_tau_task(const TauTask& t) {
+  campaign::ByteWriter w;
+  w.i64(t.id);
+  w.i64(t.round);
+  w.f64(t.tau);
+  w.i64(t.intervals);
+  w.f64(t.polish_scale);
+  w.i64(static_cast<std::int64_t>(t.starts.size()));
+  for (const StartChoice& s : t.starts) {
+    w.str(s.kind);
+    w.i64(s.warm_index);
+  }
+  w.i64(static_cast<std::int64_t>(t.warm.size()));
+  for (const WarmStart& s : t.warm) {
+    w.str(s.name);
+    w.f64s(s.u);
+    w.i64(s.intervals);
+  }
+  return w.take();
+}
+
+TauTask unpack_tau_task(const std::string& bytes) {
+  campaign::ByteReader r(bytes);
+  TauTask t;
+  t.id = static_cast<int>(r.i64());
+  t.round = static_cast<int>(r.i64());
+  t.tau = r.f64();
+  t.intervals = static_cast<int>(r.i64());
+  t.polish_scale = r.f64();
+  const auto starts = r.i64();
+  for (std::int64_t k = 0; k < starts; ++k) {
+    StartChoice s;
+    s.kind = r.str();
+    s.warm_index = static_cast<int>(r.i64());
+    t.starts.push_back(std::move(s));
+  }
+  const auto warm = r.i64();
+  for (std::int64_t k = 0; k < warm; ++k) {
+    WarmStart s;
+    s.name = r.str();
+    s.u = r.f64s();
+    s.intervals = static_cast<int>(r.i64());
+    t.warm.push_back(std::move(s));
+  }
+  ATTAIN_ASSERT(r.done(), "a task message has bytes left over");
   return t;
 }
 

@@ -37,6 +37,10 @@ struct TauTask {
   double polish_scale = 0.0;  // > 0: a polishing solve, J measured in these units
 };
 
+// A task as bytes, for another MPI rank, and back.
+std::string pack_tau_task(const TauTask& t);
+TauTask unpack_tau_task(const std::string& bytes);
+
 // The task's starting controls in order: every kind as listed, "warm" expanded to
 // each warm start (none: "zero").
 TauTask make_tau_task(int id, int round, double tau, int intervals, const std::vector<std::string>& kinds,
@@ -63,6 +67,7 @@ class TauTaskSolver {
   explicit TauTaskSolver(const TimeSweepConfig& config);
 
   [[nodiscard]] int task_id(const TauTask& t) const { return t.id; }
+  [[nodiscard]] std::string pack_task(const TauTask& t) const { return pack_tau_task(t); }
   [[nodiscard]] int parts(const TauTask& t) const { return static_cast<int>(t.starts.size()); }
   [[nodiscard]] Rk4Workspace make_scratch() const { return {}; }
   [[nodiscard]] StartOutcome solve_part(const TauTask& t, int part, Rk4Workspace& ws) const;

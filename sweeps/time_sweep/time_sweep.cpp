@@ -51,6 +51,14 @@ void TimeSweepConfig::validate() const {
   solve.optimizer.validate("solver");
 }
 
+std::vector<TauResult> solve_packed_tau_tasks(const TimeSweepConfig& config, const std::vector<std::string>& packed) {
+  const time_sweep::TauTaskSolver solver(config);
+  std::vector<time_sweep::TauTask> tasks;
+  for (const std::string& p : packed) tasks.push_back(time_sweep::unpack_tau_task(p));
+  campaign::Campaign<TauResult> campaign({config.threads, {}, nullptr, {}});
+  return campaign.run_round(solver, tasks);
+}
+
 int default_coarse_intervals(int intervals) {
   if (intervals < 200) return 0;
   for (int d = intervals / 10; d >= 20; --d)
@@ -59,9 +67,9 @@ int default_coarse_intervals(int intervals) {
 }
 
 SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume,
-                            const StopRequest& stop) {
+                            const StopRequest& stop, campaign::RemoteSolver<TauResult>* remote) {
   config.validate();
-  time_sweep::SweepPlan plan(config, sink, resume, stop);
+  time_sweep::SweepPlan plan(config, sink, resume, stop, remote);
   const auto strategy = config.strategy == SweepStrategy::kThesis ? time_sweep::make_thesis_strategy()
                                                                   : time_sweep::make_grid_strategy();
   strategy->run(plan);

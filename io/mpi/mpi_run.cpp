@@ -1,0 +1,160 @@
+#include "io/mpi/mpi_run.hpp"
+
+#include <mpi.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "engine/errors.hpp"
+#include "io/mpi/mpi_coordinator.hpp"
+#include "sweeps/campaign/bytes.hpp"
+
+namespace attain::mpi {
+
+namespace {
+
+enum Tag { kHello = 1, kBatch = 2, kRows = 3, kStop = 4 };
+
+bool g_active = false;
+int g_rank = 0, g_size = 1;
+bool g_released = false;
+
+// Started by a launcher (mpirun, srun) that set up a world of ranks?
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "SLURM_STEP_ID"})
+    if (std::getenv(v) != nullptr) return true;
+  return false;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+// A blocking probe that does not spin a core while it waits (a rank's threads,
+// or another rank on the same node, want it): poll, then sleep 0.2 ms.
+bool probe(int source, int tag, MPI_Status& status, double timeout_seconds = -1.0) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    int flag = 0;
+    MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &status);
+    if (flag) return true;
+    if (timeout_seconds >= 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_seconds)
+      return false;
+    timespec ts{0, 200000};
+    nanosleep(&ts, nullptr);
+  }
+}
+
+std::string receive_bytes(const MPI_Status& status) {
+  int n = 0;
+  MPI_Get_count(&status, MPI_BYTE, &n);
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  MPI_Recv(bytes.data(), n, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return bytes;
+}
+
+void send_bytes(int rank, int tag, const std::string& bytes) {
+  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, rank, tag, MPI_COMM_WORLD);
+}
+
+}  // namespace
+
+Session::Session(int& argc, char**& argv) {
+  if (!launched_by_mpi()) return;
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);  // only the main thread calls MPI
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+  g_active = g_size > 1;
+  if (!g_active) {
+    MPI_Finalize();
+    g_rank = 0;
+    g_size = 1;
+  }
+}
+
+Session::~Session() {
+  if (!g_active) return;
+  release_workers();
+  MPI_Finalize();
+}
+
+bool Session::active() { return g_active; }
+int Session::rank() { return g_rank; }
+int Session::size() { return g_size; }
+
+void Session::release_workers() {
+  if (!g_active || g_rank != 0 || g_released) return;
+  g_released = true;
+  for (int r = 1; r < g_size; ++r) send_bytes(r, kStop, "");
+}
+
+void Session::abort(int code) {
+  if (g_active) MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);
+}
+
+void serve(int threads, const std::function<std::string(const std::vector<std::string>&)>& solve_batch) {
+  campaign::ByteWriter hello;
+  hello.i64(threads);
+  hello.str(host_name());
+  send_bytes(0, kHello, hello.bytes());
+  for (;;) {
+    MPI_Status status;
+    probe(0, MPI_ANY_TAG, status);
+    const std::string bytes = receive_bytes(status);
+    if (status.MPI_TAG == kStop) return;
+    campaign::ByteReader r(bytes);
+    std::vector<std::string> batch(static_cast<std::size_t>(r.i64()));
+    for (std::string& task : batch) task = r.str();
+    send_bytes(0, kRows, solve_batch(batch));
+  }
+}
+
+Transport::Transport() {
+  if (const char* t = std::getenv("ATTAIN_RANK_TIMEOUT"); t != nullptr && *t != '\0') timeout_seconds_ = std::atof(t);
+  layout_.ranks = g_size;
+  layout_.threads.assign(g_size, 0);
+  layout_.hosts.assign(g_size, "");
+  layout_.hosts[0] = host_name();
+  since_.assign(g_size, std::chrono::steady_clock::now());
+  for (int k = 1; k < g_size; ++k) {
+    MPI_Status status;
+    if (!probe(MPI_ANY_SOURCE, kHello, status, timeout_seconds_))
+      throw RankFailure("a rank did not report for work within " + std::to_string(timeout_seconds_) +
+                               " s (ATTAIN_RANK_TIMEOUT)");
+    const std::string bytes = receive_bytes(status);
+    campaign::ByteReader r(bytes);
+    layout_.threads[status.MPI_SOURCE] = static_cast<int>(r.i64());
+    layout_.hosts[status.MPI_SOURCE] = r.str();
+  }
+}
+
+void Transport::send_batch(int rank, const std::vector<std::string>& packed_tasks) {
+  campaign::ByteWriter w;
+  w.i64(static_cast<std::int64_t>(packed_tasks.size()));
+  for (const std::string& t : packed_tasks) w.str(t);
+  send_bytes(rank, kBatch, w.bytes());
+  since_[rank] = std::chrono::steady_clock::now();
+}
+
+std::pair<int, std::string> Transport::receive(const std::vector<int>& busy_ranks) {
+  for (;;) {
+    MPI_Status status;
+    if (probe(MPI_ANY_SOURCE, kRows, status, 1.0)) return {status.MPI_SOURCE, receive_bytes(status)};
+    const auto now = std::chrono::steady_clock::now();
+    for (int rank : busy_ranks)
+      if (std::chrono::duration<double>(now - since_[rank]).count() > timeout_seconds_)
+        throw RankFailure("rank " + std::to_string(rank) + " (host " + layout_.hosts[rank] +
+                                 ") has not answered for " + std::to_string(static_cast<int>(timeout_seconds_)) +
+                                 " s (ATTAIN_RANK_TIMEOUT): stopping; the journal holds every finished task, "
+                                 "--resume continues");
+  }
+}
+
+}  // namespace attain::mpi

@@ -1,0 +1,34 @@
+#!/usr/bin/python3
+"""Compares two attain results files bit for bit, except timing and provenance:
+every dataset and attribute of the first must be in the second with the same
+value (the second may hold more: an MPI run's /mpi provenance).
+
+    /usr/bin/python3 tests/compare_results.py A.h5 B.h5     # prints "identical" or the differences
+"""
+import sys, h5py, numpy as np
+SKIP = {"wall_seconds", "cpu_seconds", "created_utc", "command", "threads", "host_cores", "attain_version", "spec_path",
+        "time", "mpi", "mpi_ranks", "mpi_threads", "mpi_hosts"}
+def cmp(a, b, path, out):
+    for k, v in a.attrs.items():
+        if k in SKIP: continue
+        if k not in b.attrs: out.append(f"{path}@{k}: missing"); continue
+        w = b.attrs[k]
+        if not eq(v, w): out.append(f"{path}@{k}: {v!r} != {w!r}")
+    if isinstance(a, h5py.Dataset):
+        if a.name.split('/')[-1] in SKIP: return
+        if not eq(a[()], b[()]): out.append(f"{path}: data differ")
+        return
+    for k in a:
+        if k in SKIP: continue
+        if k not in b: out.append(f"{path}/{k}: missing"); continue
+        cmp(a[k], b[k], f"{path}/{k}", out)
+def eq(x, y):
+    x = np.asarray(x); y = np.asarray(y)
+    if x.shape != y.shape: return False
+    if x.dtype.kind in "fc": return np.array_equal(x, y, equal_nan=True)
+    return np.array_equal(x, y)
+out = []
+with h5py.File(sys.argv[1]) as a, h5py.File(sys.argv[2]) as b:
+    cmp(a, b, "", out)
+print("\n".join(out) if out else "identical")
+sys.exit(1 if out else 0)
