@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -95,8 +96,18 @@ SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink 
                             campaign::RemoteSolver<TauResult>* remote = nullptr);
 
 // What a remote rank does with the tasks it is sent (packed by the coordinator's
-// run_time_sweep): solves them as one round on config.threads threads.
-std::vector<TauResult> solve_packed_tau_tasks(const TimeSweepConfig& config, const std::vector<std::string>& packed);
+// run_time_sweep): solves each batch as one round on config.threads threads,
+// keeping its problem and per-thread memory from batch to batch.
+class TauTaskServer {
+ public:
+  explicit TauTaskServer(const TimeSweepConfig& config);
+  ~TauTaskServer();
+  std::vector<TauResult> solve(const std::vector<std::string>& packed);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // The grid round's N when the spec gives none: the largest divisor of N up to N/10
 // (at least 20), or 0 (off) for small N.

@@ -46,8 +46,9 @@ void run_identify(const IdentifyOptions& opt) {
   // Across ranks: every rank has read and checked the same spec; all but rank 0 serve starts.
   if (mpi::Session::active() && mpi::Session::rank() != 0) {
     const auto schema = store::start_result_schema(q);
+    StartServer server(s.config);
     mpi::serve(s.config.threads, [&](const std::vector<std::string>& batch) {
-      return mpi::pack_rows(schema, solve_packed_starts(s.config, batch));
+      return mpi::pack_rows(schema, server.solve(batch));
     });
     return;
   }

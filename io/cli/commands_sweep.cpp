@@ -93,8 +93,9 @@ void run_sweep(const SweepOptions& opt) {
   // Across ranks: every rank has read and checked the same spec; all but rank 0 serve tasks.
   if (mpi::Session::active() && mpi::Session::rank() != 0) {
     const auto schema = store::tau_result_schema(dims);
+    TauTaskServer server(s.config);
     mpi::serve(s.config.threads, [&](const std::vector<std::string>& batch) {
-      return mpi::pack_rows(schema, solve_packed_tau_tasks(s.config, batch));
+      return mpi::pack_rows(schema, server.solve(batch));
     });
     return;
   }

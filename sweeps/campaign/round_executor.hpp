@@ -20,6 +20,8 @@
 // spread over MPI ranks.
 #pragma once
 
+#include <omp.h>
+
 #include <atomic>
 #include <chrono>
 #include <concepts>
@@ -91,6 +93,9 @@ class Campaign {
     const std::vector<Result>* resume = nullptr;  // rows of an interrupted run, any order
     StopRequest stop;                        // may be empty
     RemoteSolver<Result>* remote = nullptr;  // set: tasks are solved there, not on these threads
+    // Keep each thread's scratch from round to round (a worker rank's many small
+    // rounds: CVODES memory is made once per thread, not once per batch).
+    bool keep_scratch = false;
   };
 
   explicit Campaign(Options options) : options_(std::move(options)) {
@@ -112,6 +117,7 @@ class Campaign {
   std::map<int, const Result*> resumed_;
   int rounds_ = 0;
   int finished_ = 0;
+  std::vector<std::shared_ptr<void>> kept_scratch_;  // per thread, when options_.keep_scratch
 };
 
 template <class Result>
@@ -183,11 +189,19 @@ std::vector<Result> Campaign<Result>::run_round(const Client& client,
   const int work = static_cast<int>(items.size());
   std::atomic<bool> stopped{false};
   std::exception_ptr error;  // the first exception a client let out; rethrown after the loop
+  using Scratch = typename Client::Scratch;
+  if (options_.keep_scratch) kept_scratch_.resize(static_cast<std::size_t>(options_.threads));
 #pragma omp parallel num_threads(options_.threads)
   {
-    std::optional<typename Client::Scratch> scratch;
+    std::shared_ptr<Scratch> scratch;
     try {
-      scratch.emplace(client.make_scratch());
+      if (options_.keep_scratch) {
+        std::shared_ptr<void>& kept = kept_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+        if (!kept) kept = std::make_shared<Scratch>(client.make_scratch());
+        scratch = std::static_pointer_cast<Scratch>(kept);
+      } else {
+        scratch = std::make_shared<Scratch>(client.make_scratch());
+      }
     } catch (...) {
 #pragma omp critical(attain_campaign_error)
       if (!error) error = std::current_exception();

@@ -163,12 +163,22 @@ class StartSolver {
 
 }  // namespace
 
-std::vector<StartResult> solve_packed_starts(const MultiStartConfig& c, const std::vector<std::string>& packed) {
-  const IdentificationProblem problem(c.problem);
+struct StartServer::State {
+  explicit State(const MultiStartConfig& config)
+      : c(config), problem(c.problem), solver(problem, c), campaign({c.threads, {}, nullptr, {}, nullptr, true}) {}
+  MultiStartConfig c;
+  IdentificationProblem problem;
+  StartSolver solver;
+  campaign::Campaign<StartResult> campaign;
+};
+
+StartServer::StartServer(const MultiStartConfig& config) : state_(std::make_unique<State>(config)) {}
+StartServer::~StartServer() = default;
+
+std::vector<StartResult> StartServer::solve(const std::vector<std::string>& packed) {
   std::vector<StartTask> tasks;
   for (const std::string& p : packed) tasks.push_back(StartSolver::unpack_task(p));
-  campaign::Campaign<StartResult> campaign({c.threads, {}, nullptr, {}});
-  return campaign.run_round(StartSolver(problem, c), tasks);
+  return state_->campaign.run_round(state_->solver, tasks);
 }
 
 MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sink,

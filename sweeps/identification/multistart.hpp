@@ -91,7 +91,17 @@ MultiStartOutcome run_multistart(const MultiStartConfig& config, const StartSink
                                  const std::function<bool()>& stop = {},
                                  campaign::RemoteSolver<StartResult>* remote = nullptr);
 
-// What a remote rank does with the starts it is sent: solves them on config.threads threads.
-std::vector<StartResult> solve_packed_starts(const MultiStartConfig& config, const std::vector<std::string>& packed);
+// What a remote rank does with the starts it is sent: solves each batch on
+// config.threads threads, keeping the problem and each thread's CVODES memory.
+class StartServer {
+ public:
+  explicit StartServer(const MultiStartConfig& config);
+  ~StartServer();
+  std::vector<StartResult> solve(const std::vector<std::string>& packed);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace attain

@@ -51,12 +51,19 @@ void TimeSweepConfig::validate() const {
   solve.optimizer.validate("solver");
 }
 
-std::vector<TauResult> solve_packed_tau_tasks(const TimeSweepConfig& config, const std::vector<std::string>& packed) {
-  const time_sweep::TauTaskSolver solver(config);
+struct TauTaskServer::State {
+  explicit State(const TimeSweepConfig& c) : solver(c), campaign({c.threads, {}, nullptr, {}, nullptr, true}) {}
+  time_sweep::TauTaskSolver solver;
+  campaign::Campaign<TauResult> campaign;
+};
+
+TauTaskServer::TauTaskServer(const TimeSweepConfig& config) : state_(std::make_unique<State>(config)) {}
+TauTaskServer::~TauTaskServer() = default;
+
+std::vector<TauResult> TauTaskServer::solve(const std::vector<std::string>& packed) {
   std::vector<time_sweep::TauTask> tasks;
   for (const std::string& p : packed) tasks.push_back(time_sweep::unpack_tau_task(p));
-  campaign::Campaign<TauResult> campaign({config.threads, {}, nullptr, {}});
-  return campaign.run_round(solver, tasks);
+  return state_->campaign.run_round(state_->solver, tasks);
 }
 
 int default_coarse_intervals(int intervals) {
