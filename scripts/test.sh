@@ -6,7 +6,7 @@ bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 900
 # The optional MPI build (docs/cluster.md): attain alone, then the runs across ranks.
 mkdir -p build-mpi
-cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DATTAIN_MPI=ON -DATTAIN_BUILD_TESTS=OFF -DATTAIN_BUILD_BENCH=OFF \
+cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DATTAIN_MPI=ON -DATTAIN_BUILD_BENCH=OFF \
   > build-mpi/build.log 2>&1 || { cat build-mpi/build.log; exit 1; }
 cmake --build build-mpi -j"$(nproc)" --target attain >> build-mpi/build.log 2>&1 || { tail -n 60 build-mpi/build.log; exit 1; }
-/usr/bin/python3 tests/mpi_test.py --attain build-mpi/attain --specs specs
+ctest --test-dir build-mpi --output-on-failure -L mpi --timeout 900

@@ -104,3 +104,11 @@ list(GET ATTAIN_TEST_EIGEN_DIRS 0 ATTAIN_TEST_EIGEN_DIR)
 target_compile_definitions(model_plugins_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>"
   ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ATTAIN_CXX="${CMAKE_CXX_COMPILER}" ATTAIN_EIGEN_DIR="${ATTAIN_TEST_EIGEN_DIR}")
 add_dependencies(model_plugins_test attain)
+# Across MPI ranks (only in a build with -DATTAIN_MPI=ON; scripts/test.sh makes one):
+# 3 and 2 ranks give the single-process files, a killed or silent rank, --resume.
+if(ATTAIN_MPI)
+  add_test(NAME mpi_runs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py --attain $<TARGET_FILE:attain>
+            --specs ${PROJECT_SOURCE_DIR}/specs)
+  set_tests_properties(mpi_runs PROPERTIES LABELS mpi TIMEOUT 600)
+endif()

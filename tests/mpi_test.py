@@ -3,9 +3,10 @@
 
     /usr/bin/python3 tests/mpi_test.py --attain build-mpi/attain --specs specs
 
-- a sweep and an identification on 3 ranks give the single-process file, dataset
-  for dataset (tests/compare_results.py), with the ranks, threads, hosts and each
-  task's rank recorded;
+- a sweep and an identification on 3 ranks, and on 2 ranks with
+  OMP_NUM_THREADS=1, give the single-process file, dataset for dataset
+  (tests/compare_results.py), with the ranks, threads, hosts and each task's rank
+  recorded;
 - a worker killed with SIGKILL mid-run stops the job with a non-zero exit; the
   journal keeps the finished tasks and --resume on another number of ranks (2)
   completes the file, identical to an uninterrupted run;
@@ -83,7 +84,19 @@ def main():
                 ranks = f["mpi/task_rank"][:]
                 r.check(int(f.attrs["mpi_ranks"]) == 3 and len(f.attrs["mpi_hosts"]) == 3,
                         kind + ": ranks and hosts recorded")
-                r.check(set(ranks) == {1, 2}, kind + ": both workers solved tasks", str(sorted(set(ranks))))
+                r.check(set(ranks) == {0, 1, 2}, kind + ": every rank solved tasks (rank 0 too)",
+                        str(sorted(set(ranks))))
+
+    print("2 ranks, OMP_NUM_THREADS=1 (the smallest layout)")
+    env1 = dict(ENV, OMP_NUM_THREADS="1")
+    for kind, name in [("sweep", "double_integrator.toml"), ("identify", "identify_budworm_B.toml")]:
+        one, two = os.path.join(d, kind + "_s.h5"), os.path.join(d, kind + "_2.h5")
+        p1 = attain([kind, spec(name), "-o", one], env=env1)
+        p2 = attain([kind, spec(name), "-o", two], ranks=2, env=env1)
+        r.check(p1.returncode == 0 and p2.returncode == 0, kind + ": both runs finish", p1.stderr + p2.stderr)
+        if p1.returncode == 0 and p2.returncode == 0:
+            ok, diff = same(one, two)
+            r.check(ok, kind + ": same datasets on 2 ranks as in one process", diff)
 
     print("a worker killed mid-run; --resume on 2 ranks")
     job = spec("identify_cylindrical_robot.toml")

@@ -69,11 +69,14 @@ void run_identify(const IdentifyOptions& opt) {
   store::RunInfo run;
 #ifdef ATTAIN_WITH_MPI
   std::unique_ptr<mpi::Transport> transport;
+  std::unique_ptr<StartServer> local_server;
   std::unique_ptr<mpi::Coordinator<StartResult>> coordinator;
   if (mpi::Session::active()) {
     transport = std::make_unique<mpi::Transport>();
-    coordinator = std::make_unique<mpi::Coordinator<StartResult>>(*transport, store::start_result_schema(q),
-                                                                   [](const StartResult& r) { return r.id; });
+    local_server = std::make_unique<StartServer>(s.config);
+    coordinator = std::make_unique<mpi::Coordinator<StartResult>>(
+        *transport, store::start_result_schema(q), [](const StartResult& r) { return r.id; },
+        [&](const std::vector<std::string>& batch) { return local_server->solve(batch); }, s.config.threads);
   }
 #endif
   const MultiStartOutcome o = run_journaled(

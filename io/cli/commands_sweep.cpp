@@ -117,11 +117,14 @@ void run_sweep(const SweepOptions& opt) {
   store::RunInfo run;
 #ifdef ATTAIN_WITH_MPI
   std::unique_ptr<mpi::Transport> transport;
+  std::unique_ptr<TauTaskServer> local_server;
   std::unique_ptr<mpi::Coordinator<TauResult>> coordinator;
   if (mpi::Session::active()) {
     transport = std::make_unique<mpi::Transport>();
-    coordinator = std::make_unique<mpi::Coordinator<TauResult>>(*transport, store::tau_result_schema(dims),
-                                                                 [](const TauResult& r) { return r.id; });
+    local_server = std::make_unique<TauTaskServer>(s.config);
+    coordinator = std::make_unique<mpi::Coordinator<TauResult>>(
+        *transport, store::tau_result_schema(dims), [](const TauResult& r) { return r.id; },
+        [&](const std::vector<std::string>& batch) { return local_server->solve(batch); }, s.config.threads);
   }
 #endif
   const SweepOutcome outcome = run_journaled(

@@ -1,7 +1,12 @@
 // Rank 0's side of a run across ranks: the RemoteSolver the round executor uses.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <deque>
 #include <functional>
 #include <string>
@@ -23,6 +28,8 @@ class Transport {
   // naming a rank that has had work for longer than the timeout without answering
   // (ATTAIN_RANK_TIMEOUT seconds, default 3600).
   std::pair<int, std::string> receive(const std::vector<int>& busy_ranks);
+  // The same, waiting at most wait_seconds: nullopt when nothing came.
+  std::optional<std::pair<int, std::string>> try_receive(const std::vector<int>& busy_ranks, double wait_seconds);
 
  private:
   RunLayout layout_;
@@ -30,44 +37,135 @@ class Transport {
   double timeout_seconds_ = 3600.0;
 };
 
+// Rank 0 solves tasks too, on a thread of its own with its --threads (MPI stays
+// on the main thread: MPI_THREAD_FUNNELED), taking batches from the same queue
+// as the other ranks; the main thread hands out work, collects rows and calls
+// the executor back.
 template <class Row>
 class Coordinator final : public campaign::RemoteSolver<Row> {
  public:
-  Coordinator(Transport& transport, store::Schema<Row> schema, std::function<int(const Row&)> id_of)
-      : transport_(transport), schema_(std::move(schema)), id_of_(std::move(id_of)) {}
+  using LocalSolve = std::function<std::vector<Row>(const std::vector<std::string>&)>;
+
+  Coordinator(Transport& transport, store::Schema<Row> schema, std::function<int(const Row&)> id_of,
+              LocalSolve local_solve, int local_threads)
+      : transport_(transport),
+        schema_(std::move(schema)),
+        id_of_(std::move(id_of)),
+        local_solve_(std::move(local_solve)),
+        local_threads_(std::max(1, local_threads)) {}
 
   void solve(const std::vector<std::string>& packed_tasks, const std::function<void(std::size_t, Row)>& done,
              const campaign::StopRequest& stop) override {
     const RunLayout& layout = transport_.layout();
+    std::mutex mutex;  // guards pending, local_rows, local_error, local_busy
     std::deque<std::size_t> pending;
     for (std::size_t k = 0; k < packed_tasks.size(); ++k) pending.push_back(k);
+    std::vector<std::pair<std::size_t, Row>> local_rows;
+    std::exception_ptr local_error;
+    bool local_busy = false, finished = false;
+    std::condition_variable wake;
+
+    // Rank 0's own share: batches from the front of the queue, as any rank's.
+    std::thread local([&] {
+      for (;;) {
+        std::vector<std::size_t> mine;
+        std::vector<std::string> batch;
+        {
+          std::unique_lock lock(mutex);
+          wake.wait(lock, [&] { return finished || !pending.empty(); });
+          if (pending.empty()) return;
+          while (!pending.empty() && static_cast<int>(mine.size()) < local_threads_) {
+            mine.push_back(pending.front());
+            batch.push_back(packed_tasks[pending.front()]);
+            pending.pop_front();
+          }
+          local_busy = true;
+        }
+        try {
+          std::vector<Row> rows = local_solve_(batch);
+          std::lock_guard lock(mutex);
+          for (std::size_t j = 0; j < rows.size(); ++j) local_rows.emplace_back(mine[j], std::move(rows[j]));
+          local_busy = false;
+        } catch (...) {
+          std::lock_guard lock(mutex);
+          local_error = std::current_exception();
+          local_busy = false;
+          pending.clear();
+          return;
+        }
+      }
+    });
+    auto finish_local = [&] {
+      {
+        std::lock_guard lock(mutex);
+        finished = true;
+      }
+      wake.notify_all();
+      local.join();
+    };
+
     std::vector<std::vector<std::size_t>> in_flight(layout.ranks);
     auto feed = [&](int rank) {
-      if (stop && stop()) pending.clear();  // no new work once a stop is asked; what runs finishes
       std::vector<std::string> batch;
-      while (!pending.empty() && static_cast<int>(batch.size()) < layout.threads[rank]) {
-        in_flight[rank].push_back(pending.front());
-        batch.push_back(packed_tasks[pending.front()]);
-        pending.pop_front();
+      {
+        std::lock_guard lock(mutex);
+        if (stop && stop()) pending.clear();  // no new work once a stop is asked; what runs finishes
+        while (!pending.empty() && static_cast<int>(batch.size()) < layout.threads[rank]) {
+          in_flight[rank].push_back(pending.back());  // the back: the local thread takes the front
+          batch.push_back(packed_tasks[pending.back()]);
+          pending.pop_back();
+        }
       }
       if (!batch.empty()) transport_.send_batch(rank, batch);
     };
-    for (int rank = 1; rank < layout.ranks; ++rank) feed(rank);
-    for (;;) {
-      std::vector<int> busy;
-      for (int rank = 1; rank < layout.ranks; ++rank)
-        if (!in_flight[rank].empty()) busy.push_back(rank);
-      if (busy.empty()) break;
-      auto [rank, bytes] = transport_.receive(busy);
-      std::vector<Row> rows = unpack_rows(schema_, bytes);
-      ATTAIN_ASSERT(rows.size() == in_flight[rank].size(), "a rank answered with another number of rows");
-      for (std::size_t j = 0; j < rows.size(); ++j) {
-        task_rank_.emplace_back(id_of_(rows[j]), rank);
-        done(in_flight[rank][j], std::move(rows[j]));
+    try {
+      for (int rank = 1; rank < layout.ranks; ++rank) feed(rank);
+      wake.notify_all();
+      for (;;) {
+        // Rows rank 0 has solved meanwhile.
+        std::vector<std::pair<std::size_t, Row>> rows;
+        bool local_idle = false, nothing_pending = false;
+        {
+          std::lock_guard lock(mutex);
+          rows.swap(local_rows);
+          if (local_error) std::rethrow_exception(local_error);
+          if (stop && stop()) pending.clear();
+          local_idle = !local_busy;
+          nothing_pending = pending.empty();
+        }
+        for (auto& [k, row] : rows) {
+          task_rank_.emplace_back(id_of_(row), 0);
+          done(k, std::move(row));
+        }
+        std::vector<int> busy;
+        for (int rank = 1; rank < layout.ranks; ++rank)
+          if (!in_flight[rank].empty()) busy.push_back(rank);
+        if (busy.empty() && local_idle && nothing_pending && rows.empty()) {
+          std::lock_guard lock(mutex);
+          if (local_rows.empty() && !local_busy && pending.empty()) break;
+          continue;
+        }
+        auto answer = transport_.try_receive(busy, 0.005);
+        if (!answer) continue;
+        auto& [rank, bytes] = *answer;
+        std::vector<Row> remote = unpack_rows(schema_, bytes);
+        ATTAIN_ASSERT(remote.size() == in_flight[rank].size(), "a rank answered with another number of rows");
+        for (std::size_t j = 0; j < remote.size(); ++j) {
+          task_rank_.emplace_back(id_of_(remote[j]), rank);
+          done(in_flight[rank][j], std::move(remote[j]));
+        }
+        in_flight[rank].clear();
+        feed(rank);
       }
-      in_flight[rank].clear();
-      feed(rank);
+    } catch (...) {
+      {
+        std::lock_guard lock(mutex);
+        pending.clear();
+      }
+      finish_local();
+      throw;
     }
+    finish_local();
   }
 
   // (task id, rank) of every task solved so far.
@@ -77,6 +175,8 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
   Transport& transport_;
   store::Schema<Row> schema_;
   std::function<int(const Row&)> id_of_;
+  LocalSolve local_solve_;
+  int local_threads_;
   std::vector<std::pair<int, int>> task_rank_;
 };
 

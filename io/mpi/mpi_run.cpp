@@ -4,6 +4,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -35,9 +36,12 @@ std::string host_name() {
 }
 
 // A blocking probe that does not spin a core while it waits (a rank's threads,
-// or another rank on the same node, want it): poll, then sleep 0.2 ms.
+// or another rank on the same node, want it): poll, then sleep, 20 µs at first and
+// twice as long each time up to 1 ms, so that a quick answer is seen at once and
+// a long wait costs a thousand wake-ups a second, not a core.
 bool probe(int source, int tag, MPI_Status& status, double timeout_seconds = -1.0) {
   const auto t0 = std::chrono::steady_clock::now();
+  long sleep_ns = 20000;
   for (;;) {
     int flag = 0;
     MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &status);
@@ -45,8 +49,9 @@ bool probe(int source, int tag, MPI_Status& status, double timeout_seconds = -1.
     if (timeout_seconds >= 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_seconds)
       return false;
-    timespec ts{0, 200000};
+    timespec ts{0, sleep_ns};
     nanosleep(&ts, nullptr);
+    sleep_ns = std::min(2 * sleep_ns, 1000000L);
   }
 }
 
@@ -144,9 +149,16 @@ void Transport::send_batch(int rank, const std::vector<std::string>& packed_task
 }
 
 std::pair<int, std::string> Transport::receive(const std::vector<int>& busy_ranks) {
-  for (;;) {
+  for (;;)
+    if (auto answer = try_receive(busy_ranks, 1.0)) return std::move(*answer);
+}
+
+std::optional<std::pair<int, std::string>> Transport::try_receive(const std::vector<int>& busy_ranks,
+                                                                  double wait_seconds) {
+  {
     MPI_Status status;
-    if (probe(MPI_ANY_SOURCE, kRows, status, 1.0)) return {status.MPI_SOURCE, receive_bytes(status)};
+    if (probe(MPI_ANY_SOURCE, kRows, status, wait_seconds))
+      return std::make_pair(status.MPI_SOURCE, receive_bytes(status));
     const auto now = std::chrono::steady_clock::now();
     for (int rank : busy_ranks)
       if (std::chrono::duration<double>(now - since_[rank]).count() > timeout_seconds_)
@@ -155,6 +167,7 @@ std::pair<int, std::string> Transport::receive(const std::vector<int>& busy_rank
                                  " s (ATTAIN_RANK_TIMEOUT): stopping; the journal holds every finished task, "
                                  "--resume continues");
   }
+  return std::nullopt;
 }
 
 }  // namespace attain::mpi
