@@ -36,9 +36,9 @@ std::string host_name() {
 }
 
 // A blocking probe that does not spin a core while it waits (a rank's threads,
-// or another rank on the same node, want it): poll, then sleep, 20 µs at first and
-// twice as long each time up to 1 ms, so that a quick answer is seen at once and
-// a long wait costs a thousand wake-ups a second, not a core.
+// or another rank on the same node, want it): poll every 20 µs for the first 2 ms
+// (a short task's answer is seen at once), then back off to 1 ms (a long wait costs
+// a thousand wake-ups a second, not a core).
 bool probe(int source, int tag, MPI_Status& status, double timeout_seconds = -1.0) {
   const auto t0 = std::chrono::steady_clock::now();
   long sleep_ns = 20000;
@@ -51,7 +51,7 @@ bool probe(int source, int tag, MPI_Status& status, double timeout_seconds = -1.
       return false;
     timespec ts{0, sleep_ns};
     nanosleep(&ts, nullptr);
-    sleep_ns = std::min(2 * sleep_ns, 1000000L);
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(2)) sleep_ns = std::min(2 * sleep_ns, 1000000L);
   }
 }
 
