@@ -67,6 +67,10 @@ json provenance(const H5::Group& root, const std::string& kind) {
   j["command"] = read_string_attr(root, "command");
   j["threads"] = read_int_attr(root, "threads");
   j["wall_seconds"] = read_double_attr(root, "wall_seconds");
+  if (root.attrExists("mpi_ranks")) {
+    j["mpi_ranks"] = read_int_attr(root, "mpi_ranks");
+    j["mpi_hosts"] = read_strings_attr(root, "mpi_hosts");
+  }
   return j;
 }
 
@@ -127,7 +131,8 @@ void print_sweep(const json& j) {
               << j["tau_at_phi_min"] << '\n';
   std::cout << "  " << j["tasks"] << " terminal problems (" << j["failed_tasks"] << " failed), "
             << std::setprecision(3) << j["wall_seconds"].get<double>() << " s on " << j["threads"]
-            << " thread(s)\n";
+            << " thread(s)" << (j.contains("mpi_ranks") ? ", across " + std::to_string(j["mpi_ranks"].get<long long>()) + " MPI ranks" : std::string())
+            << "\n";
   std::cout << "  phi on the grid (tau: phi):\n";
   int k = 0;
   for (const auto& g : j["grid"]) {
