@@ -44,14 +44,9 @@ void run_identify(const IdentifyOptions& opt) {
   const int q = static_cast<int>(s.config.problem.estimated.size());
 #ifdef ATTAIN_WITH_MPI
   // Across ranks: every rank has read and checked the same spec; all but rank 0 serve starts.
-  if (mpi::Session::active() && mpi::Session::rank() != 0) {
-    const auto schema = store::start_result_schema(q);
-    StartServer server(s.config);
-    mpi::serve(s.config.threads, [&](const std::vector<std::string>& batch) {
-      return mpi::pack_rows(schema, server.solve(batch));
-    });
+  if (mpi::RankedRun<StartResult, StartServer>::serve_if_worker(store::start_result_schema(q), s.config,
+                                                                 s.config.threads))
     return;
-  }
 #endif
   const store::JournalHeader header =
       store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q);
@@ -68,37 +63,19 @@ void run_identify(const IdentifyOptions& opt) {
   ProgressLine progress(s.config.starts - static_cast<int>(previous.rows.size()), "best cost", opt.progress);
   store::RunInfo run;
 #ifdef ATTAIN_WITH_MPI
-  std::unique_ptr<mpi::Transport> transport;
-  std::unique_ptr<StartServer> local_server;
-  std::unique_ptr<mpi::Coordinator<StartResult>> coordinator;
-  if (mpi::Session::active()) {
-    transport = std::make_unique<mpi::Transport>();
-    local_server = std::make_unique<StartServer>(s.config);
-    coordinator = std::make_unique<mpi::Coordinator<StartResult>>(
-        *transport, store::start_result_schema(q), [](const StartResult& r) { return r.id; },
-        [&](const std::vector<std::string>& batch) { return local_server->solve(batch); }, s.config.threads);
-  }
+  mpi::RankedRun<StartResult, StartServer> ranks(store::start_result_schema(q), s.config, s.config.threads);
 #endif
   const MultiStartOutcome o = run_journaled(
       journal, progress, [](const StartResult& r) { return r.cost; },
       [&](const StartSink& sink, const std::function<bool()>& stop) {
 #ifdef ATTAIN_WITH_MPI
-        return run_multistart(s.config, sink, &previous.rows, stop, coordinator.get());
+        return run_multistart(s.config, sink, &previous.rows, stop, ranks.remote());
 #else
         return run_multistart(s.config, sink, &previous.rows, stop);
 #endif
       });
 #ifdef ATTAIN_WITH_MPI
-  if (coordinator) {
-    mpi::Session::release_workers();
-    run.ranks = transport->layout().ranks;
-    run.rank_threads = transport->layout().threads;
-    run.rank_threads[0] = s.config.threads;
-    run.rank_hosts = transport->layout().hosts;
-    run.task_rank.assign(o.starts.size(), -1);
-    for (const auto& [id, rank] : coordinator->task_ranks())
-      if (id >= 0 && id < static_cast<int>(run.task_rank.size())) run.task_rank[id] = rank;
-  }
+  ranks.record(run, o.starts.size());
 #endif
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

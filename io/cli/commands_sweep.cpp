@@ -91,14 +91,9 @@ void run_sweep(const SweepOptions& opt) {
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
 #ifdef ATTAIN_WITH_MPI
   // Across ranks: every rank has read and checked the same spec; all but rank 0 serve tasks.
-  if (mpi::Session::active() && mpi::Session::rank() != 0) {
-    const auto schema = store::tau_result_schema(dims);
-    TauTaskServer server(s.config);
-    mpi::serve(s.config.threads, [&](const std::vector<std::string>& batch) {
-      return mpi::pack_rows(schema, server.solve(batch));
-    });
+  if (mpi::RankedRun<TauResult, TauTaskServer>::serve_if_worker(store::tau_result_schema(dims), s.config,
+                                                                  s.config.threads))
     return;
-  }
 #endif
   const store::JournalHeader header =
       store::sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
@@ -116,37 +111,19 @@ void run_sweep(const SweepOptions& opt) {
                         "best phi", opt.progress);
   store::RunInfo run;
 #ifdef ATTAIN_WITH_MPI
-  std::unique_ptr<mpi::Transport> transport;
-  std::unique_ptr<TauTaskServer> local_server;
-  std::unique_ptr<mpi::Coordinator<TauResult>> coordinator;
-  if (mpi::Session::active()) {
-    transport = std::make_unique<mpi::Transport>();
-    local_server = std::make_unique<TauTaskServer>(s.config);
-    coordinator = std::make_unique<mpi::Coordinator<TauResult>>(
-        *transport, store::tau_result_schema(dims), [](const TauResult& r) { return r.id; },
-        [&](const std::vector<std::string>& batch) { return local_server->solve(batch); }, s.config.threads);
-  }
+  mpi::RankedRun<TauResult, TauTaskServer> ranks(store::tau_result_schema(dims), s.config, s.config.threads);
 #endif
   const SweepOutcome outcome = run_journaled(
       journal, progress, [](const TauResult& r) { return r.phi; },
       [&](const TaskSink& sink, const StopRequest& stop) {
 #ifdef ATTAIN_WITH_MPI
-        return run_time_sweep(s.config, sink, &previous.rows, stop, coordinator.get());
+        return run_time_sweep(s.config, sink, &previous.rows, stop, ranks.remote());
 #else
         return run_time_sweep(s.config, sink, &previous.rows, stop);
 #endif
       });
 #ifdef ATTAIN_WITH_MPI
-  if (coordinator) {
-    mpi::Session::release_workers();
-    run.ranks = transport->layout().ranks;
-    run.rank_threads = transport->layout().threads;
-    run.rank_threads[0] = s.config.threads;
-    run.rank_hosts = transport->layout().hosts;
-    run.task_rank.assign(outcome.tasks.size(), -1);
-    for (const auto& [id, rank] : coordinator->task_ranks())
-      if (id >= 0 && id < static_cast<int>(run.task_rank.size())) run.task_rank[id] = rank;
-  }
+  ranks.record(run, outcome.tasks.size());
 #endif
   progress.finish();
   auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -14,6 +15,7 @@
 
 #include "io/mpi/mpi_run.hpp"
 #include "io/mpi/row_codec.hpp"
+#include "io/store/sweep_store.hpp"
 #include "sweeps/campaign/round_executor.hpp"
 
 namespace attain::mpi {
@@ -46,11 +48,9 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
  public:
   using LocalSolve = std::function<std::vector<Row>(const std::vector<std::string>&)>;
 
-  Coordinator(Transport& transport, store::Schema<Row> schema, std::function<int(const Row&)> id_of,
-              LocalSolve local_solve, int local_threads)
+  Coordinator(Transport& transport, store::Schema<Row> schema, LocalSolve local_solve, int local_threads)
       : transport_(transport),
         schema_(std::move(schema)),
-        id_of_(std::move(id_of)),
         local_solve_(std::move(local_solve)),
         local_threads_(std::max(1, local_threads)) {}
 
@@ -134,7 +134,7 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
           nothing_pending = pending.empty();
         }
         for (auto& [k, row] : rows) {
-          task_rank_.emplace_back(id_of_(row), 0);
+          task_rank_.emplace_back(row.id, 0);
           done(k, std::move(row));
         }
         std::vector<int> busy;
@@ -151,7 +151,7 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
         std::vector<Row> remote = unpack_rows(schema_, bytes);
         ATTAIN_ASSERT(remote.size() == in_flight[rank].size(), "a rank answered with another number of rows");
         for (std::size_t j = 0; j < remote.size(); ++j) {
-          task_rank_.emplace_back(id_of_(remote[j]), rank);
+          task_rank_.emplace_back(remote[j].id, rank);
           done(in_flight[rank][j], std::move(remote[j]));
         }
         in_flight[rank].clear();
@@ -174,10 +174,57 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
  private:
   Transport& transport_;
   store::Schema<Row> schema_;
-  std::function<int(const Row&)> id_of_;
   LocalSolve local_solve_;
   int local_threads_;
   std::vector<std::pair<int, int>> task_rank_;
+};
+
+// What a command does across ranks, once for every kind of run: a worker rank
+// serves batches with its Server and is done; rank 0 makes the transport, its own
+// Server and the coordinator, and records the layout in the run's provenance.
+template <class Row, class Server>
+class RankedRun {
+ public:
+  // On a worker rank: serves until rank 0 says stop, and returns true.
+  template <class Config>
+  static bool serve_if_worker(const store::Schema<Row>& schema, const Config& config, int threads) {
+    if (!Session::active() || Session::rank() == 0) return false;
+    Server server(config);
+    serve(threads, [&](const std::vector<std::string>& batch) { return pack_rows(schema, server.solve(batch)); });
+    return true;
+  }
+
+  // On rank 0 of a run across ranks; otherwise inert (remote() is null).
+  template <class Config>
+  RankedRun(const store::Schema<Row>& schema, const Config& config, int threads) : threads_(threads) {
+    if (!Session::active()) return;
+    transport_ = std::make_unique<Transport>();
+    server_ = std::make_unique<Server>(config);
+    coordinator_ = std::make_unique<Coordinator<Row>>(
+        *transport_, schema, [this](const std::vector<std::string>& batch) { return server_->solve(batch); },
+        threads);
+  }
+
+  [[nodiscard]] campaign::RemoteSolver<Row>* remote() { return coordinator_.get(); }
+
+  // Releases the workers and writes ranks, threads, hosts and each task's rank into `run`.
+  void record(store::RunInfo& run, std::size_t tasks) {
+    if (!coordinator_) return;
+    Session::release_workers();
+    run.ranks = transport_->layout().ranks;
+    run.rank_threads = transport_->layout().threads;
+    run.rank_threads[0] = threads_;
+    run.rank_hosts = transport_->layout().hosts;
+    run.task_rank.assign(tasks, -1);
+    for (const auto& [id, rank] : coordinator_->task_ranks())
+      if (id >= 0 && id < static_cast<int>(tasks)) run.task_rank[id] = rank;
+  }
+
+ private:
+  int threads_;
+  std::unique_ptr<Transport> transport_;
+  std::unique_ptr<Server> server_;
+  std::unique_ptr<Coordinator<Row>> coordinator_;
 };
 
 }  // namespace attain::mpi
