@@ -6,25 +6,14 @@
 
 namespace attain::time_sweep {
 
-namespace {
-
-campaign::Campaign<TauResult>::Options campaign_options(const TimeSweepConfig& c, const TaskSink& sink,
-                                                        const ResumeCache* resume, const StopRequest& stop,
-                                                        campaign::RemoteSolver<TauResult>* remote) {
-  return {c.threads, sink, resume, stop, remote};
-}
-
-}  // namespace
-
-SweepPlan::SweepPlan(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume,
-                     const StopRequest& stop, campaign::RemoteSolver<TauResult>* remote)
-    : config_(config), solver_(config), campaign_(campaign_options(config, sink, resume, stop, remote)) {
+SweepPlan::SweepPlan(const TimeSweepConfig& config, RoundRunner& rounds)
+    : config_(config), solver_(config), rounds_(rounds) {
   coarse_n_ = config.coarse_intervals > 0 ? config.coarse_intervals : solver_.full_intervals();
 }
 
 TauTask SweepPlan::task(double tau, int intervals, const std::vector<std::string>& starts,
                         std::vector<WarmStart> warm) {
-  return make_tau_task(next_id_++, campaign_.rounds(), tau, intervals, starts, std::move(warm));
+  return make_tau_task(next_id_++, rounds_done_, tau, intervals, starts, std::move(warm));
 }
 
 WarmStart SweepPlan::warm_from(int i) const {
@@ -35,7 +24,8 @@ WarmStart SweepPlan::warm_from(int i) const {
 }
 
 std::vector<int> SweepPlan::run_round(const std::vector<TauTask>& tasks) {
-  std::vector<TauResult> done = campaign_.run_round(solver_, tasks);
+  std::vector<TauResult> done = rounds_.run_round(solver_, tasks);
+  ++rounds_done_;
   std::vector<int> idx;
   for (TauResult& r : done) {
     idx.push_back(static_cast<int>(results_.size()));
@@ -43,6 +33,16 @@ std::vector<int> SweepPlan::run_round(const std::vector<TauTask>& tasks) {
     results_.push_back(std::move(r));
   }
   return idx;
+}
+
+std::unique_ptr<SearchStrategy> make_strategy(SweepStrategy s) {
+  return s == SweepStrategy::kThesis ? make_thesis_strategy() : make_grid_strategy();
+}
+
+SweepOutcome run_plan(const TimeSweepConfig& config, RoundRunner& rounds) {
+  SweepPlan plan(config, rounds);
+  make_strategy(config.strategy)->run(plan);
+  return plan.take_outcome();
 }
 
 }  // namespace attain::time_sweep

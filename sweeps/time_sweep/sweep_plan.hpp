@@ -18,10 +18,33 @@
 
 namespace attain::time_sweep {
 
+// How a plan's rounds are solved: by this process's round executor (a single
+// sweep: CampaignRounds), or pooled with the rounds of other plans (a parameter
+// sweep, whose grid points' sweeps share one pool: sweeps/parameter_sweep). The
+// results are those of the tasks alone, so a plan cannot tell the two apart.
+class RoundRunner {
+ public:
+  virtual ~RoundRunner() = default;
+  // The tasks' results in task order; throws RunStopped when the run is stopped.
+  virtual std::vector<TauResult> run_round(const TauTaskSolver& solver, const std::vector<TauTask>& tasks) = 0;
+};
+
+// A single sweep's rounds, on the round executor (sink, resume, stop, MPI ranks).
+class CampaignRounds final : public RoundRunner {
+ public:
+  explicit CampaignRounds(campaign::Campaign<TauResult>::Options options) : campaign_(std::move(options)) {}
+  std::vector<TauResult> run_round(const TauTaskSolver& solver, const std::vector<TauTask>& tasks) override {
+    return campaign_.run_round(solver, tasks);
+  }
+
+ private:
+  campaign::Campaign<TauResult> campaign_;
+};
+
 class SweepPlan {
  public:
-  SweepPlan(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume, const StopRequest& stop,
-            campaign::RemoteSolver<TauResult>* remote = nullptr);
+  // `rounds` must outlive the plan.
+  SweepPlan(const TimeSweepConfig& config, RoundRunner& rounds);
 
   [[nodiscard]] const TimeSweepConfig& config() const { return config_; }
   [[nodiscard]] int full_intervals() const { return solver_.full_intervals(); }
@@ -59,7 +82,8 @@ class SweepPlan {
 
   const TimeSweepConfig& config_;
   TauTaskSolver solver_;
-  campaign::Campaign<TauResult> campaign_;
+  RoundRunner& rounds_;
+  int rounds_done_ = 0;
   int coarse_n_ = 0;
   int next_id_ = 0;
   std::vector<TauResult> results_;
@@ -77,5 +101,9 @@ class SearchStrategy {
 
 std::unique_ptr<SearchStrategy> make_grid_strategy();    // grid_strategy.cpp
 std::unique_ptr<SearchStrategy> make_thesis_strategy();  // thesis_strategy.cpp
+std::unique_ptr<SearchStrategy> make_strategy(SweepStrategy s);
+
+// One whole sweep of `config` on `rounds`: the plan, its strategy and the outcome.
+SweepOutcome run_plan(const TimeSweepConfig& config, RoundRunner& rounds);
 
 }  // namespace attain::time_sweep

@@ -76,11 +76,8 @@ int default_coarse_intervals(int intervals) {
 SweepOutcome run_time_sweep(const TimeSweepConfig& config, const TaskSink& sink, const ResumeCache* resume,
                             const StopRequest& stop, campaign::RemoteSolver<TauResult>* remote) {
   config.validate();
-  time_sweep::SweepPlan plan(config, sink, resume, stop, remote);
-  const auto strategy = config.strategy == SweepStrategy::kThesis ? time_sweep::make_thesis_strategy()
-                                                                  : time_sweep::make_grid_strategy();
-  strategy->run(plan);
-  return plan.take_outcome();
+  time_sweep::CampaignRounds rounds({config.threads, sink, resume, stop, remote});
+  return time_sweep::run_plan(config, rounds);
 }
 
 }  // namespace attain
