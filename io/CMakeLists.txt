@@ -3,10 +3,12 @@ add_library(attain_io
   spec/spec_common.cpp
   spec/inline_model_spec.cpp
   spec/sweep_spec.cpp
+  spec/parameter_sweep_spec.cpp
   spec/identify_spec.cpp
   store/h5.cpp
   store/output_file.cpp
   store/sweep_store.cpp
+  store/parameter_sweep_store.cpp
   store/result_rows.cpp
   store/table_io.cpp
   store/identify_store.cpp
@@ -14,6 +16,8 @@ add_library(attain_io
   cli/commands_models.cpp
   cli/commands_simulate.cpp
   cli/commands_sweep.cpp
+  cli/commands_parameter_sweep.cpp
+  cli/policy_report.cpp
   cli/commands_show.cpp
   cli/commands_identify.cpp
   cli/commands_plot.cpp

@@ -2,6 +2,7 @@
 #   campaign/        the round executor and the typed task status every run shares
 #   time_sweep/      the time-optimal sweep over τ (tasks, bracket arithmetic, strategies)
 #   identification/  multi-start identification, start sampling, identifiability
+#   parameter_sweep/ time sweeps over a grid of parameters, x0 and targets, pooled; policies
 add_library(attain_sweeps
   campaign/round_executor.cpp
   campaign/task_status.cpp
@@ -17,6 +18,10 @@ add_library(attain_sweeps
   identification/start_sampler.cpp
   identification/identifiability.cpp
   identification/multistart.cpp
+  parameter_sweep/parameter_grid.cpp
+  parameter_sweep/parameter_sweep.cpp
+  parameter_sweep/policy.cpp
+  parameter_sweep/policy_table.cpp
 )
 attain_include_root(attain_sweeps sweeps)
 # models: allowed to sweeps by the layering (none of its files needs it yet).

@@ -21,41 +21,10 @@ namespace {
 
 using json = nlohmann::ordered_json;  // keys in the order written: parameters as in the spec
 
-std::string read_string_attr(const H5::H5Object& o, const std::string& name) {
-  if (!o.attrExists(name)) return "";
-  H5::Attribute a = o.openAttribute(name);
-  std::string s;
-  a.read(a.getStrType(), s);
-  return s;
-}
-
-double read_double_attr(const H5::H5Object& o, const std::string& name) {
-  if (!o.attrExists(name)) return std::nan("");
-  double v = 0;
-  o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
-}
-
-long long read_int_attr(const H5::H5Object& o, const std::string& name) {
-  long long v = 0;
-  if (o.attrExists(name)) o.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
-  return v;
-}
-
-std::vector<std::string> read_strings_attr(const H5::H5Object& o, const std::string& name) {
-  if (!o.attrExists(name)) return {};
-  H5::Attribute a = o.openAttribute(name);
-  const hssize_t n = a.getSpace().getSimpleExtentNpoints();
-  std::vector<char*> p(n);
-  H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
-  a.read(st, p.data());
-  std::vector<std::string> out;
-  for (char* c : p) {
-    out.emplace_back(c != nullptr ? c : "");
-    H5free_memory(c);  // HDF5 allocated each variable-length string
-  }
-  return out;
-}
+using h5::read_double_attr;
+using h5::read_int_attr;
+using h5::read_string_attr;
+using h5::read_strings_attr;
 
 // The root attributes every results file carries (store::write_provenance writes them).
 json provenance(const H5::Group& root, const std::string& kind) {

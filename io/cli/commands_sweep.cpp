@@ -20,6 +20,7 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
+#include "io/cli/sweep_command.hpp"
 #ifdef ATTAIN_WITH_MPI
 #include "io/mpi/mpi_coordinator.hpp"
 #endif
@@ -31,21 +32,6 @@
 
 namespace attain::cli {
 
-namespace {
-
-struct SweepOptions {
-  std::string spec;
-  std::string output;
-  int threads = 0;  // 0: every core
-  std::string strategy;
-  std::string method;
-  bool overwrite = false;
-  bool resume = false;
-  bool progress = false;
-  std::vector<std::string> models;  // libraries to load
-};
-
-// Tasks a sweep will likely run: the grid, the bracket check and the k-section rounds.
 int expected_sweep_tasks(const TimeSweepConfig& c) {
   const double spacing = (c.tau_max - c.tau_min) / (c.points - 1);
   const int rounds = static_cast<int>(std::ceil(std::log(std::max(spacing / c.refine_to, 1.0)) /
@@ -53,6 +39,7 @@ int expected_sweep_tasks(const TimeSweepConfig& c) {
   return c.points + 2 + rounds * c.refine_points;
 }
 
+namespace {
 
 void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o,
                    const OptimalTrajectory* opt, const OptimalTrajectory* below, double seconds,
@@ -87,6 +74,12 @@ void run_sweep(const SweepOptions& opt) {
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   s.config.validate();
+  if (s.parameter_sweep) {
+    run_parameter_sweep_command(opt, s, t0);
+    return;
+  }
+  if (opt.allow_large_grid)
+    throw InputError("--allow-large-grid", "is for a spec with [parameter_sweep]; '" + opt.spec + "' has none");
   const ModelInfo& info = s.config.problem.model->info();
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
 #ifdef ATTAIN_WITH_MPI
@@ -171,11 +164,15 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
+  cmd->add_flag("--allow-large-grid", o->allow_large_grid,
+                "Run a [parameter_sweep] of more than a million grid points (each is a whole sweep)");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted run from OUTPUT.partial: only the missing tasks are solved");
   cmd->footer("Every finished task is appended to OUTPUT.partial at once; OUTPUT appears when the\n"
               "run completes. A killed run continues with --resume.\n"
+              "A spec with [parameter_sweep] runs the sweep at every point of its grid and stores the\n"
+              "policy table (recall a policy with `attain policy`).\n"
               "Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2\n"
               "  attain sweep specs/cylindrical_robot.toml -o robot.h5 --resume");
   add_models_option(cmd, o->models);

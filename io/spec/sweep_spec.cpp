@@ -8,6 +8,16 @@
 
 namespace attain::spec {
 
+ParameterSweepConfig parameter_sweep_config(const SweepSpec& s, bool allow_large_grid) {
+  ATTAIN_ASSERT(s.parameter_sweep.has_value(), "a spec with [parameter_sweep]");
+  ParameterSweepConfig c;
+  c.base = s.config;
+  c.grid = s.parameter_sweep->grid;
+  c.concurrent_points = s.parameter_sweep->concurrent_points;
+  c.allow_large_grid = allow_large_grid;
+  return c;
+}
+
 SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry) {
   SpecFile file(path);
   TableReader root = file.root();
@@ -67,12 +77,16 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   sweep->reject_unknown_keys({"tau_min", "tau_max", "points", "phi_tolerance", "refine_to", "refine_points",
                               "coarse_intervals", "strategy"});
 
-  root.reject_unknown_keys({"model", "description", "parameters", "problem", "controls", "solver", "sweep"});
+  s.parameter_sweep = read_parameter_sweep(root, info);
+  root.reject_unknown_keys(
+      {"model", "description", "parameters", "problem", "controls", "solver", "sweep", "parameter_sweep"});
   d.grid.tau = c.tau_max;
   // Every range in one place: the options' own validate(), located in the file here.
   file.validate([&] {
     c.validate();
     (void)TerminalProblem(c.problem);
+    // The grid's size is checked by the command, which knows --allow-large-grid.
+    if (s.parameter_sweep) parameter_sweep_config(s, true).validate();
   });
   return s;
 }

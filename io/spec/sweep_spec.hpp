@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "io/spec/parameter_sweep_spec.hpp"
 #include "models/registry.hpp"
 #include "sweeps/time_sweep.hpp"
 
@@ -13,7 +14,12 @@ struct SweepSpec {
   std::string text;  // verbatim, stored in the results file
   std::string model;
   TimeSweepConfig config;
+  // [parameter_sweep]: the sweep above at every point of this grid.
+  std::optional<ParameterSweepSection> parameter_sweep;
 };
+
+// The parameter sweep of a spec that has [parameter_sweep] (its threads: the base's).
+ParameterSweepConfig parameter_sweep_config(const SweepSpec& s, bool allow_large_grid = false);
 
 // Parses and validates; InputError names the file, line, table and key at fault.
 SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry);

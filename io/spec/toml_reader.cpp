@@ -168,12 +168,18 @@ std::optional<TableReader> TableReader::table(const std::string& key) {
   return TableReader(v, name_.empty() ? key : name_ + "." + key, file_);
 }
 
-std::vector<std::pair<std::string, double>> TableReader::all_numbers() {
-  std::vector<std::pair<std::string, double>> out;
+std::vector<std::string> TableReader::keys() const {
   std::vector<std::pair<std::size_t, std::string>> keys;  // sorted by line: file order
   for (const auto& [k, v] : table_.as_table()) keys.emplace_back(v.location().line(), k);
   std::sort(keys.begin(), keys.end());
-  for (const auto& [line, k] : keys) out.emplace_back(k, number(k));
+  std::vector<std::string> out;
+  for (auto& [line, k] : keys) out.push_back(std::move(k));
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> TableReader::all_numbers() {
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& k : keys()) out.emplace_back(k, number(k));
   return out;
 }
 
@@ -218,19 +224,24 @@ TableReader SpecFile::root() { return TableReader(root_, "", path_); }
 InputError SpecFile::located(const InputError& e) const {
   const std::string& field = e.field();
   if (field.empty()) return InputError(*path_ + ": " + e.what());
-  // "table.key" or "key" (a root key), either with an optional "[i]"; the line is the key's.
-  std::string table, key = field.substr(0, field.find('['));
-  const auto dot = key.find('.');
-  if (dot != std::string::npos) {
-    table = key.substr(0, dot);
-    key = key.substr(dot + 1);
-  }
+  // "key", "table.key" or "table.sub.key", with an optional "[i]"; the line is the key's.
+  const std::string path = field.substr(0, field.find('['));
   const std::string suffix = field.substr(std::min(field.size(), field.find('[')));
+  std::vector<std::string> parts;
+  for (std::size_t begin = 0;;) {
+    const std::size_t dot = path.find('.', begin);
+    parts.push_back(path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  const toml::value* v = &root_;
+  for (const std::string& p : parts) v = v != nullptr && v->is_table() && v->contains(p) ? &v->at(p) : nullptr;
   std::string where = *path_;
-  const toml::value* t = &root_;
-  if (!table.empty()) t = root_.is_table() && root_.contains(table) ? &root_.at(table) : nullptr;
-  if (t != nullptr && t->is_table() && t->contains(key)) where += ":" + std::to_string(t->at(key).location().line());
-  return InputError(where + ": " + (table.empty() ? "" : "[" + table + "] ") + key + suffix + ": " + e.detail());
+  if (v != nullptr) where += ":" + std::to_string(v->location().line());
+  std::string table;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) table += (i ? "." : "") + parts[i];
+  return InputError(where + ": " + (table.empty() ? "" : "[" + table + "] ") + parts.back() + suffix + ": " +
+                    e.detail());
 }
 
 }  // namespace attain::spec

@@ -40,6 +40,8 @@ class TableReader {
   std::vector<std::string> choices(const std::string& key, const std::vector<std::string>& allowed,
                                    std::vector<std::string> fallback);
   std::optional<TableReader> table(const std::string& key);
+  // The table's keys in file order.
+  [[nodiscard]] std::vector<std::string> keys() const;
   // Every key of the table as a number, in file order (for [parameters]).
   std::vector<std::pair<std::string, double>> all_numbers();
 

@@ -1,6 +1,7 @@
 #include "io/store/h5.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "engine/errors.hpp"
@@ -78,6 +79,51 @@ void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::
   std::vector<const char*> ptrs;
   for (const auto& s : v) ptrs.push_back(s.c_str());
   if (n > 0) a.write(vlen_string(), ptrs.data());
+}
+
+// Attributes back; a missing one reads as "", NaN, 0 or empty.
+std::string read_string_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return "";
+  H5::Attribute a = o.openAttribute(name);
+  std::string s;
+  a.read(a.getStrType(), s);
+  return s;
+}
+
+double read_double_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return std::nan("");
+  double v = 0;
+  o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+long long read_int_attr(const H5::H5Object& o, const std::string& name) {
+  long long v = 0;
+  if (o.attrExists(name)) o.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
+  return v;
+}
+
+std::vector<std::string> read_strings_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return {};
+  H5::Attribute a = o.openAttribute(name);
+  const hssize_t n = a.getSpace().getSimpleExtentNpoints();
+  std::vector<char*> p(n);
+  H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+  a.read(st, p.data());
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.emplace_back(c != nullptr ? c : "");
+    H5free_memory(c);  // HDF5 allocated each variable-length string
+  }
+  return out;
+}
+
+std::vector<double> read_doubles_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) return {};
+  H5::Attribute a = o.openAttribute(name);
+  std::vector<double> v(static_cast<std::size_t>(a.getSpace().getSimpleExtentNpoints()));
+  if (!v.empty()) a.read(H5::PredType::NATIVE_DOUBLE, v.data());
+  return v;
 }
 
 namespace {

@@ -23,6 +23,13 @@ void attribute(H5::H5Object& o, const std::string& name, const std::string& v);
 void attribute(H5::H5Object& o, const std::string& name, const std::vector<double>& v);
 void attribute(H5::H5Object& o, const std::string& name, const std::vector<std::string>& v);
 
+// Attributes back; a missing one reads as "", NaN, 0 or empty.
+std::string read_string_attr(const H5::H5Object& o, const std::string& name);
+double read_double_attr(const H5::H5Object& o, const std::string& name);
+long long read_int_attr(const H5::H5Object& o, const std::string& name);
+std::vector<std::string> read_strings_attr(const H5::H5Object& o, const std::string& name);
+std::vector<double> read_doubles_attr(const H5::H5Object& o, const std::string& name);
+
 // Whole datasets back, any shape, flattened row-major; InputError naming the
 // dataset when it is missing.
 std::vector<double> read_doubles(const H5::Group& g, const std::string& name);

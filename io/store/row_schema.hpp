@@ -13,6 +13,7 @@
 
 #include <hdf5.h>
 
+#include <concepts>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -94,6 +95,26 @@ Column<Row> string_column(std::string name, std::string description, std::size_t
   c.get_string = std::move(get);
   c.set_string = std::move(set);
   return c;
+}
+
+// A base row's column for a row type derived from it (a parameter sweep's row is
+// a sweep's row with its grid point added): the same name, type and meaning.
+template <class Derived, class Base>
+  requires std::derived_from<Derived, Base>
+Column<Derived> derived_column(const Column<Base>& c) {
+  Column<Derived> d;
+  d.name = c.name;
+  d.type = c.type;
+  d.shape = c.shape;
+  d.description = c.description;
+  d.string_width = c.string_width;
+  if (c.get_int) d.get_int = [f = c.get_int](const Derived& r) { return f(r); };
+  if (c.set_int) d.set_int = [f = c.set_int](Derived& r, int v) { f(r, v); };
+  if (c.get_doubles) d.get_doubles = [f = c.get_doubles](const Derived& r, double* out) { f(r, out); };
+  if (c.set_doubles) d.set_doubles = [f = c.set_doubles](Derived& r, const double* in) { f(r, in); };
+  if (c.get_string) d.get_string = [f = c.get_string](const Derived& r) { return f(r); };
+  if (c.set_string) d.set_string = [f = c.set_string](Derived& r, const std::string& v) { f(r, v); };
+  return d;
 }
 
 // What the `columns` dataset holds per column (written and read by h5.cpp).

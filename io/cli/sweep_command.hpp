@@ -1,0 +1,34 @@
+// What `attain sweep` shares between a single sweep and a parameter sweep (a spec
+// with [parameter_sweep]): its options and the estimate of its task count.
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "io/spec/sweep_spec.hpp"
+
+namespace attain::cli {
+
+struct SweepOptions {
+  std::string spec;
+  std::string output;
+  int threads = 0;  // 0: every core
+  std::string strategy;
+  std::string method;
+  bool overwrite = false;
+  bool resume = false;
+  bool progress = false;
+  bool allow_large_grid = false;
+  std::vector<std::string> models;  // libraries to load
+};
+
+// Tasks a sweep will likely run: the grid, the bracket check and the k-section rounds.
+int expected_sweep_tasks(const TimeSweepConfig& c);
+
+// The parameter sweep of `s` (read, its threads and overrides applied), from the
+// journal to the results file and the summary; t0: when the command started.
+void run_parameter_sweep_command(const SweepOptions& opt, const spec::SweepSpec& s,
+                                 std::chrono::steady_clock::time_point t0);
+
+}  // namespace attain::cli

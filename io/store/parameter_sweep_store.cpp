@@ -1,0 +1,299 @@
+#include "io/store/parameter_sweep_store.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "io/store/h5.hpp"
+#include "io/store/table_io.hpp"
+
+namespace attain::store {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kArcsWidth = 256;
+constexpr std::size_t kMessageWidth = 600;
+
+void put(const std::vector<double>& v, std::size_t n, double* out) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = i < v.size() ? v[i] : kNaN;
+}
+
+}  // namespace
+
+Schema<PointTauResult> point_tau_result_schema(const SweepDims& dims, int axes, bool with_controls) {
+  using R = PointTauResult;
+  const auto d = static_cast<std::size_t>(axes);
+  const Schema<TauResult> base = tau_result_schema(dims);
+  Schema<R> s;
+  s.push_back(derived_column<R>(base.front()));  // task_id: the run-wide id, first (the journal's row marker)
+  s.front().description = "stable run-wide id: the order in which the pooled rounds took the task";
+  s.push_back(int_column<R>(
+      "point", "the grid point (row-major over the axes)", [](const R& r) { return r.point; },
+      [](R& r, int v) { r.point = v; }));
+  s.push_back(int_column<R>(
+      "point_task", "the task's id in its grid point's own sweep (task_id of the single sweep)",
+      [](const R& r) { return r.point_task; }, [](R& r, int v) { r.point_task = v; }));
+  s.push_back(array_column<R>(
+      "values", "the grid point's swept values, one per axis", {d},
+      [d](const R& r, double* out) { put(r.values, d, out); },
+      [d](R& r, const double* in) { r.values.assign(in, in + d); }));
+  for (std::size_t k = 1; k < base.size(); ++k)
+    if (with_controls || base[k].name != "controls") s.push_back(derived_column<R>(base[k]));
+  return s;
+}
+
+JournalHeader parameter_sweep_journal_header(const std::string& spec_text, const std::string& model,
+                                             const std::string& strategy, const std::string& method,
+                                             const SweepDims& dims, int axes) {
+  JournalHeader h = sweep_journal_header(spec_text, model, strategy, method, dims);
+  h.kind = "parameter_sweep_journal";
+  h.sizes.emplace_back("grid_axes", axes);
+  return h;
+}
+
+ParameterSweepJournal::Contents read_parameter_sweep_journal(const std::string& path) {
+  return ParameterSweepJournal::read(
+      path, parameter_sweep_journal_header("", "", "", "", {}, 0), "parameter sweep journal",
+      [](const JournalHeader& h) {
+        return point_tau_result_schema({static_cast<int>(h.size("num_states")), static_cast<int>(h.size("num_controls")),
+                                        static_cast<int>(h.size("full_intervals"))},
+                                       static_cast<int>(h.size("grid_axes")));
+      });
+}
+
+Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::string>& control_names, int axes,
+                                  const std::vector<int>& switches) {
+  using E = PolicyEntry;
+  const auto d = static_cast<std::size_t>(axes);
+  const auto n = static_cast<std::size_t>(dims.num_states);
+  const auto m = static_cast<std::size_t>(dims.num_controls);
+  const auto N = static_cast<std::size_t>(dims.full_intervals);
+  auto controls_of = [m](E& e) -> std::vector<ControlArcs>& {
+    e.policy.controls.resize(m);
+    return e.policy.controls;
+  };
+  Schema<E> s;
+  s.push_back(int_column<E>("point", "the grid point (row-major over the axes)", [](const E& e) { return e.point; },
+                            [](E& e, int v) { e.point = v; }));
+  s.push_back(array_column<E>(
+      "values", "the grid point's swept values, one per axis", {d}, [d](const E& e, double* out) { put(e.values, d, out); },
+      [d](E& e, const double* in) { e.values.assign(in, in + d); }));
+  s.push_back(int_column<E>(
+      "failed", "1: every terminal problem of the point failed (no policy)", [](const E& e) { return e.failed ? 1 : 0; },
+      [](E& e, int v) { e.failed = v != 0; }));
+  s.push_back(int_column<E>(
+      "reached", "1: the target is reached; tau_star is the minimum time", [](const E& e) { return e.reached ? 1 : 0; },
+      [](E& e, int v) { e.reached = v != 0; }));
+  auto number = [&s](const char* name, const char* what, double E::*field) {
+    s.push_back(double_column<E>(
+        name, what, [field](const E& e) { return e.*field; }, [field](E& e, double v) { e.*field = v; }));
+  };
+  number("tau_star", "the minimum time (NaN: not reached)", &E::tau_star);
+  number("bracket_lo", "phi > phi_tolerance here ...", &E::bracket_lo);
+  number("bracket_hi", "... and <= phi_tolerance here", &E::bracket_hi);
+  number("phi_min", "m0: the least distance to the target found", &E::phi_min);
+  number("tau_at_phi_min", "tau0: the first time at which it is found", &E::tau_at_phi_min);
+  s.push_back(int_column<E>(
+      "task_count", "terminal problems solved for this point (its rows in /policy/tasks)", [](const E& e) { return e.tasks; },
+      [](E& e, int v) { e.tasks = v; }));
+  s.push_back(string_column<E>(
+      "message", "the point's outcome in words", kMessageWidth, [](const E& e) { return e.message; },
+      [](E& e, const std::string& v) { e.message = v; }));
+  s.push_back(double_column<E>(
+      "policy_tau", "the final time of the stored control: tau* (reached) or tau0",
+      [](const E& e) { return e.policy.available ? e.policy.tau : kNaN; },
+      [](E& e, double v) {
+        e.policy.available = std::isfinite(v);
+        e.policy.reached = e.reached;
+        e.policy.tau = v;
+      }));
+  s.push_back(double_column<E>(
+      "policy_phi", "phi of the stored control", [](const E& e) { return e.policy.available ? e.policy.phi : kNaN; },
+      [](E& e, double v) { e.policy.phi = v; }));
+  s.push_back(array_column<E>(
+      "final_state", "x(tau) under the stored control", {n},
+      [n](const E& e, double* out) { put(e.policy.final_state, n, out); },
+      [n](E& e, const double* in) {
+        if (e.policy.available) e.policy.final_state.assign(in, in + n);
+      }));
+  s.push_back(array_column<E>(
+      "controls", "the optimal control at policy_tau, N x m (NaN: no policy)", {N, m},
+      [N, m](const E& e, double* out) { put(e.policy.u, N * m, out); },
+      [N, m](E& e, const double* in) {
+        if (!e.policy.available) return;
+        e.policy.u.assign(in, in + N * m);
+        e.policy.intervals = static_cast<int>(N);
+      }));
+  for (std::size_t c = 0; c < m; ++c) {
+    const std::string& name = control_names[c];
+    const auto width = static_cast<std::size_t>(switches[c]);
+    s.push_back(string_column<E>(
+        "arcs_" + name,
+        "control " + name + "'s switching structure: + upper bound, - lower bound, 0 interior arc (empty: no policy)",
+        kArcsWidth, [c](const E& e) { return e.policy.available ? e.policy.controls[c].arcs : std::string(); },
+        [c, controls_of](E& e, const std::string& v) { controls_of(e)[c].arcs = v; }));
+    s.push_back(array_column<E>(
+        "switches_" + name, "control " + name + "'s switching times, in order (NaN-padded)", {width},
+        [c, width](const E& e, double* out) {
+          put(e.policy.available ? e.policy.controls[c].switches : std::vector<double>{}, width, out);
+        },
+        [c, width, controls_of](E& e, const double* in) {
+          ControlArcs& a = controls_of(e)[c];
+          const std::size_t k = a.arcs.empty() ? 0 : std::min(width, a.arcs.size() - 1);
+          a.switches.assign(in, in + k);
+        }));
+  }
+  s.push_back(array_column<E>(
+      "bang_fraction", "per control: the share of intervals on a bound", {m},
+      [m](const E& e, double* out) {
+        for (std::size_t c = 0; c < m; ++c) out[c] = e.policy.available ? e.policy.controls[c].bang_fraction : kNaN;
+      },
+      [m, controls_of](E& e, const double* in) {
+        for (std::size_t c = 0; c < m; ++c) controls_of(e)[c].bang_fraction = in[c];
+      }));
+  s.push_back(array_column<E>(
+      "sign_agreement", "per control: the minimum principle's sign check (eqs. 3.2-3.3)", {m},
+      [m](const E& e, double* out) { put(e.policy.sign_agreement, m, out); },
+      [m](E& e, const double* in) { e.policy.sign_agreement.assign(in, in + m); }));
+  return s;
+}
+
+void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
+                                const ParameterSweepOutcome& outcome) {
+  H5::Exception::dontPrint();
+  const ModelInfo& info = spec.config.problem.model->info();
+  const int n = info.num_states(), m = info.num_controls();
+  const int N = spec.config.problem.grid.intervals;
+  const ParameterGrid& grid = spec.parameter_sweep->grid;
+  const int d = static_cast<int>(grid.axes.size());
+
+  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::Group root = file.openGroup("/");
+  write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run);
+  std::vector<std::string> names, units;
+  for (const auto& c : info.controls) names.push_back(c.name), units.push_back(c.unit);
+  h5::attribute(root, "control_names", names);
+  h5::attribute(root, "control_units", units);
+  h5::attribute(root, "control_lower", spec.config.problem.lower);
+  h5::attribute(root, "control_upper", spec.config.problem.upper);
+  h5::attribute(root, "x0", spec.config.problem.x0);  // the base problem; the grid writes its values in
+  h5::attribute(root, "target", spec.config.problem.target);
+  h5::attribute(root, "weights", spec.config.problem.weights);
+
+  H5::Group g = file.createGroup("/policy");
+  std::vector<std::string> axis_names;
+  for (const SweptAxis& a : grid.axes) axis_names.push_back(a.name);
+  h5::attribute(g, "axes", axis_names);
+  H5::Group ag = g.createGroup("axes");
+  for (const SweptAxis& a : grid.axes) {
+    h5::write(ag, a.name, a.values, {static_cast<hsize_t>(a.values.size())});
+    H5::DataSet ds = ag.openDataSet(a.name);
+    h5::attribute(ds, "quantity", std::string(to_string(a.quantity)));
+    h5::attribute(ds, "index", static_cast<long long>(a.index));
+    h5::attribute(ds, "spacing", std::string(to_string(a.spacing)));
+    h5::attribute(ds, "unit", a.unit);
+  }
+
+  std::vector<PolicyEntry> entries;
+  std::vector<int> switches(static_cast<std::size_t>(m), 0);
+  for (const PointOutcome& p : outcome.points) {
+    entries.push_back(make_policy_entry(grid, p));
+    if (p.policy.available)
+      for (int c = 0; c < m; ++c)
+        switches[c] = std::max(switches[c], static_cast<int>(p.policy.controls[c].switches.size()));
+  }
+  write_table(g, policy_schema({n, m, N}, names, d, switches), entries);
+  std::vector<double> switch_widths(switches.begin(), switches.end());
+  h5::attribute(g, "switch_columns", switch_widths);
+
+  const TimeSweepConfig& c = spec.config;
+  long long reached = 0, failed = 0;
+  for (const PolicyEntry& e : entries) reached += e.reached ? 1 : 0, failed += e.failed ? 1 : 0;
+  h5::attribute(g, "points", static_cast<long long>(entries.size()));
+  h5::attribute(g, "points_reached", reached);
+  h5::attribute(g, "points_failed", failed);
+  h5::attribute(g, "rounds", static_cast<long long>(outcome.rounds));
+  h5::attribute(g, "concurrent_points", static_cast<long long>(spec.parameter_sweep->concurrent_points));
+  h5::attribute(g, "tau_min", c.tau_min);
+  h5::attribute(g, "tau_max", c.tau_max);
+  h5::attribute(g, "tau_points", static_cast<long long>(c.points));
+  h5::attribute(g, "phi_tolerance", c.phi_tolerance);
+  h5::attribute(g, "refine_to", c.refine_to);
+  h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
+  h5::attribute(g, "method", std::string(to_string(c.solve.method)));
+  h5::attribute(g, "full_intervals", static_cast<long long>(N));
+
+  // Every terminal problem, grouped by grid point (the φ(τ) curve of point p: rows with point = p).
+  std::vector<PointTauResult> rows;
+  for (const PointOutcome& p : outcome.points)
+    for (std::size_t k = 0; k < p.sweep.tasks.size(); ++k) {
+      PointTauResult r;
+      static_cast<TauResult&>(r) = p.sweep.tasks[k];
+      r.point_task = r.id;
+      r.id = p.run_ids[k];
+      r.point = p.point;
+      r.values = grid.values(p.point);
+      rows.push_back(std::move(r));
+    }
+  H5::Group tg = file.createGroup("/policy/tasks");
+  write_table(tg, point_tau_result_schema({n, m, N}, d, false), rows);
+
+  file.flush(H5F_SCOPE_GLOBAL);
+  file.close();
+}
+
+PolicyFile read_policy_file(const std::string& path) {
+  H5::Exception::dontPrint();
+  PolicyFile f;
+  H5::H5File file;
+  try {
+    file.openFile(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception&) {
+    throw InputError("cannot open '" + path + "' as an HDF5 results file");
+  }
+  H5::Group root = file.openGroup("/");
+  if (h5::read_string_attr(root, "kind") != "parameter_sweep" || !file.nameExists("/policy"))
+    throw InputError("'" + path + "' is not a parameter sweep's results file (kind '" +
+                     h5::read_string_attr(root, "kind") + "'; `attain sweep` on a spec with [parameter_sweep] makes one)");
+  f.model = h5::read_string_attr(root, "model");
+  f.spec_text = h5::read_string_attr(root, "spec");
+  f.spec_path = h5::read_string_attr(root, "spec_path");
+  PolicyTable& t = f.table;
+  t.control_names = h5::read_strings_attr(root, "control_names");
+  t.lower = h5::read_doubles_attr(root, "control_lower");
+  t.upper = h5::read_doubles_attr(root, "control_upper");
+  H5::Group g = file.openGroup("/policy");
+  t.intervals = static_cast<int>(h5::read_int_attr(g, "full_intervals"));
+  t.phi_tolerance = h5::read_double_attr(g, "phi_tolerance");
+  H5::Group ag = g.openGroup("axes");
+  for (const std::string& name : h5::read_strings_attr(g, "axes")) {
+    SweptAxis a;
+    a.name = name;
+    a.values = h5::read_doubles(ag, name);
+    H5::DataSet ds = ag.openDataSet(name);
+    const std::string q = h5::read_string_attr(ds, "quantity");
+    a.quantity = q == "x0" ? SweptQuantity::kInitialState : q == "target" ? SweptQuantity::kTarget
+                                                                          : SweptQuantity::kParameter;
+    a.index = static_cast<int>(h5::read_int_attr(ds, "index"));
+    const std::string sp = h5::read_string_attr(ds, "spacing");
+    a.spacing = sp == "log" ? AxisSpacing::kLog : sp == "linear" ? AxisSpacing::kLinear : AxisSpacing::kListed;
+    a.unit = h5::read_string_attr(ds, "unit");
+    t.grid.axes.push_back(std::move(a));
+  }
+  const std::vector<double> widths = h5::read_doubles_attr(g, "switch_columns");
+  const int m = static_cast<int>(t.control_names.size());
+  if (static_cast<int>(widths.size()) != m || static_cast<int>(t.lower.size()) != m ||
+      static_cast<int>(t.upper.size()) != m || t.intervals < 1 || t.grid.axes.empty())
+    throw InputError("the results file '" + path + "' is inconsistent: its policy table's sizes do not agree");
+  const std::vector<double> x0 = h5::read_doubles_attr(root, "x0");
+  const std::vector<int> switches(widths.begin(), widths.end());
+  t.entries = read_table(g, policy_schema({static_cast<int>(x0.size()), m, t.intervals}, t.control_names,
+                                          static_cast<int>(t.grid.axes.size()), switches));
+  if (static_cast<std::int64_t>(t.entries.size()) != t.grid.size())
+    throw InputError("the results file '" + path + "' is inconsistent: " + std::to_string(t.entries.size()) +
+                     " policy rows for a grid of " + std::to_string(t.grid.size()) + " points");
+  return f;
+}
+
+}  // namespace attain::store

@@ -1,0 +1,72 @@
+// The policy table of a parameter sweep — one entry per grid point: its values,
+// τ* (or m0 and τ0), and its policy — and the recall of a policy at any values:
+// the grid point itself, the nearest one, or an interpolation of τ* and of the
+// switching times between neighbouring grid points whose switching structure is
+// the same. Interpolation never crosses a change of structure: the recall says
+// where the structure changes and uses the nearest point instead.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sweeps/parameter_sweep.hpp"
+
+namespace attain {
+
+struct PolicyEntry {
+  int point = 0;
+  std::vector<double> values;
+  bool failed = false;  // no finite result at this point
+  bool reached = false;
+  double tau_star = std::numeric_limits<double>::quiet_NaN();
+  double bracket_lo = std::numeric_limits<double>::quiet_NaN();
+  double bracket_hi = std::numeric_limits<double>::quiet_NaN();
+  double phi_min = std::numeric_limits<double>::quiet_NaN();         // m0
+  double tau_at_phi_min = std::numeric_limits<double>::quiet_NaN();  // τ0
+  int tasks = 0;
+  std::string message;
+  Policy policy;
+};
+
+struct PolicyTable {
+  ParameterGrid grid;
+  std::vector<std::string> control_names;
+  std::vector<double> lower, upper;  // control bounds (not swept)
+  int intervals = 0;                 // N of every stored control
+  double phi_tolerance = 0.0;
+  std::vector<PolicyEntry> entries;  // in grid order
+};
+
+PolicyEntry make_policy_entry(const ParameterGrid& grid, const PointOutcome& o);
+
+// Neighbouring grid points (one step along one axis), both with a policy, whose
+// switching structures differ: where the structure changes.
+std::vector<std::pair<int, int>> structure_changes(const PolicyTable& table);
+
+enum class RecallMethod { kGridPoint, kNearest, kInterpolated, kExtrapolated };
+std::string_view to_string(RecallMethod m);  // "grid point", "nearest", "interpolated", "extrapolated"
+
+struct RecallOptions {
+  bool nearest = false;      // never interpolate
+  bool extrapolate = false;  // allow values outside the grid
+};
+
+struct RecalledPolicy {
+  RecallMethod method = RecallMethod::kNearest;
+  std::vector<double> at;            // the values asked for
+  std::vector<int> points;           // the grid points used
+  std::vector<double> weights;       // their weights (interpolation), or {1}
+  bool reached = false;              // the points used reach the target
+  double tau = 0.0;                  // τ* (or τ0 of the nearest point)
+  std::vector<ControlArcs> controls;  // the arcs and switching times
+  int intervals = 0;
+  std::vector<double> u;  // intervals × m on [0, tau]
+  std::string note;       // why the recall is what it is (a change of structure, a failed neighbour)
+};
+
+// `at`: one value per axis. InputError (field "--at <axis>") for a wrong count, a
+// non-finite value, or a value outside the grid without options.extrapolate; and
+// when no grid point near `at` has a policy.
+RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>& at, const RecallOptions& options);
+
+}  // namespace attain
