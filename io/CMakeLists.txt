@@ -18,6 +18,7 @@ add_library(attain_io
   cli/commands_sweep.cpp
   cli/commands_parameter_sweep.cpp
   cli/policy_report.cpp
+  cli/commands_policy.cpp
   cli/commands_show.cpp
   cli/commands_identify.cpp
   cli/commands_plot.cpp

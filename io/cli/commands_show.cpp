@@ -11,7 +11,9 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/policy_report.hpp"
 #include "io/store/h5.hpp"
+#include "io/store/parameter_sweep_store.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
@@ -201,6 +203,15 @@ void run_show(const std::string& path, bool as_json) {
       j = sweep_summary(f);
     } else if (kind == "identify") {
       j = identify_summary(f);
+    } else if (kind == "parameter_sweep") {
+      const store::PolicyFile pf = store::read_policy_file(path);
+      if (!as_json) {
+        print_policy_table(std::cout, pf.model, pf.table, 100000);
+        return;
+      }
+      j = provenance(f.openGroup("/"), kind);
+      const json table = policy_table_json(pf.table);
+      for (const auto& [k, v] : table.items()) j[k] = v;
     } else {
       throw InputError("'" + path + "' is not an attain results file (no 'kind' attribute)");
     }
@@ -214,7 +225,12 @@ void run_show(const std::string& path, bool as_json) {
         const auto c = store::read_identify_journal(path);
         j = {{"kind", "identify_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
       } catch (const InputError&) {
-        throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
+        try {
+          const auto c = store::read_parameter_sweep_journal(path);
+          j = {{"kind", "parameter_sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
+        } catch (const InputError&) {
+          throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
+        }
       }
     }
   }
@@ -222,6 +238,9 @@ void run_show(const std::string& path, bool as_json) {
     std::cout << j.dump(2) << '\n';
   } else if (j["kind"] == "sweep_journal") {
     std::cout << "interrupted sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
+              << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
+  } else if (j["kind"] == "parameter_sweep_journal") {
+    std::cout << "interrupted parameter sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
               << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
   } else if (j["kind"] == "identify_journal") {
     std::cout << "interrupted identification of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
@@ -240,7 +259,8 @@ void add_show_command(CLI::App& app) {
   auto as_json = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("show", "Summarise a results file: for a sweep tau* (or m0 and tau0), phi "
                                          "on the grid, the switching times; for an identification the best "
-                                         "cost, the optima, the rank and the identifiable combinations.");
+                                         "cost, the optima, the rank and the identifiable combinations; for a "
+                                         "parameter sweep the policy table.");
   cmd->add_option("file", *path, "Results file (HDF5) written by attain")->required();
   cmd->add_flag("--json", *as_json, "Print one JSON object instead of text");
   cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star");

@@ -18,8 +18,26 @@ ParameterSweepConfig parameter_sweep_config(const SweepSpec& s, bool allow_large
   return c;
 }
 
+namespace {
+
+SweepSpec read(SpecFile& file, const ModelRegistry& registry);
+
+}  // namespace
+
 SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry) {
   SpecFile file(path);
+  return read(file, registry);
+}
+
+SweepSpec read_sweep_spec_text(const std::string& path, std::string text, const ModelRegistry& registry) {
+  SpecFile file(path, std::move(text));
+  return read(file, registry);
+}
+
+namespace {
+
+SweepSpec read(SpecFile& file, const ModelRegistry& registry) {
+  const std::string& path = file.path();
   TableReader root = file.root();
   SweepSpec s;
   s.path = path;
@@ -90,5 +108,7 @@ SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry
   });
   return s;
 }
+
+}  // namespace
 
 }  // namespace attain::spec

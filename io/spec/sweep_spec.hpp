@@ -23,5 +23,7 @@ ParameterSweepConfig parameter_sweep_config(const SweepSpec& s, bool allow_large
 
 // Parses and validates; InputError names the file, line, table and key at fault.
 SweepSpec read_sweep_spec(const std::string& path, const ModelRegistry& registry);
+// The same from a spec's text (a results file's copy of it), read as if it were at `path`.
+SweepSpec read_sweep_spec_text(const std::string& path, std::string text, const ModelRegistry& registry);
 
 }  // namespace attain::spec

@@ -205,12 +205,22 @@ void TableReader::reject_unknown_keys(const std::vector<std::string>& known_keys
   }
 }
 
-SpecFile::SpecFile(const std::string& path) : path_(std::make_shared<const std::string>(path)) {
+namespace {
+
+std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read spec file '" + path + "'");
   std::ostringstream ss;
   ss << in.rdbuf();
-  text_ = ss.str();
+  return ss.str();
+}
+
+}  // namespace
+
+SpecFile::SpecFile(const std::string& path) : SpecFile(path, read_whole_file(path)) {}
+
+SpecFile::SpecFile(const std::string& path, std::string text)
+    : path_(std::make_shared<const std::string>(path)), text_(std::move(text)) {
   try {
     std::istringstream is(text_);
     root_ = toml::parse(is, path);

@@ -65,6 +65,8 @@ class TableReader {
 class SpecFile {
  public:
   explicit SpecFile(const std::string& path);  // InputError on a missing file or bad syntax
+  // A spec's text kept elsewhere (a results file's copy), read as if it were at `path`.
+  SpecFile(const std::string& path, std::string text);
   [[nodiscard]] const std::string& text() const { return text_; }
   [[nodiscard]] const std::string& path() const { return *path_; }
   TableReader root();
