@@ -201,6 +201,52 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   fs::remove_all(dir);
 }
 
+// Doubles of `name` in both files, element for element (NaN equal to NaN).
+void expect_same_doubles(H5::H5File& fa, H5::H5File& fb, const std::string& name) {
+  H5::DataSet da = fa.openDataSet(name), db = fb.openDataSet(name);
+  const hssize_t n = da.getSpace().getSimpleExtentNpoints();
+  ASSERT_EQ(n, db.getSpace().getSimpleExtentNpoints()) << name;
+  std::vector<double> va(n), vb(n);
+  da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+  db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+  for (hssize_t i = 0; i < n; ++i)
+    if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
+      ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
+    }
+}
+
+TEST(Resume, ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_resume_grid_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string spec = (dir / "robot_load.toml").string();
+  std::ofstream(spec) << kSpec << "[parameter_sweep]\nm_l = [3.0, 4.6, 6.0]\n";
+  const std::string reference = (dir / "reference.h5").string();
+  const std::string out = (dir / "killed.h5").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(wait_for(start({"sweep", spec, "-o", reference, "--threads", "2"})), 0);
+  const double full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> moment(0.1, 0.9);
+  int max_rows = 0;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const pid_t pid = start({"sweep", spec, "-o", out, "--threads", "2", attempt == 0 ? "--overwrite" : "--resume"});
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(moment(rng) * full_ms));
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    if (fs::exists(out + ".partial")) max_rows = std::max(max_rows, journal_rows(out + ".partial"));
+  }
+  EXPECT_GT(max_rows, 0) << "no kill happened after a task had finished";
+  const int status = wait_for(start({"sweep", spec, "-o", out, "--threads", "1", "--resume"}));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  H5::H5File fa(reference, H5F_ACC_RDONLY), fb(out, H5F_ACC_RDONLY);
+  for (const char* name : {"values", "tau_star", "bracket_lo", "bracket_hi", "controls", "switches_F", "switches_T",
+                           "sign_agreement", "tasks/task_id", "tasks/point", "tasks/point_task", "tasks/tau",
+                           "tasks/J", "tasks/phi", "tasks/round"})
+    expect_same_doubles(fa, fb, std::string("/policy/") + name);
+  fs::remove_all(dir);
+}
+
 TEST(Resume, RefusesADifferentSpecAndSaysWhatDiffers) {
   const fs::path dir = fs::temp_directory_path() / ("attain_resume_diff_" + std::to_string(::getpid()));
   fs::create_directories(dir);

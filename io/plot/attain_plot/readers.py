@@ -1,12 +1,12 @@
-"""Read an attain results file (HDF5) into plain objects: Sweep and Identify.
+"""Read an attain results file (HDF5) into plain objects: Sweep, ParameterSweep, Identify.
 
 Everything the figures use is read while the file is open, and the file is closed again:
 the objects hold numpy arrays, lists of str and numbers only, so that a figure can be
 drawn from a result read from any file (or built in memory) without HDF5 at hand. The
 layouts are in docs/results.md.
 
-The per-row columns of /sweep and /identify are read by the group's `columns` table when
-the file has one (fields name, type, width, description; every listed name is a dataset
+The per-row columns of /sweep, /identify, /policy and /policy/tasks are read by the group's
+`columns` table when the file has one (fields name, type, width, description; every listed name is a dataset
 of that group with one row per task), else by the datasets' names (files written before
 the table).
 """
@@ -19,7 +19,7 @@ from typing import List, Optional
 import h5py
 import numpy as np
 
-KINDS = ("sweep", "identify")
+KINDS = ("sweep", "parameter_sweep", "identify")
 
 # The optimiser's stop reasons (the `stop_reason` column, pyPESTO's `exitflag`).
 STOP_REASONS = {
@@ -36,7 +36,8 @@ LIMIT_STOP_REASONS = (3, 4, 5)  # "stopped": a limit was hit before convergence
 
 
 class InputError(Exception):
-    """The input file is unreadable or is not an attain sweep/identify file (exit 2)."""
+    """The input file is unreadable or is not an attain results file of a kind in KINDS
+    (exit 2)."""
 
 
 # ---------------------------------------------------------------------------------------
@@ -443,6 +444,306 @@ def read_sweep(f):
 
 
 # ---------------------------------------------------------------------------------------
+# Parameter sweep files (kind "parameter_sweep": one time sweep per grid point, /policy)
+# ---------------------------------------------------------------------------------------
+
+@dataclass
+class SweptAxis:
+    """/policy/axes/<name>: one swept quantity and its values, in grid order."""
+    name: str
+    values: np.ndarray
+    quantity: str = ""     # "parameter", "x0", "target", ...
+    index: int = -1        # the parameter's / state's index in the model
+    spacing: str = "listed"  # "listed", "linear" or "log"
+    unit: str = ""
+
+    @property
+    def log(self):
+        """True for a log-spaced axis of positive values (drawn on a log scale)."""
+        return self.spacing == "log" and self.values.size > 0 and bool(
+            np.all(self.values[np.isfinite(self.values)] > 0))
+
+
+@dataclass
+class PolicyTasks:
+    """/policy/tasks: every terminal problem of every grid point (one row each)."""
+    point: np.ndarray      # the grid point of the row
+    tau: np.ndarray
+    phi: np.ndarray
+    failed: np.ndarray     # bool
+    round: Optional[np.ndarray] = None
+    intervals: Optional[np.ndarray] = None
+
+    def of_point(self, p):
+        """(tau, phi) of grid point p's terminal problems that have a φ, sorted by τ."""
+        sel = (self.point == p) & ~self.failed & np.isfinite(self.phi) & np.isfinite(
+            self.tau)
+        order = np.argsort(self.tau[sel], kind="stable")
+        return self.tau[sel][order], self.phi[sel][order]
+
+
+@dataclass
+class Curve:
+    """Grid points along the first axis at one combination of the other axes' values."""
+    label: str             # "x0.x2 = 0.5 m/s" ("" with a single axis)
+    rows: np.ndarray       # the rows of the points, in the order of the first axis
+    x: np.ndarray          # their first-axis values
+
+
+@dataclass
+class ParameterSweep:
+    """Everything the parameter-sweep figures need: the /policy table, row per grid point.
+
+    Rows are the grid points (row-major over the axes, the last axis fastest); coords
+    holds each row's index on every axis. arcs[c][p] is control c's switching structure
+    at point p ("-+-": + upper bound, - lower bound, 0 interior arc; "" without a
+    policy) and switches[c] its switching times, P x S (NaN-padded).
+    """
+    axes: List[SweptAxis]
+    values: np.ndarray                 # P x d
+    coords: np.ndarray                 # P x d ints: the row's index on every axis
+    failed: np.ndarray                 # bool per point: no policy at all
+    reached: np.ndarray                # bool per point
+    tau_star: np.ndarray               # NaN where not reached
+    model: str = "(unknown model)"
+    time_unit: str = "s"
+    point: Optional[np.ndarray] = None
+    bracket_lo: Optional[np.ndarray] = None
+    bracket_hi: Optional[np.ndarray] = None
+    phi_min: Optional[np.ndarray] = None
+    tau0: Optional[np.ndarray] = None  # tau_at_phi_min
+    task_count: Optional[np.ndarray] = None
+    message: Optional[List[str]] = None
+    policy_tau: Optional[np.ndarray] = None
+    policy_phi: Optional[np.ndarray] = None
+    control_names: List[str] = field(default_factory=list)
+    control_units: List[str] = field(default_factory=list)
+    arcs: List[List[str]] = field(default_factory=list)           # per control, per point
+    switches: List[np.ndarray] = field(default_factory=list)      # per control, P x S
+    bang_fraction: Optional[np.ndarray] = None                    # P x m
+    sign_agreement: Optional[np.ndarray] = None                   # P x m
+    tol: float = float("nan")
+    tasks: Optional[PolicyTasks] = None
+
+    def __post_init__(self):
+        P = self.P
+        nan = np.full(P, np.nan)
+        for name in ("bracket_lo", "bracket_hi", "phi_min", "tau0", "policy_tau",
+                     "policy_phi"):
+            if getattr(self, name) is None:
+                setattr(self, name, nan.copy())
+        if self.point is None:
+            self.point = np.arange(P)
+        if self.message is None:
+            self.message = [""] * P
+        m = len(self.control_names)
+        while len(self.arcs) < m:
+            self.arcs.append([""] * P)
+        while len(self.switches) < m:
+            self.switches.append(np.full((P, 0), np.nan))
+
+    @property
+    def P(self):
+        return self.values.shape[0]
+
+    @property
+    def d(self):
+        return len(self.axes)
+
+    @property
+    def m(self):
+        return len(self.control_names)
+
+    @property
+    def not_reached(self):
+        """bool per point: a policy at τ0 (nearest approach), the target not reached."""
+        return ~self.reached & ~self.failed
+
+    def has_policy(self, p):
+        return not self.failed[p] and any(a[p] for a in self.arcs)
+
+    def structure(self, p):
+        """Point p's switching structure: the tuple of every control's arcs, or None when
+        it has no policy."""
+        if not self.has_policy(p):
+            return None
+        return tuple(a[p] for a in self.arcs)
+
+    def structure_text(self, structure, controls=None):
+        """'F -+-, T +-' (like `attain show`); controls: only these control indices."""
+        if structure is None:
+            return "no policy"
+        cs = range(len(structure)) if controls is None else controls
+        return ", ".join("%s %s" % (self.control_names[c], structure[c]) for c in cs)
+
+    def axis_label(self, k=0):
+        from .style import unit_label  # noqa: PLC0415 - style sets rcParams on import
+        return unit_label(self.axes[k].name, self.axes[k].unit)
+
+    def value_text(self, k, v):
+        """'x0.x2 = 0.5 m/s' (the unit left out when dimensionless)."""
+        unit = self.axes[k].unit.strip()
+        unit = "" if unit in ("", "1", "-", "—") else " " + unit
+        return "%s = %s%s" % (self.axes[k].name, "%.6g" % v, unit)
+
+    def curves(self):
+        """The grid as curves along the first axis: one per combination of the other
+        axes' values (in grid order); a single curve with one axis."""
+        if self.P == 0:
+            return []
+        others = [tuple(c[1:]) for c in self.coords]
+        keys = sorted(set(others))
+        out = []
+        for key in keys:
+            rows = np.array([p for p in range(self.P) if others[p] == key], dtype=int)
+            rows = rows[np.argsort(self.coords[rows, 0], kind="stable")]
+            label = ", ".join(self.value_text(k + 1, self.axes[k + 1].values[i])
+                              for k, i in enumerate(key))
+            out.append(Curve(label, rows, self.values[rows, 0]))
+        return out
+
+    def counts(self):
+        """(reached, not reached, failed) grid points."""
+        return (int(self.reached.sum()), int(self.not_reached.sum()),
+                int(self.failed.sum()))
+
+    def failed_note(self):
+        """'2 of 51 grid points failed (no policy)', or ""."""
+        k = int(self.failed.sum())
+        if not k:
+            return ""
+        return "%d of %d grid point%s failed (no policy)" % (k, self.P,
+                                                             "" if self.P == 1 else "s")
+
+
+def axis_coordinates(axes, values, point):
+    """Each row's index on every axis (P x d): by the row-major point index when the grid
+    is complete, else by the nearest axis value."""
+    P, d = values.shape
+    sizes = [a.values.size for a in axes]
+    total = int(np.prod(sizes)) if sizes else 0
+    if total and P and point is not None and point.size == P and \
+            np.all((point >= 0) & (point < total)):
+        coords = np.column_stack(np.unravel_index(point, sizes))
+        ok = all(np.allclose(values[:, k], axes[k].values[coords[:, k]], rtol=1e-9,
+                             atol=1e-12, equal_nan=True) for k in range(d))
+        if ok:
+            return coords.astype(int)
+    coords = np.zeros((P, d), dtype=int)
+    for k, a in enumerate(axes):
+        if a.values.size:
+            coords[:, k] = np.argmin(np.abs(values[:, k][:, None] - a.values[None, :]),
+                                     axis=1)
+    return coords
+
+
+def read_axes(g, names, values):
+    """The swept axes named by /policy's `axes` attribute, from /policy/axes (values
+    from the grid points' values where that dataset is missing)."""
+    axes_group = subgroup(g, "axes")
+    axes = []
+    for k, name in enumerate(names):
+        obj = axes_group.get(name) if axes_group is not None else None
+        vals = numeric(obj[()]).ravel() if isinstance(obj, h5py.Dataset) else None
+        attrs = obj.attrs if isinstance(obj, h5py.Dataset) else {}
+        if vals is None:
+            col = values[:, k] if values is not None and k < values.shape[1] else np.array([])
+            _, first = np.unique(col, return_index=True)
+            vals = col[np.sort(first)]
+        axes.append(SweptAxis(
+            name=name, values=vals,
+            quantity=text(attrs["quantity"]) if "quantity" in attrs else "",
+            index=int(scalar(attrs, "index", -1)),
+            spacing=text(attrs["spacing"]).strip() if "spacing" in attrs else "listed",
+            unit=text(attrs["unit"]) if "unit" in attrs else ""))
+    return axes
+
+
+def read_policy_tasks(g):
+    t = subgroup(g, "tasks")
+    if t is None:
+        return None
+    columns = RowColumns(t)
+    point = columns.ints("point")
+    if point is None:
+        return None
+    T = point.size
+    tau, phi = columns.numbers("tau", T), columns.numbers("phi", T)
+    if tau is None or phi is None:
+        return None
+    flag = columns.ints("failed", T)
+    failed = flag != 0 if flag is not None else ~np.isfinite(phi)
+    return PolicyTasks(point=point, tau=tau, phi=phi, failed=failed | ~np.isfinite(phi),
+                       round=columns.ints("round", T),
+                       intervals=columns.numbers("intervals", T))
+
+
+def read_parameter_sweep(f):
+    a = f.attrs
+    model = text(a["model"]) if "model" in a else "(unknown model)"
+    g = subgroup(f, "policy")
+    if g is None:
+        raise InputError("no /policy group: not a complete attain parameter sweep file")
+    ga = g.attrs
+    columns = RowColumns(g)
+    tau_star = columns.numbers("tau_star")
+    if tau_star is None:
+        raise InputError("/policy/tau_star is missing or malformed")
+    P = tau_star.size
+    values = columns.numbers("values", P, per_row=True)
+    if values is None:
+        raise InputError("/policy/values is missing or malformed")
+    d = values.shape[1]
+    names = [text(v) for v in np.atleast_1d(ga["axes"])] if "axes" in ga else \
+        ["axis%d" % (k + 1) for k in range(d)]
+    if len(names) != d or d == 0:
+        raise InputError("/policy has %d swept value(s) per grid point but its attribute "
+                         "axes names %d axis/axes" % (d, len(names)))
+    axes = read_axes(g, names, values)
+    point = columns.ints("point", P)
+    if point is None:
+        point = np.arange(P)
+    flag = columns.ints("failed", P)
+    failed = flag != 0 if flag is not None else np.zeros(P, dtype=bool)
+    reached_flag = columns.ints("reached", P)
+    reached = (reached_flag == 1) if reached_flag is not None else np.isfinite(tau_star)
+    reached &= np.isfinite(tau_star) & ~failed
+
+    m = len(np.atleast_1d(a["control_names"])) if "control_names" in a else 0
+    control_names = texts(a.get("control_names"), m, lambda i: "u%d" % (i + 1))
+    arcs, switches = [], []
+    for name in control_names:
+        arc = columns.strings("arcs_" + name, P)
+        arcs.append([s.strip() for s in arc] if arc is not None else [""] * P)
+        sw = columns.numbers("switches_" + name, P, per_row=True)
+        switches.append(sw if sw is not None else np.full((P, 0), np.nan))
+
+    def per_control(name):
+        arr = columns.numbers(name, P, per_row=True)
+        return arr if arr is not None and arr.shape[1] == m else None
+
+    return ParameterSweep(
+        axes=axes, values=values, coords=axis_coordinates(axes, values, point),
+        failed=failed, reached=reached, tau_star=np.where(reached, tau_star, np.nan),
+        model=model, time_unit=read_time_unit(a, model), point=point,
+        bracket_lo=columns.numbers("bracket_lo", P),
+        bracket_hi=columns.numbers("bracket_hi", P),
+        phi_min=columns.numbers("phi_min", P),
+        tau0=columns.numbers("tau_at_phi_min", P),
+        task_count=columns.ints("task_count", P),
+        message=columns.strings("message", P),
+        policy_tau=columns.numbers("policy_tau", P),
+        policy_phi=columns.numbers("policy_phi", P),
+        control_names=control_names,
+        control_units=texts(a.get("control_units"), m, lambda i: ""),
+        arcs=arcs, switches=switches,
+        bang_fraction=per_control("bang_fraction"),
+        sign_agreement=per_control("sign_agreement"),
+        tol=scalar(ga, "phi_tolerance"),
+        tasks=read_policy_tasks(g))
+
+
+# ---------------------------------------------------------------------------------------
 # Identification files
 # ---------------------------------------------------------------------------------------
 
@@ -647,7 +948,8 @@ def read_identify(f):
 # ---------------------------------------------------------------------------------------
 
 def load(path):
-    """The results file at path as a Sweep or an Identify; InputError when it is not one."""
+    """The results file at path as a Sweep, a ParameterSweep or an Identify; InputError
+    when it is not one."""
     try:
         f = h5py.File(path, "r")
     except (OSError, ValueError) as e:
@@ -658,10 +960,12 @@ def load(path):
                              % path)
         kind = text(f.attrs["kind"])
         if kind not in KINDS:
-            raise InputError("%s has kind '%s'; only sweep and identify files can be plotted"
-                             % (path, kind))
+            raise InputError("%s has kind '%s'; only sweep, parameter_sweep and identify "
+                             "files can be plotted" % (path, kind))
+        reader = {"sweep": read_sweep, "parameter_sweep": read_parameter_sweep,
+                  "identify": read_identify}[kind]
         try:
-            return read_sweep(f) if kind == "sweep" else read_identify(f)
+            return reader(f)
         except InputError:
             raise
         except (KeyError, OSError, ValueError, TypeError) as e:
