@@ -3,7 +3,7 @@
 
     /usr/bin/python3 tests/mpi_test.py --attain build-mpi/attain --specs specs
 
-- a sweep and an identification on 3 ranks, and on 2 ranks with
+- a sweep, a parameter sweep (its grid points' rounds pooled) and an identification on 3 ranks, and on 2 ranks with
   OMP_NUM_THREADS=1, give the single-process file, dataset for dataset
   (tests/compare_results.py), with the ranks, threads, hosts and each task's rank
   recorded;
@@ -71,9 +71,10 @@ def main():
         cmd = ([ "mpirun", "-np", str(ranks)] if ranks else []) + [a.attain] + args
         return subprocess.run(cmd, env=kw.get("env", ENV), capture_output=True, text=True, timeout=600)
 
-    print("sweep and identification on 3 ranks = one process")
-    for kind, name in [("sweep", "cylindrical_robot.toml"), ("identify", "identify_budworm_B.toml")]:
-        one, many = os.path.join(d, kind + "_1.h5"), os.path.join(d, kind + "_3.h5")
+    print("sweep, parameter sweep and identification on 3 ranks = one process")
+    for kind, name in [("sweep", "cylindrical_robot.toml"), ("sweep", "double_integrator_x0_grid.toml"),
+                       ("identify", "identify_budworm_B.toml")]:
+        one, many = os.path.join(d, name + "_1.h5"), os.path.join(d, name + "_3.h5")
         p1 = attain([kind, spec(name), "-o", one, "--threads", "2"])
         p3 = attain([kind, spec(name), "-o", many, "--threads", "1"], ranks=3)
         r.check(p1.returncode == 0 and p3.returncode == 0, kind + ": both runs finish", p1.stderr + p3.stderr)

@@ -8,7 +8,13 @@ groups' `columns` table, the `failed` and `stop_reason` columns and the root att
 `time_unit`, and in the older layout without them. Checks the readers (failed rows by
 the `failed` column, not the status text; stopped rows by stop_reason; the time unit
 from the attribute; older files) and that every figure function draws on the Axes or
-Figure it is given. Needs Debian's python3 (h5py, numpy, matplotlib).
+Figure it is given. Parameter sweep files (kind "parameter_sweep", /policy): a 1-axis
+grid on a log axis with a failed point, a point that is not reached and two changes of
+the switching structure (one across the failed point), a 2-axis grid whose structure
+changes along one curve only, and a grid with more curves than are drawn; checks the
+reader, the structure changes found, the marks and legends of tau_star.png,
+switching_times.png and phi_curves.png, and that `attain plot` writes them as PNGs that
+open and are not blank. Needs Debian's python3 (h5py, numpy, matplotlib).
 """
 
 import contextlib
@@ -24,14 +30,17 @@ import matplotlib
 matplotlib.use("Agg")
 
 import h5py  # noqa: E402
+import matplotlib.image as mpimg  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.text import Annotation  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io",
                                 "plot"))
 
 from attain_plot import cli, identify_figures, readers, sweep_figures  # noqa: E402
+from attain_plot import parameter_sweep_figures as psf  # noqa: E402
 from attain_plot.style import MissingData  # noqa: E402
 
 STRING = h5py.string_dtype()
@@ -193,6 +202,150 @@ def write_identify(path, new_layout, model="robot", time_unit="ms"):
         fit["x_at_data"] = np.column_stack([np.sin(td), np.cos(td)])
         fit.attrs["start"] = 0
 
+# Parameter sweep, 1 axis: load on a log axis, controls F and T. Point 3 failed (no
+# policy); point 6 not reached (its policy is at tau0). The structure changes between
+# points 2 and 4 (across the failed point: F -+ -> -0+) and between 5 and 6 (T +- -> +-+).
+PS_LOAD = np.array([0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0])
+PS_ARCS_F = ["-+", "-+", "-+", "", "-0+", "-0+", "-0+"]
+PS_ARCS_T = ["+-", "+-", "+-", "", "+-", "+-", "+-+"]
+PS_FAILED = [0, 0, 0, 1, 0, 0, 0]
+PS_REACHED = [1, 1, 1, 0, 1, 1, 0]
+PS_CHANGES = [(2, 4), (5, 6)]
+PS_CHANGE_X = [4.0, float(np.sqrt(16.0 * 32.0))]  # geometric midpoints (log axis)
+# Parameter sweep, 2 axes: x0.x1 (3 values) x x0.x2 (2 values), control u; along x0.x1
+# the structure changes (+ -> -+ between x0.x1 = 0.5 and 1) at x0.x2 = 0.5 only.
+PS2_X1 = np.array([0.5, 1.0, 1.5])
+PS2_X2 = np.array([-0.5, 0.5])
+
+
+def policy_tasks(g, values, tau_star, failed, tol):
+    """/policy/tasks: 12 terminal problems per point on [0.2, 4]; phi reaches tol at
+    tau_star (never, where it is NaN: a least distance of 10 tol)."""
+    tau = np.linspace(0.2, 4.0, 12)
+    rows = []
+    for p, (v, ts, fl) in enumerate(zip(values, tau_star, failed)):
+        for k, t in enumerate(tau):
+            if fl:
+                phi = np.nan
+            elif np.isfinite(ts):
+                phi = tol * 10.0 ** (2.0 * (ts - t)) if t < ts else 0.1 * tol
+            else:
+                phi = 10 * tol + (t - 2.0) ** 2
+            rows.append((p, k, v, t, phi, int(fl)))
+    T = len(rows)
+    write_columns(g, [
+        ("task_id", "int", np.arange(T, dtype=np.int32), "stable id"),
+        ("point", "int", np.array([r[0] for r in rows], dtype=np.int32), "grid point"),
+        ("point_task", "int", np.array([r[1] for r in rows], dtype=np.int32), "id"),
+        ("values", "double", np.array([r[2] for r in rows]), "swept values"),
+        ("round", "int", np.zeros(T, dtype=np.int32), "0 = the grid"),
+        ("intervals", "int", np.full(T, N, dtype=np.int32), "N"),
+        ("tau", "double", np.array([r[3] for r in rows]), "final time"),
+        ("phi", "double", np.array([r[4] for r in rows]), "distance"),
+        ("J", "double", 0.5 * np.array([r[4] for r in rows]) ** 2, "cost"),
+        ("reached", "int", np.array([int(r[4] <= tol) for r in rows], dtype=np.int32),
+         "phi <= tol"),
+        ("failed", "int", np.array([r[5] for r in rows], dtype=np.int32), "failed"),
+        ("status", "string", np.array(["failed: x" if r[5] else "ok: cost_floor"
+                                       for r in rows], dtype=object), "why"),
+    ])
+
+
+def arcs_switches(arcs, tau):
+    """Switching times for arcs strings: evenly spaced in (0, tau), NaN-padded."""
+    S = max(max(len(a) - 1 for a in arcs), 1)
+    out = np.full((len(arcs), S), np.nan)
+    for p, (a, t) in enumerate(zip(arcs, tau)):
+        k = len(a) - 1
+        if k > 0 and np.isfinite(t):
+            out[p, :k] = t * np.arange(1, k + 1) / (k + 1)
+    return out
+
+
+def write_parameter_sweep(path, axes, controls, arcs, failed, reached, tau_star,
+                          tau0=None, tasks=True, tol=1e-4, spacing=None, units=None):
+    """A kind = "parameter_sweep" file. axes: [(name, values)] (row-major, last axis
+    fastest); arcs: per control, per point; tau_star: per point (ignored where not
+    reached)."""
+    sizes = [len(v) for _, v in axes]
+    P = int(np.prod(sizes))
+    coords = np.array(np.unravel_index(np.arange(P), sizes)).T
+    values = np.column_stack([np.asarray(v)[coords[:, k]] for k, (_, v) in enumerate(axes)])
+    failed = np.asarray(failed, dtype=np.int32)
+    reached = np.asarray(reached, dtype=np.int32)
+    tau_star = np.where(reached == 1, tau_star, np.nan)
+    tau0 = np.asarray(tau0 if tau0 is not None else np.where(reached == 1, tau_star + 0.1,
+                                                             3.0), dtype=float)
+    tau0[failed == 1] = np.nan
+    policy_tau = np.where(reached == 1, tau_star, tau0)
+    m = len(controls)
+    with h5py.File(path, "w") as f:
+        f.attrs["kind"] = "parameter_sweep"
+        f.attrs["model"] = "toy"
+        f.attrs["time_unit"] = "s"
+        f.attrs["state_names"] = np.array(["p", "v"], dtype=object)
+        f.attrs["control_names"] = np.array(controls, dtype=object)
+        f.attrs["control_units"] = np.array(["N"] * m, dtype=object)
+        g = f.create_group("policy")
+        g.attrs["axes"] = np.array([name for name, _ in axes], dtype=object)
+        g.attrs["points"] = P
+        g.attrs["phi_tolerance"] = tol
+        g.attrs["full_intervals"] = N
+        ag = g.create_group("axes")
+        for k, (name, v) in enumerate(axes):
+            ag[name] = np.asarray(v, dtype=float)
+            ag[name].attrs["quantity"] = "parameter"
+            ag[name].attrs["index"] = k
+            ag[name].attrs["spacing"] = (spacing or ["listed"] * len(axes))[k]
+            ag[name].attrs["unit"] = (units or ["kg"] * len(axes))[k]
+        columns = [
+            ("point", "int", np.arange(P, dtype=np.int32), "the grid point"),
+            ("values", "double", values, "the swept values"),
+            ("failed", "int", failed, "1: no policy"),
+            ("reached", "int", reached, "1: reached"),
+            ("tau_star", "double", tau_star, "the minimum time"),
+            ("bracket_lo", "double", tau_star - 1e-3, "phi > tol here"),
+            ("bracket_hi", "double", tau_star, "phi <= tol here"),
+            ("phi_min", "double", np.where(failed == 1, np.nan,
+                                           np.where(reached == 1, 1e-6, 10 * tol)), "m0"),
+            ("tau_at_phi_min", "double", tau0, "tau0"),
+            ("task_count", "int", np.full(P, 12, dtype=np.int32), "tasks"),
+            ("message", "string", np.array(["..."] * P, dtype=object), "outcome"),
+            ("policy_tau", "double", policy_tau, "tau* or tau0"),
+            ("policy_phi", "double", np.full(P, 1e-6), "phi of the policy"),
+            ("final_state", "double", np.zeros((P, 2)), "x(tau)"),
+            ("controls", "double", np.zeros((P, N, m)), "the control"),
+        ]
+        for c, name in enumerate(controls):
+            columns.append(("arcs_" + name, "string", np.array(arcs[c], dtype=object),
+                            "arcs"))
+            columns.append(("switches_" + name, "double", arcs_switches(arcs[c], policy_tau),
+                            "switching times"))
+        columns += [
+            ("bang_fraction", "double", np.ones((P, m)), "on a bound"),
+            ("sign_agreement", "double", np.ones((P, m)), "sign check"),
+        ]
+        write_columns(g, columns)
+        if tasks:
+            policy_tasks(g.create_group("tasks"), values[:, 0], tau_star, failed, tol)
+
+
+def write_parameter_sweep_1d(path, tasks=True):
+    tau_star = 1.0 + 0.1 * np.arange(PS_LOAD.size)
+    write_parameter_sweep(path, [("load", PS_LOAD)], ["F", "T"], [PS_ARCS_F, PS_ARCS_T],
+                          PS_FAILED, PS_REACHED, tau_star, tasks=tasks, spacing=["log"])
+
+
+def write_parameter_sweep_2d(path, x2=PS2_X2):
+    P = PS2_X1.size * len(x2)
+    arcs = ["-+"] * P
+    arcs[1] = "+"  # x0.x1 = 0.5, x0.x2 = PS2_X2[1]
+    tau_star = 1.0 + 0.2 * np.arange(P)
+    write_parameter_sweep(path, [("x0.x1", PS2_X1), ("x0.x2", x2)], ["u"], [arcs],
+                          [0] * P, [1] * P, tau_star, spacing=["linear", "listed"],
+                          units=["m", "m/s"])
+
+
 
 def draws_something(ax):
     return bool(ax.lines or ax.collections or ax.patches)
@@ -210,6 +363,10 @@ class PlotTestCase(unittest.TestCase):
         write_sweep(cls.sweep_old, new_layout=False, time_unit=None)
         write_identify(cls.identify_new, new_layout=True)
         write_identify(cls.identify_old, new_layout=False, time_unit=None)
+        cls.policy_1d = os.path.join(cls.tmp, "policy_1d.h5")
+        cls.policy_2d = os.path.join(cls.tmp, "policy_2d.h5")
+        write_parameter_sweep_1d(cls.policy_1d)
+        write_parameter_sweep_2d(cls.policy_2d)
 
     @classmethod
     def tearDownClass(cls):
@@ -404,6 +561,227 @@ class IdentifyFigureTest(PlotTestCase):
         self.assertIn("[s]", fig.axes[-1].get_xlabel())
 
 
+def dashed_vertical_lines(ax):
+    """x of the axes' dashed vertical lines (axvline: constant x, axes-fraction y)."""
+    out = []
+    for ln in ax.lines:
+        x = np.asarray(ln.get_xdata(), dtype=float)
+        if ln.get_linestyle() == "--" and x.size == 2 and x[0] == x[1] and \
+                list(ln.get_ydata()) == [0, 1]:
+            out.append(float(x[0]))
+    return sorted(out)
+
+
+def region_and_line_labels(ax):
+    """(the regions' structure labels in x order, the change lines' labels in x order)."""
+    lines = sorted((t for t in ax.texts if isinstance(t, Annotation)), key=lambda t: t.xy[0])
+    regions = sorted((t for t in ax.texts if not isinstance(t, Annotation)),
+                     key=lambda t: t.get_position()[0])  # axes fractions
+    return [t.get_text() for t in regions], [t.get_text() for t in lines]
+
+
+def legend_texts(ax):
+    legend = ax.get_legend()
+    return [t.get_text() for t in legend.get_texts()] if legend is not None else []
+
+
+def check_png(test, path):
+    """path is a PNG that opens, is at least 300 px a side and is not blank."""
+    with open(path, "rb") as fh:
+        test.assertEqual(fh.read(8), b"\x89PNG\r\n\x1a\n", path)
+    img = np.asarray(mpimg.imread(path), dtype=float)
+    test.assertGreaterEqual(min(img.shape[:2]), 300, path)
+    rgb = img[:, :, :3] if img.ndim == 3 else img
+    test.assertGreater(float(rgb.std()), 0.02, "%s looks blank" % path)
+
+
+class ParameterSweepReaderTest(PlotTestCase):
+    def test_reads_the_policy_table(self):
+        ps = readers.load(self.policy_1d)
+        self.assertIsInstance(ps, readers.ParameterSweep)
+        self.assertEqual((ps.P, ps.d, ps.m), (PS_LOAD.size, 1, 2))
+        self.assertEqual(ps.axes[0].name, "load")
+        self.assertEqual(ps.axes[0].unit, "kg")
+        self.assertTrue(ps.axes[0].log)
+        np.testing.assert_array_equal(ps.axes[0].values, PS_LOAD)
+        np.testing.assert_array_equal(ps.coords[:, 0], np.arange(PS_LOAD.size))
+        np.testing.assert_array_equal(ps.failed, np.array(PS_FAILED, dtype=bool))
+        np.testing.assert_array_equal(ps.reached, np.array(PS_REACHED, dtype=bool))
+        np.testing.assert_array_equal(np.flatnonzero(ps.not_reached), [6])
+        self.assertTrue(np.isnan(ps.tau_star[[3, 6]]).all())
+        self.assertEqual(ps.counts(), (5, 1, 1))
+        self.assertEqual(ps.arcs[0], PS_ARCS_F)
+        self.assertEqual(ps.switches[1].shape, (PS_LOAD.size, 2))
+        self.assertIsNone(ps.structure(3))
+        self.assertEqual(ps.structure(6), ("-0+", "+-+"))
+        self.assertEqual(ps.structure_text(ps.structure(0)), "F -+, T +-")
+        self.assertEqual(ps.tol, 1e-4)
+        self.assertIn("1 of 7 grid points failed", ps.failed_note())
+        tau, phi = ps.tasks.of_point(0)
+        self.assertEqual(tau.size, 12)
+        self.assertTrue(np.all(np.diff(tau) > 0))
+        self.assertEqual(ps.tasks.of_point(3)[0].size, 0)  # the failed point's tasks
+
+    def test_two_axes_are_curves_along_the_first(self):
+        ps = readers.load(self.policy_2d)
+        self.assertEqual([a.name for a in ps.axes], ["x0.x1", "x0.x2"])
+        np.testing.assert_array_equal(ps.coords[1], [0, 1])  # row-major, last axis fastest
+        curves = ps.curves()
+        self.assertEqual([c.label for c in curves],
+                         ["x0.x2 = -0.5 m/s", "x0.x2 = 0.5 m/s"])
+        np.testing.assert_array_equal(curves[0].rows, [0, 2, 4])
+        np.testing.assert_array_equal(curves[1].rows, [1, 3, 5])
+        np.testing.assert_array_equal(curves[1].x, PS2_X1)
+
+    def test_without_policy_is_an_input_error(self):
+        path = os.path.join(self.tmp, "no_policy.h5")
+        with h5py.File(path, "w") as f:
+            f.attrs["kind"] = "parameter_sweep"
+        with self.assertRaisesRegex(readers.InputError, "no /policy group"):
+            readers.load(path)
+
+
+class StructureChangeTest(PlotTestCase):
+    def test_structure_changes_skip_points_without_a_policy(self):
+        a, b, c = ("-+",), ("-0+",), ("+",)
+        self.assertEqual(psf.structure_changes([a, a, None, b, b, c]), [(1, 3), (4, 5)])
+        self.assertEqual(psf.structure_changes([a, a, a]), [])
+        self.assertEqual(psf.structure_changes([None, a, None]), [])
+        self.assertEqual(psf.structure_changes([]), [])
+        self.assertEqual(psf.change_positions([0.0, 1.0, 2.0, 3.0], [a, b, None, c]),
+                         [0.5, 2.0])
+        self.assertEqual(psf.change_positions([1.0, 4.0], [a, b], log=True), [2.0])
+        regions = psf.structure_regions([0.0, 1.0, 2.0], [a, a, b])
+        self.assertEqual(regions, [(-np.inf, 1.5, a), (1.5, np.inf, b)])
+
+    def test_changes_of_the_synthetic_grids(self):
+        ps = readers.load(self.policy_1d)
+        curve, = ps.curves()
+        st = psf.curve_structures(ps, curve)
+        self.assertEqual(psf.structure_changes(st), PS_CHANGES)
+        np.testing.assert_allclose(psf.change_positions(curve.x, st, log=True), PS_CHANGE_X)
+        self.assertEqual(psf.changed_controls(ps, st[2], st[4]), ["F"])
+        self.assertEqual(psf.changed_controls(ps, st[5], st[6]), ["T"])
+        ps2 = readers.load(self.policy_2d)
+        found = [psf.change_positions(c.x, psf.curve_structures(ps2, c))
+                 for c in ps2.curves()]
+        self.assertEqual(found, [[], [0.75]])
+
+
+class ParameterSweepFigureTest(PlotTestCase):
+    def setUp(self):
+        self.ps = readers.load(self.policy_1d)
+        self.ps2 = readers.load(self.policy_2d)
+
+    def test_figure_functions_draw_on_the_given_figure(self):
+        for ps in (self.ps, self.ps2):
+            for draw in (psf.tau_star_figure, psf.switching_times_figure,
+                         psf.phi_curves_figure):
+                with self.subTest(draw.__name__, d=ps.d):
+                    fig = Figure()
+                    self.assertIs(draw(ps, fig=fig), fig)
+                    self.assertTrue(any(draws_something(ax) for ax in fig.axes))
+                    self.assertIsInstance(draw(ps), Figure)
+
+    def test_axes_functions_draw_on_the_given_axes(self):
+        for name, draw in (("tau_star_axes", psf.tau_star_axes),
+                           ("switching_times_axes",
+                            lambda ps, ax: psf.switching_times_axes(ps, 1, ax)),
+                           ("phi_curves_axes", psf.phi_curves_axes)):
+            with self.subTest(name):
+                ax = Figure().add_subplot()
+                self.assertIs(draw(self.ps, ax), ax)
+                self.assertTrue(draws_something(ax))
+
+    def test_tau_star_marks_failed_not_reached_and_the_changes(self):
+        ax = psf.tau_star_axes(self.ps, Figure().add_subplot())
+        self.assertEqual(ax.get_xscale(), "log")
+        self.assertIn("load [kg]", ax.get_xlabel())
+        np.testing.assert_allclose(dashed_vertical_lines(ax), PS_CHANGE_X)
+        labels = legend_texts(ax)
+        self.assertIn("not reached (τ0) (1)", labels)
+        self.assertIn("failed, no policy (1; at the bottom)", labels)
+        self.assertIn("switching structure changes", labels)
+        self.assertIn("1 failed", ax.get_title(loc="left"))
+        # The failed point as a cross at the bottom, the unreached one hollow at tau0.
+        crosses = [ln for ln in ax.lines if ln.get_marker() == "x"]
+        self.assertEqual(len(crosses), 1)
+        np.testing.assert_array_equal(crosses[0].get_xdata(), [PS_LOAD[3]])
+        hollow = [ln for ln in ax.lines if ln.get_marker() == "o" and
+                  ln.get_linestyle() == "None" and ln.get_markerfacecolor() == "none"]
+        self.assertEqual(len(hollow), 1)
+        np.testing.assert_array_equal(hollow[0].get_xdata(), [PS_LOAD[6]])
+        np.testing.assert_allclose(hollow[0].get_ydata(), [self.ps.tau0[6]])
+        # The regions' structures at the top (one label each), the lines' labels.
+        regions, lines = region_and_line_labels(ax)
+        self.assertEqual(regions, ["F -+, T +-", "F -0+, T +-", "F -0+, T +-+"])
+        self.assertEqual(lines, ["F changes", "T changes"])
+
+    def test_switching_times_panels_per_control(self):
+        fig = psf.switching_times_figure(self.ps)
+        axes = [ax for ax in fig.axes if ax.get_visible()]
+        self.assertEqual(len(axes), 2)
+        for ax, name in zip(axes, ("F", "T")):
+            np.testing.assert_allclose(dashed_vertical_lines(ax), PS_CHANGE_X)
+            self.assertTrue(ax.get_title(loc="left").startswith(name + ":"))
+        # Each panel's regions are labelled with its own control's arcs (neighbouring
+        # regions where only another control changes are one); every line is labelled.
+        self.assertEqual(region_and_line_labels(axes[0]),
+                         (["F -+", "F -0+"], ["F changes", "T changes"]))
+        self.assertEqual(region_and_line_labels(axes[1]),
+                         (["T +-", "T +-+"], ["F changes", "T changes"]))
+        self.assertIn("switch 2", legend_texts(axes[0]))
+        # Lines broken where the structure changes: F's switch 1 in two pieces (points
+        # 0-2 and 4-5) plus point 6 alone; nothing at the failed point.
+        pieces = [ln for ln in axes[0].lines if ln.get_marker() == "o"]
+        xs = [list(ln.get_xdata()) for ln in pieces]
+        self.assertIn(list(PS_LOAD[:3]), xs)
+        self.assertIn(list(PS_LOAD[4:6]), xs)
+        self.assertNotIn(PS_LOAD[3], np.concatenate(xs))
+
+    def test_two_axes_curves_carry_their_structure(self):
+        ax = psf.tau_star_axes(self.ps2, Figure().add_subplot())
+        labels = legend_texts(ax)
+        self.assertIn("x0.x2 = -0.5 m/s: u -+", labels)
+        self.assertIn("x0.x2 = 0.5 m/s: u + │ u -+", labels)
+        self.assertEqual(dashed_vertical_lines(ax), [0.75])
+        self.assertEqual(ax.get_xscale(), "linear")
+        ax = psf.switching_times_axes(self.ps2, 0, Figure().add_subplot())
+        self.assertEqual(dashed_vertical_lines(ax), [0.75])
+
+    def test_phi_curves(self):
+        ax = psf.phi_curves_axes(self.ps, Figure().add_subplot())
+        self.assertEqual(ax.get_yscale(), "log")
+        self.assertIn("tolerance φ = 0.0001", legend_texts(ax))
+        self.assertIn("not reached: m0 at τ0", legend_texts(ax))
+        self.assertIn("all 6 grid points", ax.get_title(loc="left"))  # not the failed one
+        self.assertTrue(any(a.get_ylabel() == "load [kg]" for a in ax.figure.axes))
+        ax = psf.phi_curves_axes(self.ps2, Figure().add_subplot())
+        self.assertIn("x0.x2 = 0.5 m/s", legend_texts(ax))  # line style per x0.x2
+
+    def test_many_curves_are_capped(self):
+        path = os.path.join(self.tmp, "policy_many.h5")
+        write_parameter_sweep_2d(path, x2=np.linspace(-1.0, 1.0, 12))
+        ps = readers.load(path)
+        self.assertEqual(len(ps.curves()), 12)
+        ax = psf.tau_star_axes(ps, Figure().add_subplot())
+        self.assertIn("10 of 12 curves shown", ax.get_title(loc="left"))
+        self.assertEqual(len([t for t in legend_texts(ax) if t.startswith("x0.x2")]), 10)
+        fig = psf.phi_curves_figure(ps)
+        self.assertIn("12 of 36 grid points", fig.axes[0].get_title(loc="left"))
+
+    def test_no_policy_anywhere_is_missing_data(self):
+        self.ps.failed[:] = True
+        self.ps.reached[:] = False
+        with self.assertRaises(MissingData):
+            psf.switching_times_figure(self.ps)
+        self.ps.tasks = None
+        with self.assertRaises(MissingData):
+            psf.phi_curves_figure(self.ps)
+        self.assertIsInstance(psf.tau_star_figure(self.ps), Figure)  # crosses only
+
+
+
 class CommandLineTest(PlotTestCase):
     def run_main(self, *argv):
         out, err = io.StringIO(), io.StringIO()
@@ -419,12 +797,42 @@ class CommandLineTest(PlotTestCase):
         for path, names in ((self.sweep_new, ["controls.png", "costates.png", "phi.png",
                                               "states.png"]),
                             (self.identify_new, ["estimates.png", "fit.png",
-                                                 "waterfall.png"])):
+                                                 "waterfall.png"]),
+                            (self.policy_1d, ["phi_curves.png", "switching_times.png",
+                                              "tau_star.png"]),
+                            (self.policy_2d, ["phi_curves.png", "switching_times.png",
+                                              "tau_star.png"])):
             with self.subTest(os.path.basename(path)):
                 out_dir = os.path.join(self.tmp, "fig_" + os.path.basename(path))
                 code, out, err = self.run_main(path, "-o", out_dir)
                 self.assertEqual(code, 0, err)
                 self.assertEqual(sorted(os.listdir(out_dir)), names)
+                for name in names:
+                    check_png(self, os.path.join(out_dir, name))
+
+    def test_parameter_sweep_notes(self):
+        out_dir = os.path.join(self.tmp, "fig_policy_1d_notes")
+        code, out, err = self.run_main(self.policy_1d, "-o", out_dir)
+        self.assertEqual(code, 0, err)
+        self.assertIn("attain plot: 1 of 7 grid points failed (no policy)", out)
+        path = os.path.join(self.tmp, "policy_no_tasks.h5")
+        write_parameter_sweep_1d(path, tasks=False)
+        out_dir = os.path.join(self.tmp, "fig_policy_no_tasks")
+        code, out, err = self.run_main(path, "-o", out_dir)
+        self.assertEqual(code, 0, err)
+        self.assertEqual(sorted(os.listdir(out_dir)), ["switching_times.png", "tau_star.png"])
+        self.assertIn("no /policy/tasks", out)
+
+    def test_parameter_sweep_without_policy_exits_2(self):
+        path = os.path.join(self.tmp, "policy_missing.h5")
+        with h5py.File(path, "w") as f:
+            f.attrs["kind"] = "parameter_sweep"
+        out_dir = os.path.join(self.tmp, "fig_policy_missing")
+        code, _, err = self.run_main(path, "-o", out_dir)
+        self.assertEqual(code, 2)
+        self.assertTrue(err.startswith("attain plot: error:"), err)
+        self.assertIn("no /policy group", err)
+        self.assertFalse(os.path.isdir(out_dir) and os.listdir(out_dir))
 
     def test_rejects_a_file_that_is_not_an_attain_result(self):
         path = os.path.join(self.tmp, "bogus.h5")

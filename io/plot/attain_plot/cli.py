@@ -1,13 +1,15 @@
 """`attain plot FILE -o DIR`: the figures of a results file as PNG files in DIR.
 
-For a sweep file phi.png, and (with /sweep/optimal) controls.png, states.png and
-costates.png; for an identification file waterfall.png, estimates.png and (with
-/identify/fit) fit.png. A figure whose data are missing is skipped with a note on stdout;
-the paths written are printed last.
+The root attribute `kind` of the file decides which: for a sweep file ("sweep") phi.png,
+and (with /sweep/optimal) controls.png, states.png and costates.png; for a parameter
+sweep file ("parameter_sweep", /policy) tau_star.png, switching_times.png and (with
+/policy/tasks) phi_curves.png; for an identification file ("identify") waterfall.png,
+estimates.png and (with /identify/fit) fit.png. A figure whose data are missing is
+skipped with a note on stdout; the paths written are printed last.
 
-Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep or
-identification file (one line on stderr starting with "attain plot: error:"); 1 on any
-other failure.
+Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep,
+parameter sweep or identification file (one line on stderr starting with "attain plot:
+error:"); 1 on any other failure.
 """
 
 import argparse
@@ -18,8 +20,8 @@ import matplotlib
 
 matplotlib.use("Agg")  # files only, never a window
 
-from . import identify_figures, sweep_figures  # noqa: E402
-from .readers import Identify, InputError, load  # noqa: E402
+from . import identify_figures, parameter_sweep_figures, sweep_figures  # noqa: E402
+from .readers import Identify, InputError, ParameterSweep, load  # noqa: E402
 from .style import MissingData, save  # noqa: E402
 
 PREFIX = "attain plot: error:"
@@ -67,6 +69,23 @@ def plot_sweep(sweep, path, out_dir, written):
             note("skipped %s (its data are missing)" % name)
 
 
+def plot_parameter_sweep(ps, path, out_dir, written):
+    figures = parameter_sweep_figures
+    if not write_figure(figures.tau_star_figure, ps, out_dir, "tau_star.png", written):
+        note("skipped tau_star.png (no grid points in %s)" % path)
+    if not write_figure(figures.switching_times_figure, ps, out_dir, "switching_times.png",
+                        written):
+        note("skipped switching_times.png (no grid point has a policy)")
+    if ps.tasks is None:
+        note("no /policy/tasks in %s: skipped phi_curves.png" % path)
+    elif not write_figure(figures.phi_curves_figure, ps, out_dir, "phi_curves.png",
+                          written):
+        note("skipped phi_curves.png (no terminal problem has a φ)")
+    failed = ps.failed_note()
+    if failed:
+        note(failed)
+
+
 def plot_identify(identify, path, out_dir, written):
     write_figure(identify_figures.waterfall, identify, out_dir, "waterfall.png", written)
     if not write_figure(identify_figures.estimates_figure, identify, out_dir,
@@ -84,8 +103,8 @@ def plot_identify(identify, path, out_dir, written):
 
 def main(argv=None):
     p = Parser(prog="attain plot",
-               description="Plot an attain sweep or identification results file (HDF5) "
-                           "as PNG figures.")
+               description="Plot an attain sweep, parameter sweep or identification "
+                           "results file (HDF5) as PNG figures.")
     p.add_argument("input", help="results file written by `attain sweep` or "
                                  "`attain identify` (HDF5)")
     p.add_argument("-o", "--output", required=True, help="directory for the PNG files")
@@ -106,6 +125,8 @@ def main(argv=None):
     try:
         if isinstance(result, Identify):
             plot_identify(result, args.input, args.output, written)
+        elif isinstance(result, ParameterSweep):
+            plot_parameter_sweep(result, args.input, args.output, written)
         else:
             plot_sweep(result, args.input, args.output, written)
     except Exception as e:  # noqa: BLE001 - report, never a traceback for the user

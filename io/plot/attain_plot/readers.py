@@ -584,7 +584,7 @@ class ParameterSweep:
         """'x0.x2 = 0.5 m/s' (the unit left out when dimensionless)."""
         unit = self.axes[k].unit.strip()
         unit = "" if unit in ("", "1", "-", "—") else " " + unit
-        return "%s = %s%s" % (self.axes[k].name, "%.6g" % v, unit)
+        return "%s = %s%s" % (self.axes[k].name, "%.5g" % v, unit)
 
     def curves(self):
         """The grid as curves along the first axis: one per combination of the other
