@@ -15,7 +15,9 @@
 #include <map>
 #include <sstream>
 
+#include "engine/validate.hpp"
 #include "io/store/h5.hpp"
+#include "io/store/parameter_sweep_store.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
@@ -85,6 +87,28 @@ Values identify_values(const std::string& path) {
     v.emplace_back("estimate_" + std::string(names[j]), rows.at(best).alpha.at(j));
     H5free_memory(names[j]);
   }
+  return v;
+}
+
+// The robot over its load: the policy table's headline numbers, and a recall between grid points.
+Values parameter_sweep_values(const std::string& path) {
+  const store::PolicyFile pf = store::read_policy_file(path);
+  const PolicyTable& t = pf.table;
+  double reached = 0, tasks = 0, concave = 1;
+  for (const PolicyEntry& e : t.entries) reached += e.reached, tasks += e.tasks;
+  for (std::size_t k = 2; k < t.entries.size(); ++k)
+    if (!(t.entries[k].tau_star - 2 * t.entries[k - 1].tau_star + t.entries[k - 2].tau_star < 0)) concave = 0;
+  Values v{{"points", static_cast<double>(t.entries.size())},
+           {"points_reached", reached},
+           {"tasks", tasks},
+           {"structure_changes", static_cast<double>(structure_changes(t).size())},
+           {"tau_star_concave", concave}};
+  for (double m_l : {0.0, 4.6, 10.0})
+    for (const PolicyEntry& e : t.entries)
+      if (e.values[0] == m_l) v.emplace_back("tau_star_m_l_" + format_number(m_l), e.tau_star);
+  const RecalledPolicy r = recall_policy(t, {5.1}, {});
+  v.emplace_back("recall_5.1_interpolated", r.method == RecallMethod::kInterpolated ? 1 : 0);
+  v.emplace_back("recall_5.1_tau", r.tau);
   return v;
 }
 
@@ -166,6 +190,13 @@ std::string temp(const std::string& name) {
 TEST(Answers, CylindricalRobotSweep) {
   const std::string out = run_attain("sweep", "cylindrical_robot.toml", temp("robot.h5"));
   check_against_answers("cylindrical_robot_sweep", sweep_values(out));
+  std::filesystem::remove(out);
+  std::filesystem::remove(out + ".log");
+}
+
+TEST(Answers, CylindricalRobotOverItsLoad) {
+  const std::string out = run_attain("sweep", "cylindrical_robot_load.toml", temp("robot_load.h5"));
+  check_against_answers("cylindrical_robot_load", parameter_sweep_values(out));
   std::filesystem::remove(out);
   std::filesystem::remove(out + ".log");
 }

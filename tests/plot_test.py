@@ -6,19 +6,24 @@ identification files.
         --attain build/attain --specs specs [--via-attain] [--keep DIR] [EXTRA.h5 ...]
 
 With --attain and --specs it first runs `attain sweep` on specs/double_integrator.toml
-(~0.1 s) and specs/cylindrical_robot.toml (2-4 s), and `attain identify` on
-specs/identify_budworm_B.toml (~0.5 s), with --threads 2 to get sample files; EXTRA.h5
-files (sweep or identification files made elsewhere, told apart by their root attribute
-kind) are checked as well. For every sweep file the plot script must exit 0 and write
-exactly phi.png, controls.png, states.png and costates.png; for every identification
+(~0.1 s) and specs/cylindrical_robot.toml (2-4 s), `attain sweep` on the parameter sweep
+specs/double_integrator_x0_grid.toml (~0.5 s; the other parameter-sweep specs take
+seconds and are left out) and `attain identify` on specs/identify_budworm_B.toml
+(~0.5 s), with --threads 2 to get sample files; EXTRA.h5 files (sweep, parameter sweep
+or identification files made elsewhere, told apart by their root attribute kind) are
+checked as well. For every sweep file the plot script must exit 0 and write exactly
+phi.png, controls.png, states.png and costates.png; for every parameter sweep file
+exactly tau_star.png, switching_times.png and phi_curves.png; for every identification
 file exactly waterfall.png, estimates.png and fit.png; each a real PNG (signature,
 readable by matplotlib, at least 300 px a side) that is not blank (pixel standard
 deviation above a threshold). It must also write only phi.png for a sweep file without
-/sweep/optimal, only waterfall.png and estimates.png for an identification file without
-/identify/fit, and exit 2 with "attain plot: error:" on stderr for an HDF5 file that is
-not an attain result, for an unknown kind ("bogus"), and for a non-HDF5 file. Needs
-Debian's python3 (h5py, numpy, matplotlib). Exits non-zero on any failure and ends with
-the line "N passed, N failed".
+/sweep/optimal, only tau_star.png and switching_times.png for a parameter sweep file
+without /policy/tasks, only waterfall.png and estimates.png for an identification file
+without /identify/fit, and exit 2 with "attain plot: error:" on stderr for an HDF5 file
+that is not an attain result, for an unknown kind ("bogus"), for a parameter sweep or
+identification file without its group, and for a non-HDF5 file. Needs Debian's python3
+(h5py, numpy, matplotlib). Exits non-zero on any failure and ends with the line "N
+passed, N failed".
 """
 
 import argparse
@@ -38,6 +43,7 @@ import numpy as np  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SWEEP_FIGURES = ["phi.png", "controls.png", "states.png", "costates.png"]
+PARAMETER_SWEEP_FIGURES = ["tau_star.png", "switching_times.png", "phi_curves.png"]
 IDENTIFY_FIGURES = ["waterfall.png", "estimates.png", "fit.png"]
 ERROR_PREFIX = "attain plot: error:"
 MIN_STD = 0.02      # pixel standard deviation (0..1 scale) below which a figure is blank
@@ -162,7 +168,8 @@ def main():
     ap.add_argument("--via-attain", action="store_true",
                     help="run the figures through `attain plot` (the --attain binary), not the script")
     ap.add_argument("files", nargs="*",
-                    help="more sweep or identification files (HDF5) to plot")
+                    help="more sweep, parameter sweep or identification files (HDF5) "
+                         "to plot")
     args = ap.parse_args()
     if bool(args.attain) != bool(args.specs):
         ap.error("--attain and --specs go together")
@@ -181,11 +188,13 @@ def main():
     tmp = tempfile.mkdtemp(prefix="attain_plot_test.")
     try:
         samples = []     # sweep files
+        ps_samples = []  # parameter sweep files
         id_samples = []  # identification files
         if args.attain:
             for stem, command, spec, into in (
                     ("di", "sweep", "double_integrator.toml", samples),
                     ("robot", "sweep", "cylindrical_robot.toml", samples),
+                    ("di_grid", "sweep", "double_integrator_x0_grid.toml", ps_samples),
                     ("bw_id", "identify", "identify_budworm_B.toml", id_samples)):
                 h5 = os.path.join(tmp, stem + ".h5")
                 if make_sample(res, os.path.abspath(args.attain), command,
@@ -193,13 +202,29 @@ def main():
                     into.append((stem, h5))
         for i, path in enumerate(args.files):
             stem = "file%d_%s" % (i, os.path.splitext(os.path.basename(path))[0])
-            (id_samples if file_kind(path) == "identify" else samples).append((stem, path))
+            kind = file_kind(path)
+            into = id_samples if kind == "identify" else (
+                ps_samples if kind == "parameter_sweep" else samples)
+            into.append((stem, path))
 
         for stem, h5 in samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem), SWEEP_FIGURES)
+        for stem, h5 in ps_samples:
+            check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
+                             PARAMETER_SWEEP_FIGURES)
         for stem, h5 in id_samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
                              IDENTIFY_FIGURES)
+
+        # A parameter sweep file without /policy/tasks: no phi_curves.png.
+        if ps_samples:
+            notasks = os.path.join(tmp, "ps_no_tasks.h5")
+            shutil.copyfile(ps_samples[0][1], notasks)
+            with h5py.File(notasks, "a") as f:
+                if "policy/tasks" in f:
+                    del f["policy/tasks"]
+            check_sweep_file(res, script, notasks, os.path.join(tmp, "fig_ps_no_tasks"),
+                             ["tau_star.png", "switching_times.png"])
 
         # An identification file without /identify/fit: no fit.png.
         if id_samples:
@@ -237,6 +262,12 @@ def main():
             f.attrs["kind"] = "identify"
         check_rejected(res, script, empty_id, os.path.join(tmp, "fig_empty_identify"),
                        "kind = 'identify' without /identify")
+        empty_ps = os.path.join(tmp, "empty_parameter_sweep.h5")
+        with h5py.File(empty_ps, "w") as f:
+            f.attrs["kind"] = "parameter_sweep"
+        check_rejected(res, script, empty_ps,
+                       os.path.join(tmp, "fig_empty_parameter_sweep"),
+                       "kind = 'parameter_sweep' without /policy")
         text = os.path.join(tmp, "text.h5")
         with open(text, "w") as fh:
             fh.write("not HDF5\n")

@@ -5,8 +5,9 @@
 
 Run by `attain plot OUT.h5 -o DIR`. Needs Debian's python3 with h5py, numpy and
 matplotlib (apt install python3-h5py python3-matplotlib). Handles sweep files (root
-attribute kind = "sweep") and identification files (kind = "identify"); their layouts
-are in docs/results.md.
+attribute kind = "sweep"), parameter sweep files (kind = "parameter_sweep", written by
+`attain sweep` on a spec with a [parameter_sweep] section) and identification files
+(kind = "identify"); their layouts are in docs/results.md.
 
 Writes into DIR (created when missing) only PNG files. For a sweep file:
   phi.png       phi(tau) over the grid and the refinement rounds, tolerance, tau* (or tau0)
@@ -15,6 +16,19 @@ Writes into DIR (created when missing) only PNG files. For a sweep file:
   costates.png  the switching function per control (with the control on a twin axis)
                 and every costate psi
 The last three need /sweep/optimal and are skipped (with a note on stdout) without it.
+
+For a parameter sweep file (the policy table /policy, one row per grid point):
+  tau_star.png         tau* against the first swept axis, one curve per value of the
+                       other axes (at most 10); tau0 (hollow) where the target is not
+                       reached, failed points as crosses at the bottom
+  switching_times.png  every control's switching times against the first axis, one
+                       panel per control
+  phi_curves.png       phi(tau) of the grid points (at most 12) from /policy/tasks,
+                       coloured by the first axis, the tolerance and tau* marked
+In the first two, dashed vertical lines mark where the switching structure (every
+control's arcs) changes between neighbouring grid points, and the regions between are
+labelled with it. phi_curves.png needs /policy/tasks and is skipped (with a note on
+stdout) without it; a note on stdout also counts the failed grid points.
 
 For an identification file:
   waterfall.png  the final cost of every start, sorted (log axis), coloured by optimum;
@@ -27,12 +41,13 @@ For an identification file:
 fit.png needs /identify/fit and is skipped (with a note on stdout) without it; a note
 on stdout also counts the failed starts.
 
-Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep or
-identification file (one line on stderr starting with "attain plot: error:"); 1 on any
-other failure.
+Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep,
+parameter sweep or identification file (one line on stderr starting with "attain plot:
+error:"); 1 on any other failure.
 
 This file is only the entry point (the C++ side runs this path); the code is the package
-attain_plot/ next to it: readers, style, sweep_figures, identify_figures, cli.
+attain_plot/ next to it: readers, style, sweep_figures, parameter_sweep_figures,
+identify_figures, cli.
 """
 
 import os

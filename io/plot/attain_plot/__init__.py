@@ -1,8 +1,11 @@
 """Figures of attain results files (HDF5), as run by `attain plot FILE -o DIR`.
 
-    readers           load(path) -> Sweep | Identify (plain objects; the file is closed)
+    readers           load(path) -> Sweep | ParameterSweep | Identify (plain objects;
+                      the file is closed)
     style             sizes, colours, labels, saving (sets matplotlib's rcParams)
     sweep_figures     phi_figure, controls_figure, states_figure, costates_figure
+    parameter_sweep_figures
+                      tau_star_figure, switching_times_figure, phi_curves_figure
     identify_figures  waterfall, estimates_figure, fit_figure
     cli               main(argv): the command line
 

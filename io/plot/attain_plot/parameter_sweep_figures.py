@@ -466,7 +466,7 @@ def switching_times_figure(ps, fig=None):
     m = ps.m
     curves, _ = shown_curves(ps)
     if fig is None:
-        fig = new_figure(12.5 if len(curves) > 1 else 11.5, 1.0 + 3.0 * m)
+        fig = new_figure(12.5 if len(curves) > 1 else 11.5, 1.4 + 3.0 * m)
     axes = fig.subplots(m, 1, sharex=True, squeeze=False)[:, 0]
     for c, ax in enumerate(axes):
         switching_times_axes(ps, c, ax)

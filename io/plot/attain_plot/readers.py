@@ -5,10 +5,10 @@ the objects hold numpy arrays, lists of str and numbers only, so that a figure c
 drawn from a result read from any file (or built in memory) without HDF5 at hand. The
 layouts are in docs/results.md.
 
-The per-row columns of /sweep, /identify, /policy and /policy/tasks are read by the group's
-`columns` table when the file has one (fields name, type, width, description; every listed name is a dataset
-of that group with one row per task), else by the datasets' names (files written before
-the table).
+The per-row columns of /sweep, /identify, /policy and /policy/tasks are read by the
+group's `columns` table when the file has one (fields name, type, width, description;
+every listed name is a dataset of that group with one row per task or grid point), else
+by the datasets' names (files written before the table).
 """
 
 import math
