@@ -137,26 +137,32 @@ class Journal {
     }
   }
 
-  void write_cell(const Column<Row>& col, const Row& row, hsize_t index) {
+  // Column col of rows, appended at row `first` in one write.
+  void write_column(const Column<Row>& col, const std::vector<Row>& rows, hsize_t first) {
     using namespace swmr;
+    const hsize_t count = rows.size();
     switch (col.type) {
       case ColumnType::kInt: {
-        const int v = col.get_int(row);
-        append_row(file_, col.name.c_str(), H5T_NATIVE_INT, index, 1, &v);
+        std::vector<int> v;
+        for (const Row& r : rows) v.push_back(col.get_int(r));
+        append_rows(file_, col.name.c_str(), H5T_NATIVE_INT, first, count, 1, v.data());
         break;
       }
       case ColumnType::kDouble: {
-        std::vector<double> v(col.width());
-        col.get_doubles(row, v.data());
-        append_row(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, index, col.width(), v.data());
+        const hsize_t w = col.width();
+        std::vector<double> v(count * w);
+        for (hsize_t k = 0; k < count; ++k) col.get_doubles(rows[k], v.data() + k * w);
+        append_rows(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, first, count, w, v.data());
         break;
       }
       case ColumnType::kString: {
-        std::vector<char> text(col.string_width, '\0');
-        const std::string s = col.get_string(row);
-        s.copy(text.data(), std::min(s.size(), col.string_width - 1));
+        std::vector<char> text(count * col.string_width, '\0');
+        for (hsize_t k = 0; k < count; ++k) {
+          const std::string s = col.get_string(rows[k]);
+          s.copy(text.data() + k * col.string_width, std::min(s.size(), col.string_width - 1));
+        }
         const Handle t(fixed_string(col.string_width), H5Tclose);
-        append_row(file_, col.name.c_str(), t.get(), index, 1, text.data());
+        append_rows(file_, col.name.c_str(), t.get(), first, count, 1, text.data());
         break;
       }
     }
@@ -169,10 +175,9 @@ class Journal {
     // HDF5 prints its error stack unless told not to, per thread (Debian's build is
     // thread-safe): this may be the writer thread's first HDF5 call. Errors throw.
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    for (std::size_t k = 0; k < rows.size(); ++k)
-      for (std::size_t c = 1; c < schema_.size(); ++c) write_cell(schema_[c], rows[k], rows_ + k);
+    for (std::size_t c = 1; c < schema_.size(); ++c) write_column(schema_[c], rows, rows_);
     check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
-    for (std::size_t k = 0; k < rows.size(); ++k) write_cell(schema_.front(), rows[k], rows_ + k);
+    write_column(schema_.front(), rows, rows_);
     check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
     rows_ += rows.size();
   }

@@ -109,21 +109,26 @@ inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width,
   const Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
   const Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   H5Pset_chunk(plist.get(), rank, chunk);
+  // A row of a control is mostly bound values: deflate keeps a long sweep's journal
+  // a fraction of its raw size (SWMR appends compressed chunks as any others).
+  if (width > 64) H5Pset_deflate(plist.get(), 1);
   if (fill != nullptr) H5Pset_fill_value(plist.get(), type, fill);
   const Handle ds(H5Dcreate2(file, name, type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT), H5Dclose);
   check_id(ds.get(), "creating a journal dataset");
 }
 
-inline void append_row(hid_t file, const char* name, hid_t type, hsize_t row, hsize_t width, const void* data) {
+// Rows first_row .. first_row + count − 1 of a journal dataset, in one write.
+inline void append_rows(hid_t file, const char* name, hid_t type, hsize_t first_row, hsize_t count, hsize_t width,
+                        const void* data) {
   Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
   check_id(ds.get(), "opening a journal dataset");
   const int rank = width > 1 ? 2 : 1;
-  hsize_t dims[2] = {row + 1, width};
+  hsize_t dims[2] = {first_row + count, width};
   check(H5Dset_extent(ds.get(), dims), "extending a journal dataset");
   const Handle fspace(H5Dget_space(ds.get()), H5Sclose);
-  hsize_t start[2] = {row, 0}, count[2] = {1, width};
-  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-  const Handle mspace(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  hsize_t start[2] = {first_row, 0}, counts[2] = {count, width};
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, counts, nullptr);
+  const Handle mspace(H5Screate_simple(rank, counts, nullptr), H5Sclose);
   if (H5Dwrite(ds.get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) fail("writing a journal row");
   // Closing writes the dataset's cached chunks: on a full disk this is where it fails.
   if (ds.release() < 0) fail("writing a journal row");
