@@ -101,6 +101,36 @@ TEST(ParameterSweep, DoubleIntegratorGridMatchesTheClosedFormAtEveryPoint) {
   }
 }
 
+TEST(ParameterSweep, ATargetAxisAndAParameterAxisMatchTheirClosedForms) {
+  // From rest at the origin to rest at (a, 0): τ* = 2√a.
+  ParameterSweepConfig c;
+  c.base = double_integrator_base(100);
+  c.base.problem.x0 = {0.0, 0.0};
+  c.grid.axes = {axis("target.x1", SweptQuantity::kTarget, 0, {0.25, 1.0, 2.25})};
+  ParameterSweepOutcome o = run_parameter_sweep(c);
+  for (int p = 0; p < 3; ++p) {
+    const double exact = 2.0 * std::sqrt(c.grid.values(p)[0]);
+    EXPECT_NEAR(o.points[p].sweep.tau_star, exact, c.base.refine_to + 2.0 * exact / 100) << c.grid.describe(p);
+  }
+  // The oscillator x'' = −ω²x + u from (a, 0): in the time s = ωt and the state
+  // (ω²x, ω dx/dt) it is the unit oscillator from (ω²a, 0), so τ*(ω) = τ*₁(ω²a)/ω.
+  ParameterSweepConfig h;
+  h.base = double_integrator_base(200);
+  h.base.problem.model = ModelRegistry::builtin().create("harmonic_oscillator");
+  h.base.problem.x0 = {0.5, 0.0};
+  h.grid.axes = {axis("omega", SweptQuantity::kParameter, 0, {1.0, 1.5})};
+  o = run_parameter_sweep(h);
+  const double a = 0.5;
+  auto unit = [](double x) {  // the unit oscillator's minimum time from (x, 0), 0 < x < 2
+    const double p1 = (x * x + 2.0 * x) / 4.0, p2 = -std::sqrt(1.0 - (p1 - 1.0) * (p1 - 1.0));
+    return std::atan2(-p2, p1 + 1.0) + M_PI - std::acos(p1 - 1.0);
+  };
+  for (int p = 0; p < 2; ++p) {
+    const double w = h.grid.values(p)[0], exact = unit(w * w * a) / w;
+    EXPECT_NEAR(o.points[p].sweep.tau_star, exact, h.base.refine_to + 2.0 * exact / 200) << h.grid.describe(p);
+  }
+}
+
 TEST(ParameterSweep, EveryGridPointIsTheSingleSweepOfItsValues) {
   const ParameterSweepConfig c = x0_grid(100);
   const ParameterSweepOutcome o = run_parameter_sweep(c);
