@@ -33,11 +33,12 @@ set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
 # The plot package's readers and figure functions on small synthetic results files.
 add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_unit_test.py)
 set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
-# The identification file read the way pyPESTO's HDF5 reader reads it.
-add_test(NAME pypesto_layout
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pypesto_layout_test.py
+# pyPESTO's own reader and plots on every shipped identification's file (pyPESTO 0.6.0
+# from third_party/pypesto, or PYPESTO_SRC); skipped, visibly, when it cannot be imported.
+add_test(NAME pypesto_reader
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pypesto_reader_test.py
           --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
-set_tests_properties(pypesto_layout PROPERTIES TIMEOUT 300)
+set_tests_properties(pypesto_reader PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The headline runs against tests/answers/*.out (values with stated tolerances).

@@ -8,6 +8,7 @@
 #include "engine/errors.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "models/registry.hpp"
+#include "engine/problems/identification_problem.hpp"
 #include "sweeps/identification/multistart.hpp"
 
 namespace attain {
@@ -85,6 +86,69 @@ TEST(MultiStart, BudwormCaseBIsRecoveredToTheThesisPrecision) {
   EXPECT_NEAR(a[1], 1e-3, 1e-3 * 1e-4);
   EXPECT_NEAR(a[2], 1.0, 3e-5);      // the thesis: 1.00003
   EXPECT_EQ(o.identifiability.rank, 3);
+}
+
+// J, and ∇J = Sᵀr, at θ, from the problem itself.
+double cost_at(const IdentificationProblem& p, const std::vector<double>& theta, std::vector<double>* grad = nullptr) {
+  auto integrator = p.make_integrator();
+  const int R = p.num_residuals(), q = p.num_parameters();
+  std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
+  const double J = p.residuals(theta.data(), r.data(), grad ? S.data() : nullptr, *integrator);
+  if (grad != nullptr) {
+    grad->assign(q, 0.0);
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < q; ++j) (*grad)[j] += S[static_cast<std::size_t>(i) * q + j] * r[i];
+  }
+  return J;
+}
+
+TEST(MultiStart, EachStartsCost0GradientAndHessianAgreeWithFiniteDifferences) {
+  int gradients_checked = 0, hessians_checked = 0;
+  for (const int iterations : {2, 3000}) {  // stopped early (∇J ≠ 0), and at the optimum
+    spec::IdentifySpec s = load("identify_budworm_B.toml");
+    s.config.starts = 3;
+    s.config.threads = 2;
+    s.config.optimizer.max_iterations = iterations;
+    const MultiStartOutcome o = run_multistart(s.config);
+    const IdentificationProblem p(s.config.problem);
+    const int q = p.num_parameters();
+    for (const StartResult& r : o.starts) {
+      ASSERT_FALSE(r.status.failed()) << r.status.text();
+      EXPECT_NEAR(r.cost0, cost_at(p, p.theta_from_alpha(r.alpha0)), 1e-12 * std::max(1.0, r.cost0));
+      const std::vector<double> theta = p.theta_from_alpha(r.alpha);
+      ASSERT_EQ(r.gradient.size(), static_cast<std::size_t>(q));
+      ASSERT_EQ(r.hessian.size(), static_cast<std::size_t>(q * q));
+      for (int j = 0; j < q; ++j) {
+        const double h = 1e-6 * std::max(1.0, std::abs(theta[j]));
+        std::vector<double> up = theta, down = theta;
+        up[j] += h;
+        down[j] -= h;
+        // Stopped early, ∇J is far above the differences' error (at the optimum it is
+        // below it: there the Hessian is checked instead).
+        if (iterations == 2) {
+          const double fd = (cost_at(p, up) - cost_at(p, down)) / (2 * h);
+          EXPECT_NEAR(r.gradient[j], fd, 1e-4 * std::max(std::abs(fd), std::abs(r.gradient[j])))
+              << "start " << r.id << " dJ/dtheta_" << j;
+          gradients_checked += std::abs(fd) > 1e-6 ? 1 : 0;
+        }
+        // At the optimum of noise-free data r = 0, where SᵀS is the Hessian itself:
+        // its column j against central differences of ∇J.
+        if (iterations == 3000 && r.cost < 1e-16) {
+          std::vector<double> gu, gd;
+          cost_at(p, up, &gu);
+          cost_at(p, down, &gd);
+          for (int k = 0; k < q; ++k) {
+            const double H = (gu[k] - gd[k]) / (2 * h), stored = r.hessian[static_cast<std::size_t>(k) * q + j];
+            EXPECT_NEAR(stored, H, 1e-4 * std::max(std::abs(H), std::abs(stored)) + 1e-10)
+                << "start " << r.id << " H[" << k << "][" << j << "]";
+          }
+          ++hessians_checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(gradients_checked, 6) << "gradients well above the differences' error";
+  EXPECT_GE(hessians_checked, 6) << "Hessian columns at zero-residual optima";
 }
 
 TEST(MultiStart, BudwormCaseADeterminesCOverDButNotCAndD) {

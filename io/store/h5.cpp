@@ -51,6 +51,10 @@ void write(H5::Group& g, const std::string& name, const std::vector<std::string>
   if (n > 0) ds.write(ptrs.data(), vlen_string());
 }
 
+void write_scalar(H5::Group& g, const std::string& name, const std::string& text) {
+  g.createDataSet(name, vlen_string(), H5::DataSpace(H5S_SCALAR)).write(text, vlen_string());
+}
+
 void attribute(H5::H5Object& o, const std::string& name, double v) {
   o.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
       .write(H5::PredType::NATIVE_DOUBLE, &v);

@@ -16,6 +16,8 @@ void write(H5::Group& g, const std::string& name, const std::vector<double>& dat
 void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
            const std::vector<hsize_t>& shape, bool compress = false);
 void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
+// A scalar dataset holding one variable-length string.
+void write_scalar(H5::Group& g, const std::string& name, const std::string& text);
 
 void attribute(H5::H5Object& o, const std::string& name, double v);
 void attribute(H5::H5Object& o, const std::string& name, long long v);

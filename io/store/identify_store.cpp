@@ -9,39 +9,66 @@
 
 namespace attain::store {
 
+int pypesto_exitflag(const TaskStatus& s) {
+  if (s.failed()) return -1;
+  if (s.kind == TaskKind::kOk) return 0;
+  return s.reason == StopReason::kIterationLimit || s.reason == StopReason::kEvaluationLimit ? 1 : 2;
+}
+
 namespace {
 
-// The starts again in pyPESTO's result layout (pypesto.store.read_result reads
-// /problem and /optimization/results/{id}), so that its waterfall and parameter
-// plots load the file. x, x0, lb and ub are on the search scale θ (natural log
-// for log-scale parameters), as pyPESTO keeps them on its optimiser's scale.
+// The starts again in pyPESTO's result layout, as pyPESTO 0.6.0's own writers
+// (pypesto/store/save_to_hdf5.py: ProblemHDF5Writer, OptimizationResultHDF5Writer)
+// write it, so that pypesto.store.read_result loads the file and pyPESTO's plots
+// draw from it (tests/pypesto_reader_test.py runs pyPESTO's reader). pyPESTO's
+// reader sets every dataset and attribute under /problem on a Problem, so only its
+// plain attributes may be there (not `lb`, `ub` or `dim`: read-only properties).
+// x, x0, grad, hess, lb and ub are on the search scale θ (ln α for a log-scale
+// parameter: pyPESTO's "log"), the scale pyPESTO keeps x on.
 void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const SearchScaleView& v,
                           const MultiStartOutcome& o) {
   const auto q = static_cast<hsize_t>(v.lower.size());
-  std::vector<std::string> names;
-  for (const auto& e : spec.config.problem.estimated) names.push_back(e.name);
-
+  std::vector<std::string> names, scales;
+  for (const auto& e : spec.config.problem.estimated) {
+    names.push_back(e.name);
+    scales.push_back(e.scale == ParameterScale::kLog ? "log" : "lin");
+  }
   H5::Group pr = file.createGroup("/problem");
-  h5::write(pr, "lb", v.lower, {q});
-  h5::write(pr, "ub", v.upper, {q});
   h5::write(pr, "lb_full", v.lower, {q});
   h5::write(pr, "ub_full", v.upper, {q});
+  h5::write(pr, "lb_init_full", v.lower, {q});  // the starts are sampled in the bounds
+  h5::write(pr, "ub_init_full", v.upper, {q});
   h5::write(pr, "x_names", names);
-  h5::attribute(pr, "dim", static_cast<long long>(q));
+  h5::write(pr, "x_scales", scales);
+  h5::write_scalar(pr, "config", "{'type': 'attain', 'model': '" + spec.config.problem.model->name() +
+                                     "', 'method': '" + std::string(to_string(spec.config.method)) + "'}");
   h5::attribute(pr, "dim_full", static_cast<long long>(q));
 
   file.createGroup("/optimization");
   H5::Group results = file.createGroup("/optimization/results");
   const std::string optimizer = "attain " + std::string(to_string(spec.config.method));
+  const bool least_squares = spec.config.method == OptimizerMethod::kProjectedLm;
+  std::vector<int> free_indices(q);
+  for (hsize_t j = 0; j < q; ++j) free_indices[j] = static_cast<int>(j);
   for (std::size_t k = 0; k < o.starts.size(); ++k) {
     const StartResult& s = o.starts[k];
+    const bool failed = s.status.failed();
     H5::Group g = results.createGroup(std::to_string(s.id));
-    h5::write(g, "x", v.x[k], {q});
+    // A failed start as pyPESTO keeps one: x0, no x, fval = inf, exitflag = -1.
+    if (!failed) h5::write(g, "x", v.x[k], {q});
     h5::write(g, "x0", v.x0[k], {q});
+    h5::write(g, "free_indices", free_indices, {q});
+    if (!failed && s.gradient.size() == q) h5::write(g, "grad", s.gradient, {q});
+    if (!failed && s.hessian.size() == q * q) h5::write(g, "hess", s.hessian, {q, q});
     h5::attribute(g, "id", std::to_string(s.id));
-    h5::attribute(g, "fval", s.status.failed() ? std::numeric_limits<double>::infinity() : s.cost);
+    h5::attribute(g, "fval", failed ? std::numeric_limits<double>::infinity() : s.cost);
+    if (std::isfinite(s.cost0)) h5::attribute(g, "fval0", s.cost0);
     h5::attribute(g, "n_fval", static_cast<long long>(s.evaluations));
-    h5::attribute(g, "exitflag", static_cast<long long>(s.status.failed() ? -1 : static_cast<int>(s.status.reason)));
+    h5::attribute(g, "n_grad", static_cast<long long>(s.gradient_evaluations));
+    h5::attribute(g, "n_hess", 0LL);
+    h5::attribute(g, "n_res", static_cast<long long>(least_squares ? s.evaluations : 0));
+    h5::attribute(g, "n_sres", static_cast<long long>(least_squares ? s.gradient_evaluations : 0));
+    h5::attribute(g, "exitflag", static_cast<long long>(pypesto_exitflag(s.status)));
     h5::attribute(g, "time", s.wall_seconds);
     h5::attribute(g, "message", s.status.text());
     h5::attribute(g, "optimizer", optimizer);

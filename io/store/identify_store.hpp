@@ -8,6 +8,13 @@
 
 namespace attain::store {
 
+// A start's exitflag in pyPESTO's layout, in the convention of pyPESTO's default
+// optimiser (scipy's L-BFGS-B status): 0 converged, 1 an iteration or evaluation
+// limit, 2 stopped otherwise (a line search that found no lower J), −1 failed (as
+// pyPESTO marks a start whose objective raised). The stop reason itself is in
+// the message and in /identify/stop_reason.
+int pypesto_exitflag(const TaskStatus& status);
+
 // Writes what was computed, nothing more: the starts, the optima and the
 // identifiability in the outcome, the fitted trajectory, and the starts on the
 // search scale for pyPESTO's layout.

@@ -121,12 +121,17 @@ Schema<StartResult> start_result_schema(int num_parameters) {
   add_status_columns(s);
   s.push_back(double_column<R>(
       "cost", "final cost J (NaN or inf: failed)", [](const R& r) { return r.cost; }, [](R& r, double v) { r.cost = v; }));
+  s.push_back(double_column<R>(
+      "cost0", "J at the starting point", [](const R& r) { return r.cost0; }, [](R& r, double v) { r.cost0 = v; }));
   s.push_back(int_column<R>(
       "iterations", "optimiser iterations", [](const R& r) { return r.iterations; },
       [](R& r, int v) { r.iterations = v; }));
   s.push_back(int_column<R>(
-      "evaluations", "residual and Jacobian evaluations", [](const R& r) { return r.evaluations; },
+      "evaluations", "evaluations of J", [](const R& r) { return r.evaluations; },
       [](R& r, int v) { r.evaluations = v; }));
+  s.push_back(int_column<R>(
+      "gradient_evaluations", "of which also of the gradient (residuals and their Jacobian S)",
+      [](const R& r) { return r.gradient_evaluations; }, [](R& r, int v) { r.gradient_evaluations = v; }));
   add_timing_columns(s);
   s.push_back(array_column<R>(
       "starts", "the starting point, natural parameters", {q},
@@ -138,6 +143,18 @@ Schema<StartResult> start_result_schema(int num_parameters) {
       [q](R& r, const double* in) {
         r.alpha.assign(in, in + q);
         if (r.status.failed() && q > 0 && std::isnan(r.alpha[0])) r.alpha.clear();
+      }));
+  s.push_back(array_column<R>(
+      "gradient", "grad J = S^T r at the estimate, on the search scale theta (NaN: none)", {q},
+      [q](const R& r, double* out) { put_or_nan(r.gradient, q, out); },
+      [q](R& r, const double* in) {
+        if (q > 0 && !std::isnan(in[0])) r.gradient.assign(in, in + q);
+      }));
+  s.push_back(array_column<R>(
+      "hessian", "the Gauss-Newton Hessian S^T S at the estimate, on the search scale theta (NaN: none)", {q, q},
+      [q](const R& r, double* out) { put_or_nan(r.hessian, q * q, out); },
+      [q](R& r, const double* in) {
+        if (q > 0 && !std::isnan(in[0])) r.hessian.assign(in, in + q * q);
       }));
   return s;
 }

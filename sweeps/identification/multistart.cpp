@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "engine/errors.hpp"
@@ -41,12 +42,13 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
     S_.resize(static_cast<std::size_t>(R_) * q_);
   }
   [[nodiscard]] int num_residuals() const override { return R_; }
-
-  double cost(const double* v) override { return p_.residuals(to_theta(v), r_.data(), nullptr, integrator_, &why_); }
-
+  double cost(const double* v) override {
+    return seen(p_.residuals(to_theta(v), r_.data(), nullptr, integrator_, &why_));
+  }
   double cost_gradient(const double* v, double* g) override {
-    const double J = p_.residuals(to_theta(v), r_.data(), S_.data(), integrator_, &why_);
+    const double J = seen(p_.residuals(to_theta(v), r_.data(), S_.data(), integrator_, &why_));
     if (!std::isfinite(J)) return J;
+    remember(v, r_.data(), S_.data());
     for (int j = 0; j < q_; ++j) {
       double acc = 0.0;
       for (int i = 0; i < R_; ++i) acc += S_[static_cast<std::size_t>(i) * q_ + j] * r_[i];
@@ -54,15 +56,15 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
     }
     return J;
   }
-
   double residual_jacobian(const double* v, double* r, double* S) override {
-    const double J = p_.residuals(to_theta(v), r, S, integrator_, &why_);
-    if (std::isfinite(J))
+    const double J = seen(p_.residuals(to_theta(v), r, S, integrator_, &why_));
+    if (std::isfinite(J)) {
+      remember(v, r, S);
       for (int i = 0; i < R_; ++i)
         for (int j = 0; j < q_; ++j) S[static_cast<std::size_t>(i) * q_ + j] *= range(j);
+    }
     return J;
   }
-
   const double* to_theta(const double* v) {
     for (int j = 0; j < q_; ++j) theta_[j] = lo_[j] + v[j] * range(j);
     return theta_.data();
@@ -70,13 +72,49 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
   // Zero for equal bounds: the parameter is held at its value, whatever v is.
   [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
   [[nodiscard]] const std::string& why() const { return why_; }
+  // J of the first evaluation: the optimisers all begin at the starting point.
+  [[nodiscard]] double first_cost() const { return first_cost_; }
+
+  // ∇J = Sᵀr and SᵀS at v, on the θ scale: from the last evaluation when it was at v
+  // (the optimiser's accepted point), else from one more. False when J is not finite there.
+  bool derivatives_at(const std::vector<double>& v, std::vector<double>& grad, std::vector<double>& hess) {
+    if (last_v_ != v) {
+      std::vector<double> r(R_), S(static_cast<std::size_t>(R_) * q_);
+      if (!std::isfinite(p_.residuals(to_theta(v.data()), r.data(), S.data(), integrator_, &why_))) return false;
+      remember(v.data(), r.data(), S.data());
+    }
+    grad.assign(q_, 0.0);
+    hess.assign(static_cast<std::size_t>(q_) * q_, 0.0);
+    for (int i = 0; i < R_; ++i) {
+      const double* row = last_S_.data() + static_cast<std::size_t>(i) * q_;
+      for (int j = 0; j < q_; ++j) {
+        grad[j] += row[j] * last_r_[i];
+        for (int k = 0; k < q_; ++k) hess[static_cast<std::size_t>(j) * q_ + k] += row[j] * row[k];
+      }
+    }
+    return true;
+  }
 
  private:
+  double seen(double J) {
+    if (!have_first_) first_cost_ = J, have_first_ = true;
+    return J;
+  }
+  // r and S = ∂r/∂θ (before the unit-box scaling) of an evaluation at v.
+  void remember(const double* v, const double* r, const double* S) {
+    last_v_.assign(v, v + q_);
+    last_r_.assign(r, r + R_);
+    last_S_.assign(S, S + static_cast<std::size_t>(R_) * q_);
+  }
+
   const IdentificationProblem& p_;
   SensitivityIntegrator& integrator_;
   std::vector<double> lo_, hi_, theta_, r_, S_;
   int q_ = 0, R_ = 0;
   std::string why_;
+  bool have_first_ = false;
+  double first_cost_ = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> last_v_, last_r_, last_S_;
 };
 
 // One start as a campaign task: a single part, the local solve from its point.
@@ -143,11 +181,17 @@ class StartSolver {
       const double* theta = f.to_theta(v.data());
       r.alpha = problem_.alpha_from_theta(std::vector<double>(theta, theta + q));
       r.cost = s.cost;
+      r.cost0 = f.first_cost();
       r.iterations = s.iterations;
       r.evaluations = s.evaluations();
+      r.gradient_evaluations = s.gradient_evaluations;
       r.status = std::isfinite(s.cost)
                      ? TaskStatus::finished(s.reason)
                      : TaskStatus::failure(f.why().empty() ? std::string(to_string(s.reason)) : f.why(), s.reason);
+      if (std::isfinite(s.cost) && !f.derivatives_at(v, r.gradient, r.hessian)) {
+        r.gradient.clear();
+        r.hessian.clear();
+      }
     } catch (const InternalError&) {
     throw;  // a bug: not a task's numerical trouble
   } catch (const std::exception& e) {

@@ -45,8 +45,15 @@ struct StartResult : TaskRecord {
   std::vector<double> alpha0;  // the starting point
   std::vector<double> alpha;   // the estimate (empty when the start failed before it had one)
   double cost = std::numeric_limits<double>::quiet_NaN();
+  double cost0 = std::numeric_limits<double>::quiet_NaN();  // J at the starting point
   int iterations = 0;
-  int evaluations = 0;
+  int evaluations = 0;           // of J (every evaluation computes J)
+  int gradient_evaluations = 0;  // of which also ∇J (or r and S = ∂r/∂θ)
+  // At the estimate, on the search scale θ (empty when the start failed): ∇J = Sᵀr
+  // (q) and the Gauss–Newton Hessian SᵀS (q × q, row-major), from the residual
+  // Jacobian the solve computes there anyway.
+  std::vector<double> gradient;
+  std::vector<double> hessian;
 };
 
 struct MultiStartOutcome {
