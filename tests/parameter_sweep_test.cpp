@@ -9,6 +9,7 @@
 #include "engine/errors.hpp"
 #include "models/registry.hpp"
 #include "sweeps/parameter_sweep.hpp"
+#include "sweeps/parameter_sweep/policy_table.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
 
 namespace attain {
@@ -211,8 +212,64 @@ TEST(ParameterGrid, RangesHoldTheValuesASpecWouldWrite) {
   EXPECT_EQ(v.back(), 10.0);
   const std::vector<double> l = log_range(0.01, 100.0, 5);
   EXPECT_EQ(l.front(), 0.01);
-  EXPECT_NEAR(l[2], 1.0, 1e-15);
+  EXPECT_EQ(l[1], 0.1);
+  EXPECT_EQ(l[2], 1.0);
   EXPECT_EQ(l.back(), 100.0);
+  EXPECT_EQ(log_range(0.001, 1.0, 4), (std::vector<double>{0.001, 0.01, 0.1, 1.0}));
+}
+
+// A hand-made table of one axis: τ and one switch per grid point, all "+-".
+PolicyTable two_point_table(double tau0, double tau1) {
+  PolicyTable t;
+  t.grid.axes = {axis("x0.x1", SweptQuantity::kInitialState, 0, {0.0, 1.0})};
+  t.control_names = {"u"};
+  t.lower = {-1.0};
+  t.upper = {1.0};
+  t.intervals = 10;
+  t.phi_tolerance = 1e-4;
+  for (int p = 0; p < 2; ++p) {
+    PolicyEntry e;
+    e.point = p;
+    e.values = {static_cast<double>(p)};
+    e.reached = true;
+    e.tau_star = p == 0 ? tau0 : tau1;
+    e.policy.available = e.policy.reached = true;
+    e.policy.tau = e.tau_star;
+    e.policy.intervals = 10;
+    e.policy.controls = {{"+-", {0.5 * e.tau_star}, 1.0}};
+    e.policy.u = bang_bang_control(e.policy.controls, t.lower, t.upper, e.tau_star, 10);
+    t.entries.push_back(e);
+  }
+  return t;
+}
+
+TEST(PolicyRecall, InterpolatesLinearlyAndNeverReturnsANonPositiveTau) {
+  const PolicyTable t = two_point_table(1.0, 0.4);
+  RecalledPolicy r = recall_policy(t, {0.25}, {});
+  EXPECT_EQ(r.method, RecallMethod::kInterpolated);
+  EXPECT_DOUBLE_EQ(r.tau, 0.85);
+  EXPECT_DOUBLE_EQ(r.controls[0].switches[0], 0.425);
+  EXPECT_EQ(r.weights, (std::vector<double>{0.75, 0.25}));
+  // Extrapolated to 3, τ would be −0.8: the nearest grid point instead, and why.
+  r = recall_policy(t, {3.0}, {false, true});
+  EXPECT_EQ(r.method, RecallMethod::kNearest);
+  EXPECT_EQ(r.tau, 0.4);
+  EXPECT_NE(r.note.find("tau would be -0.7999"), std::string::npos) << r.note;
+  r = recall_policy(t, {1.5}, {false, true});
+  EXPECT_EQ(r.method, RecallMethod::kExtrapolated);
+  EXPECT_NEAR(r.tau, 0.1, 1e-15);
+  EXPECT_THROW(recall_policy(t, {1.5}, {}), InputError);
+  // A value within rounding of a grid value is that grid point.
+  r = recall_policy(t, {1.0 + 1e-15}, {});
+  EXPECT_EQ(r.method, RecallMethod::kGridPoint);
+}
+
+TEST(ParameterSweep, TheTasksControlsAreFreedOnceTheirPointIsDone) {
+  const ParameterSweepOutcome o = run_parameter_sweep(x0_grid(50));
+  for (const PointOutcome& p : o.points) {
+    EXPECT_FALSE(p.policy.u.empty());
+    for (const TauResult& t : p.sweep.tasks) EXPECT_EQ(t.u.capacity(), 0u);
+  }
 }
 
 TEST(ParameterGrid, PointsRunRowMajorAndWriteTheirValuesIntoTheProblem) {

@@ -206,7 +206,9 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   H5Pclose(fapl);
   if (f < 0) throw InputError("'" + path + "' is not a readable attain " + what);
   const Handle file(f, H5Fclose);
-  if (read_string_attribute(f, "kind") != expected.kind) throw InputError("'" + path + "' is not an attain " + what);
+  if (const std::string kind = read_string_attribute(f, "kind"); kind != expected.kind)
+    throw InputError("'" + path + "' is not an attain " + what +
+                     (kind.empty() ? "" : " (it is a " + kind + ": resume it with the spec that made it)"));
   Contents c;
   c.header = expected;
   c.header.spec_text = read_string_attribute(f, "spec");

@@ -1,6 +1,7 @@
 #include "sweeps/identification/multistart.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -75,20 +76,25 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
   // J of the first evaluation: the optimisers all begin at the starting point.
   [[nodiscard]] double first_cost() const { return first_cost_; }
 
-  // ∇J = Sᵀr and SᵀS at v, on the θ scale: from the last evaluation when it was at v
-  // (the optimiser's accepted point), else from one more. False when J is not finite there.
+  // ∇J = Sᵀr and SᵀS at v, on the θ scale: from one of the last evaluations when it
+  // was at v (the optimiser's accepted point, usually, before a rejected trial or
+  // two), else from one more. False when J is not finite there.
   bool derivatives_at(const std::vector<double>& v, std::vector<double>& grad, std::vector<double>& hess) {
-    if (last_v_ != v) {
+    const Evaluation* e = nullptr;
+    for (const Evaluation& k : recent_)
+      if (k.v == v) e = &k;
+    if (e == nullptr) {
       std::vector<double> r(R_), S(static_cast<std::size_t>(R_) * q_);
       if (!std::isfinite(p_.residuals(to_theta(v.data()), r.data(), S.data(), integrator_, &why_))) return false;
       remember(v.data(), r.data(), S.data());
+      e = &recent_[(next_ + recent_.size() - 1) % recent_.size()];
     }
     grad.assign(q_, 0.0);
     hess.assign(static_cast<std::size_t>(q_) * q_, 0.0);
     for (int i = 0; i < R_; ++i) {
-      const double* row = last_S_.data() + static_cast<std::size_t>(i) * q_;
+      const double* row = e->S.data() + static_cast<std::size_t>(i) * q_;
       for (int j = 0; j < q_; ++j) {
-        grad[j] += row[j] * last_r_[i];
+        grad[j] += row[j] * e->r[i];
         for (int k = 0; k < q_; ++k) hess[static_cast<std::size_t>(j) * q_ + k] += row[j] * row[k];
       }
     }
@@ -100,11 +106,15 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
     if (!have_first_) first_cost_ = J, have_first_ = true;
     return J;
   }
-  // r and S = ∂r/∂θ (before the unit-box scaling) of an evaluation at v.
+  struct Evaluation {
+    std::vector<double> v, r, S;  // S = ∂r/∂θ, before the unit-box scaling
+  };
   void remember(const double* v, const double* r, const double* S) {
-    last_v_.assign(v, v + q_);
-    last_r_.assign(r, r + R_);
-    last_S_.assign(S, S + static_cast<std::size_t>(R_) * q_);
+    Evaluation& e = recent_[next_];
+    next_ = (next_ + 1) % recent_.size();
+    e.v.assign(v, v + q_);
+    e.r.assign(r, r + R_);
+    e.S.assign(S, S + static_cast<std::size_t>(R_) * q_);
   }
 
   const IdentificationProblem& p_;
@@ -114,7 +124,8 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
   std::string why_;
   bool have_first_ = false;
   double first_cost_ = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> last_v_, last_r_, last_S_;
+  std::array<Evaluation, 3> recent_;  // the last evaluations with S, a ring
+  std::size_t next_ = 0;
 };
 
 // One start as a campaign task: a single part, the local solve from its point.

@@ -1,6 +1,7 @@
 #include "sweeps/parameter_sweep/parameter_grid.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -38,9 +39,10 @@ std::vector<double> linear_range(double from, double to, int points) {
 std::vector<double> log_range(double from, double to, int points) {
   if (points == 1) return {from};
   std::vector<double> v;
-  const double ratio = to / from;
+  // Evenly spaced exponents of 10: 0.001 to 1 in 4 points holds 0.01 and 0.1 exactly.
+  const double a = std::log10(from), b = std::log10(to);
   for (int k = 0; k < points; ++k)
-    v.push_back(k == 0 ? from : k == points - 1 ? to : from * std::pow(ratio, static_cast<double>(k) / (points - 1)));
+    v.push_back(k == 0 ? from : k == points - 1 ? to : std::pow(10.0, a + (b - a) * k / (points - 1)));
   return v;
 }
 
@@ -132,8 +134,17 @@ void ParameterSweepConfig::validate() const {
     throw InputError("parameter_sweep", "the grid has " + std::to_string(n) + " points (more than " +
                                             std::to_string(kLargeGrid) +
                                             "), each a whole time sweep; pass --allow-large-grid to run it");
-  if (concurrent_points < 1)
-    throw InputError("parameter_sweep.concurrent_points", std::to_string(concurrent_points) + " must be at least 1");
+  if (concurrent_points < 1 || concurrent_points > kMostConcurrentPoints)
+    throw InputError("parameter_sweep.concurrent_points", std::to_string(concurrent_points) + " must be between 1 and " +
+                                                              std::to_string(kMostConcurrentPoints) +
+                                                              " (each is a thread and a whole sweep's state)");
+  // Run-wide task ids are 32-bit: a grid point's sweep takes its grid, the
+  // bracket's checks and a few dozen refinement tasks.
+  const std::int64_t tasks_per_point = base.points + 200;
+  if (n > std::numeric_limits<int>::max() / tasks_per_point)
+    throw InputError("parameter_sweep", "the grid has " + std::to_string(n) + " points of about " +
+                                            std::to_string(tasks_per_point) +
+                                            " terminal problems each: more than 32-bit task ids can number");
 }
 
 }  // namespace attain

@@ -38,6 +38,8 @@ std::vector<double> log_range(double from, double to, int points);
 // is a whole time sweep); more than kLargestGrid cannot be run (32-bit task ids).
 inline constexpr std::int64_t kLargeGrid = 1'000'000;
 inline constexpr std::int64_t kLargestGrid = 10'000'000;
+// At most this many grid points' sweeps under way at once (each a thread).
+inline constexpr int kMostConcurrentPoints = 4096;
 
 struct ParameterGrid {
   std::vector<SweptAxis> axes;

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -132,12 +133,19 @@ class PooledRounds {
       thread_ = std::thread([this] { main(); });
     }
     ~Driver() override {
-      if (thread_.joinable()) thread_.join();
+      if (!thread_.joinable()) return;
+      {
+        std::lock_guard lock(pool_.mutex_);
+        pool_.aborted_ = pool_.aborted_ || state_ != State::kDone;  // never join a driver left waiting
+      }
+      pool_.driver_wake_.notify_all();
+      thread_.join();
     }
     Driver(const Driver&) = delete;
     Driver& operator=(const Driver&) = delete;
 
     std::vector<TauResult> run_round(const TauTaskSolver& solver, const std::vector<TauTask>& tasks) override {
+      if (tasks.empty()) return {};  // nothing to pool (the RoundRunner contract)
       std::unique_lock lock(pool_.mutex_);
       solver_ = &solver;
       request_ = tasks;
@@ -157,7 +165,8 @@ class PooledRounds {
         o.point = point_;
         o.sweep = time_sweep::run_plan(config_, *this);
         o.policy = make_policy(config_, o.sweep);
-        for (TauResult& t : o.sweep.tasks) t.u = {};  // the policy keeps the one control the table needs
+        // The policy keeps the one control the table needs; the memory of the others goes.
+        for (TauResult& t : o.sweep.tasks) std::vector<double>().swap(t.u);
         o.run_ids = run_ids_;
         outcome_ = std::move(o);
       } catch (const DriverAborted&) {
@@ -173,7 +182,8 @@ class PooledRounds {
     int point_;
     TimeSweepConfig config_;
     std::thread thread_;
-    // Guarded by pool_.mutex_:
+    // Guarded by pool_.mutex_ (outcome_, error_ and run_ids_ are handed over by the
+    // state changes and the join):
     State state_ = State::kRunning;
     const TauTaskSolver* solver_ = nullptr;
     std::vector<TauTask> request_;
@@ -205,6 +215,7 @@ ParameterSweepOutcome PooledRounds::run() {
   ParameterSweepOutcome out;
   out.points.resize(static_cast<std::size_t>(points));
   std::vector<std::unique_ptr<Driver>> live;  // in grid order
+  live.reserve(static_cast<std::size_t>(std::min(config_.concurrent_points, points)));  // no throw once started
   int next_point = 0, next_id = 0;
   try {
     for (;;) {
@@ -296,7 +307,10 @@ struct PointTaskServer::State {
   ParameterSweepConfig config;
   PointTaskClient client;
   campaign::Campaign<PointTauResult> campaign;
+  // The grid points seen lately: the pooled rounds hold at most concurrent_points
+  // of them, so older ones are let go (their memory: N·m bounds, per point).
   std::map<int, std::unique_ptr<PointSolver>> solvers;
+  std::deque<int> seen;
 };
 
 PointTaskServer::PointTaskServer(const ParameterSweepConfig& config) : state_(std::make_unique<State>(config)) {}
@@ -311,9 +325,23 @@ std::vector<PointTauResult> PointTaskServer::solve(const std::vector<std::string
     t.point = static_cast<int>(r.i64());
     t.task = time_sweep::unpack_tau_task(r.str());
     auto& s = state_->solvers[t.point];
-    if (!s) s = std::make_unique<State::PointSolver>(state_->config.grid.config_at(state_->config.base, t.point));
+    if (!s) {
+      s = std::make_unique<State::PointSolver>(state_->config.grid.config_at(state_->config.base, t.point));
+      state_->seen.push_back(t.point);
+    }
     t.solver = &s->solver;
     tasks.push_back(std::move(t));
+  }
+  // Let go of points beyond twice the pooled width, none of this batch's.
+  const auto keep = static_cast<std::size_t>(2 * state_->config.concurrent_points);
+  std::vector<int> in_batch;
+  for (const PointTask& t : tasks) in_batch.push_back(t.point);
+  std::size_t look = state_->seen.size();
+  while (state_->seen.size() > keep && look-- > 0) {
+    const int oldest = state_->seen.front();
+    state_->seen.pop_front();
+    if (std::find(in_batch.begin(), in_batch.end(), oldest) != in_batch.end()) state_->seen.push_back(oldest);
+    else state_->solvers.erase(oldest);
   }
   return state_->campaign.run_round(state_->client, tasks);
 }

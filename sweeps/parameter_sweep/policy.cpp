@@ -28,7 +28,7 @@ std::vector<ControlArcs> switching_structure(const std::vector<double>& u, int i
     const double L = lower[c], H = upper[c], range = H - L;
     auto value = [&](int j) { return u[static_cast<std::size_t>(j) * m + c]; };
     auto side = [&](int j) {
-      if (range <= 0.0) return 0;
+      if (range <= 0.0) return 1;  // a control held fixed sits on its (one) bound
       if (value(j) >= H - 0.01 * range) return 1;
       if (value(j) <= L + 0.01 * range) return -1;
       return 0;

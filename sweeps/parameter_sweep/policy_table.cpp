@@ -45,9 +45,13 @@ struct AxisPosition {
   double t = 0.0;
 };
 
+// A value within rounding of a grid value is that grid value (0.01 typed for a
+// log axis's 0.009999999999999998, say).
+bool same_value(double g, double x) { return g == x || std::abs(g - x) <= 1e-12 * std::max(std::abs(g), std::abs(x)); }
+
 AxisPosition locate(const SweptAxis& axis, double x) {
   const std::vector<double>& v = axis.values;
-  const auto exact = std::find(v.begin(), v.end(), x);
+  const auto exact = std::find_if(v.begin(), v.end(), [x](double g) { return same_value(g, x); });
   if (exact != v.end() || v.size() == 1) {
     const int i = exact != v.end() ? static_cast<int>(exact - v.begin()) : 0;
     return {i, i, 0.0};
@@ -121,7 +125,7 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
     const std::vector<double>& v = axes[a].values;
     const std::string field = "--at " + axes[a].name;
     if (!std::isfinite(at[a])) throw InputError(field, format_number(at[a]) + " is not a finite number");
-    if (at[a] < v.front() || at[a] > v.back()) {
+    if ((at[a] < v.front() && !same_value(v.front(), at[a])) || (at[a] > v.back() && !same_value(v.back(), at[a]))) {
       if (!options.extrapolate)
         throw InputError(field, format_number(at[a]) + " is outside the grid [" + format_number(v.front()) + ", " +
                                     format_number(v.back()) + "]; pass --extrapolate to extrapolate from its edge");
@@ -130,7 +134,7 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
     if (axes[a].spacing == AxisSpacing::kLog && at[a] <= 0.0)
       throw InputError(field, format_number(at[a]) + " cannot be reached on a log axis");
     pos.push_back(locate(axes[a], at[a]));
-    on_grid = on_grid && pos.back().lo == pos.back().hi && v[pos.back().lo] == at[a];
+    on_grid = on_grid && pos.back().lo == pos.back().hi && same_value(v[pos.back().lo], at[a]);
   }
 
   std::vector<int> nearest_coordinates;
@@ -159,6 +163,8 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
   std::vector<std::size_t> moving;
   for (std::size_t a = 0; a < pos.size(); ++a)
     if (pos[a].lo != pos[a].hi) moving.push_back(a);
+  // Off the grid only along axes of one value: nothing to interpolate along.
+  if (moving.empty()) return use_nearest("the grid has one value on the axis asked off it");
   std::vector<int> corners;
   std::vector<double> weights;
   for (std::size_t mask = 0; mask < (std::size_t{1} << moving.size()); ++mask) {
@@ -202,11 +208,13 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
       for (std::size_t s = 0; s < p.controls[k].switches.size(); ++s)
         r.controls[k].switches[s] += weights[i] * p.controls[k].switches[s];
   }
-  // Extrapolation can push switches out of order or past τ.
+  // Extrapolation can push τ below zero, and switches out of order or past τ.
+  if (!(r.tau > 0.0))
+    return use_nearest("not " + std::string(to_string(r.method)) + ": tau would be " + format_number(r.tau));
   for (const ControlArcs& c : r.controls)
     for (std::size_t s = 0; s < c.switches.size(); ++s) {
       const double before = s == 0 ? 0.0 : c.switches[s - 1];
-      if (!(r.tau > 0.0) || !(c.switches[s] > before) || !(c.switches[s] < r.tau))
+      if (!(c.switches[s] > before) || !(c.switches[s] < r.tau))
         return use_nearest("not " + std::string(to_string(r.method)) +
                            ": the switching times would leave their order in [0, tau]");
     }
