@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
 
 #include "engine/errors.hpp"
 #include "io/spec/identify_spec.hpp"
@@ -230,6 +231,75 @@ TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one.starts[i].cost, two.starts[i].cost);
   }
   EXPECT_EQ(one.optimum, two.optimum);
+}
+
+}  // namespace
+}  // namespace attain
+
+namespace attain {
+namespace {
+
+// The budworm's case B with noise of known σ, read as a Gaussian likelihood.
+spec::IdentifySpec noisy_budworm(const std::string& noise_table, const std::string& data_extra = "") {
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("weights = [1e-4, 1.0, 1e-4]\n"), 28,
+               "noise = [100.0, 0.01, 30.0]\nseed = 7\n" + data_extra);
+  text += noise_table;
+  const std::string path = ::testing::TempDir() + "/noisy_budworm.toml";
+  std::ofstream(path) << text;
+  return spec::read_identify_spec(path, ModelRegistry::builtin());
+}
+
+TEST(NoiseModel, AGaussianLikelihoodIsTheLeastSquaresCostInUnitsOfSigmaPlusItsConstant) {
+  spec::IdentifySpec s = noisy_budworm("[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 0.01, 30.0]\n");
+  s.config.threads = 2;
+  const IdentificationProblem p(s.config.problem);
+  const int K = 100, n = 3, q = 3;
+  const double c = K * (std::log(std::sqrt(2 * M_PI) * 100.0) + std::log(std::sqrt(2 * M_PI) * 0.01) +
+                        std::log(std::sqrt(2 * M_PI) * 30.0));
+  EXPECT_NEAR(p.cost_offset(), c, 1e-9 * std::abs(c));
+  // At the truth each residual is the noise over its σ: 2J ~ χ² with K·n degrees of freedom.
+  const double J_true = cost_at(p, p.theta_from_alpha({0.5, 1e-3, 1.0}));
+  EXPECT_NEAR(2 * J_true, K * n, 5 * std::sqrt(2.0 * K * n)) << "2J at the truth";
+  // At the optimum, q degrees of freedom fewer (in expectation); the estimate within its
+  // standard errors of the truth: (SᵀS)⁻¹ is the covariance of θ̂ under this model.
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  const StartResult& best = o.starts[o.best_start];
+  EXPECT_LT(2 * best.cost, 2 * J_true);
+  EXPECT_NEAR(2 * best.cost, K * n - q, 5 * std::sqrt(2.0 * K * n));
+  Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> H(best.hessian.data());
+  const Eigen::Matrix3d covariance = H.inverse();
+  const std::vector<double> theta = p.theta_from_alpha(best.alpha), truth = p.theta_from_alpha({0.5, 1e-3, 1.0});
+  for (int j = 0; j < q; ++j)
+    EXPECT_LT(std::abs(theta[j] - truth[j]), 4 * std::sqrt(covariance(j, j))) << "parameter " << j;
+}
+
+TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {
+  struct Case {
+    std::string noise, data_extra, message;
+  };
+  for (const Case& c : {
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 0.0, 30.0]\n", "", "noise] sigma[1]: 0 must be a positive"},
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, -1.0, 30.0]\n", "", "sigma[1]: -1 must be a positive"},
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, nan, 30.0]\n", "", "sigma"},
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 30.0]\n", "", "sigma: has 2 values"},
+           Case{"[noise]\nmodel = \"gaussian\"\n", "", "needs sigma"},
+           Case{"[noise]\nmodel = \"gauss\"\n", "", "\"least_squares\" or \"gaussian\""},
+           Case{"[noise]\nsigma = [1.0, 1.0, 1.0]\n", "", "only a Gaussian noise model has a sigma"},
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [1.0, 1.0, 1.0]\n", "weights = [1e-4, 1.0, 1e-4]\n",
+                "weights[0]: 1e-04: with Gaussian noise the weights only say which states are observed"},
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [1.0, 1.0, 1.0]\n", "form = \"integral\"\n",
+                "form = \"sum\" with Gaussian noise"},
+       }) {
+    try {
+      (void)noisy_budworm(c.noise, c.data_extra);
+      ADD_FAILURE() << "accepted: " << c.noise << c.data_extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

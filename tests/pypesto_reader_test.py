@@ -84,7 +84,7 @@ def main():
     r = Results()
     d = tempfile.mkdtemp(prefix="attain_pypesto_")
     specs = sorted(glob.glob(os.path.join(a.specs, "identify_*.toml")))
-    r.check(len(specs) >= 4, "every shipped identification spec is found", str(specs))
+    r.check(len(specs) >= 5, "every shipped identification spec is found", str(specs))
     failed_starts_seen = 0
     for spec in specs:
         name = os.path.basename(spec)[:-5]
@@ -108,6 +108,7 @@ def main():
             starts, estimates = g["starts"][:], g["estimates"][:]
             start_id = g["start_id"][:]
             gradient, hessian = g["gradient"][:], g["hessian"][:]
+            offset = g.attrs["cost_offset"]  # fval is -ln L = J + offset with Gaussian noise, J otherwise
         log = np.array([s == "log" for s in scales])
         theta = lambda alpha: np.where(log, np.log(np.where(log, alpha, 1.0)), alpha)
         prob = result.problem
@@ -130,7 +131,8 @@ def main():
                         "fval %s exitflag %s x %s" % (o.fval, o.exitflag, o.x))
                 r.check(np.allclose(o.x0, theta(starts[k])), what + ": x0 of a failed start")
                 continue
-            r.check(o.fval == cost[k] and o.fval0 == cost0[k], what + ": fval and fval0", "%s %s" % (o.fval, o.fval0))
+            r.check(o.fval == cost[k] + offset and o.fval0 == cost0[k] + offset, what + ": fval and fval0",
+                    "%s %s" % (o.fval, o.fval0))
             r.check(np.allclose(o.x, theta(estimates[k]), rtol=1e-12, atol=1e-300) and
                     np.allclose(o.x0, theta(starts[k]), rtol=1e-12, atol=1e-300), what + ": x and x0 on the search scale")
             r.check(o.exitflag in (0, 1, 2), what + ": exitflag in scipy's convention", str(o.exitflag))

@@ -56,6 +56,27 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
                                              format_number(e.lower) + ")");
     indices_.push_back(e.index);
   }
+  state_w_ = o.weights;
+  if (o.noise.kind == NoiseKind::kGaussian) {
+    require_size("noise.sigma", o.noise.sigma, n, of_model + " states");
+    for (int i = 0; i < n; ++i) {
+      const double sigma = o.noise.sigma[static_cast<std::size_t>(i)];
+      if (!std::isfinite(sigma) || sigma <= 0.0)
+        throw InputError("noise.sigma[" + std::to_string(i) + "]",
+                         format_number(sigma) + " must be a positive, finite standard deviation");
+      const double w = o.weights[static_cast<std::size_t>(i)];
+      if (w != 0.0 && w != 1.0)
+        throw InputError("data.weights[" + std::to_string(i) + "]",
+                         format_number(w) + ": with Gaussian noise the weights only say which states are observed "
+                                            "(1) or not (0); sigma scales the residuals");
+      if (w == 0.0) continue;
+      state_w_[static_cast<std::size_t>(i)] = 1.0 / sigma;
+      cost_offset_ += static_cast<double>(K) * std::log(std::sqrt(2.0 * M_PI) * sigma);
+    }
+    if (o.integral)
+      throw InputError("data.form", "'integral' weighs samples by their spacing, which a likelihood does not; "
+                                    "use form = \"sum\" with Gaussian noise");
+  }
   sqrt_w_.assign(K, 1.0);
   if (o.integral && K > 1)
     for (std::size_t k = 0; k < K; ++k) {
@@ -125,7 +146,7 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
   double J = 0.0;
   for (std::size_t k = 0; k < K; ++k)
     for (int i = 0; i < n; ++i) {
-      const double w = sqrt_w_[k] * data_.data.weights[i];
+      const double w = sqrt_w_[k] * state_w_[i];
       const std::size_t row = k * n + i;
       r[row] = w * (x[row] - data_.data.y[row]);
       J += 0.5 * r[row] * r[row];

@@ -26,11 +26,26 @@ struct EstimatedParameter {
   ParameterScale scale = ParameterScale::kLinear;
 };
 
+// How the residuals are read. Least squares (the thesis's): J is the weighted sum
+// of squares above, a number without a statistical meaning of its own. Gaussian:
+// y_k,i = x_i(t_k) + ε with ε ~ N(0, σ_i²) independent, so that
+//   −ln L(α) = ½ Σ_k Σ_i ((x_i(t_k) − y_k,i)/σ_i)² + Σ_i K ln(√(2π) σ_i) = J(α) + c,
+// J the least-squares cost with W = diag(1/σ) (a state of weight 0 is not
+// observed and adds nothing); likelihood ratios, profiles and confidence
+// intervals are then in the units statisticians expect.
+enum class NoiseKind { kLeastSquares, kGaussian };
+
+struct NoiseModel {
+  NoiseKind kind = NoiseKind::kLeastSquares;
+  std::vector<double> sigma;  // per state (Gaussian), > 0
+};
+
 struct Observations {
   std::vector<double> t;  // K increasing, ≥ 0
   std::vector<double> y;  // K × n, row-major
-  std::vector<double> weights;  // W's diagonal (n); empty: ones
+  std::vector<double> weights;  // W's diagonal (n); empty: ones. Gaussian: 1 observed, 0 not
   bool integral = false;        // trapezoidal weights (eq. 4.2) instead of the plain sum
+  NoiseModel noise;
 };
 
 struct IdentificationProblemData {
@@ -71,12 +86,17 @@ class IdentificationProblem {
   double residuals(const double* theta, double* r, double* S, SensitivityIntegrator& integrator,
                    std::string* why = nullptr) const;
 
+  // c in −ln L = J + c (Gaussian noise); 0 for least squares, whose J is reported as is.
+  [[nodiscard]] double cost_offset() const { return cost_offset_; }
+
   // An integrator for this problem's sensitivities (one per thread).
   [[nodiscard]] std::unique_ptr<SensitivityIntegrator> make_integrator() const;
 
  private:
   IdentificationProblemData data_;
   std::vector<double> sqrt_w_;  // per sample: √(trapezoid weight) or 1
+  std::vector<double> state_w_;  // per state: W's diagonal, or 1/σ where observed (Gaussian)
+  double cost_offset_ = 0.0;
   std::vector<int> indices_;
 };
 

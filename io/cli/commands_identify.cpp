@@ -97,8 +97,12 @@ void run_identify(const IdentifyOptions& opt) {
   std_cout << s.model << ": " << o.starts.size() << " starts (" << failed << " failed) in "
             << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
   if (o.best_start >= 0) {
-    std_cout << "  best cost " << format_number(o.best_cost) << ", reached by " << o.starts_at_best
-              << " start(s); " << o.optima << " distinct optima\n  best estimate:";
+    std_cout << "  best cost " << format_number(o.best_cost);
+    if (s.config.problem.data.noise.kind == NoiseKind::kGaussian)
+      std_cout << " (negative log-likelihood "
+               << format_number(o.best_cost + IdentificationProblem(s.config.problem).cost_offset())
+               << ", Gaussian noise)";
+    std_cout << ", reached by " << o.starts_at_best << " start(s); " << o.optima << " distinct optima\n  best estimate:";
     const auto& e = s.config.problem.estimated;
     for (std::size_t j = 0; j < e.size(); ++j)
       std_cout << ' ' << e[j].name << " = " << format_number(o.starts[o.best_start].alpha[j]);

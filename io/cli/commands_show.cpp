@@ -139,6 +139,9 @@ json identify_summary(const H5::H5File& f) {
   const auto names = read_strings_attr(g, "parameter_names");
   j["parameter_names"] = names;
   j["best_cost"] = read_double_attr(g, "best_cost");
+  j["noise_model"] = read_string_attr(g, "noise_model");
+  if (j["noise_model"] == "gaussian")
+    j["best_negative_log_likelihood"] = read_double_attr(g, "best_cost") + read_double_attr(g, "cost_offset");
   j["starts_at_best"] = read_int_attr(g, "starts_at_best");
   j["optima"] = read_int_attr(g, "optima");
   j["rank"] = read_int_attr(g, "rank");
@@ -168,8 +171,11 @@ void print_identify(const json& j) {
   std::cout << "identification of " << j["model"].get<std::string>() << " (" << j["method"].get<std::string>()
             << "; attain " << j["attain_version"].get<std::string>() << ", " << j["created_utc"].get<std::string>()
             << ")\n";
-  std::cout << "  " << j["starts"] << " starts (" << j["failed_starts"] << " failed); best cost "
-            << j["best_cost"] << ", reached by " << j["starts_at_best"] << " start(s); " << j["optima"]
+  std::cout << "  " << j["starts"] << " starts (" << j["failed_starts"] << " failed); best cost " << j["best_cost"]
+            << (j.contains("best_negative_log_likelihood")
+                    ? " (negative log-likelihood " + j["best_negative_log_likelihood"].dump() + ", Gaussian noise)"
+                    : std::string())
+            << ", reached by " << j["starts_at_best"] << " start(s); " << j["optima"]
             << " distinct optima\n";
   if (j.contains("best_estimate")) {
     std::cout << "  best estimate:";

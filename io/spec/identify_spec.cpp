@@ -222,6 +222,20 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   data->reject_unknown_keys({"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write",
                              "weights", "form"});
 
+  // How the residuals are read: plain least squares, or a Gaussian likelihood.
+  if (auto noise = root.table("noise")) {
+    const std::string kind = noise->choice("model", {"least_squares", "gaussian"}, "least_squares");
+    if (kind == "gaussian") {
+      d.data.noise.kind = NoiseKind::kGaussian;
+      if (!noise->has("sigma"))
+        throw InputError(path + ": [noise] model = \"gaussian\" needs sigma, one standard deviation per state");
+      d.data.noise.sigma = noise->numbers("sigma");
+    } else if (noise->has("sigma")) {
+      throw InputError(noise->where("sigma") + ": only a Gaussian noise model has a sigma (model = \"gaussian\")");
+    }
+    noise->reject_unknown_keys({"model", "sigma"});
+  }
+
   if (auto ms = root.table("multistart")) {
     c.starts = ms->integer_or("starts", c.starts);
     c.sampler = ms->choice("sampler", {"sobol", "lhs", "uniform"}, c.sampler);
@@ -236,7 +250,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   c.optimizer.cost_floor = 1e-20;
   if (auto solver = root.table("solver")) solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
   root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes", "data",
-                            "multistart", "solver"});
+                            "noise", "multistart", "solver"});
   // Every range in one place: the options' own validate(), located in the file here.
   file.validate([&] {
     c.validate();

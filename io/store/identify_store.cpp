@@ -26,7 +26,7 @@ namespace {
 // x, x0, grad, hess, lb and ub are on the search scale θ (ln α for a log-scale
 // parameter: pyPESTO's "log"), the scale pyPESTO keeps x on.
 void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const SearchScaleView& v,
-                          const MultiStartOutcome& o) {
+                          const MultiStartOutcome& o, double cost_offset) {
   const auto q = static_cast<hsize_t>(v.lower.size());
   std::vector<std::string> names, scales;
   for (const auto& e : spec.config.problem.estimated) {
@@ -61,8 +61,9 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
     if (!failed && s.gradient.size() == q) h5::write(g, "grad", s.gradient, {q});
     if (!failed && s.hessian.size() == q * q) h5::write(g, "hess", s.hessian, {q, q});
     h5::attribute(g, "id", std::to_string(s.id));
-    h5::attribute(g, "fval", failed ? std::numeric_limits<double>::infinity() : s.cost);
-    if (std::isfinite(s.cost0)) h5::attribute(g, "fval0", s.cost0);
+    // fval: −ln L with Gaussian noise (J + c), J itself for least squares.
+    h5::attribute(g, "fval", failed ? std::numeric_limits<double>::infinity() : s.cost + cost_offset);
+    if (std::isfinite(s.cost0)) h5::attribute(g, "fval0", s.cost0 + cost_offset);
     h5::attribute(g, "n_fval", static_cast<long long>(s.evaluations));
     h5::attribute(g, "n_grad", static_cast<long long>(s.gradient_evaluations));
     h5::attribute(g, "n_hess", 0LL);
@@ -131,7 +132,15 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
   h5::attribute(id_group, "weakly_determined", r.weakly_determined);
 
-  write_pypesto_layout(file, spec, search_scale, o);
+  const IdentificationProblem problem(d);
+  const bool gaussian = d.data.noise.kind == NoiseKind::kGaussian;
+  h5::attribute(g, "noise_model", std::string(gaussian ? "gaussian" : "least_squares"));
+  h5::attribute(g, "objective",
+                std::string(gaussian ? "negative log-likelihood -ln L = cost + cost_offset (Gaussian noise, sigma given)"
+                                     : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2"));
+  if (gaussian) h5::attribute(g, "noise_sigma", d.data.noise.sigma);
+  h5::attribute(g, "cost_offset", problem.cost_offset());
+  write_pypesto_layout(file, spec, search_scale, o, problem.cost_offset());
 
   // The data as used, so that the study can be rerun from this file alone.
   H5::Group data = file.createGroup("/identify/data");
