@@ -304,3 +304,92 @@ TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {
 
 }  // namespace
 }  // namespace attain
+
+#include "sweeps/identification/profile.hpp"
+
+namespace attain {
+namespace {
+
+ProfileConfig profile_of(const spec::IdentifySpec& s, const MultiStartOutcome& o) {
+  ProfileConfig c;
+  c.identification = s.config;
+  const IdentificationProblem p(s.config.problem);
+  c.theta_hat = p.theta_from_alpha(o.starts[o.best_start].alpha);
+  c.best_cost = o.best_cost;
+  c.hessian = o.starts[o.best_start].hessian;
+  return c;
+}
+
+TEST(Profiles, ChiSquareQuantiles) {
+  EXPECT_NEAR(chi2_quantile_1(0.95), 3.841458820694124, 1e-12);
+  EXPECT_NEAR(chi2_quantile_1(0.99), 6.634896601021214, 1e-12);
+  EXPECT_NEAR(chi2_quantile_1(0.6826894921370859), 1.0, 1e-12);
+}
+
+TEST(Profiles, BudwormWithKnownNoiseHasFiniteIntervalsAroundTheTruthAndNoThreadDependence) {
+  spec::IdentifySpec s = noisy_budworm("[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 0.01, 30.0]\n");
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  ProfileConfig c = profile_of(s, o);
+  const ProfileOutcome a = run_profiles(c);
+  EXPECT_DOUBLE_EQ(a.threshold, 0.5 * chi2_quantile_1(0.95));
+  const IdentificationProblem p(s.config.problem);
+  const std::vector<double> truth = p.theta_from_alpha({0.5, 1e-3, 1.0});
+  ASSERT_EQ(a.profiles.size(), 3u);
+  for (const ParameterProfile& prof : a.profiles) {
+    const int j = prof.parameter;
+    EXPECT_EQ(prof.lower_end, "crossed") << j;
+    EXPECT_EQ(prof.upper_end, "crossed") << j;
+    EXPECT_LT(prof.lower, c.theta_hat[j]);
+    EXPECT_GT(prof.upper, c.theta_hat[j]);
+    EXPECT_LE(prof.lower, truth[j]) << "parameter " << j;
+    EXPECT_GE(prof.upper, truth[j]) << "parameter " << j;
+    // Beside the Hessian's: near-quadratic profile, so about θ̂ ± 1.96 σ.
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> H(o.starts[o.best_start].hessian.data());
+    const double sd = std::sqrt(H.inverse()(j, j));
+    EXPECT_NEAR(prof.upper - prof.lower, 2 * 1.959964 * sd, 0.25 * 2 * 1.959964 * sd) << "parameter " << j;
+  }
+  // One thread: the same points, bit for bit.
+  c.identification.threads = 1;
+  const ProfileOutcome b = run_profiles(c);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t k = 0; k < a.points.size(); ++k) {
+    EXPECT_EQ(a.points[k].cost, b.points[k].cost) << k;
+    EXPECT_EQ(a.points[k].theta, b.points[k].theta) << k;
+  }
+}
+
+TEST(Profiles, TheRobotsMassProfileIsFlatAcrossItsBounds) {
+  spec::IdentifySpec s = load("identify_cylindrical_robot.toml");
+  s.config.starts = 8;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  ProfileConfig c = profile_of(s, o);
+  c.parameters = {0};  // m_k
+  c.step = 0.05;
+  const ProfileOutcome r = run_profiles(c);
+  ASSERT_EQ(r.profiles.size(), 1u);
+  const ParameterProfile& prof = r.profiles[0];
+  // Flat down to m_k's lower bound; up, until the others leave their bounds: with
+  // m_l = 8.3 − m_k, m_l·d0 = 1.702 and M_z + M_c + m_l·d0² = 0.99965 held (the
+  // combinations the dynamics depend on), M_z + M_c ≥ 0.002 needs m_l ≥ 1.702² /
+  // 0.99765 = 2.9036, so the set of equally good parameters ends at m_k = 5.3964.
+  EXPECT_EQ(prof.lower_end, "bound");
+  EXPECT_EQ(prof.upper_end, "crossed");
+  const double edge = 8.3 - 1.702 * 1.702 / (0.28 + 0.09 + 4.6 * 0.37 * 0.37 - 0.002);
+  EXPECT_NEAR(prof.upper, edge, c.step * 9.9 / 16) << "within a sixteenth of a step (0.05 of the range)";
+  // Along it J stays at the noise-free optimum's floor and m_k + m_l stays at the truth:
+  // the set of equally good parameters, mapped.
+  for (int i : prof.points) {
+    if (i < 0) continue;
+    const ProfilePoint& pt = r.points[i];
+    if (pt.value > edge) continue;
+    EXPECT_LT(pt.cost, 1e-10) << "m_k = " << pt.value;
+    EXPECT_NEAR(pt.theta[0] + pt.theta[1], 3.7 + 4.6, 1e-4) << "m_k = " << pt.value;
+  }
+}
+
+}  // namespace
+}  // namespace attain

@@ -11,6 +11,7 @@
 #include "sweeps/campaign/bytes.hpp"
 #include "sweeps/campaign/round_executor.hpp"
 #include "sweeps/identification/start_sampler.hpp"
+#include "sweeps/identification/unit_box_objective.hpp"
 
 namespace attain {
 
@@ -29,104 +30,6 @@ void MultiStartConfig::validate() const {
 }
 
 namespace {
-
-// J(θ) with θ mapped from v ∈ [0, 1]^q (the box, per parameter): all parameters
-// weigh alike for the optimiser, whatever their units or scales.
-class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
- public:
-  UnitBoxObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator)
-      : p_(p), integrator_(integrator), lo_(p.theta_lower()), hi_(p.theta_upper()) {
-    q_ = p.num_parameters();
-    R_ = p.num_residuals();
-    theta_.resize(q_);
-    r_.resize(R_);
-    S_.resize(static_cast<std::size_t>(R_) * q_);
-  }
-  [[nodiscard]] int num_residuals() const override { return R_; }
-  double cost(const double* v) override {
-    return seen(p_.residuals(to_theta(v), r_.data(), nullptr, integrator_, &why_));
-  }
-  double cost_gradient(const double* v, double* g) override {
-    const double J = seen(p_.residuals(to_theta(v), r_.data(), S_.data(), integrator_, &why_));
-    if (!std::isfinite(J)) return J;
-    remember(v, r_.data(), S_.data());
-    for (int j = 0; j < q_; ++j) {
-      double acc = 0.0;
-      for (int i = 0; i < R_; ++i) acc += S_[static_cast<std::size_t>(i) * q_ + j] * r_[i];
-      g[j] = acc * range(j);
-    }
-    return J;
-  }
-  double residual_jacobian(const double* v, double* r, double* S) override {
-    const double J = seen(p_.residuals(to_theta(v), r, S, integrator_, &why_));
-    if (std::isfinite(J)) {
-      remember(v, r, S);
-      for (int i = 0; i < R_; ++i)
-        for (int j = 0; j < q_; ++j) S[static_cast<std::size_t>(i) * q_ + j] *= range(j);
-    }
-    return J;
-  }
-  const double* to_theta(const double* v) {
-    for (int j = 0; j < q_; ++j) theta_[j] = lo_[j] + v[j] * range(j);
-    return theta_.data();
-  }
-  // Zero for equal bounds: the parameter is held at its value, whatever v is.
-  [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
-  [[nodiscard]] const std::string& why() const { return why_; }
-  // J of the first evaluation: the optimisers all begin at the starting point.
-  [[nodiscard]] double first_cost() const { return first_cost_; }
-
-  // ∇J = Sᵀr and SᵀS at v, on the θ scale: from one of the last evaluations when it
-  // was at v (the optimiser's accepted point, usually, before a rejected trial or
-  // two), else from one more. False when J is not finite there.
-  bool derivatives_at(const std::vector<double>& v, std::vector<double>& grad, std::vector<double>& hess) {
-    const Evaluation* e = nullptr;
-    for (const Evaluation& k : recent_)
-      if (k.v == v) e = &k;
-    if (e == nullptr) {
-      std::vector<double> r(R_), S(static_cast<std::size_t>(R_) * q_);
-      if (!std::isfinite(p_.residuals(to_theta(v.data()), r.data(), S.data(), integrator_, &why_))) return false;
-      remember(v.data(), r.data(), S.data());
-      e = &recent_[(next_ + recent_.size() - 1) % recent_.size()];
-    }
-    grad.assign(q_, 0.0);
-    hess.assign(static_cast<std::size_t>(q_) * q_, 0.0);
-    for (int i = 0; i < R_; ++i) {
-      const double* row = e->S.data() + static_cast<std::size_t>(i) * q_;
-      for (int j = 0; j < q_; ++j) {
-        grad[j] += row[j] * e->r[i];
-        for (int k = 0; k < q_; ++k) hess[static_cast<std::size_t>(j) * q_ + k] += row[j] * row[k];
-      }
-    }
-    return true;
-  }
-
- private:
-  double seen(double J) {
-    if (!have_first_) first_cost_ = J, have_first_ = true;
-    return J;
-  }
-  struct Evaluation {
-    std::vector<double> v, r, S;  // S = ∂r/∂θ, before the unit-box scaling
-  };
-  void remember(const double* v, const double* r, const double* S) {
-    Evaluation& e = recent_[next_];
-    next_ = (next_ + 1) % recent_.size();
-    e.v.assign(v, v + q_);
-    e.r.assign(r, r + R_);
-    e.S.assign(S, S + static_cast<std::size_t>(R_) * q_);
-  }
-
-  const IdentificationProblem& p_;
-  SensitivityIntegrator& integrator_;
-  std::vector<double> lo_, hi_, theta_, r_, S_;
-  int q_ = 0, R_ = 0;
-  std::string why_;
-  bool have_first_ = false;
-  double first_cost_ = std::numeric_limits<double>::quiet_NaN();
-  std::array<Evaluation, 3> recent_;  // the last evaluations with S, a ring
-  std::size_t next_ = 0;
-};
 
 // One start as a campaign task: a single part, the local solve from its point.
 struct StartTask {
@@ -174,7 +77,7 @@ class StartSolver {
   [[nodiscard]] StartResult solve_part(const StartTask& t, int, Scratch& integrator) const {
     StartResult r;
     r.id = t.id;
-    UnitBoxObjective f(problem_, *integrator);
+    identification::UnitBoxObjective f(problem_, *integrator);
     const int q = problem_.num_parameters();
     {
       const double* theta = f.to_theta(t.v0.data());
