@@ -12,6 +12,7 @@ add_library(attain_io
   store/result_rows.cpp
   store/table_io.cpp
   store/identify_store.cpp
+  store/profile_store.cpp
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp
@@ -19,6 +20,7 @@ add_library(attain_io
   cli/commands_parameter_sweep.cpp
   cli/policy_report.cpp
   cli/commands_policy.cpp
+  cli/commands_profile.cpp
   cli/commands_show.cpp
   cli/commands_identify.cpp
   cli/commands_plot.cpp

@@ -360,6 +360,28 @@ TEST(Profiles, BudwormWithKnownNoiseHasFiniteIntervalsAroundTheTruthAndNoThreadD
   }
 }
 
+TEST(Profiles, AStoppedProfileResumesToTheSamePoints) {
+  spec::IdentifySpec s = noisy_budworm("[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 0.01, 30.0]\n");
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  const ProfileConfig c = profile_of(s, o);
+  const ProfileOutcome whole = run_profiles(c);
+  std::vector<ProfilePoint> kept;
+  EXPECT_THROW(run_profiles(c, [&](const ProfilePoint& p) { kept.push_back(p); }, nullptr,
+                            [&] { return kept.size() >= whole.points.size() / 2; }),
+               RunStopped);
+  ASSERT_FALSE(kept.empty());
+  int solved = 0;
+  const ProfileOutcome resumed = run_profiles(c, [&](const ProfilePoint&) { ++solved; }, &kept);
+  EXPECT_EQ(solved + kept.size(), whole.points.size());
+  ASSERT_EQ(resumed.points.size(), whole.points.size());
+  for (std::size_t k = 0; k < whole.points.size(); ++k) EXPECT_EQ(resumed.points[k].cost, whole.points[k].cost) << k;
+  for (std::size_t j = 0; j < whole.profiles.size(); ++j) {
+    EXPECT_EQ(resumed.profiles[j].lower, whole.profiles[j].lower);
+    EXPECT_EQ(resumed.profiles[j].upper, whole.profiles[j].upper);
+  }
+}
+
 TEST(Profiles, TheRobotsMassProfileIsFlatAcrossItsBounds) {
   spec::IdentifySpec s = load("identify_cylindrical_robot.toml");
   s.config.starts = 8;

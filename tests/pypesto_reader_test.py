@@ -157,6 +157,44 @@ def main():
             except Exception as e:
                 r.check(False, name + ": pypesto.visualize." + plot + " draws it", repr(e))
     r.check(failed_starts_seen > 0, "some shipped spec has failed starts (the two-link arm's), so their layout was checked")
+
+    # Profiles: `attain profile` on the noisy budworm, read as pyPESTO's profile result.
+    ident = os.path.join(d, "identify_budworm_B_noise.h5")
+    prof_file = os.path.join(d, "budworm_profiles.h5")
+    p = subprocess.run([a.attain, "profile", ident, "-o", prof_file, "--threads", "2"], capture_output=True, text=True)
+    r.check(p.returncode == 0, "attain profile runs", p.stderr[-300:])
+    if p.returncode == 0:
+        try:
+            result = store.read_result(prof_file)
+            profiles = result.profile_result.list
+        except Exception as e:
+            r.check(False, "pypesto.store.read_result reads the profiles", repr(e))
+            profiles = None
+        if profiles is not None:
+            r.check(len(profiles) == 1 and len(profiles[0]) == 3 and all(x is not None for x in profiles[0]),
+                    "one profile run with a ProfilerResult per parameter", str(profiles))
+            with h5py.File(prof_file) as f:
+                points = f["profile/point_id"].shape[0]
+                offset = f["profile"].attrs["cost_offset"]
+                best = f["profile"].attrs["best_cost"]
+            total = 0
+            for j, pr in enumerate(profiles[0]):
+                n = pr.x_path.shape[1]
+                total += n - 1  # the best estimate is in every path
+                r.check(pr.x_path.shape[0] == 3 and len(pr.fval_path) == n == len(pr.ratio_path),
+                        "profile %d: x_path is q x points" % j)
+                r.check(np.all(np.diff(pr.x_path[j]) > 0), "profile %d: ordered along its parameter" % j)
+                r.check(abs(pr.ratio_path.max() - 1.0) < 1e-12 and np.allclose(pr.ratio_path, np.exp(best + offset - pr.fval_path)),
+                        "profile %d: ratio = exp(fval* - fval), 1 at the optimum" % j)
+            r.check(total == points, "every profile point is in pyPESTO's paths", "%d of %d" % (total, points))
+            try:
+                visualize.profiles(result)
+                png = os.path.join(d, "profiles.png")
+                plt.gcf().savefig(png)
+                plt.close("all")
+                r.check(os.path.getsize(png) > 5000, "pypesto.visualize.profiles draws them")
+            except Exception as e:
+                r.check(False, "pypesto.visualize.profiles draws them", repr(e))
     print("%d passed, %d failed" % (r.passed, r.failed))
     return 1 if r.failed else 0
 

@@ -12,6 +12,7 @@ void add_simulate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_show_command(CLI::App& app);
 void add_policy_command(CLI::App& app);
+void add_profile_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_identify_command(CLI::App& app);
 void add_model_tools_commands(CLI::App& app);  // build-model, check-model

@@ -209,6 +209,47 @@ void run_show(const std::string& path, bool as_json) {
       j = sweep_summary(f);
     } else if (kind == "identify") {
       j = identify_summary(f);
+    } else if (kind == "profile") {
+      j = provenance(f.openGroup("/"), kind);
+      const H5::Group g = f.openGroup("/profile");
+      j["level"] = read_double_attr(g, "level");
+      j["threshold"] = read_double_attr(g, "threshold");
+      j["noise_model"] = read_string_attr(g, "noise_model");
+      const H5::Group iv = g.openGroup("intervals");
+      const std::vector<std::string> names = h5::read_strings(iv, "name"), lo_end = h5::read_strings(iv, "lower_end"),
+                                     hi_end = h5::read_strings(iv, "upper_end");
+      const std::vector<double> lo = h5::read_doubles(iv, "lower"), hi = h5::read_doubles(iv, "upper"),
+                                hlo = h5::read_doubles(iv, "hessian_lower"), hhi = h5::read_doubles(iv, "hessian_upper");
+      if (lo.size() != names.size() || hi.size() != names.size() || lo_end.size() != names.size() ||
+          hi_end.size() != names.size() || hlo.size() != names.size() || hhi.size() != names.size())
+        throw InputError("the results file is inconsistent: /profile/intervals has columns of unequal length");
+      json intervals = json::array();
+      for (std::size_t k = 0; k < names.size(); ++k)
+        intervals.push_back({{"parameter", names[k]},
+                             {"lower", lo_end[k] == "crossed" ? json(lo[k]) : json()},
+                             {"upper", hi_end[k] == "crossed" ? json(hi[k]) : json()},
+                             {"lower_end", lo_end[k]},
+                             {"upper_end", hi_end[k]},
+                             {"hessian_lower", std::isfinite(hlo[k]) ? json(hlo[k]) : json()},
+                             {"hessian_upper", std::isfinite(hhi[k]) ? json(hhi[k]) : json()}});
+      j["intervals"] = intervals;
+      if (!as_json) {
+        std::cout << "profiles of " << j["model"].get<std::string>() << ": " << format_number(100 * j["level"].get<double>())
+                  << "% intervals (" << j["noise_model"].get<std::string>() << ", J rises by "
+                  << format_number(j["threshold"].get<double>()) << ")\n";
+        for (const json& i : intervals) {
+          auto end = [&](const char* key, const char* which) {
+            return i[which] == "crossed" ? format_number(i[key].get<double>()) : "open (" + i[which].get<std::string>() + ")";
+          };
+          std::cout << "  " << std::left << std::setw(10) << i["parameter"].get<std::string>() << " ["
+                    << end("lower", "lower_end") << ", " << end("upper", "upper_end") << "]";
+          if (!i["hessian_lower"].is_null())
+            std::cout << "   Hessian's: [" << format_number(i["hessian_lower"].get<double>()) << ", "
+                      << format_number(i["hessian_upper"].get<double>()) << "]";
+          std::cout << '\n';
+        }
+        return;
+      }
     } else if (kind == "parameter_sweep") {
       const store::PolicyFile pf = store::read_policy_file(path);
       if (!as_json) {

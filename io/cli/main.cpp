@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   attain::cli::add_identify_command(app);
   attain::cli::add_show_command(app);
   attain::cli::add_policy_command(app);
+  attain::cli::add_profile_command(app);
   attain::cli::add_plot_command(app);
   attain::cli::add_model_tools_commands(app);
   attain::cli::set_command_line(argc, argv);

@@ -98,8 +98,26 @@ void write_observations_csv(const std::string& path, const Observations& o, cons
   if (!out) throw InputError("writing the data to '" + path + "' failed");
 }
 
+namespace {
+
+IdentifySpec read(SpecFile& file, const ModelRegistry& registry);
+
+}  // namespace
+
 IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry) {
   SpecFile file(path);
+  return read(file, registry);
+}
+
+IdentifySpec read_identify_spec_text(const std::string& path, std::string text, const ModelRegistry& registry) {
+  SpecFile file(path, std::move(text));
+  return read(file, registry);
+}
+
+namespace {
+
+IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
+  const std::string& path = file.path();
   TableReader root = file.root();
   IdentifySpec s;
   s.path = path;
@@ -258,5 +276,7 @@ IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& re
   });
   return s;
 }
+
+}  // namespace
 
 }  // namespace attain::spec

@@ -18,6 +18,8 @@ struct IdentifySpec {
 };
 
 IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry);
+// The same from a spec's text (a results file's copy of it), read as if it were at `path`.
+IdentifySpec read_identify_spec_text(const std::string& path, std::string text, const ModelRegistry& registry);
 
 // CSV with a header `t,<state names…>` (names must match the model's, in order).
 Observations read_observations_csv(const std::string& path, const ModelInfo& info);

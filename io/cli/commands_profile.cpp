@@ -1,0 +1,208 @@
+// `attain profile`: profile likelihoods of an identification's parameters, from
+// its best estimate, with the confidence intervals they give.
+#include <H5Cpp.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "io/cli/commands.hpp"
+#include "io/cli/journaled_run.hpp"
+#include "io/cli/model_libraries.hpp"
+#include "io/cli/parse_util.hpp"
+#include "io/cli/progress.hpp"
+#include "io/cli/quiet_stdout.hpp"
+#include "io/spec/identify_spec.hpp"
+#include "io/store/h5.hpp"
+#include "io/store/output_file.hpp"
+#include "io/store/profile_store.hpp"
+#include "io/store/result_rows.hpp"
+#include "io/store/table_io.hpp"
+
+namespace attain::cli {
+
+namespace {
+
+struct ProfileOptions {
+  std::string identification, output;
+  std::vector<std::string> parameters;
+  double level = 0.95, step = 0.02;
+  int max_steps = 100, threads = 0;
+  bool overwrite = false, resume = false, progress = false;
+  std::vector<std::string> models;
+};
+
+// The identification to profile: its spec (rebuilt from the file's copy, with the
+// data the file holds), best estimate, cost and Hessian.
+struct Identified {
+  spec::IdentifySpec spec;
+  std::vector<double> alpha_hat, hessian;
+  double best_cost = std::nan("");
+};
+
+Identified read_identification(const std::string& path, const std::vector<std::string>& models) {
+  H5::Exception::dontPrint();
+  H5::H5File f;
+  try {
+    f.openFile(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception&) {
+    throw InputError("cannot open '" + path + "' as an attain results file");
+  }
+  const H5::Group root = f.openGroup("/");
+  const std::string kind = h5::read_string_attr(root, "kind");
+  if (kind != "identify" || !f.nameExists("/identify"))
+    throw InputError("'" + path + "' is not an identification's results file (kind '" + kind +
+                     "'; `attain identify SPEC -o FILE` makes one)");
+  Identified id;
+  id.spec = spec::read_identify_spec_text(h5::read_string_attr(root, "spec_path"), h5::read_string_attr(root, "spec"),
+                                          command_registry(models));
+  const H5::Group g = f.openGroup("/identify");
+  const int q = static_cast<int>(id.spec.config.problem.estimated.size());
+  const std::vector<StartResult> rows = store::read_table(g, store::start_result_schema(q));
+  const long long best = h5::read_int_attr(g, "best_start");
+  if (best < 0 || best >= static_cast<long long>(rows.size()) || rows[best].alpha.size() != static_cast<std::size_t>(q))
+    throw InputError("'" + path + "' has no best estimate to profile from (every start failed?)");
+  id.alpha_hat = rows[best].alpha;
+  id.hessian = rows[best].hessian;
+  id.best_cost = rows[best].cost;
+  // The data as that run used them (the spec's file may have moved since).
+  if (f.nameExists("/identify/data/t")) {
+    id.spec.config.problem.data.t = h5::read_doubles(f.openGroup("/identify/data"), "t");
+    id.spec.config.problem.data.y = h5::read_doubles(f.openGroup("/identify/data"), "y");
+  }
+  return id;
+}
+
+std::string joined(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ",") + format_number(x);
+  return s;
+}
+
+void run_profile(const ProfileOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Identified id = read_identification(opt.identification, opt.models);
+  spec::IdentifySpec& s = id.spec;
+  if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
+  s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+  const IdentificationProblem problem(s.config.problem);
+  const auto& est = s.config.problem.estimated;
+  const int q = static_cast<int>(est.size());
+
+  ProfileConfig c;
+  c.identification = s.config;
+  c.theta_hat = problem.theta_from_alpha(id.alpha_hat);
+  c.best_cost = id.best_cost;
+  c.hessian = id.hessian;
+  c.level = opt.level;
+  c.step = opt.step;
+  c.max_steps = opt.max_steps;
+  std::string names;
+  for (const auto& e : est) names += (names.empty() ? "" : ", ") + e.name;
+  for (const std::string& name : opt.parameters) {
+    int j = -1;
+    for (int k = 0; k < q; ++k)
+      if (est[k].name == name) j = k;
+    if (j < 0) throw InputError("--parameters", "'" + name + "' is not estimated in this identification (" + names + ")");
+    c.parameters.push_back(j);
+  }
+  try {
+    c.validate();
+  } catch (const InputError& e) {
+    // The options' fields as the command names them.
+    std::string field = e.field();
+    if (field.rfind("profile.", 0) == 0) field = "--" + field.substr(8);
+    std::replace(field.begin(), field.end(), '_', '-');
+    throw InputError(field, e.detail());
+  }
+
+  std::string profiled;
+  for (int j : c.parameters) profiled += (profiled.empty() ? "" : ",") + est[j].name;
+  const store::JournalHeader header = store::profile_journal_header(
+      s.text, s.model,
+      {{"identification", joined(c.theta_hat) + " J=" + format_number(c.best_cost)},
+       {"level", format_number(c.level)},
+       {"step", format_number(c.step)},
+       {"max_steps", std::to_string(c.max_steps)},
+       {"parameters", profiled.empty() ? "all" : profiled}},
+      q);
+  const auto previous_or_done =
+      previous_run<ProfilePoint>(opt.output, opt.resume, opt.overwrite, header, store::read_profile_journal);
+  if (!previous_or_done) return;
+  const store::ProfileJournal::Contents& previous = *previous_or_done;
+  store::OutputFile out(opt.output, opt.overwrite || opt.resume);
+
+  const QuietFortranStdout quiet;
+  const std::string journal_path = opt.output + ".partial";
+  store::ProfileJournal journal(journal_path, header, store::profile_point_schema(q), previous.rows);
+  ProgressLine progress(2 * q * 20, "cost", opt.progress);
+  const ProfileOutcome o = run_journaled(journal, progress, [](const ProfilePoint& p) { return p.cost; },
+                                         [&](const ProfileSink& sink, const std::function<bool()>& stop) {
+                                           return run_profiles(c, sink, &previous.rows, stop);
+                                         });
+  progress.finish();
+  store::RunInfo run;
+  run.command = command_line();
+  run.created_utc = store::utc_now_iso8601();
+  run.threads = s.config.threads;
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  store::write_profile_file(out.temporary_path(), opt.identification, s, run, c, o);
+  out.commit();
+  std::error_code ec;
+  std::filesystem::remove(journal_path, ec);
+
+  std::ostringstream r;
+  const bool gaussian = s.config.problem.data.noise.kind == NoiseKind::kGaussian;
+  r << s.model << ": profiles of " << o.profiles.size() << " parameter(s), " << o.points.size()
+    << " points in " << o.rounds << " rounds, " << format_number(std::round(run.wall_seconds * 1000) / 1000)
+    << " s on " << s.config.threads << " thread(s)\n";
+  r << "  " << format_number(100 * c.level) << "% intervals where J rises by " << format_number(o.threshold) << " ("
+    << (gaussian ? "likelihood ratio, Gaussian noise"
+                 : "least squares: chi2/2 in units of the fitted residual variance, at least the multistart's "
+                   "'equally good'")
+    << ")\n";
+  auto natural = [&](int j, double theta) { return est[j].scale == ParameterScale::kLog ? std::exp(theta) : theta; };
+  for (const ParameterProfile& p : o.profiles) {
+    const int j = p.parameter;
+    r << "  " << std::left << std::setw(8) << est[j].name << " estimate " << format_number(id.alpha_hat[j]) << ": [";
+    r << (p.lower_end == "crossed" ? format_number(natural(j, p.lower)) : "open (" + p.lower_end + ")") << ", ";
+    r << (p.upper_end == "crossed" ? format_number(natural(j, p.upper)) : "open (" + p.upper_end + ")") << "]";
+    if (p.lower_end != "crossed" && p.upper_end != "crossed") r << "  not identifiable: flat across its bounds";
+    r << '\n';
+  }
+  r << "  results: " << opt.output << '\n';
+  quiet.print(r.str());
+}
+
+}  // namespace
+
+void add_profile_command(CLI::App& app) {
+  auto o = std::make_shared<ProfileOptions>();
+  auto* cmd = app.add_subcommand(
+      "profile", "Profile likelihoods of an identification's parameters from its best estimate: the others "
+                 "re-optimised along each parameter, both ways, until the likelihood-ratio threshold or the "
+                 "bound; the confidence intervals they give.");
+  cmd->add_option("identification", o->identification, "Results file of `attain identify`")->required();
+  cmd->add_option("-o,--output", o->output, "Results file for the profiles (HDF5)")->required();
+  cmd->add_option("--parameters", o->parameters, "Parameters to profile (default: every one estimated)")->delimiter(',');
+  cmd->add_option("--level", o->level, "Confidence level of the intervals, in (0, 1)")->capture_default_str();
+  cmd->add_option("--step", o->step, "A walk's step, as a fraction of the parameter's range")->capture_default_str();
+  cmd->add_option("--max-steps", o->max_steps, "Steps per direction at most")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
+  cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial");
+  cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
+  cmd->footer("Example:\n  attain identify specs/identify_budworm_B_noise.toml -o bud.h5\n"
+              "  attain profile bud.h5 -o bud_profiles.h5 --level 0.95");
+  add_models_option(cmd, o->models);
+  cmd->callback([o] { run_profile(*o); });
+}
+
+}  // namespace attain::cli

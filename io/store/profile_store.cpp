@@ -1,0 +1,236 @@
+#include "io/store/profile_store.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+#include "io/store/h5.hpp"
+#include "io/store/identify_store.hpp"
+#include "io/store/table_io.hpp"
+
+namespace attain::store {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kStatusWidth = kMaxStatusLength + 12;
+
+}  // namespace
+
+Schema<ProfilePoint> profile_point_schema(int num_parameters) {
+  using R = ProfilePoint;
+  const auto q = static_cast<std::size_t>(num_parameters);
+  Schema<R> s;
+  s.push_back(int_column<R>(
+      "point_id", "stable id: round-major, the walks in order (parameter, down then up)",
+      [](const R& r) { return r.id; }, [](R& r, int v) { r.id = v; }));
+  s.push_back(int_column<R>(
+      "parameter", "the parameter held (index into the estimated ones)", [](const R& r) { return r.parameter; },
+      [](R& r, int v) { r.parameter = v; }));
+  s.push_back(int_column<R>(
+      "direction", "-1 down from the best estimate, +1 up", [](const R& r) { return r.direction; },
+      [](R& r, int v) { r.direction = v; }));
+  s.push_back(int_column<R>(
+      "step", "the walk's step number (bisections of a crossing included)", [](const R& r) { return r.step; },
+      [](R& r, int v) { r.step = v; }));
+  s.push_back(double_column<R>(
+      "value", "theta of the parameter held, on the search scale", [](const R& r) { return r.value; },
+      [](R& r, double v) { r.value = v; }));
+  s.push_back(int_column<R>(
+      "failed", "1: no finite result", [](const R& r) { return r.status.failed() ? 1 : 0; },
+      [](R& r, int v) { r.status.kind = v != 0 ? TaskKind::kFailed : TaskKind::kOk; }));
+  s.push_back(int_column<R>(
+      "stop_reason", "the optimiser's stop (as in /identify)", [](const R& r) { return static_cast<int>(r.status.reason); },
+      [](R& r, int v) { r.status.reason = static_cast<StopReason>(v); }));
+  s.push_back(string_column<R>(
+      "status", "ok: <reason>, stopped: <limit> or failed: <why>", kStatusWidth, [](const R& r) { return r.status.text(); },
+      [](R& r, const std::string& text) {
+        r.status = TaskStatus::from_record(r.status.failed(), static_cast<int>(r.status.reason), text);
+      }));
+  s.push_back(double_column<R>(
+      "cost", "J at the optimum over the other parameters", [](const R& r) { return r.cost; },
+      [](R& r, double v) { r.cost = v; }));
+  s.push_back(int_column<R>(
+      "iterations", "optimiser iterations", [](const R& r) { return r.iterations; },
+      [](R& r, int v) { r.iterations = v; }));
+  s.push_back(int_column<R>(
+      "evaluations", "evaluations of J", [](const R& r) { return r.evaluations; },
+      [](R& r, int v) { r.evaluations = v; }));
+  s.push_back(double_column<R>(
+      "wall_seconds", "wall time of the point", [](const R& r) { return r.wall_seconds; },
+      [](R& r, double v) { r.wall_seconds = v; }));
+  s.push_back(double_column<R>(
+      "cpu_seconds", "thread CPU time of the point", [](const R& r) { return r.cpu_seconds; },
+      [](R& r, double v) { r.cpu_seconds = v; }));
+  s.push_back(array_column<R>(
+      "theta", "every parameter on the search scale at the point (the profile path)", {q},
+      [q](const R& r, double* out) {
+        for (std::size_t j = 0; j < q; ++j) out[j] = j < r.theta.size() ? r.theta[j] : kNaN;
+      },
+      [q](R& r, const double* in) {
+        if (!std::isnan(in[0])) r.theta.assign(in, in + q);
+      }));
+  return s;
+}
+
+JournalHeader profile_journal_header(const std::string& spec_text, const std::string& model,
+                                     std::vector<std::pair<std::string, std::string>> settings, int num_parameters) {
+  return {"profile_journal", spec_text, model, std::move(settings), {{"num_parameters", num_parameters}}};
+}
+
+ProfileJournal::Contents read_profile_journal(const std::string& path) {
+  return ProfileJournal::read(
+      path,
+      profile_journal_header("", "",
+                             {{"identification", ""}, {"level", ""}, {"step", ""}, {"max_steps", ""}, {"parameters", ""}},
+                             0),
+      "profile journal",
+      [](const JournalHeader& h) { return profile_point_schema(static_cast<int>(h.size("num_parameters"))); });
+}
+
+void write_profile_file(const std::string& path, const std::string& identification_file,
+                        const spec::IdentifySpec& spec, const RunInfo& run, const ProfileConfig& config,
+                        const ProfileOutcome& o) {
+  H5::Exception::dontPrint();
+  const IdentificationProblemData& d = config.identification.problem;
+  const IdentificationProblem problem(d);
+  const int q = problem.num_parameters();
+  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::Group root = file.openGroup("/");
+  write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run);
+  h5::attribute(root, "identification_file", identification_file);
+
+  H5::Group g = file.createGroup("/profile");
+  write_table(g, profile_point_schema(q), o.points);
+  std::vector<std::string> names, scales;
+  for (const auto& e : d.estimated) {
+    names.push_back(e.name);
+    scales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
+  }
+  const bool gaussian = d.data.noise.kind == NoiseKind::kGaussian;
+  h5::attribute(g, "parameter_names", names);
+  h5::attribute(g, "parameter_scales", scales);
+  h5::attribute(g, "theta_hat", config.theta_hat);
+  h5::attribute(g, "best_cost", config.best_cost);
+  h5::attribute(g, "cost_offset", problem.cost_offset());
+  h5::attribute(g, "level", config.level);
+  h5::attribute(g, "chi2", chi2_quantile_1(config.level));
+  h5::attribute(g, "threshold", o.threshold);
+  h5::attribute(g, "noise_model", std::string(gaussian ? "gaussian" : "least_squares"));
+  h5::attribute(g, "threshold_meaning",
+                std::string(gaussian ? "likelihood ratio: J - J* <= chi2_1(level)/2"
+                                     : "least squares: J - J* <= chi2_1(level)/2 s^2, s^2 = 2 J*/(N - q) from the fit, "
+                                       "and at least the multistart's 'equally good'"));
+  h5::attribute(g, "step", config.step);
+  h5::attribute(g, "max_steps", static_cast<long long>(config.max_steps));
+  h5::attribute(g, "rounds", static_cast<long long>(o.rounds));
+
+  // The intervals, per profiled parameter, on θ and in the parameter's own units,
+  // with the Hessian's (θ̂ ± z σ, σ² = [(SᵀS)⁻¹]_jj · 2ΔJ/χ²) beside them.
+  std::vector<double> hess_sd(static_cast<std::size_t>(q), kNaN);
+  if (config.hessian.size() == static_cast<std::size_t>(q) * q) {
+    Eigen::MatrixXd H(q, q);
+    for (int i = 0; i < q; ++i)
+      for (int k = 0; k < q; ++k) H(i, k) = config.hessian[static_cast<std::size_t>(i) * q + k];
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
+    if (lu.isInvertible()) {
+      const Eigen::MatrixXd C = lu.inverse();
+      const double variance_scale = 2.0 * o.threshold / chi2_quantile_1(config.level);
+      for (int j = 0; j < q; ++j)
+        if (C(j, j) > 0.0) hess_sd[j] = std::sqrt(C(j, j) * variance_scale);
+    }
+  }
+  H5::Group iv = file.createGroup("/profile/intervals");
+  std::vector<int> index;
+  std::vector<double> lo, hi, alo, ahi, hlo, hhi;
+  std::vector<std::string> lo_end, hi_end, which;
+  const double z = std::sqrt(chi2_quantile_1(config.level));
+  auto natural = [&](int j, double theta) { return d.estimated[j].scale == ParameterScale::kLog ? std::exp(theta) : theta; };
+  for (const ParameterProfile& p : o.profiles) {
+    index.push_back(p.parameter);
+    which.push_back(names[p.parameter]);
+    lo.push_back(p.lower);
+    hi.push_back(p.upper);
+    alo.push_back(natural(p.parameter, p.lower));
+    ahi.push_back(natural(p.parameter, p.upper));
+    lo_end.push_back(p.lower_end);
+    hi_end.push_back(p.upper_end);
+    hlo.push_back(natural(p.parameter, config.theta_hat[p.parameter] - z * hess_sd[p.parameter]));
+    hhi.push_back(natural(p.parameter, config.theta_hat[p.parameter] + z * hess_sd[p.parameter]));
+  }
+  const auto P = static_cast<hsize_t>(index.size());
+  h5::write(iv, "parameter", index, {P});
+  h5::write(iv, "name", which);
+  h5::write(iv, "theta_lower", lo, {P});
+  h5::write(iv, "theta_upper", hi, {P});
+  h5::write(iv, "lower", alo, {P});
+  h5::write(iv, "upper", ahi, {P});
+  h5::write(iv, "lower_end", lo_end);
+  h5::write(iv, "upper_end", hi_end);
+  h5::write(iv, "hessian_lower", hlo, {P});
+  h5::write(iv, "hessian_upper", hhi, {P});
+
+  // pyPESTO: the identification's problem and starts, and /profiling/0/{j} as
+  // pyPESTO's ProfileResultHDF5Writer writes a ProfilerResult.
+  {
+    const hid_t src = H5Fopen(identification_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (src < 0) throw InputError("cannot reopen '" + identification_file + "'");
+    for (const char* grp : {"problem", "optimization"})
+      if (H5Lexists(src, grp, H5P_DEFAULT) > 0 &&
+          H5Ocopy(src, grp, file.getId(), grp, H5P_DEFAULT, H5P_DEFAULT) < 0) {
+        H5Fclose(src);
+        throw std::runtime_error(std::string("copying /") + grp + " from '" + identification_file + "' failed");
+      }
+    H5Fclose(src);
+  }
+  H5::Group pr = file.createGroup("/profiling");
+  H5::Group p0 = pr.createGroup("0");
+  const double fval_best = config.best_cost + problem.cost_offset();
+  for (int j = 0; j < q; ++j) {
+    H5::Group pg = p0.createGroup(std::to_string(j));
+    const ParameterProfile* prof = nullptr;
+    for (const ParameterProfile& p : o.profiles)
+      if (p.parameter == j) prof = &p;
+    if (prof == nullptr) {
+      h5::attribute(pg, "IsNone", 1LL);
+      continue;
+    }
+    std::vector<int> pts;  // in order of the value, failed points left out
+    for (int i : prof->points)
+      if (i < 0 || !o.points[i].status.failed()) pts.push_back(i);
+    const auto n = static_cast<hsize_t>(pts.size());
+    std::vector<double> x(static_cast<std::size_t>(q) * n), fval, ratio, gradnorm, exitflag, time, color;
+    double total = 0.0;
+    long long evaluations = 0;
+    for (hsize_t k = 0; k < n; ++k) {
+      const int i = pts[k];
+      const std::vector<double>& th = i < 0 ? config.theta_hat : o.points[i].theta;
+      const double J = i < 0 ? config.best_cost : o.points[i].cost;
+      for (int r = 0; r < q; ++r) x[static_cast<std::size_t>(r) * n + k] = th[r];  // q × points
+      fval.push_back(J + problem.cost_offset());
+      ratio.push_back(std::exp(fval_best - fval.back()));
+      gradnorm.push_back(kNaN);
+      exitflag.push_back(i < 0 ? 0.0 : static_cast<double>(pypesto_exitflag(o.points[i].status)));
+      time.push_back(i < 0 ? 0.0 : o.points[i].wall_seconds);
+      for (double c : {1.0, 0.0, 0.0, 0.3}) color.push_back(c);
+      if (i >= 0) total += o.points[i].wall_seconds, evaluations += o.points[i].evaluations;
+    }
+    h5::write(pg, "x_path", x, {static_cast<hsize_t>(q), n});
+    h5::write(pg, "fval_path", fval, {n});
+    h5::write(pg, "ratio_path", ratio, {n});
+    h5::write(pg, "gradnorm_path", gradnorm, {n});
+    h5::write(pg, "exitflag_path", exitflag, {n});
+    h5::write(pg, "time_path", time, {n});
+    h5::write(pg, "color_path", color, {n, 4});
+    h5::attribute(pg, "IsNone", 0LL);
+    h5::attribute(pg, "time_total", total);
+    h5::attribute(pg, "n_fval", evaluations);
+    h5::attribute(pg, "n_grad", 0LL);
+    h5::attribute(pg, "n_hess", 0LL);
+    h5::attribute(pg, "message", "attain profile: lower end " + prof->lower_end + ", upper end " + prof->upper_end);
+  }
+  file.flush(H5F_SCOPE_GLOBAL);
+  file.close();
+}
+
+}  // namespace attain::store

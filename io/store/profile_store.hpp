@@ -1,0 +1,32 @@
+// Profile likelihoods in files: the journal's rows (one per profile point), and
+// the results file — attain's /profile, and pyPESTO's /profiling beside the
+// identification's /problem and /optimization (docs/results.md).
+#pragma once
+
+#include <string>
+
+#include "io/spec/identify_spec.hpp"
+#include "io/store/journal.hpp"
+#include "io/store/row_schema.hpp"
+#include "io/store/sweep_store.hpp"
+#include "sweeps/identification/profile.hpp"
+
+namespace attain::store {
+
+Schema<ProfilePoint> profile_point_schema(int num_parameters);
+
+using ProfileJournal = Journal<ProfilePoint>;
+
+// settings: what a resume must repeat (the identification file's best estimate,
+// the level, step, max_steps and the parameters profiled).
+JournalHeader profile_journal_header(const std::string& spec_text, const std::string& model,
+                                     std::vector<std::pair<std::string, std::string>> settings, int num_parameters);
+ProfileJournal::Contents read_profile_journal(const std::string& path);
+
+// identification_file: the file profiled, whose /problem and /optimization are
+// copied so that pyPESTO reads the profiles with their problem.
+void write_profile_file(const std::string& path, const std::string& identification_file,
+                        const spec::IdentifySpec& spec, const RunInfo& run, const ProfileConfig& config,
+                        const ProfileOutcome& outcome);
+
+}  // namespace attain::store

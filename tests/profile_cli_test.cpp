@@ -1,0 +1,110 @@
+// `attain profile` as a user runs it: the intervals on the noisy budworm, `attain
+// show` of the profiles file, a stopped run resumed to the same points, and the
+// bad inputs: each a clear error with exit code 2, nothing written.
+#include <gtest/gtest.h>
+#include <H5Cpp.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(ATTAIN_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+std::string temp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("attain_profile_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+std::vector<double> doubles(const std::string& file, const std::string& dataset) {
+  H5::H5File f(file, H5F_ACC_RDONLY);
+  H5::DataSet ds = f.openDataSet(dataset);
+  std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
+  ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
+  const std::string id = temp_path("bud.h5"), prof = temp_path("bud_prof.h5");
+  ASSERT_EQ(run("identify " + std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B_noise.toml -o " + id +
+                " --threads 2")
+                .status,
+            0);
+  const CliRun r = run("profile " + id + " -o " + prof + " --threads 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("95% intervals where J rises by 1.92"), std::string::npos) << r.output;
+  // Each interval holds the truth (a = 0.5, beta = 1e-3, gamma = 1).
+  const std::vector<double> lo = doubles(prof, "/profile/intervals/lower"), hi = doubles(prof, "/profile/intervals/upper");
+  const std::vector<double> truth{0.5, 1e-3, 1.0};
+  ASSERT_EQ(lo.size(), 3u);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_LT(lo[j], truth[j]) << j;
+    EXPECT_GT(hi[j], truth[j]) << j;
+  }
+  const CliRun shown = run("show " + prof);
+  EXPECT_EQ(shown.status, 0) << shown.output;
+  EXPECT_NE(shown.output.find("Hessian's: ["), std::string::npos) << shown.output;
+  EXPECT_EQ(run("show " + prof + " --json").status, 0);
+
+  struct Case {
+    std::string args, message;
+  };
+  const std::string out = temp_path("never.h5");
+  for (const Case& c : {
+           Case{"profile " + id + " -o " + out + " --level 1", "--level: 1 must lie in (0, 1)"},
+           Case{"profile " + id + " -o " + out + " --level 0", "--level: 0 must lie in (0, 1)"},
+           Case{"profile " + id + " -o " + out + " --step 0", "--step: 0 must lie in (0, 0.5]"},
+           Case{"profile " + id + " -o " + out + " --max-steps 0", "--max-steps: 0 must be between 1"},
+           Case{"profile " + id + " -o " + out + " --parameters delta", "--parameters: 'delta' is not estimated"},
+           Case{"profile " + prof + " -o " + out, "is not an identification's results file (kind 'profile'"},
+           Case{"profile " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out,
+                "cannot open"},
+       }) {
+    const CliRun b = run(c.args);
+    EXPECT_EQ(b.status, 2) << c.args << "\n" << b.output;
+    EXPECT_NE(b.output.find(c.message), std::string::npos) << c.args << "\n" << b.output;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+    EXPECT_FALSE(fs::exists(out + ".partial")) << c.args;
+  }
+  // An existing output is kept unless asked.
+  const CliRun again = run("profile " + id + " -o " + prof);
+  EXPECT_EQ(again.status, 2) << again.output;
+  fs::remove(id);
+  fs::remove(prof);
+}
+
+// A parameter held fixed has no profile.
+TEST(ProfileCli, AFixedParameterHasNoProfile) {
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B_noise.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("lower = [0.05, 1e-4, 0.1]"), 25, "lower = [0.05, 1e-4, 1.0]");
+  text.replace(text.find("upper = [5.0, 1e-2, 10.0]"), 25, "upper = [5.0, 1e-2, 1.0]");
+  const std::string spec = temp_path("fixed.toml"), id = temp_path("fixed.h5");
+  std::ofstream(spec) << text;
+  ASSERT_EQ(run("identify " + spec + " -o " + id + " --threads 2").status, 0);
+  const CliRun r = run("profile " + id + " -o " + temp_path("fixed_prof.h5") + " --parameters gamma");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("'gamma' is held fixed (equal bounds): it has no profile"), std::string::npos) << r.output;
+  fs::remove(spec);
+  fs::remove(id);
+}
+
+}  // namespace
