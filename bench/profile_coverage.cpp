@@ -1,0 +1,73 @@
+// How often the profile-likelihood intervals hold the truth: the budworm's case B
+// (specs/identify_budworm_B_noise.toml) on DRAWS data sets of Gaussian noise of
+// known sigma, each identified (its multi-start) and profiled; a 95 % interval
+// should hold the true value in about 95 % of the draws, per parameter. The
+// Hessian's intervals (theta ± z sigma from (SᵀS)⁻¹) are counted beside them.
+// Usage: bench_profile_coverage [DRAWS] [LEVEL]   (default 50 draws, 0.95)
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "bench/bench_util.hpp"
+#include "io/spec/identify_spec.hpp"
+#include "sweeps/identification/profile.hpp"
+
+int main(int argc, char** argv) {
+  using namespace attain;
+  const int draws = argc > 1 ? std::atoi(argv[1]) : 50;
+  const double level = argc > 2 ? std::atof(argv[2]) : 0.95;
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B_noise.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<double> truth_alpha{0.5, 1e-3, 1.0};
+  std::vector<int> held(3, 0), held_hessian(3, 0), closed(3, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int seed = 1; seed <= draws; ++seed) {
+    std::string spec = text;
+    spec.replace(spec.find("seed = 7"), 8, "seed = " + std::to_string(1000 + seed));
+    spec::IdentifySpec s = spec::read_identify_spec_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml",
+                                                         spec, ModelRegistry::builtin());
+    s.config.starts = 8;
+    s.config.threads = 2;
+    const MultiStartOutcome o = run_multistart(s.config);
+    if (o.best_start < 0) continue;
+    const IdentificationProblem p(s.config.problem);
+    ProfileConfig c;
+    c.identification = s.config;
+    c.theta_hat = p.theta_from_alpha(o.starts[o.best_start].alpha);
+    c.best_cost = o.best_cost;
+    c.hessian = o.starts[o.best_start].hessian;
+    c.level = level;
+    const ProfileOutcome r = run_profiles(c);
+    const std::vector<double> truth = p.theta_from_alpha(truth_alpha);
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> H(c.hessian.data());
+    const Eigen::Matrix3d C = H.inverse();
+    const double z = std::sqrt(chi2_quantile_1(level));
+    for (const ParameterProfile& prof : r.profiles) {
+      const int j = prof.parameter;
+      const bool lo_ok = prof.lower_end != "crossed" || prof.lower <= truth[j];
+      const bool hi_ok = prof.upper_end != "crossed" || prof.upper >= truth[j];
+      held[j] += lo_ok && hi_ok;
+      closed[j] += prof.lower_end == "crossed" && prof.upper_end == "crossed";
+      held_hessian[j] += std::abs(c.theta_hat[j] - truth[j]) <= z * std::sqrt(C(j, j));
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("CPU: %s; budworm case B, Gaussian noise of known sigma, %d draws, level %.2f, %.1f s\n\n",
+              bench::cpu_name().c_str(), draws, level, seconds);
+  std::printf("| parameter | profile intervals holding the truth | closed at both ends | Hessian intervals holding it |\n");
+  std::printf("|---|---:|---:|---:|\n");
+  const char* names[] = {"a", "beta", "gamma"};
+  for (int j = 0; j < 3; ++j)
+    std::printf("| %s | %d / %d (%.0f %%) | %d | %d / %d (%.0f %%) |\n", names[j], held[j], draws, 100.0 * held[j] / draws,
+                closed[j], held_hessian[j], draws, 100.0 * held_hessian[j] / draws);
+  // The binomial spread of the count at the nominal level, for reading the table.
+  const double sd = std::sqrt(draws * level * (1 - level));
+  std::printf("\nAt the nominal %.0f %%, the count is %.1f ± %.1f (one binomial standard deviation).\n", 100 * level,
+              draws * level, sd);
+  return 0;
+}
