@@ -1,11 +1,12 @@
-"""Read an attain results file (HDF5) into plain objects: Sweep, ParameterSweep, Identify.
+"""Read an attain results file (HDF5) into plain objects: Sweep, ParameterSweep, Identify,
+Profile.
 
 Everything the figures use is read while the file is open, and the file is closed again:
 the objects hold numpy arrays, lists of str and numbers only, so that a figure can be
 drawn from a result read from any file (or built in memory) without HDF5 at hand. The
 layouts are in docs/results.md.
 
-The per-row columns of /sweep, /identify, /policy and /policy/tasks are read by the
+The per-row columns of /sweep, /identify, /policy, /policy/tasks and /profile are read by the
 group's `columns` table when the file has one (fields name, type, width, description;
 every listed name is a dataset of that group with one row per task or grid point), else
 by the datasets' names (files written before the table).
@@ -19,7 +20,7 @@ from typing import List, Optional
 import h5py
 import numpy as np
 
-KINDS = ("sweep", "parameter_sweep", "identify")
+KINDS = ("sweep", "parameter_sweep", "identify", "profile")
 
 # The optimiser's stop reasons (the `stop_reason` column, pyPESTO's `exitflag`).
 STOP_REASONS = {
