@@ -4,12 +4,13 @@ The root attribute `kind` of the file decides which: for a sweep file ("sweep") 
 and (with /sweep/optimal) controls.png, states.png and costates.png; for a parameter
 sweep file ("parameter_sweep", /policy) tau_star.png, switching_times.png and (with
 /policy/tasks) phi_curves.png; for an identification file ("identify") waterfall.png,
-estimates.png and (with /identify/fit) fit.png. A figure whose data are missing is
-skipped with a note on stdout; the paths written are printed last.
+estimates.png and (with /identify/fit) fit.png; for a profile file ("profile", written by
+`attain profile`) profiles.png. A figure whose data are missing is skipped with a note on
+stdout; the paths written are printed last.
 
 Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep,
-parameter sweep or identification file (one line on stderr starting with "attain plot:
-error:"); 1 on any other failure.
+parameter sweep, identification or profile file (one line on stderr starting with
+"attain plot: error:"); 1 on any other failure.
 """
 
 import argparse
@@ -20,8 +21,9 @@ import matplotlib
 
 matplotlib.use("Agg")  # files only, never a window
 
-from . import identify_figures, parameter_sweep_figures, sweep_figures  # noqa: E402
-from .readers import Identify, InputError, ParameterSweep, load  # noqa: E402
+from . import (identify_figures, parameter_sweep_figures, profile_figures,  # noqa: E402
+               sweep_figures)
+from .readers import Identify, InputError, ParameterSweep, Profile, load  # noqa: E402
 from .style import MissingData, save  # noqa: E402
 
 PREFIX = "attain plot: error:"
@@ -101,12 +103,21 @@ def plot_identify(identify, path, out_dir, written):
         note(failed)
 
 
+def plot_profile(profile, path, out_dir, written):
+    if not write_figure(profile_figures.profiles_figure, profile, out_dir, "profiles.png",
+                        written):
+        note("skipped profiles.png (no profile points in %s)" % path)
+    failed = profile.failed_note()
+    if failed:
+        note(failed)
+
+
 def main(argv=None):
     p = Parser(prog="attain plot",
-               description="Plot an attain sweep, parameter sweep or identification "
-                           "results file (HDF5) as PNG figures.")
-    p.add_argument("input", help="results file written by `attain sweep` or "
-                                 "`attain identify` (HDF5)")
+               description="Plot an attain sweep, parameter sweep, identification or "
+                           "profile results file (HDF5) as PNG figures.")
+    p.add_argument("input", help="results file written by `attain sweep`, "
+                                 "`attain identify` or `attain profile` (HDF5)")
     p.add_argument("-o", "--output", required=True, help="directory for the PNG files")
     args = p.parse_args(argv)
 
@@ -125,6 +136,8 @@ def main(argv=None):
     try:
         if isinstance(result, Identify):
             plot_identify(result, args.input, args.output, written)
+        elif isinstance(result, Profile):
+            plot_profile(result, args.input, args.output, written)
         elif isinstance(result, ParameterSweep):
             plot_parameter_sweep(result, args.input, args.output, written)
         else:

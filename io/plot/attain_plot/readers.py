@@ -6,10 +6,10 @@ the objects hold numpy arrays, lists of str and numbers only, so that a figure c
 drawn from a result read from any file (or built in memory) without HDF5 at hand. The
 layouts are in docs/results.md.
 
-The per-row columns of /sweep, /identify, /policy, /policy/tasks and /profile are read by the
-group's `columns` table when the file has one (fields name, type, width, description;
-every listed name is a dataset of that group with one row per task or grid point), else
-by the datasets' names (files written before the table).
+The per-row columns of /sweep, /identify, /policy, /policy/tasks and /profile are read by
+the group's `columns` table when the file has one (fields name, type, width, description;
+every listed name is a dataset of that group with one row per task, grid point or profile
+point), else by the datasets' names (files written before the table).
 """
 
 import math
@@ -947,10 +947,305 @@ def read_identify(f):
 
 
 # ---------------------------------------------------------------------------------------
+# Profile files (kind "profile": profile likelihoods of an identification's parameters)
+# ---------------------------------------------------------------------------------------
+
+INTERVAL_ENDS = ("crossed", "bound", "failed", "steps")
+
+
+def estimate_bounds(spec, names):
+    """(lower, upper) of `names` from the spec's [estimate] section (the parameters' own
+    units; NaN where not given), or (None, None).
+
+    The spec is the TOML text in the root attribute `spec` (the identification's).
+    """
+    if not spec:
+        return None, None
+    try:
+        import tomllib
+        doc = tomllib.loads(spec)
+    except Exception:  # noqa: BLE001 - no tomllib (Python < 3.11) or odd text: no bounds
+        return None, None
+    est = doc.get("estimate") if isinstance(doc, dict) else None
+    if not isinstance(est, dict) or not isinstance(est.get("names"), list):
+        return None, None
+    spec_names = [str(n) for n in est["names"]]
+
+    def side(key):
+        vals = est.get(key)
+        out = np.full(len(names), np.nan)
+        if not isinstance(vals, list) or len(vals) != len(spec_names):
+            return out
+        for i, n in enumerate(names):
+            if n in spec_names and isinstance(vals[spec_names.index(n)], (int, float)):
+                out[i] = float(vals[spec_names.index(n)])
+        return out
+
+    lower, upper = side("lower"), side("upper")
+    if not (np.isfinite(lower).any() or np.isfinite(upper).any()):
+        return None, None
+    return lower, upper
+
+
+@dataclass
+class ProfileInterval:
+    """One row of /profile/intervals: the confidence interval of one parameter.
+
+    lower/upper are in the parameter's own units and NaN where that end is open (the
+    walk stopped at the bound, failed or ran out of steps before J - J* crossed the
+    threshold); lower_end/upper_end say which ("crossed", "bound", "failed", "steps").
+    hessian_lower/upper: the interval from the Gauss-Newton Hessian (NaN when singular).
+    """
+    parameter: int
+    name: str
+    lower: float = float("nan")
+    upper: float = float("nan")
+    lower_end: str = ""
+    upper_end: str = ""
+    hessian_lower: float = float("nan")
+    hessian_upper: float = float("nan")
+
+    def end(self, side):
+        """("crossed" | "bound" | ..., value) of side "lower" or "upper"."""
+        return (self.lower_end, self.lower) if side == "lower" else \
+            (self.upper_end, self.upper)
+
+    def crossed(self, side):
+        kind, value = self.end(side)
+        return kind == "crossed" and math.isfinite(value)
+
+
+@dataclass
+class Profile:
+    """Everything the profile figure needs: the /profile table, one row per point.
+
+    Row k holds parameter[k] at value[k] (theta, the search scale: ln(alpha) for a
+    log-scale parameter, alpha otherwise), the others re-optimised: theta[k] (P x q,
+    search scale) is every parameter there and cost[k] its J. The best estimate
+    theta_hat (search scale) has J = best_cost (J*); the interval of a parameter is
+    where J - J* <= threshold. own() turns search-scale values into the parameters'
+    own units.
+    """
+    parameter: np.ndarray             # per point: index of the parameter held
+    value: np.ndarray                 # per point: its theta (search scale)
+    cost: np.ndarray                  # per point: J (NaN/inf where failed)
+    failed: np.ndarray                # bool per point
+    theta_hat: np.ndarray             # q, search scale
+    model: str = "(unknown model)"
+    time_unit: str = "s"
+    names: List[str] = field(default_factory=list)
+    scales: List[str] = field(default_factory=list)   # "log" / "linear"
+    theta: Optional[np.ndarray] = None        # P x q, search scale (the profile paths)
+    point_id: Optional[np.ndarray] = None
+    direction: Optional[np.ndarray] = None    # -1 down, +1 up
+    step: Optional[np.ndarray] = None         # the walk's step number
+    status: Optional[List[str]] = None
+    stopped: Optional[np.ndarray] = None      # bool per point: a limit was hit
+    stop_reason: Optional[np.ndarray] = None
+    best_cost: float = float("nan")
+    cost_offset: float = 0.0
+    level: float = float("nan")
+    chi2: float = float("nan")
+    threshold: float = float("nan")
+    noise_model: str = ""
+    threshold_meaning: str = ""
+    step_fraction: float = float("nan")       # the /profile attribute `step`
+    max_steps: int = -1
+    rounds: int = -1
+    intervals: List[ProfileInterval] = field(default_factory=list)
+    lower_bound: Optional[np.ndarray] = None  # own units, from the spec (or None)
+    upper_bound: Optional[np.ndarray] = None
+    truth: Optional[np.ndarray] = None        # true parameters (synthetic data), or None
+    identification_file: str = ""
+
+    def __post_init__(self):
+        P, q = self.P, self.theta_hat.size
+        if self.point_id is None:
+            self.point_id = np.arange(P)
+        if self.status is None:
+            self.status = ["ok"] * P
+        if self.stopped is None:
+            self.stopped = np.zeros(P, dtype=bool)
+        if not self.names:
+            self.names = ["p%d" % (i + 1) for i in range(q)]
+        if not self.scales:
+            self.scales = ["linear"] * q
+
+    @property
+    def P(self):
+        return self.value.size
+
+    @property
+    def q(self):
+        return self.theta_hat.size
+
+    def log(self, i):
+        return self.scales[i] == "log"
+
+    def own(self, i, theta):
+        """Search-scale values of parameter i in its own units (exp for a log scale)."""
+        theta = np.asarray(theta, dtype=float)
+        return np.exp(theta) if self.log(i) else theta
+
+    @property
+    def delta_j(self):
+        """J - J* per point (NaN where failed)."""
+        dj = self.cost - self.best_cost
+        return np.where(self.failed | ~np.isfinite(dj), np.nan, dj)
+
+    def profiled(self):
+        """The indices of the profiled parameters: the intervals' order, then any other
+        parameter that has points."""
+        out = [iv.parameter for iv in self.intervals if 0 <= iv.parameter < self.q]
+        for i in np.unique(self.parameter):
+            if 0 <= i < self.q and int(i) not in out:
+                out.append(int(i))
+        return out
+
+    def interval(self, i):
+        for iv in self.intervals:
+            if iv.parameter == i:
+                return iv
+        return None
+
+    def rows(self, i):
+        """The rows of parameter i's points, in the order of their values."""
+        sel = np.flatnonzero(self.parameter == i)
+        return sel[np.argsort(self.value[sel], kind="stable")]
+
+    def failure_reason(self, row):
+        st = self.status[row]
+        if st.startswith("failed"):
+            reason = st.split(":", 1)[1].strip() if ":" in st else "failed"
+        elif not math.isfinite(self.cost[row]):
+            reason = "no finite cost"
+        else:
+            reason = st or "failed"
+        return re.sub(r"\s+at t = \S+$", "", reason)
+
+    def failed_note(self):
+        """One line about the failed points (with the most common reason), or ""."""
+        k = int(self.failed.sum())
+        if not k:
+            return ""
+        reasons = {}
+        for row in np.flatnonzero(self.failed):
+            r = self.failure_reason(row)
+            reasons[r] = reasons.get(r, 0) + 1
+        top = sorted(reasons.items(), key=lambda kv: -kv[1])[0]
+        more = "" if len(reasons) == 1 else "; %d other reason%s" % (
+            len(reasons) - 1, "" if len(reasons) == 2 else "s")
+        return "%d of %d profile points failed (%d× %s%s)" % (k, self.P, top[1], top[0],
+                                                               more)
+
+
+def read_profile_intervals(g, names, scales):
+    iv = subgroup(g, "intervals")
+    if iv is None:
+        return []
+    parameter = numeric(dataset(iv, "parameter", 1))
+    if parameter is None:
+        return []
+    K = parameter.size
+
+    def nums(name):
+        arr = numeric(dataset(iv, name, 1))
+        return arr if arr is not None and arr.size == K else np.full(K, np.nan)
+
+    def strs(name):
+        arr = dataset(iv, name, 1)
+        return [text(v).strip() for v in arr] if arr is not None and arr.size == K else \
+            [""] * K
+
+    lower, upper = nums("lower"), nums("upper")
+    # Where an own-units end is missing, the search-scale one (exp for a log scale).
+    for own, theta in ((lower, nums("theta_lower")), (upper, nums("theta_upper"))):
+        for k in np.flatnonzero(~np.isfinite(own) & np.isfinite(theta)):
+            i = int(parameter[k]) if math.isfinite(parameter[k]) else -1
+            log = 0 <= i < len(scales) and scales[i] == "log"
+            own[k] = math.exp(theta[k]) if log else theta[k]
+    lower_end, upper_end = strs("lower_end"), strs("upper_end")
+    hl, hu = nums("hessian_lower"), nums("hessian_upper")
+    name = strs("name")
+    out = []
+    for k in range(K):
+        if not math.isfinite(parameter[k]):
+            continue
+        i = int(parameter[k])
+        # An open end's value is NaN (or whatever the walk left): not an end.
+        lo = float(lower[k]) if lower_end[k] == "crossed" else float("nan")
+        hi = float(upper[k]) if upper_end[k] == "crossed" else float("nan")
+        out.append(ProfileInterval(
+            parameter=i, name=name[k] or (names[i] if 0 <= i < len(names) else "p%d" % i),
+            lower=lo, upper=hi, lower_end=lower_end[k], upper_end=upper_end[k],
+            hessian_lower=float(hl[k]), hessian_upper=float(hu[k])))
+    return out
+
+
+def read_profile(f):
+    a = f.attrs
+    model = text(a["model"]) if "model" in a else "(unknown model)"
+    g = subgroup(f, "profile")
+    if g is None:
+        raise InputError("no /profile group: not a complete attain profile file")
+    ga = g.attrs
+    columns = RowColumns(g)
+    parameter = columns.ints("parameter")
+    if parameter is None:
+        raise InputError("/profile/parameter is missing or malformed")
+    P = parameter.size
+    value = columns.numbers("value", P)
+    cost = columns.numbers("cost", P)
+    if value is None or cost is None:
+        raise InputError("/profile/value or /profile/cost is missing or malformed")
+    theta = columns.numbers("theta", P, per_row=True)
+    names_attr = ga.get("parameter_names")
+    q = len(np.atleast_1d(names_attr)) if names_attr is not None else (
+        theta.shape[1] if theta is not None else
+        int(parameter.max()) + 1 if P else 0)
+    if theta is not None and theta.shape[1] != q:
+        theta = None
+    if q == 0 or (P and (parameter.min() < 0 or parameter.max() >= q)):
+        raise InputError("/profile/parameter holds indices outside the %d estimated "
+                         "parameter(s)" % q)
+    names = texts(names_attr, q, lambda i: "p%d" % (i + 1))
+    status = columns.strings("status", P) or ["ok"] * P
+    failed, stopped, stop_reason = classify_rows(columns, P, status)
+    failed |= ~np.isfinite(cost) | ~np.isfinite(value)
+    stopped &= ~failed
+    best_cost = scalar(ga, "best_cost")
+    if not math.isfinite(best_cost) and (~failed).any():  # no attribute: the lowest J
+        best_cost = float(cost[~failed].min())
+    scales = [s.strip() for s in texts(ga.get("parameter_scales"), q, lambda i: "linear")]
+    spec = text(a["spec"]) if "spec" in a else ""
+    lower_bound, upper_bound = estimate_bounds(spec, names)
+    return Profile(
+        parameter=parameter, value=value, cost=cost, failed=failed,
+        theta_hat=floats(ga.get("theta_hat"), q), model=model,
+        time_unit=read_time_unit(a, model), names=names, scales=scales, theta=theta,
+        point_id=columns.ints("point_id", P),
+        direction=columns.ints("direction", P), step=columns.ints("step", P),
+        status=status, stopped=stopped, stop_reason=stop_reason,
+        best_cost=best_cost, cost_offset=scalar(ga, "cost_offset", 0.0),
+        level=scalar(ga, "level"), chi2=scalar(ga, "chi2"),
+        threshold=scalar(ga, "threshold"),
+        noise_model=text(ga["noise_model"]).strip() if "noise_model" in ga else "",
+        threshold_meaning=text(ga["threshold_meaning"]).strip()
+        if "threshold_meaning" in ga else "",
+        step_fraction=scalar(ga, "step"), max_steps=int(scalar(ga, "max_steps", -1)),
+        rounds=int(scalar(ga, "rounds", -1)),
+        intervals=read_profile_intervals(g, names, scales),
+        lower_bound=lower_bound, upper_bound=upper_bound,
+        truth=true_parameters(spec, names),
+        identification_file=text(a["identification_file"])
+        if "identification_file" in a else "")
+
+
+# ---------------------------------------------------------------------------------------
 
 def load(path):
-    """The results file at path as a Sweep, a ParameterSweep or an Identify; InputError
-    when it is not one."""
+    """The results file at path as a Sweep, a ParameterSweep, an Identify or a Profile;
+    InputError when it is not one."""
     try:
         f = h5py.File(path, "r")
     except (OSError, ValueError) as e:
@@ -961,10 +1256,10 @@ def load(path):
                              % path)
         kind = text(f.attrs["kind"])
         if kind not in KINDS:
-            raise InputError("%s has kind '%s'; only sweep, parameter_sweep and identify "
-                             "files can be plotted" % (path, kind))
+            raise InputError("%s has kind '%s'; only sweep, parameter_sweep, identify "
+                             "and profile files can be plotted" % (path, kind))
         reader = {"sweep": read_sweep, "parameter_sweep": read_parameter_sweep,
-                  "identify": read_identify}[kind]
+                  "identify": read_identify, "profile": read_profile}[kind]
         try:
             return reader(f)
         except InputError:
