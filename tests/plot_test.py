@@ -8,13 +8,15 @@ identification files.
 With --attain and --specs it first runs `attain sweep` on specs/double_integrator.toml
 (~0.1 s) and specs/cylindrical_robot.toml (2-4 s), `attain sweep` on the parameter sweep
 specs/double_integrator_x0_grid.toml (~0.5 s; the other parameter-sweep specs take
-seconds and are left out) and `attain identify` on specs/identify_budworm_B.toml
-(~0.5 s), with --threads 2 to get sample files; EXTRA.h5 files (sweep, parameter sweep
-or identification files made elsewhere, told apart by their root attribute kind) are
-checked as well. For every sweep file the plot script must exit 0 and write exactly
+seconds and are left out), `attain identify` on specs/identify_budworm_B.toml (~0.5 s)
+and `attain profile` of `attain identify` on specs/identify_budworm_B_noise.toml (~0.5 s
+together), with --threads 2 to get sample files; EXTRA.h5 files (sweep, parameter sweep,
+identification or profile files made elsewhere, told apart by their root attribute kind)
+are checked as well. For every sweep file the plot script must exit 0 and write exactly
 phi.png, controls.png, states.png and costates.png; for every parameter sweep file
 exactly tau_star.png, switching_times.png and phi_curves.png; for every identification
-file exactly waterfall.png, estimates.png and fit.png; each a real PNG (signature,
+file exactly waterfall.png, estimates.png and fit.png; for every profile file exactly
+profiles.png; each a real PNG (signature,
 readable by matplotlib, at least 300 px a side) that is not blank (pixel standard
 deviation above a threshold). It must also write only phi.png for a sweep file without
 /sweep/optimal, only tau_star.png and switching_times.png for a parameter sweep file
@@ -45,6 +47,7 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SWEEP_FIGURES = ["phi.png", "controls.png", "states.png", "costates.png"]
 PARAMETER_SWEEP_FIGURES = ["tau_star.png", "switching_times.png", "phi_curves.png"]
 IDENTIFY_FIGURES = ["waterfall.png", "estimates.png", "fit.png"]
+PROFILE_FIGURES = ["profiles.png"]
 ERROR_PREFIX = "attain plot: error:"
 MIN_STD = 0.02      # pixel standard deviation (0..1 scale) below which a figure is blank
 MIN_PIXELS = 300    # smallest acceptable width and height
@@ -139,7 +142,8 @@ def check_rejected(res, script, h5, out_dir, what):
 
 
 def make_sample(res, attain, command, spec, out):
-    """`attain sweep|identify SPEC -o OUT --threads 2`; True when OUT was written."""
+    """`attain sweep|identify|profile SPEC -o OUT --threads 2` (SPEC: the identification
+    file for profile); True when OUT was written."""
     print("attain %s %s" % (command, spec))
     rc, out_text, err = run([attain, command, spec, "-o", out, "--threads", "2"],
                             SWEEP_TIMEOUT)
@@ -168,8 +172,8 @@ def main():
     ap.add_argument("--via-attain", action="store_true",
                     help="run the figures through `attain plot` (the --attain binary), not the script")
     ap.add_argument("files", nargs="*",
-                    help="more sweep, parameter sweep or identification files (HDF5) "
-                         "to plot")
+                    help="more sweep, parameter sweep, identification or profile files "
+                         "(HDF5) to plot")
     args = ap.parse_args()
     if bool(args.attain) != bool(args.specs):
         ap.error("--attain and --specs go together")
@@ -190,6 +194,7 @@ def main():
         samples = []     # sweep files
         ps_samples = []  # parameter sweep files
         id_samples = []  # identification files
+        prof_samples = []  # profile files
         if args.attain:
             for stem, command, spec, into in (
                     ("di", "sweep", "double_integrator.toml", samples),
@@ -200,11 +205,20 @@ def main():
                 if make_sample(res, os.path.abspath(args.attain), command,
                                os.path.join(args.specs, spec), h5):
                     into.append((stem, h5))
+            # Profiles of the noisy budworm's identification (Gaussian noise model).
+            bn_id = os.path.join(tmp, "bn_id.h5")
+            bn_prof = os.path.join(tmp, "bn_prof.h5")
+            if make_sample(res, os.path.abspath(args.attain), "identify",
+                           os.path.join(args.specs, "identify_budworm_B_noise.toml"),
+                           bn_id) and \
+                    make_sample(res, os.path.abspath(args.attain), "profile", bn_id,
+                                bn_prof):
+                prof_samples.append(("bn_prof", bn_prof))
         for i, path in enumerate(args.files):
             stem = "file%d_%s" % (i, os.path.splitext(os.path.basename(path))[0])
             kind = file_kind(path)
-            into = id_samples if kind == "identify" else (
-                ps_samples if kind == "parameter_sweep" else samples)
+            into = {"identify": id_samples, "parameter_sweep": ps_samples,
+                    "profile": prof_samples}.get(kind, samples)
             into.append((stem, path))
 
         for stem, h5 in samples:
@@ -215,6 +229,9 @@ def main():
         for stem, h5 in id_samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
                              IDENTIFY_FIGURES)
+        for stem, h5 in prof_samples:
+            check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
+                             PROFILE_FIGURES)
 
         # A parameter sweep file without /policy/tasks: no phi_curves.png.
         if ps_samples:

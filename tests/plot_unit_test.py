@@ -14,7 +14,15 @@ the switching structure (one across the failed point), a 2-axis grid whose struc
 changes along one curve only, and a grid with more curves than are drawn; checks the
 reader, the structure changes found, the marks and legends of tau_star.png,
 switching_times.png and phi_curves.png, and that `attain plot` writes them as PNGs that
-open and are not blank. Needs Debian's python3 (h5py, numpy, matplotlib).
+open and are not blank. Profile files (kind "profile", /profile): two profiled parameters
+of three, a log-scale one whose profile crosses the threshold on both sides (log x axis,
+the Hessian's interval), and a linear one open at its bound below (the file's garbage
+end dropped), with a failed and a stopped point, the unprofiled parameter compensating
+along its path; checks the reader (table, intervals, bounds and true values from the
+spec, a clear error without /profile), the marks of profiles.png (threshold, crossed
+ends, the open end's note, the Hessian's lines, the failed point, the symlog axis of a
+tiny threshold, the path's scales) and that `attain plot` writes it. Needs Debian's
+python3 (h5py, numpy, matplotlib).
 """
 
 import contextlib
@@ -41,6 +49,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from attain_plot import cli, identify_figures, readers, sweep_figures  # noqa: E402
 from attain_plot import parameter_sweep_figures as psf  # noqa: E402
+from attain_plot import profile_figures as pf  # noqa: E402
 from attain_plot.style import MissingData  # noqa: E402
 
 STRING = h5py.string_dtype()
@@ -347,6 +356,149 @@ def write_parameter_sweep_2d(path, x2=PS2_X2):
 
 
 
+# Profile: parameters k (log scale), c and d (linear); k and c profiled (the intervals
+# list c first), d not. J* = 10, threshold 1.92 (95 %, Gaussian noise).
+PR_NAMES = ["k", "c", "d"]
+PR_SCALES = ["log", "linear", "linear"]
+PR_HAT = np.array([np.log(2.0), 1.0, 0.5])   # search scale: k = 2
+PR_BEST, PR_T = 10.0, 1.92
+PR_K_STEPS = np.array([-1.6, -1.2, -0.8, -0.4, 0.4, 0.8, 1.2, 1.6])  # ln k − ln 2
+PR_K_END = float(np.sqrt(PR_T / 1.5))        # ΔJ = 1.5 (ln k − ln 2)²: crossed there
+PR_C_DOWN = np.array([0.8, 0.6, 0.4, 0.2, 0.1])  # flat to c's lower bound 0.1
+PR_C_UP = np.array([1.3, 1.6, 1.9, 2.2])     # 1.6 stopped (iteration limit), 1.9 failed
+PR_C_UP_DJ = np.array([0.5, 1.6, np.inf, 3.5])
+PR_C_UPPER = 1.7
+
+
+def write_profile(path):
+    """A profile file: k's profile crossed both ways, c's open at its bound below."""
+    value, cost, parameter, direction, step, theta = [], [], [], [], [], []
+    status, failed, stop_reason = [], [], []
+    for n, dk in enumerate(PR_K_STEPS):
+        value.append(PR_HAT[0] + dk)
+        cost.append(PR_BEST + 1.5 * dk * dk)
+        parameter.append(0)
+        direction.append(1 if dk > 0 else -1)
+        step.append(int(round(abs(dk) / 0.4)))
+        theta.append([PR_HAT[0] + dk, 1.0 + 0.1 * dk, 0.5])  # c moves by 10 % per unit
+        status.append("ok: cost_change")
+        failed.append(0)
+        stop_reason.append(0)
+    for n, c in enumerate(PR_C_DOWN):
+        value.append(c)
+        cost.append(PR_BEST + 0.01 * (1.0 - c))
+        parameter.append(1)
+        direction.append(-1)
+        step.append(n + 1)
+        theta.append([PR_HAT[0], c, 0.5 / c])  # d compensates: c d = 0.5
+        status.append("ok: cost_floor")
+        failed.append(0)
+        stop_reason.append(2)
+    for n, (c, dj) in enumerate(zip(PR_C_UP, PR_C_UP_DJ)):
+        bad = not np.isfinite(dj)
+        value.append(c)
+        cost.append(np.inf if bad else PR_BEST + dj)
+        parameter.append(1)
+        direction.append(1)
+        step.append(n + 1)
+        theta.append([np.nan] * 3 if bad else [PR_HAT[0], c, 0.5 / c])
+        status.append("failed: CVODES: CV_TOO_MUCH_WORK at t = 0.5" if bad else
+                      "ok: cost_change")
+        failed.append(1 if bad else 0)
+        stop_reason.append(-1 if bad else (3 if c == 1.6 else 0))
+    P = len(value)
+    with h5py.File(path, "w") as f:
+        f.attrs["kind"] = "profile"
+        problem_attributes(f, "toy")
+        f.attrs["time_unit"] = "s"
+        f.attrs["spec"] = ('model = "toy"\n[data.true_parameters]\nk = 2.5\nc = 0.9\n'
+                           'd = 0.6\n[estimate]\nnames = ["k", "c", "d"]\n'
+                           'lower = [0.1, 0.1, 0.0]\nupper = [20.0, 5.0, 2.0]\n'
+                           'scale = ["log", "linear", "linear"]\n')
+        f.attrs["identification_file"] = "toy_id.h5"
+        g = f.create_group("profile")
+        write_columns(g, [
+            ("point_id", "int", np.arange(P, dtype=np.int32), "stable id"),
+            ("parameter", "int", np.array(parameter, dtype=np.int32), "the one held"),
+            ("direction", "int", np.array(direction, dtype=np.int32), "-1 down, +1 up"),
+            ("step", "int", np.array(step, dtype=np.int32), "step number"),
+            ("value", "double", np.array(value), "theta held, search scale"),
+            ("failed", "int", np.array(failed, dtype=np.int32), "1: no result"),
+            ("stop_reason", "int", np.array(stop_reason, dtype=np.int32), "stop"),
+            ("status", "string", np.array(status, dtype=object), "why it stopped"),
+            ("cost", "double", np.array(cost), "J at the point"),
+            ("iterations", "int", np.full(P, 5, dtype=np.int32), "iterations"),
+            ("evaluations", "int", np.full(P, 9, dtype=np.int32), "evaluations"),
+            ("wall_seconds", "double", np.full(P, 0.01), "wall time"),
+            ("cpu_seconds", "double", np.full(P, 0.01), "CPU time"),
+            ("theta", "double", np.array(theta), "the profile path"),
+        ])
+        a = g.attrs
+        a["parameter_names"] = np.array(PR_NAMES, dtype=object)
+        a["parameter_scales"] = np.array(PR_SCALES, dtype=object)
+        a["theta_hat"] = PR_HAT
+        a["best_cost"] = PR_BEST
+        a["cost_offset"] = 3.0
+        a["level"] = 0.95
+        a["chi2"] = 2 * PR_T
+        a["threshold"] = PR_T
+        a["noise_model"] = "gaussian"
+        a["threshold_meaning"] = "likelihood ratio: J - J* <= chi2_1(level)/2"
+        a["step"] = 0.02
+        a["max_steps"] = 100
+        a["rounds"] = 5
+        iv = g.create_group("intervals")
+        k_lo, k_hi = 2.0 * np.exp(-PR_K_END), 2.0 * np.exp(PR_K_END)
+        iv["parameter"] = np.array([1, 0], dtype=np.int32)
+        iv["name"] = np.array(["c", "k"], dtype=object)
+        iv["theta_lower"] = np.array([np.nan, np.log(k_lo)])
+        iv["theta_upper"] = np.array([PR_C_UPPER, np.log(k_hi)])
+        iv["lower"] = np.array([123.0, k_lo])  # c's open end: garbage, not an end
+        iv["upper"] = np.array([PR_C_UPPER, k_hi])
+        iv["lower_end"] = np.array(["bound", "crossed"], dtype=object)
+        iv["upper_end"] = np.array(["crossed", "crossed"], dtype=object)
+        iv["hessian_lower"] = np.array([np.nan, 0.7])
+        iv["hessian_upper"] = np.array([np.nan, 5.7])
+        # pyPESTO's groups, which the reader leaves alone.
+        f.create_group("profiling").create_group("0")
+        f.create_group("problem").attrs["dim_full"] = 3
+
+
+def vertical_lines(ax, ls):
+    """x of the axes' vertical lines (axvline) of line style ls ("-", ":", "--")."""
+    out = []
+    for ln in ax.lines:
+        x = np.asarray(ln.get_xdata(), dtype=float)
+        if ln.get_linestyle() == ls and x.size == 2 and x[0] == x[1] and \
+                list(ln.get_ydata()) == [0, 1]:
+            out.append(float(x[0]))
+    return sorted(out)
+
+
+def horizontal_lines(ax, ls):
+    out = []
+    for ln in ax.lines:
+        y = np.asarray(ln.get_ydata(), dtype=float)
+        if ln.get_linestyle() == ls and y.size == 2 and y[0] == y[1] and \
+                list(ln.get_xdata()) == [0, 1]:
+            out.append(float(y[0]))
+    return sorted(out)
+
+
+def marker_points(ax, marker):
+    """[(x, y)] of the points drawn with `marker` (data or blended coordinates)."""
+    out = []
+    for ln in ax.lines:
+        if ln.get_marker() == marker and ln.get_linestyle() in ("None", ""):
+            out += list(zip(np.asarray(ln.get_xdata(), dtype=float),
+                            np.asarray(ln.get_ydata(), dtype=float)))
+    return out
+
+
+def all_texts(ax):
+    return [t.get_text() for t in ax.texts]
+
+
 def draws_something(ax):
     return bool(ax.lines or ax.collections or ax.patches)
 
@@ -367,6 +519,8 @@ class PlotTestCase(unittest.TestCase):
         cls.policy_2d = os.path.join(cls.tmp, "policy_2d.h5")
         write_parameter_sweep_1d(cls.policy_1d)
         write_parameter_sweep_2d(cls.policy_2d)
+        cls.profile = os.path.join(cls.tmp, "profile.h5")
+        write_profile(cls.profile)
 
     @classmethod
     def tearDownClass(cls):
@@ -782,6 +936,179 @@ class ParameterSweepFigureTest(PlotTestCase):
 
 
 
+class ProfileReaderTest(PlotTestCase):
+    def test_reads_the_profile_table(self):
+        pr = readers.load(self.profile)
+        self.assertIsInstance(pr, readers.Profile)
+        self.assertEqual((pr.P, pr.q), (17, 3))
+        self.assertEqual(pr.model, "toy")
+        self.assertEqual(pr.names, PR_NAMES)
+        self.assertEqual(pr.scales, PR_SCALES)
+        np.testing.assert_allclose(pr.theta_hat, PR_HAT)
+        self.assertEqual((pr.best_cost, pr.threshold, pr.level), (PR_BEST, PR_T, 0.95))
+        self.assertEqual(pr.noise_model, "gaussian")
+        self.assertEqual(pr.profiled(), [1, 0])  # the intervals' order; d not profiled
+        np.testing.assert_array_equal(np.flatnonzero(pr.failed), [15])
+        np.testing.assert_array_equal(np.flatnonzero(pr.stopped), [14])
+        dj = pr.delta_j
+        self.assertTrue(np.isnan(dj[15]))
+        np.testing.assert_allclose(dj[:8], 1.5 * PR_K_STEPS ** 2)
+        self.assertEqual(pr.theta.shape, (17, 3))
+        np.testing.assert_allclose(pr.own(0, pr.value[pr.rows(0)]),
+                                   2.0 * np.exp(PR_K_STEPS))  # k in its own units
+        np.testing.assert_allclose(pr.own(1, [0.5]), [0.5])
+        np.testing.assert_allclose(pr.lower_bound, [0.1, 0.1, 0.0])
+        np.testing.assert_allclose(pr.upper_bound, [20.0, 5.0, 2.0])
+        np.testing.assert_allclose(pr.truth, [2.5, 0.9, 0.6])
+        self.assertIn("1 of 17 profile points failed (1× CVODES: CV_TOO_MUCH_WORK)",
+                      pr.failed_note())
+
+    def test_reads_the_intervals(self):
+        pr = readers.load(self.profile)
+        k, c = pr.interval(0), pr.interval(1)
+        self.assertTrue(k.crossed("lower") and k.crossed("upper"))
+        np.testing.assert_allclose([k.lower, k.upper],
+                                   [2.0 * np.exp(-PR_K_END), 2.0 * np.exp(PR_K_END)])
+        self.assertEqual((k.hessian_lower, k.hessian_upper), (0.7, 5.7))
+        self.assertEqual((c.lower_end, c.upper_end), ("bound", "crossed"))
+        self.assertFalse(c.crossed("lower"))
+        self.assertTrue(np.isnan(c.lower))  # the file's 123 at the open end is dropped
+        self.assertEqual(c.upper, PR_C_UPPER)
+        self.assertTrue(np.isnan(c.hessian_lower) and np.isnan(c.hessian_upper))
+        self.assertIsNone(pr.interval(2))
+        self.assertEqual(pf.end_text(c, "lower"), "open (bound)")
+
+    def test_without_profile_is_an_input_error(self):
+        path = os.path.join(self.tmp, "profile_missing.h5")
+        with h5py.File(path, "w") as f:
+            f.attrs["kind"] = "profile"
+            f.create_group("profiling")  # pyPESTO's group alone is not enough
+        with self.assertRaises(readers.InputError) as cm:
+            readers.load(path)
+        self.assertIn("no /profile group", str(cm.exception))
+
+
+class ProfileFigureTest(PlotTestCase):
+    def setUp(self):
+        self.pr = readers.load(self.profile)
+
+    def test_log_scale_profile_crossed_both_ways(self):
+        ax = pf.profile_axes(self.pr, 0, Figure().add_subplot(1, 1, 1))
+        self.assertEqual(ax.get_xscale(), "log")  # k spans a factor 25
+        self.assertEqual(ax.get_yscale(), "linear")
+        self.assertEqual(horizontal_lines(ax, "--"), [PR_T])
+        self.assertTrue(any("95 % threshold" in t for t in all_texts(ax)), all_texts(ax))
+        np.testing.assert_allclose(vertical_lines(ax, "-"),
+                                   [2.0 * np.exp(-PR_K_END), 2.0 * np.exp(PR_K_END)])
+        np.testing.assert_allclose(vertical_lines(ax, ":"), [0.7, 5.7])  # the Hessian's
+        self.assertFalse(any("open" in t for t in all_texts(ax)))
+        self.assertEqual(marker_points(ax, "*"), [(2.0, 0.0)])  # the best estimate
+        # The curve: every point in k's own units and the best estimate, sorted.
+        curve = [ln for ln in ax.lines if ln.get_linestyle() == "-" and
+                 len(ln.get_xdata()) > 2 and ln.get_marker() in ("None", "")][0]
+        np.testing.assert_allclose(curve.get_xdata(),
+                                   2.0 * np.exp(np.insert(PR_K_STEPS, 4, 0.0)))
+        np.testing.assert_allclose(curve.get_ydata(),
+                                   1.5 * np.insert(PR_K_STEPS, 4, 0.0) ** 2)
+        # The true value (synthetic data) on the x axis.
+        self.assertEqual([x for x, _ in marker_points(ax, "^")], [2.5])
+        self.assertEqual(ax.get_title(loc="left"), "k: [%.5g, %.5g]\nHessian: [0.7, 5.7]"
+                         % (2.0 * np.exp(-PR_K_END), 2.0 * np.exp(PR_K_END)))
+
+    def test_open_end_failed_and_stopped_points(self):
+        ax = pf.profile_axes(self.pr, 1, Figure().add_subplot(1, 1, 1))
+        self.assertEqual(ax.get_xscale(), "linear")
+        self.assertEqual(vertical_lines(ax, "-"), [PR_C_UPPER])  # the crossed end only
+        self.assertEqual(vertical_lines(ax, ":"), [])  # the Hessian is singular
+        self.assertIn("← open: bound", all_texts(ax))
+        self.assertIn("Hessian: singular", ax.get_title(loc="left"))
+        self.assertIn("[open (bound), 1.7]", ax.get_title(loc="left"))
+        crosses = marker_points(ax, "x")
+        self.assertEqual([x for x, _ in crosses], [1.9])  # the failed point, at the top
+        self.assertGreater(crosses[0][1], 0.9)
+        hollow = [ln for ln in ax.lines if ln.get_marker() == "o" and
+                  ln.get_markerfacecolor() == "white"]
+        self.assertEqual([list(ln.get_xdata()) for ln in hollow], [[1.6]])
+        self.assertTrue(ax.patches, "c's lower bound 0.1 is shaded")
+        x0, x1 = ax.get_xlim()
+        self.assertLess(x0, 0.1)
+        self.assertGreater(x1, 2.2)
+
+    def test_tiny_threshold_gets_a_symlog_axis(self):
+        import dataclasses
+        pr = dataclasses.replace(self.pr, threshold=1e-3)
+        ax = pf.profile_axes(pr, 1, Figure().add_subplot(1, 1, 1))
+        self.assertEqual(ax.get_yscale(), "symlog")
+        self.assertEqual(horizontal_lines(ax, "--"), [1e-3])
+        self.assertGreater(ax.get_ylim()[1], 3.5)
+
+    def test_path_of_the_others(self):
+        # c's profile: d compensates (c d = 0.5, up to 10 times its estimate): log axis
+        # of the ratio; k stays put. The failed point is left out.
+        ax = pf.path_axes(self.pr, 1, Figure().add_subplot(1, 1, 1))
+        self.assertEqual(ax.get_yscale(), "log")
+        lines = {ln.get_label(): ln for ln in ax.lines if not ln.get_label().startswith("_")}
+        self.assertEqual(sorted(lines), ["d", "k"])
+        x = np.asarray(lines["d"].get_xdata())
+        np.testing.assert_allclose(x, [0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.3, 1.6, 2.2])
+        np.testing.assert_allclose(lines["d"].get_ydata(), 1.0 / x)
+        np.testing.assert_allclose(lines["k"].get_ydata(), np.ones(x.size))
+        self.assertEqual(vertical_lines(ax, "-"), [PR_C_UPPER])
+        # k's profile: c moves by 10 % per unit of ln k, within [1/2, 2]: a change in %.
+        ax = pf.path_axes(self.pr, 0, Figure().add_subplot(1, 1, 1))
+        self.assertEqual(ax.get_yscale(), "linear")
+        self.assertIn("[%]", ax.get_ylabel())
+        lines = {ln.get_label(): ln for ln in ax.lines if not ln.get_label().startswith("_")}
+        np.testing.assert_allclose(lines["c"].get_ydata(),
+                                   10.0 * np.insert(PR_K_STEPS, 4, 0.0), atol=1e-9)
+        np.testing.assert_allclose(lines["d"].get_ydata(), 0.0, atol=1e-12)
+
+    def test_coinciding_paths_are_named(self):
+        ys = {0: np.array([1.0, 2.0, 4.0]), 1: np.array([1.0, 2.0, 4.0]),
+              2: np.array([1.0, 1.001, 1.002])}
+        self.assertEqual(pf.coinciding(ys, True), [(0, 1)])
+        ys[2] = ys[0].copy()  # 0 under 1 already; 1 under 2
+        self.assertEqual(pf.coinciding(ys, True), [(0, 1), (1, 2)])
+        # Unmoved paths lie on the line of no change together: not named.
+        flat = {0: np.ones(3), 1: np.ones(3) * 1.0001}
+        self.assertEqual(pf.coinciding(flat, True), [])
+
+    def test_figure(self):
+        fig = pf.profiles_figure(self.pr)
+        self.assertIsInstance(fig, Figure)
+        # c's then k's panel pair (the intervals' order), and the legend's row.
+        self.assertEqual(len(fig.axes), 5)
+        self.assertIn("c: [open (bound)", fig.axes[0].get_title(loc="left"))
+        self.assertTrue(fig.axes[2].get_title(loc="left").startswith("k: ["))
+        self.assertIs(fig.axes[1].get_shared_x_axes().joined(fig.axes[0], fig.axes[1]),
+                      True)
+        title = fig._suptitle.get_text()
+        self.assertIn("toy — profile likelihoods of 2 parameters", title)
+        self.assertIn("95 % intervals where J − J* ≤ 1.92", title)
+        self.assertIn("likelihood ratio: J − J* ≤ χ²₁(0.95)/2", title)
+        legend = fig.axes[-1].get_legend()
+        texts = [t.get_text() for t in legend.get_texts()]
+        for want in ("95 % threshold", "interval end (crossed)", "failed point (1; at "
+                     "the top)", "stopped (a limit hit)", "outside the bounds",
+                     "true value (synthetic data)", "k", "c", "d"):
+            self.assertIn(want, texts)
+        own = Figure()
+        self.assertIs(pf.profiles_figure(self.pr, own), own)
+
+    def test_axes_functions_make_their_own_axes(self):
+        for f in (pf.profile_axes, pf.path_axes):
+            ax = f(self.pr, 0)
+            self.assertIsInstance(ax, Axes)
+            self.assertTrue(draws_something(ax))
+
+    def test_no_points_is_missing_data(self):
+        empty = readers.Profile(parameter=np.array([], dtype=int), value=np.array([]),
+                                cost=np.array([]), failed=np.array([], dtype=bool),
+                                theta_hat=np.array([0.0, 1.0]))
+        with self.assertRaises(MissingData):
+            pf.profiles_figure(empty)
+
+
 class CommandLineTest(PlotTestCase):
     def run_main(self, *argv):
         out, err = io.StringIO(), io.StringIO()
@@ -801,7 +1128,8 @@ class CommandLineTest(PlotTestCase):
                             (self.policy_1d, ["phi_curves.png", "switching_times.png",
                                               "tau_star.png"]),
                             (self.policy_2d, ["phi_curves.png", "switching_times.png",
-                                              "tau_star.png"])):
+                                              "tau_star.png"]),
+                            (self.profile, ["profiles.png"])):
             with self.subTest(os.path.basename(path)):
                 out_dir = os.path.join(self.tmp, "fig_" + os.path.basename(path))
                 code, out, err = self.run_main(path, "-o", out_dir)
@@ -832,6 +1160,21 @@ class CommandLineTest(PlotTestCase):
         self.assertEqual(code, 2)
         self.assertTrue(err.startswith("attain plot: error:"), err)
         self.assertIn("no /policy group", err)
+        self.assertFalse(os.path.isdir(out_dir) and os.listdir(out_dir))
+
+    def test_profile_notes_and_missing_group(self):
+        out_dir = os.path.join(self.tmp, "fig_profile_notes")
+        code, out, err = self.run_main(self.profile, "-o", out_dir)
+        self.assertEqual(code, 0, err)
+        self.assertIn("attain plot: 1 of 17 profile points failed", out)
+        path = os.path.join(self.tmp, "profile_no_group.h5")
+        with h5py.File(path, "w") as f:
+            f.attrs["kind"] = "profile"
+        out_dir = os.path.join(self.tmp, "fig_profile_no_group")
+        code, _, err = self.run_main(path, "-o", out_dir)
+        self.assertEqual(code, 2)
+        self.assertTrue(err.startswith("attain plot: error:"), err)
+        self.assertIn("no /profile group", err)
         self.assertFalse(os.path.isdir(out_dir) and os.listdir(out_dir))
 
     def test_rejects_a_file_that_is_not_an_attain_result(self):

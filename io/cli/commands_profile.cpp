@@ -19,6 +19,9 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
+#ifdef ATTAIN_WITH_MPI
+#include "io/mpi/mpi_run.hpp"
+#endif
 #include "io/spec/identify_spec.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/output_file.hpp"
@@ -88,6 +91,12 @@ std::string joined(const std::vector<double>& v) {
 
 void run_profile(const ProfileOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+#ifdef ATTAIN_WITH_MPI
+  // Every rank would write the same file; a round holds at most two points per parameter.
+  if (mpi::Session::active())
+    throw InputError("attain profile", "runs in one process (a round holds at most two points per parameter, "
+                                       "for its threads): run it without mpirun");
+#endif
   Identified id = read_identification(opt.identification, opt.models);
   spec::IdentifySpec& s = id.spec;
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");

@@ -588,9 +588,12 @@ def profiles_figure(profile, fig=None):
     path_handles = [Line2D([], [], ls=path_style(j), color=path_colour(j), lw=1.4,
                            marker=".", ms=3.5, label=profile.names[j]) for j in others]
     n_entries = len(handles) + len(path_handles) + 1
-    legend_cols = 1 if spare else max(3, min(6, int(math.ceil(n_entries / 2.0))))
-    legend_h = 0.0 if spare else 0.28 * int(math.ceil(n_entries / float(legend_cols))) + 0.3
     width = max(7.0, PANEL_WIDTH * cols + 0.8)
+    # A legend row below the panels: as many columns as the longest entry lets fit.
+    longest = max(len(h.get_label()) for h in handles + path_handles)
+    entry_in = 0.75 + 0.068 * longest
+    legend_cols = 1 if spare else max(1, min(n_entries, int((width - 0.4) // entry_in)))
+    legend_h = 0.0 if spare else 0.2 * int(math.ceil(n_entries / float(legend_cols))) + 0.3
     height = 1.2 + rows * (MAIN_HEIGHT + PATH_HEIGHT) + legend_h
     if fig is None:
         fig = new_figure(width, height)
