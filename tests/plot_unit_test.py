@@ -495,6 +495,11 @@ def marker_points(ax, marker):
     return out
 
 
+def labelled_lines(ax):
+    """{label: Line2D} of the axes' lines with a label (not matplotlib's "_child...")."""
+    return {ln.get_label(): ln for ln in ax.lines if not ln.get_label().startswith("_")}
+
+
 def all_texts(ax):
     return [t.get_text() for t in ax.texts]
 
@@ -1047,7 +1052,7 @@ class ProfileFigureTest(PlotTestCase):
         # of the ratio; k stays put. The failed point is left out.
         ax = pf.path_axes(self.pr, 1, Figure().add_subplot(1, 1, 1))
         self.assertEqual(ax.get_yscale(), "log")
-        lines = {ln.get_label(): ln for ln in ax.lines if not ln.get_label().startswith("_")}
+        lines = labelled_lines(ax)
         self.assertEqual(sorted(lines), ["d", "k"])
         x = np.asarray(lines["d"].get_xdata())
         np.testing.assert_allclose(x, [0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.3, 1.6, 2.2])
@@ -1058,7 +1063,7 @@ class ProfileFigureTest(PlotTestCase):
         ax = pf.path_axes(self.pr, 0, Figure().add_subplot(1, 1, 1))
         self.assertEqual(ax.get_yscale(), "linear")
         self.assertIn("[%]", ax.get_ylabel())
-        lines = {ln.get_label(): ln for ln in ax.lines if not ln.get_label().startswith("_")}
+        lines = labelled_lines(ax)
         np.testing.assert_allclose(lines["c"].get_ydata(),
                                    10.0 * np.insert(PR_K_STEPS, 4, 0.0), atol=1e-9)
         np.testing.assert_allclose(lines["d"].get_ydata(), 0.0, atol=1e-12)

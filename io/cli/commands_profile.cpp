@@ -183,7 +183,7 @@ void run_profile(const ProfileOptions& opt) {
     r << "  " << std::left << std::setw(8) << est[j].name << " estimate " << format_number(id.alpha_hat[j]) << ": [";
     r << (p.lower_end == "crossed" ? format_number(natural(j, p.lower)) : "open (" + p.lower_end + ")") << ", ";
     r << (p.upper_end == "crossed" ? format_number(natural(j, p.upper)) : "open (" + p.upper_end + ")") << "]";
-    if (p.lower_end != "crossed" && p.upper_end != "crossed") r << "  not identifiable: flat across its bounds";
+    if (p.lower_end == "bound" && p.upper_end == "bound") r << "  not identifiable: flat across its bounds";
     r << '\n';
   }
   r << "  results: " << opt.output << '\n';

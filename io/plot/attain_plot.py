@@ -6,8 +6,9 @@
 Run by `attain plot OUT.h5 -o DIR`. Needs Debian's python3 with h5py, numpy and
 matplotlib (apt install python3-h5py python3-matplotlib). Handles sweep files (root
 attribute kind = "sweep"), parameter sweep files (kind = "parameter_sweep", written by
-`attain sweep` on a spec with a [parameter_sweep] section) and identification files
-(kind = "identify"); their layouts are in docs/results.md.
+`attain sweep` on a spec with a [parameter_sweep] section), identification files
+(kind = "identify") and profile files (kind = "profile", written by `attain profile`);
+their layouts are in docs/results.md.
 
 Writes into DIR (created when missing) only PNG files. For a sweep file:
   phi.png       phi(tau) over the grid and the refinement rounds, tolerance, tau* (or tau0)
@@ -41,13 +42,24 @@ For an identification file:
 fit.png needs /identify/fit and is skipped (with a note on stdout) without it; a note
 on stdout also counts the failed starts.
 
+For a profile file (the profile likelihoods of an identification's parameters, /profile):
+  profiles.png   one panel per profiled parameter: J - J* along its profile against the
+                 parameter in its own units (log axis for a log-scale parameter over a
+                 wide range), the best estimate at J - J* = 0, the threshold (dashed,
+                 with the level), the interval's ends (solid where crossed, a note
+                 "open: bound" where not), the Hessian's interval and quadratic
+                 (dotted), failed points as crosses; beneath it the path of the other
+                 parameters along the profile, relative to their best estimates (the
+                 compensating parameters of a flat, non-identifiable profile)
+A note on stdout counts the failed profile points.
+
 Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep,
-parameter sweep or identification file (one line on stderr starting with "attain plot:
-error:"); 1 on any other failure.
+parameter sweep, identification or profile file (one line on stderr starting with
+"attain plot: error:"); 1 on any other failure.
 
 This file is only the entry point (the C++ side runs this path); the code is the package
 attain_plot/ next to it: readers, style, sweep_figures, parameter_sweep_figures,
-identify_figures, cli.
+identify_figures, profile_figures, cli.
 """
 
 import os

@@ -1,12 +1,13 @@
 """Figures of attain results files (HDF5), as run by `attain plot FILE -o DIR`.
 
-    readers           load(path) -> Sweep | ParameterSweep | Identify (plain objects;
-                      the file is closed)
+    readers           load(path) -> Sweep | ParameterSweep | Identify | Profile (plain
+                      objects; the file is closed)
     style             sizes, colours, labels, saving (sets matplotlib's rcParams)
     sweep_figures     phi_figure, controls_figure, states_figure, costates_figure
     parameter_sweep_figures
                       tau_star_figure, switching_times_figure, phi_curves_figure
     identify_figures  waterfall, estimates_figure, fit_figure
+    profile_figures   profiles_figure (profile_axes, path_axes)
     cli               main(argv): the command line
 
 Every figure function draws on a given Axes (ax=) or Figure (fig=), or makes its own.

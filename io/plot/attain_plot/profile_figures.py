@@ -12,8 +12,14 @@ threshold, logarithmic above) when the profile rises more than SYMLOG_ABOVE thre
 The path shows every other parameter p (own units) relative to its best estimate p̂:
 p / p̂ − 1 in % on a linear axis when every ratio stays within [1/RATIO_LINEAR,
 RATIO_LINEAR], else p / p̂ on a log axis, so that the compensating parameters of a flat,
-non-identifiable profile are seen moving. Failed points are crosses at the top of the
-ΔJ panel; points where the optimiser hit a limit are hollow.
+non-identifiable profile are seen moving (a path that another one covers, as M_z = M_c
+along the robot's m_k profile, is drawn as a wide halo under it and named). The ΔJ panel
+also marks the threshold (dashed, with the level), the interval's crossed ends (solid)
+and open ends (a note: "open: bound", "failed" or "out of steps"), the Hessian's
+interval and the quadratic it stands for (dotted), the region beyond the parameter's
+bounds (shaded; the bounds and, for synthetic data, the true value, a triangle on the x
+axis, come from the spec in the file). Failed points are crosses at the top of the ΔJ
+panel; points where the optimiser hit a limit are hollow.
 A figure whose data the result lacks raises style.MissingData before drawing anything.
 """
 
@@ -397,6 +403,39 @@ def path_values(profile, i):
     return x, ys, log_mode, skipped
 
 
+def free_corner(ax, x, ys, box=(0.4, 0.22)):
+    """(x, y, ha, va) in axes fractions of the corner of ax that the curves (x, y) for y
+    in ys cross least (the curves sampled along their segments); the limits and scales
+    must be set."""
+    to_axes = ax.transScale + ax.transLimits
+    samples = []
+    for y in ys:
+        ok = np.isfinite(x) & np.isfinite(y)
+        if ax.get_yscale() == "log":
+            ok &= y > 0
+        if ax.get_xscale() == "log":
+            ok &= x > 0
+        if not ok.any():
+            continue
+        pts = to_axes.transform(np.column_stack([x[ok], y[ok]]))
+        if len(pts) > 1:
+            t = np.linspace(0.0, 1.0, 12)[:, None, None]
+            pts = (pts[:-1][None] * (1 - t) + pts[1:][None] * t).reshape(-1, 2)
+        samples.append(pts)
+    pts = np.vstack(samples) if samples else np.zeros((0, 2))
+    corners = [(0.99, 0.03, "right", "bottom"), (0.01, 0.03, "left", "bottom"),
+               (0.99, 0.97, "right", "top"), (0.01, 0.97, "left", "top")]
+
+    def crossings(c):
+        cx, cy, ha, va = c
+        xs = (cx - box[0], cx) if ha == "right" else (cx, cx + box[0])
+        ys_ = (cy, cy + box[1]) if va == "bottom" else (cy - box[1], cy)
+        return int(np.sum((pts[:, 0] >= xs[0]) & (pts[:, 0] <= xs[1]) &
+                          (pts[:, 1] >= ys_[0]) & (pts[:, 1] <= ys_[1])))
+
+    return min(corners, key=crossings)
+
+
 def coinciding(ys, log_mode):
     """[(j, k)]: paths j drawn under an equal path k (drawn later), each j once. Paths
     that hardly move (log mode: by less than 5 %) are not counted: they lie on the line
@@ -454,12 +493,7 @@ def path_axes(profile, i, ax=None, xaxis=None):
                     solid_capstyle="butt")
         ax.plot(x, y, ls=path_style(j), color=path_colour(j), marker=".", ms=3.5, lw=1.4,
                 zorder=3, label=profile.names[j])
-    if pairs:
-        ax.text(0.99, 0.03, "; ".join("%s = %s" % (profile.names[j], profile.names[k])
-                                      for j, k in pairs) + " along this path",
-                transform=ax.transAxes, ha="right", va="bottom", fontsize=7,
-                color=C_OPEN_TEXT, zorder=7,
-                bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.75))
+
     iv = profile.interval(i)
     if iv is not None:
         for side in ("lower", "upper"):
@@ -483,10 +517,18 @@ def path_axes(profile, i, ax=None, xaxis=None):
     else:
         ax.yaxis.set_major_locator(ticker.MaxNLocator(nbins=4, min_n_ticks=3))
         ax.set_ylabel("others: p / p̂ − 1 [%]")
-    if skipped:
-        ax.text(0.01, 0.03, "not drawn (estimate 0): " + ", ".join(skipped),
-                transform=ax.transAxes, ha="left", va="bottom", fontsize=7, color=C_FAILED)
     xa.apply(ax)
+    notes = []
+    if pairs:
+        notes.append("; ".join("%s = %s" % (profile.names[j], profile.names[k])
+                               for j, k in pairs) + " along this path")
+    if skipped:
+        notes.append("not drawn (estimate 0): " + ", ".join(skipped))
+    if notes:
+        cx, cy, ha, va = free_corner(ax, x, list(ys.values()))
+        ax.text(cx, cy, "\n".join(notes), transform=ax.transAxes, ha=ha, va=va,
+                fontsize=7, color=C_OPEN_TEXT, zorder=7,
+                bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.8))
     if own:
         ax.set_xlabel(xa.label(profile, i))
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
