@@ -6,6 +6,7 @@
 
 #include "io/store/h5.hpp"
 #include "io/store/identify_store.hpp"
+#include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
 namespace attain::store {
@@ -13,7 +14,6 @@ namespace attain::store {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t kStatusWidth = kMaxStatusLength + 12;
 
 }  // namespace
 
@@ -36,17 +36,7 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
   s.push_back(double_column<R>(
       "value", "theta of the parameter held, on the search scale", [](const R& r) { return r.value; },
       [](R& r, double v) { r.value = v; }));
-  s.push_back(int_column<R>(
-      "failed", "1: no finite result", [](const R& r) { return r.status.failed() ? 1 : 0; },
-      [](R& r, int v) { r.status.kind = v != 0 ? TaskKind::kFailed : TaskKind::kOk; }));
-  s.push_back(int_column<R>(
-      "stop_reason", "the optimiser's stop (as in /identify)", [](const R& r) { return static_cast<int>(r.status.reason); },
-      [](R& r, int v) { r.status.reason = static_cast<StopReason>(v); }));
-  s.push_back(string_column<R>(
-      "status", "ok: <reason>, stopped: <limit> or failed: <why>", kStatusWidth, [](const R& r) { return r.status.text(); },
-      [](R& r, const std::string& text) {
-        r.status = TaskStatus::from_record(r.status.failed(), static_cast<int>(r.status.reason), text);
-      }));
+  add_status_columns(s);
   s.push_back(double_column<R>(
       "cost", "J at the optimum over the other parameters", [](const R& r) { return r.cost; },
       [](R& r, double v) { r.cost = v; }));
@@ -56,12 +46,7 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
   s.push_back(int_column<R>(
       "evaluations", "evaluations of J", [](const R& r) { return r.evaluations; },
       [](R& r, int v) { r.evaluations = v; }));
-  s.push_back(double_column<R>(
-      "wall_seconds", "wall time of the point", [](const R& r) { return r.wall_seconds; },
-      [](R& r, double v) { r.wall_seconds = v; }));
-  s.push_back(double_column<R>(
-      "cpu_seconds", "thread CPU time of the point", [](const R& r) { return r.cpu_seconds; },
-      [](R& r, double v) { r.cpu_seconds = v; }));
+  add_timing_columns(s);
   s.push_back(array_column<R>(
       "theta", "every parameter on the search scale at the point (the profile path)", {q},
       [q](const R& r, double* out) {

@@ -13,6 +13,41 @@
 
 namespace attain::store {
 
+// The columns every task's row has: its status (failed, stop_reason, status text,
+// set in that order) and its timing.
+inline constexpr std::size_t kStatusWidth = kMaxStatusLength + 12;
+
+// The status is three columns (failed, stop_reason, status text), set in that order.
+template <class Row>
+void add_status_columns(Schema<Row>& s) {
+  s.push_back(int_column<Row>(
+      "failed", "1: no finite result (the row's status says why)",
+      [](const Row& r) { return r.status.failed() ? 1 : 0; },
+      [](Row& r, int v) { r.status.kind = v != 0 ? TaskKind::kFailed : TaskKind::kOk; }));
+  s.push_back(int_column<Row>(
+      "stop_reason",
+      "the optimiser's stop: 0 cost change, 1 projected gradient, 2 cost floor (converged); 3 iteration limit, "
+      "4 evaluation limit, 5 line-search failure (stopped); 6 numerical failure",
+      [](const Row& r) { return static_cast<int>(r.status.reason); },
+      [](Row& r, int v) { r.status.reason = static_cast<StopReason>(v); }));
+  s.push_back(string_column<Row>(
+      "status", "ok: <reason>, stopped: <limit> or failed: <why>", kStatusWidth,
+      [](const Row& r) { return r.status.text(); },
+      [](Row& r, const std::string& text) {
+        r.status = TaskStatus::from_record(r.status.failed(), static_cast<int>(r.status.reason), text);
+      }));
+}
+
+template <class Row>
+void add_timing_columns(Schema<Row>& s) {
+  s.push_back(double_column<Row>(
+      "wall_seconds", "wall time of the task (summed over its parts)", [](const Row& r) { return r.wall_seconds; },
+      [](Row& r, double v) { r.wall_seconds = v; }));
+  s.push_back(double_column<Row>(
+      "cpu_seconds", "thread CPU time of the task", [](const Row& r) { return r.cpu_seconds; },
+      [](Row& r, double v) { r.cpu_seconds = v; }));
+}
+
 // What a sweep row's widths are made of.
 struct SweepDims {
   int num_states = 0;
