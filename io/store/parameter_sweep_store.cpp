@@ -171,15 +171,9 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
   write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run);
-  std::vector<std::string> names, units;
-  for (const auto& c : info.controls) names.push_back(c.name), units.push_back(c.unit);
-  h5::attribute(root, "control_names", names);
-  h5::attribute(root, "control_units", units);
-  h5::attribute(root, "control_lower", spec.config.problem.lower);
-  h5::attribute(root, "control_upper", spec.config.problem.upper);
-  h5::attribute(root, "x0", spec.config.problem.x0);  // the base problem; the grid writes its values in
-  h5::attribute(root, "target", spec.config.problem.target);
-  h5::attribute(root, "weights", spec.config.problem.weights);
+  write_sweep_problem(root, spec);  // the base problem; the grid writes its values in
+  std::vector<std::string> names;
+  for (const auto& c : info.controls) names.push_back(c.name);
 
   H5::Group g = file.createGroup("/policy");
   std::vector<std::string> axis_names;
@@ -215,14 +209,7 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   h5::attribute(g, "points_failed", failed);
   h5::attribute(g, "rounds", static_cast<long long>(outcome.rounds));
   h5::attribute(g, "concurrent_points", static_cast<long long>(spec.parameter_sweep->concurrent_points));
-  h5::attribute(g, "tau_min", c.tau_min);
-  h5::attribute(g, "tau_max", c.tau_max);
-  h5::attribute(g, "tau_points", static_cast<long long>(c.points));
-  h5::attribute(g, "phi_tolerance", c.phi_tolerance);
-  h5::attribute(g, "refine_to", c.refine_to);
-  h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
-  h5::attribute(g, "method", std::string(to_string(c.solve.method)));
-  h5::attribute(g, "full_intervals", static_cast<long long>(N));
+  write_sweep_settings(g, c, "tau_points");
 
   // Every terminal problem, grouped by grid point (the φ(τ) curve of point p: rows with point = p).
   std::vector<PointTauResult> rows;

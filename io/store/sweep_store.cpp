@@ -48,6 +48,30 @@ void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo&
   h5::attribute(root, "state_units", units);
 }
 
+void write_sweep_problem(H5::Group& root, const spec::SweepSpec& spec) {
+  const TerminalProblemData& d = spec.config.problem;
+  std::vector<std::string> names, units;
+  for (const auto& c : d.model->info().controls) names.push_back(c.name), units.push_back(c.unit);
+  h5::attribute(root, "control_names", names);
+  h5::attribute(root, "control_units", units);
+  h5::attribute(root, "control_lower", d.lower);
+  h5::attribute(root, "control_upper", d.upper);
+  h5::attribute(root, "x0", d.x0);
+  h5::attribute(root, "target", d.target);
+  h5::attribute(root, "weights", d.weights);
+}
+
+void write_sweep_settings(H5::Group& g, const TimeSweepConfig& c, const std::string& points_name) {
+  h5::attribute(g, "tau_min", c.tau_min);
+  h5::attribute(g, "tau_max", c.tau_max);
+  h5::attribute(g, points_name, static_cast<long long>(c.points));
+  h5::attribute(g, "phi_tolerance", c.phi_tolerance);
+  h5::attribute(g, "refine_to", c.refine_to);
+  h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
+  h5::attribute(g, "method", std::string(to_string(c.solve.method)));
+  h5::attribute(g, "full_intervals", static_cast<long long>(c.problem.grid.intervals));
+}
+
 namespace {
 
 void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t,
@@ -84,15 +108,7 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
   write_provenance(root, "sweep", info, spec.text, spec.path, run);
-  std::vector<std::string> names, units;
-  for (const auto& c : info.controls) names.push_back(c.name), units.push_back(c.unit);
-  h5::attribute(root, "control_names", names);
-  h5::attribute(root, "control_units", units);
-  h5::attribute(root, "control_lower", spec.config.problem.lower);
-  h5::attribute(root, "control_upper", spec.config.problem.upper);
-  h5::attribute(root, "x0", spec.config.problem.x0);
-  h5::attribute(root, "target", spec.config.problem.target);
-  h5::attribute(root, "weights", spec.config.problem.weights);
+  write_sweep_problem(root, spec);
 
   H5::Group g = file.createGroup("/sweep");
   write_table(g, tau_result_schema({n, m, N}), outcome.tasks);
@@ -106,14 +122,7 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   h5::attribute(g, "bracket_hi", outcome.bracket_hi);
   h5::attribute(g, "optimal_task", static_cast<long long>(outcome.optimal_task));
   h5::attribute(g, "message", outcome.message);
-  h5::attribute(g, "tau_min", c.tau_min);
-  h5::attribute(g, "tau_max", c.tau_max);
-  h5::attribute(g, "points", static_cast<long long>(c.points));
-  h5::attribute(g, "phi_tolerance", c.phi_tolerance);
-  h5::attribute(g, "refine_to", c.refine_to);
-  h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
-  h5::attribute(g, "method", std::string(to_string(c.solve.method)));
-  h5::attribute(g, "full_intervals", static_cast<long long>(N));
+  write_sweep_settings(g, c, "points");
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);

@@ -31,6 +31,13 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
 
 std::string utc_now_iso8601();
 
+// Beside the provenance, the root attributes of every sweep's file: the controls'
+// names, units and bounds, and the (base) problem's x0, target and weights.
+void write_sweep_problem(H5::Group& root, const spec::SweepSpec& spec);
+// The sweep's settings as attributes of g. points_name: "points" for a single
+// sweep; a parameter sweep's "points" are its grid points, so it says "tau_points".
+void write_sweep_settings(H5::Group& g, const TimeSweepConfig& c, const std::string& points_name);
+
 // The root attributes every results file carries (docs/results.md, "provenance").
 void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
                       const std::string& spec_text, const std::string& spec_path, const RunInfo& run);
