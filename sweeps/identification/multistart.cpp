@@ -84,14 +84,8 @@ class StartSolver {
       r.alpha0 = problem_.alpha_from_theta(std::vector<double>(theta, theta + q));
     }
     std::vector<double> v = t.v0;
-    const std::vector<double> lo(q, 0.0), hi(q, 1.0);
     try {
-      OptimizerSummary s;
-      switch (c_.method) {
-        case OptimizerMethod::kLbfgsb: s = minimize_lbfgsb(f, lo, hi, v, c_.optimizer); break;
-        case OptimizerMethod::kThesisCg: s = minimize_thesis_cg(f, lo, hi, v, c_.optimizer); break;
-        case OptimizerMethod::kProjectedLm: s = minimize_projected_lm(f, lo, hi, v, c_.optimizer); break;
-      }
+      const OptimizerSummary s = f.minimize(c_.method, c_.optimizer, v);
       const double* theta = f.to_theta(v.data());
       r.alpha = problem_.alpha_from_theta(std::vector<double>(theta, theta + q));
       r.cost = s.cost;
@@ -99,9 +93,7 @@ class StartSolver {
       r.iterations = s.iterations;
       r.evaluations = s.evaluations();
       r.gradient_evaluations = s.gradient_evaluations;
-      r.status = std::isfinite(s.cost)
-                     ? TaskStatus::finished(s.reason)
-                     : TaskStatus::failure(f.why().empty() ? std::string(to_string(s.reason)) : f.why(), s.reason);
+      r.status = f.status_of(s);
       if (std::isfinite(s.cost) && !f.derivatives_at(v, r.gradient, r.hessian)) {
         r.gradient.clear();
         r.hessian.clear();

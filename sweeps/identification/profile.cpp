@@ -105,22 +105,14 @@ class ProfileSolver {
     warm[t.parameter] = t.value;
     std::vector<double> v = f.to_unit(warm);
     const int q = problem_.num_parameters();
-    const std::vector<double> zero(q, 0.0), one(q, 1.0);
     try {
-      OptimizerSummary s;
-      switch (c_.method) {
-        case OptimizerMethod::kLbfgsb: s = minimize_lbfgsb(f, zero, one, v, c_.optimizer); break;
-        case OptimizerMethod::kThesisCg: s = minimize_thesis_cg(f, zero, one, v, c_.optimizer); break;
-        case OptimizerMethod::kProjectedLm: s = minimize_projected_lm(f, zero, one, v, c_.optimizer); break;
-      }
+      const OptimizerSummary s = f.minimize(c_.method, c_.optimizer, v);
       const double* theta = f.to_theta(v.data());
       r.theta.assign(theta, theta + q);
       r.cost = s.cost;
       r.iterations = s.iterations;
       r.evaluations = s.evaluations();
-      r.status = std::isfinite(s.cost)
-                     ? TaskStatus::finished(s.reason)
-                     : TaskStatus::failure(f.why().empty() ? std::string(to_string(s.reason)) : f.why(), s.reason);
+      r.status = f.status_of(s);
     } catch (const InternalError&) {
       throw;
     } catch (const std::exception& e) {

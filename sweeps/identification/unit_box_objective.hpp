@@ -10,8 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "engine/errors.hpp"
 #include "engine/optim/optimizer.hpp"
 #include "engine/problems/identification_problem.hpp"
+#include "engine/problems/terminal_solve.hpp"
+#include "sweeps/campaign/task_status.hpp"
 
 namespace attain::identification {
 
@@ -69,6 +72,23 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
   // Zero for equal bounds: the parameter is held at its value, whatever v is.
   [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
   [[nodiscard]] const std::string& why() const { return why_; }
+  // Minimises J over the unit box with `method`, from v, which it leaves at the result.
+  OptimizerSummary minimize(OptimizerMethod method, const OptimizerOptions& options, std::vector<double>& v) {
+    const std::vector<double> lo(q_, 0.0), hi(q_, 1.0);
+    switch (method) {
+      case OptimizerMethod::kLbfgsb: return minimize_lbfgsb(*this, lo, hi, v, options);
+      case OptimizerMethod::kThesisCg: return minimize_thesis_cg(*this, lo, hi, v, options);
+      case OptimizerMethod::kProjectedLm: return minimize_projected_lm(*this, lo, hi, v, options);
+    }
+    ATTAIN_ASSERT(false, "every optimiser method is handled");
+    return {};
+  }
+  // A solve's status: finished for its stop reason, or failed with the integrator's words.
+  [[nodiscard]] TaskStatus status_of(const OptimizerSummary& s) const {
+    return std::isfinite(s.cost) ? TaskStatus::finished(s.reason)
+                                 : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
+  }
+
   // J of the first evaluation: the optimisers all begin at the starting point.
   [[nodiscard]] double first_cost() const { return first_cost_; }
 
