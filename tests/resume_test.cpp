@@ -80,24 +80,27 @@ int journal_rows(const std::string& path, const char* id_column = "task_id") {
   return ds >= 0 ? static_cast<int>(dims[0]) : -1;
 }
 
+// Doubles of `name` in both files, element for element (NaN equal to NaN).
+void expect_same_doubles(H5::H5File& fa, H5::H5File& fb, const std::string& name) {
+  H5::DataSet da = fa.openDataSet(name), db = fb.openDataSet(name);
+  const hssize_t n = da.getSpace().getSimpleExtentNpoints();
+  ASSERT_EQ(n, db.getSpace().getSimpleExtentNpoints()) << name;
+  std::vector<double> va(n), vb(n);
+  da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+  db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+  for (hssize_t i = 0; i < n; ++i)
+    if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
+      ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
+    }
+}
+
 // Every dataset of /sweep (except per-task timings), element for element.
 void expect_same_results(const std::string& a, const std::string& b) {
   H5::H5File fa(a, H5F_ACC_RDONLY), fb(b, H5F_ACC_RDONLY);
   for (const char* name : {"task_id", "round", "tau", "intervals", "phi", "J", "reached", "iterations",
                            "evaluations", "final_state", "controls", "optimal/u", "optimal/x",
-                           "optimal/psi"}) {
-    H5::DataSet da = fa.openDataSet(std::string("/sweep/") + name);
-    H5::DataSet db = fb.openDataSet(std::string("/sweep/") + name);
-    const hssize_t na = da.getSpace().getSimpleExtentNpoints(), nb = db.getSpace().getSimpleExtentNpoints();
-    ASSERT_EQ(na, nb) << name;
-    std::vector<double> va(na), vb(nb);
-    da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
-    db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
-    for (hssize_t i = 0; i < na; ++i)
-      if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
-        ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
-      }
-  }
+                           "optimal/psi"})
+    expect_same_doubles(fa, fb, std::string("/sweep/") + name);
   for (const char* name : {"status", "best_start"}) {
     H5::DataSet da = fa.openDataSet(std::string("/sweep/") + name);
     H5::DataSet db = fb.openDataSet(std::string("/sweep/") + name);
@@ -186,33 +189,9 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   EXPECT_FALSE(fs::exists(out + ".partial"));
   H5::H5File fa(reference, H5F_ACC_RDONLY), fb(out, H5F_ACC_RDONLY);
   for (const char* name : {"start_id", "starts", "estimates", "cost", "iterations", "evaluations", "optimum",
-                           "identifiability/singular_values", "identifiability/null_space"}) {
-    H5::DataSet da = fa.openDataSet(std::string("/identify/") + name), db = fb.openDataSet(std::string("/identify/") + name);
-    const hssize_t n = da.getSpace().getSimpleExtentNpoints();
-    ASSERT_EQ(n, db.getSpace().getSimpleExtentNpoints()) << name;
-    std::vector<double> va(n), vb(n);
-    da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
-    db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
-    for (hssize_t i = 0; i < n; ++i)
-      if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
-        ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
-      }
-  }
+                           "identifiability/singular_values", "identifiability/null_space"})
+    expect_same_doubles(fa, fb, std::string("/identify/") + name);
   fs::remove_all(dir);
-}
-
-// Doubles of `name` in both files, element for element (NaN equal to NaN).
-void expect_same_doubles(H5::H5File& fa, H5::H5File& fb, const std::string& name) {
-  H5::DataSet da = fa.openDataSet(name), db = fb.openDataSet(name);
-  const hssize_t n = da.getSpace().getSimpleExtentNpoints();
-  ASSERT_EQ(n, db.getSpace().getSimpleExtentNpoints()) << name;
-  std::vector<double> va(n), vb(n);
-  da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
-  db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
-  for (hssize_t i = 0; i < n; ++i)
-    if (!(std::isnan(va[i]) && std::isnan(vb[i]))) {
-      ASSERT_EQ(va[i], vb[i]) << name << "[" << i << "]";
-    }
 }
 
 TEST(Resume, ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
