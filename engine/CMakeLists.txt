@@ -1,6 +1,7 @@
 add_library(attain_engine
   model/model_info.cpp
   validate.cpp
+  thread_clock.cpp
   integrators/rk4.cpp
   problems/terminal_problem.cpp
   problems/terminal_solve.cpp

@@ -22,6 +22,7 @@ add_library(attain_io
   cli/commands_policy.cpp
   cli/commands_profile.cpp
   cli/commands_show.cpp
+  cli/trace_report.cpp
   cli/commands_identify.cpp
   cli/commands_plot.cpp
   cli/parse_util.cpp

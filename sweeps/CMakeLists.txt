@@ -4,8 +4,8 @@
 #   identification/  multi-start identification, start sampling, identifiability
 #   parameter_sweep/ time sweeps over a grid of parameters, x0 and targets, pooled; policies
 add_library(attain_sweeps
-  campaign/round_executor.cpp
   campaign/task_status.cpp
+  campaign/task_trace.cpp
   time_sweep/time_sweep.cpp
   time_sweep/tau_task.cpp
   time_sweep/bracket.cpp

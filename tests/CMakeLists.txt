@@ -45,6 +45,8 @@ set_tests_properties(pypesto_reader PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The headline runs against tests/answers/*.out (values with stated tolerances).
+attain_test(trace_test trace_test.cpp)
+target_compile_definitions(trace_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 attain_test(answers_test answers_test.cpp)
 target_compile_definitions(answers_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(answers_test attain)

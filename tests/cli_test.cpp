@@ -13,8 +13,9 @@ struct CliRun {
   std::string output;  // stdout and stderr together
 };
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ATTAIN_BINARY) + " " + args + " 2>&1";
+// A shell command line, stdout and stderr together.
+CliRun run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -22,6 +23,8 @@ CliRun run(const std::string& args) {
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
 }
+
+CliRun run(const std::string& args) { return run_command(std::string(ATTAIN_BINARY) + " " + args); }
 
 TEST(Cli, ModelsListsEveryBuiltinModel) {
   const CliRun r = run("models");
@@ -138,6 +141,54 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   EXPECT_EQ(dims[2], 1u);
   f.close();
   std::filesystem::remove(out);
+}
+
+TEST(CliSweep, ShowTracePrintsATasksIterationsAndNoTraceKeepsNone) {
+  const std::string spec = std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml";
+  const std::string out = temp_path("traced.h5"), bare = temp_path("untraced.h5");
+  std::filesystem::remove(out);
+  std::filesystem::remove(bare);
+  ASSERT_EQ(run("sweep " + spec + " -o " + out + " --threads 2").status, 0);
+  CliRun shown = run("show " + out + " --trace 3");
+  ASSERT_EQ(shown.status, 0) << shown.output;
+  EXPECT_NE(shown.output.find("task_id 3: round = 0, tau = "), std::string::npos) << shown.output;
+  EXPECT_NE(shown.output.find(" iter           cost |proj grad|"), std::string::npos) << shown.output;
+  EXPECT_NE(shown.output.find("\n      0   "), std::string::npos) << "iteration 0, the start: " << shown.output;
+  shown = run("show " + out + " --trace 3 --json");
+  ASSERT_EQ(shown.status, 0) << shown.output;
+  EXPECT_NE(shown.output.find("\"fields\": [\n    \"solve\",\n    \"iteration\",\n    \"cost\""), std::string::npos)
+      << shown.output;
+  // Ids that are not there, and a bad --every, are bad input naming the option.
+  shown = run("show " + out + " --trace 100000");
+  EXPECT_EQ(shown.status, 2);
+  EXPECT_NE(shown.output.find("--trace: 100000 is not a task_id of this file (0 .. "), std::string::npos)
+      << shown.output;
+  shown = run("show " + out + " --trace 1 --every 0");
+  EXPECT_EQ(shown.status, 2);
+  EXPECT_NE(shown.output.find("--every: 0 must be at least 1"), std::string::npos) << shown.output;
+
+  ASSERT_EQ(run("sweep " + spec + " -o " + bare + " --threads 2 --no-trace").status, 0);
+  shown = run("show " + bare + " --trace 3");
+  EXPECT_EQ(shown.status, 0) << shown.output;
+  EXPECT_NE(shown.output.find("no trace: the run was made with --no-trace"), std::string::npos) << shown.output;
+  {
+    H5::H5File f(bare, H5F_ACC_RDONLY);
+    hsize_t dims[2] = {1, 1};
+    f.openDataSet("/sweep/trace").getSpace().getSimpleExtentDims(dims);
+    EXPECT_EQ(dims[0], 0u);
+    std::string trace;
+    const H5::Attribute a = f.openGroup("/sweep").openAttribute("trace");
+    a.read(a.getStrType(), trace);
+    EXPECT_EQ(trace, "off");
+  }
+  // The rest of the results are those of the traced run (compare_results skips the timing).
+  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) + "/tests/compare_results.py " + out +
+                          " " + bare);
+  EXPECT_NE(same.output.find("/sweep/trace: data differ"), std::string::npos) << same.output;
+  EXPECT_EQ(same.output.find("/sweep/J"), std::string::npos) << same.output;
+  EXPECT_EQ(same.output.find("/sweep/controls"), std::string::npos) << same.output;
+  std::filesystem::remove(out);
+  std::filesystem::remove(bare);
 }
 
 TEST(CliSweep, RefusesToOverwriteAndLeavesTheOldFileAlone) {

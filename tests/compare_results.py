@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Compares two attain results files bit for bit, except timing and provenance:
+"""Compares two attain results files bit for bit, except timing and provenance
+(a trace's thread_seconds field included):
 every dataset and attribute of the first must be in the second with the same
 value (the second may hold more: an MPI run's /mpi provenance).
 
@@ -8,6 +9,7 @@ value (the second may hold more: an MPI run's /mpi provenance).
 import sys, h5py, numpy as np
 SKIP = {"wall_seconds", "cpu_seconds", "created_utc", "command", "threads", "host_cores", "attain_version", "spec_path",
         "time", "mpi", "mpi_ranks", "mpi_threads", "mpi_hosts"}
+TIMING_FIELDS = {"thread_seconds"}
 def cmp(a, b, path, out):
     for k, v in a.attrs.items():
         if k in SKIP: continue
@@ -16,7 +18,13 @@ def cmp(a, b, path, out):
         if not eq(v, w): out.append(f"{path}@{k}: {v!r} != {w!r}")
     if isinstance(a, h5py.Dataset):
         if a.name.split('/')[-1] in SKIP: return
-        if not eq(a[()], b[()]): out.append(f"{path}: data differ")
+        x, y = a[()], b[()]
+        # A ragged table with named fields (a task's trace): its timing field is skipped too.
+        fields = [f.decode() if isinstance(f, bytes) else str(f) for f in a.attrs.get("fields", [])]
+        if fields and x.ndim == 2 and x.shape[1] == len(fields) and np.shape(y) == x.shape:
+            keep = [i for i, f in enumerate(fields) if f not in TIMING_FIELDS]
+            x, y = x[:, keep], y[:, keep]
+        if not eq(x, y): out.append(f"{path}: data differ")
         return
     for k in a:
         if k in SKIP: continue

@@ -11,6 +11,7 @@
 #include "models/registry.hpp"
 #include "engine/problems/identification_problem.hpp"
 #include "sweeps/identification/multistart.hpp"
+#include "support/trace_checks.hpp"
 
 namespace attain {
 namespace {
@@ -229,6 +230,7 @@ TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one.starts[i].alpha0, two.starts[i].alpha0);
     EXPECT_EQ(one.starts[i].alpha, two.starts[i].alpha);
     EXPECT_EQ(one.starts[i].cost, two.starts[i].cost);
+    testing::expect_same_trace(one.starts[i].trace, two.starts[i].trace, "start " + std::to_string(i));
   }
   EXPECT_EQ(one.optimum, two.optimum);
 }
@@ -357,6 +359,7 @@ TEST(Profiles, BudwormWithKnownNoiseHasFiniteIntervalsAroundTheTruthAndNoThreadD
   for (std::size_t k = 0; k < a.points.size(); ++k) {
     EXPECT_EQ(a.points[k].cost, b.points[k].cost) << k;
     EXPECT_EQ(a.points[k].theta, b.points[k].theta) << k;
+    testing::expect_same_trace(a.points[k].trace, b.points[k].trace, "profile point " + std::to_string(k));
   }
 }
 

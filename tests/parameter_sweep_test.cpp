@@ -11,6 +11,7 @@
 #include "sweeps/parameter_sweep.hpp"
 #include "sweeps/parameter_sweep/policy_table.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
+#include "support/trace_checks.hpp"
 
 namespace attain {
 namespace {
@@ -68,6 +69,7 @@ void expect_same_sweep(const SweepOutcome& a, const SweepOutcome& b, const std::
     EXPECT_EQ(a.tasks[k].tau, b.tasks[k].tau) << where << " task " << k;
     EXPECT_EQ(a.tasks[k].J, b.tasks[k].J) << where << " task " << k;
     EXPECT_EQ(a.tasks[k].round, b.tasks[k].round) << where << " task " << k;
+    testing::expect_same_trace(a.tasks[k].trace, b.tasks[k].trace, where + " task " + std::to_string(k));
   }
 }
 

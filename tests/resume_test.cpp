@@ -94,6 +94,35 @@ void expect_same_doubles(H5::H5File& fa, H5::H5File& fb, const std::string& name
     }
 }
 
+// A trace table (entries × fields) and its offsets in both files, element for
+// element except its thread-time field, which no two runs share.
+void expect_same_trace(H5::H5File& fa, H5::H5File& fb, const std::string& group) {
+  expect_same_doubles(fa, fb, group + "/trace_offsets");
+  H5::DataSet da = fa.openDataSet(group + "/trace"), db = fb.openDataSet(group + "/trace");
+  hsize_t dims[2] = {0, 0}, dims_b[2] = {0, 0};
+  da.getSpace().getSimpleExtentDims(dims);
+  db.getSpace().getSimpleExtentDims(dims_b);
+  ASSERT_EQ(dims[0], dims_b[0]) << group;
+  ASSERT_EQ(dims[1], dims_b[1]) << group;
+  ASSERT_GT(dims[0], 0u) << group << ": no trace";
+  H5::Attribute fields_attr = da.openAttribute("fields");
+  std::vector<char*> names(dims[1]);
+  H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+  fields_attr.read(st, names.data());
+  std::vector<bool> timing(dims[1]);
+  for (hsize_t k = 0; k < dims[1]; ++k) {
+    timing[k] = std::string(names[k]) == "thread_seconds";
+    H5free_memory(names[k]);
+  }
+  std::vector<double> va(dims[0] * dims[1]), vb(va.size());
+  da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+  db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+  for (std::size_t i = 0; i < va.size(); ++i)
+    if (!timing[i % dims[1]] && !(std::isnan(va[i]) && std::isnan(vb[i]))) {
+      ASSERT_EQ(va[i], vb[i]) << group << "/trace[" << i / dims[1] << ", " << i % dims[1] << "]";
+    }
+}
+
 // Every dataset of /sweep (except per-task timings), element for element.
 void expect_same_results(const std::string& a, const std::string& b) {
   H5::H5File fa(a, H5F_ACC_RDONLY), fb(b, H5F_ACC_RDONLY);
@@ -101,6 +130,7 @@ void expect_same_results(const std::string& a, const std::string& b) {
                            "evaluations", "final_state", "controls", "optimal/u", "optimal/x",
                            "optimal/psi"})
     expect_same_doubles(fa, fb, std::string("/sweep/") + name);
+  expect_same_trace(fa, fb, "/sweep");
   for (const char* name : {"status", "best_start"}) {
     H5::DataSet da = fa.openDataSet(std::string("/sweep/") + name);
     H5::DataSet db = fb.openDataSet(std::string("/sweep/") + name);
@@ -191,6 +221,7 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   for (const char* name : {"start_id", "starts", "estimates", "cost", "iterations", "evaluations", "optimum",
                            "identifiability/singular_values", "identifiability/null_space"})
     expect_same_doubles(fa, fb, std::string("/identify/") + name);
+  expect_same_trace(fa, fb, "/identify");
   fs::remove_all(dir);
 }
 
@@ -223,6 +254,7 @@ TEST(Resume, ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
                            "sign_agreement", "tasks/task_id", "tasks/point", "tasks/point_task", "tasks/tau",
                            "tasks/J", "tasks/phi", "tasks/round"})
     expect_same_doubles(fa, fb, std::string("/policy/") + name);
+  expect_same_trace(fa, fb, "/policy/tasks");
   fs::remove_all(dir);
 }
 

@@ -40,12 +40,15 @@ std::vector<TauResult> sample_tau_rows() {
   ok.final_state = {1e-7, -2e-7};
   ok.wall_seconds = 0.25;
   ok.cpu_seconds = 0.24;
+  // Three entries of two solves (TaskTrace's seven fields each).
+  ok.trace.values = {0, 0, 2.0, 0.1, 0.0, 1, 1e-5,  0, 1, 1.0, 0.01, 0.5, 3, 2e-5,  1, 0, 1e-12, 1e-9, 0.0, 4, 3e-5};
   TauResult coarse = ok;  // a grid task at N = 4: stored resampled to 8, read back at 4
   coarse.id = 0;
   coarse.round = 0;
   coarse.intervals = 4;
   coarse.u = {1, -1, 0.25, 1};
   coarse.status = TaskStatus::finished(StopReason::kIterationLimit);
+  coarse.trace.values.resize(2 * 7);
   TauResult failed;
   failed.id = 1;
   failed.tau = 9.0;
@@ -70,6 +73,8 @@ void expect_same(const TauResult& a, const TauResult& b) {
   EXPECT_EQ(a.u, b.u);
   EXPECT_EQ(a.final_state, b.final_state);
   EXPECT_EQ(a.wall_seconds, b.wall_seconds);
+  EXPECT_EQ(a.trace.parameters, b.trace.parameters);
+  EXPECT_EQ(a.trace.values, b.trace.values);
 }
 
 TEST(RowSchema, SweepRowsRoundTripThroughTheJournal) {
@@ -141,6 +146,49 @@ TEST(RowSchema, AResultsFileWithColumnsOfDifferentLengthsIsRefused) {
   std::filesystem::remove(path);
 }
 
+TEST(RowSchema, AJournalWhoseTraceItemsWereCutShortKeepsTheRowsBeforeTheCut) {
+  const std::string path = temp_path("cut.h5.partial");
+  const auto rows = sample_tau_rows();  // traces of 2, 0 and 3 entries
+  {
+    SweepJournal j(path, sweep_journal_header("s", "double_integrator", "grid", "lm", kDims), tau_result_schema(kDims),
+                   {});
+    for (const TauResult& r : rows) j.append(r);
+    j.close();
+  }
+  {
+    // The items of the last row lost (a file cut before they reached the disk).
+    H5::H5File f(path, H5F_ACC_RDWR);
+    H5::DataSet ds = f.openDataSet("trace");
+    const hsize_t dims[2] = {3, 7};
+    ds.extend(dims);
+  }
+  const SweepJournal::Contents c = read_sweep_journal(path);
+  ASSERT_EQ(c.rows.size(), 2u) << "the row whose trace is incomplete is dropped, and is solved again";
+  expect_same(c.rows[0], rows[0]);
+  expect_same(c.rows[1], rows[1]);
+  std::filesystem::remove(path);
+}
+
+TEST(RowSchema, AResultsFileWhoseTraceOffsetsDisagreeIsRefused) {
+  const std::string path = temp_path("bad_offsets.h5");
+  const Schema<TauResult> schema = tau_result_schema(kDims);
+  {
+    H5::H5File f(path, H5F_ACC_TRUNC);
+    H5::Group g = f.createGroup("/sweep");
+    write_table(g, schema, sample_tau_rows());
+    g.unlink("trace_offsets");
+    h5::write(g, "trace_offsets", std::vector<long long>{0, 2, 2, 9}, {4});  // beyond the 5 entries
+  }
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  try {
+    (void)read_table(f.openGroup("/sweep"), schema);
+    FAIL() << "read a trace past its end";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'trace_offsets' does not span 'trace'"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(RowSchema, StartRowsRoundTripThroughTheJournal) {
   const std::string path = temp_path("identify.h5.partial");
   StartResult ok;
@@ -151,6 +199,8 @@ TEST(RowSchema, StartRowsRoundTripThroughTheJournal) {
   ok.status = TaskStatus::finished(StopReason::kCostChange);
   ok.iterations = 12;
   ok.evaluations = 30;
+  ok.trace.parameters = 2;  // and the two parameters per entry
+  ok.trace.values = {0, 0, 5.0, 1.0, 0.0, 1, 1e-4, 1.0, 2.0,  0, 1, 3e-20, 1e-12, 0.7, 2, 2e-4, 1.5, 2.5};
   StartResult failed;
   failed.id = 2;
   failed.alpha0 = {0.5, 0.25};
@@ -164,6 +214,9 @@ TEST(RowSchema, StartRowsRoundTripThroughTheJournal) {
   const IdentifyJournal::Contents c = read_identify_journal(path);
   ASSERT_EQ(c.rows.size(), 2u);
   EXPECT_EQ(c.rows[0].alpha, ok.alpha);
+  EXPECT_EQ(c.rows[0].trace.values, ok.trace.values);
+  EXPECT_EQ(c.rows[0].trace.parameters, 2);
+  EXPECT_TRUE(c.rows[1].trace.empty());
   EXPECT_EQ(c.rows[0].status.kind, TaskKind::kOk);
   EXPECT_EQ(c.rows[1].status.message, "outside the model's domain");
   EXPECT_TRUE(c.rows[1].alpha.empty());  // failed before it had an estimate

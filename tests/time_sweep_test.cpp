@@ -11,6 +11,7 @@
 #include "models/registry.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
 #include "sweeps/time_sweep.hpp"
+#include "support/trace_checks.hpp"
 
 namespace attain {
 namespace {
@@ -180,6 +181,7 @@ TEST(TimeSweep, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one.tasks[i].J, two.tasks[i].J) << i;  // bit for bit
     EXPECT_EQ(one.tasks[i].u, two.tasks[i].u) << i;
     EXPECT_EQ(one.tasks[i].best_start, two.tasks[i].best_start) << i;
+    testing::expect_same_trace(one.tasks[i].trace, two.tasks[i].trace, "task " + std::to_string(i));
   }
   EXPECT_EQ(one.tau_star, two.tau_star);
   EXPECT_TRUE(one.reached);

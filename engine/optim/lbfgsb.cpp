@@ -61,6 +61,10 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
   std::vector<double> best_x = x;
   double best_f = std::numeric_limits<double>::infinity();
   double f = 0.0;
+  IterationTracer tracer(options, static_cast<std::size_t>(n));
+  auto trace_iterate = [&] {
+    if (tracer.on()) tracer.record(summary, f, projected_gradient_norm(x.data(), g.data(), lower, upper), x.data());
+  };
   set_task(task, "START");
   for (;;) {
     setulb_(&n, &m, x.data(), lower.data(), upper.data(), nbd.data(), &f, g.data(), &factr, &pgtol,
@@ -84,6 +88,7 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
       if (!std::isfinite(best_f)) {  // the starting point
         best_f = f;
         best_x = x;
+        trace_iterate();
         if (f <= options.cost_floor) {
           summary.reason = StopReason::kCostFloor;
           break;
@@ -93,6 +98,7 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
       ++summary.iterations;
       best_f = f;
       best_x = x;
+      trace_iterate();
       if (f <= options.cost_floor) {
         summary.reason = StopReason::kCostFloor;
         break;
@@ -121,6 +127,7 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
       break;
     }
   }
+  tracer.finish(summary);
   x = best_x;
   summary.cost = best_f;
   return summary;

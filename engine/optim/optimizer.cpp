@@ -1,6 +1,9 @@
 #include "engine/optim/optimizer.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "engine/thread_clock.hpp"
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
@@ -38,6 +41,43 @@ void OptimizerOptions::validate(const std::string& table) const {
   non_negative(cost_change_tolerance, "cost_change_tolerance");
   non_negative(projected_gradient_tolerance, "projected_gradient_tolerance");
   non_negative(cost_floor, "cost_floor");
+}
+
+double projected_gradient_norm(const double* x, const double* g, const std::vector<double>& lower,
+                               const std::vector<double>& upper) {
+  double inf = 0.0;
+  for (std::size_t i = 0; i < lower.size(); ++i) {
+    if ((x[i] <= lower[i] && g[i] > 0.0) || (x[i] >= upper[i] && g[i] < 0.0)) continue;
+    inf = std::max(inf, std::abs(g[i]));
+  }
+  return inf;
+}
+
+IterationTracer::IterationTracer(const OptimizerOptions& options, std::size_t n)
+    : on_(options.record_trace), iterates_(options.record_trace && options.record_iterates), n_(n) {
+  if (on_) t0_ = thread_cpu_seconds();
+}
+
+void IterationTracer::record(OptimizerSummary& s, double J, double pg, const double* x) {
+  if (!on_) return;
+  IterationRecord r;
+  r.iteration = s.iterations;
+  r.cost = J;
+  r.projected_gradient = pg;
+  if (!last_.empty()) {
+    double d2 = 0.0;
+    for (std::size_t i = 0; i < n_; ++i) d2 += (x[i] - last_[i]) * (x[i] - last_[i]);
+    r.step = std::sqrt(d2);
+  }
+  r.evaluations = s.evaluations();
+  r.thread_seconds = thread_cpu_seconds() - t0_;
+  s.trace.push_back(r);
+  last_.assign(x, x + n_);
+  if (iterates_) s.iterates.insert(s.iterates.end(), x, x + n_);
+}
+
+void IterationTracer::finish(OptimizerSummary& s) const {
+  if (on_) s.thread_seconds = thread_cpu_seconds() - t0_;
 }
 
 bool stop_at_floor_or_limit(double J, const OptimizerOptions& options, OptimizerSummary& summary) {

@@ -49,9 +49,26 @@ struct OptimizerOptions {
   double projected_gradient_tolerance = 1e-12;
   double cost_floor = 0.0;  // stop as soon as J ≤ floor
   int lbfgs_memory = 10;
+  // A record per accepted iterate in OptimizerSummary::trace (the start is
+  // iteration 0); with record_iterates also the iterate itself. Off, nothing is
+  // computed for it: the solve is the same either way, bit for bit.
+  bool record_trace = true;
+  bool record_iterates = false;
 
   // Checks every field; InputError names it as `table.key` ("solver.max_iterations").
   void validate(const std::string& table) const;
+};
+
+// One accepted iterate of a solve, as the thesis's Tables 3.1–4.3 list them.
+struct IterationRecord {
+  int iteration = 0;
+  double cost = 0.0;
+  // ‖∇J‖∞ with the components that push a variable out of an active bound zeroed
+  // (what the optimisers' projected-gradient test measures), in the optimiser's variables.
+  double projected_gradient = 0.0;
+  double step = 0.0;           // ‖x_k − x_{k−1}‖₂ in the optimiser's variables (0 at the start)
+  int evaluations = 0;         // cost + gradient evaluations so far
+  double thread_seconds = 0.0;  // thread CPU time since the solve began
 };
 
 struct OptimizerSummary {
@@ -61,6 +78,9 @@ struct OptimizerSummary {
   int cost_evaluations = 0;      // J only (line-search trials)
   int gradient_evaluations = 0;  // J and ∇J
   std::string message;           // the optimiser's own words, for the record
+  std::vector<IterationRecord> trace;  // with OptimizerOptions::record_trace
+  std::vector<double> iterates;        // with record_iterates: trace.size() × n, row-major
+  double thread_seconds = 0.0;         // the whole solve's thread CPU time, with record_trace
 
   [[nodiscard]] int evaluations() const { return cost_evaluations + gradient_evaluations; }
 };
@@ -68,6 +88,27 @@ struct OptimizerSummary {
 // The stop rules every optimiser shares: J at the floor, the iteration and the
 // evaluation limits. Sets summary.reason and returns true when one applies.
 bool stop_at_floor_or_limit(double J, const OptimizerOptions& options, OptimizerSummary& summary);
+
+// ‖g‖∞ over the variables not held by a bound: x at its lower bound with g > 0, or
+// at its upper bound with g < 0, is held.
+double projected_gradient_norm(const double* x, const double* g, const std::vector<double>& lower,
+                               const std::vector<double>& upper);
+
+// What the optimisers call to keep their trace: a no-op unless options.record_trace.
+class IterationTracer {
+ public:
+  IterationTracer(const OptimizerOptions& options, std::size_t n);
+  [[nodiscard]] bool on() const { return on_; }
+  // The iterate x with cost J and projected gradient pg; iteration and evaluations from s.
+  void record(OptimizerSummary& s, double J, double pg, const double* x);
+  void finish(OptimizerSummary& s) const;  // the solve's thread time
+
+ private:
+  bool on_ = false, iterates_ = false;
+  std::size_t n_ = 0;
+  std::vector<double> last_;
+  double t0_ = 0.0;
+};
 
 // L-BFGS-B 3.0 (Zhu, Byrd, Lu, Nocedal; Morales & Nocedal 2011), Debian's
 // liblbfgsb, through its reverse-communication entry point. x: start in, result out.

@@ -30,6 +30,13 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
     summary.cost = J;
     return summary;
   }
+  IterationTracer tracer(options, static_cast<std::size_t>(V));
+  auto trace_iterate = [&] {
+    if (!tracer.on()) return;
+    const VectorXd g = St * r;
+    tracer.record(summary, J, projected_gradient_norm(x.data(), g.data(), lower, upper), x.data());
+  };
+  trace_iterate();
   double mu = -1.0, nu = 2.0;
   for (;;) {
     if (stop_at_floor_or_limit(J, options, summary)) break;
@@ -113,6 +120,7 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
       J = f.residual_jacobian(x.data(), r.data(), St.data());
       ++summary.gradient_evaluations;
       ++summary.iterations;
+      trace_iterate();
       mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       nu = 2.0;
       if (std::abs(J_previous - J) <= options.cost_change_tolerance * std::max(std::abs(J), 1.0) &&
@@ -138,6 +146,7 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
     }
   }
   summary.cost = J;
+  tracer.finish(summary);
   return summary;
 }
 

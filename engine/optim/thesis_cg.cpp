@@ -94,6 +94,8 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
     return summary;
   }
   auto [gnorm2, ginf] = project_gradient(g);
+  IterationTracer tracer(options, n);
+  tracer.record(summary, J, ginf, x.data());
   double gnorm2_previous = 0.0;
   double alpha = 0.0;  // the previous step, the next line search's first trial
   int since_restart = 0;
@@ -176,6 +178,7 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
     ++since_restart;
     gnorm2_previous = gnorm2;
     std::tie(gnorm2, ginf) = project_gradient(g);
+    tracer.record(summary, J, ginf, x.data());
     if (std::abs(J_previous - J) <= options.cost_change_tolerance * std::max(std::abs(J), 1.0) &&
         J > options.cost_floor) {
       summary.reason = StopReason::kCostChange;
@@ -183,6 +186,7 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
     }
   }
   summary.cost = J;
+  tracer.finish(summary);
   return summary;
 }
 

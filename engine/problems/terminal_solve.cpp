@@ -118,6 +118,10 @@ TerminalSolution solve_terminal(const TerminalProblem& problem, std::vector<doub
   for (std::size_t k = 0; k < s.u.size(); ++k)
     s.u[k] = std::clamp(s.u[k], problem.lower_bounds()[k], problem.upper_bounds()[k]);
   s.summary.cost *= options.cost_scale;
+  for (IterationRecord& r : s.summary.trace) {  // in J's own units, as the summary's cost
+    r.cost *= options.cost_scale;
+    r.projected_gradient *= options.cost_scale;
+  }
   s.cost = s.summary.cost;
   return s;
 }

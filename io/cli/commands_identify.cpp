@@ -31,7 +31,7 @@ namespace {
 struct IdentifyOptions {
   std::string spec, output, method;
   int threads = 0;
-  bool overwrite = false, progress = false, resume = false;
+  bool overwrite = false, progress = false, resume = false, no_trace = false;
   std::vector<std::string> models;  // libraries to load
 };
 
@@ -39,6 +39,7 @@ void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.models));
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
+  s.config.optimizer.record_trace = !opt.no_trace;
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   const int q = static_cast<int>(s.config.problem.estimated.size());
@@ -49,7 +50,8 @@ void run_identify(const IdentifyOptions& opt) {
     return;
 #endif
   const store::JournalHeader header =
-      store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q);
+      store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q,
+                                      s.config.optimizer.record_trace);
   const auto previous_or_done =
       previous_run<StartResult>(opt.output, opt.resume, opt.overwrite, header, store::read_identify_journal);
   if (!previous_or_done) return;
@@ -132,6 +134,7 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
+  cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the starts (kept by default)");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial: only the missing starts are solved");
   cmd->footer("Example:\n  attain identify specs/identify_cylindrical_robot.toml -o robot_id.h5 --threads 2");

@@ -38,7 +38,7 @@ struct ProfileOptions {
   std::vector<std::string> parameters;
   double level = 0.95, step = 0.02;
   int max_steps = 100, threads = 0;
-  bool overwrite = false, resume = false, progress = false;
+  bool overwrite = false, resume = false, progress = false, no_trace = false;
   std::vector<std::string> models;
 };
 
@@ -107,6 +107,7 @@ void run_profile(const ProfileOptions& opt) {
 
   ProfileConfig c;
   c.identification = s.config;
+  c.identification.optimizer.record_trace = !opt.no_trace;
   c.theta_hat = problem.theta_from_alpha(id.alpha_hat);
   c.best_cost = id.best_cost;
   c.hessian = id.hessian;
@@ -140,7 +141,8 @@ void run_profile(const ProfileOptions& opt) {
        {"level", format_number(c.level)},
        {"step", format_number(c.step)},
        {"max_steps", std::to_string(c.max_steps)},
-       {"parameters", profiled.empty() ? "all" : profiled}},
+       {"parameters", profiled.empty() ? "all" : profiled},
+       store::trace_setting(c.identification.optimizer.record_trace)},
       q);
   const auto previous_or_done =
       previous_run<ProfilePoint>(opt.output, opt.resume, opt.overwrite, header, store::read_profile_journal);
@@ -206,6 +208,7 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--max-steps", o->max_steps, "Steps per direction at most")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
+  cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the profile points (kept by default)");
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->footer("Example:\n  attain identify specs/identify_budworm_B_noise.toml -o bud.h5\n"

@@ -12,6 +12,7 @@
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/policy_report.hpp"
+#include "io/cli/trace_report.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/parameter_sweep_store.hpp"
 #include "io/store/result_rows.hpp"
@@ -188,7 +189,16 @@ void print_identify(const json& j) {
   std::cout << "  data: " << j["data_source"].get<std::string>() << '\n';
 }
 
-void run_show(const std::string& path, bool as_json) {
+struct ShowOptions {
+  std::string path;
+  bool as_json = false;
+  int trace = -1;  // a task's id: print its trace instead of the summary
+  int every = 1;
+};
+
+void run_show(const ShowOptions& opt) {
+  const std::string& path = opt.path;
+  const bool as_json = opt.as_json;
   H5::Exception::dontPrint();
   json j;
   try {
@@ -196,9 +206,19 @@ void run_show(const std::string& path, bool as_json) {
   } catch (const H5::Exception&) {
     throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
   }
+  if (opt.every < 1) throw InputError("--every", std::to_string(opt.every) + " must be at least 1");
+  if (opt.trace < -1) throw InputError("--trace", std::to_string(opt.trace) + " is not a task id (ids start at 0)");
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);
     const std::string kind = read_string_attr(f.openGroup("/"), "kind");
+    if (opt.trace >= 0) {
+      const TaskTraceTable t = read_task_trace(f, kind, opt.trace);
+      if (as_json)
+        std::cout << task_trace_json(t).dump(2) << '\n';
+      else
+        print_task_trace(std::cout, t, opt.every);
+      return;
+    }
     const std::string group = kind == "sweep" ? "/sweep" : "/identify";
     if ((kind == "sweep" || kind == "identify") && f.nameExists(group) &&
         store::read_column_entries(f.openGroup(group)).empty())
@@ -302,16 +322,20 @@ void run_show(const std::string& path, bool as_json) {
 }  // namespace
 
 void add_show_command(CLI::App& app) {
-  auto path = std::make_shared<std::string>();
-  auto as_json = std::make_shared<bool>(false);
+  auto o = std::make_shared<ShowOptions>();
   auto* cmd = app.add_subcommand("show", "Summarise a results file: for a sweep tau* (or m0 and tau0), phi "
                                          "on the grid, the switching times; for an identification the best "
                                          "cost, the optima, the rank and the identifiable combinations; for a "
                                          "parameter sweep the policy table.");
-  cmd->add_option("file", *path, "Results file (HDF5) written by attain")->required();
-  cmd->add_flag("--json", *as_json, "Print one JSON object instead of text");
-  cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star");
-  cmd->callback([path, as_json] { run_show(*path, *as_json); });
+  cmd->add_option("file", o->path, "Results file (HDF5) written by attain")->required();
+  cmd->add_flag("--json", o->as_json, "Print one JSON object instead of text");
+  cmd->add_option("--trace", o->trace,
+                  "Print the per-iteration trace of the task with this id (a sweep's task_id, an "
+                  "identification's start_id, a profile's point_id)");
+  cmd->add_option("--every", o->every, "With --trace: every K-th iteration (and each solve's first and last)");
+  cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star\n"
+              "  attain show robot.h5 --trace 12\n  attain show robot_id.h5 --trace 0 --every 10");
+  cmd->callback([o] { run_show(*o); });
 }
 
 }  // namespace attain::cli

@@ -71,6 +71,7 @@ void run_sweep(const SweepOptions& opt) {
   spec::SweepSpec s = spec::read_sweep_spec(opt.spec, command_registry(opt.models));
   if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy, "--strategy");
   if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method, "--method");
+  s.config.solve.optimizer.record_trace = !opt.no_trace;
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   s.config.validate();
@@ -90,7 +91,8 @@ void run_sweep(const SweepOptions& opt) {
 #endif
   const store::JournalHeader header =
       store::sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
-                                  std::string(to_string(s.config.solve.method)), dims);
+                                  std::string(to_string(s.config.solve.method)), dims,
+                                  s.config.solve.optimizer.record_trace);
   const auto previous_or_done =
       previous_run<TauResult>(opt.output, opt.resume, opt.overwrite, header, store::read_sweep_journal);
   if (!previous_or_done) return;
@@ -164,6 +166,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
+  cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the terminal problems (kept by default)");
   cmd->add_flag("--allow-large-grid", o->allow_large_grid,
                 "Run a [parameter_sweep] of more than a million grid points (each is a whole sweep)");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");

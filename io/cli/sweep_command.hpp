@@ -20,6 +20,7 @@ struct SweepOptions {
   bool resume = false;
   bool progress = false;
   bool allow_large_grid = false;
+  bool no_trace = false;
   std::vector<std::string> models;  // libraries to load
 };
 

@@ -25,6 +25,7 @@ std::string pack_rows(const store::Schema<Row>& schema, const std::vector<Row>& 
           break;
         }
         case store::ColumnType::kString: w.str(c.get_string(row)); break;
+        case store::ColumnType::kRagged: w.f64s(c.get_items(row)); break;
       }
   return w.take();
 }
@@ -43,6 +44,12 @@ std::vector<Row> unpack_rows(const store::Schema<Row>& schema, const std::string
           break;
         }
         case store::ColumnType::kString: c.set_string(row, r.str()); break;
+        case store::ColumnType::kRagged: {
+          std::vector<double> v = r.f64s();
+          ATTAIN_ASSERT(v.size() % c.width() == 0, "a row message has a ragged column of the wrong width");
+          c.set_items(row, std::move(v));
+          break;
+        }
       }
   ATTAIN_ASSERT(r.done(), "a row message has bytes left over");
   return rows;

@@ -12,14 +12,16 @@ namespace {
 
 template <class T>
 void write_array(H5::Group& g, const std::string& name, const T* data,
-                 const std::vector<hsize_t>& shape, const H5::PredType& type, bool compress) {
+                 const std::vector<hsize_t>& shape, const H5::PredType& type, bool compress,
+                 hsize_t chunk_rows = 1) {
   H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
   H5::DSetCreatPropList plist;
   hsize_t total = 1;
   for (hsize_t s : shape) total *= s;
   if (compress && total > 0) {
     std::vector<hsize_t> chunk = shape;
-    chunk[0] = 1;  // one row (one task) per chunk: a reader pulls single tasks cheaply
+    // One row (one task) per chunk, by default: a reader pulls single tasks cheaply.
+    chunk[0] = std::clamp<hsize_t>(chunk_rows, 1, shape[0]);
     for (std::size_t i = 1; i < chunk.size(); ++i) chunk[i] = std::max<hsize_t>(1, chunk[i]);
     plist.setChunk(static_cast<int>(chunk.size()), chunk.data());
     plist.setDeflate(4);
@@ -33,8 +35,13 @@ H5::StrType vlen_string() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE)
 }  // namespace
 
 void write(H5::Group& g, const std::string& name, const std::vector<double>& data,
+           const std::vector<hsize_t>& shape, bool compress, hsize_t chunk_rows) {
+  write_array(g, name, data.data(), shape, H5::PredType::NATIVE_DOUBLE, compress, chunk_rows);
+}
+
+void write(H5::Group& g, const std::string& name, const std::vector<long long>& data,
            const std::vector<hsize_t>& shape, bool compress) {
-  write_array(g, name, data.data(), shape, H5::PredType::NATIVE_DOUBLE, compress);
+  write_array(g, name, data.data(), shape, H5::PredType::NATIVE_LLONG, compress);
 }
 
 void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
@@ -150,6 +157,13 @@ std::vector<int> read_ints(const H5::Group& g, const std::string& name) {
   H5::DataSet ds = open_dataset(g, name);
   std::vector<int> v(ds.getSpace().getSimpleExtentNpoints());
   if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_INT);
+  return v;
+}
+
+std::vector<long long> read_llongs(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = open_dataset(g, name);
+  std::vector<long long> v(ds.getSpace().getSimpleExtentNpoints());
+  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_LLONG);
   return v;
 }
 

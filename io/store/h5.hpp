@@ -9,11 +9,14 @@
 
 namespace attain::h5 {
 
-// Dataset of doubles with the given shape, chunked along the first axis and
-// deflate-compressed (large arrays), or contiguous (compress = false).
+// Dataset of doubles with the given shape, chunked along the first axis
+// (chunk_rows rows per chunk) and deflate-compressed (large arrays), or
+// contiguous (compress = false).
 void write(H5::Group& g, const std::string& name, const std::vector<double>& data,
-           const std::vector<hsize_t>& shape, bool compress = false);
+           const std::vector<hsize_t>& shape, bool compress = false, hsize_t chunk_rows = 1);
 void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
+           const std::vector<hsize_t>& shape, bool compress = false);
+void write(H5::Group& g, const std::string& name, const std::vector<long long>& data,
            const std::vector<hsize_t>& shape, bool compress = false);
 void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
 // A scalar dataset holding one variable-length string.
@@ -36,6 +39,7 @@ std::vector<double> read_doubles_attr(const H5::H5Object& o, const std::string& 
 // dataset when it is missing.
 std::vector<double> read_doubles(const H5::Group& g, const std::string& name);
 std::vector<int> read_ints(const H5::Group& g, const std::string& name);
+std::vector<long long> read_llongs(const H5::Group& g, const std::string& name);
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name);
 // The first dimension of a dataset: how many rows it holds.
 hsize_t rows_of(const H5::Group& g, const std::string& name);

@@ -114,6 +114,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::attribute(g, "rank", static_cast<long long>(o.identifiability.rank));
   h5::attribute(g, "summary", o.identifiability.summary);
   h5::attribute(g, "method", std::string(to_string(spec.config.method)));
+  h5::attribute(g, "trace", trace_setting(spec.config.optimizer.record_trace).second);
   h5::attribute(g, "sampler", spec.config.sampler);
   h5::attribute(g, "seed", static_cast<long long>(spec.config.seed));
   h5::attribute(g, "data_source", spec.data_source);

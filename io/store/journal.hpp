@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -133,9 +134,18 @@ class Journal {
           create_rows(file_, col.name.c_str(), t.get(), 1, nullptr);
           break;
         }
+        case ColumnType::kRagged:
+          // The items, and per row how many are its own (counts, not offsets: a
+          // row's entry does not depend on the rows before it).
+          create_rows(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, col.width(), nullptr, kItemsPerChunk);
+          create_rows(file_, count_name(col).c_str(), H5T_NATIVE_INT, 1, nullptr);
+          break;
       }
     }
   }
+
+  static constexpr hsize_t kItemsPerChunk = 512;
+  static std::string count_name(const Column<Row>& col) { return col.name + "_count"; }
 
   // Column col of rows, appended at row `first` in one write.
   void write_column(const Column<Row>& col, const std::vector<Row>& rows, hsize_t first) {
@@ -165,6 +175,22 @@ class Journal {
         append_rows(file_, col.name.c_str(), t.get(), first, count, 1, text.data());
         break;
       }
+      case ColumnType::kRagged: {
+        const hsize_t w = col.width();
+        std::vector<int> counts;
+        std::vector<double> items;
+        for (const Row& r : rows) {
+          const std::vector<double>& v = col.get_items(r);
+          counts.push_back(static_cast<int>(v.size() / w));
+          items.insert(items.end(), v.begin(), v.end());
+        }
+        hsize_t& written = items_[col.name];
+        if (!items.empty())
+          append_rows(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, written, items.size() / w, w, items.data());
+        written += items.size() / w;
+        append_rows(file_, count_name(col).c_str(), H5T_NATIVE_INT, first, count, 1, counts.data());
+        break;
+      }
     }
   }
 
@@ -192,6 +218,7 @@ class Journal {
   Schema<Row> schema_;
   hid_t file_ = -1;
   hsize_t rows_ = 0;
+  std::map<std::string, hsize_t> items_;  // per ragged column, items written
   std::unique_ptr<BackgroundWriter<Row>> writer_;  // last: its thread uses everything above
 };
 
@@ -217,7 +244,8 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   for (auto& [k, v] : c.header.sizes) v = read_int_attribute(f, k.c_str());
   const Schema<Row> schema = schema_for(c.header);
   hsize_t rows = rows_of(f, schema.front().name.c_str());
-  for (const Column<Row>& col : schema) rows = std::min(rows, rows_of(f, col.name.c_str()));
+  for (const Column<Row>& col : schema)
+    rows = std::min(rows, rows_of(f, (col.type == ColumnType::kRagged ? count_name(col) : col.name).c_str()));
   c.rows.resize(rows);
   std::vector<char> row_complete(rows, 1);
   for (const Column<Row>& col : schema) {
@@ -245,6 +273,27 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
             const char* text = v.data() + i * col.string_width;
             col.set_string(c.rows[i], std::string(text, strnlen(text, col.string_width)));
           }
+        break;
+      }
+      case ColumnType::kRagged: {
+        // Rows are complete in order (the writer appends them so), and so are their items.
+        const auto counts = read_all<int>(f, count_name(col).c_str(), H5T_NATIVE_INT, rows, 1);
+        hsize_t total = 0, usable = 0;
+        while (usable < rows && row_complete[usable] && counts[usable] >= 0) total += counts[usable++];
+        const hsize_t w = col.width();
+        const hsize_t available = rows_of(f, name);
+        while (total > available) total -= counts[--usable];  // items cut short: those rows with them
+        const auto v = read_all<double>(f, name, H5T_NATIVE_DOUBLE, total, w);
+        hsize_t at = 0;
+        for (hsize_t i = 0; i < rows; ++i) {
+          if (i >= usable) {
+            row_complete[i] = 0;
+            continue;
+          }
+          const auto n = static_cast<hsize_t>(counts[i]);
+          col.set_items(c.rows[i], std::vector<double>(v.begin() + at * w, v.begin() + (at + n) * w));
+          at += n;
+        }
         break;
       }
     }

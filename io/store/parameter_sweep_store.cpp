@@ -45,8 +45,8 @@ Schema<PointTauResult> point_tau_result_schema(const SweepDims& dims, int axes, 
 
 JournalHeader parameter_sweep_journal_header(const std::string& spec_text, const std::string& model,
                                              const std::string& strategy, const std::string& method,
-                                             const SweepDims& dims, int axes) {
-  JournalHeader h = sweep_journal_header(spec_text, model, strategy, method, dims);
+                                             const SweepDims& dims, int axes, bool trace) {
+  JournalHeader h = sweep_journal_header(spec_text, model, strategy, method, dims, trace);
   h.kind = "parameter_sweep_journal";
   h.sizes.emplace_back("grid_axes", axes);
   return h;

@@ -24,7 +24,7 @@ using ParameterSweepJournal = Journal<PointTauResult>;
 
 JournalHeader parameter_sweep_journal_header(const std::string& spec_text, const std::string& model,
                                              const std::string& strategy, const std::string& method,
-                                             const SweepDims& dims, int axes);
+                                             const SweepDims& dims, int axes, bool trace = true);
 ParameterSweepJournal::Contents read_parameter_sweep_journal(const std::string& path);
 
 // The policy table's columns; switches[c]: the width of control c's switching times.

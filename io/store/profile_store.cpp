@@ -55,6 +55,7 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
       [q](R& r, const double* in) {
         if (!std::isnan(in[0])) r.theta.assign(in, in + q);
       }));
+  add_trace_column(s, num_parameters);
   return s;
 }
 
@@ -67,7 +68,12 @@ ProfileJournal::Contents read_profile_journal(const std::string& path) {
   return ProfileJournal::read(
       path,
       profile_journal_header("", "",
-                             {{"identification", ""}, {"level", ""}, {"step", ""}, {"max_steps", ""}, {"parameters", ""}},
+                             {{"identification", ""},
+                              {"level", ""},
+                              {"step", ""},
+                              {"max_steps", ""},
+                              {"parameters", ""},
+                              {"trace", ""}},
                              0),
       "profile journal",
       [](const JournalHeader& h) { return profile_point_schema(static_cast<int>(h.size("num_parameters"))); });
@@ -99,6 +105,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
   h5::attribute(g, "best_cost", config.best_cost);
   h5::attribute(g, "cost_offset", problem.cost_offset());
   h5::attribute(g, "level", config.level);
+  h5::attribute(g, "trace", trace_setting(config.identification.optimizer.record_trace).second);
   h5::attribute(g, "chi2", chi2_quantile_1(config.level));
   h5::attribute(g, "threshold", o.threshold);
   h5::attribute(g, "noise_model", std::string(gaussian ? "gaussian" : "least_squares"));

@@ -76,6 +76,7 @@ Schema<TauResult> tau_result_schema(const SweepDims& dims) {
         const std::vector<double> full(in, in + static_cast<std::size_t>(N) * m);
         r.u = resample_control(full, N, r.intervals, m);
       }));
+  add_trace_column(s, 0);
   return s;
 }
 
@@ -124,21 +125,23 @@ Schema<StartResult> start_result_schema(int num_parameters) {
       [q](R& r, const double* in) {
         if (q > 0 && !std::isnan(in[0])) r.hessian.assign(in, in + q * q);
       }));
+  add_trace_column(s, num_parameters);
   return s;
 }
 
 JournalHeader sweep_journal_header(const std::string& spec_text, const std::string& model, const std::string& strategy,
-                                   const std::string& method, const SweepDims& dims) {
+                                   const std::string& method, const SweepDims& dims, bool trace) {
   return {"sweep_journal",
           spec_text,
           model,
-          {{"strategy", strategy}, {"method", method}},
+          {{"strategy", strategy}, {"method", method}, trace_setting(trace)},
           {{"full_intervals", dims.full_intervals}, {"num_states", dims.num_states}, {"num_controls", dims.num_controls}}};
 }
 
 JournalHeader identify_journal_header(const std::string& spec_text, const std::string& model, const std::string& method,
-                                      int num_parameters) {
-  return {"identify_journal", spec_text, model, {{"method", method}}, {{"num_parameters", num_parameters}}};
+                                      int num_parameters, bool trace) {
+  return {"identify_journal", spec_text, model, {{"method", method}, trace_setting(trace)},
+          {{"num_parameters", num_parameters}}};
 }
 
 SweepJournal::Contents read_sweep_journal(const std::string& path) {

@@ -48,6 +48,26 @@ void add_timing_columns(Schema<Row>& s) {
       [](Row& r, double v) { r.cpu_seconds = v; }));
 }
 
+// The task's per-iteration trace (sweeps/campaign/task_trace.hpp): TaskTrace's
+// fields, then `parameters` values alpha_1 .. alpha_q (an identification's
+// estimates at each iterate, natural units, in the order of its parameters).
+template <class Row>
+void add_trace_column(Schema<Row>& s, int parameters) {
+  std::vector<std::string> fields(TaskTrace::kFields.begin(), TaskTrace::kFields.end());
+  for (int j = 1; j <= parameters; ++j) fields.push_back("alpha_" + std::to_string(j));
+  s.push_back(ragged_column<Row>(
+      "trace",
+      "per accepted iterate of every solve the task counts, its start included: the solve (the starting "
+      "controls in order, then the polish), iteration, cost J, projected-gradient inf-norm and step 2-norm in the "
+      "optimiser's variables, cumulative evaluations and thread CPU seconds" +
+          std::string(parameters > 0 ? ", the parameters" : ""),
+      std::move(fields), [](const Row& r) -> const std::vector<double>& { return r.trace.values; },
+      [parameters](Row& r, std::vector<double> v) {
+        r.trace.parameters = parameters;
+        r.trace.values = std::move(v);
+      }));
+}
+
 // What a sweep row's widths are made of.
 struct SweepDims {
   int num_states = 0;
@@ -61,10 +81,13 @@ Schema<StartResult> start_result_schema(int num_parameters);
 using SweepJournal = Journal<TauResult>;
 using IdentifyJournal = Journal<StartResult>;
 
+// trace: whether the run keeps per-iteration traces (`--no-trace`), a setting a resume repeats.
 JournalHeader sweep_journal_header(const std::string& spec_text, const std::string& model, const std::string& strategy,
-                                   const std::string& method, const SweepDims& dims);
+                                   const std::string& method, const SweepDims& dims, bool trace = true);
 JournalHeader identify_journal_header(const std::string& spec_text, const std::string& model, const std::string& method,
-                                      int num_parameters);
+                                      int num_parameters, bool trace = true);
+// The journal setting (and results-file attribute) that says whether traces are kept: "on" or "off".
+inline std::pair<std::string, std::string> trace_setting(bool trace) { return {"trace", trace ? "on" : "off"}; }
 
 SweepJournal::Contents read_sweep_journal(const std::string& path);
 IdentifyJournal::Contents read_identify_journal(const std::string& path);

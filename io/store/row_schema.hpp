@@ -21,8 +21,11 @@
 
 namespace attain::store {
 
-enum class ColumnType { kInt, kDouble, kString };
-std::string_view to_string(ColumnType t);  // "int", "double", "string"
+// kRagged: a variable number of items per row, each of width() doubles (a task's
+// trace: one item per iteration). Stored as one flat dataset of every row's items
+// and `<name>_offsets` (rows + 1): row i's items are offsets[i] .. offsets[i+1] − 1.
+enum class ColumnType { kInt, kDouble, kString, kRagged };
+std::string_view to_string(ColumnType t);  // "int", "double", "string", "ragged"
 
 template <class Row>
 struct Column {
@@ -31,6 +34,7 @@ struct Column {
   std::vector<hsize_t> shape;  // of one row's value: {} a scalar, {n}, {N, m}
   std::string description;
   std::size_t string_width = 0;  // kString: the journal's fixed width in bytes, NUL included
+  std::vector<std::string> fields;  // kRagged: the name of each of an item's width() values
 
   std::function<int(const Row&)> get_int;
   std::function<void(Row&, int)> set_int;
@@ -38,6 +42,8 @@ struct Column {
   std::function<void(Row&, const double* in)> set_doubles;
   std::function<std::string(const Row&)> get_string;
   std::function<void(Row&, const std::string&)> set_string;
+  std::function<const std::vector<double>&(const Row&)> get_items;  // kRagged: items × width() values
+  std::function<void(Row&, std::vector<double>)> set_items;
 
   [[nodiscard]] hsize_t width() const {
     hsize_t w = 1;
@@ -97,6 +103,24 @@ Column<Row> string_column(std::string name, std::string description, std::size_t
   return c;
 }
 
+template <class Row>
+Column<Row> ragged_column(std::string name, std::string description, std::vector<std::string> fields,
+                          std::function<const std::vector<double>&(const Row&)> get,
+                          std::function<void(Row&, std::vector<double>)> set) {
+  Column<Row> c;
+  c.name = std::move(name);
+  c.type = ColumnType::kRagged;
+  c.shape = {static_cast<hsize_t>(fields.size())};
+  c.description = std::move(description);
+  c.fields = std::move(fields);
+  c.get_items = std::move(get);
+  c.set_items = std::move(set);
+  return c;
+}
+
+// The name of a ragged column's offsets dataset.
+inline std::string offsets_name(const std::string& ragged) { return ragged + "_offsets"; }
+
 // A base row's column for a row type derived from it (a parameter sweep's row is
 // a sweep's row with its grid point added): the same name, type and meaning.
 template <class Derived, class Base>
@@ -108,12 +132,15 @@ Column<Derived> derived_column(const Column<Base>& c) {
   d.shape = c.shape;
   d.description = c.description;
   d.string_width = c.string_width;
+  d.fields = c.fields;
   if (c.get_int) d.get_int = [f = c.get_int](const Derived& r) { return f(r); };
   if (c.set_int) d.set_int = [f = c.set_int](Derived& r, int v) { f(r, v); };
   if (c.get_doubles) d.get_doubles = [f = c.get_doubles](const Derived& r, double* out) { f(r, out); };
   if (c.set_doubles) d.set_doubles = [f = c.set_doubles](Derived& r, const double* in) { f(r, in); };
   if (c.get_string) d.get_string = [f = c.get_string](const Derived& r) { return f(r); };
   if (c.set_string) d.set_string = [f = c.set_string](Derived& r, const std::string& v) { f(r, v); };
+  if (c.get_items) d.get_items = [f = c.get_items](const Derived& r) -> const std::vector<double>& { return f(r); };
+  if (c.set_items) d.set_items = [f = c.set_items](Derived& r, std::vector<double> v) { f(r, std::move(v)); };
   return d;
 }
 

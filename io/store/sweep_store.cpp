@@ -69,6 +69,7 @@ void write_sweep_settings(H5::Group& g, const TimeSweepConfig& c, const std::str
   h5::attribute(g, "refine_to", c.refine_to);
   h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
   h5::attribute(g, "method", std::string(to_string(c.solve.method)));
+  h5::attribute(g, "trace", trace_setting(c.solve.optimizer.record_trace).second);
   h5::attribute(g, "full_intervals", static_cast<long long>(c.problem.grid.intervals));
 }
 

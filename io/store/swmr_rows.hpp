@@ -102,16 +102,17 @@ inline long long read_int_attribute(hid_t obj, const char* name) {
   return v;
 }
 
-// An extendible dataset of rows of `width` elements of `type`.
-inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width, const void* fill) {
+// An extendible dataset of rows of `width` elements of `type`, chunk_rows rows per chunk.
+inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width, const void* fill,
+                        hsize_t chunk_rows = 1) {
   const int rank = width > 1 ? 2 : 1;
-  hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width}, chunk[2] = {1, width};
+  hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width}, chunk[2] = {chunk_rows, width};
   const Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
   const Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   H5Pset_chunk(plist.get(), rank, chunk);
   // A row of a control is mostly bound values: deflate keeps a long sweep's journal
   // a fraction of its raw size (SWMR appends compressed chunks as any others).
-  if (width > 64) H5Pset_deflate(plist.get(), 1);
+  if (width * chunk_rows > 64) H5Pset_deflate(plist.get(), 1);
   if (fill != nullptr) H5Pset_fill_value(plist.get(), type, fill);
   const Handle ds(H5Dcreate2(file, name, type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT), H5Dclose);
   check_id(ds.get(), "creating a journal dataset");

@@ -11,6 +11,7 @@ std::string_view to_string(ColumnType t) {
     case ColumnType::kInt: return "int";
     case ColumnType::kDouble: return "double";
     case ColumnType::kString: return "string";
+    case ColumnType::kRagged: return "ragged";
   }
   return "unknown";
 }

@@ -46,11 +46,53 @@ void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>
         h5::write(g, c.name, v);
         break;
       }
+      case ColumnType::kRagged: {
+        const hsize_t w = c.width();
+        std::vector<long long> offsets{0};
+        std::vector<double> items;
+        for (const Row& r : rows) {
+          const std::vector<double>& v = c.get_items(r);
+          ATTAIN_ASSERT(v.size() % w == 0, "a ragged column's items are of its width");
+          items.insert(items.end(), v.begin(), v.end());
+          offsets.push_back(static_cast<long long>(items.size() / w));
+        }
+        // Many small items: chunks of thousands, not one row's.
+        h5::write(g, c.name, items, {items.size() / w, w}, true, 4096);
+        H5::DataSet ds = g.openDataSet(c.name);
+        h5::attribute(ds, "fields", c.fields);
+        h5::write(g, offsets_name(c.name), offsets, {T + 1});
+        break;
+      }
     }
   }
   std::vector<ColumnEntry> entries = column_entries(schema);
   entries.insert(entries.end(), extra_entries.begin(), extra_entries.end());
   write_column_entries(g, entries);
+}
+
+// A ragged column's items into rows; a file without the column (written before
+// it existed) leaves them empty.
+template <class Row>
+void read_ragged(const H5::Group& g, const Column<Row>& c, std::vector<Row>& rows) {
+  const std::string offsets_dataset = offsets_name(c.name);
+  if (!g.nameExists(c.name) && !g.nameExists(offsets_dataset)) return;
+  const std::vector<long long> offsets = h5::read_llongs(g, offsets_dataset);
+  const std::vector<double> v = h5::read_doubles(g, c.name);
+  const std::size_t w = c.width();
+  const auto inconsistent = [&](const std::string& why) {
+    return InputError("the results file is inconsistent: '" + offsets_dataset + "' " + why);
+  };
+  if (offsets.size() != rows.size() + 1)
+    throw inconsistent("has " + std::to_string(offsets.size()) + " entries for " + std::to_string(rows.size()) +
+                       " rows (rows + 1 expected)");
+  if (offsets.front() != 0 || static_cast<std::size_t>(offsets.back()) * w != v.size())
+    throw inconsistent("does not span '" + c.name + "' (" + std::to_string(v.size()) + " values of width " +
+                       std::to_string(w) + ")");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (offsets[i + 1] < offsets[i]) throw inconsistent("decreases at row " + std::to_string(i));
+    c.set_items(rows[i], std::vector<double>(v.begin() + offsets[i] * static_cast<long long>(w),
+                                             v.begin() + offsets[i + 1] * static_cast<long long>(w)));
+  }
 }
 
 // The rows back; InputError when a column is missing, of another width, or of
@@ -61,6 +103,10 @@ std::vector<Row> read_table(const H5::Group& g, const Schema<Row>& schema) {
   const hsize_t T = h5::rows_of(g, schema.front().name);
   std::vector<Row> rows(T);
   for (const Column<Row>& c : schema) {
+    if (c.type == ColumnType::kRagged) {
+      read_ragged(g, c, rows);
+      continue;
+    }
     if (h5::rows_of(g, c.name) != T)
       throw InputError("the results file is inconsistent: '" + c.name + "' has " +
                        std::to_string(h5::rows_of(g, c.name)) + " rows, '" + schema.front().name + "' " +
@@ -87,6 +133,7 @@ std::vector<Row> read_table(const H5::Group& g, const Schema<Row>& schema) {
         for (hsize_t i = 0; i < T; ++i) c.set_string(rows[i], v[i]);
         break;
       }
+      case ColumnType::kRagged: break;  // read above
     }
   }
   return rows;

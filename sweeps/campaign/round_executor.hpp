@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "engine/thread_clock.hpp"
 #include "sweeps/campaign/task_status.hpp"
 
 namespace attain::campaign {
@@ -43,8 +44,7 @@ namespace attain::campaign {
 // throws RunStopped once the items under way are finished.
 using StopRequest = std::function<bool()>;
 
-// The calling thread's CPU time in seconds.
-double thread_cpu_seconds();
+using attain::thread_cpu_seconds;
 
 // What a client provides. Part: one part's outcome; Result: a TaskRecord (id,
 // status, timing) with the task's numbers; Scratch: per-thread working memory

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/optim/optimizer.hpp"
+#include "sweeps/campaign/task_trace.hpp"
 
 namespace attain {
 
@@ -43,6 +44,7 @@ struct TaskRecord {
   TaskStatus status;
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;  // thread CPU time
+  TaskTrace trace;           // per iteration, unless the run was asked for none
 };
 
 }  // namespace attain

@@ -94,6 +94,7 @@ class StartSolver {
       r.evaluations = s.evaluations();
       r.gradient_evaluations = s.gradient_evaluations;
       r.status = f.status_of(s);
+      r.trace = f.trace_of(s);
       if (std::isfinite(s.cost) && !f.derivatives_at(v, r.gradient, r.hessian)) {
         r.gradient.clear();
         r.hessian.clear();

@@ -113,6 +113,7 @@ class ProfileSolver {
       r.iterations = s.iterations;
       r.evaluations = s.evaluations();
       r.status = f.status_of(s);
+      r.trace = f.trace_of(s);
     } catch (const InternalError&) {
       throw;
     } catch (const std::exception& e) {

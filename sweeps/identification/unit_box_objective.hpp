@@ -73,8 +73,10 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
   [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
   [[nodiscard]] const std::string& why() const { return why_; }
   // Minimises J over the unit box with `method`, from v, which it leaves at the result.
-  OptimizerSummary minimize(OptimizerMethod method, const OptimizerOptions& options, std::vector<double>& v) {
+  // A trace (options.record_trace) keeps the iterates, for trace_of.
+  OptimizerSummary minimize(OptimizerMethod method, OptimizerOptions options, std::vector<double>& v) {
     const std::vector<double> lo(q_, 0.0), hi(q_, 1.0);
+    options.record_iterates = options.record_trace;
     switch (method) {
       case OptimizerMethod::kLbfgsb: return minimize_lbfgsb(*this, lo, hi, v, options);
       case OptimizerMethod::kThesisCg: return minimize_thesis_cg(*this, lo, hi, v, options);
@@ -87,6 +89,21 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
   [[nodiscard]] TaskStatus status_of(const OptimizerSummary& s) const {
     return std::isfinite(s.cost) ? TaskStatus::finished(s.reason)
                                  : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
+  }
+
+  // A solve's trace as a task's, its iterates as natural parameters (empty when it kept none).
+  [[nodiscard]] TaskTrace trace_of(const OptimizerSummary& s) {
+    TaskTrace trace;
+    if (s.trace.empty()) return trace;
+    trace.parameters = q_;
+    std::vector<double> alpha;
+    for (std::size_t k = 0; k < s.trace.size(); ++k) {
+      const double* theta = to_theta(s.iterates.data() + k * static_cast<std::size_t>(q_));
+      const std::vector<double> a = p_.alpha_from_theta(std::vector<double>(theta, theta + q_));
+      alpha.insert(alpha.end(), a.begin(), a.end());
+    }
+    trace.append(0, s, alpha);
+    return trace;
   }
 
   // J of the first evaluation: the optimisers all begin at the starting point.

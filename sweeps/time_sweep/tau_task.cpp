@@ -155,11 +155,13 @@ TauResult TauTaskSolver::assemble(const TauTask& t, std::vector<std::optional<St
   try {
     bool have = false;
     std::string failures;
-    for (const std::optional<StartOutcome>& o : starts) {
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      const std::optional<StartOutcome>& o = starts[k];
       if (!o) continue;  // skipped: only after the start that reached, where the loop has stopped
       const TerminalSolution& s = o->solution;
       r.iterations += s.summary.iterations;
       r.evaluations += s.summary.evaluations();
+      r.trace.append(static_cast<int>(k), s.summary);
       if (!std::isfinite(s.cost)) {
         failures += (failures.empty() ? "" : "; ") + o->name + ": " + o->error;
         continue;
@@ -186,6 +188,7 @@ TauResult TauTaskSolver::assemble(const TauTask& t, std::vector<std::optional<St
       const TerminalSolution s = solve_terminal(problem, r.u, tight, ws);
       r.iterations += s.summary.iterations;
       r.evaluations += s.summary.evaluations();
+      r.trace.append(static_cast<int>(starts.size()), s.summary);  // the polish: the solve after the starts
       if (std::isfinite(s.cost) && s.cost < r.J) {
         r.J = s.cost;
         r.u = s.u;

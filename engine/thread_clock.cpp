@@ -1,8 +1,8 @@
-#include "sweeps/campaign/round_executor.hpp"
+#include "engine/thread_clock.hpp"
 
 #include <time.h>
 
-namespace attain::campaign {
+namespace attain {
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -10,4 +10,4 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-}  // namespace attain::campaign
+}  // namespace attain
