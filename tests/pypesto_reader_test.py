@@ -5,7 +5,9 @@
 
 Runs `attain identify` on every shipped identification spec (specs/identify_*.toml) and
 loads each file with pyPESTO's `pypesto.store.read_result`, then draws pyPESTO's
-`visualize.waterfall` and `visualize.parameters` from what it read. pyPESTO is taken from
+`visualize.waterfall`, `visualize.parameters` and `visualize.optimizer_history` from what
+it read (with `--pypesto-history`, the history is each start's trace, read by pyPESTO's
+Hdf5History; a file without it is read too). pyPESTO is taken from
 PYPESTO_SRC (a checkout: the folder holding `pypesto/`), else an installed pyPESTO, else
 the copy of pyPESTO 0.6.0 in third_party/pypesto. When none imports (its dependencies are
 Debian packages: scripts/install-deps.sh), the test says so and exits 77, which ctest
@@ -89,7 +91,8 @@ def main():
     for spec in specs:
         name = os.path.basename(spec)[:-5]
         out = os.path.join(d, name + ".h5")
-        p = subprocess.run([a.attain, "identify", spec, "-o", out, "--threads", "2"], capture_output=True, text=True)
+        p = subprocess.run([a.attain, "identify", spec, "-o", out, "--threads", "2", "--pypesto-history"],
+                           capture_output=True, text=True)
         r.check(p.returncode == 0, name + ": attain identify runs", p.stderr[-300:])
         if p.returncode != 0:
             continue
@@ -109,6 +112,9 @@ def main():
             start_id = g["start_id"][:]
             gradient, hessian = g["gradient"][:], g["hessian"][:]
             offset = g.attrs["cost_offset"]  # fval is -ln L = J + offset with Gaussian noise, J otherwise
+            evaluations = g["evaluations"][:]
+            fields = decode(g["trace"].attrs["fields"])
+            trace, offsets = g["trace"][:], g["trace_offsets"][:]
         log = np.array([s == "log" for s in scales])
         theta = lambda alpha: np.where(log, np.log(np.where(log, alpha, 1.0)), alpha)
         prob = result.problem
@@ -136,6 +142,23 @@ def main():
             r.check(np.allclose(o.x, theta(estimates[k]), rtol=1e-12, atol=1e-300) and
                     np.allclose(o.x0, theta(starts[k]), rtol=1e-12, atol=1e-300), what + ": x and x0 on the search scale")
             r.check(o.exitflag in (0, 1, 2), what + ": exitflag in scipy's convention", str(o.exitflag))
+            # The start's trace as pyPESTO's history of it (Hdf5History, read lazily from the file).
+            mine = trace[offsets[k]:offsets[k + 1]]
+            h = o.history
+            try:
+                ok = h is not None and len(h) == len(mine) > 0
+                r.check(ok, what + ": its history has an entry per traced iterate",
+                        "%s vs %d" % (None if h is None else len(h), len(mine)))
+                if ok:
+                    cost_at = fields.index("cost")
+                    x = np.array(h.get_x_trace())
+                    r.check(np.array_equal(np.array(h.get_fval_trace()), mine[:, cost_at] + offset) and
+                            np.allclose(x, theta(mine[:, fields.index("thread_seconds") + 1:]), rtol=1e-12, atol=1e-300),
+                            what + ": the history's fval and x are the trace's")
+                    r.check(h.n_fval == evaluations[k] and h.get_fval_trace()[-1] == o.fval,
+                            what + ": the history's counts, and its end is the result")
+            except Exception as e:
+                r.check(False, what + ": pyPESTO reads its history", repr(e))
             r.check(o.n_fval >= 1 and 0 <= o.n_grad <= o.n_fval, what + ": evaluation counts", "%s %s" % (o.n_fval, o.n_grad))
             q = len(names)
             ok = o.grad is not None and o.hess is not None and o.grad.shape == (q,) and o.hess.shape == (q, q)
@@ -147,7 +170,7 @@ def main():
                 r.check(np.allclose(o.hess, o.hess.T) and np.linalg.eigvalsh(o.hess).min() >= -1e-8 * max(1.0, np.abs(o.hess).max()),
                         what + ": hess symmetric, positive semidefinite")
         # pyPESTO's own plots draw from what its reader read.
-        for plot in ("waterfall", "parameters"):
+        for plot in ("waterfall", "parameters", "optimizer_history"):
             try:
                 getattr(visualize, plot)(result)
                 png = os.path.join(d, "%s_%s.png" % (name, plot))
@@ -156,6 +179,18 @@ def main():
                 r.check(os.path.getsize(png) > 5000, name + ": pypesto.visualize." + plot + " draws it")
             except Exception as e:
                 r.check(False, name + ": pypesto.visualize." + plot + " draws it", repr(e))
+    # Without --pypesto-history: no /history, and pyPESTO reads the starts without one.
+    plain = os.path.join(d, "plain.h5")
+    p = subprocess.run([a.attain, "identify", specs[0], "-o", plain, "--threads", "2"], capture_output=True, text=True)
+    if p.returncode == 0:
+        with h5py.File(plain) as f:
+            r.check("history" not in f and f["identify/trace"].shape[0] > 0,
+                    "by default the traces are attain's own (/identify/trace), not pyPESTO's /history")
+        try:
+            res = store.read_result(plain)
+            r.check(all(o.history is None for o in res.optimize_result.list), "pyPESTO reads it, without histories")
+        except Exception as e:
+            r.check(False, "pyPESTO reads a file without /history", repr(e))
     r.check(failed_starts_seen > 0, "some shipped spec has failed starts (the two-link arm's), so their layout was checked")
 
     # Profiles: `attain profile` on the noisy budworm, read as pyPESTO's profile result.

@@ -31,7 +31,7 @@ namespace {
 struct IdentifyOptions {
   std::string spec, output, method;
   int threads = 0;
-  bool overwrite = false, progress = false, resume = false, no_trace = false;
+  bool overwrite = false, progress = false, resume = false, no_trace = false, pypesto_history = false;
   std::vector<std::string> models;  // libraries to load
 };
 
@@ -40,6 +40,8 @@ void run_identify(const IdentifyOptions& opt) {
   spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.models));
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.no_trace;
+  if (opt.pypesto_history && opt.no_trace)
+    throw InputError("--pypesto-history", "writes the starts' traces, which --no-trace turns off");
   if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
   s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
   const int q = static_cast<int>(s.config.problem.estimated.size());
@@ -87,7 +89,7 @@ void run_identify(const IdentifyOptions& opt) {
   run.created_utc = store::utc_now_iso8601();
   run.threads = s.config.threads;
   run.wall_seconds = seconds;
-  store::write_identify_file(out.temporary_path(), s, run, o, fit, search_scale);
+  store::write_identify_file(out.temporary_path(), s, run, o, fit, search_scale, opt.pypesto_history);
   out.commit();
   std::error_code ec;
   std::filesystem::remove(journal_path, ec);
@@ -135,6 +137,9 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
   cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the starts (kept by default)");
+  cmd->add_flag("--pypesto-history", o->pypesto_history,
+                "Also write every start's trace as pyPESTO's /history, for pypesto.visualize.optimizer_history "
+                "(about 1.7 kB per iteration)");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial: only the missing starts are solved");
   cmd->footer("Example:\n  attain identify specs/identify_cylindrical_robot.toml -o robot_id.h5 --threads 2");

@@ -17,6 +17,60 @@ int pypesto_exitflag(const TaskStatus& s) {
 
 namespace {
 
+// The starts' traces as pyPESTO 0.6.0's Hdf5History (pypesto/history/hdf5.py) keeps
+// an optimizer's history: /history/<id>/trace/<k>/{x, fval, time} per iterate k
+// (x on the search scale θ, fval as /optimization's, time the thread time since
+// the start began, pyPESTO's seconds since it did), the counters as attributes of
+// /history/<id>/trace and the stop under /history/<id>/messages. pyPESTO's reader
+// loads it as each start's history, so pypesto.visualize.optimizer_history draws
+// the traces. Only accepted iterates are in it (pyPESTO's has every evaluation),
+// and no gradient per iterate (attain keeps only its projected norm). A group per
+// iterate costs about 1.7 kB (the robot's 1000 starts: 18 MB more than the file's
+// own 4 MB), so it is written on request (`attain identify --pypesto-history`).
+void write_pypesto_history(H5::H5File& file, const spec::IdentifySpec& spec, const MultiStartOutcome& o,
+                           double cost_offset) {
+  const auto& est = spec.config.problem.estimated;
+  const std::size_t q = est.size(), w = TaskTrace::kFields.size() + q;
+  const bool least_squares = spec.config.method == OptimizerMethod::kProjectedLm;
+  H5::Group history = file.createGroup("/history");
+  auto theta = [&](const double* alpha) {
+    std::vector<double> x(q);
+    for (std::size_t j = 0; j < q; ++j) x[j] = est[j].scale == ParameterScale::kLog ? std::log(alpha[j]) : alpha[j];
+    return x;
+  };
+  for (const StartResult& s : o.starts) {
+    const TaskTrace& t = s.trace;
+    H5::Group h = history.createGroup(std::to_string(s.id));
+    H5::Group tr = h.createGroup("trace");
+    const bool traced = t.parameters == static_cast<int>(q) && !t.empty();
+    const std::size_t n = traced ? t.entries() : 1;
+    for (std::size_t k = 0; k < n; ++k) {
+      H5::Group it = tr.createGroup(std::to_string(k));
+      if (traced) {
+        h5::write(it, "x", theta(t.values.data() + k * w + TaskTrace::kFields.size()), {q});
+        h5::write(it, "fval", std::vector<double>{t.at(k, TaskTrace::kCost) + cost_offset}, {});
+        h5::write(it, "time", std::vector<double>{t.at(k, TaskTrace::kThreadSeconds)}, {});
+      } else {
+        // Failed at its first evaluation: pyPESTO's history holds that one, at x0, fval = inf.
+        h5::write(it, "x", theta(s.alpha0.data()), {q});
+        h5::write(it, "fval", std::vector<double>{std::numeric_limits<double>::infinity()}, {});
+        h5::write(it, "time", std::vector<double>{0.0}, {});
+      }
+    }
+    h5::attribute(tr, "n_iterations", static_cast<long long>(n));
+    h5::attribute(tr, "n_fval", static_cast<long long>(s.evaluations));
+    h5::attribute(tr, "n_grad", static_cast<long long>(s.gradient_evaluations));
+    h5::attribute(tr, "n_hess", 0LL);
+    h5::attribute(tr, "n_res", static_cast<long long>(least_squares ? s.evaluations : 0));
+    h5::attribute(tr, "n_sres", static_cast<long long>(least_squares ? s.gradient_evaluations : 0));
+    h5::attribute(tr, "start_time", 0.0);
+    h5::attribute(tr, "trace_save_iter", 1LL);
+    H5::Group m = h.createGroup("messages");
+    h5::attribute(m, "message", s.status.text());
+    h5::attribute(m, "exitflag", std::to_string(pypesto_exitflag(s.status)));
+  }
+}
+
 // The starts again in pyPESTO's result layout, as pyPESTO 0.6.0's own writers
 // (pypesto/store/save_to_hdf5.py: ProblemHDF5Writer, OptimizationResultHDF5Writer)
 // write it, so that pypesto.store.read_result loads the file and pyPESTO's plots
@@ -26,7 +80,7 @@ namespace {
 // x, x0, grad, hess, lb and ub are on the search scale θ (ln α for a log-scale
 // parameter: pyPESTO's "log"), the scale pyPESTO keeps x on.
 void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const SearchScaleView& v,
-                          const MultiStartOutcome& o, double cost_offset) {
+                          const MultiStartOutcome& o, double cost_offset, bool pypesto_history) {
   const auto q = static_cast<hsize_t>(v.lower.size());
   std::vector<std::string> names, scales;
   for (const auto& e : spec.config.problem.estimated) {
@@ -74,12 +128,14 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
     h5::attribute(g, "message", s.status.text());
     h5::attribute(g, "optimizer", optimizer);
   }
+  if (pypesto_history) write_pypesto_history(file, spec, o, cost_offset);
 }
 
 }  // namespace
 
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
-                         const MultiStartOutcome& o, const IdentificationFit& fit, const SearchScaleView& search_scale) {
+                         const MultiStartOutcome& o, const IdentificationFit& fit, const SearchScaleView& search_scale,
+                         bool pypesto_history) {
   H5::Exception::dontPrint();
   const IdentificationProblemData& d = spec.config.problem;
   const ModelInfo& info = d.model->info();
@@ -141,7 +197,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
                                      : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2"));
   if (gaussian) h5::attribute(g, "noise_sigma", d.data.noise.sigma);
   h5::attribute(g, "cost_offset", problem.cost_offset());
-  write_pypesto_layout(file, spec, search_scale, o, problem.cost_offset());
+  write_pypesto_layout(file, spec, search_scale, o, problem.cost_offset(), pypesto_history);
 
   // The data as used, so that the study can be rerun from this file alone.
   H5::Group data = file.createGroup("/identify/data");

@@ -18,8 +18,10 @@ int pypesto_exitflag(const TaskStatus& status);
 // Writes what was computed, nothing more: the starts, the optima and the
 // identifiability in the outcome, the fitted trajectory, and the starts on the
 // search scale for pyPESTO's layout.
+// pypesto_history: also every start's trace as pyPESTO's /history (large: a group per iterate).
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
                          const MultiStartOutcome& outcome, const IdentificationFit& fit,
-                         const SearchScaleView& search_scale);
+                         const SearchScaleView& search_scale,
+                         bool pypesto_history = false);
 
 }  // namespace attain::store
