@@ -10,19 +10,22 @@ With --attain and --specs it first runs `attain sweep` on specs/double_integrato
 specs/double_integrator_x0_grid.toml (~0.5 s; the other parameter-sweep specs take
 seconds and are left out), `attain identify` on specs/identify_budworm_B.toml (~0.5 s)
 and `attain profile` of `attain identify` on specs/identify_budworm_B_noise.toml (~0.5 s
-together), with --threads 2 to get sample files; EXTRA.h5 files (sweep, parameter sweep,
+together), with --threads 2 to get sample files, and the double integrator's sweep and the
+budworm's identification again with --no-trace; EXTRA.h5 files (sweep, parameter sweep,
 identification or profile files made elsewhere, told apart by their root attribute kind)
 are checked as well. For every sweep file the plot script must exit 0 and write exactly
-phi.png, controls.png, states.png and costates.png; for every parameter sweep file
-exactly tau_star.png, switching_times.png and phi_curves.png; for every identification
-file exactly waterfall.png, estimates.png and fit.png; for every profile file exactly
-profiles.png; each a real PNG (signature,
-readable by matplotlib, at least 300 px a side) that is not blank (pixel standard
-deviation above a threshold). It must also write only phi.png for a sweep file without
-/sweep/optimal, only tau_star.png and switching_times.png for a parameter sweep file
-without /policy/tasks, only waterfall.png and estimates.png for an identification file
-without /identify/fit, and exit 2 with "attain plot: error:" on stderr for an HDF5 file
-that is not an attain result, for an unknown kind ("bogus"), for a parameter sweep or
+phi.png, controls.png, states.png, costates.png and traces.png; for every parameter sweep
+file exactly tau_star.png, switching_times.png and phi_curves.png; for every
+identification file exactly waterfall.png, estimates.png, fit.png and traces.png; for
+every profile file exactly profiles.png; each a real PNG (signature, readable by
+matplotlib, at least 300 px a side) that is not blank (pixel standard deviation above a
+threshold). traces.png is expected of the files `attain` makes here, but not of the
+--no-trace ones, and of an EXTRA file only when its trace has entries (older files have
+none). It must also write only phi.png for a sweep file without /sweep/optimal, only
+tau_star.png and switching_times.png for a parameter sweep file without /policy/tasks,
+only waterfall.png, estimates.png and traces.png for an identification file without
+/identify/fit, and exit 2 with "attain plot: error:" on stderr for an HDF5 file that is
+not an attain result, for an unknown kind ("bogus"), for a parameter sweep or
 identification file without its group, and for a non-HDF5 file. Needs Debian's python3
 (h5py, numpy, matplotlib). Exits non-zero on any failure and ends with the line "N
 passed, N failed".
@@ -44,6 +47,7 @@ import matplotlib.image as mpimg  # noqa: E402
 import numpy as np  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+TRACE_FIGURE = "traces.png"  # sweep and identification files with a trace
 SWEEP_FIGURES = ["phi.png", "controls.png", "states.png", "costates.png"]
 PARAMETER_SWEEP_FIGURES = ["tau_star.png", "switching_times.png", "phi_curves.png"]
 IDENTIFY_FIGURES = ["waterfall.png", "estimates.png", "fit.png"]
@@ -141,16 +145,31 @@ def check_rejected(res, script, h5, out_dir, what):
     res.check(not pngs, "writes nothing", "wrote %s" % pngs)
 
 
-def make_sample(res, attain, command, spec, out):
-    """`attain sweep|identify|profile SPEC -o OUT --threads 2` (SPEC: the identification
-    file for profile); True when OUT was written."""
-    print("attain %s %s" % (command, spec))
-    rc, out_text, err = run([attain, command, spec, "-o", out, "--threads", "2"],
-                            SWEEP_TIMEOUT)
+def make_sample(res, attain, command, spec, out, *extra):
+    """`attain sweep|identify|profile SPEC -o OUT --threads 2 [EXTRA...]` (SPEC: the
+    identification file for profile); True when OUT was written."""
+    print("attain %s %s%s" % (command, spec, "".join(" " + e for e in extra)))
+    rc, out_text, err = run([attain, command, spec, "-o", out, "--threads", "2"] +
+                            list(extra), SWEEP_TIMEOUT)
     ok = rc == 0 and os.path.isfile(out)
-    res.check(ok, "attain %s %s" % (command, os.path.basename(spec)),
+    res.check(ok, "attain %s %s%s" % (command, os.path.basename(spec),
+                                      "".join(" " + e for e in extra)),
               "exit %s; %s" % (rc, (err or out_text).strip()[-500:]))
     return ok
+
+
+def trace_entries(path, group):
+    """The number of entries of /group/trace (0 when it has none or cannot be read)."""
+    try:
+        with h5py.File(path, "r") as f:
+            obj = f.get(group + "/trace")
+            return int(obj.shape[0]) if isinstance(obj, h5py.Dataset) and obj.ndim else 0
+    except (OSError, ValueError):
+        return 0
+
+
+def with_traces(figures, traced):
+    return figures + [TRACE_FIGURE] if traced else list(figures)
 
 
 def file_kind(path):
@@ -191,20 +210,26 @@ def main():
     res = Results()
     tmp = tempfile.mkdtemp(prefix="attain_plot_test.")
     try:
+        # (stem, path, traced): traced says whether traces.png is expected.
         samples = []     # sweep files
         ps_samples = []  # parameter sweep files
         id_samples = []  # identification files
         prof_samples = []  # profile files
         if args.attain:
-            for stem, command, spec, into in (
-                    ("di", "sweep", "double_integrator.toml", samples),
-                    ("robot", "sweep", "cylindrical_robot.toml", samples),
-                    ("di_grid", "sweep", "double_integrator_x0_grid.toml", ps_samples),
-                    ("bw_id", "identify", "identify_budworm_B.toml", id_samples)):
+            for stem, command, spec, into, extra in (
+                    ("di", "sweep", "double_integrator.toml", samples, ()),
+                    ("robot", "sweep", "cylindrical_robot.toml", samples, ()),
+                    ("di_grid", "sweep", "double_integrator_x0_grid.toml", ps_samples,
+                     ()),
+                    ("bw_id", "identify", "identify_budworm_B.toml", id_samples, ()),
+                    ("di_no_trace", "sweep", "double_integrator.toml", samples,
+                     ("--no-trace",)),
+                    ("bw_id_no_trace", "identify", "identify_budworm_B.toml", id_samples,
+                     ("--no-trace",))):
                 h5 = os.path.join(tmp, stem + ".h5")
                 if make_sample(res, os.path.abspath(args.attain), command,
-                               os.path.join(args.specs, spec), h5):
-                    into.append((stem, h5))
+                               os.path.join(args.specs, spec), h5, *extra):
+                    into.append((stem, h5, not extra))
             # Profiles of the noisy budworm's identification (Gaussian noise model).
             bn_id = os.path.join(tmp, "bn_id.h5")
             bn_prof = os.path.join(tmp, "bn_prof.h5")
@@ -213,23 +238,25 @@ def main():
                            bn_id) and \
                     make_sample(res, os.path.abspath(args.attain), "profile", bn_id,
                                 bn_prof):
-                prof_samples.append(("bn_prof", bn_prof))
+                prof_samples.append(("bn_prof", bn_prof, False))
         for i, path in enumerate(args.files):
             stem = "file%d_%s" % (i, os.path.splitext(os.path.basename(path))[0])
             kind = file_kind(path)
             into = {"identify": id_samples, "parameter_sweep": ps_samples,
                     "profile": prof_samples}.get(kind, samples)
-            into.append((stem, path))
+            group = {"identify": "identify", "sweep": "sweep"}.get(kind)
+            into.append((stem, path, bool(group) and trace_entries(path, group) > 0))
 
-        for stem, h5 in samples:
-            check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem), SWEEP_FIGURES)
-        for stem, h5 in ps_samples:
+        for stem, h5, traced in samples:
+            check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
+                             with_traces(SWEEP_FIGURES, traced))
+        for stem, h5, _ in ps_samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
                              PARAMETER_SWEEP_FIGURES)
-        for stem, h5 in id_samples:
+        for stem, h5, traced in id_samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
-                             IDENTIFY_FIGURES)
-        for stem, h5 in prof_samples:
+                             with_traces(IDENTIFY_FIGURES, traced))
+        for stem, h5, _ in prof_samples:
             check_sweep_file(res, script, h5, os.path.join(tmp, "fig_" + stem),
                              PROFILE_FIGURES)
 
@@ -251,7 +278,8 @@ def main():
                 if "identify/fit" in f:
                     del f["identify/fit"]
             check_sweep_file(res, script, nofit, os.path.join(tmp, "fig_id_no_fit"),
-                             ["waterfall.png", "estimates.png"])
+                             with_traces(["waterfall.png", "estimates.png"],
+                                         id_samples[0][2]))
 
         # A sweep file without /sweep/optimal (every task failed): only phi.png.
         if samples:

@@ -21,8 +21,17 @@ end dropped), with a failed and a stopped point, the unprofiled parameter compen
 along its path; checks the reader (table, intervals, bounds and true values from the
 spec, a clear error without /profile), the marks of profiles.png (threshold, crossed
 ends, the open end's note, the Hessian's lines, the failed point, the symlog axis of a
-tiny threshold, the path's scales) and that `attain plot` writes it. Needs Debian's
-python3 (h5py, numpy, matplotlib).
+tiny threshold, the path's scales) and that `attain plot` writes it. Traces (the ragged
+column `trace` with `trace_offsets`, in the new-layout sweep and identification files):
+the reader (every row's entries, a row without entries, and None for offsets that are
+not rows + 1, not monotone, negative or beyond the data, for a missing dataset, missing
+or miscounted `fields`, a width other than the table's, a trace the table leaves out or
+types otherwise; older files), the sweep's τ* task by optimal_task or by τ, and
+traces.png: the best, median and worst converged start (fewer when fewer converged, a
+zero gradient drawn at a floor with a note), every solve of the sweep's τ* task with the
+polish named (by best_start, or by where it starts), and that `attain plot` writes it
+only when the trace has entries (silently not for --no-trace files or broken offsets).
+Needs Debian's python3 (h5py, numpy, matplotlib).
 """
 
 import contextlib
@@ -48,6 +57,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
                                 "plot"))
 
 from attain_plot import cli, identify_figures, readers, sweep_figures  # noqa: E402
+from attain_plot import trace_figures  # noqa: E402
 from attain_plot import parameter_sweep_figures as psf  # noqa: E402
 from attain_plot import profile_figures as pf  # noqa: E402
 from attain_plot.style import MissingData  # noqa: E402
@@ -66,6 +76,12 @@ SWEEP_STATUS = ["ok: cost_change", "ok: cost_change",
 SWEEP_FAILED = [0, 0, 1, 0, 0, 0, 0, 0]
 SWEEP_STOP_REASON = [0, 0, -1, 2, 2, 3, 2, 2]
 
+# The sweep's traces: task 7 (τ = 1.51, round 2) is /sweep's optimal_task, with two
+# starting controls and the polish that was kept; failed row 2 has no entries.
+SWEEP_OPTIMAL_TASK = 7
+SWEEP_BEST_START = ["zero"] * T
+SWEEP_BEST_START[SWEEP_OPTIMAL_TASK] = "warm:tau=1.49+polish"
+
 # Identification: 10 starts, 2 parameters, 2 states.
 S, Q = 10, 2
 ID_STATUS = ["ok: cost_floor", "ok: cost_floor", "ok: cost_change",
@@ -81,6 +97,73 @@ ID_STOP_REASON = [2, 2, 0, 3, 5, 0, 6, 0, 1, -1]
 ID_COST = [1e-3, 1.1e-3, 1.2e-3, 0.5, 0.6, 0.7, 2.0, 3.0, 4.0, np.inf]
 # Row 7's optimum (2) disagrees with its failed flag on purpose: the flag decides.
 ID_OPTIMUM = [0, 0, 0, 1, 1, 1, 2, 2, 2, -1]
+# Converged (not failed, no limit, stop reason 0-2): rows 0, 1, 2, 5, 8; by final cost
+# the best is row 0, the median row 2, the worst row 8. Row 0's last projected gradient
+# is exactly 0 (drawn at a floor on the log axis); failed row 9 has no entries.
+ID_CONVERGED = [0, 1, 2, 5, 8]
+ID_TRACE_PICKS = [("best", 0), ("median", 2), ("worst", 8)]
+
+TRACE_FIELDS = ["solve", "iteration", "cost", "projected_gradient", "step", "evaluations",
+                "thread_seconds"]
+
+
+def solve_entries(solve, iterations, cost0, cost, evaluations0=0, seconds0=0.0):
+    """One solve's trace entries (its start included): the cost falling geometrically
+    from cost0 to cost, the gradient with it, two evaluations per iteration."""
+    k = np.arange(iterations + 1, dtype=float)
+    c = cost0 * (cost / cost0) ** (k / max(iterations, 1))
+    return np.column_stack([np.full(k.size, solve), k, c, 10.0 * np.sqrt(c),
+                            np.where(k == 0, 0.0, 0.1 / (k + 1.0)),
+                            evaluations0 + 1 + 2 * k, seconds0 + 1e-3 * (k + 1)])
+
+
+def write_trace(group, per_row, fields):
+    """/group/trace (entries x F, attribute fields), trace_offsets (rows + 1) and the
+    trace's row of the columns table (type "ragged", width F)."""
+    F = len(fields)
+    data = np.concatenate([r.reshape(-1, F) for r in per_row]) if per_row else \
+        np.zeros((0, F))
+    offsets = np.concatenate([[0], np.cumsum([r.shape[0] for r in per_row])])
+    group["trace"] = data
+    group["trace"].attrs["fields"] = np.array(fields, dtype=object)
+    group["trace_offsets"] = offsets.astype(np.int64)
+    group.attrs["trace"] = "on" if data.shape[0] else "off"
+    rows = [(text_of(r["name"]), text_of(r["type"]), int(r["width"]),
+             text_of(r["description"])) for r in group["columns"][()]]
+    rows.append(("trace", "ragged", F, "per accepted iterate of every solve"))
+    del group["columns"]
+    group["columns"] = np.array(rows, dtype=COLUMN_TABLE)
+
+
+def sweep_traces(phi):
+    out = []
+    for i in range(T):
+        J = 0.5 * phi[i] ** 2
+        if SWEEP_FAILED[i]:
+            out.append(np.zeros((0, len(TRACE_FIELDS))))
+        elif i == SWEEP_OPTIMAL_TASK:
+            a = solve_entries(0, 6, 1e-2, 1.2 * J)
+            b = solve_entries(1, 4, 3e-3, 1.1 * J, a[-1, 5], a[-1, 6])
+            c = solve_entries(2, 2, 1.1 * J, J, b[-1, 5], b[-1, 6])
+            out.append(np.concatenate([a, b, c]))
+        else:
+            out.append(solve_entries(0, 3, 1e-2, J))
+    return out
+
+
+def identify_traces():
+    out = []
+    for i in range(S):
+        if not np.isfinite(ID_COST[i]):
+            out.append(np.zeros((0, len(TRACE_FIELDS) + Q)))
+            continue
+        e = solve_entries(0, 3 + i, 50.0, ID_COST[i])
+        if i == 0:
+            e[-1, 3] = 0.0
+        alpha = np.column_stack([np.linspace(1.0, 2.0, e.shape[0]),
+                                 np.linspace(4.0, 5.0, e.shape[0])])
+        out.append(np.column_stack([e, alpha]))
+    return out
 
 
 def write_columns(group, columns):
@@ -148,8 +231,12 @@ def write_sweep(path, new_layout, model="budworm", time_unit="min"):
                 ("failed", "int", np.array(SWEEP_FAILED, dtype=np.int32), "1 = failed"),
                 ("stop_reason", "int", np.array(SWEEP_STOP_REASON, dtype=np.int32),
                  "the optimiser's stop reason"),
+                ("best_start", "string", np.array(SWEEP_BEST_START, dtype=object),
+                 "the starting control kept"),
             ]
             write_columns(s, columns)
+            write_trace(s, sweep_traces(phi), TRACE_FIELDS)
+            s.attrs["optimal_task"] = SWEEP_OPTIMAL_TASK
         else:
             for name, _, values, _ in columns:
                 s[name] = values
@@ -189,6 +276,7 @@ def write_identify(path, new_layout, model="robot", time_unit="ms"):
                  "the optimiser's stop reason"),
             ]
             write_columns(g, columns)
+            write_trace(g, identify_traces(), TRACE_FIELDS + ["alpha_1", "alpha_2"])
         else:
             for name, _, values, _ in columns:
                 g[name] = values
@@ -1114,6 +1202,221 @@ class ProfileFigureTest(PlotTestCase):
             pf.profiles_figure(empty)
 
 
+def copy_with(test, source, name, change):
+    """A copy of source (in the test's folder) changed by change(h5py.File)."""
+    path = os.path.join(test.tmp, name)
+    shutil.copyfile(source, path)
+    with h5py.File(path, "a") as f:
+        change(f)
+    return path
+
+
+def replace_dataset(group, name, values, attrs=None):
+    old = dict(group[name].attrs) if attrs is None else attrs
+    del group[name]
+    group[name] = values
+    for k, v in old.items():
+        group[name].attrs[k] = v
+
+
+class TraceReaderTest(PlotTestCase):
+    def test_ragged_reads_every_row(self):
+        expected = sweep_traces(np.abs(np.r_[np.linspace(1.0, 2.0, T)[:6], 1.49, 1.51]
+                                       - 1.5) + 1e-4)
+        with h5py.File(self.sweep_new, "r") as f:
+            columns = readers.RowColumns(f["sweep"])
+            self.assertEqual(columns.table["trace"].type, "ragged")
+            self.assertIsNone(columns.numbers("trace", T))  # not a numeric column
+            fields, rows = columns.ragged("trace", T)
+        self.assertEqual(fields, TRACE_FIELDS)
+        self.assertEqual(len(rows), T)
+        for i in range(T):
+            np.testing.assert_allclose(rows[i], expected[i])
+        self.assertEqual(rows[2].shape, (0, len(TRACE_FIELDS)))  # the failed row
+
+    def test_traces_reach_the_results(self):
+        sweep = readers.load(self.sweep_new)
+        self.assertIsInstance(sweep.trace, readers.Trace)
+        self.assertTrue(sweep.trace.on)
+        self.assertEqual(sweep.optimal_task, SWEEP_OPTIMAL_TASK)
+        self.assertEqual(sweep.optimal_row(), SWEEP_OPTIMAL_TASK)
+        self.assertEqual(sweep.trace.solves(SWEEP_OPTIMAL_TASK), [0, 1, 2])
+        np.testing.assert_array_equal(
+            sweep.trace.field(SWEEP_OPTIMAL_TASK, "iteration"),
+            [0, 1, 2, 3, 4, 5, 6, 0, 1, 2, 3, 4, 0, 1, 2])
+        self.assertIsNone(sweep.trace.field(0, "alpha_1"))
+        ident = readers.load(self.identify_new)
+        self.assertEqual(ident.trace.fields, TRACE_FIELDS + ["alpha_1", "alpha_2"])
+        self.assertEqual(len(ident.trace.rows), S)
+        self.assertEqual(ident.trace.entries,
+                         sum(4 + i for i in range(S) if np.isfinite(ID_COST[i])))
+        np.testing.assert_array_equal(np.flatnonzero(ident.converged), ID_CONVERGED)
+
+    def test_without_a_trace_it_is_none(self):
+        # Older files: no trace dataset at all.
+        self.assertIsNone(readers.load(self.sweep_old).trace)
+        self.assertIsNone(readers.load(self.identify_old).trace)
+        self.assertIsNone(readers.load(self.profile).trace)
+
+    def test_inconsistent_or_missing_parts_read_as_none(self):
+        def offsets(values):
+            return lambda f: replace_dataset(f["identify"], "trace_offsets",
+                                             np.array(values, dtype=np.int64))
+        with h5py.File(self.identify_new, "r") as f:
+            good = f["identify/trace_offsets"][()]
+        entries = int(good[-1])
+        self.assertLess(good[2], good[3])  # row 2's entries, to swap for "not monotone"
+
+        def unlisted(f):  # the table leaves the trace out: not a column
+            g = f["identify"]
+            table = g["columns"][()]
+            del g["columns"]
+            g["columns"] = table[[text_of(r["name"]) != "trace" for r in table]]
+
+        def retyped(f):  # the table says "double"
+            g = f["identify"]
+            table = g["columns"][()]
+            for r in table:
+                if text_of(r["name"]) == "trace":
+                    r["type"] = "double"
+            del g["columns"]
+            g["columns"] = table
+
+        cases = {
+            "one offset too few (rows, not rows + 1)": offsets(good[:-1]),
+            "one offset too many": offsets(np.append(good, entries)),
+            "not monotone": offsets(np.r_[good[:2], good[3], good[2], good[4:]]),
+            "beyond the data": offsets(np.r_[good[:-1], entries + 1]),
+            "negative first": offsets(np.r_[-1, good[1:]]),
+            "no offsets": lambda f: f["identify"].__delitem__("trace_offsets"),
+            "no trace": lambda f: f["identify"].__delitem__("trace"),
+            "no fields": lambda f: f["identify/trace"].attrs.__delitem__("fields"),
+            "fields of the wrong length": lambda f: f["identify/trace"].attrs.__setitem__(
+                "fields", np.array(TRACE_FIELDS, dtype=object)),
+            "width other than the table's": lambda f: replace_dataset(
+                f["identify"], "trace", np.zeros((entries, 3)),
+                {"fields": np.array(["solve", "iteration", "cost"], dtype=object)}),
+            "not listed in the table": unlisted,
+            "listed as double": retyped,
+        }
+        for k, (what, change) in enumerate(cases.items()):
+            with self.subTest(what):
+                path = copy_with(self, self.identify_new, "trace_bad_%d.h5" % k, change)
+                with h5py.File(path, "r") as f:
+                    self.assertIsNone(readers.RowColumns(f["identify"]).ragged("trace", S))
+                ident = readers.load(path)  # the rest of the file still reads
+                self.assertIsNone(ident.trace)
+                self.assertEqual(ident.S, S)
+                with self.assertRaises(MissingData):
+                    trace_figures.traces_figure(ident)
+
+    def test_offsets_checked_against_the_rows_only_when_given(self):
+        with h5py.File(self.identify_new, "r") as f:
+            columns = readers.RowColumns(f["identify"])
+            self.assertIsNone(columns.ragged("trace", S - 1))
+            fields, rows = columns.ragged("trace")
+        self.assertEqual(len(rows), S)
+
+    def test_sweep_optimal_row_without_the_attribute(self):
+        sweep = readers.load(self.sweep_new)
+        sweep.optimal_task = -1
+        sweep.optimal.tau = 1.51  # the task at τ = 1.51, by τ
+        self.assertEqual(sweep.optimal_row(), 7)
+        sweep.optimal.tau = 1.5   # no task there
+        self.assertIsNone(sweep.optimal_row())
+        with self.assertRaises(MissingData):
+            trace_figures.traces_figure(sweep)
+
+
+class TraceFigureTest(PlotTestCase):
+    def test_identification_best_median_worst(self):
+        ident = readers.load(self.identify_new)
+        fig = Figure()
+        self.assertIs(trace_figures.traces_figure(ident, fig=fig), fig)
+        ax_cost, ax_grad = fig.axes
+        for ax in (ax_cost, ax_grad):
+            self.assertEqual(ax.get_yscale(), "log")
+        self.assertEqual(ax_grad.get_xlabel(), "iteration")
+        labels = legend_texts(ax_cost)
+        for (what, row), label in zip(ID_TRACE_PICKS, labels):
+            self.assertTrue(label.startswith("%s: start %d, J = " % (what, row)), label)
+        self.assertIn("best: start 0, J = 0.001, 3 iterations", labels)
+        self.assertIn("the other 2 converged starts", labels)
+        self.assertEqual(len(labelled_lines(ax_cost)), 3)
+        # The other converged starts (1 and 5) drawn faint; 3 + 2 lines per panel, and
+        # row 0's zero gradient as a triangle at the floor with a note.
+        self.assertEqual(len([ln for ln in ax_cost.lines if ln.get_marker() != "v"]), 5)
+        self.assertTrue(any("≤ 0 drawn at" in t for t in all_texts(ax_grad)))
+        self.assertFalse(all_texts(ax_cost))
+        floor = [ln for ln in ax_grad.lines if ln.get_marker() == "v"]
+        self.assertEqual(len(floor), 1)
+        self.assertGreater(float(floor[0].get_ydata()[0]), 0.0)
+        self.assertIn("best, median and worst of 5 converged starts (of 10)",
+                      fig._suptitle.get_text())
+        self.assertIsInstance(trace_figures.identify_traces_figure(ident), Figure)
+
+    def test_identification_with_fewer_converged_starts(self):
+        ident = readers.load(self.identify_new)
+        ident.stopped[[2, 5, 8]] = True  # only rows 0 and 1 converged
+        ax_cost = trace_figures.traces_figure(ident).axes[0]
+        labels = legend_texts(ax_cost)
+        self.assertEqual([lb.split(":")[0] for lb in labels], ["best", "worst"])
+        ident.stopped[[0, 1]] = True      # none
+        with self.assertRaises(MissingData):
+            trace_figures.traces_figure(ident)
+
+    def test_sweep_solves_of_the_optimal_task(self):
+        sweep = readers.load(self.sweep_new)
+        fig = Figure()
+        self.assertIs(trace_figures.traces_figure(sweep, fig=fig), fig)
+        ax_cost, ax_grad = fig.axes
+        self.assertEqual(ax_cost.get_yscale(), "log")
+        self.assertEqual(ax_grad.get_yscale(), "log")
+        labels = legend_texts(ax_cost)
+        self.assertTrue(labels[0].startswith("solve 0: 6 iterations"), labels)
+        self.assertTrue(labels[1].startswith("solve 1: 4 iterations"), labels)
+        self.assertTrue(labels[2].startswith("solve 2 (polish, kept): 2 iterations"), labels)
+        self.assertTrue(labels[3].startswith("J = φ_tol²/2 = 5e-07"), labels)
+        # One line per solve (x restarting at 0), and the tolerance's horizontal line.
+        lines = labelled_lines(ax_cost)
+        self.assertEqual(len(lines), 3)
+        self.assertEqual([float(ln.get_xdata()[0]) for ln in lines.values()], [0.0] * 3)
+        self.assertEqual(len(labelled_lines(ax_grad)), 3)
+        tol = [ln for ln in ax_cost.lines if ln.get_linestyle() == ":"]
+        self.assertEqual(len(tol), 1)
+        self.assertAlmostEqual(float(tol[0].get_ydata()[0]), 0.5e-6)
+        title = fig._suptitle.get_text()
+        self.assertIn("τ* = 1.51 min", title)
+        self.assertIn("task 7", title)
+
+    def test_sweep_polish_known_by_where_it_starts(self):
+        # Without "+polish" in best_start (a polish not kept): the last solve starts at
+        # the least final cost of the solves before it.
+        sweep = readers.load(self.sweep_new)
+        sweep.best_start[SWEEP_OPTIMAL_TASK] = "warm:tau=1.49"
+        labels = legend_texts(trace_figures.traces_figure(sweep).axes[0])
+        self.assertTrue(labels[2].startswith("solve 2 (polish, kept)"), labels)
+        entries = sweep.trace.rows[SWEEP_OPTIMAL_TASK]
+        entries[np.flatnonzero(entries[:, 0] == 2)[0], 2] *= 1.5  # starts elsewhere
+        labels = legend_texts(trace_figures.traces_figure(sweep).axes[0])
+        self.assertTrue(labels[2].startswith("solve 2 (kept)"), labels)
+
+    def test_no_trace_is_missing_data(self):
+        for path in (self.sweep_old, self.identify_old):
+            with self.subTest(os.path.basename(path)):
+                with self.assertRaises(MissingData):
+                    trace_figures.traces_figure(readers.load(path))
+        with self.assertRaises(MissingData):
+            trace_figures.traces_figure(readers.load(self.profile))
+
+    def test_trace_axes_of_only_nonpositive_values(self):
+        line = trace_figures.TraceLine("zero", np.arange(3.0),
+                                       {"cost": np.zeros(3)}, "k")
+        ax = trace_figures.trace_axes([line], "cost")
+        self.assertIsInstance(ax, Axes)
+        self.assertTrue(any("no positive" in t for t in all_texts(ax)))
+
+
 class CommandLineTest(PlotTestCase):
     def run_main(self, *argv):
         out, err = io.StringIO(), io.StringIO()
@@ -1127,8 +1430,12 @@ class CommandLineTest(PlotTestCase):
 
     def test_writes_the_figures(self):
         for path, names in ((self.sweep_new, ["controls.png", "costates.png", "phi.png",
+                                              "states.png", "traces.png"]),
+                            (self.sweep_old, ["controls.png", "costates.png", "phi.png",
                                               "states.png"]),
                             (self.identify_new, ["estimates.png", "fit.png",
+                                                 "traces.png", "waterfall.png"]),
+                            (self.identify_old, ["estimates.png", "fit.png",
                                                  "waterfall.png"]),
                             (self.policy_1d, ["phi_curves.png", "switching_times.png",
                                               "tau_star.png"]),
@@ -1142,6 +1449,46 @@ class CommandLineTest(PlotTestCase):
                 self.assertEqual(sorted(os.listdir(out_dir)), names)
                 for name in names:
                     check_png(self, os.path.join(out_dir, name))
+
+    def test_traces_left_out_silently_without_entries(self):
+        def off(f):  # a --no-trace run: zero entries, attribute trace "off"
+            for name in ("sweep", ):
+                g = f[name]
+                replace_dataset(g, "trace", np.zeros((0, len(TRACE_FIELDS))))
+                replace_dataset(g, "trace_offsets", np.zeros(T + 1, dtype=np.int64))
+                g.attrs["trace"] = "off"
+
+        def bad(f):  # offsets beyond the data
+            g = f["identify"]
+            o = g["trace_offsets"][()]
+            o[-1] += 5
+            replace_dataset(g, "trace_offsets", o)
+
+        for path, names in (
+                (copy_with(self, self.sweep_new, "sweep_no_trace.h5", off),
+                 ["controls.png", "costates.png", "phi.png", "states.png"]),
+                (copy_with(self, self.identify_new, "identify_bad_trace.h5", bad),
+                 ["estimates.png", "fit.png", "waterfall.png"])):
+            with self.subTest(os.path.basename(path)):
+                if "no_trace" in path:
+                    trace = readers.load(path).trace
+                    self.assertFalse(trace.on)
+                    self.assertEqual(trace.entries, 0)
+                out_dir = os.path.join(self.tmp, "fig_" + os.path.basename(path))
+                code, out, err = self.run_main(path, "-o", out_dir)
+                self.assertEqual(code, 0, err)
+                self.assertEqual(sorted(os.listdir(out_dir)), names)
+                self.assertNotIn("traces", out)
+
+    def test_traces_skipped_with_a_note_without_converged_starts(self):
+        def stop_all(f):
+            replace_dataset(f["identify"], "stop_reason", np.full(S, 3, dtype=np.int32))
+        path = copy_with(self, self.identify_new, "identify_all_stopped.h5", stop_all)
+        out_dir = os.path.join(self.tmp, "fig_identify_all_stopped")
+        code, out, err = self.run_main(path, "-o", out_dir)
+        self.assertEqual(code, 0, err)
+        self.assertNotIn("traces.png", os.listdir(out_dir))
+        self.assertIn("skipped traces.png (no converged start has a trace)", out)
 
     def test_parameter_sweep_notes(self):
         out_dir = os.path.join(self.tmp, "fig_policy_1d_notes")

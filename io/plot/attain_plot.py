@@ -16,7 +16,12 @@ Writes into DIR (created when missing) only PNG files. For a sweep file:
   states.png    the optimal trajectory per state, x0 and the target
   costates.png  the switching function per control (with the control on a twin axis)
                 and every costate psi
-The last three need /sweep/optimal and are skipped (with a note on stdout) without it.
+  traces.png    the per-iteration trace of the task at tau* (or tau0): cost J and the
+                projected gradient against the iteration (log axes), one line per
+                solve (the starting controls, then the polish)
+The last four need /sweep/optimal and are skipped (with a note on stdout) without it;
+traces.png also needs the trace (/sweep/trace with entries) and is left out silently
+without it (older files, `--no-trace` runs).
 
 For a parameter sweep file (the policy table /policy, one row per grid point):
   tau_star.png         tau* against the first swept axis, one curve per value of the
@@ -39,8 +44,13 @@ For an identification file:
                  parameters marked; shows the non-identifiable set
   fit.png        the trajectory at the best estimate (/identify/fit) against the data,
                  one panel per state
-fit.png needs /identify/fit and is skipped (with a note on stdout) without it; a note
-on stdout also counts the failed starts.
+  traces.png     the per-iteration traces of the best, the median and the worst
+                 converged start (by final cost), the other converged starts faint
+                 behind: cost J and the projected gradient against the iteration (log
+                 axes)
+fit.png needs /identify/fit and is skipped (with a note on stdout) without it; traces.png
+needs /identify/trace with entries and is left out silently without it; a note on stdout
+also counts the failed starts.
 
 For a profile file (the profile likelihoods of an identification's parameters, /profile):
   profiles.png   one panel per profiled parameter: J - J* along its profile against the
@@ -59,7 +69,7 @@ parameter sweep, identification or profile file (one line on stderr starting wit
 
 This file is only the entry point (the C++ side runs this path); the code is the package
 attain_plot/ next to it: readers, style, sweep_figures, parameter_sweep_figures,
-identify_figures, profile_figures, cli.
+identify_figures, profile_figures, trace_figures, cli.
 """
 
 import os

@@ -112,7 +112,10 @@ inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width,
   H5Pset_chunk(plist.get(), rank, chunk);
   // A row of a control is mostly bound values: deflate keeps a long sweep's journal
   // a fraction of its raw size (SWMR appends compressed chunks as any others).
-  if (width * chunk_rows > 64) H5Pset_deflate(plist.get(), 1);
+  // Not a ragged column's items (chunk_rows > 1): appended a few at a time, their last
+  // chunk is rewritten by every batch, and a compressed one would move each time and
+  // leave the old space behind (measured: a 0.3 MB trace took 3.5 MB of journal).
+  if (width > 64 && chunk_rows == 1) H5Pset_deflate(plist.get(), 1);
   if (fill != nullptr) H5Pset_fill_value(plist.get(), type, fill);
   const Handle ds(H5Dcreate2(file, name, type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT), H5Dclose);
   check_id(ds.get(), "creating a journal dataset");

@@ -8,6 +8,8 @@
                       tau_star_figure, switching_times_figure, phi_curves_figure
     identify_figures  waterfall, estimates_figure, fit_figure
     profile_figures   profiles_figure (profile_axes, path_axes)
+    trace_figures     traces_figure (identify_traces_figure, sweep_traces_figure,
+                      trace_axes): the per-iteration traces
     cli               main(argv): the command line
 
 Every figure function draws on a given Axes (ax=) or Figure (fig=), or makes its own.

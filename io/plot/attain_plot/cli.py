@@ -5,8 +5,11 @@ and (with /sweep/optimal) controls.png, states.png and costates.png; for a param
 sweep file ("parameter_sweep", /policy) tau_star.png, switching_times.png and (with
 /policy/tasks) phi_curves.png; for an identification file ("identify") waterfall.png,
 estimates.png and (with /identify/fit) fit.png; for a profile file ("profile", written by
-`attain profile`) profiles.png. A figure whose data are missing is skipped with a note on
-stdout; the paths written are printed last.
+`attain profile`) profiles.png. Sweep and identification files whose per-iteration trace
+(/sweep/trace, /identify/trace) has entries get traces.png as well (a sweep file only
+with /sweep/optimal); without a trace (older files, `--no-trace` runs) it is left out
+silently. A figure whose data are missing is skipped with a note on stdout; the paths
+written are printed last.
 
 Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep,
 parameter sweep, identification or profile file (one line on stderr starting with
@@ -22,7 +25,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only, never a window
 
 from . import (identify_figures, parameter_sweep_figures, profile_figures,  # noqa: E402
-               sweep_figures)
+               sweep_figures, trace_figures)
 from .readers import Identify, InputError, ParameterSweep, Profile, load  # noqa: E402
 from .style import MissingData, save  # noqa: E402
 
@@ -59,6 +62,18 @@ def write_figure(function, result, out_dir, name, written):
     return True
 
 
+def plot_traces(result, out_dir, written):
+    """traces.png when the result's trace has entries (silently nothing without)."""
+    trace = result.trace
+    if trace is None or not trace.entries:
+        return
+    if not write_figure(trace_figures.traces_figure, result, out_dir, "traces.png",
+                        written):
+        note("skipped traces.png (%s)" % (
+            "no converged start has a trace" if isinstance(result, Identify)
+            else "the task at tau* has no trace"))
+
+
 def plot_sweep(sweep, path, out_dir, written):
     write_figure(sweep_figures.phi_figure, sweep, out_dir, "phi.png", written)
     if sweep.optimal is None:
@@ -69,6 +84,7 @@ def plot_sweep(sweep, path, out_dir, written):
                            ("costates.png", sweep_figures.costates_figure)):
         if not write_figure(function, sweep, out_dir, name, written):
             note("skipped %s (its data are missing)" % name)
+    plot_traces(sweep, out_dir, written)
 
 
 def plot_parameter_sweep(ps, path, out_dir, written):
@@ -98,6 +114,7 @@ def plot_identify(identify, path, out_dir, written):
     elif not write_figure(identify_figures.fit_figure, identify, out_dir, "fit.png",
                           written):
         note("skipped fit.png (its data are missing)")
+    plot_traces(identify, out_dir, written)
     failed = identify.failed_note()
     if failed:
         note(failed)

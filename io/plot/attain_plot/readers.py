@@ -9,7 +9,9 @@ layouts are in docs/results.md.
 The per-row columns of /sweep, /identify, /policy, /policy/tasks and /profile are read by
 the group's `columns` table when the file has one (fields name, type, width, description;
 every listed name is a dataset of that group with one row per task, grid point or profile
-point), else by the datasets' names (files written before the table).
+point), else by the datasets' names (files written before the table). The table's one
+"ragged" column, `trace` (one entry per iterate of every task, with `trace_offsets`
+saying which entries are whose), is read into a Trace, or None for files without it.
 """
 
 import math
@@ -132,8 +134,8 @@ def subgroup(group, name):
 class Column:
     """One entry of a row group's `columns` table."""
     name: str
-    type: str    # "int", "double" or "string"
-    width: int   # values per row
+    type: str    # "int", "double", "string" or "ragged"
+    width: int   # values per row; for "ragged", values per entry
     description: str = ""
 
 
@@ -161,6 +163,7 @@ class RowColumns:
     and checked against its width (a column the table leaves out is absent). Without
     one, a column is the dataset of that name. A column that is missing or does not fit
     (wrong type, row count or width) reads as None, and the reader uses its default.
+    A "ragged" column (the per-iteration `trace`) is read by ragged(), not numbers().
     """
 
     def __init__(self, group):
@@ -219,6 +222,103 @@ class RowColumns:
         if rows is not None and arr.size != rows:
             return None
         return [text(v) for v in arr]
+
+    def ragged(self, name, rows=None):
+        """A ragged column as (fields, per-row arrays), or None when missing or
+        inconsistent.
+
+        The column is the dataset `name`, entries x F (F = the table's width), whose
+        attribute `fields` names its F values, and `name`_offsets, rows + 1 integers:
+        row i's entries are name[offsets[i]:offsets[i + 1]]. fields is a list of F str;
+        the arrays are float, entries_i x F (0 x F for a row without entries). None when
+        the table lists the column with another type or width, when `fields` is missing
+        or not F names, or when the offsets are not rows + 1 (rows: given, else however
+        many there are), not integers, not non-decreasing from >= 0, or end beyond the
+        entries.
+        """
+        col = self._declared(name)
+        if self.table is not None and (col is None or col.type != "ragged"):
+            return None
+        obj = self.group.get(name)
+        if not isinstance(obj, h5py.Dataset):
+            return None
+        data = numeric(dataset(self.group, name))
+        if data is None or data.ndim not in (1, 2):
+            return None
+        if data.ndim == 1:
+            data = data.reshape(-1, 1)
+        width = data.shape[1]
+        if col is not None and width != col.width:
+            return None
+        names = obj.attrs.get("fields")
+        if names is None:
+            return None
+        fields = [text(v).strip() for v in np.atleast_1d(np.asarray(names, dtype=object))]
+        if len(fields) != width:
+            return None
+        offsets = numeric(dataset(self.group, name + "_offsets"))
+        if offsets is None or offsets.ndim != 1 or offsets.size < 1:
+            return None
+        if rows is not None and offsets.size != rows + 1:
+            return None
+        if not np.all(np.isfinite(offsets)) or np.any(offsets != np.round(offsets)):
+            return None
+        offsets = offsets.astype(np.int64)
+        if offsets[0] < 0 or np.any(np.diff(offsets) < 0) or offsets[-1] > data.shape[0]:
+            return None
+        return fields, [data[offsets[i]:offsets[i + 1]] for i in range(offsets.size - 1)]
+
+
+@dataclass
+class Trace:
+    """The per-iteration trace of a row group's tasks (the ragged column `trace`).
+
+    rows[i] is row i's entries (one per accepted iterate of every solve the task
+    counts, each solve's start included), entries x len(fields); fields names the
+    values: solve, iteration, cost, projected_gradient, step, evaluations,
+    thread_seconds and, for identification and profile files, alpha_1 .. alpha_q (the
+    parameters at the iterate, natural units). `iteration` restarts at 0 with every
+    solve; evaluations and thread_seconds count from the task's first solve.
+    """
+    fields: List[str]
+    rows: List[np.ndarray]
+    on: bool = True  # the group's attribute trace ("off": a --no-trace run)
+
+    @property
+    def entries(self):
+        """The number of entries over all rows."""
+        return int(sum(r.shape[0] for r in self.rows))
+
+    def has(self, name):
+        return name in self.fields
+
+    def field(self, row, name):
+        """The values of field `name` over row's entries (float array), or None."""
+        if name not in self.fields or not 0 <= row < len(self.rows):
+            return None
+        return self.rows[row][:, self.fields.index(name)]
+
+    def solves(self, row):
+        """The solve numbers of row's entries, in the order they appear."""
+        s = self.field(row, "solve")
+        if s is None or not s.size:
+            return []
+        out = []
+        for v in s:
+            if math.isfinite(v) and int(v) not in out:
+                out.append(int(v))
+        return out
+
+
+def read_trace(group, columns, rows):
+    """The group's trace as a Trace, or None when it has none or it is inconsistent
+    (RowColumns.ragged)."""
+    got = columns.ragged("trace", rows)
+    if got is None:
+        return None
+    fields, per_row = got
+    on = text(group.attrs["trace"]).strip() != "off" if "trace" in group.attrs else True
+    return Trace(fields=fields, rows=per_row, on=on)
 
 
 def classify_rows(columns, rows, status):
@@ -336,6 +436,10 @@ class Sweep:
     target: np.ndarray = field(default_factory=lambda: np.array([]))
     optimal: Optional[Trajectory] = None        # at τ* (or τ0)
     optimal_below: Optional[Trajectory] = None  # at the unreached end of the final bracket
+    task_id: Optional[np.ndarray] = None        # int per task
+    best_start: Optional[List[str]] = None      # the starting control kept, per task
+    optimal_task: int = -1                      # the task_id of /sweep/optimal (-1: unknown)
+    trace: Optional[Trace] = None               # per-iteration traces, or None
 
     def __post_init__(self):
         T = self.tau.size
@@ -365,6 +469,31 @@ class Sweep:
         if self.optimal is not None and math.isfinite(self.optimal.tau):
             return self.optimal.tau
         return self.tau_star if self.reached else self.tau0
+
+    def optimal_row(self):
+        """The row of the task at τ* (or τ0), the one /sweep/optimal shows, or None.
+
+        By the attribute optimal_task (a task_id) when the file has it, else the
+        non-failed task at τ = tau_opt (the latest round, then the least φ, among
+        several).
+        """
+        T = self.tau.size
+        if self.optimal_task >= 0:
+            ids = self.task_id if self.task_id is not None else np.arange(T)
+            rows = np.flatnonzero(ids == self.optimal_task)
+            if rows.size:
+                return int(rows[0])
+        tau = self.tau_opt
+        if not math.isfinite(tau):
+            return None
+        ok = ~self.failed & np.isfinite(self.tau)
+        near = ok & np.isclose(self.tau, tau, rtol=1e-12, atol=0.0)
+        if not near.any():
+            return None
+        rows = np.flatnonzero(near)
+        phi = np.where(np.isfinite(self.phi[rows]), self.phi[rows], np.inf)
+        order = np.lexsort((phi, -self.round[rows]))
+        return int(rows[order[0]])
 
     def costate_trajectory(self):
         """(trajectory, note) for the costate figure: /sweep/optimal_below when present.
@@ -415,6 +544,7 @@ def read_sweep(f):
 
     tau_star = scalar(sa, "tau_star")
     below_group = subgroup(s, "optimal_below")
+    optimal_task = scalar(sa, "optimal_task", -1.0)
     return Sweep(
         tau=tau, phi=phi, model=model,
         version=text(a["attain_version"]) if "attain_version" in a else "",
@@ -441,7 +571,11 @@ def read_sweep(f):
         optimal=read_trajectory(optimal_group, control_names, m)
         if optimal_group is not None else None,
         optimal_below=read_trajectory(below_group, control_names, m)
-        if below_group is not None else None)
+        if below_group is not None else None,
+        task_id=columns.ints("task_id", T),
+        best_start=columns.strings("best_start", T),
+        optimal_task=int(optimal_task) if math.isfinite(optimal_task) else -1,
+        trace=read_trace(s, columns, T))
 
 
 # ---------------------------------------------------------------------------------------
@@ -808,6 +942,7 @@ class Identify:
     fit: Optional[Fit] = None
     state_names: List[str] = field(default_factory=list)
     state_units: List[str] = field(default_factory=list)
+    trace: Optional[Trace] = None          # per-iteration traces of the starts, or None
 
     def __post_init__(self):
         S, q = self.estimates.shape
@@ -833,6 +968,15 @@ class Identify:
     @property
     def n(self):
         return len(self.state_names)
+
+    @property
+    def converged(self):
+        """bool per start: not failed, no limit hit, a converged stop reason (when the
+        file has the column) and a finite cost."""
+        ok = ~self.failed & ~self.stopped & np.isfinite(self.cost)
+        if self.stop_reason is not None:
+            ok &= np.isin(self.stop_reason, CONVERGED_STOP_REASONS)
+        return ok
 
     @property
     def at_best(self):
@@ -943,7 +1087,8 @@ def read_identify(f):
         truth=true_parameters(text(a["spec"]) if "spec" in a else "", names),
         t_data=t_data, y_data=y_data, fit=fit,
         state_names=texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1)),
-        state_units=texts(a.get("state_units"), n, lambda i: ""))
+        state_units=texts(a.get("state_units"), n, lambda i: ""),
+        trace=read_trace(g, columns, S))
 
 
 # ---------------------------------------------------------------------------------------
@@ -1057,6 +1202,7 @@ class Profile:
     upper_bound: Optional[np.ndarray] = None
     truth: Optional[np.ndarray] = None        # true parameters (synthetic data), or None
     identification_file: str = ""
+    trace: Optional[Trace] = None             # per-iteration traces of the points, or None
 
     def __post_init__(self):
         P, q = self.P, self.theta_hat.size
@@ -1238,7 +1384,8 @@ def read_profile(f):
         lower_bound=lower_bound, upper_bound=upper_bound,
         truth=true_parameters(spec, names),
         identification_file=text(a["identification_file"])
-        if "identification_file" in a else "")
+        if "identification_file" in a else "",
+        trace=read_trace(g, columns, P))
 
 
 # ---------------------------------------------------------------------------------------
