@@ -307,6 +307,7 @@ TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {
 }  // namespace
 }  // namespace attain
 
+#include "sweeps/identification/held_combination.hpp"
 #include "sweeps/identification/profile.hpp"
 
 namespace attain {
@@ -413,6 +414,71 @@ TEST(Profiles, TheRobotsMassProfileIsFlatAcrossItsBounds) {
     if (pt.value > edge) continue;
     EXPECT_LT(pt.cost, 1e-10) << "m_k = " << pt.value;
     EXPECT_NEAR(pt.theta[0] + pt.theta[1], 3.7 + 4.6, 1e-4) << "m_k = " << pt.value;
+  }
+}
+
+TEST(Profiles, TheRobotsIdentifiableCombinationHasAFiniteIntervalAroundTheTruth) {
+  spec::IdentifySpec s = load("identify_cylindrical_robot.toml");
+  s.config.starts = 8;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  ProfileConfig c = profile_of(s, o);
+  c.combinations = {{"m_k+m_l", {1, 1, 0, 0, 0}}};  // no parameters: the combination alone
+  const ProfileOutcome r = run_profiles(c);
+  ASSERT_EQ(r.profiles.size(), 1u);
+  const ParameterProfile& prof = r.profiles[0];
+  EXPECT_EQ(prof.parameter, 5);  // q + 0
+  EXPECT_EQ(prof.lower_end, "crossed");
+  EXPECT_EQ(prof.upper_end, "crossed");
+  EXPECT_LT(prof.lower, 8.3);
+  EXPECT_GT(prof.upper, 8.3);
+  EXPECT_LT(prof.upper - prof.lower, 1e-3) << "determined by the data, while m_k alone is not";
+  for (const ProfilePoint& pt : r.points) {
+    ASSERT_FALSE(pt.status.failed()) << pt.status.text();
+    EXPECT_NEAR(pt.theta[0] + pt.theta[1], pt.value, 1e-9 * pt.value) << "each point holds its value";
+  }
+  // The Hessian's interval: m_k + m_l lies in the range of SᵀS although S has rank 3 of 5.
+  Eigen::MatrixXd H(5, 5);
+  for (int i = 0; i < 25; ++i) H(i / 5, i % 5) = c.hessian[i];
+  const IdentificationProblem p(s.config.problem);
+  const double var = combination_variance(H, combination_gradient(p, c.combinations[0], p.alpha_from_theta(c.theta_hat)));
+  ASSERT_TRUE(std::isfinite(var) && var > 0.0);
+  const double half = std::sqrt(2.0 * r.threshold * var);
+  EXPECT_NEAR(prof.upper - prof.lower, 2.0 * half, 0.05 * 2.0 * half) << "a quadratic profile: the two agree";
+  // m_k alone leans on the null space: no finite Hessian interval.
+  EXPECT_TRUE(std::isinf(combination_variance(H, combination_gradient(p, {"m_k", {1, 0, 0, 0, 0}}, p.alpha_from_theta(c.theta_hat)))));
+}
+
+TEST(Profiles, AHeldCombinationsGradientMatchesFiniteDifferences) {
+  // The budworm's log-scale parameters: the chain rule through exp and the elimination.
+  const spec::IdentifySpec s = load("identify_budworm_B.toml");
+  const IdentificationProblem p(s.config.problem);
+  auto integrator = p.make_integrator();
+  const std::vector<double> w{2.0, 0.0, -1.0};  // 2a − γ held at its value at α = (0.6, 1.2e-3, 1.3)
+  for (int pivot : {0, 2}) {
+    identification::HeldCombination f(p, *integrator, w, pivot, 2 * 0.6 - 1.3);
+    std::vector<double> v = f.to_unit(p.theta_from_alpha({0.6, 1.2e-3, 1.3}));
+    std::vector<double> g(3);
+    const double J = f.cost_gradient(v.data(), g.data());
+    ASSERT_TRUE(std::isfinite(J));
+    EXPECT_NEAR(J, f.cost(v.data()), 1e-12 * J);
+    for (int j = 0; j < 3; ++j) {
+      std::vector<double> a = v, b = v;
+      const double h = 1e-6;
+      a[j] += h;
+      b[j] -= h;
+      const double fd = (f.cost(a.data()) - f.cost(b.data())) / (2 * h);
+      if (j == pivot) {
+        EXPECT_EQ(g[j], 0.0) << "the eliminated parameter is no variable";
+        EXPECT_EQ(fd, 0.0);
+      } else {
+        EXPECT_NEAR(g[j], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "pivot " << pivot << ", v_" << j;
+      }
+    }
+    f.to_theta(v.data());
+    const std::vector<double> alpha = p.alpha_from_theta(f.theta());
+    EXPECT_NEAR(2 * alpha[0] - alpha[2], 2 * 0.6 - 1.3, 1e-12);
   }
 }
 

@@ -59,6 +59,16 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
     EXPECT_LT(lo[j], truth[j]) << j;
     EXPECT_GT(hi[j], truth[j]) << j;
   }
+  // A combination, beside the parameters: its interval holds the truth too (2a − γ = 0).
+  const std::string comb = temp_path("bud_comb.h5");
+  const CliRun rc = run("profile " + id + " -o " + comb + " --threads 2 --combination '2*a - gamma' --parameters a");
+  ASSERT_EQ(rc.status, 0) << rc.output;
+  EXPECT_NE(rc.output.find("2*a-gamma estimate "), std::string::npos) << rc.output;
+  const std::vector<double> clo = doubles(comb, "/profile/intervals/lower"), chi = doubles(comb, "/profile/intervals/upper");
+  ASSERT_EQ(clo.size(), 2u);
+  EXPECT_LT(clo[1], 0.0);
+  EXPECT_GT(chi[1], 0.0);
+  fs::remove(comb);
   const CliRun shown = run("show " + prof);
   EXPECT_EQ(shown.status, 0) << shown.output;
   EXPECT_NE(shown.output.find("Hessian's: ["), std::string::npos) << shown.output;
@@ -74,6 +84,12 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
            Case{"profile " + id + " -o " + out + " --step 0", "--step: 0 must lie in (0, 0.5]"},
            Case{"profile " + id + " -o " + out + " --max-steps 0", "--max-steps: 0 must be between 1"},
            Case{"profile " + id + " -o " + out + " --parameters delta", "--parameters: 'delta' is not estimated"},
+           Case{"profile " + id + " -o " + out + " --combination a+delta",
+                "--combination: 'a+delta': 'delta' is not an estimated parameter"},
+           Case{"profile " + id + " -o " + out + " --combination 'a*beta'",
+                "--combination: 'a*beta': no term of a linear combination (a number times a parameter) at '*beta'"},
+           Case{"profile " + id + " -o " + out + " --combination a-a", "'a-a' has no parameter with a non-zero weight"},
+           Case{"profile " + id + " -o " + out + " --combination 0*a", "the weight of 'a' must be a non-zero number"},
            Case{"profile " + prof + " -o " + out, "is not an identification's results file (kind 'profile'"},
            Case{"profile " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out,
                 "cannot open"},

@@ -3,7 +3,9 @@
 #include <H5Cpp.h>
 #include <omp.h>
 
+#include <cctype>
 #include <chrono>
+#include <regex>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -36,6 +38,7 @@ namespace {
 struct ProfileOptions {
   std::string identification, output;
   std::vector<std::string> parameters;
+  std::vector<std::string> combinations;  // "m_k+m_l", "2*a - b"
   double level = 0.95, step = 0.02;
   int max_steps = 100, threads = 0;
   bool overwrite = false, resume = false, progress = false, no_trace = false;
@@ -83,6 +86,41 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   return id;
 }
 
+// "m_k+m_l", "2*a - 0.5*b": terms of an optional number, '*', and an estimated
+// parameter's name, joined by + or -. InputError naming --combination otherwise.
+ProfileCombination parse_combination(const std::string& text, const std::vector<EstimatedParameter>& est) {
+  ProfileCombination c;
+  c.weights.assign(est.size(), 0.0);
+  for (char ch : text)
+    if (!std::isspace(static_cast<unsigned char>(ch))) c.name += ch;
+  std::string names;
+  for (const auto& e : est) names += (names.empty() ? "" : ", ") + e.name;
+  const auto bad = [&](const std::string& why) {
+    return InputError("--combination", "'" + text + "': " + why + " (write e.g. m_k+m_l or 2*a-b with " + names + ")");
+  };
+  // A term: an optional sign, an optional number and '*', a name.
+  static const std::regex term(R"(([+-]?)(?:((?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\*)?([A-Za-z_][A-Za-z0-9_]*))");
+  int terms = 0;
+  for (auto at = c.name.cbegin(); at != c.name.cend();) {
+    std::smatch m;
+    if (!std::regex_search(at, c.name.cend(), m, term, std::regex_constants::match_continuous) ||
+        (terms > 0 && m[1].length() == 0))
+      throw bad("no term of a linear combination (a number times a parameter) at '" + std::string(at, c.name.cend()) + "'");
+    const std::string name = m[3];
+    const double weight = (m[1] == "-" ? -1.0 : 1.0) * (m[2].matched ? std::stod(m[2]) : 1.0);
+    int j = -1;
+    for (std::size_t k = 0; k < est.size(); ++k)
+      if (est[k].name == name) j = static_cast<int>(k);
+    if (j < 0) throw bad("'" + name + "' is not an estimated parameter");
+    if (!std::isfinite(weight) || weight == 0.0) throw bad("the weight of '" + name + "' must be a non-zero number");
+    c.weights[j] += weight;
+    ++terms;
+    at = m[0].second;
+  }
+  if (terms == 0) throw bad("it has no terms");
+  return c;
+}
+
 std::string joined(const std::vector<double>& v) {
   std::string s;
   for (double x : v) s += (s.empty() ? "" : ",") + format_number(x);
@@ -123,6 +161,9 @@ void run_profile(const ProfileOptions& opt) {
     if (j < 0) throw InputError("--parameters", "'" + name + "' is not estimated in this identification (" + names + ")");
     c.parameters.push_back(j);
   }
+  for (const std::string& text : opt.combinations) {
+    c.combinations.push_back(parse_combination(text, est));
+  }
   try {
     c.validate();
   } catch (const InputError& e) {
@@ -130,11 +171,13 @@ void run_profile(const ProfileOptions& opt) {
     std::string field = e.field();
     if (field.rfind("profile.", 0) == 0) field = "--" + field.substr(8);
     std::replace(field.begin(), field.end(), '_', '-');
+    if (field == "--combinations") field = "--combination";
     throw InputError(field, e.detail());
   }
 
   std::string profiled;
   for (int j : c.parameters) profiled += (profiled.empty() ? "" : ",") + est[j].name;
+  for (const ProfileCombination& comb : c.combinations) profiled += (profiled.empty() ? "" : ",") + comb.name;
   const store::JournalHeader header = store::profile_journal_header(
       s.text, s.model,
       {{"identification", joined(c.theta_hat) + " J=" + format_number(c.best_cost)},
@@ -171,7 +214,7 @@ void run_profile(const ProfileOptions& opt) {
 
   std::ostringstream r;
   const bool gaussian = s.config.problem.data.noise.kind == NoiseKind::kGaussian;
-  r << s.model << ": profiles of " << o.profiles.size() << " parameter(s), " << o.points.size()
+  r << s.model << ": profiles of " << o.profiles.size() << " parameter(s) or combination(s), " << o.points.size()
     << " points in " << o.rounds << " rounds, " << format_number(std::round(run.wall_seconds * 1000) / 1000)
     << " s on " << s.config.threads << " thread(s)\n";
   r << "  " << format_number(100 * c.level) << "% intervals where J rises by " << format_number(o.threshold) << " ("
@@ -179,10 +222,20 @@ void run_profile(const ProfileOptions& opt) {
                  : "least squares: chi2/2 in units of the fitted residual variance, at least the multistart's "
                    "'equally good'")
     << ")\n";
-  auto natural = [&](int j, double theta) { return est[j].scale == ParameterScale::kLog ? std::exp(theta) : theta; };
+  // A combination (index q + m) is profiled on its own value, in natural units already.
+  auto natural = [&](int j, double theta) {
+    return j < q && est[j].scale == ParameterScale::kLog ? std::exp(theta) : theta;
+  };
   for (const ParameterProfile& p : o.profiles) {
     const int j = p.parameter;
-    r << "  " << std::left << std::setw(8) << est[j].name << " estimate " << format_number(id.alpha_hat[j]) << ": [";
+    std::string name = j < q ? est[j].name : c.combinations[j - q].name;
+    double estimate = 0.0;
+    if (j < q) {
+      estimate = id.alpha_hat[j];
+    } else {
+      for (int k = 0; k < q; ++k) estimate += c.combinations[j - q].weights[k] * id.alpha_hat[k];
+    }
+    r << "  " << std::left << std::setw(8) << name << " estimate " << format_number(estimate) << ": [";
     r << (p.lower_end == "crossed" ? format_number(natural(j, p.lower)) : "open (" + p.lower_end + ")") << ", ";
     r << (p.upper_end == "crossed" ? format_number(natural(j, p.upper)) : "open (" + p.upper_end + ")") << "]";
     if (p.lower_end == "bound" && p.upper_end == "bound") r << "  not identifiable: flat across its bounds";
@@ -202,7 +255,12 @@ void add_profile_command(CLI::App& app) {
                  "bound; the confidence intervals they give.");
   cmd->add_option("identification", o->identification, "Results file of `attain identify`")->required();
   cmd->add_option("-o,--output", o->output, "Results file for the profiles (HDF5)")->required();
-  cmd->add_option("--parameters", o->parameters, "Parameters to profile (default: every one estimated)")->delimiter(',');
+  cmd->add_option("--parameters", o->parameters,
+                  "Parameters to profile (default: every one estimated, or none when --combination is given)")
+      ->delimiter(',');
+  cmd->add_option("--combination", o->combinations,
+                  "Also profile a linear combination of the parameters in their own units, e.g. m_k+m_l or "
+                  "2*a-b (repeatable)");
   cmd->add_option("--level", o->level, "Confidence level of the intervals, in (0, 1)")->capture_default_str();
   cmd->add_option("--step", o->step, "A walk's step, as a fraction of the parameter's range")->capture_default_str();
   cmd->add_option("--max-steps", o->max_steps, "Steps per direction at most")->capture_default_str();

@@ -25,7 +25,7 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
       "point_id", "stable id: round-major, the walks in order (parameter, down then up)",
       [](const R& r) { return r.id; }, [](R& r, int v) { r.id = v; }));
   s.push_back(int_column<R>(
-      "parameter", "the parameter held (index into the estimated ones)", [](const R& r) { return r.parameter; },
+      "parameter", "the parameter held (index into the estimated ones; q + m: combination m)", [](const R& r) { return r.parameter; },
       [](R& r, int v) { r.parameter = v; }));
   s.push_back(int_column<R>(
       "direction", "-1 down from the best estimate, +1 up", [](const R& r) { return r.direction; },
@@ -34,7 +34,7 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
       "step", "the walk's step number (bisections of a crossing included)", [](const R& r) { return r.step; },
       [](R& r, int v) { r.step = v; }));
   s.push_back(double_column<R>(
-      "value", "theta of the parameter held, on the search scale", [](const R& r) { return r.value; },
+      "value", "theta of the parameter held, on the search scale (a combination: its value, natural units)", [](const R& r) { return r.value; },
       [](R& r, double v) { r.value = v; }));
   add_status_columns(s);
   s.push_back(double_column<R>(
@@ -116,20 +116,45 @@ void write_profile_file(const std::string& path, const std::string& identificati
   h5::attribute(g, "step", config.step);
   h5::attribute(g, "max_steps", static_cast<long long>(config.max_steps));
   h5::attribute(g, "rounds", static_cast<long long>(o.rounds));
+  if (!config.combinations.empty()) {
+    // Profiled combinations: rows with parameter = q + m hold combination m's value.
+    std::vector<std::string> cnames;
+    std::vector<double> weights;
+    for (const ProfileCombination& c : config.combinations) {
+      cnames.push_back(c.name);
+      weights.insert(weights.end(), c.weights.begin(), c.weights.end());
+    }
+    h5::attribute(g, "combination_names", cnames);
+    h5::write(g, "combination_weights", weights, {cnames.size(), static_cast<hsize_t>(q)});
+  }
 
   // The intervals, per profiled parameter, on θ and in the parameter's own units,
   // with the Hessian's (θ̂ ± z σ, σ² = [(SᵀS)⁻¹]_jj · 2ΔJ/χ²) beside them.
-  std::vector<double> hess_sd(static_cast<std::size_t>(q), kNaN);
+  // A combination's (index q + m) on its own value: ĉ ± z σ, σ² = gᵀ(SᵀS)⁺g · 2ΔJ/χ².
+  const std::size_t M = config.combinations.size();
+  std::vector<double> hess_sd(static_cast<std::size_t>(q) + M, kNaN), hat = config.theta_hat;
+  const std::vector<double> alpha_hat = problem.alpha_from_theta(config.theta_hat);
+  for (const ProfileCombination& c : config.combinations) {
+    double v = 0.0;
+    for (int j = 0; j < q; ++j) v += c.weights[j] * alpha_hat[j];
+    hat.push_back(v);
+    names.push_back(c.name);
+  }
   if (config.hessian.size() == static_cast<std::size_t>(q) * q) {
     Eigen::MatrixXd H(q, q);
     for (int i = 0; i < q; ++i)
       for (int k = 0; k < q; ++k) H(i, k) = config.hessian[static_cast<std::size_t>(i) * q + k];
+    const double variance_scale = 2.0 * o.threshold / chi2_quantile_1(config.level);
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
     if (lu.isInvertible()) {
       const Eigen::MatrixXd C = lu.inverse();
-      const double variance_scale = 2.0 * o.threshold / chi2_quantile_1(config.level);
       for (int j = 0; j < q; ++j)
         if (C(j, j) > 0.0) hess_sd[j] = std::sqrt(C(j, j) * variance_scale);
+    }
+    for (std::size_t m = 0; m < M; ++m) {
+      const double var =
+          combination_variance(H, combination_gradient(problem, config.combinations[m], alpha_hat)) * variance_scale;
+      if (var > 0.0) hess_sd[q + m] = std::sqrt(var);  // +inf: open
     }
   }
   H5::Group iv = file.createGroup("/profile/intervals");
@@ -137,7 +162,9 @@ void write_profile_file(const std::string& path, const std::string& identificati
   std::vector<double> lo, hi, alo, ahi, hlo, hhi;
   std::vector<std::string> lo_end, hi_end, which;
   const double z = std::sqrt(chi2_quantile_1(config.level));
-  auto natural = [&](int j, double theta) { return d.estimated[j].scale == ParameterScale::kLog ? std::exp(theta) : theta; };
+  auto natural = [&](int j, double theta) {
+    return j < q && d.estimated[j].scale == ParameterScale::kLog ? std::exp(theta) : theta;
+  };
   for (const ParameterProfile& p : o.profiles) {
     index.push_back(p.parameter);
     which.push_back(names[p.parameter]);
@@ -147,8 +174,8 @@ void write_profile_file(const std::string& path, const std::string& identificati
     ahi.push_back(natural(p.parameter, p.upper));
     lo_end.push_back(p.lower_end);
     hi_end.push_back(p.upper_end);
-    hlo.push_back(natural(p.parameter, config.theta_hat[p.parameter] - z * hess_sd[p.parameter]));
-    hhi.push_back(natural(p.parameter, config.theta_hat[p.parameter] + z * hess_sd[p.parameter]));
+    hlo.push_back(natural(p.parameter, hat[p.parameter] - z * hess_sd[p.parameter]));
+    hhi.push_back(natural(p.parameter, hat[p.parameter] + z * hess_sd[p.parameter]));
   }
   const auto P = static_cast<hsize_t>(index.size());
   h5::write(iv, "parameter", index, {P});

@@ -10,6 +10,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "sweeps/campaign/round_executor.hpp"
+#include "sweeps/identification/held_combination.hpp"
 #include "sweeps/identification/unit_box_objective.hpp"
 
 namespace attain {
@@ -28,6 +29,20 @@ void ProfileConfig::validate() const {
                                     std::to_string(q) + " parameters");
   if (!std::isfinite(best_cost)) throw InputError("profile", "the identification has no best estimate to profile from");
   const std::vector<double> lo = p.theta_lower(), hi = p.theta_upper();
+  for (const ProfileCombination& c : combinations) {
+    if (c.weights.size() != static_cast<std::size_t>(q))
+      throw InputError("profile.combinations", "'" + c.name + "' has " + std::to_string(c.weights.size()) +
+                                                   " weights for " + std::to_string(q) + " parameters");
+    bool any = false;
+    for (int j = 0; j < q; ++j) {
+      if (!std::isfinite(c.weights[j])) throw InputError("profile.combinations", "'" + c.name + "' has a non-finite weight");
+      if (c.weights[j] != 0.0 && !(hi[j] > lo[j]))
+        throw InputError("profile.combinations", "'" + c.name + "' holds '" + p.data().estimated[j].name +
+                                                     "', which is fixed (equal bounds)");
+      any = any || c.weights[j] != 0.0;
+    }
+    if (!any) throw InputError("profile.combinations", "'" + c.name + "' has no parameter with a non-zero weight");
+  }
   for (int j : parameters) {
     if (j < 0 || j >= q) throw InputError("profile.parameters", "index " + std::to_string(j) + " is not estimated");
     if (!(hi[j] > lo[j]))
@@ -75,7 +90,9 @@ class ProfileSolver {
   using Result = ProfilePoint;
   using Scratch = std::unique_ptr<SensitivityIntegrator>;
 
-  ProfileSolver(const IdentificationProblem& problem, const MultiStartConfig& c) : problem_(problem), c_(c) {}
+  ProfileSolver(const IdentificationProblem& problem, const MultiStartConfig& c,
+                const std::vector<ProfileCombination>& combinations)
+      : problem_(problem), c_(c), combinations_(combinations) {}
 
   [[nodiscard]] int task_id(const ProfileTask& t) const { return t.id; }
   [[nodiscard]] int parts(const ProfileTask&) const { return 1; }
@@ -98,13 +115,14 @@ class ProfileSolver {
     r.direction = t.direction;
     r.step = t.step;
     r.value = t.value;
+    const int q = problem_.num_parameters();
+    if (t.parameter >= q) return solve_combination(t, std::move(r), *integrator);
     std::vector<double> lo = problem_.theta_lower(), hi = problem_.theta_upper();
     lo[t.parameter] = hi[t.parameter] = t.value;  // held: its range is zero
     identification::UnitBoxObjective f(problem_, *integrator, lo, hi);
     std::vector<double> warm = t.warm;
     warm[t.parameter] = t.value;
     std::vector<double> v = f.to_unit(warm);
-    const int q = problem_.num_parameters();
     try {
       const OptimizerSummary s = f.minimize(c_.method, c_.optimizer, v);
       const double* theta = f.to_theta(v.data());
@@ -123,8 +141,51 @@ class ProfileSolver {
   }
 
  private:
+  // The combination's value held: the member eliminated is the one with the most
+  // room (|w_j| times its range) whose value from the warm start is in its bounds.
+  ProfilePoint solve_combination(const ProfileTask& t, ProfilePoint r, SensitivityIntegrator& integrator) const {
+    const int q = problem_.num_parameters();
+    const std::vector<double>& w = combinations_[t.parameter - q].weights;
+    const std::vector<double> alpha = problem_.alpha_from_theta(t.warm);
+    const auto& est = problem_.data().estimated;
+    int pivot = -1;
+    double room = 0.0;
+    for (int k = 0; k < q; ++k) {
+      if (w[k] == 0.0) continue;
+      double rest = t.value;
+      for (int j = 0; j < q; ++j)
+        if (j != k) rest -= w[j] * alpha[j];
+      const double ak = rest / w[k];
+      const double here = std::abs(w[k]) * (est[k].upper - est[k].lower);
+      if (ak >= est[k].lower && ak <= est[k].upper && here > room) pivot = k, room = here;
+    }
+    if (pivot < 0) {
+      r.status = TaskStatus::failure("no member of the combination can take up the change from the last point "
+                                     "within its bounds");
+      return r;
+    }
+    identification::HeldCombination f(problem_, integrator, w, pivot, t.value);
+    std::vector<double> v = f.to_unit(t.warm);
+    try {
+      const OptimizerSummary s = f.minimize(c_.method, c_.optimizer, v);
+      f.to_theta(v.data());
+      r.theta = f.theta();
+      r.cost = s.cost;
+      r.iterations = s.iterations;
+      r.evaluations = s.evaluations();
+      r.status = f.status_of(s);
+      r.trace = f.trace_of(s);
+    } catch (const InternalError&) {
+      throw;
+    } catch (const std::exception& e) {
+      r.status = TaskStatus::failure(e.what());
+    }
+    return r;
+  }
+
   const IdentificationProblem& problem_;
   const MultiStartConfig& c_;
+  const std::vector<ProfileCombination>& combinations_;
 };
 
 // A crossing is closed in on by this many bisections of the step that crossed it
@@ -145,6 +206,35 @@ struct Walk {
 
 // The θ where the walk's profile crosses ΔJ, between its last two points: linear
 // in √ΔJ, which is linear in θ where the profile is quadratic.
+}  // namespace
+
+std::vector<double> combination_gradient(const IdentificationProblem& p, const ProfileCombination& c,
+                                         const std::vector<double>& alpha) {
+  std::vector<double> g(alpha.size());
+  for (std::size_t j = 0; j < alpha.size(); ++j)
+    g[j] = c.weights[j] * (p.data().estimated[j].scale == ParameterScale::kLog ? alpha[j] : 1.0);
+  return g;
+}
+
+double combination_variance(const Eigen::MatrixXd& H, const std::vector<double>& g) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::VectorXd s = svd.singularValues();
+  if (s.size() == 0 || !(s[0] > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Map<const Eigen::VectorXd> gv(g.data(), static_cast<Eigen::Index>(g.size()));
+  const Eigen::VectorXd ug = svd.matrixU().transpose() * gv;
+  double var = 0.0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (s[i] > 1e-10 * s[0]) {
+      var += ug[i] * ug[i] / s[i];
+    } else if (std::abs(ug[i]) > 1e-6 * gv.norm()) {
+      return std::numeric_limits<double>::infinity();  // along a direction the data do not determine
+    }
+  }
+  return var;
+}
+
+namespace {
+
 double crossing(double v0, double d0, double v1, double d1, double threshold) {
   const double r0 = std::sqrt(std::max(d0, 0.0)), r1 = std::sqrt(d1), rt = std::sqrt(threshold);
   if (!(r1 > r0)) return v1;
@@ -159,17 +249,34 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
   const IdentificationProblem problem(config.identification.problem);
   const int q = problem.num_parameters();
   std::vector<int> parameters = config.parameters;
-  if (parameters.empty()) {
+  if (parameters.empty() && config.combinations.empty()) {
     const std::vector<double> lo = problem.theta_lower(), hi = problem.theta_upper();
     for (int j = 0; j < q; ++j)
       if (hi[j] > lo[j]) parameters.push_back(j);
   }
-  const std::vector<double> lo = problem.theta_lower(), hi = problem.theta_upper();
+  // Every coordinate a walk holds: parameter j < q (θ_j), combination m as q + m
+  // (Σ w α): its value at the best estimate and its bounds.
+  const int coordinates = q + static_cast<int>(config.combinations.size());
+  std::vector<double> hat = config.theta_hat, lo = problem.theta_lower(), hi = problem.theta_upper();
+  const std::vector<double> alpha_hat = problem.alpha_from_theta(config.theta_hat);
+  for (const ProfileCombination& c : config.combinations) {
+    double v = 0.0, a = 0.0, b = 0.0;
+    for (int j = 0; j < q; ++j) {
+      const auto& e = problem.data().estimated[j];
+      v += c.weights[j] * alpha_hat[j];
+      a += std::min(c.weights[j] * e.lower, c.weights[j] * e.upper);
+      b += std::max(c.weights[j] * e.lower, c.weights[j] * e.upper);
+    }
+    hat.push_back(v);
+    lo.push_back(a);
+    hi.push_back(b);
+    parameters.push_back(static_cast<int>(hat.size()) - 1);
+  }
   ProfileOutcome out;
   out.threshold = profile_threshold(config);
   // Each walk's step: a fraction of the range, or a quarter of the interval the
   // Hessian predicts (√(2ΔJ [H⁻¹]_jj) each side) where that is smaller.
-  std::vector<double> predicted(static_cast<std::size_t>(q), std::numeric_limits<double>::infinity());
+  std::vector<double> predicted(static_cast<std::size_t>(coordinates), std::numeric_limits<double>::infinity());
   if (config.hessian.size() == static_cast<std::size_t>(q) * q) {
     Eigen::MatrixXd H(q, q);
     for (int i = 0; i < q; ++i)
@@ -179,6 +286,12 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
       const Eigen::MatrixXd C = lu.inverse();
       for (int j = 0; j < q; ++j)
         if (C(j, j) > 0.0 && std::isfinite(C(j, j))) predicted[j] = std::sqrt(2.0 * out.threshold * C(j, j));
+    }
+    // A combination's: gᵀ H⁺ g with g its gradient in θ; the pseudo-inverse, since
+    // an identifiable combination of non-identifiable parameters lies in H's range.
+    for (std::size_t m = 0; m < config.combinations.size(); ++m) {
+      const double var = combination_variance(H, combination_gradient(problem, config.combinations[m], alpha_hat));
+      if (var > 0.0 && std::isfinite(var)) predicted[q + m] = std::sqrt(2.0 * out.threshold * var);
     }
   }
   std::vector<Walk> walks;
@@ -191,7 +304,7 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
       walks.push_back(w);
     }
   campaign::Campaign<ProfilePoint> campaign({config.identification.threads, sink, resume, stop, nullptr});
-  const ProfileSolver solver(problem, config.identification);
+  const ProfileSolver solver(problem, config.identification, config.combinations);
   int next_id = 0;
   for (;;) {
     std::vector<ProfileTask> tasks;
@@ -200,7 +313,7 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
       Walk& walk = walks[w];
       if (!walk.end.empty()) continue;
       const int j = walk.parameter;
-      auto value_of = [&](int i) { return i < 0 ? config.theta_hat[j] : out.points[i].value; };
+      auto value_of = [&](int i) { return i < 0 ? hat[j] : out.points[i].value; };
       const double from = value_of(walk.below);
       double value = walk.above >= 0 ? 0.5 * (from + value_of(walk.above)) : from + walk.direction * walk.h;
       value = std::clamp(value, lo[j], hi[j]);
@@ -246,15 +359,15 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
       if (out.points[i].parameter == j) prof.points.push_back(i);
     prof.points.push_back(-1);  // the best estimate
     std::sort(prof.points.begin(), prof.points.end(), [&](int a, int b) {
-      const double va = a < 0 ? config.theta_hat[j] : out.points[a].value;
-      const double vb = b < 0 ? config.theta_hat[j] : out.points[b].value;
+      const double va = a < 0 ? hat[j] : out.points[a].value;
+      const double vb = b < 0 ? hat[j] : out.points[b].value;
       return va < vb;
     });
     for (const Walk& walk : walks) {
       if (walk.parameter != j) continue;
       double end = std::numeric_limits<double>::quiet_NaN();
       if (walk.end == "crossed") {
-        const double v0 = walk.below < 0 ? config.theta_hat[j] : out.points[walk.below].value;
+        const double v0 = walk.below < 0 ? hat[j] : out.points[walk.below].value;
         const double d0 = walk.below < 0 ? 0.0 : out.points[walk.below].cost - config.best_cost;
         const ProfilePoint& a = out.points[walk.above];
         end = a.status.failed() ? v0 : crossing(v0, d0, a.value, a.cost - config.best_cost, out.threshold);

@@ -14,10 +14,21 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "engine/problems/identification_problem.hpp"
 #include "sweeps/campaign/task_status.hpp"
 #include "sweeps/identification/multistart.hpp"
 
 namespace attain {
+
+// A linear combination of the estimated parameters, Σ w_j α_j in their own units
+// (the robot's m_k + m_l), profiled like a parameter: each point holds its value
+// and re-optimises the parameters under that constraint.
+struct ProfileCombination {
+  std::string name;             // as the user wrote it, e.g. "m_k+m_l"
+  std::vector<double> weights;  // one per estimated parameter
+};
 
 struct ProfileConfig {
   MultiStartConfig identification;  // the problem, the local method and its options, the threads
@@ -27,7 +38,8 @@ struct ProfileConfig {
   // sets each walk's first step (a quarter of the interval it predicts), so that a
   // steep profile is not stepped over.
   std::vector<double> hessian;
-  std::vector<int> parameters;      // indices into the estimated parameters; empty: all
+  std::vector<int> parameters;      // indices into the estimated parameters; empty: all (unless combinations)
+  std::vector<ProfileCombination> combinations;  // profiled too, as indices q, q + 1, ...
   double level = 0.95;              // confidence level of the threshold
   double step = 0.02;               // a walk's step, as a fraction of the parameter's θ range
   int max_steps = 100;              // per direction
@@ -45,11 +57,13 @@ double chi2_quantile_1(double level);
 // noise-free data can offer.
 double profile_threshold(const ProfileConfig& config);
 
+// What a profile holds: an estimated parameter j < q (its value θ_j on the search
+// scale), or combination m as index q + m (its value Σ w α in natural units).
 struct ProfilePoint : TaskRecord {
-  int parameter = 0;   // index into the estimated parameters
+  int parameter = 0;   // index into the estimated parameters, or q + m for combination m
   int direction = 0;   // −1 down, +1 up
   int step = 0;        // 1, 2, ... along the walk
-  double value = std::numeric_limits<double>::quiet_NaN();  // θ_j held
+  double value = std::numeric_limits<double>::quiet_NaN();  // θ_j held (a combination's value)
   std::vector<double> theta;  // every parameter at the optimum over the others (θ_j = value)
   double cost = std::numeric_limits<double>::quiet_NaN();
   int iterations = 0;
@@ -75,6 +89,12 @@ struct ProfileOutcome {
 };
 
 using ProfileSink = std::function<void(const ProfilePoint&)>;
+
+// A combination's gradient with respect to θ at α, and its variance gᵀ H⁺ g from the
+// Gauss–Newton Hessian (on θ): +inf when g leans on a direction H does not determine.
+std::vector<double> combination_gradient(const IdentificationProblem& p, const ProfileCombination& c,
+                                         const std::vector<double>& alpha);
+double combination_variance(const Eigen::MatrixXd& H, const std::vector<double>& g);
 
 ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink = {},
                             const std::vector<ProfilePoint>* resume = nullptr, const std::function<bool()>& stop = {});

@@ -1328,6 +1328,41 @@ def read_profile_intervals(g, names, scales):
     return out
 
 
+class _RowSubset:
+    """A RowColumns seen through a row mask (the rows a figure draws)."""
+
+    def __init__(self, columns, keep):
+        self.columns, self.keep = columns, np.asarray(keep, dtype=bool)
+
+    def _rows(self, rows):
+        return None if rows is None else int(self.keep.size)
+
+    def numbers(self, name, rows=None, per_row=False):
+        arr = self.columns.numbers(name, self._rows(rows), per_row)
+        return None if arr is None else arr[self.keep]
+
+    def ints(self, name, rows=None):
+        arr = self.columns.ints(name, self._rows(rows))
+        return None if arr is None else arr[self.keep]
+
+    def strings(self, name, rows=None):
+        arr = self.columns.strings(name, self._rows(rows))
+        return None if arr is None else [v for v, k in zip(arr, self.keep) if k]
+
+    def has(self, name):
+        return self.columns.has(name)
+
+    def ragged(self, name, rows=None):
+        got = self.columns.ragged(name, self._rows(rows))
+        if got is None:
+            return None
+        fields, per_row = got
+        return fields, [r for r, k in zip(per_row, self.keep) if k]
+
+    def __getattr__(self, name):
+        return getattr(self.columns, name)
+
+
 def read_profile(f):
     a = f.attrs
     model = text(a["model"]) if "model" in a else "(unknown model)"
@@ -1351,6 +1386,15 @@ def read_profile(f):
         int(parameter.max()) + 1 if P else 0)
     if theta is not None and theta.shape[1] != q:
         theta = None
+    # Rows of profiled combinations (parameter = q + m, `combination_names`) are not
+    # drawn: the figure's panels are per parameter, on its search scale.
+    combos = len(np.atleast_1d(ga["combination_names"])) if "combination_names" in ga else 0
+    if combos and P:
+        keep = parameter < q
+        parameter, value, cost = parameter[keep], value[keep], cost[keep]
+        theta = theta[keep] if theta is not None else None
+        P = parameter.size
+        columns = _RowSubset(columns, keep)
     if q == 0 or (P and (parameter.min() < 0 or parameter.max() >= q)):
         raise InputError("/profile/parameter holds indices outside the %d estimated "
                          "parameter(s)" % q)
@@ -1380,7 +1424,7 @@ def read_profile(f):
         if "threshold_meaning" in ga else "",
         step_fraction=scalar(ga, "step"), max_steps=int(scalar(ga, "max_steps", -1)),
         rounds=int(scalar(ga, "rounds", -1)),
-        intervals=read_profile_intervals(g, names, scales),
+        intervals=[iv for iv in read_profile_intervals(g, names, scales) if iv.parameter < q],
         lower_bound=lower_bound, upper_bound=upper_bound,
         truth=true_parameters(spec, names),
         identification_file=text(a["identification_file"])
