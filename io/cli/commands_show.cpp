@@ -284,6 +284,9 @@ void run_show(const ShowOptions& opt) {
     }
   } catch (const H5::Exception& e) {
     // An SWMR journal left by an interrupted run opens only in SWMR-read mode.
+    if (opt.trace >= 0)
+      throw InputError("--trace", "reads a complete results file; '" + path +
+                                      "' is not one (an interrupted run's journal? finish it with --resume)");
     try {
       const auto c = store::read_sweep_journal(path);
       j = {{"kind", "sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
