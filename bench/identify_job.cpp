@@ -2,6 +2,7 @@
 // from many starts: wall time on 2 and 1 threads (same run, so a ratio), the share
 // of starts reaching J < 1e-10, and each local method's share and time per start.
 // The thread comparison is the median of REPETITIONS interleaved pairs (1, 2 threads).
+// Then the integrators (CVODES Adams, CVODES BDF, Dormand–Prince) on the same starts.
 // Usage: bench_identify_job [STARTS] [STARTS_PER_METHOD] [REPETITIONS]
 #include <chrono>
 #include <cstdio>
@@ -59,6 +60,37 @@ int main(int argc, char** argv) {
               "speed-up %.2fx; J < 1e-10: %.1f %%\n\n",
               starts, std::string(to_string(c.method)).c_str(), reps, bench::median(t2), bench::median(t1),
               bench::median(ratio), 100.0 * converged);
+  // The integrators on the same starts, 2 threads, interleaved: CVODES as the spec has
+  // it (Adams, fixed point), CVODES BDF with Newton, Dormand–Prince 5(4); rtol 1e-8.
+  {
+    struct Variant {
+      const char* name;
+      bool dopri5, bdf, newton;
+      std::vector<double> seconds;
+      MultiStartOutcome last;
+    };
+    std::vector<Variant> variants{{"cvodes_adams (fixed point)", false, false, false, {}, {}},
+                                  {"cvodes_bdf (Newton)", false, true, true, {}, {}},
+                                  {"dopri5", true, false, false, {}, {}}};
+    MultiStartConfig v = c;
+    v.threads = 2;
+    for (int r = 0; r < reps; ++r)
+      for (Variant& var : variants) {
+        v.problem.cvodes.dopri5 = var.dopri5;
+        v.problem.cvodes.bdf = var.bdf;
+        v.problem.cvodes.newton = var.newton;
+        Run run_v = run(v);
+        var.seconds.push_back(run_v.seconds);
+        var.last = std::move(run_v.outcome);
+      }
+    std::printf("| integrator (2 threads, median of %d interleaved) | starts per second | J < 1e-10 | best J | "
+                "vs the spec's |\n|---|---:|---:|---:|---:|\n", reps);
+    const double base = bench::median(variants[0].seconds);
+    for (const Variant& var : variants)
+      std::printf("| %s | %.0f | %.1f %% | %.2e | %.2fx |\n", var.name, starts / bench::median(var.seconds),
+                  100.0 * share_converged(var.last), var.last.best_cost, base / bench::median(var.seconds));
+    std::printf("\n");
+  }
   std::printf("| method | starts | J < 1e-10 | seconds per start (1 thread) | evaluations per start |\n|---|---:|---:|---:|---:|\n");
   c.starts = per_method;
   for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {

@@ -7,6 +7,7 @@ add_library(attain_engine
   problems/terminal_solve.cpp
   integrators/input_signal.cpp
   integrators/cvodes_sensitivity.cpp
+  integrators/dopri5_sensitivity.cpp
   problems/identification_problem.cpp
   optim/optimizer.cpp
   optim/lbfgsb.cpp

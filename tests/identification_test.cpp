@@ -37,7 +37,11 @@ IdentificationProblemData robot_problem() {
 }
 
 TEST(Cvodes, MatchesFineRk4UnderAPiecewiseConstantInput) {
-  const IdentificationProblem p(robot_problem());
+ for (const bool dopri5 : {false, true}) {
+  SCOPED_TRACE(dopri5 ? "dopri5" : "cvodes");
+  IdentificationProblemData d = robot_problem();
+  d.cvodes.dopri5 = dopri5;
+  const IdentificationProblem p(d);
   auto integrator = p.make_integrator();
   const std::vector<double> params = p.data().model->info().default_parameters();
   std::vector<double> x(20 * 4);
@@ -55,13 +59,16 @@ TEST(Cvodes, MatchesFineRk4UnderAPiecewiseConstantInput) {
     const int node = (k + 1) * 30 * 4;  // t_k = 0.075 (k+1) = 30 intervals of 4 steps
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(x[k * 4 + i], ws.nodes[node * 4 + i], 1e-7) << k << "," << i;
   }
+ }
 }
 
 TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
-  for (const bool adams_fixed_point : {false, true})
+  for (const int method : {0, 1, 2})  // BDF with Newton, Adams with fixed point, Dormand–Prince
   for (const std::string model : {"cylindrical_robot", "budworm"}) {
+    const bool adams_fixed_point = method == 1;
     IdentificationProblemData d = robot_problem();
     d.cvodes.bdf = d.cvodes.newton = !adams_fixed_point;
+    d.cvodes.dopri5 = method == 2;
     if (model == "budworm") {
       d.model = ModelRegistry::builtin().create("budworm");
       d.x0 = {10000.0, 0.2, 3000.0};
@@ -82,7 +89,7 @@ TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
     const std::vector<double> theta = p.theta_from_alpha(alpha);
     const int R = p.num_residuals(), q = p.num_parameters();
     std::vector<double> r(R), S(R * q);
-    const std::string label = model + (adams_fixed_point ? " (Adams, fixed point)" : " (BDF, Newton)");
+    const std::string label = model + (method == 2 ? " (dopri5)" : adams_fixed_point ? " (Adams, fixed point)" : " (BDF, Newton)");
     ASSERT_TRUE(std::isfinite(p.residuals(theta.data(), r.data(), S.data(), *integrator))) << label;
     for (int j = 0; j < q; ++j) {
       std::vector<double> fd(R), col(R);

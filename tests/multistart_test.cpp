@@ -218,6 +218,39 @@ TEST(MultiStart, AStopRequestEndsTheRunWithRunStopped) {
   EXPECT_LT(seen.load(), 12);
 }
 
+// Dormand–Prince against the spec's CVODES on every shipped identification, from the
+// same starts: the same starts fail, the same optima, the same best cost — to the
+// level the tolerances allow where the data are noise-free (the data are synthesised
+// by CVODES, so the spec's own integrator fits them to rounding and Dormand–Prince to
+// its error at rtol 1e-8: J* about 1e-12 instead of 1e-26), to 1e-6 where they are noisy.
+TEST(MultiStart, DormandPrinceFindsWhatCvodesFindsOnEveryShippedSpec) {
+  for (const char* name : {"identify_budworm_A.toml", "identify_budworm_B.toml", "identify_budworm_B_noise.toml",
+                           "identify_cylindrical_robot.toml", "identify_two_link_arm.toml"}) {
+    SCOPED_TRACE(name);
+    spec::IdentifySpec s = load(name);
+    s.config.starts = std::min(s.config.starts, 12);
+    s.config.threads = 2;
+    const MultiStartOutcome cv = run_multistart(s.config);
+    s.config.problem.cvodes.dopri5 = true;
+    const MultiStartOutcome d5 = run_multistart(s.config);
+    ASSERT_EQ(cv.starts.size(), d5.starts.size());
+    int failed_cv = 0, failed_d5 = 0;
+    for (std::size_t i = 0; i < cv.starts.size(); ++i) {
+      failed_cv += cv.starts[i].status.failed();
+      failed_d5 += d5.starts[i].status.failed();
+    }
+    EXPECT_EQ(failed_d5, failed_cv);
+    EXPECT_EQ(d5.starts_at_best, cv.starts_at_best);
+    EXPECT_EQ(d5.optima, cv.optima);
+    ASSERT_GE(cv.best_start, 0);
+    if (cv.best_cost < 1e-10) {
+      EXPECT_LT(d5.best_cost, 1e-10) << "noise-free: at the tolerance's level";
+    } else {
+      EXPECT_NEAR(d5.best_cost, cv.best_cost, 1e-6 * cv.best_cost);
+    }
+  }
+}
+
 TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
   spec::IdentifySpec s = load("identify_budworm_B.toml");
   s.config.starts = 8;

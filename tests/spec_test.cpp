@@ -205,6 +205,19 @@ TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
   std::filesystem::remove(data);
   expect_identify_rejected(std::string(kIdentify) + "[cvodes]\niteration = \"functional\"\n", kCsv,
                            {"iteration", ":17:", "newton", "fixed_point"});
+  // [integrator]: Dormand–Prince, or CVODES by name; not beside [cvodes].
+  std::string d5 = std::string(kIdentify) + "[integrator]\nmethod = \"dopri5\"\nrtol = 1e-9\n";
+  d5.replace(d5.find("DATA"), 4, write_spec(kCsv));
+  const std::string d5_path = write_spec(d5);
+  const spec::IdentifySpec fast = spec::read_identify_spec(d5_path, ModelRegistry::builtin());
+  EXPECT_TRUE(fast.config.problem.cvodes.dopri5);
+  EXPECT_EQ(fast.config.problem.cvodes.rtol, 1e-9);
+  std::filesystem::remove(d5_path);
+  expect_identify_rejected(std::string(kIdentify) + "[integrator]\nmethod = \"rk45\"\n", kCsv,
+                           {"[integrator] method: 'rk45' is not one of \"dopri5\", \"cvodes_bdf\" or \"cvodes_adams\""});
+  expect_identify_rejected(std::string(kIdentify) + "[integrator]\nmethod = \"dopri5\"\n[cvodes]\nrtol = 1e-8\n", kCsv,
+                           {"[integrator] and [cvodes] both choose the integrator"});
+  expect_identify_rejected(std::string(kIdentify) + "[integrator]\nrtol = -1.0\n", kCsv, {"rtol", "must be positive"});
 }
 
 // Every range is checked by the options' own validate(), and the reader puts the

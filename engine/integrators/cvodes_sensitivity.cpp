@@ -23,7 +23,7 @@ void CvodesOptions::validate() const {
 }
 
 
-struct SensitivityIntegrator::Impl {
+struct CvodesSensitivityIntegrator::Impl {
   DynamicsPtr model;
   std::vector<int> sens;
   CvodesOptions options;
@@ -63,7 +63,7 @@ struct SensitivityIntegrator::Impl {
 
 namespace {
 
-using Impl = SensitivityIntegrator::Impl;
+using Impl = CvodesSensitivityIntegrator::Impl;
 
 bool all_finite(const double* v, int n) {
   for (int i = 0; i < n; ++i)
@@ -167,8 +167,8 @@ void check(int flag, const char* what) {
 
 }  // namespace
 
-SensitivityIntegrator::SensitivityIntegrator(DynamicsPtr model, std::vector<int> sens_params,
-                                             CvodesOptions options)
+CvodesSensitivityIntegrator::CvodesSensitivityIntegrator(DynamicsPtr model, std::vector<int> sens_params,
+                                                         CvodesOptions options)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.model = std::move(model);
@@ -179,7 +179,7 @@ SensitivityIntegrator::SensitivityIntegrator(DynamicsPtr model, std::vector<int>
   s.np = s.model->num_parameters();
   s.q = static_cast<int>(s.sens.size());
   for (int j : s.sens)
-    ATTAIN_ASSERT(j >= 0 && j < s.np, "SensitivityIntegrator: parameter index out of range");
+    ATTAIN_ASSERT(j >= 0 && j < s.np, "CvodesSensitivityIntegrator: parameter index out of range");
   s.u.assign(std::max(s.m, 1), 0.0);
   s.fx.resize(static_cast<std::size_t>(s.n) * s.n);
   s.fu.resize(static_cast<std::size_t>(s.n) * std::max(s.m, 1));
@@ -215,10 +215,10 @@ SensitivityIntegrator::SensitivityIntegrator(DynamicsPtr model, std::vector<int>
   }
 }
 
-SensitivityIntegrator::~SensitivityIntegrator() = default;
+CvodesSensitivityIntegrator::~CvodesSensitivityIntegrator() = default;
 
-IntegrationStatus SensitivityIntegrator::integrate(const double* p, const double* x0,
-                                                   const InputSignal& input,
+IntegrationStatus CvodesSensitivityIntegrator::integrate(const double* p, const double* x0,
+                                                         const InputSignal& input,
                                                    const std::vector<double>& times, double* x,
                                                    double* sens) {
   Impl& s = *impl_;

@@ -24,6 +24,10 @@ struct CvodesOptions {
   // (functional) iterations: no Jacobian, no linear solve, for non-stiff problems.
   bool newton = true;
   long max_steps = 100000;
+  // The identification's integrator: CVODES (BDF or Adams, above), or the explicit
+  // Dormand–Prince 5(4) pair (engine/integrators/dopri5_sensitivity.hpp), which
+  // uses rtol, atol and max_steps only.
+  bool dopri5 = false;
 
   void validate() const;  // InputError naming "cvodes.rtol", ...
 };
@@ -34,19 +38,33 @@ struct IntegrationStatus {
   long steps = 0;
 };
 
+// x(t_k) and, for chosen parameters, ∂x(t_k)/∂p_j. One per thread (it owns its
+// working memory); the model is shared read-only.
 class SensitivityIntegrator {
  public:
-  // sens_params: indices into the model's parameter vector.
-  SensitivityIntegrator(DynamicsPtr model, std::vector<int> sens_params, CvodesOptions options);
-  ~SensitivityIntegrator();
+  SensitivityIntegrator() = default;
+  virtual ~SensitivityIntegrator() = default;
   SensitivityIntegrator(const SensitivityIntegrator&) = delete;
   SensitivityIntegrator& operator=(const SensitivityIntegrator&) = delete;
 
   // From x0 at t = 0 under `input`, writes x(t_k) to x (K × n, row-major) and,
   // when sens is not null, ∂x_i(t_k)/∂p_j to sens[(k·n + i)·q + j]. times must be
   // non-negative and increasing.
+  virtual IntegrationStatus integrate(const double* p, const double* x0, const InputSignal& input,
+                                      const std::vector<double>& times, double* x, double* sens) = 0;
+};
+
+// sens_params: indices into the model's parameter vector. CVODES or Dormand–Prince by options.dopri5.
+std::unique_ptr<SensitivityIntegrator> make_sensitivity_integrator(DynamicsPtr model, std::vector<int> sens_params,
+                                                                   const CvodesOptions& options);
+
+class CvodesSensitivityIntegrator final : public SensitivityIntegrator {
+ public:
+  CvodesSensitivityIntegrator(DynamicsPtr model, std::vector<int> sens_params, CvodesOptions options);
+  ~CvodesSensitivityIntegrator() override;
+
   IntegrationStatus integrate(const double* p, const double* x0, const InputSignal& input,
-                              const std::vector<double>& times, double* x, double* sens);
+                              const std::vector<double>& times, double* x, double* sens) override;
 
   struct Impl;
 

@@ -61,6 +61,14 @@ void InputSignal::eval(double t, double* u) const {
   segment_value(seg, u);
 }
 
+void InputSignal::breakpoints_into(std::vector<double>& out) const {
+  if (kind_ == Kind::kSines) {
+    out.clear();
+    return;
+  }
+  out.assign(times_.begin() + 1, times_.end());
+}
+
 std::vector<double> InputSignal::breakpoints() const {
   if (kind_ == Kind::kSines) return {};
   return {times_.begin() + 1, times_.end()};

@@ -24,6 +24,8 @@ class InputSignal {
   void segment_value(int segment, double* u) const;
   // The times where u jumps, excluding 0 (empty for a smooth input).
   [[nodiscard]] std::vector<double> breakpoints() const;
+  // The same into `out`, reusing its storage (no allocation once it is large enough).
+  void breakpoints_into(std::vector<double>& out) const;
   [[nodiscard]] bool is_piecewise_constant() const { return kind_ == Kind::kPiecewise; }
 
  private:

@@ -119,7 +119,7 @@ std::vector<double> IdentificationProblem::full_parameters(const std::vector<dou
 }
 
 std::unique_ptr<SensitivityIntegrator> IdentificationProblem::make_integrator() const {
-  return std::make_unique<SensitivityIntegrator>(data_.model.dynamics(), indices_, data_.cvodes);
+  return make_sensitivity_integrator(data_.model.dynamics(), indices_, data_.cvodes);
 }
 
 double IdentificationProblem::residuals(const double* theta, double* r, double* S,
@@ -172,7 +172,10 @@ std::vector<double> synthesize_observations(const IdentificationProblemData& set
   if (setup.input.num_controls() != setup.model->num_controls())
     throw InputError("input", "gives " + std::to_string(setup.input.num_controls()) + " controls; " + of_model +
                                   " has " + std::to_string(setup.model->num_controls()));
-  SensitivityIntegrator integrator(setup.model.dynamics(), {}, setup.cvodes);
+  // CVODES always: data synthesised by another integrator than a dopri5 fit's.
+  CvodesOptions synthesis = setup.cvodes;
+  synthesis.dopri5 = false;
+  CvodesSensitivityIntegrator integrator(setup.model.dynamics(), {}, synthesis);
   std::vector<double> y(times.size() * n);
   const IntegrationStatus st =
       integrator.integrate(parameters.data(), setup.x0.data(), setup.input, times, y.data(), nullptr);

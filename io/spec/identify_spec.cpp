@@ -195,6 +195,21 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
                        of_model + " has " + std::to_string(m));
   }
 
+  auto integ = root.table("integrator");
+  if (integ) {
+    if (root.table("cvodes"))
+      throw InputError(path + ": [integrator] and [cvodes] both choose the integrator: keep one ([integrator] "
+                              "method = \"cvodes_bdf\" is [cvodes] method = \"bdf\")");
+    const std::string method = integ->choice("method", {"dopri5", "cvodes_bdf", "cvodes_adams"}, "cvodes_bdf");
+    d.cvodes.dopri5 = method == "dopri5";
+    d.cvodes.bdf = method == "cvodes_bdf";
+    d.cvodes.rtol = integ->number_or("rtol", d.cvodes.rtol);
+    d.cvodes.atol = integ->number_or("atol", d.cvodes.atol);
+    d.cvodes.newton = integ->choice("iteration", {"newton", "fixed_point"}, d.cvodes.bdf ? "newton" : "fixed_point") ==
+                      "newton";
+    integ->reject_unknown_keys({"method", "rtol", "atol", "iteration"});
+    file.validate([&] { d.cvodes.validate(); });
+  }
   auto cv = root.table("cvodes");
   if (cv) {
     d.cvodes.rtol = cv->number_or("rtol", d.cvodes.rtol);
@@ -267,7 +282,7 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
   }
   c.optimizer.cost_floor = 1e-20;
   if (auto solver = root.table("solver")) solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
-  root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes", "data",
+  root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes", "integrator", "data",
                             "noise", "multistart", "solver"});
   // Every range in one place: the options' own validate(), located in the file here.
   file.validate([&] {
