@@ -1,6 +1,7 @@
-// For every model at N = 1000 control intervals: the time of one forward RK4
-// simulation (J only) and of one gradient (forward + discrete adjoint), measured
-// interleaved, with the median ratio. The foundation issue asks for ≤ 3×.
+// For every model at N = 250, 1000 and 4000 control intervals: the time of one
+// forward RK4 simulation (J only) and of one gradient (forward + discrete adjoint),
+// measured interleaved, with the median ratio, and the time per interval (how the
+// cost grows with N). The foundation issue asks for ≤ 3×, the speed issue ≤ 2.5×.
 #include <algorithm>
 #include <cstdio>
 #include <random>
@@ -20,11 +21,12 @@ int main(int argc, char** argv) {
   ModelRegistry registry = ModelRegistry::builtin();
   add_model_libraries(registry, std::vector<std::string>(argv + std::min(argc, 2), argv + argc),
                       model_build::this_build());
-  const int N = 1000;
-  std::printf("CPU: %s; N = %d intervals, 1 RK4 step each; median of %d interleaved repetitions\n\n",
-              bench::cpu_name().c_str(), N, reps);
-  std::printf("| model | forward (µs) | gradient (µs) | gradient / forward |\n|---|---:|---:|---:|\n");
-  for (const auto& name : registry.names()) {
+  std::printf("CPU: %s; 1 RK4 step per interval; median of %d interleaved repetitions\n\n",
+              bench::cpu_name().c_str(), reps);
+  std::printf("| model | N | forward (µs) | gradient (µs) | gradient / forward | forward per interval (ns) |\n"
+              "|---|---:|---:|---:|---:|---:|\n");
+  for (const auto& name : registry.names())
+  for (const int N : {250, 1000, 4000}) {
     const ModelPtr m = registry.create(name);
     TerminalProblemData d;
     d.model = m;
@@ -45,8 +47,8 @@ int main(int argc, char** argv) {
                                        reps);
     std::vector<double> ratios;
     for (std::size_t r = 0; r < tf.size(); ++r) ratios.push_back(tg[r] / tf[r]);
-    std::printf("| %s | %.1f | %.1f | %.2f |\n", name.c_str(), 1e6 * bench::median(tf),
-                1e6 * bench::median(tg), bench::median(ratios));
+    std::printf("| %s | %d | %.1f | %.1f | %.2f | %.1f |\n", name.c_str(), N, 1e6 * bench::median(tf),
+                1e6 * bench::median(tg), bench::median(ratios), 1e9 * bench::median(tf) / N);
   }
   return 0;
 }

@@ -57,7 +57,7 @@ void row(const char* label, const Run& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : std::string(ATTAIN_SOURCE_DIR) + "/specs/cylindrical_robot.toml";
+  const std::string path = argc > 1 && argv[1][0] != '\0' ? argv[1] : std::string(ATTAIN_SOURCE_DIR) + "/specs/cylindrical_robot.toml";
   const int reps = argc > 2 ? std::atoi(argv[2]) : 3;
   spec::SweepSpec s = spec::read_sweep_spec(path, ModelRegistry::builtin());
   TimeSweepConfig c = s.config;
