@@ -203,7 +203,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   H5::Group data = file.createGroup("/identify/data");
   const auto K = static_cast<hsize_t>(d.data.t.size());
   h5::write(data, "t", d.data.t, {K});
-  h5::write(data, "y", d.data.y, {K, static_cast<hsize_t>(n)}, true);
+  h5::write(data, "y", d.data.y, {K, static_cast<hsize_t>(n)}, true, 4096);  // read whole: not a chunk per sample
   h5::attribute(data, "weights", d.data.weights);
   h5::attribute(data, "form", std::string(d.data.integral ? "integral" : "sum"));
 

@@ -75,6 +75,11 @@ void write_sweep_settings(H5::Group& g, const TimeSweepConfig& c, const std::str
 
 namespace {
 
+// A trajectory is read whole: chunks of many rows, not the per-task rows' one (a
+// chunk per node meant a deflate stream per node — 8000 of them, most of the
+// results file's writing time, measured with perf on the robot's sweep).
+constexpr hsize_t kTrajectoryChunk = 4096;
+
 void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t,
                       const ModelInfo& info) {
   const int n = info.num_states(), m = info.num_controls();
@@ -82,11 +87,11 @@ void write_trajectory(H5::H5File& file, const std::string& group, const OptimalT
   const auto nodes = static_cast<hsize_t>(t.t.size());
   const auto Ni = static_cast<hsize_t>(t.intervals);
   h5::write(o, "t", t.t, {nodes});
-  h5::write(o, "x", t.x, {nodes, static_cast<hsize_t>(n)}, true);
-  h5::write(o, "psi", t.psi, {nodes, static_cast<hsize_t>(n)}, true);
+  h5::write(o, "x", t.x, {nodes, static_cast<hsize_t>(n)}, true, kTrajectoryChunk);
+  h5::write(o, "psi", t.psi, {nodes, static_cast<hsize_t>(n)}, true, kTrajectoryChunk);
   h5::write(o, "t_interval_start", t.t_interval_start, {Ni});
-  h5::write(o, "u", t.u, {Ni, static_cast<hsize_t>(m)}, true);
-  h5::write(o, "switching_function", t.switching_function, {Ni, static_cast<hsize_t>(m)}, true);
+  h5::write(o, "u", t.u, {Ni, static_cast<hsize_t>(m)}, true, kTrajectoryChunk);
+  h5::write(o, "switching_function", t.switching_function, {Ni, static_cast<hsize_t>(m)}, true, kTrajectoryChunk);
   H5::Group st = o.createGroup("switching_times");
   for (int k = 0; k < m; ++k)
     h5::write(st, info.controls[k].name, t.switching_times[k],
