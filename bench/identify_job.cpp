@@ -66,16 +66,18 @@ int main(int argc, char** argv) {
     struct Variant {
       const char* name;
       bool dopri5, bdf, newton;
+      int threads;
       std::vector<double> seconds;
       MultiStartOutcome last;
     };
-    std::vector<Variant> variants{{"cvodes_adams (fixed point)", false, false, false, {}, {}},
-                                  {"cvodes_bdf (Newton)", false, true, true, {}, {}},
-                                  {"dopri5", true, false, false, {}, {}}};
+    std::vector<Variant> variants{{"cvodes_adams (fixed point)", false, false, false, 2, {}, {}},
+                                  {"cvodes_bdf (Newton)", false, true, true, 2, {}, {}},
+                                  {"dopri5", true, false, false, 2, {}, {}},
+                                  {"dopri5, 1 thread", true, false, false, 1, {}, {}}};
     MultiStartConfig v = c;
-    v.threads = 2;
     for (int r = 0; r < reps; ++r)
       for (Variant& var : variants) {
+        v.threads = var.threads;
         v.problem.cvodes.dopri5 = var.dopri5;
         v.problem.cvodes.bdf = var.bdf;
         v.problem.cvodes.newton = var.newton;
@@ -83,13 +85,14 @@ int main(int argc, char** argv) {
         var.seconds.push_back(run_v.seconds);
         var.last = std::move(run_v.outcome);
       }
-    std::printf("| integrator (2 threads, median of %d interleaved) | starts per second | J < 1e-10 | best J | "
-                "vs the spec's |\n|---|---:|---:|---:|---:|\n", reps);
+    std::printf("| integrator (2 threads unless said, median of %d interleaved) | starts per second | J < 1e-10 | "
+                "best J | vs the spec's |\n|---|---:|---:|---:|---:|\n", reps);
     const double base = bench::median(variants[0].seconds);
     for (const Variant& var : variants)
       std::printf("| %s | %.0f | %.1f %% | %.2e | %.2fx |\n", var.name, starts / bench::median(var.seconds),
                   100.0 * share_converged(var.last), var.last.best_cost, base / bench::median(var.seconds));
-    std::printf("\n");
+    std::printf("\nDormand–Prince, 2 threads against 1 (the engine alone, no journal): %.2fx\n\n",
+                bench::median(variants[3].seconds) / bench::median(variants[2].seconds));
   }
   std::printf("| method | starts | J < 1e-10 | seconds per start (1 thread) | evaluations per start |\n|---|---:|---:|---:|---:|\n");
   c.starts = per_method;
