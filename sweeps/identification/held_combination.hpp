@@ -16,16 +16,15 @@
 #include "engine/problems/identification_problem.hpp"
 #include "engine/problems/terminal_solve.hpp"
 #include "sweeps/campaign/task_status.hpp"
+#include "sweeps/identification/unit_box_objective.hpp"
 
 namespace attain::identification {
 
-class HeldCombination final : public BoxObjective, public BoxLeastSquares {
+class HeldCombination final : public ParameterObjective {
  public:
   HeldCombination(const IdentificationProblem& p, SensitivityIntegrator& integrator, std::vector<double> weights,
                   int pivot, double value)
-      : p_(p), integrator_(integrator), w_(std::move(weights)), k_(pivot), c_(value) {
-    q_ = p.num_parameters();
-    R_ = p.num_residuals();
+      : ParameterObjective(p, integrator), w_(std::move(weights)), k_(pivot), c_(value) {
     lo_ = p.theta_lower();
     hi_ = p.theta_upper();
     for (const auto& e : p.data().estimated) {
@@ -39,7 +38,6 @@ class HeldCombination final : public BoxObjective, public BoxLeastSquares {
     ATTAIN_ASSERT(w_.size() == static_cast<std::size_t>(q_) && w_[k_] != 0.0, "the pivot is a member");
   }
 
-  [[nodiscard]] int num_residuals() const override { return R_; }
   double cost(const double* v) override {
     if (!to_theta(v)) return std::numeric_limits<double>::infinity();
     return p_.residuals(theta_.data(), r_.data(), nullptr, integrator_, &why_);
@@ -96,45 +94,17 @@ class HeldCombination final : public BoxObjective, public BoxLeastSquares {
     return v;
   }
 
-  OptimizerSummary minimize(OptimizerMethod method, OptimizerOptions options, std::vector<double>& v) {
-    const std::vector<double> lo(q_, 0.0), hi(q_, 1.0);
-    options.record_iterates = options.record_trace;
-    switch (method) {
-      case OptimizerMethod::kLbfgsb: return minimize_lbfgsb(*this, lo, hi, v, options);
-      case OptimizerMethod::kThesisCg: return minimize_thesis_cg(*this, lo, hi, v, options);
-      case OptimizerMethod::kProjectedLm: return minimize_projected_lm(*this, lo, hi, v, options);
-    }
-    ATTAIN_ASSERT(false, "every optimiser method is handled");
-    return {};
-  }
-  [[nodiscard]] TaskStatus status_of(const OptimizerSummary& s) const {
-    return std::isfinite(s.cost) ? TaskStatus::finished(s.reason)
-                                 : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
-  }
-  [[nodiscard]] TaskTrace trace_of(const OptimizerSummary& s) {
-    TaskTrace trace;
-    if (s.trace.empty()) return trace;
-    trace.parameters = q_;
-    std::vector<double> alpha;
-    for (std::size_t k = 0; k < s.trace.size(); ++k) {
-      to_theta(s.iterates.data() + k * static_cast<std::size_t>(q_));  // feasible: the iterate was accepted
-      const std::vector<double> a = p_.alpha_from_theta(theta_);
-      alpha.insert(alpha.end(), a.begin(), a.end());
-    }
-    trace.append(0, s, alpha);
-    return trace;
+  std::vector<double> theta_at(const double* v) override {
+    to_theta(v);  // feasible: the optimisers keep only points where J is finite
+    return theta_;
   }
 
  private:
-  const IdentificationProblem& p_;
-  SensitivityIntegrator& integrator_;
   std::vector<double> w_;
   int k_ = 0;
   double c_ = 0.0;
-  int q_ = 0, R_ = 0;
   std::vector<double> lo_, hi_, alo_, ahi_, theta_, r_, S_;
   std::vector<bool> log_;
-  std::string why_;
 };
 
 }  // namespace attain::identification

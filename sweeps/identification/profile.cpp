@@ -122,11 +122,16 @@ class ProfileSolver {
     identification::UnitBoxObjective f(problem_, *integrator, lo, hi);
     std::vector<double> warm = t.warm;
     warm[t.parameter] = t.value;
-    std::vector<double> v = f.to_unit(warm);
+    minimize_point(f, f.to_unit(warm), r);
+    return r;
+  }
+
+ private:
+  // The point's optimum over the others from v, into r (its θ, cost, counts, status, trace).
+  void minimize_point(identification::ParameterObjective& f, std::vector<double> v, ProfilePoint& r) const {
     try {
       const OptimizerSummary s = f.minimize(c_.method, c_.optimizer, v);
-      const double* theta = f.to_theta(v.data());
-      r.theta.assign(theta, theta + q);
+      r.theta = f.theta_at(v.data());
       r.cost = s.cost;
       r.iterations = s.iterations;
       r.evaluations = s.evaluations();
@@ -137,10 +142,8 @@ class ProfileSolver {
     } catch (const std::exception& e) {
       r.status = TaskStatus::failure(e.what());
     }
-    return r;
   }
 
- private:
   // The combination's value held: the member eliminated is the one with the most
   // room (|w_j| times its range) whose value from the warm start is in its bounds.
   ProfilePoint solve_combination(const ProfileTask& t, ProfilePoint r, SensitivityIntegrator& integrator) const {
@@ -165,21 +168,7 @@ class ProfileSolver {
       return r;
     }
     identification::HeldCombination f(problem_, integrator, w, pivot, t.value);
-    std::vector<double> v = f.to_unit(t.warm);
-    try {
-      const OptimizerSummary s = f.minimize(c_.method, c_.optimizer, v);
-      f.to_theta(v.data());
-      r.theta = f.theta();
-      r.cost = s.cost;
-      r.iterations = s.iterations;
-      r.evaluations = s.evaluations();
-      r.status = f.status_of(s);
-      r.trace = f.trace_of(s);
-    } catch (const InternalError&) {
-      throw;
-    } catch (const std::exception& e) {
-      r.status = TaskStatus::failure(e.what());
-    }
+    minimize_point(f, f.to_unit(t.warm), r);
     return r;
   }
 

@@ -18,23 +18,71 @@
 
 namespace attain::identification {
 
+// What a start or a profile point minimises: J over v ∈ [0, 1]^q, whatever maps v
+// to θ (UnitBoxObjective; HeldCombination, which eliminates one parameter). The
+// solve, its status and its trace are the same for every such map.
+class ParameterObjective : public BoxObjective, public BoxLeastSquares {
+ public:
+  ParameterObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator)
+      : p_(p), integrator_(integrator), q_(p.num_parameters()), R_(p.num_residuals()) {}
+  [[nodiscard]] int num_residuals() const override { return R_; }
+  // θ at the optimiser's v (an accepted iterate, so a feasible one).
+  virtual std::vector<double> theta_at(const double* v) = 0;
+
+  // Minimises J over the unit box with `method`, from v, which it leaves at the result.
+  // A trace (options.record_trace) keeps the iterates, for trace_of.
+  OptimizerSummary minimize(OptimizerMethod method, OptimizerOptions options, std::vector<double>& v) {
+    const std::vector<double> lo(q_, 0.0), hi(q_, 1.0);
+    options.record_iterates = options.record_trace;
+    switch (method) {
+      case OptimizerMethod::kLbfgsb: return minimize_lbfgsb(*this, lo, hi, v, options);
+      case OptimizerMethod::kThesisCg: return minimize_thesis_cg(*this, lo, hi, v, options);
+      case OptimizerMethod::kProjectedLm: return minimize_projected_lm(*this, lo, hi, v, options);
+    }
+    ATTAIN_ASSERT(false, "every optimiser method is handled");
+    return {};
+  }
+  // A solve's status: finished for its stop reason, or failed with the integrator's words.
+  [[nodiscard]] TaskStatus status_of(const OptimizerSummary& s) const {
+    return std::isfinite(s.cost) ? TaskStatus::finished(s.reason)
+                                 : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
+  }
+  // A solve's trace as a task's, its iterates as natural parameters (empty when it kept none).
+  [[nodiscard]] TaskTrace trace_of(const OptimizerSummary& s) {
+    TaskTrace trace;
+    if (s.trace.empty()) return trace;
+    trace.parameters = q_;
+    std::vector<double> alpha;
+    for (std::size_t k = 0; k < s.trace.size(); ++k) {
+      const std::vector<double> a = p_.alpha_from_theta(theta_at(s.iterates.data() + k * static_cast<std::size_t>(q_)));
+      alpha.insert(alpha.end(), a.begin(), a.end());
+    }
+    trace.append(0, s, alpha);
+    return trace;
+  }
+  [[nodiscard]] const std::string& why() const { return why_; }
+
+ protected:
+  const IdentificationProblem& p_;
+  SensitivityIntegrator& integrator_;
+  int q_ = 0, R_ = 0;
+  std::string why_;  // the integrator's words for the last failed evaluation
+};
+
 // J(θ) with θ mapped from v ∈ [0, 1]^q (the box, per parameter): all parameters
 // weigh alike for the optimiser, whatever their units or scales.
-class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
+class UnitBoxObjective final : public ParameterObjective {
  public:
   UnitBoxObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator)
       : UnitBoxObjective(p, integrator, p.theta_lower(), p.theta_upper()) {}
   // Other bounds on θ (a profile holds one parameter: equal bounds).
   UnitBoxObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator, std::vector<double> lower,
                    std::vector<double> upper)
-      : p_(p), integrator_(integrator), lo_(std::move(lower)), hi_(std::move(upper)) {
-    q_ = p.num_parameters();
-    R_ = p.num_residuals();
+      : ParameterObjective(p, integrator), lo_(std::move(lower)), hi_(std::move(upper)) {
     theta_.resize(q_);
     r_.resize(R_);
     S_.resize(static_cast<std::size_t>(R_) * q_);
   }
-  [[nodiscard]] int num_residuals() const override { return R_; }
   double cost(const double* v) override {
     return seen(p_.residuals(to_theta(v), r_.data(), nullptr, integrator_, &why_));
   }
@@ -69,42 +117,12 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
     for (int j = 0; j < q_; ++j) theta_[j] = lo_[j] + v[j] * range(j);
     return theta_.data();
   }
+  std::vector<double> theta_at(const double* v) override {
+    const double* theta = to_theta(v);
+    return {theta, theta + q_};
+  }
   // Zero for equal bounds: the parameter is held at its value, whatever v is.
   [[nodiscard]] double range(int j) const { return hi_[j] - lo_[j]; }
-  [[nodiscard]] const std::string& why() const { return why_; }
-  // Minimises J over the unit box with `method`, from v, which it leaves at the result.
-  // A trace (options.record_trace) keeps the iterates, for trace_of.
-  OptimizerSummary minimize(OptimizerMethod method, OptimizerOptions options, std::vector<double>& v) {
-    const std::vector<double> lo(q_, 0.0), hi(q_, 1.0);
-    options.record_iterates = options.record_trace;
-    switch (method) {
-      case OptimizerMethod::kLbfgsb: return minimize_lbfgsb(*this, lo, hi, v, options);
-      case OptimizerMethod::kThesisCg: return minimize_thesis_cg(*this, lo, hi, v, options);
-      case OptimizerMethod::kProjectedLm: return minimize_projected_lm(*this, lo, hi, v, options);
-    }
-    ATTAIN_ASSERT(false, "every optimiser method is handled");
-    return {};
-  }
-  // A solve's status: finished for its stop reason, or failed with the integrator's words.
-  [[nodiscard]] TaskStatus status_of(const OptimizerSummary& s) const {
-    return std::isfinite(s.cost) ? TaskStatus::finished(s.reason)
-                                 : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
-  }
-
-  // A solve's trace as a task's, its iterates as natural parameters (empty when it kept none).
-  [[nodiscard]] TaskTrace trace_of(const OptimizerSummary& s) {
-    TaskTrace trace;
-    if (s.trace.empty()) return trace;
-    trace.parameters = q_;
-    std::vector<double> alpha;
-    for (std::size_t k = 0; k < s.trace.size(); ++k) {
-      const double* theta = to_theta(s.iterates.data() + k * static_cast<std::size_t>(q_));
-      const std::vector<double> a = p_.alpha_from_theta(std::vector<double>(theta, theta + q_));
-      alpha.insert(alpha.end(), a.begin(), a.end());
-    }
-    trace.append(0, s, alpha);
-    return trace;
-  }
 
   // J of the first evaluation: the optimisers all begin at the starting point.
   [[nodiscard]] double first_cost() const { return first_cost_; }
@@ -150,11 +168,7 @@ class UnitBoxObjective final : public BoxObjective, public BoxLeastSquares {
     e.S.assign(S, S + static_cast<std::size_t>(R_) * q_);
   }
 
-  const IdentificationProblem& p_;
-  SensitivityIntegrator& integrator_;
   std::vector<double> lo_, hi_, theta_, r_, S_;
-  int q_ = 0, R_ = 0;
-  std::string why_;
   bool have_first_ = false;
   double first_cost_ = std::numeric_limits<double>::quiet_NaN();
   std::array<Evaluation, 3> recent_;  // the last evaluations with S, a ring
