@@ -229,12 +229,7 @@ void run_profile(const ProfileOptions& opt) {
   for (const ParameterProfile& p : o.profiles) {
     const int j = p.parameter;
     std::string name = j < q ? est[j].name : c.combinations[j - q].name;
-    double estimate = 0.0;
-    if (j < q) {
-      estimate = id.alpha_hat[j];
-    } else {
-      for (int k = 0; k < q; ++k) estimate += c.combinations[j - q].weights[k] * id.alpha_hat[k];
-    }
+    const double estimate = j < q ? id.alpha_hat[j] : c.combinations[j - q].value(id.alpha_hat);
     r << "  " << std::left << std::setw(8) << name << " estimate " << format_number(estimate) << ": [";
     r << (p.lower_end == "crossed" ? format_number(natural(j, p.lower)) : "open (" + p.lower_end + ")") << ", ";
     r << (p.upper_end == "crossed" ? format_number(natural(j, p.upper)) : "open (" + p.upper_end + ")") << "]";

@@ -135,9 +135,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
   std::vector<double> hess_sd(static_cast<std::size_t>(q) + M, kNaN), hat = config.theta_hat;
   const std::vector<double> alpha_hat = problem.alpha_from_theta(config.theta_hat);
   for (const ProfileCombination& c : config.combinations) {
-    double v = 0.0;
-    for (int j = 0; j < q; ++j) v += c.weights[j] * alpha_hat[j];
-    hat.push_back(v);
+    hat.push_back(c.value(alpha_hat));
     names.push_back(c.name);
   }
   if (config.hessian.size() == static_cast<std::size_t>(q) * q) {

@@ -249,14 +249,13 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
   std::vector<double> hat = config.theta_hat, lo = problem.theta_lower(), hi = problem.theta_upper();
   const std::vector<double> alpha_hat = problem.alpha_from_theta(config.theta_hat);
   for (const ProfileCombination& c : config.combinations) {
-    double v = 0.0, a = 0.0, b = 0.0;
+    double a = 0.0, b = 0.0;
     for (int j = 0; j < q; ++j) {
       const auto& e = problem.data().estimated[j];
-      v += c.weights[j] * alpha_hat[j];
       a += std::min(c.weights[j] * e.lower, c.weights[j] * e.upper);
       b += std::max(c.weights[j] * e.lower, c.weights[j] * e.upper);
     }
-    hat.push_back(v);
+    hat.push_back(c.value(alpha_hat));
     lo.push_back(a);
     hi.push_back(b);
     parameters.push_back(static_cast<int>(hat.size()) - 1);

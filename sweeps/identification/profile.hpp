@@ -28,6 +28,13 @@ namespace attain {
 struct ProfileCombination {
   std::string name;             // as the user wrote it, e.g. "m_k+m_l"
   std::vector<double> weights;  // one per estimated parameter
+
+  // Σ w_j α_j at the natural parameters alpha.
+  [[nodiscard]] double value(const std::vector<double>& alpha) const {
+    double v = 0.0;
+    for (std::size_t j = 0; j < weights.size(); ++j) v += weights[j] * alpha[j];
+    return v;
+  }
 };
 
 struct ProfileConfig {
