@@ -30,6 +30,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(ZLIB REQUIRED)  # the results file compresses its large datasets itself, in parallel
 find_package(SUNDIALS 6 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)

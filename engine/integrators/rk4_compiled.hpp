@@ -16,6 +16,8 @@ class CompiledRk4 final : public Rk4Integrator {
   using Dynamics = AutoDiffModel<M>;
   static constexpr int n = Dynamics::n;
   static constexpr int m = Dynamics::m;
+  // An autonomous model's f_t = 0 is neither stored per stage nor read back.
+  static constexpr bool kTime = !Dynamics::autonomous;
 
   Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid, const double* u,
                      Rk4Workspace& ws, bool with_jacobians) const override {
@@ -23,15 +25,15 @@ class CompiledRk4 final : public Rk4Integrator {
       M::template rhs<double, double>(t, X, uj, p, f);
     };
     auto eval_jac = [p](double t, const double* X, const double* uj, double* f, double* J) {
-      Dynamics::jacobian_xu(t, X, uj, p, f, J, J + n * n, J + n * (n + m));
+      Dynamics::jacobian_xu(t, X, uj, p, f, J, J + n * n, kTime ? J + n * (n + m) : nullptr);
     };
-    return rk4_forward_kernel<n>(n, m, eval, eval_jac, x0, grid, u, ws, with_jacobians);
+    return rk4_forward_kernel<n, kTime>(n, m, eval, eval_jac, x0, grid, u, ws, with_jacobians);
   }
 
  private:
   void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
                      double* grad_u, double* grad_tau, double* grad_x0) const override {
-    rk4_adjoint_kernel<n, m>(n, m, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
+    rk4_adjoint_kernel<n, m, kTime>(n, m, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
   }
 };
 

@@ -13,8 +13,15 @@
 namespace attain {
 
 // eval(t, X, u, f) writes f = f(t, X, u); eval_jac(t, X, u, f, J) also writes
-// J = [f_x | f_u | f_t], column-major n × (n+m+1). Nc > 0: n known at compile time.
-template <int Nc, class Eval, class EvalJac>
+// J = [f_x | f_u | f_t], column-major n × (n+m+1), or [f_x | f_u] when kTime is
+// false (an autonomous model: f_t = 0 is neither stored nor read back). Nc > 0: n
+// known at compile time.
+template <bool kTime>
+constexpr std::size_t rk4_jacobian_size(int n, int m) {
+  return static_cast<std::size_t>(n) * (n + m + (kTime ? 1 : 0));
+}
+
+template <int Nc, bool kTime = true, class Eval, class EvalJac>
 Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJac& eval_jac,
                              const double* x0, const TimeGrid& grid, const double* u,
                              Rk4Workspace& ws, bool with_jacobians) {
@@ -23,7 +30,7 @@ Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJ
   const int s = grid.steps_per_interval;
   const double h = grid.step();
   ws.resize(n, m, steps, with_jacobians);
-  const std::size_t jac_size = static_cast<std::size_t>(n) * (n + m + 1);
+  const std::size_t jac_size = rk4_jacobian_size<kTime>(n, m);
 
   std::copy(x0, x0 + n, ws.nodes.begin());
   double* X = ws.stage.data();
@@ -74,8 +81,8 @@ Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJ
 
 // The reverse sweep of rk4_forward_kernel, from the stored stage Jacobians.
 // Nc, Mc > 0: dimensions known at compile time, so the small loops unroll and
-// the adjoint vectors live in registers.
-template <int Nc, int Mc>
+// the adjoint vectors live in registers. kTime as in rk4_forward_kernel.
+template <int Nc, int Mc, bool kTime = true>
 void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
                         const double* lambda_final, Rk4Workspace& ws, double* grad_u,
                         double* grad_tau, double* grad_x0) {
@@ -84,7 +91,7 @@ void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
   const int steps = grid.steps();
   const int s = grid.steps_per_interval;
   const double h = grid.step();
-  const std::size_t jac_size = static_cast<std::size_t>(n) * (n + m + 1);
+  const std::size_t jac_size = rk4_jacobian_size<kTime>(n, m);
 
   // Fixed-size scratch when the sizes are known, the workspace's otherwise.
   constexpr int kFixed = Nc > 0 ? Nc : 1;
@@ -103,7 +110,7 @@ void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
   double hbar = 0.0;  // ∂J/∂h
 
   // One stage k_i = f(T_i, X_i, u), Jacobian Js = [f_x | f_u | f_t]: xb = f_xᵀ kb,
-  // gu += f_uᵀ kb; returns kb · f_t.
+  // gu += f_uᵀ kb; returns kb · f_t (0 for an autonomous model).
   auto stage = [&](const double* Js, const double* kb, double* gu) {
     for (int j = 0; j < n; ++j) {
       const double* col = Js + static_cast<std::size_t>(n) * j;
@@ -117,9 +124,11 @@ void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
       for (int i = 0; i < n; ++i) acc += col[i] * kb[i];
       gu[c] += acc;
     }
-    const double* ft = Js + static_cast<std::size_t>(n) * (n + m);
     double tdot = 0.0;
-    for (int i = 0; i < n; ++i) tdot += ft[i] * kb[i];
+    if constexpr (kTime) {
+      const double* ft = Js + static_cast<std::size_t>(n) * (n + m);
+      for (int i = 0; i < n; ++i) tdot += ft[i] * kb[i];
+    }
     return tdot;
   };
 

@@ -102,8 +102,11 @@ class AutoDiffModel final : public Model {
       dx[i] = DX[i].value();
       for (int j = 0; j < n; ++j) fx[i + n * j] = d[j];
       for (int j = 0; j < m; ++j) fu[i + n * j] = d[n + j];
-      if constexpr (autonomous) ft[i] = 0.0;
-      else ft[i] = d[n + m];
+      if constexpr (autonomous) {
+        if (ft != nullptr) ft[i] = 0.0;  // the compiled RK4 passes none: it knows f_t = 0
+      } else {
+        ft[i] = d[n + m];
+      }
     }
   }
 

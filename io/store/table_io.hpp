@@ -5,6 +5,7 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@ namespace attain::store {
 // The `columns` dataset: a compound table (name, type, width, description), one entry per column.
 void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries);
 std::vector<ColumnEntry> read_column_entries(const H5::Group& g);  // empty when the group has none
+
+inline constexpr hsize_t kChunkBytes = 16 * 1024;
 
 template <class Row>
 void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>& rows,
@@ -37,7 +40,12 @@ void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>
         for (hsize_t i = 0; i < T; ++i) c.get_doubles(rows[i], v.data() + i * w);
         std::vector<hsize_t> shape{T};
         shape.insert(shape.end(), c.shape.begin(), c.shape.end());
-        h5::write(g, c.name, v, shape, !c.shape.empty());  // arrays chunked by row and compressed
+        // Arrays compressed in chunks of whole rows, of about 16 KiB: a row of a
+        // sweep's controls is a chunk of its own (read one task at a time), while a
+        // start's 5 estimates share a chunk with 400 others (a chunk per 40-byte
+        // row cost more to write and store than the row itself).
+        const hsize_t rows_per_chunk = std::max<hsize_t>(1, kChunkBytes / (w * sizeof(double)));
+        h5::write(g, c.name, v, shape, !c.shape.empty(), rows_per_chunk);
         break;
       }
       case ColumnType::kString: {
