@@ -19,6 +19,9 @@ struct Budworm {
     i.name = "budworm";
     i.summary = "spruce budworm, foliage and branch surface of a forest";
     i.reference = "Sellami (1988) eq. 3.6; Ludwig, Jones & Holling";
+    // Not stiff over an identification's horizon: Dormand–Prince fits specs/identify_budworm_B.toml
+    // in a seventh of CVODES BDF's time (both at rtol 1e-8, measured).
+    i.stiffness = Stiffness::kNonStiff;
     i.time_unit = "yr";  // the thesis's budworm time is in years
     i.states = {{"B", "larvae/acre", "average budworm density"},
                 {"E", "1", "fraction of foliage on the trees (1 = healthy forest)"},

@@ -19,6 +19,7 @@ struct CylindricalRobot {
     i.name = "cylindrical_robot";
     i.summary = "cylindrical robot (radial arm on an azimuth axis)";
     i.reference = "Sellami (1988) eq. 3.1; Geering et al.";
+    i.stiffness = Stiffness::kNonStiff;
     i.states = {{"d", "m", "radial translation of the arm's centre of gravity"},
                 {"d_dot", "m/s", "radial velocity"},
                 {"theta", "rad", "azimuth rotation"},

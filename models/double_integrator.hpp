@@ -17,6 +17,7 @@ struct DoubleIntegrator {
     i.name = "double_integrator";
     i.summary = "double integrator x1' = x2, x2' = u (known minimum times)";
     i.reference = "e.g. Bryson & Ho §3.9";
+    i.stiffness = Stiffness::kNonStiff;
     i.states = {{"x1", "m", "position"}, {"x2", "m/s", "velocity"}};
     i.controls = {{{"u", "m/s^2", "acceleration"}, -1.0, 1.0}};
     i.example = {{1.0, 0.0}, {0.0, 0.0}, 2.0, "from (1, 0) to rest at 0: τ* = 2"};

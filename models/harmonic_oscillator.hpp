@@ -18,6 +18,7 @@ struct HarmonicOscillator {
     i.name = "harmonic_oscillator";
     i.summary = "harmonic oscillator x1' = x2, x2' = -omega^2 x1 + u";
     i.reference = "Pontryagin et al. (1962) §5";
+    i.stiffness = Stiffness::kNonStiff;
     i.states = {{"x1", "1", "position"}, {"x2", "1", "velocity"}};
     i.controls = {{{"u", "1", "force"}, -1.0, 1.0}};
     i.parameters = {{{"omega", "rad/s", "natural frequency"}, 1.0}};

@@ -20,6 +20,7 @@ struct TwoLinkArm {
     i.name = "two_link_arm";
     i.summary = "horizontal two-link articulated arm";
     i.reference = "Sellami (1988) eq. 3.5; Geering et al.";
+    i.stiffness = Stiffness::kNonStiff;
     i.states = {{"theta1", "rad", "rotation of the inner link"},
                 {"theta1_dot", "rad/s", "angular velocity of the inner link"},
                 {"theta2", "rad", "rotation of the outer link"},

@@ -62,6 +62,25 @@ TEST(Cvodes, MatchesFineRk4UnderAPiecewiseConstantInput) {
  }
 }
 
+// The steps follow the states' error alone: asking for sensitivities changes no
+// state, so an optimiser's cost-only and cost-and-Jacobian evaluations agree.
+TEST(Dopri5, StatesAreTheSameWithAndWithoutSensitivities) {
+  IdentificationProblemData d = robot_problem();
+  d.cvodes.dopri5 = true;
+  d.cvodes.rtol = 1e-6;  // loose: many step-size decisions
+  const IdentificationProblem p(d);
+  auto integrator = p.make_integrator();
+  std::vector<double> alpha;
+  for (const auto& e : p.data().estimated) alpha.push_back(p.data().parameters[e.index] * 1.3);
+  const std::vector<double> theta = p.theta_from_alpha(alpha);
+  const int R = p.num_residuals(), q = p.num_parameters();
+  std::vector<double> r_alone(R), r_with(R), S(static_cast<std::size_t>(R) * q);
+  const double J_alone = p.residuals(theta.data(), r_alone.data(), nullptr, *integrator);
+  const double J_with = p.residuals(theta.data(), r_with.data(), S.data(), *integrator);
+  EXPECT_EQ(J_alone, J_with);
+  EXPECT_EQ(r_alone, r_with);
+}
+
 TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
   for (const int method : {0, 1, 2})  // BDF with Newton, Adams with fixed point, Dormand–Prince
   for (const std::string model : {"cylindrical_robot", "budworm"}) {

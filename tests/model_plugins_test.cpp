@@ -116,7 +116,11 @@ TEST_F(ModelPlugins, ACppFileBuildsLoadsChecksAndSweeps) {
   unsetenv("ATTAIN_MODEL_PATH");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("rank 2 of 2"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("g_over_l = 2"), std::string::npos) << r.output;
+  // The data are integrated more tightly than the fit (rtol 1e-12 against 1e-8):
+  // the estimate is the truth to the fit's tolerance, not to round-off.
+  const auto at = r.output.find("best estimate: g_over_l = ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_NEAR(std::stod(r.output.substr(at + 26)), 2.0, 1e-6) << r.output;
 }
 
 TEST_F(ModelPlugins, EquationsInTheSpecCompileOnceAndGiveTheClosedForm) {

@@ -104,10 +104,23 @@ double cost_at(const IdentificationProblem& p, const std::vector<double>& theta,
   return J;
 }
 
+// The data replaced by the fit's own integration at the spec's parameters (the
+// truth): a zero-residual optimum, where SᵀS is the Hessian. (The spec's data,
+// synthesised more tightly by another integrator, leave residuals at the fit
+// tolerance's level, J* ≈ 1e-14.)
+void fit_own_integration(spec::IdentifySpec& s) {
+  IdentificationProblemData& d = s.config.problem;
+  const auto integrator = IdentificationProblem(d).make_integrator();
+  const IntegrationStatus st =
+      integrator->integrate(d.parameters.data(), d.x0.data(), d.input, d.data.t, d.data.y.data(), nullptr);
+  ASSERT_TRUE(st.ok) << st.message;
+}
+
 TEST(MultiStart, EachStartsCost0GradientAndHessianAgreeWithFiniteDifferences) {
   int gradients_checked = 0, hessians_checked = 0;
   for (const int iterations : {2, 3000}) {  // stopped early (∇J ≠ 0), and at the optimum
     spec::IdentifySpec s = load("identify_budworm_B.toml");
+    fit_own_integration(s);
     s.config.starts = 3;
     s.config.threads = 2;
     s.config.optimizer.max_iterations = iterations;

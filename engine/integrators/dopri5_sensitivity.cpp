@@ -81,15 +81,16 @@ bool Dopri5SensitivityIntegrator::derivative(double t, const double* z, double* 
   return all_finite(dz, size_);
 }
 
-// Hairer's norm: the RMS of the error estimate, each component over atol + rtol·max(|z|, |z_new|).
+// Hairer's norm: the RMS of the error estimate, each component over atol + rtol·max(|z|, |z_new|),
+// over the states alone (the header says why the sensitivities are left out).
 double Dopri5SensitivityIntegrator::error_norm(const double* z_old, const double* z_new, const double* err) const {
   double sum = 0.0;
-  for (int i = 0; i < size_; ++i) {
+  for (int i = 0; i < n_; ++i) {
     const double sc = options_.atol + options_.rtol * std::max(std::abs(z_old[i]), std::abs(z_new[i]));
     const double e = err[i] / sc;
     sum += e * e;
   }
-  return std::sqrt(sum / size_);
+  return std::sqrt(sum / n_);
 }
 
 IntegrationStatus Dopri5SensitivityIntegrator::integrate(const double* p, const double* x0, const InputSignal& input,
@@ -134,16 +135,17 @@ IntegrationStatus Dopri5SensitivityIntegrator::integrate(const double* p, const 
       return fail(steps == 0 ? "the model's right-hand side is not finite at the initial state: the parameters lie "
                                "outside the model's domain"
                              : "the model's right-hand side is not finite at t = " + std::to_string(t));
-    // Initial step (Hairer's heuristic, first part): the step that moves z by 1 % of its scale.
+    // Initial step (Hairer's heuristic, first part): the step that moves x by 1 % of its scale
+    // (the states alone, as in the error norm).
     {
       double d0 = 0.0, d1n = 0.0;
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n; ++i) {
         const double sc = options_.atol + options_.rtol * std::abs(z_[i]);
         d0 += (z_[i] / sc) * (z_[i] / sc);
         d1n += (k_[0][i] / sc) * (k_[0][i] / sc);
       }
-      d0 = std::sqrt(d0 / N);
-      d1n = std::sqrt(d1n / N);
+      d0 = std::sqrt(d0 / n);
+      d1n = std::sqrt(d1n / n);
       h = (d0 < 1e-5 || d1n < 1e-5) ? 1e-6 : 0.01 * d0 / d1n;
       h = std::min(h, seg_end - t);
     }

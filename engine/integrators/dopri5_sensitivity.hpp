@@ -1,9 +1,20 @@
 // Dormand–Prince 5(4) with forward sensitivities, for identification's small
 // non-stiff models: x(t_k) and ∂x(t_k)/∂p_j by one adaptive explicit integration
 // of the state and its variational equations ṡ_j = f_x s_j + ∂f/∂p_j together, the
-// error of both controlled (so the sensitivities are accurate to the tolerance, not
-// merely carried along), the outputs from the method's 4th-order dense output
-// (Hairer, Nørsett & Wanner, Solving ODEs I, II.6), restarted at the input's jumps.
+// outputs from the method's 4th-order dense output (Hairer, Nørsett & Wanner,
+// Solving ODEs I, II.6), restarted at the input's jumps.
+//
+// The steps are chosen by the states' error alone, as CVODES does here with
+// CVodeSetSensErrCon off. So x(t_k) is the same whether or not sensitivities are
+// asked for: an optimiser's cost-only trial and its cost-and-Jacobian evaluation
+// see one function J(θ) (with the sensitivities in the error norm they differed by
+// the tolerance, which near a noise-free optimum is most of J). An explicit RK
+// step applied to the state and its variational equations is exactly the
+// derivative of the step applied to the state (and the dense output is linear in
+// the stages), so the sensitivities are the exact derivative of the computed x(t_k)
+// with the step sizes held (internal numerical differentiation, Bock 1981): the
+// gradient is the gradient of the J the optimiser minimises, to round-off,
+// checked against finite differences in tests/identification_test.cpp.
 // All storage is sized at construction: the step loop allocates nothing.
 #pragma once
 

@@ -32,6 +32,10 @@ struct ExampleProblem {
   std::string source;
 };
 
+// Whether the dynamics are stiff: it chooses an identification's integrator when
+// the spec names none (CVODES BDF for stiff or unknown, Dormand–Prince for non-stiff).
+enum class Stiffness { kUnknown, kNonStiff, kStiff };
+
 struct ModelInfo {
   std::string name;
   std::string summary;  // one line
@@ -41,6 +45,7 @@ struct ModelInfo {
   std::vector<Control> controls;
   std::vector<Parameter> parameters;
   ExampleProblem example;
+  Stiffness stiffness = Stiffness::kUnknown;  // a model of one's own: BDF unless it says otherwise
 
   [[nodiscard]] int num_states() const { return static_cast<int>(states.size()); }
   [[nodiscard]] int num_controls() const { return static_cast<int>(controls.size()); }

@@ -1,5 +1,6 @@
 #include "engine/problems/identification_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -172,9 +173,17 @@ std::vector<double> synthesize_observations(const IdentificationProblemData& set
   if (setup.input.num_controls() != setup.model->num_controls())
     throw InputError("input", "gives " + std::to_string(setup.input.num_controls()) + " controls; " + of_model +
                                   " has " + std::to_string(setup.model->num_controls()));
-  // CVODES always: data synthesised by another integrator than a dopri5 fit's.
-  CvodesOptions synthesis = setup.cvodes;
+  // Independent of the fit's integrator and four orders tighter (CVODES BDF at
+  // rtol 1e-12): the data are the model's solution, not the fit's own discrete
+  // approximation of it, so a noise-free fit's J* sits at the level the fit's
+  // tolerance allows rather than at round-off.
+  CvodesOptions synthesis;
   synthesis.dopri5 = false;
+  synthesis.bdf = true;
+  synthesis.newton = true;
+  synthesis.rtol = kSynthesisRtol;
+  synthesis.atol = std::min(setup.cvodes.atol, 1e-10) * 1e-4;
+  synthesis.max_steps = std::max(setup.cvodes.max_steps, 1000000L);
   CvodesSensitivityIntegrator integrator(setup.model.dynamics(), {}, synthesis);
   std::vector<double> y(times.size() * n);
   const IntegrationStatus st =

@@ -58,9 +58,11 @@ struct IdentificationProblemData {
   CvodesOptions cvodes;
 };
 
-// Synthetic data: x(t_k) under `parameters` (all of the model's), plus Gaussian
+// Synthetic data: x(t_k) under `parameters` (all of the model's), integrated by
+// CVODES BDF at rtol kSynthesisRtol whatever the fit's integrator, plus Gaussian
 // noise of standard deviation sigma[i] per state from a generator seeded by `seed`
 // alone (so the data can be regenerated). Row-major K × n.
+inline constexpr double kSynthesisRtol = 1e-12;
 std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
                                             const std::vector<double>& parameters,
                                             const std::vector<double>& times,

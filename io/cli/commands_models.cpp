@@ -1,4 +1,5 @@
 // `attain models`: what is registered, with names, units, defaults and bounds.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -12,12 +13,30 @@ namespace attain::cli {
 
 namespace {
 
+// What an identification integrates this model with when its spec names no integrator.
+std::string default_integrator(const ModelInfo& i) {
+  switch (i.stiffness) {
+    case Stiffness::kNonStiff: return "dopri5 (non-stiff)";
+    case Stiffness::kStiff: return "cvodes_bdf (stiff)";
+    case Stiffness::kUnknown: break;
+  }
+  return "cvodes_bdf (stiffness not declared)";
+}
+
+// A unit in brackets, padded to its column and at least one space from what follows.
+std::string unit_column(const std::string& unit) {
+  std::string s = "[" + unit + "]";
+  s.resize(std::max<std::size_t>(s.size() + 1, 18), ' ');
+  return s;
+}
+
 nlohmann::json model_json(const ModelInfo& i) {
   nlohmann::json j;
   j["name"] = i.name;
   j["summary"] = i.summary;
   j["reference"] = i.reference;
   j["time_unit"] = i.time_unit;
+  j["identification_integrator"] = default_integrator(i).substr(0, default_integrator(i).find(' '));
   for (const auto& s : i.states)
     j["states"].push_back({{"name", s.name}, {"unit", s.unit}, {"description", s.description}});
   for (const auto& c : i.controls)
@@ -35,18 +54,19 @@ nlohmann::json model_json(const ModelInfo& i) {
 void print_model(const ModelInfo& i, std::ostream& os) {
   os << i.name << " — " << i.summary << "  [" << i.reference << "]\n";
   os << "  time unit: " << i.time_unit << '\n';
+  os << "  identification integrator: " << default_integrator(i) << '\n';
   os << "  states (" << i.num_states() << "):\n";
   for (const auto& s : i.states)
-    os << "    " << std::left << std::setw(12) << s.name << std::setw(18) << ("[" + s.unit + "]")
+    os << "    " << std::left << std::setw(12) << s.name << unit_column(s.unit)
        << s.description << '\n';
   os << "  controls (" << i.num_controls() << "):\n";
   for (const auto& c : i.controls)
-    os << "    " << std::left << std::setw(12) << c.name << std::setw(18) << ("[" + c.unit + "]")
+    os << "    " << std::left << std::setw(12) << c.name << unit_column(c.unit)
        << format_number(c.lower) << " ≤ " << c.name << " ≤ " << format_number(c.upper) << "  "
        << c.description << '\n';
   os << "  parameters (" << i.num_parameters() << "):\n";
   for (const auto& p : i.parameters)
-    os << "    " << std::left << std::setw(12) << p.name << std::setw(18) << ("[" + p.unit + "]")
+    os << "    " << std::left << std::setw(12) << p.name << unit_column(p.unit)
        << std::setw(10) << format_number(p.default_value) << p.description << '\n';
   os << "  example: " << i.example.source << '\n';
 }

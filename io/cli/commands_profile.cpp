@@ -70,6 +70,24 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   id.spec = spec::read_identify_spec_text(h5::read_string_attr(root, "spec_path"), h5::read_string_attr(root, "spec"),
                                           command_registry(models));
   const H5::Group g = f.openGroup("/identify");
+  // The identification's own integrator, as its file names it (the model's
+  // default may have changed since). A file from before it was recorded, of a
+  // spec that named none, was integrated by CVODES BDF.
+  const std::string integrator = h5::read_string_attr(g, "integrator");
+  CvodesOptions& cv = id.spec.config.problem.cvodes;
+  if (integrator.empty()) {
+    if (id.spec.integrator_from_model) cv = CvodesOptions{};
+  } else if (integrator != spec::integrator_name(cv)) {
+    if (integrator != "dopri5" && integrator != "cvodes_bdf" && integrator != "cvodes_adams")
+      throw InputError("'" + path + "' names the integrator '" + integrator +
+                       "', which this attain does not know (dopri5, cvodes_bdf, cvodes_adams)");
+    cv.dopri5 = integrator == "dopri5";
+    cv.bdf = integrator == "cvodes_bdf";
+    cv.newton = cv.bdf;
+    cv.rtol = h5::read_double_attr(g, "integrator_rtol");
+    cv.atol = h5::read_double_attr(g, "integrator_atol");
+    cv.validate();
+  }
   const int q = static_cast<int>(id.spec.config.problem.estimated.size());
   const std::vector<StartResult> rows = store::read_table(g, store::start_result_schema(q));
   const long long best = h5::read_int_attr(g, "best_start");

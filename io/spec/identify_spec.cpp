@@ -54,6 +54,10 @@ Observations read_observations_h5(const std::string& path, const std::string& da
 
 }  // namespace
 
+std::string integrator_name(const CvodesOptions& o) {
+  return o.dopri5 ? "dopri5" : o.bdf ? "cvodes_bdf" : "cvodes_adams";
+}
+
 Observations read_observations_csv(const std::string& path, const ModelInfo& info) {
   std::ifstream in(path);
   if (!in) throw InputError("data: cannot read '" + path + "'");
@@ -195,12 +199,17 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
                        of_model + " has " + std::to_string(m));
   }
 
+  // No integrator named: the model's stiffness chooses (ModelInfo::stiffness).
+  const bool non_stiff = info.stiffness == Stiffness::kNonStiff;
+  const std::string model_default = non_stiff ? "dopri5" : "cvodes_bdf";
+  d.cvodes.dopri5 = non_stiff;
+  s.integrator_from_model = !root.has("integrator") && !root.has("cvodes");
   auto integ = root.table("integrator");
   if (integ) {
     if (root.table("cvodes"))
       throw InputError(path + ": [integrator] and [cvodes] both choose the integrator: keep one ([integrator] "
                               "method = \"cvodes_bdf\" is [cvodes] method = \"bdf\")");
-    const std::string method = integ->choice("method", {"dopri5", "cvodes_bdf", "cvodes_adams"}, "cvodes_bdf");
+    const std::string method = integ->choice("method", {"dopri5", "cvodes_bdf", "cvodes_adams"}, model_default);
     d.cvodes.dopri5 = method == "dopri5";
     d.cvodes.bdf = method == "cvodes_bdf";
     d.cvodes.rtol = integ->number_or("rtol", d.cvodes.rtol);
@@ -212,6 +221,7 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
   }
   auto cv = root.table("cvodes");
   if (cv) {
+    d.cvodes.dopri5 = false;
     d.cvodes.rtol = cv->number_or("rtol", d.cvodes.rtol);
     d.cvodes.atol = cv->number_or("atol", d.cvodes.atol);
     d.cvodes.bdf = cv->choice("method", {"bdf", "adams"}, "bdf") == "bdf";

@@ -15,7 +15,14 @@ struct IdentifySpec {
   MultiStartConfig config;
   std::string data_source;  // "synthesized (seed …)" or the file read
   std::string write_data;   // a CSV to write the (synthesized) data to, or empty
+  // True when the spec names no integrator and the model's stiffness chose it
+  // (Dormand–Prince for a non-stiff model, CVODES BDF otherwise).
+  bool integrator_from_model = false;
 };
+
+// The identification's integrator as a results file names it: "dopri5",
+// "cvodes_bdf" or "cvodes_adams".
+std::string integrator_name(const CvodesOptions& o);
 
 IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry);
 // The same from a spec's text (a results file's copy of it), read as if it were at `path`.

@@ -133,6 +133,8 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
                      (registry.origin(m.name) == "built-in" ? std::string("built-in model") : "loaded model") +
                      ": give the inline model a name of its own");
   m.time_unit = t.string_or("time_unit", "s");
+  // Chooses the identification's integrator when the spec names none.
+  if (t.has("stiff")) m.stiffness = t.boolean("stiff") ? Stiffness::kStiff : Stiffness::kNonStiff;
   m.states = read_states(t);
   m.controls = read_controls(t);
   m.parameters = read_parameters(t);
@@ -147,7 +149,7 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
   if (m.rhs.size() != m.states.size())
     fail_at(t.file(), rhs, "rhs", "has " + std::to_string(m.rhs.size()) + " expressions for " +
                                       std::to_string(m.states.size()) + " states");
-  t.reject_unknown_keys({"name", "states", "controls", "parameters", "time_unit", "rhs"});
+  t.reject_unknown_keys({"name", "states", "controls", "parameters", "time_unit", "stiff", "rhs"});
 
   std::string source;
   try {

@@ -104,6 +104,12 @@ std::string TableReader::string(const std::string& key) {
   return v.as_string().str;
 }
 
+bool TableReader::boolean(const std::string& key) {
+  const toml::value& v = get(key);
+  if (!v.is_boolean()) fail(v, key, "expected true or false, found " + type_name(v));
+  return v.as_boolean();
+}
+
 std::string TableReader::string_or(const std::string& key, const std::string& fallback) {
   return has(key) ? string(key) : fallback;
 }

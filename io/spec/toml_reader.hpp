@@ -30,6 +30,7 @@ class TableReader {
   int integer(const std::string& key);
   int integer_or(const std::string& key, int fallback);
   std::string string(const std::string& key);
+  bool boolean(const std::string& key);
   std::string string_or(const std::string& key, const std::string& fallback);
   std::vector<double> numbers(const std::string& key);
   std::vector<double> numbers_or(const std::string& key, std::vector<double> fallback);

@@ -170,6 +170,11 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   h5::attribute(g, "rank", static_cast<long long>(o.identifiability.rank));
   h5::attribute(g, "summary", o.identifiability.summary);
   h5::attribute(g, "method", std::string(to_string(spec.config.method)));
+  // The integrator as resolved (a spec may leave it to the model): what a profile
+  // of this file integrates with.
+  h5::attribute(g, "integrator", spec::integrator_name(d.cvodes));
+  h5::attribute(g, "integrator_rtol", d.cvodes.rtol);
+  h5::attribute(g, "integrator_atol", d.cvodes.atol);
   h5::attribute(g, "trace", trace_setting(spec.config.optimizer.record_trace).second);
   h5::attribute(g, "sampler", spec.config.sampler);
   h5::attribute(g, "seed", static_cast<long long>(spec.config.seed));

@@ -132,6 +132,9 @@ std::string generate_model_source(const InlineModel& model) {
       << "    i.name = " << string_literal(model.name) << ";\n"
       << "    i.summary = " << string_literal("inline model from " + model.spec_path) << ";\n"
       << "    i.time_unit = " << string_literal(model.time_unit) << ";\n";
+  if (model.stiffness != Stiffness::kUnknown)
+    out << "    i.stiffness = ::attain::Stiffness::" << (model.stiffness == Stiffness::kStiff ? "kStiff" : "kNonStiff")
+        << ";\n";
   out << "    i.states = {\n";
   for (const NamedQuantity& state : model.states) out << "        " << quantity(state) << ",\n";
   out << "    };\n";

@@ -25,6 +25,7 @@ struct InlineModel {
   std::string name;       // ModelInfo::name; the struct's name is derived from it
   std::string spec_path;  // for the summary, #line and messages
   std::string time_unit = "s";
+  Stiffness stiffness = Stiffness::kUnknown;  // `stiff = true | false` in the spec
   std::vector<NamedQuantity> states;
   std::vector<Control> controls;      // with default bounds
   std::vector<Parameter> parameters;  // with default values
