@@ -2,8 +2,10 @@
 // from many starts: wall time on 2 and 1 threads (same run, so a ratio), the share
 // of starts reaching J < 1e-10, and each local method's share and time per start.
 // The thread comparison is the median of REPETITIONS interleaved pairs (1, 2 threads).
-// Then the integrators (CVODES Adams, CVODES BDF, Dormand–Prince) on the same starts.
+// Then the integrators (Dormand–Prince, CVODES Adams, CVODES BDF) and the local
+// methods (lm, lbfgs, cg), each on 1 and 2 threads.
 // Usage: bench_identify_job [STARTS] [STARTS_PER_METHOD] [REPETITIONS]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -60,49 +62,62 @@ int main(int argc, char** argv) {
               "speed-up %.2fx; J < 1e-10: %.1f %%\n\n",
               starts, std::string(to_string(c.method)).c_str(), reps, bench::median(t2), bench::median(t1),
               bench::median(ratio), 100.0 * converged);
-  // The integrators on the same starts, 2 threads, interleaved: CVODES as the spec has
-  // it (Adams, fixed point), CVODES BDF with Newton, Dormand–Prince 5(4); rtol 1e-8.
-  {
-    struct Variant {
-      const char* name;
-      bool dopri5, bdf, newton;
-      int threads;
-      std::vector<double> seconds;
-      MultiStartOutcome last;
-    };
-    std::vector<Variant> variants{{"cvodes_adams (fixed point)", false, false, false, 2, {}, {}},
-                                  {"cvodes_bdf (Newton)", false, true, true, 2, {}, {}},
-                                  {"dopri5", true, false, false, 2, {}, {}},
-                                  {"dopri5, 1 thread", true, false, false, 1, {}, {}}};
-    MultiStartConfig v = c;
+  // Each integrator and each local method on 1 and 2 threads, interleaved, the
+  // medians; as rates (starts per second), so the slow CVODES runs use fewer starts.
+  struct Variant {
+    std::string name;
+    MultiStartConfig config;
+    std::vector<double> one, two, ratio;
+    MultiStartOutcome last;
+  };
+  auto measure = [&](std::vector<Variant>& variants) {
     for (int r = 0; r < reps; ++r)
-      for (Variant& var : variants) {
-        v.threads = var.threads;
-        v.problem.cvodes.dopri5 = var.dopri5;
-        v.problem.cvodes.bdf = var.bdf;
-        v.problem.cvodes.newton = var.newton;
-        Run run_v = run(v);
-        var.seconds.push_back(run_v.seconds);
-        var.last = std::move(run_v.outcome);
+      for (Variant& v : variants) {
+        v.config.threads = 1;
+        const Run a = run(v.config);
+        v.config.threads = 2;
+        Run b = run(v.config);
+        v.one.push_back(a.seconds);
+        v.two.push_back(b.seconds);
+        v.ratio.push_back(a.seconds / b.seconds);
+        v.last = std::move(b.outcome);
       }
-    std::printf("| integrator (2 threads unless said, median of %d interleaved) | starts per second | J < 1e-10 | "
-                "best J | vs the spec's |\n|---|---:|---:|---:|---:|\n", reps);
-    const double base = bench::median(variants[0].seconds);
-    for (const Variant& var : variants)
-      std::printf("| %s | %.0f | %.1f %% | %.2e | %.2fx |\n", var.name, starts / bench::median(var.seconds),
-                  100.0 * share_converged(var.last), var.last.best_cost, base / bench::median(var.seconds));
-    std::printf("\nDormand–Prince, 2 threads against 1 (the engine alone, no journal): %.2fx\n\n",
-                bench::median(variants[3].seconds) / bench::median(variants[2].seconds));
-  }
-  std::printf("| method | starts | J < 1e-10 | seconds per start (1 thread) | evaluations per start |\n|---|---:|---:|---:|---:|\n");
-  c.starts = per_method;
+  };
+  auto integrator = [&](const char* name, bool dopri5, bool bdf, int n) {
+    Variant v{name, s.config, {}, {}, {}, {}};
+    v.config.starts = n;
+    v.config.problem.cvodes.dopri5 = dopri5;
+    v.config.problem.cvodes.bdf = v.config.problem.cvodes.newton = bdf;
+    return v;
+  };
+  const int slow_starts = std::max(20, starts / 5);
+  std::vector<Variant> integrators{integrator("dopri5 (the spec's)", true, false, starts),
+                                   integrator("cvodes_adams (fixed point)", false, false, slow_starts),
+                                   integrator("cvodes_bdf (Newton)", false, true, slow_starts)};
+  measure(integrators);
+  std::printf("| integrator (lm, rtol 1e-8; median of %d interleaved) | starts | starts/s, 1 thread | starts/s, 2 threads "
+              "| speed-up | J < 1e-10 | best J |\n|---|---:|---:|---:|---:|---:|---:|\n", reps);
+  for (const Variant& v : integrators)
+    std::printf("| %s | %d | %.0f | %.0f | %.2fx | %.1f %% | %.2e |\n", v.name.c_str(), v.config.starts,
+                v.config.starts / bench::median(v.one), v.config.starts / bench::median(v.two),
+                bench::median(v.ratio), 100.0 * share_converged(v.last), v.last.best_cost);
+  std::printf("\n");
+  std::vector<Variant> methods;
   for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
-    c.method = m;
-    const Run r = run(c);
+    Variant v{std::string(to_string(m)), s.config, {}, {}, {}, {}};
+    v.config.starts = per_method;
+    v.config.method = m;
+    methods.push_back(std::move(v));
+  }
+  measure(methods);
+  std::printf("| local method (the spec's integrator) | starts | J < 1e-10 | starts/s, 1 thread | starts/s, 2 threads | "
+              "speed-up | evaluations per start |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const Variant& v : methods) {
     long ev = 0;
-    for (const auto& st : r.outcome.starts) ev += st.evaluations;
-    std::printf("| %s | %d | %.0f %% | %.3f | %.0f |\n", std::string(to_string(m)).c_str(), per_method,
-                100.0 * share_converged(r.outcome), r.seconds / per_method, static_cast<double>(ev) / per_method);
+    for (const auto& st : v.last.starts) ev += st.evaluations;
+    std::printf("| %s | %d | %.0f %% | %.1f | %.1f | %.2fx | %.0f |\n", v.name.c_str(), per_method,
+                100.0 * share_converged(v.last), per_method / bench::median(v.one), per_method / bench::median(v.two),
+                bench::median(v.ratio), static_cast<double>(ev) / per_method);
   }
   return 0;
 }

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <random>
 
+#include "engine/errors.hpp"
 #include "io/store/h5.hpp"
 
 namespace attain::h5 {
@@ -74,7 +75,8 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
   std::filesystem::remove(path);
 }
 
-// A byte flipped inside a chunk of the stored data: HDF5 refuses the read.
+// A byte flipped inside a chunk of the stored data: HDF5 refuses the read, and the
+// error names the dataset.
 TEST(H5Chunks, AFlippedByteInAChunkFailsItsRead) {
   const std::string path = temp_path("flipped.h5");
   const std::vector<double> data = random_rows(74 * 1000 * 2, 5);
@@ -106,7 +108,14 @@ TEST(H5Chunks, AFlippedByteInAChunkFailsItsRead) {
   H5::Exception::dontPrint();
   H5::H5File f(path, H5F_ACC_RDONLY);
   const H5::Group root = f.openGroup("/");
-  EXPECT_THROW(read_doubles(root, "controls"), H5::Exception);
+  try {
+    (void)read_doubles(root, "controls");
+    ADD_FAILURE() << "a damaged chunk was read";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("dataset 'controls' cannot be read"), std::string::npos) << what;
+    EXPECT_NE(what.find("the file is damaged"), std::string::npos) << what;
+  }
   std::filesystem::remove(path);
 }
 

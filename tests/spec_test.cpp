@@ -125,6 +125,8 @@ TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {
 }  // namespace attain
 
 #include "io/spec/identify_spec.hpp"
+#include "models/inline/codegen.hpp"
+#include "models/registry.hpp"
 
 namespace attain {
 namespace {
@@ -218,6 +220,40 @@ TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
   expect_identify_rejected(std::string(kIdentify) + "[integrator]\nmethod = \"dopri5\"\n[cvodes]\nrtol = 1e-8\n", kCsv,
                            {"[integrator] and [cvodes] both choose the integrator"});
   expect_identify_rejected(std::string(kIdentify) + "[integrator]\nrtol = -1.0\n", kCsv, {"rtol", "must be positive"});
+}
+
+// No integrator named: the model's stiffness chooses (kIdentify's model is the
+// oscillator, declared non-stiff); [cvodes] is CVODES; an inline model is BDF
+// unless it says `stiff = false`.
+TEST(IdentifySpec, TheModelChoosesTheIntegratorWhenTheSpecNamesNone) {
+  auto read = [](std::string text) {
+    text.replace(text.find("DATA"), 4, write_spec(kCsv));
+    const std::string path = write_spec(text);
+    spec::IdentifySpec s = spec::read_identify_spec(path, ModelRegistry::builtin());
+    std::filesystem::remove(path);
+    return s;
+  };
+  const spec::IdentifySpec plain = read(kIdentify);
+  EXPECT_TRUE(plain.config.problem.cvodes.dopri5);
+  EXPECT_TRUE(plain.integrator_from_model);
+  EXPECT_EQ(spec::integrator_name(plain.config.problem.cvodes), "dopri5");
+  const spec::IdentifySpec tolerance_only = read(std::string(kIdentify) + "[integrator]\nrtol = 1e-9\n");
+  EXPECT_TRUE(tolerance_only.config.problem.cvodes.dopri5);
+  EXPECT_FALSE(tolerance_only.integrator_from_model);
+  const spec::IdentifySpec cvodes = read(std::string(kIdentify) + "[cvodes]\nrtol = 1e-9\n");
+  EXPECT_EQ(spec::integrator_name(cvodes.config.problem.cvodes), "cvodes_bdf");
+  EXPECT_EQ(ModelRegistry::builtin().create("budworm")->info().stiffness, Stiffness::kNonStiff);
+}
+
+TEST(InlineModelSpec, StiffChoosesTheStiffnessAndNothingElseIsAccepted) {
+  inline_model::InlineModel m;
+  m.name = "decay";
+  m.spec_path = "decay.toml";
+  m.states = {{"x", "1", ""}};
+  m.rhs = {{"-x", 1, 1}};
+  EXPECT_EQ(inline_model::generate_model_source(m).find("i.stiffness"), std::string::npos);
+  m.stiffness = Stiffness::kStiff;
+  EXPECT_NE(inline_model::generate_model_source(m).find("i.stiffness = ::attain::Stiffness::kStiff;"), std::string::npos);
 }
 
 // Every range is checked by the options' own validate(), and the reader puts the

@@ -235,26 +235,52 @@ H5::DataSet open_dataset(const H5::Group& g, const std::string& name) {
   return g.openDataSet(name);
 }
 
+// The innermost message of HDF5's error stack ("data error detected by Fletcher32
+// checksum", "inflate() failed"): what went wrong, below the calls that passed it on.
+std::string innermost_error() {
+  std::string last;
+  auto visit = [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+    auto& first = *static_cast<std::string*>(data);  // upward: the innermost comes first
+    if (first.empty() && e->desc != nullptr && *e->desc != '\0') first = e->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &last);
+  return last;
+}
+
+// A dataset read whole; a chunk whose checksum or compressed stream does not
+// check out is an InputError naming the dataset, not a bare HDF5 exception.
+template <class T>
+void read_whole(const H5::DataSet& ds, const std::string& name, T* out, const H5::DataType& type) {
+  try {
+    ds.read(out, type);
+  } catch (const H5::Exception&) {
+    const std::string why = innermost_error();
+    throw attain::InputError("dataset '" + name + "' cannot be read: " + (why.empty() ? "HDF5 read failed" : why) +
+                             " (the file is damaged)");
+  }
+}
+
 }  // namespace
 
 std::vector<double> read_doubles(const H5::Group& g, const std::string& name) {
   H5::DataSet ds = open_dataset(g, name);
   std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
-  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  if (!v.empty()) read_whole(ds, name, v.data(), H5::PredType::NATIVE_DOUBLE);
   return v;
 }
 
 std::vector<int> read_ints(const H5::Group& g, const std::string& name) {
   H5::DataSet ds = open_dataset(g, name);
   std::vector<int> v(ds.getSpace().getSimpleExtentNpoints());
-  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_INT);
+  if (!v.empty()) read_whole(ds, name, v.data(), H5::PredType::NATIVE_INT);
   return v;
 }
 
 std::vector<long long> read_llongs(const H5::Group& g, const std::string& name) {
   H5::DataSet ds = open_dataset(g, name);
   std::vector<long long> v(ds.getSpace().getSimpleExtentNpoints());
-  if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_LLONG);
+  if (!v.empty()) read_whole(ds, name, v.data(), H5::PredType::NATIVE_LLONG);
   return v;
 }
 
