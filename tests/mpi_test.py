@@ -100,7 +100,11 @@ def main():
             r.check(ok, kind + ": same datasets on 2 ranks as in one process", diff)
 
     print("a worker killed mid-run; --resume on 2 ranks")
-    job = spec("identify_cylindrical_robot.toml")
+    # Long enough to be caught mid-run (Dormand-Prince runs the shipped 100 starts in
+    # well under the 0.4 s the test waits): the robot's spec with 4000 starts.
+    job = os.path.join(d, "identify_robot_4000.toml")
+    with open(spec("identify_cylindrical_robot.toml")) as f, open(job, "w") as g:
+        g.write("".join("starts = 4000\n" if l.startswith("starts = ") else l for l in f))
     full = os.path.join(d, "id_full.h5")
     attain(["identify", job, "-o", full, "--threads", "1"])
     out = os.path.join(d, "id_killed.h5")
