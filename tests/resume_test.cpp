@@ -194,7 +194,7 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   fs::create_directories(dir);
   std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text.replace(text.find("starts = 100"), 12, "starts = 60");  // ~0.6 s: killed mid-way, not at start-up
+  text.replace(text.find("starts = 100"), 12, "starts = 600");  // ~0.5 s (Dormand-Prince): killed mid-way, not at start-up
   const std::string spec = (dir / "robot_id.toml").string();
   std::ofstream(spec) << text;
   const std::string reference = (dir / "reference.h5").string();
