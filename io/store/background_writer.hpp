@@ -1,12 +1,14 @@
 // The single writer of a journal: compute threads hand finished rows to push(),
 // which only queues them; one thread of its own writes whatever has queued up as
-// one batch (so one pair of flushes serves every row that finished meanwhile) and
+// one batch, at most every kMinInterval (so one pair of flushes serves every row
+// that finished meanwhile), and
 // is the only thread that touches the file while the run goes on. A write error
 // stops the writer; push() then drops rows (it runs inside OpenMP regions, where an
 // exception must not escape) and stop() rethrows the error on the caller's thread.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -63,14 +65,20 @@ class BackgroundWriter {
 
  private:
   void loop() {
+    auto last_batch = std::chrono::steady_clock::now() - kMinInterval;
     for (;;) {
       std::vector<Row> batch;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        // Rows that finish within kMinInterval of the last batch join the next one:
+        // fast tasks (a thousand identification starts a second) would otherwise make
+        // a batch, and its flushes, each.
+        wake_.wait_until(lock, last_batch + kMinInterval, [this] { return stopping_; });
         if (queue_.empty()) return;  // stopping, and nothing left to write
         batch.swap(queue_);
       }
+      last_batch = std::chrono::steady_clock::now();
       try {
         write_(batch);
       } catch (...) {
@@ -82,6 +90,10 @@ class BackgroundWriter {
       }
     }
   }
+
+  // At most this long between a row's finishing and its batch's start (while the
+  // writer is not busy): what a kill -9 can lose beyond the rows being written.
+  static constexpr std::chrono::milliseconds kMinInterval{20};
 
   WriteBatch write_;
   std::mutex mutex_;
