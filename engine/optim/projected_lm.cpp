@@ -38,8 +38,16 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
   };
   trace_iterate();
   double mu = -1.0, nu = 2.0;
+  long rejected_in_a_row = 0;
   for (;;) {
     if (stop_at_floor_or_limit(J, options, summary)) break;
+    // Each rejection at least doubles μ, so a few dozen in a row mean μ no longer
+    // grows (μ, or the scale it is measured against, is not finite).
+    if (rejected_in_a_row > 200) {
+      summary.reason = StopReason::kNumericalFailure;
+      summary.message = "the damping stopped growing without a step being accepted (non-finite numbers)";
+      break;
+    }
     // Free variables: those not pressed against a bound by the gradient g = Sᵀ r.
     const VectorXd g = St * r;
     double pg = 0.0;
@@ -74,6 +82,7 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
       const MatrixXd A = variable_space ? MatrixXd(StF * StF.transpose()) : MatrixXd(StF.transpose() * StF);
       if (pass == 0) {
         scale = std::max(A.diagonal().maxCoeff(), std::numeric_limits<double>::min());
+        if (!std::isfinite(scale)) break;  // reported below: S overflows
         if (mu < 0.0) mu = 1e-3 * scale;
         mu = std::max(mu, 1e-14 * scale);  // keeps A + μI well conditioned when S_F is rank-deficient
       }
@@ -106,6 +115,13 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
       }
       F = std::move(still_free);
     }
+    // A Jacobian beyond a double's range (a state near overflow: τ = 1e60 in a
+    // double integrator) gives no usable step; damping it further never ends.
+    if (!std::isfinite(scale)) {
+      summary.reason = StopReason::kNumericalFailure;
+      summary.message = "the Jacobian is not finite (the states are beyond a double's range)";
+      break;
+    }
     // J − ½‖r + S d‖², written without the cancellation of the difference.
     const double predicted = -(r.dot(Sd) + 0.5 * Sd.squaredNorm());
     double rho = -1.0, J_trial = std::numeric_limits<double>::infinity();
@@ -115,6 +131,7 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
       if (std::isfinite(J_trial)) rho = (J - J_trial) / predicted;
     }
     if (rho > 1e-4) {
+      rejected_in_a_row = 0;
       x = trial;
       const double J_previous = J;
       J = f.residual_jacobian(x.data(), r.data(), St.data());
@@ -129,9 +146,10 @@ OptimizerSummary minimize_projected_lm(BoxLeastSquares& f, const std::vector<dou
         break;
       }
     } else {
+      ++rejected_in_a_row;
       mu *= nu;
       nu *= 2.0;
-      if (mu > 1e16 * scale) {
+      if (!(mu <= 1e16 * scale)) {  // NaN too: never damped into an endless loop
         // Damped to a projected-gradient step, and still no decrease. When even the
         // model promises nothing beyond rounding, J is converged; otherwise the step failed.
         if (predicted <= 1e-12 * J) {

@@ -30,20 +30,23 @@ namespace {
 
 struct IdentifyOptions {
   std::string spec, output, method;
-  int threads = 0;
+  int threads = kEveryCore;
   bool overwrite = false, progress = false, resume = false, no_trace = false, pypesto_history = false;
   std::vector<std::string> models;  // libraries to load
 };
 
 void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> inputs = opt.models;
+  inputs.push_back(opt.spec);
+  store::refuse_output_over_inputs(opt.output, inputs);
   spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.models));
+  store::refuse_output_over_inputs(opt.output, {s.data_path});
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.no_trace;
   if (opt.pypesto_history && opt.no_trace)
     throw InputError("--pypesto-history", "writes the starts' traces, which --no-trace turns off");
-  if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
-  s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+  s.config.threads = resolve_threads(opt.threads);
   const int q = static_cast<int>(s.config.problem.estimated.size());
 #ifdef ATTAIN_WITH_MPI
   // Across ranks: every rank has read and checked the same spec; all but rank 0 serve starts.

@@ -40,7 +40,7 @@ struct ProfileOptions {
   std::vector<std::string> parameters;
   std::vector<std::string> combinations;  // "m_k+m_l", "2*a - b"
   double level = 0.95, step = 0.02;
-  int max_steps = 100, threads = 0;
+  int max_steps = 100, threads = kEveryCore;
   bool overwrite = false, resume = false, progress = false, no_trace = false;
   std::vector<std::string> models;
 };
@@ -153,10 +153,12 @@ void run_profile(const ProfileOptions& opt) {
     throw InputError("attain profile", "runs in one process (a round holds at most two points per parameter, "
                                        "for its threads): run it without mpirun");
 #endif
+  std::vector<std::string> inputs = opt.models;
+  inputs.push_back(opt.identification);
+  store::refuse_output_over_inputs(opt.output, inputs);
   Identified id = read_identification(opt.identification, opt.models);
   spec::IdentifySpec& s = id.spec;
-  if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
-  s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+  s.config.threads = resolve_threads(opt.threads);
   const IdentificationProblem problem(s.config.problem);
   const auto& est = s.config.problem.estimated;
   const int q = static_cast<int>(est.size());

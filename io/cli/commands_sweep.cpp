@@ -68,12 +68,14 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
 
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> inputs = opt.models;
+  inputs.push_back(opt.spec);
+  store::refuse_output_over_inputs(opt.output, inputs);
   spec::SweepSpec s = spec::read_sweep_spec(opt.spec, command_registry(opt.models));
   if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy, "--strategy");
   if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method, "--method");
   s.config.solve.optimizer.record_trace = !opt.no_trace;
-  if (opt.threads < 0) throw InputError("--threads", std::to_string(opt.threads) + " must be at least 1");
-  s.config.threads = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+  s.config.threads = resolve_threads(opt.threads);
   s.config.validate();
   if (s.parameter_sweep) {
     run_parameter_sweep_command(opt, s, t0);

@@ -1,5 +1,7 @@
 #include "io/cli/parse_util.hpp"
 
+#include <omp.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -8,6 +10,13 @@
 #include "engine/errors.hpp"
 
 namespace attain::cli {
+
+int resolve_threads(int requested) {
+  if (requested == kEveryCore) return omp_get_num_procs();
+  if (requested < 1 || requested > 4096)
+    throw InputError("--threads", std::to_string(requested) + " is not a thread count (1 to 4096; leave it out for every core)");
+  return requested;
+}
 
 double parse_number(const std::string& text, const std::string& what) {
   double v = 0.0;

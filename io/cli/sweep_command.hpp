@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cli/parse_util.hpp"
 #include "io/spec/sweep_spec.hpp"
 
 namespace attain::cli {
@@ -13,7 +14,7 @@ namespace attain::cli {
 struct SweepOptions {
   std::string spec;
   std::string output;
-  int threads = 0;  // 0: every core
+  int threads = kEveryCore;  // --threads not given: every core
   std::string strategy;
   std::string method;
   bool overwrite = false;

@@ -242,6 +242,7 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
     const std::string dataset = data->string_or("dataset", "");
     d.data = dataset.empty() ? read_observations_csv(full, info) : read_observations_h5(full, dataset, n);
     s.data_source = dataset.empty() ? full : full + ":" + dataset;
+    s.data_path = full;
   } else {
     std::vector<double> truth = d.parameters;
     if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, truth);

@@ -14,6 +14,7 @@ struct IdentifySpec {
   std::string model;
   MultiStartConfig config;
   std::string data_source;  // "synthesized (seed …)" or the file read
+  std::string data_path;    // the data file read, or empty (synthesised)
   std::string write_data;   // a CSV to write the (synthesized) data to, or empty
   // True when the spec names no integrator and the model's stiffness chose it
   // (Dormand–Prince for a non-stiff model, CVODES BDF otherwise).

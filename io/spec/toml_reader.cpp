@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -77,6 +78,9 @@ double TableReader::as_number(const toml::value& v, const std::string& key) cons
   else
     fail(v, key, "expected a number, found " + type_name(v));
   if (!std::isfinite(d)) fail(v, key, "'" + format_number(d) + "' is not a finite number");
+  // toml11 reads a literal beyond a double's range (1e999) as ±DBL_MAX, silently.
+  if (std::abs(d) == std::numeric_limits<double>::max())
+    fail(v, key, "is beyond the range of a double (|x| < 1.8e308)");
   return d;
 }
 
@@ -225,8 +229,50 @@ std::string read_whole_file(const std::string& path) {
 
 SpecFile::SpecFile(const std::string& path) : SpecFile(path, read_whole_file(path)) {}
 
+namespace {
+
+// toml11 parses arrays and inline tables recursively: thousands of '[' or '{'
+// deep overflow its stack. No spec needs more than a few levels; refuse before
+// parsing, at the line where the nesting passes the limit. Strings and comments
+// are skipped (a bracket inside them is text); table headers close on their line.
+constexpr int kMaxNesting = 64;
+
+void check_nesting(const std::string& text, const std::string& path) {
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const bool triple = text.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = triple ? std::string(3, c) : std::string(1, c);
+      for (i += close.size(); i < text.size(); ++i) {
+        if (text[i] == '\n') ++line;
+        if (c == '"' && text[i] == '\\') {
+          ++i;
+          continue;
+        }
+        if (text.compare(i, close.size(), close) == 0) {
+          i += close.size() - 1;
+          break;
+        }
+      }
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        throw InputError(path + ":" + std::to_string(line) + ": arrays or inline tables nested more than " +
+                         std::to_string(kMaxNesting) + " deep");
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
+}  // namespace
+
 SpecFile::SpecFile(const std::string& path, std::string text)
     : path_(std::make_shared<const std::string>(path)), text_(std::move(text)) {
+  check_nesting(text_, path);
   try {
     std::istringstream is(text_);
     root_ = toml::parse(is, path);

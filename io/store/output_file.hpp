@@ -4,8 +4,14 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace attain::store {
+
+// Refuses (InputError naming -o) an output whose path, or whose journal's
+// (path + ".partial"), is one of the files the run reads: `-o spec.toml
+// --overwrite` must not replace the spec. Call before anything is written.
+void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs);
 
 class OutputFile {
  public:

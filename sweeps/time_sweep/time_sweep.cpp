@@ -36,6 +36,12 @@ void TimeSweepConfig::validate() const {
   if (points < 2) throw InputError("sweep.points", std::to_string(points) + " must be at least 2");
   positive(phi_tolerance, "sweep.phi_tolerance");
   positive(refine_to, "sweep.refine_to");
+  // A bracket narrower than this is not narrower in floating point: the k-section
+  // would never end.
+  const double resolvable = 1e-12 * tau_max;
+  if (refine_to < resolvable)
+    throw InputError("sweep.refine_to", format_number(refine_to) + " is finer than a double resolves at tau_max = " +
+                                            format_number(tau_max) + ": at least " + format_number(resolvable));
   if (refine_points < 1) throw InputError("sweep.refine_points", std::to_string(refine_points) + " must be at least 1");
   if (coarse_intervals < 0 || coarse_intervals > problem.grid.intervals)
     throw InputError("sweep.coarse_intervals", std::to_string(coarse_intervals) +
