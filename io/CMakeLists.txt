@@ -26,6 +26,7 @@ add_library(attain_io
   cli/commands_identify.cpp
   cli/commands_plot.cpp
   cli/parse_util.cpp
+  cli/memory_guard.cpp
   cli/progress.cpp
   cli/model_libraries.cpp
   cli/commands_model_tools.cpp

@@ -28,6 +28,13 @@ attain_test(resume_test resume_test.cpp)
 target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(resume_test attain)
 
+# The bad-input battery (docs/errors.md): a thousand bad inputs and a hundred faults
+# against the CLI; no crash, no hang, no exit 0 on bad input, no file damaged.
+add_test(NAME bad_input_battery
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_battery.py
+          --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
+set_tests_properties(bad_input_battery PROPERTIES TIMEOUT 900 LABELS battery)
+
 # The figures, through `attain plot`: every PNG exists, opens and is not blank.
 add_test(NAME plot_figures
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py --via-attain

@@ -13,6 +13,7 @@
 #include "io/cli/commands.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/journaled_run.hpp"
+#include "io/cli/memory_guard.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
@@ -32,6 +33,7 @@ struct IdentifyOptions {
   std::string spec, output, method;
   int threads = kEveryCore;
   bool overwrite = false, progress = false, resume = false, no_trace = false, pypesto_history = false;
+  bool allow_large = false;
   std::vector<std::string> models;  // libraries to load
 };
 
@@ -48,6 +50,19 @@ void run_identify(const IdentifyOptions& opt) {
     throw InputError("--pypesto-history", "writes the starts' traces, which --no-trace turns off");
   s.config.threads = resolve_threads(opt.threads);
   const int q = static_cast<int>(s.config.problem.estimated.size());
+  {
+    // Kept per start: its parameters, gradient, Hessian and trace (about 60 iterates);
+    // per thread: the residuals and their sensitivities, twice (r, S and the optimiser's copy).
+    const double n = s.config.problem.model->num_states(), K = static_cast<double>(s.config.problem.data.t.size());
+    const double per_start = (q * (q + 4.0) + 60.0 * (7.0 + q) + 32.0) * 8.0;
+    const double per_thread = 2.0 * K * n * (1.0 + q) * 8.0;
+    MemoryEstimate e;
+    e.bytes = s.config.starts * per_start + s.config.threads * per_thread + K * (n + 1.0) * 8.0;
+    e.made_of = std::to_string(s.config.starts) + " starts × " + format_bytes(per_start) + ", and " +
+                format_bytes(per_thread) + " per thread for " + format_number(K) + " samples";
+    e.lower = "[multistart] starts or [data] samples";
+    check_memory(e, opt.allow_large);
+  }
 #ifdef ATTAIN_WITH_MPI
   // Across ranks: every rank has read and checked the same spec; all but rank 0 serve starts.
   if (mpi::RankedRun<StartResult, StartServer>::serve_if_worker(store::start_result_schema(q), s.config,
@@ -139,6 +154,8 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
+  cmd->add_flag("--allow-large", o->allow_large,
+                "Run an identification whose estimated memory is over half of this machine's (refused otherwise)");
   cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the starts (kept by default)");
   cmd->add_flag("--pypesto-history", o->pypesto_history,
                 "Also write every start's trace as pyPESTO's /history, for pypesto.visualize.optimizer_history "

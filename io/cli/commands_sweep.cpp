@@ -17,6 +17,7 @@
 #include "io/cli/commands.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/journaled_run.hpp"
+#include "io/cli/memory_guard.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
 #include "io/cli/quiet_stdout.hpp"
@@ -37,6 +38,24 @@ int expected_sweep_tasks(const TimeSweepConfig& c) {
   const int rounds = static_cast<int>(std::ceil(std::log(std::max(spacing / c.refine_to, 1.0)) /
                                                 std::log(c.refine_points + 1.0)));
   return c.points + 2 + rounds * c.refine_points;
+}
+
+MemoryEstimate sweep_memory(const TimeSweepConfig& c) {
+  const ModelInfo& info = c.problem.model->info();
+  const double n = info.num_states(), m = info.num_controls(), N = c.problem.grid.intervals;
+  const double steps = N * c.problem.grid.steps_per_interval;
+  const double tasks = expected_sweep_tasks(c);
+  // Kept per task: its controls, twice (the outcome and the journal's queue); per
+  // thread: the RK4 workspace (nodes, slopes, stage Jacobians, costates) and the
+  // optimiser's n × N·m sensitivities, three copies.
+  const double per_task = 2.0 * N * m * 8.0;
+  const double per_thread = steps * n * (6.0 + 4.0 * (n + m + 1.0)) * 8.0 + 3.0 * n * N * m * 8.0;
+  MemoryEstimate e;
+  e.bytes = tasks * per_task + c.threads * per_thread;
+  e.made_of = format_number(tasks) + " terminal problems × " + format_number(N) + " intervals × " +
+              format_number(m) + " control(s) × 16 bytes, and " + format_bytes(per_thread) + " per thread";
+  e.lower = "[controls] intervals or [sweep] points";
+  return e;
 }
 
 namespace {
@@ -83,6 +102,7 @@ void run_sweep(const SweepOptions& opt) {
   }
   if (opt.allow_large_grid)
     throw InputError("--allow-large-grid", "is for a spec with [parameter_sweep]; '" + opt.spec + "' has none");
+  check_memory(sweep_memory(s.config), opt.allow_large);
   const ModelInfo& info = s.config.problem.model->info();
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
 #ifdef ATTAIN_WITH_MPI
@@ -169,6 +189,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
   cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the terminal problems (kept by default)");
+  cmd->add_flag("--allow-large", o->allow_large,
+                "Run a sweep whose estimated memory is over half of this machine's (refused otherwise)");
   cmd->add_flag("--allow-large-grid", o->allow_large_grid,
                 "Run a [parameter_sweep] of more than a million grid points (each is a whole sweep)");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");

@@ -44,7 +44,17 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
                        "': pass --resume to continue it, or --overwrite to start over");
     return previous;
   }
-  previous = read(journal_path);
+  try {
+    previous = read(journal_path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // the file's own structure is damaged, not just rows
+    throw InputError("cannot resume from '" + journal_path + "': it is damaged beyond its rows (" + e.what() +
+                     "); pass --overwrite to start over");
+  }
+  if (previous.damaged_rows > 0)
+    std::cerr << "attain: " << previous.damaged_rows << " row(s) of '" << journal_path
+              << "' could not be read (cut off or failing their checksum): they are solved again\n";
   if (previous.header.model != now.model)
     throw InputError("cannot resume '" + output + "': it was run with the model '" + previous.header.model +
                      "', this spec has '" + now.model + "'");

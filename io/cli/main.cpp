@@ -56,10 +56,17 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // CLI11 prints help and version and its own parse errors; a bad command line is
-    // bad input, exit code 2, like every other (not CLI11's 104–114).
-    const int cli11_code = app.exit(e);
-    return cli11_code == 0 ? 0 : attain::cli::kExitInputError;
+    // CLI11 prints help and version; a bad command line is bad input, exit code 2,
+    // like every other (not CLI11's 104–114), said as every other error is.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::string what = e.what();
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string commands;
+      for (const CLI::App* c : app.get_subcommands({})) commands += (commands.empty() ? "" : ", ") + c->get_name();
+      what = "'" + std::string(argv[1]) + "' is not a command (" + commands + ")";
+    }
+    std::cerr << "attain: error: " << what << "\nRun 'attain --help' (or 'attain COMMAND --help') for the options.\n";
+    return attain::cli::kExitInputError;
   } catch (const attain::cli::ExitCode& e) {
     return e.code;
   } catch (const attain::InputError& e) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cli/memory_guard.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/spec/sweep_spec.hpp"
 
@@ -21,12 +22,15 @@ struct SweepOptions {
   bool resume = false;
   bool progress = false;
   bool allow_large_grid = false;
+  bool allow_large = false;  // past the memory guard (memory_guard.hpp)
   bool no_trace = false;
   std::vector<std::string> models;  // libraries to load
 };
 
 // Tasks a sweep will likely run: the grid, the bracket check and the k-section rounds.
 int expected_sweep_tasks(const TimeSweepConfig& c);
+// The memory a single sweep will need (what the guard checks before it starts).
+MemoryEstimate sweep_memory(const TimeSweepConfig& c);
 
 // The parameter sweep of `s` (read, its threads and overrides applied), from the
 // journal to the results file and the summary; t0: when the command started.

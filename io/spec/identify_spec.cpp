@@ -192,7 +192,9 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
         input->reject_unknown_keys({"kind", "offset", "amplitude", "frequency", "phase"});
       }
     } catch (const InputError& e) {
-      throw InputError(path + ": [input] " + e.what());
+      // Located already ("spec.toml:12: [input] …") or not: the file and table once.
+      const std::string what = e.what();
+      throw InputError(what.rfind(path, 0) == 0 ? what : path + ": [input] " + what);
     }
     if (d.input.num_controls() != m)
       throw InputError(path + ": [input] gives " + std::to_string(d.input.num_controls()) + " controls; " +
@@ -250,6 +252,10 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
     const int samples = data->integer("samples");
     if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
     if (samples < 1) throw InputError(data->where("samples") + ": must be at least 1");
+    // Synthesised before any memory check could run: 10 million is already 80 MB a state.
+    if (samples > 10000000)
+      throw InputError(data->where("samples") + ": " + std::to_string(samples) +
+                       " is more than the 10000000 samples attain synthesises (read larger data from a file)");
     std::vector<double> sigma = data->numbers_or("noise", {});
     if (!sigma.empty() && static_cast<int>(sigma.size()) != n)
       throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");

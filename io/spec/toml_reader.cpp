@@ -58,10 +58,15 @@ bool TableReader::is_table(const std::string& key) const { return table_.contain
 
 const toml::value& TableReader::get(const std::string& key) {
   if (!table_.contains(key)) {
-    std::string hint;  // a key present in the file that is one typo away
-    for (const auto& [k, v] : table_.as_table())
-      if (edit_distance(k, key) <= 2)
+    std::string hint;  // the key present in the file that is fewest typos away (and not read as another)
+    int best = 3;
+    for (const auto& [k, v] : table_.as_table()) {
+      const int d = static_cast<int>(edit_distance(k, key)) + (read_.count(k) != 0 ? 1 : 0);
+      if (d < best) {
+        best = d;
         hint = " (found '" + k + "' at line " + std::to_string(v.location().line()) + ": misspelt?)";
+      }
+    }
     throw InputError(*file_ + ": " + (name_.empty() ? "the spec" : "[" + name_ + "]") +
                      " is missing the key '" + key + "'" + hint);
   }

@@ -10,6 +10,7 @@
 // path always holds a valid journal.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -106,6 +107,9 @@ class Journal {
   struct Contents {
     JournalHeader header;
     std::vector<Row> rows;  // in the order they finished
+    // Rows written but unreadable (a chunk cut off or failing its checksum), and the
+    // rows after the first of them: dropped, so that a resume solves them again.
+    std::size_t damaged_rows = 0;
   };
 
   // Reads a journal left by a finished or killed run. `expected` names its kind,
@@ -229,6 +233,10 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   using namespace swmr;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t fapl = latest_format_fapl();
+  // An SWMR reader retries a metadata block whose checksum fails 100 times with
+  // growing sleeps, waiting for a writer to finish it: minutes on a damaged or
+  // cut journal, whose writer is gone. Two tries tell a damaged block at once.
+  H5Pset_metadata_read_attempts(fapl, 2);
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
   H5Pclose(fapl);
   if (f < 0) throw InputError("'" + path + "' is not a readable attain " + what);
@@ -247,27 +255,27 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   for (const Column<Row>& col : schema)
     rows = std::min(rows, rows_of(f, (col.type == ColumnType::kRagged ? count_name(col) : col.name).c_str()));
   c.rows.resize(rows);
-  std::vector<char> row_complete(rows, 1);
+  std::vector<char> row_complete(rows, 1), unreadable(rows, 0);
   for (const Column<Row>& col : schema) {
     const char* name = col.name.c_str();
     switch (col.type) {
       case ColumnType::kInt: {
-        const auto v = read_all<int>(f, name, H5T_NATIVE_INT, rows, 1);
+        const auto v = read_rows<int>(f, name, H5T_NATIVE_INT, rows, 1, unreadable);
         for (hsize_t i = 0; i < rows; ++i) {
-          if (&col == &schema.front() && v[i] < 0) row_complete[i] = 0;
+          if (&col == &schema.front() && v[i] < 0 && !unreadable[i]) row_complete[i] = 0;
           if (row_complete[i]) col.set_int(c.rows[i], v[i]);
         }
         break;
       }
       case ColumnType::kDouble: {
         const hsize_t w = col.width();
-        const auto v = read_all<double>(f, name, H5T_NATIVE_DOUBLE, rows, w);
+        const auto v = read_rows<double>(f, name, H5T_NATIVE_DOUBLE, rows, w, unreadable);
         for (hsize_t i = 0; i < rows; ++i)
           if (row_complete[i]) col.set_doubles(c.rows[i], v.data() + i * w);
         break;
       }
       case ColumnType::kString: {
-        const auto v = read_strings(f, name, col.string_width, rows);
+        const auto v = read_string_rows(f, name, col.string_width, rows, unreadable);
         for (hsize_t i = 0; i < rows; ++i)
           if (row_complete[i]) {
             const char* text = v.data() + i * col.string_width;
@@ -277,13 +285,24 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
       }
       case ColumnType::kRagged: {
         // Rows are complete in order (the writer appends them so), and so are their items.
-        const auto counts = read_all<int>(f, count_name(col).c_str(), H5T_NATIVE_INT, rows, 1);
+        const auto counts = read_rows<int>(f, count_name(col).c_str(), H5T_NATIVE_INT, rows, 1, unreadable);
         hsize_t total = 0, usable = 0;
-        while (usable < rows && row_complete[usable] && counts[usable] >= 0) total += counts[usable++];
+        while (usable < rows && row_complete[usable] && !unreadable[usable] && counts[usable] >= 0)
+          total += counts[usable++];
         const hsize_t w = col.width();
         const hsize_t available = rows_of(f, name);
         while (total > available) total -= counts[--usable];  // items cut short: those rows with them
-        const auto v = read_all<double>(f, name, H5T_NATIVE_DOUBLE, total, w);
+        // Items that cannot be read: the rows from the first of them on go.
+        std::vector<char> item_unreadable(total, 0);
+        const auto v = read_rows<double>(f, name, H5T_NATIVE_DOUBLE, total, w, item_unreadable);
+        for (hsize_t i = 0, at = 0; i < usable; at += counts[i], ++i)
+          if (std::any_of(item_unreadable.begin() + static_cast<std::ptrdiff_t>(at),
+                          item_unreadable.begin() + static_cast<std::ptrdiff_t>(at + counts[i]),
+                          [](char u) { return u != 0; })) {
+            unreadable[i] = 1;
+            usable = i;
+            break;
+          }
         hsize_t at = 0;
         for (hsize_t i = 0; i < rows; ++i) {
           if (i >= usable) {
@@ -298,9 +317,12 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
       }
     }
   }
-  // Rows after the first cut short are dropped with it (the writer appends in order).
+  // Rows after the first cut short, or unreadable, are dropped with it (the writer
+  // appends in order; a resume solves them again).
   hsize_t complete = 0;
-  while (complete < rows && row_complete[complete]) ++complete;
+  while (complete < rows && row_complete[complete] && !unreadable[complete]) ++complete;
+  for (hsize_t i = complete; i < rows; ++i) c.damaged_rows += unreadable[i] != 0 || row_complete[i] != 0;
+  if (std::find(unreadable.begin(), unreadable.end(), 1) == unreadable.end()) c.damaged_rows = 0;
   c.rows.resize(complete);
   return c;
 }

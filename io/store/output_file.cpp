@@ -29,9 +29,9 @@ OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)
   namespace fs = std::filesystem;
   if (path_.empty()) throw InputError("no output file given (-o FILE)");
   std::error_code ec;
+  if (fs::is_directory(path_, ec)) throw InputError("output path '" + path_ + "' is a directory");
   if (fs::exists(path_, ec) && !overwrite)
     throw InputError("output file '" + path_ + "' exists; pass --overwrite to replace it");
-  if (fs::is_directory(path_, ec)) throw InputError("output path '" + path_ + "' is a directory");
   tmp_ = path_ + ".tmp." + std::to_string(::getpid());
   // Probe now that the folder takes a file, so a bad path fails before any work;
   // the temporary itself is written only at the end.

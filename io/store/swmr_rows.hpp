@@ -116,6 +116,9 @@ inline void create_rows(hid_t file, const char* name, hid_t type, hsize_t width,
   // chunk is rewritten by every batch, and a compressed one would move each time and
   // leave the old space behind (measured: a 0.3 MB trace took 3.5 MB of journal).
   if (width > 64 && chunk_rows == 1) H5Pset_deflate(plist.get(), 1);
+  // Every chunk checksummed: a damaged row fails its read (and is recomputed by a
+  // resume) instead of being taken for a result.
+  H5Pset_fletcher32(plist.get());
   if (fill != nullptr) H5Pset_fill_value(plist.get(), type, fill);
   const Handle ds(H5Dcreate2(file, name, type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT), H5Dclose);
   check_id(ds.get(), "creating a journal dataset");
@@ -166,6 +169,36 @@ std::vector<T> read_all(hid_t file, const char* name, hid_t type, hsize_t rows, 
   return v;
 }
 
+// Rows [0, rows) of a column as read_all reads them, except that a row HDF5
+// cannot read — its chunk cut off by a truncated file, or failing its checksum
+// or its decompression — is set in `unreadable` (and left zero) instead of failing
+// the whole read. The column is read in one piece when it is intact; row by row
+// only after that failed.
+template <class T>
+std::vector<T> read_rows(hid_t file, const char* name, hid_t type, hsize_t rows, hsize_t width,
+                         std::vector<char>& unreadable) {
+  std::vector<T> v(rows * width);
+  if (rows == 0) return v;
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  if (ds < 0) {
+    std::fill(unreadable.begin(), unreadable.begin() + static_cast<std::ptrdiff_t>(rows), 1);
+    return v;
+  }
+  const Handle dataset(ds, H5Dclose);
+  const Handle fspace(H5Dget_space(ds), H5Sclose);
+  const int rank = width > 1 ? 2 : 1;
+  auto read = [&](hsize_t first, hsize_t count_rows) {
+    hsize_t start[2] = {first, 0}, count[2] = {count_rows, width};
+    H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    const Handle mspace(H5Screate_simple(rank, count, nullptr), H5Sclose);
+    return H5Dread(ds, type, mspace.get(), fspace.get(), H5P_DEFAULT, v.data() + first * width) >= 0;
+  };
+  if (read(0, rows)) return v;
+  for (hsize_t i = 0; i < rows; ++i)
+    if (!read(i, 1)) unreadable[i] = 1;
+  return v;
+}
+
 // Fixed-width strings of a 1-D dataset, `width` bytes each.
 inline std::vector<char> read_strings(hid_t file, const char* name, std::size_t width, hsize_t rows) {
   std::vector<char> v(rows * width + 1, '\0');
@@ -181,6 +214,31 @@ inline std::vector<char> read_strings(hid_t file, const char* name, std::size_t 
   H5Sclose(fspace);
   H5Dclose(ds);
   H5Tclose(type);
+  return v;
+}
+
+// read_strings with read_rows's tolerance of unreadable rows.
+inline std::vector<char> read_string_rows(hid_t file, const char* name, std::size_t width, hsize_t rows,
+                                          std::vector<char>& unreadable) {
+  std::vector<char> v(rows * width + 1, '\0');
+  if (rows == 0) return v;
+  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+  if (ds < 0) {
+    std::fill(unreadable.begin(), unreadable.begin() + static_cast<std::ptrdiff_t>(rows), 1);
+    return v;
+  }
+  const Handle dataset(ds, H5Dclose);
+  const Handle type(fixed_string(width), H5Tclose);
+  const Handle fspace(H5Dget_space(ds), H5Sclose);
+  auto read = [&](hsize_t first, hsize_t count_rows) {
+    hsize_t start[1] = {first}, count[1] = {count_rows};
+    H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    const Handle mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
+    return H5Dread(ds, type.get(), mspace.get(), fspace.get(), H5P_DEFAULT, v.data() + first * width) >= 0;
+  };
+  if (read(0, rows)) return v;
+  for (hsize_t i = 0; i < rows; ++i)
+    if (!read(i, 1)) unreadable[i] = 1;
   return v;
 }
 
