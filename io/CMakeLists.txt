@@ -27,6 +27,7 @@ add_library(attain_io
   cli/commands_plot.cpp
   cli/parse_util.cpp
   cli/memory_guard.cpp
+  cli/interrupt.cpp
   cli/progress.cpp
   cli/model_libraries.cpp
   cli/commands_model_tools.cpp

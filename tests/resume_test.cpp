@@ -258,6 +258,41 @@ TEST(Resume, ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   fs::remove_all(dir);
 }
 
+// SIGINT and SIGTERM stop a run cleanly: the tasks under way finish, the journal is
+// closed, the exit code is 128 + the signal, no results file appears, and --resume
+// completes it into the uninterrupted run's file.
+TEST(Resume, SigintAndSigtermStopCleanlyAndTheRunResumes) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_resume_signal_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("starts = 100"), 12, "starts = 2000");  // about 1.5 s on 2 threads
+  const std::string spec = (dir / "robot_id.toml").string();
+  std::ofstream(spec) << text;
+  const std::string reference = (dir / "reference.h5").string();
+  ASSERT_EQ(wait_for(start({"identify", spec, "-o", reference, "--threads", "2"})), 0);
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    const std::string out = (dir / ("stopped_" + std::to_string(sig) + ".h5")).string();
+    const pid_t pid = start({"identify", spec, "-o", out, "--threads", "2"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_EQ(kill(pid, sig), 0);
+    const int status = wait_for(pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by the signal instead of stopping";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_FALSE(fs::exists(out));
+    ASSERT_TRUE(fs::exists(out + ".partial"));
+    const int rows = journal_rows(out + ".partial", "start_id");
+    EXPECT_GT(rows, 0);
+    EXPECT_LT(rows, 2000) << "the run finished before the signal: the test tested nothing";
+    ASSERT_EQ(wait_for(start({"identify", spec, "-o", out, "--threads", "2", "--resume"})), 0);
+    H5::H5File fa(reference, H5F_ACC_RDONLY), fb(out, H5F_ACC_RDONLY);
+    for (const char* name : {"start_id", "estimates", "cost", "iterations", "optimum"})
+      expect_same_doubles(fa, fb, std::string("/identify/") + name);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Resume, RefusesADifferentSpecAndSaysWhatDiffers) {
   const fs::path dir = fs::temp_directory_path() / ("attain_resume_diff_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -13,6 +13,8 @@
 
 #include "engine/errors.hpp"
 #include "io/cli/parse_util.hpp"
+#include "io/cli/commands.hpp"
+#include "io/cli/interrupt.hpp"
 #include "io/cli/progress.hpp"
 #include "io/store/journal.hpp"
 
@@ -83,10 +85,15 @@ auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, R
             journal.append(row);
             progress.task_done(row.status.failed() ? std::nan("") : value_of(row));
           },
-          [&journal] { return journal.failed(); });
+          [&journal] { return journal.failed() || interrupt_signal() != 0; });
     } catch (const RunStopped&) {
       progress.finish();
       journal.close();  // throws the write error that stopped the run
+      if (const int signal = interrupt_signal(); signal != 0) {
+        std::cerr << "attain: stopped by " << signal_name(signal) << ": the finished tasks are in '"
+                  << journal.path() << "'; continue with --resume\n";
+        throw ExitCode{128 + signal};
+      }
       throw;
     }
   }();

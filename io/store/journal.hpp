@@ -46,7 +46,7 @@ template <class Row>
 class Journal {
  public:
   Journal(const std::string& path, JournalHeader header, Schema<Row> schema, const std::vector<Row>& initial)
-      : header_(std::move(header)), schema_(std::move(schema)) {
+      : path_(path), header_(std::move(header)), schema_(std::move(schema)) {
     using namespace swmr;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     const std::string tmp = path + ".new";
@@ -88,6 +88,8 @@ class Journal {
   void append(const Row& row) noexcept {
     if (writer_) writer_->push(row);
   }
+
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
 
   // Whether writing has failed (the run may stop early); close() then rethrows. Any thread.
   [[nodiscard]] bool failed() const noexcept { return writer_ && writer_->failed(); }
@@ -218,6 +220,7 @@ class Journal {
     return status;
   }
 
+  std::string path_;
   JournalHeader header_;
   Schema<Row> schema_;
   hid_t file_ = -1;
