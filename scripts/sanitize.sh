@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The suite under the sanitizers (CMakePresets.json), for `bash scripts/sanitize.sh asan|tsan`:
+#   asan  GCC with AddressSanitizer + UBSan: every ctest test but the long stress label.
+#   tsan  clang with ThreadSanitizer and LLVM's libomp, its Archer tool annotating the
+#         OpenMP runtime (GCC's libgomp is not instrumented, so TSan would see its own
+#         barriers as races): the tests that run tasks on the pool and the journal's thread.
+# HDF5, SUNDIALS and the BLAS are not instrumented; what runs inside them is not checked.
+# Not yet part of scripts/test.sh (what CI runs): see docs/errors.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kind=${1:?usage: bash scripts/sanitize.sh asan|tsan}
+bash scripts/install-deps.sh
+case "$kind" in
+  asan)
+    cmake --preset asan > /dev/null
+    cmake --build --preset asan -j"$(nproc)"
+    # Leaks are not checked: HDF5 and the OpenMP runtime keep allocations to the end by design.
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE stress --timeout 1800
+    ;;
+  tsan)
+    for p in clang libomp-dev; do
+      dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
+        { [ "$(id -u)" -eq 0 ] && apt-get install -y -qq --no-install-recommends "$p" || sudo apt-get install -y -qq "$p"; }
+    done
+    cmake --preset tsan > /dev/null
+    cmake --build --preset tsan -j"$(nproc)"
+    archer=$(ls /usr/lib/llvm-*/lib/libarcher.so | head -1)
+    OMP_TOOL_LIBRARIES="$archer" TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+      ctest --test-dir build-tsan --output-on-failure -j"$(nproc)" \
+        -R '^(RoundExecutor|Campaign|TimeSweep|MultiStart|ParameterSweep|BackgroundWriter|Journal|Identification)' \
+        --timeout 1800
+    ;;
+  *) echo "usage: bash scripts/sanitize.sh asan|tsan" >&2; exit 2 ;;
+esac
