@@ -15,7 +15,7 @@ case "$kind" in
     cmake --preset asan > /dev/null
     cmake --build --preset asan -j"$(nproc)"
     # Leaks are not checked: HDF5 and the OpenMP runtime keep allocations to the end by design.
-    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ATTAIN_BATTERY_TIMEOUT=600 \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE stress --timeout 1800
     ;;
   tsan)

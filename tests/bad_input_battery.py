@@ -30,7 +30,8 @@ import subprocess
 import sys
 import tempfile
 
-TIMEOUT = 60
+# Per case; a sanitizer build runs ten times slower (scripts/sanitize.sh sets 600).
+TIMEOUT = int(os.environ.get("ATTAIN_BATTERY_TIMEOUT", "60"))
 
 
 class Battery:
@@ -249,6 +250,10 @@ def main():
     b.bad_input("-o is a directory", ["sweep", di, "-o", work], "directory", [di])
     b.bad_input("-o in a folder that does not exist", ["sweep", di, "-o", os.path.join(work, "no", "dir.h5")], "cannot write", [di])
     b.bad_input("-o in an unwritable place", ["sweep", di, "-o", "/proc/attain.h5"], "cannot write", [di])
+    finished = os.path.join(work, "finished.h5")
+    b.run(["sweep", di, "-o", finished, "--threads", "2"])
+    b.bad_input("--resume onto a finished file of another spec", ["sweep", robot, "-o", finished, "--resume"],
+                "another spec", [robot, finished])
 
     # 4. Data files for an identification.
     robot_id = texts["identify_cylindrical_robot.toml"]

@@ -16,6 +16,7 @@
 #include "io/cli/commands.hpp"
 #include "io/cli/interrupt.hpp"
 #include "io/cli/progress.hpp"
+#include "io/store/h5.hpp"
 #include "io/store/journal.hpp"
 
 namespace attain::cli {
@@ -34,6 +35,20 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
   typename store::Journal<Row>::Contents previous;
   if (!fs::exists(journal_path, ec)) {
     if (resume && fs::exists(output, ec)) {
+      // Complete, but of this spec? A finished file of another one is not this run's result.
+      std::string stored;
+      try {
+        H5::Exception::dontPrint();
+        const H5::H5File f(output, H5F_ACC_RDONLY);
+        stored = h5::read_string_attr(f.openGroup("/"), "spec");
+      } catch (const H5::Exception&) {
+        throw InputError("cannot resume '" + output + "': it is not a complete attain results file "
+                         "(pass --overwrite to replace it)");
+      }
+      const std::string diff = first_difference(now.spec_text, stored);
+      if (!diff.empty())
+        throw InputError("cannot resume '" + output + "': it is complete, but made by another spec: " + diff +
+                         " (pass --overwrite to replace it)");
       std::cout << "nothing to resume: '" << output << "' is complete\n";
       return std::nullopt;
     }
