@@ -7,6 +7,7 @@
 
 namespace attain::cli {
 
+// Installed by run_journaled for the run of a journaled command.
 void install_interrupt_handlers();
 // The signal that asked for the stop, or 0.
 int interrupt_signal() noexcept;

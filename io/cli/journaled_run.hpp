@@ -93,6 +93,9 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
 // the journal stopped the run, what is thrown is the journal's write error.
 template <class Journal, class ValueOf, class Run>
 auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, Run run) {
+  // Only a journaled run stops cleanly on SIGINT/SIGTERM; every other command keeps
+  // the default action (Ctrl-C ends it at once).
+  install_interrupt_handlers();
   auto result = [&] {
     try {
       return run(

@@ -9,7 +9,6 @@
 #include "attain_version.hpp"
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
-#include "io/cli/interrupt.hpp"
 #include "io/store/h5.hpp"
 #ifdef ATTAIN_WITH_MPI
 #include "io/mpi/mpi_run.hpp"
@@ -54,7 +53,6 @@ int main(int argc, char** argv) {
   attain::cli::add_plot_command(app);
   attain::cli::add_model_tools_commands(app);
   attain::cli::set_command_line(argc, argv);
-  attain::cli::install_interrupt_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
