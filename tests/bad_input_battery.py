@@ -358,6 +358,23 @@ def main():
             if name == "identify" and k < 8:
                 b.fault("%s file, bit flipped at byte %d: profile" % (name, at),
                         ["profile", bad, "-o", os.path.join(work, "flip_prof_%d.h5" % k), "--threads", "2"], [bad])
+    # Results files whose attributes or datasets disagree with their rows.
+    import h5py
+    for what, name, edit in [
+        ("a best-start index out of range", "identify", lambda f: f["identify"].attrs.modify("best_start", 10**6)),
+        ("a negative best-start index", "identify", lambda f: f["identify"].attrs.modify("best_start", -7)),
+        ("a column one row short", "sweep", lambda f: (f["sweep"].__delitem__("phi"), f["sweep"].create_dataset("phi", data=[0.1]))),
+        ("a trace offset beyond the trace", "identify", lambda f: f["identify"]["trace_offsets"].__setitem__(-1, 10**9)),
+        ("a kind attain does not know", "sweep", lambda f: f.attrs.modify("kind", "bogus")),
+    ]:
+        bad = os.path.join(work, "edited_%d.h5" % b.faults)
+        shutil.copy(files[name], bad)
+        with h5py.File(bad, "r+") as f:
+            edit(f)
+        for extra in ([], ["--json"]):
+            b.fault("%s file with %s: show %s" % (name, what, " ".join(extra)), ["show", bad] + extra, [bad],
+                    allowed=(0, 2) if "negative" in what else (2,))
+
     # Journals: a run killed half-way, then cut or flipped, then shown and resumed.
     slow = write(os.path.join(work, "slow.toml"), texts["cylindrical_robot.toml"])
     for k in range(6):
