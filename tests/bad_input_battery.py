@@ -419,10 +419,13 @@ def main():
         if not os.path.exists(journal):
             continue
         with h5py.File(journal, "r", swmr=True) as f:
+            # A finished row (its task_id written): one still under way is dropped as
+            # unfinished whatever its bytes, not reported as damaged.
+            ids = f["task_id"][()]
+            done = [i for i, t in enumerate(ids) if t >= 0 and i < f["controls"].shape[0]]
             ds = f["controls"]
-            chunks = ds.id.get_num_chunks()
-            info = ds.id.get_chunk_info(rng.randrange(chunks)) if chunks else None
-        if info is None:
+            info = ds.id.get_chunk_info_by_coord((rng.choice(done),) + (0,) * (ds.ndim - 1)) if done else None
+        if info is None or info.byte_offset is None:
             continue
         data = bytearray(open(journal, "rb").read())
         data[info.byte_offset + info.size // 2] ^= 0x20
