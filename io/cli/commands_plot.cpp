@@ -64,7 +64,7 @@ void add_plot_command(CLI::App& app) {
   cmd->footer("Example:\n  attain plot robot.h5 -o figures/");
   cmd->callback([file, dir] {
     const int rc = run_plot(*file, *dir);
-    if (rc != 0) throw ExitCode(rc);  // the script has said why on stderr
+    if (rc != 0) throw ExitCode{rc};  // the script has said why on stderr (braces: clang 14 has no parenthesised aggregate init)
   });
 }
 
