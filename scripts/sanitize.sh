@@ -26,7 +26,7 @@ case "$kind" in
     cmake --preset tsan > /dev/null
     cmake --build --preset tsan -j"$(nproc)"
     archer=$(ls /usr/lib/llvm-*/lib/libarcher.so | head -1)
-    OMP_TOOL_LIBRARIES="$archer" TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+    OMP_TOOL_LIBRARIES="$archer" TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ignore_noninstrumented_modules=1" \
       ctest --test-dir build-tsan --output-on-failure -j"$(nproc)" \
         -R '^(RoundExecutor|Campaign|TimeSweep|MultiStart|ParameterSweep|BackgroundWriter|Journal|Identification)' \
         --timeout 1800
