@@ -152,32 +152,16 @@ inline hsize_t rows_of(hid_t file, const char* name) {
   return dims[0];
 }
 
-template <class T>
-std::vector<T> read_all(hid_t file, const char* name, hid_t type, hsize_t rows, hsize_t width) {
-  std::vector<T> v(rows * width);
-  if (rows == 0) return v;
-  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
-  const hid_t fspace = H5Dget_space(ds);
-  const int rank = width > 1 ? 2 : 1;
-  hsize_t start[2] = {0, 0}, count[2] = {rows, width};
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  const hid_t mspace = H5Screate_simple(rank, count, nullptr);
-  check(H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, v.data()), "reading the journal");
-  H5Sclose(mspace);
-  H5Sclose(fspace);
-  H5Dclose(ds);
-  return v;
-}
-
-// Rows [0, rows) of a column as read_all reads them, except that a row HDF5
-// cannot read — its chunk cut off by a truncated file, or failing its checksum
-// or its decompression — is set in `unreadable` (and left zero) instead of failing
-// the whole read. The column is read in one piece when it is intact; row by row
-// only after that failed.
+// Rows [0, rows) of a column (width values each; `stride` elements of T per row in
+// memory, width by default), except that a row HDF5 cannot read — its chunk cut
+// off by a truncated file, or failing its checksum or its decompression — is set in
+// `unreadable` (and left zero) instead of failing the whole read. The column is
+// read in one piece when it is intact; row by row only after that failed.
 template <class T>
 std::vector<T> read_rows(hid_t file, const char* name, hid_t type, hsize_t rows, hsize_t width,
-                         std::vector<char>& unreadable) {
-  std::vector<T> v(rows * width);
+                         std::vector<char>& unreadable, std::size_t stride = 0) {
+  if (stride == 0) stride = width;
+  std::vector<T> v(rows * stride);
   if (rows == 0) return v;
   const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
   if (ds < 0) {
@@ -191,7 +175,7 @@ std::vector<T> read_rows(hid_t file, const char* name, hid_t type, hsize_t rows,
     hsize_t start[2] = {first, 0}, count[2] = {count_rows, width};
     H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
     const Handle mspace(H5Screate_simple(rank, count, nullptr), H5Sclose);
-    return H5Dread(ds, type, mspace.get(), fspace.get(), H5P_DEFAULT, v.data() + first * width) >= 0;
+    return H5Dread(ds, type, mspace.get(), fspace.get(), H5P_DEFAULT, v.data() + first * stride) >= 0;
   };
   if (read(0, rows)) return v;
   for (hsize_t i = 0; i < rows; ++i)
@@ -199,46 +183,13 @@ std::vector<T> read_rows(hid_t file, const char* name, hid_t type, hsize_t rows,
   return v;
 }
 
-// Fixed-width strings of a 1-D dataset, `width` bytes each.
-inline std::vector<char> read_strings(hid_t file, const char* name, std::size_t width, hsize_t rows) {
-  std::vector<char> v(rows * width + 1, '\0');
-  if (rows == 0) return v;
-  const hid_t type = fixed_string(width);
-  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
-  const hid_t fspace = H5Dget_space(ds);
-  hsize_t start[1] = {0}, count[1] = {rows};
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  const hid_t mspace = H5Screate_simple(1, count, nullptr);
-  check(H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, v.data()), "reading the journal");
-  H5Sclose(mspace);
-  H5Sclose(fspace);
-  H5Dclose(ds);
-  H5Tclose(type);
-  return v;
-}
-
-// read_strings with read_rows's tolerance of unreadable rows.
+// Fixed-width strings of a 1-D dataset, `width` bytes each, as read_rows reads a
+// column; one '\0' more at the end.
 inline std::vector<char> read_string_rows(hid_t file, const char* name, std::size_t width, hsize_t rows,
                                           std::vector<char>& unreadable) {
-  std::vector<char> v(rows * width + 1, '\0');
-  if (rows == 0) return v;
-  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
-  if (ds < 0) {
-    std::fill(unreadable.begin(), unreadable.begin() + static_cast<std::ptrdiff_t>(rows), 1);
-    return v;
-  }
-  const Handle dataset(ds, H5Dclose);
   const Handle type(fixed_string(width), H5Tclose);
-  const Handle fspace(H5Dget_space(ds), H5Sclose);
-  auto read = [&](hsize_t first, hsize_t count_rows) {
-    hsize_t start[1] = {first}, count[1] = {count_rows};
-    H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-    const Handle mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
-    return H5Dread(ds, type.get(), mspace.get(), fspace.get(), H5P_DEFAULT, v.data() + first * width) >= 0;
-  };
-  if (read(0, rows)) return v;
-  for (hsize_t i = 0; i < rows; ++i)
-    if (!read(i, 1)) unreadable[i] = 1;
+  std::vector<char> v = read_rows<char>(file, name, type.get(), rows, 1, unreadable, width);
+  v.push_back('\0');
   return v;
 }
 
