@@ -7,6 +7,7 @@ add_library(attain_io
   spec/identify_spec.cpp
   store/h5.cpp
   store/output_file.cpp
+  store/seal.cpp
   store/sweep_store.cpp
   store/parameter_sweep_store.cpp
   store/result_rows.cpp

@@ -21,7 +21,7 @@ target_compile_definitions(profile_cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE
 add_dependencies(profile_cli_test attain)
 target_compile_definitions(parameter_sweep_cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(parameter_sweep_cli_test attain)
-attain_test(io_test spec_test.cpp background_writer_test.cpp row_schema_test.cpp h5_chunks_test.cpp)
+attain_test(io_test spec_test.cpp background_writer_test.cpp row_schema_test.cpp h5_chunks_test.cpp seal_test.cpp)
 attain_test(identification_test identification_test.cpp)
 attain_test(dopri5_alloc_test dopri5_alloc_test.cpp)
 attain_test(resume_test resume_test.cpp)

@@ -109,6 +109,10 @@ class Battery:
                 self.fail(what, why)
 
 
+def says_damaged(rc, out, err):
+    return None if "is damaged" in err else "the error does not say the file is damaged: " + err.strip()[-200:]
+
+
 def digest(path):
     if not os.path.isfile(path):
         return None
@@ -354,10 +358,14 @@ def main():
             flipped = bytearray(data)
             flipped[at] ^= 1 << rng.randrange(8)
             bad = write(os.path.join(work, "flip_%s_%d.h5" % (name, k)), bytes(flipped), "wb")
-            b.fault("%s file, bit flipped at byte %d: show" % (name, at), ["show", bad], [bad])
+            # Any flipped bit, in data, metadata, the global heap or the seal itself, fails the
+            # file's seal before HDF5 parses it (HDF5 crashes on some: a damaged global heap).
+            b.fault("%s file, bit flipped at byte %d: show" % (name, at), ["show", bad], [bad], allowed=(2,),
+                    check=says_damaged)
             if name == "identify" and k < 8:
                 b.fault("%s file, bit flipped at byte %d: profile" % (name, at),
-                        ["profile", bad, "-o", os.path.join(work, "flip_prof_%d.h5" % k), "--threads", "2"], [bad])
+                        ["profile", bad, "-o", os.path.join(work, "flip_prof_%d.h5" % k), "--threads", "2"], [bad],
+                        allowed=(2,), check=says_damaged)
     # Results files whose attributes or datasets disagree with their rows.
     import h5py
     for what, name, edit in [
@@ -371,9 +379,11 @@ def main():
         shutil.copy(files[name], bad)
         with h5py.File(bad, "r+") as f:
             edit(f)
+        # Changed after attain sealed it: refused as such; with --ignore-checksum, read and checked.
+        b.fault("%s file with %s: show" % (name, what), ["show", bad], [bad], allowed=(2,), check=says_damaged)
         for extra in ([], ["--json"]):
-            b.fault("%s file with %s: show %s" % (name, what, " ".join(extra)), ["show", bad] + extra, [bad],
-                    allowed=(0, 2) if "negative" in what else (2,))
+            b.fault("%s file with %s: show --ignore-checksum %s" % (name, what, " ".join(extra)),
+                    ["show", bad, "--ignore-checksum"] + extra, [bad], allowed=(0, 2) if "negative" in what else (2,))
 
     # Journals: a run killed half-way, then cut or flipped, then shown and resumed.
     slow = write(os.path.join(work, "slow.toml"), texts["cylindrical_robot.toml"])

@@ -118,8 +118,24 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   }
   shown = run("show " + out + ".cut");
   EXPECT_EQ(shown.status, 2) << shown.output;
-  EXPECT_NE(shown.output.find("not a complete attain results file"), std::string::npos) << shown.output;
+  EXPECT_NE(shown.output.find("is damaged: attain wrote "), std::string::npos) << shown.output;
   std::filesystem::remove(out + ".cut");
+  // A flipped bit in HDF5's global heap (where variable-length strings live; no
+  // checksum of HDF5's covers it) can crash HDF5 (the battery found SIGSEGV in H5HG_read
+  // on an identification file, and free() of a wild pointer at close): the seal now
+  // reports it before HDF5 parses the file (found by tests/bad_input_battery.py).
+  {
+    std::ifstream in(out, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t heap = bytes.find("GCOL");
+    ASSERT_NE(heap, std::string::npos) << "no global heap collection in the file";
+    bytes[heap + 40] = static_cast<char>(bytes[heap + 40] ^ 0x10);
+    std::ofstream(out + ".flipped", std::ios::binary) << bytes;
+  }
+  shown = run("show " + out + ".flipped");
+  EXPECT_EQ(shown.status, 2) << shown.output;
+  EXPECT_NE(shown.output.find("is damaged: its contents do not match its checksum"), std::string::npos) << shown.output;
+  std::filesystem::remove(out + ".flipped");
   shown = run("show " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml");
   EXPECT_EQ(shown.status, 2);
   EXPECT_NE(shown.output.find("is not an HDF5 file"), std::string::npos) << shown.output;

@@ -89,9 +89,10 @@ def run(cmd, timeout):
 PLOT_VIA = None  # the attain binary, when the test goes through `attain plot`
 
 
-def plot(script, h5, out_dir):
+def plot(script, h5, out_dir, edited=False):
     if PLOT_VIA:
-        return run([PLOT_VIA, "plot", h5, "-o", out_dir], PLOT_TIMEOUT)
+        # A file changed after attain sealed it is refused unless the user says so.
+        return run([PLOT_VIA, "plot", h5, "-o", out_dir] + (["--ignore-checksum"] if edited else []), PLOT_TIMEOUT)
     return run([sys.executable, script, h5, "-o", out_dir], PLOT_TIMEOUT)
 
 
@@ -121,9 +122,13 @@ def check_png(res, path):
               "std %.4f <= %.3f" % (std, MIN_STD))
 
 
-def check_sweep_file(res, script, h5, out_dir, expected):
+def check_sweep_file(res, script, h5, out_dir, expected, edited=False):
     print("%s -> %s" % (h5, out_dir))
-    rc, out, err = plot(script, h5, out_dir)
+    if edited and PLOT_VIA:
+        rc, out, err = plot(script, h5, out_dir)
+        res.check(rc == 2 and "is damaged" in err and "--ignore-checksum" in err and not os.path.exists(out_dir),
+                  "an edited file is refused without --ignore-checksum", "exit %s; stderr: %s" % (rc, err.strip()))
+    rc, out, err = plot(script, h5, out_dir, edited)
     if not res.check(rc == 0, "plot script exits 0", "exit %s; stderr: %s" % (rc, err.strip())):
         return
     res.check(ERROR_PREFIX not in err, "no error on stderr", err.strip())
@@ -268,7 +273,7 @@ def main():
                 if "policy/tasks" in f:
                     del f["policy/tasks"]
             check_sweep_file(res, script, notasks, os.path.join(tmp, "fig_ps_no_tasks"),
-                             ["tau_star.png", "switching_times.png"])
+                             ["tau_star.png", "switching_times.png"], edited=True)
 
         # An identification file without /identify/fit: no fit.png.
         if id_samples:
@@ -279,7 +284,7 @@ def main():
                     del f["identify/fit"]
             check_sweep_file(res, script, nofit, os.path.join(tmp, "fig_id_no_fit"),
                              with_traces(["waterfall.png", "estimates.png"],
-                                         id_samples[0][2]))
+                                         id_samples[0][2]), edited=True)
 
         # A sweep file without /sweep/optimal (every task failed): only phi.png.
         if samples:
@@ -289,7 +294,7 @@ def main():
                 if "sweep/optimal" in f:
                     del f["sweep/optimal"]
             check_sweep_file(res, script, noopt, os.path.join(tmp, "fig_no_optimal"),
-                             ["phi.png"])
+                             ["phi.png"], edited=True)
 
         # Files that are not attain sweep results: exit 2, one error line, no figures.
         plain = os.path.join(tmp, "plain.h5")

@@ -12,6 +12,7 @@
 
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
+#include "io/store/seal.hpp"
 
 extern char** environ;
 
@@ -32,7 +33,8 @@ std::string plot_script() {
   return env != nullptr && *env != '\0' ? env : ATTAIN_PLOT_SCRIPT_PATH;
 }
 
-int run_plot(const std::string& file, const std::string& dir) {
+int run_plot(const std::string& file, const std::string& dir, bool ignore_checksum) {
+  if (std::filesystem::exists(file)) store::verify_results_file(file, ignore_checksum);  // h5py is HDF5 too
   const std::string py = python(), script = plot_script();
   if (!std::filesystem::exists(py))
     throw InputError("attain plot needs " + py +
@@ -55,15 +57,17 @@ int run_plot(const std::string& file, const std::string& dir) {
 void add_plot_command(CLI::App& app) {
   auto file = std::make_shared<std::string>();
   auto dir = std::make_shared<std::string>();
+  auto ignore_checksum = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand(
       "plot", "Draw the figures of a results file as PNGs: phi(tau) with tau* (or tau0 and m0), the "
               "optimal controls with their bounds and switching times, the states, the costates and "
               "switching functions.");
   cmd->add_option("file", *file, "Results file (HDF5) written by attain")->required();
   cmd->add_option("-o,--output", *dir, "Folder for the PNG files (created if missing)")->required();
+  cmd->add_flag("--ignore-checksum", *ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
   cmd->footer("Example:\n  attain plot robot.h5 -o figures/");
-  cmd->callback([file, dir] {
-    const int rc = run_plot(*file, *dir);
+  cmd->callback([file, dir, ignore_checksum] {
+    const int rc = run_plot(*file, *dir, *ignore_checksum);
     if (rc != 0) throw ExitCode{rc};  // the script has said why on stderr (braces: clang 14 has no parenthesised aggregate init)
   });
 }

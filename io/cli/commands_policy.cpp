@@ -19,6 +19,7 @@
 #include "io/cli/policy_report.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/parameter_sweep_store.hpp"
+#include "io/store/seal.hpp"
 
 namespace attain::cli {
 
@@ -32,6 +33,7 @@ struct PolicyOptions {
   bool as_json = false;
   std::string csv;
   std::vector<std::string> models;
+  bool ignore_checksum = false;
 };
 
 // One value per axis from NAME=VALUE pairs; an axis of a single value may be left out.
@@ -108,6 +110,7 @@ std::string values_text(const PolicyTable& t, const std::vector<double>& v) {
 }
 
 void run_policy(const PolicyOptions& o) {
+  store::verify_results_file(o.file, o.ignore_checksum);
   const store::PolicyFile pf = store::read_policy_file(o.file);
   const PolicyTable& table = pf.table;
   const std::vector<double> at = query_values(table, o.at);
@@ -197,6 +200,7 @@ void add_policy_command(CLI::App& app) {
   cmd->add_flag("--extrapolate", o->extrapolate, "Allow values outside the grid (extrapolated from its edge)");
   cmd->add_flag("--json", o->as_json, "Print one JSON object instead of text");
   cmd->add_option("--csv", o->csv, "Write the recalled control (N rows, one column per control) to this CSV");
+  cmd->add_flag("--ignore-checksum", o->ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
   cmd->footer("Example:\n  attain sweep specs/cylindrical_robot_load.toml -o load.h5\n"
               "  attain policy load.h5 --at m_l=5.2 --csv policy.csv");
   add_models_option(cmd, o->models);

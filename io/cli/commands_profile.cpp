@@ -29,6 +29,7 @@
 #include "io/store/output_file.hpp"
 #include "io/store/profile_store.hpp"
 #include "io/store/result_rows.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/table_io.hpp"
 
 namespace attain::cli {
@@ -37,6 +38,7 @@ namespace {
 
 struct ProfileOptions {
   std::string identification, output;
+  bool ignore_checksum = false;
   std::vector<std::string> parameters;
   std::vector<std::string> combinations;  // "m_k+m_l", "2*a - b"
   double level = 0.95, step = 0.02;
@@ -53,8 +55,9 @@ struct Identified {
   double best_cost = std::nan("");
 };
 
-Identified read_identification(const std::string& path, const std::vector<std::string>& models) {
+Identified read_identification(const std::string& path, const std::vector<std::string>& models, bool ignore_checksum) {
   H5::Exception::dontPrint();
+  store::verify_results_file(path, ignore_checksum);  // before HDF5 parses a byte of it
   H5::H5File f;
   try {
     f.openFile(path, H5F_ACC_RDONLY);
@@ -156,7 +159,7 @@ void run_profile(const ProfileOptions& opt) {
   std::vector<std::string> inputs = opt.models;
   inputs.push_back(opt.identification);
   store::refuse_output_over_inputs(opt.output, inputs);
-  Identified id = read_identification(opt.identification, opt.models);
+  Identified id = read_identification(opt.identification, opt.models, opt.ignore_checksum);
   spec::IdentifySpec& s = id.spec;
   s.config.threads = resolve_threads(opt.threads);
   const IdentificationProblem problem(s.config.problem);
@@ -284,6 +287,7 @@ void add_profile_command(CLI::App& app) {
   cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the profile points (kept by default)");
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial");
   cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
+  cmd->add_flag("--ignore-checksum", o->ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
   cmd->footer("Example:\n  attain identify specs/identify_budworm_B_noise.toml -o bud.h5\n"
               "  attain profile bud.h5 -o bud_profiles.h5 --level 0.95");
   add_models_option(cmd, o->models);

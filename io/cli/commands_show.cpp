@@ -2,6 +2,7 @@
 #include <H5Cpp.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "io/store/h5.hpp"
 #include "io/store/parameter_sweep_store.hpp"
 #include "io/store/result_rows.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/table_io.hpp"
 
 namespace attain::cli {
@@ -194,6 +196,7 @@ struct ShowOptions {
   bool as_json = false;
   int trace = -1;  // a task's id: print its trace instead of the summary
   int every = 1;
+  bool ignore_checksum = false;
 };
 
 void run_show(const ShowOptions& opt) {
@@ -201,6 +204,8 @@ void run_show(const ShowOptions& opt) {
   const bool as_json = opt.as_json;
   H5::Exception::dontPrint();
   json j;
+  if (!std::filesystem::exists(path)) throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
+  store::verify_results_file(path, opt.ignore_checksum);  // before HDF5 parses a byte of it
   try {
     if (!H5::H5File::isHdf5(path)) throw InputError("'" + path + "' is not an HDF5 file");
   } catch (const H5::Exception&) {
@@ -336,6 +341,7 @@ void add_show_command(CLI::App& app) {
                   "Print the per-iteration trace of the task with this id (a sweep's task_id, an "
                   "identification's start_id, a profile's point_id)");
   cmd->add_option("--every", o->every, "With --trace: every K-th iteration (and each solve's first and last)");
+  cmd->add_flag("--ignore-checksum", o->ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
   cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star\n"
               "  attain show robot.h5 --trace 12\n  attain show robot_id.h5 --trace 0 --every 10");
   cmd->callback([o] { run_show(*o); });

@@ -18,6 +18,7 @@
 #include "io/cli/progress.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/journal.hpp"
+#include "io/store/seal.hpp"
 
 namespace attain::cli {
 
@@ -37,6 +38,7 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
     if (resume && fs::exists(output, ec)) {
       // Complete, but of this spec? A finished file of another one is not this run's result.
       std::string stored;
+      store::verify_results_file(output);  // a damaged file is reported, not parsed
       try {
         H5::Exception::dontPrint();
         const H5::H5File f(output, H5F_ACC_RDONLY);

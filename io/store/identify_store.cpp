@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "io/store/h5.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
@@ -143,7 +144,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   const auto q = static_cast<hsize_t>(d.estimated.size());
   const auto S = static_cast<hsize_t>(o.starts.size());
 
-  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
   H5::Group root = file.openGroup("/");
   write_provenance(root, "identify", info, spec.text, spec.path, run);
 

@@ -24,7 +24,7 @@ class OutputFile {
 
   [[nodiscard]] const std::string& temporary_path() const { return tmp_; }
   [[nodiscard]] const std::string& path() const { return path_; }
-  void commit();  // atomic rename onto path
+  void commit();  // seals the complete file (store/seal.hpp), then renames it onto path atomically
 
  private:
   std::string path_, tmp_;

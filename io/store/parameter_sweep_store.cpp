@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "io/store/h5.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/table_io.hpp"
 
 namespace attain::store {
@@ -168,7 +169,7 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   const ParameterGrid& grid = spec.parameter_sweep->grid;
   const int d = static_cast<int>(grid.axes.size());
 
-  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
   H5::Group root = file.openGroup("/");
   write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run);
   write_sweep_problem(root, spec);  // the base problem; the grid writes its values in

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "io/store/h5.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/identify_store.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
@@ -86,7 +87,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
   const IdentificationProblemData& d = config.identification.problem;
   const IdentificationProblem problem(d);
   const int q = problem.num_parameters();
-  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
   H5::Group root = file.openGroup("/");
   write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run);
   h5::attribute(root, "identification_file", identification_file);

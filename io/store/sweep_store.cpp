@@ -8,6 +8,7 @@
 
 #include "attain_version.hpp"
 #include "io/store/h5.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
@@ -111,7 +112,7 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   const int n = info.num_states(), m = info.num_controls();
   const int N = spec.config.problem.grid.intervals;
 
-  H5::H5File file(path, H5F_ACC_TRUNC);
+  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
   H5::Group root = file.openGroup("/");
   write_provenance(root, "sweep", info, spec.text, spec.path, run);
   write_sweep_problem(root, spec);

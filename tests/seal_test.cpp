@@ -1,0 +1,127 @@
+// A results file's seal (io/store/seal.hpp): written once the file is complete,
+// checked before HDF5 parses a byte. Every single flipped bit, anywhere in the
+// file, must be reported; an intact file, a file of an earlier attain and a file
+// read with --ignore-checksum must not be.
+#include <gtest/gtest.h>
+
+#include <H5Cpp.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+
+#include "engine/errors.hpp"
+#include "io/store/h5.hpp"
+#include "io/store/seal.hpp"
+
+namespace attain::store {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("attain_seal_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// A small file with what a results file has: variable-length strings (the global
+// heap, which HDF5 does not checksum), attributes, a compressed dataset.
+void write_small_results_file(const std::string& path, bool sealed) {
+  H5::Exception::dontPrint();
+  {
+    H5::H5File f(path, H5F_ACC_TRUNC, sealed ? sealed_file_properties() : H5::FileCreatPropList::DEFAULT);
+    H5::Group root = f.openGroup("/");
+    h5::attribute(root, "kind", std::string("sweep"));
+    h5::attribute(root, "spec", std::string("[model]\nname = \"double_integrator\"\n"));
+    H5::Group g = f.createGroup("/sweep");
+    h5::write(g, "status", std::vector<std::string>{"converged", "max_iterations", "converged"});
+    std::vector<double> phi(300);
+    for (std::size_t i = 0; i < phi.size(); ++i) phi[i] = 1.0 / static_cast<double>(i + 1);
+    h5::write(g, "phi", phi, {100, 3}, true, 10);
+  }
+  if (sealed) seal_results_file(path);
+}
+
+TEST(Seal, AnIntactFileChecksOutAndHdf5StillReadsIt) {
+  const std::string path = temp_path("intact.h5");
+  write_small_results_file(path, true);
+  EXPECT_EQ(verify_results_file(path), SealState::kSealed);
+  EXPECT_EQ(read_bytes(path).rfind("attain results file seal 1\nbytes ", 0), 0u);
+  H5::H5File f(path, H5F_ACC_RDONLY);  // the user block is HDF5's own: any reader skips it
+  EXPECT_EQ(h5::read_string_attr(f.openGroup("/"), "kind"), "sweep");
+  std::filesystem::remove(path);
+}
+
+TEST(Seal, EveryFlippedBitAnywhereIsReportedDamaged) {
+  const std::string path = temp_path("flipped.h5"), bad = temp_path("flipped_bad.h5");
+  write_small_results_file(path, true);
+  const std::string bytes = read_bytes(path);
+  ASSERT_GT(bytes.size(), kSealBytes);
+  std::mt19937 rng(5);
+  int missed = 0;
+  // Every byte once (a random bit of it): the seal, its zero padding, HDF5's
+  // superblock, object headers, the global heap, the compressed chunks.
+  for (std::size_t at = 0; at < bytes.size(); ++at) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ (1 << (rng() % 8)));
+    write_bytes(bad, flipped);
+    try {
+      verify_results_file(bad);
+      ++missed;
+      ADD_FAILURE() << "a bit flipped at byte " << at << " of " << bytes.size() << " passed the seal";
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find("is damaged") == std::string::npos) ADD_FAILURE() << e.what();
+    }
+    if (missed > 5) break;
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(bad);
+}
+
+TEST(Seal, ACutFileAndAChangedFileSaySoAndIgnoreChecksumReadsTheChangedOne) {
+  const std::string path = temp_path("changed.h5");
+  write_small_results_file(path, true);
+  const std::string bytes = read_bytes(path);
+  write_bytes(path, bytes.substr(0, bytes.size() - 100));
+  try {
+    verify_results_file(path);
+    ADD_FAILURE() << "a cut file passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut short"), std::string::npos) << e.what();
+  }
+  write_bytes(path, bytes);
+  {
+    H5::H5File f(path, H5F_ACC_RDWR);  // a user adds an attribute with HDF5 (or h5py)
+    h5::attribute(f, "note", std::string("checked by hand"));
+  }
+  try {
+    verify_results_file(path);
+    ADD_FAILURE() << "a changed file passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--ignore-checksum"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(verify_results_file(path, true), SealState::kSealed);
+  std::filesystem::remove(path);
+}
+
+TEST(Seal, AFileWithoutAUserBlockIsUnsealedAndCannotBeSealed) {
+  const std::string path = temp_path("unsealed.h5");
+  write_small_results_file(path, false);
+  EXPECT_EQ(verify_results_file(path), SealState::kUnsealed);  // an earlier attain's file is read as before
+  EXPECT_THROW(seal_results_file(path), std::runtime_error);
+  EXPECT_EQ(verify_results_file(path), SealState::kUnsealed);  // and left as it was
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace attain::store
