@@ -293,6 +293,44 @@ TEST(Resume, SigintAndSigtermStopCleanlyAndTheRunResumes) {
   fs::remove_all(dir);
 }
 
+// Two runs on one output at once: the second, with or without --resume or
+// --overwrite, would read, replace or delete the first one's journal under it.
+// It is refused, naming the first; the first finishes as if alone.
+TEST(Resume, ASecondRunOnTheSameOutputAtOnceIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_resume_twice_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("starts = 100"), 12, "starts = 1500");  // about 2 s on 1 thread
+  const std::string spec = (dir / "robot_id.toml").string();
+  std::ofstream(spec) << text;
+  const std::string out = (dir / "run.h5").string();
+  const pid_t first = start({"identify", spec, "-o", out, "--threads", "1"});
+  for (int i = 0; i < 1000 && !fs::exists(out + ".partial"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(out + ".lock"));
+  for (const char* extra : {"", " --resume", " --overwrite"}) {
+    SCOPED_TRACE(extra);
+    const std::string cmd =
+        std::string(ATTAIN_BINARY) + " identify " + spec + " -o " + out + " --threads 1" + extra + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string output;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) output += buf;
+    const int st = pclose(p);
+    EXPECT_EQ(WEXITSTATUS(st), 2) << output;
+    EXPECT_NE(output.find("is being written by another attain run (process " + std::to_string(first) + ")"),
+              std::string::npos)
+        << output;
+  }
+  EXPECT_FALSE(fs::exists(out)) << "the first run finished before the others tried: the test tested nothing";
+  ASSERT_EQ(wait_for(first), 0);
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  EXPECT_FALSE(fs::exists(out + ".lock")) << "the lock file outlived its run";
+  fs::remove_all(dir);
+}
+
 TEST(Resume, RefusesADifferentSpecAndSaysWhatDiffers) {
   const fs::path dir = fs::temp_directory_path() / ("attain_resume_diff_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -72,6 +72,7 @@ void run_identify(const IdentifyOptions& opt) {
   const store::JournalHeader header =
       store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q,
                                       s.config.optimizer.record_trace);
+  const store::OutputLock lock(opt.output);  // one run per output at a time
   const auto previous_or_done =
       previous_run<StartResult>(opt.output, opt.resume, opt.overwrite, header, store::read_identify_journal);
   if (!previous_or_done) return;

@@ -37,6 +37,7 @@ void run_parameter_sweep_command(const SweepOptions& opt, const spec::SweepSpec&
   const store::JournalHeader header = store::parameter_sweep_journal_header(
       s.text, info.name, std::string(to_string(s.config.strategy)), std::string(to_string(s.config.solve.method)),
       dims, axes, s.config.solve.optimizer.record_trace);
+  const store::OutputLock lock(opt.output);  // one run per output at a time
   const auto previous_or_done = previous_run<PointTauResult>(opt.output, opt.resume, opt.overwrite, header,
                                                              store::read_parameter_sweep_journal);
   if (!previous_or_done) return;

@@ -210,6 +210,7 @@ void run_profile(const ProfileOptions& opt) {
        {"parameters", profiled.empty() ? "all" : profiled},
        store::trace_setting(c.identification.optimizer.record_trace)},
       q);
+  const store::OutputLock lock(opt.output);  // one run per output at a time
   const auto previous_or_done =
       previous_run<ProfilePoint>(opt.output, opt.resume, opt.overwrite, header, store::read_profile_journal);
   if (!previous_or_done) return;

@@ -115,6 +115,7 @@ void run_sweep(const SweepOptions& opt) {
       store::sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
                                   std::string(to_string(s.config.solve.method)), dims,
                                   s.config.solve.optimizer.record_trace);
+  const store::OutputLock lock(opt.output);  // one run per output at a time
   const auto previous_or_done =
       previous_run<TauResult>(opt.output, opt.resume, opt.overwrite, header, store::read_sweep_journal);
   if (!previous_or_done) return;

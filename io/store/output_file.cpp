@@ -1,5 +1,8 @@
 #include "io/store/output_file.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -24,6 +27,43 @@ void refuse_output_over_inputs(const std::string& output, const std::vector<std:
                                    " is '" + input + "', which this run reads: write the results elsewhere");
     }
   }
+}
+
+OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
+  for (;;) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError("cannot write output file '" + output + "': " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int why = errno;
+      if (why != EWOULDBLOCK) return;  // no flock here: unlocked, as before
+      char pid[32] = {};
+      const ssize_t got = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      std::string holder = got > 0 ? std::string(pid, static_cast<std::size_t>(got)) : std::string();
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+      throw InputError("-o", "'" + output + "' is being written by another attain run" +
+                                 (holder.empty() ? std::string() : " (process " + holder + ")") +
+                                 ", which holds '" + path_ + "': wait for it to finish, or stop it and --resume");
+    }
+    // Locked; but the holder before us may have removed the file between our
+    // open and our lock: then the lock is on a file nobody else will see. Again.
+    struct stat held {}, named {};
+    if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
+        held.st_dev == named.st_dev)
+      break;
+    ::close(fd_);
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    // The pid is for the message of a second run only; the lock holds without it.
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still holding the lock: see the constructor
+  ::close(fd_);
 }
 
 OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)) {

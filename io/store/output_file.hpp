@@ -13,6 +13,24 @@ namespace attain::store {
 // --overwrite` must not replace the spec. Call before anything is written.
 void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs);
 
+// Holds OUTPUT.lock (flock) for the life of a run that writes OUTPUT: a second
+// run on the same output at once, which would resume from, overwrite or delete the
+// first one's journal under it, is refused with the holder's process id. The lock
+// file goes when the run ends; after a kill -9 the kernel drops the lock and the
+// next run takes the file over. Where the file system has no flock (some NFS), the
+// run goes on unlocked.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& output);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 class OutputFile {
  public:
   // Refuses (InputError) when `path` exists and !overwrite, or its folder is not
