@@ -18,6 +18,9 @@ packages=(
   # pyPESTO's own reader and plots, in tests/pypesto_reader_test.py (third_party/pypesto)
   python3-scipy python3-pandas python3-seaborn python3-tqdm python3-cloudpickle python3-tabulate
   python3-more-itertools
+  # the sanitizer and fuzz jobs (scripts/sanitize.sh, tests/fuzz/run.sh): clang's TSan with
+  # LLVM's OpenMP runtime (and its Archer tool), libFuzzer
+  clang libomp-dev libclang-rt-14-dev
 )
 
 sudo_cmd=()

@@ -5,31 +5,33 @@
 #         OpenMP runtime (GCC's libgomp is not instrumented, so TSan would see its own
 #         barriers as races): the tests that run tasks on the pool and the journal's thread.
 # HDF5, SUNDIALS and the BLAS are not instrumented; what runs inside them is not checked.
-# Not yet part of scripts/test.sh (what CI runs): see docs/errors.md.
+# scripts/test.sh (what CI runs) runs both after the Release suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:?usage: bash scripts/sanitize.sh asan|tsan}
 bash scripts/install-deps.sh
 case "$kind" in
   asan)
-    cmake --preset asan > /dev/null
-    cmake --build --preset asan -j"$(nproc)"
+    mkdir -p build-asan
+    cmake --preset asan > build-asan/build.log 2>&1 || { cat build-asan/build.log; exit 1; }
+    cmake --build --preset asan -j"$(nproc)" >> build-asan/build.log 2>&1 || { tail -n 60 build-asan/build.log; exit 1; }
+    echo "asan: built in $SECONDS s"
     # Leaks are not checked: HDF5 and the OpenMP runtime keep allocations to the end by design.
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ATTAIN_BATTERY_TIMEOUT=600 \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE stress --timeout 1800
+    echo "asan: built and run in $SECONDS s"
     ;;
   tsan)
-    for p in clang libomp-dev; do
-      dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
-        { [ "$(id -u)" -eq 0 ] && apt-get install -y -qq --no-install-recommends "$p" || sudo apt-get install -y -qq "$p"; }
-    done
-    cmake --preset tsan > /dev/null
-    cmake --build --preset tsan -j"$(nproc)"
+    mkdir -p build-tsan
+    cmake --preset tsan > build-tsan/build.log 2>&1 || { cat build-tsan/build.log; exit 1; }
+    cmake --build --preset tsan -j"$(nproc)" >> build-tsan/build.log 2>&1 || { tail -n 60 build-tsan/build.log; exit 1; }
+    echo "tsan: built in $SECONDS s"
     archer=$(ls /usr/lib/llvm-*/lib/libarcher.so | head -1)
     OMP_TOOL_LIBRARIES="$archer" TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ignore_noninstrumented_modules=1" \
       ctest --test-dir build-tsan --output-on-failure -j"$(nproc)" \
         -R '^(RoundExecutor|Campaign|TimeSweep|MultiStart|ParameterSweep|BackgroundWriter|Journal|Identification)' \
         --timeout 1800
+    echo "tsan: built and run in $SECONDS s"
     ;;
   *) echo "usage: bash scripts/sanitize.sh asan|tsan" >&2; exit 2 ;;
 esac

@@ -10,3 +10,10 @@ cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DATTAIN_MPI=ON -DATTAIN_BUIL
   > build-mpi/build.log 2>&1 || { cat build-mpi/build.log; exit 1; }
 cmake --build build-mpi -j"$(nproc)" --target attain >> build-mpi/build.log 2>&1 || { tail -n 60 build-mpi/build.log; exit 1; }
 ctest --test-dir build-mpi --output-on-failure -L mpi --timeout 900
+# The sanitizer and fuzz jobs (docs/errors.md): the suite under ASan + UBSan, the parallel
+# tests under TSan, each libFuzzer target for 60 s from its seed corpus. Each says its time.
+bash scripts/sanitize.sh asan
+bash scripts/sanitize.sh tsan
+start=$SECONDS
+bash tests/fuzz/run.sh 60
+echo "fuzz: built and run in $(( SECONDS - start )) s"

@@ -121,6 +121,20 @@ TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {
   expect_rejected(replace(kGood, "intervals = 50", "intervals = 0"), {"intervals", "at least 1"});
 }
 
+// toml11 reads past its buffer on malformed UTF-8 in a literal string (found by
+// tests/fuzz/fuzz_spec: a heap overflow under ASan); the bytes are checked first.
+TEST(SweepSpec, RejectsBytesThatAreNotUtf8AtTheirLineAndColumn) {
+  expect_rejected(replace(kGood, "points = 8", "points = 8\n'\xff\xff\xff" "a' = 1"),
+                  {":13: byte 0xff at column 2 is not UTF-8"});
+  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xc3"), {"byte 0xc3", "not UTF-8"});         // cut short
+  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xc0\xaf"), {"byte 0xc0", "not UTF-8"});    // overlong
+  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xed\xa0\x80"), {"byte 0xed", "not UTF-8"});  // a surrogate
+  // UTF-8 itself is welcome, in comments and strings.
+  const std::string path = write_spec(replace(kGood, "points = 8", "points = 8  # τ ∈ [0.5, 3] s, 🤖"));
+  EXPECT_EQ(spec::read_sweep_spec(path, ModelRegistry::builtin()).config.points, 8);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace attain
 

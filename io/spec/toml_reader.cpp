@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <fstream>
 #include <sstream>
@@ -230,6 +232,43 @@ std::string read_whole_file(const std::string& path) {
   return ss.str();
 }
 
+// TOML is UTF-8. toml11 3.7 reads past the end of its buffer on a malformed
+// sequence inside a literal string (found by tests/fuzz/fuzz_spec: a heap overflow
+// under ASan, garbage or a crash without), so the bytes are checked first.
+void check_utf8(const std::string& text, const std::string& path) {
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      line_start = ++i;
+      continue;
+    }
+    // Length and smallest value of the sequence a lead byte starts (RFC 3629).
+    std::size_t length = 1;
+    std::uint32_t code = c, smallest = 0;
+    if (c >= 0xC2 && c <= 0xDF) length = 2, code = c & 0x1F, smallest = 0x80;
+    else if (c >= 0xE0 && c <= 0xEF) length = 3, code = c & 0x0F, smallest = 0x800;
+    else if (c >= 0xF0 && c <= 0xF4) length = 4, code = c & 0x07, smallest = 0x10000;
+    else if (c >= 0x80) length = 0;  // a continuation byte, or a lead byte UTF-8 never uses
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      valid = (next & 0xC0) == 0x80;
+      code = (code << 6) | (next & 0x3F);
+    }
+    valid = valid && code >= smallest && code <= 0x10FFFF && (code < 0xD800 || code > 0xDFFF);
+    if (!valid) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", c);
+      throw InputError(path + ":" + std::to_string(line) + ": byte " + byte + " at column " +
+                       std::to_string(i - line_start + 1) + " is not UTF-8 (a TOML file is UTF-8 text)");
+    }
+    i += length;
+  }
+}
+
 }  // namespace
 
 SpecFile::SpecFile(const std::string& path) : SpecFile(path, read_whole_file(path)) {}
@@ -277,6 +316,7 @@ void check_nesting(const std::string& text, const std::string& path) {
 
 SpecFile::SpecFile(const std::string& path, std::string text)
     : path_(std::make_shared<const std::string>(path)), text_(std::move(text)) {
+  check_utf8(text_, path);
   check_nesting(text_, path);
   try {
     std::istringstream is(text_);

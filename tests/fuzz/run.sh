@@ -11,8 +11,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-60}
-cmake --preset fuzz > build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }
-cmake --build --preset fuzz -j"$(nproc)" >> build-fuzz.log 2>&1 || { tail -n 60 build-fuzz.log; exit 1; }
+mkdir -p build-fuzz
+cmake --preset fuzz > build-fuzz/build.log 2>&1 || { cat build-fuzz/build.log; exit 1; }
+cmake --build --preset fuzz -j"$(nproc)" >> build-fuzz/build.log 2>&1 || { tail -n 60 build-fuzz/build.log; exit 1; }
 attain=build/attain
 [ -x "$attain" ] || attain=build-fuzz/attain
 
