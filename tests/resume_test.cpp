@@ -306,7 +306,7 @@ TEST(Resume, ASecondRunOnTheSameOutputAtOnceIsRefused) {
   std::ofstream(spec) << text;
   const std::string out = (dir / "run.h5").string();
   const pid_t first = start({"identify", spec, "-o", out, "--threads", "1"});
-  for (int i = 0; i < 1000 && !fs::exists(out + ".partial"); ++i)
+  for (int i = 0; i < 4000 && !fs::exists(out + ".partial"); ++i)  // up to 20 s (sanitizer builds)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_TRUE(fs::exists(out + ".lock"));
   for (const char* extra : {"", " --resume", " --overwrite"}) {
