@@ -43,15 +43,16 @@ for target in spec data show; do
   fi
   len=4096; [ "$target" = show ] && len=$max_len
   start=$(date +%s)
+  found=""
   # -seed fixes the mutations' sequence; the time bound fixes the cost.
   if ! "$fuzzer" "$work"/$target -seed=1 -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
       -max_len="$len" -artifact_prefix=build-fuzz/findings/$target- -print_final_stats=1 \
       > "$work"/fuzz_$target.log 2>&1; then
     tail -n 60 "$work"/fuzz_$target.log
     echo "fuzz_$target: FOUND a failure; its input is in build-fuzz/findings/ (add it to $regressions)"
-    status=1
+    status=1; found=" (a finding: see above)"
   fi
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work"/fuzz_$target.log | grep -o '[0-9]*$' || echo "?")
-  echo "fuzz_$target: $runs inputs in $(( $(date +%s) - start )) s, no finding$([ $status -eq 0 ] || echo ' (see above)')"
+  echo "fuzz_$target: $runs inputs in $(( $(date +%s) - start )) s${found:-, no finding}"
 done
 exit $status
