@@ -5,6 +5,7 @@ add_library(attain_engine
   integrators/rk4.cpp
   problems/terminal_problem.cpp
   problems/terminal_solve.cpp
+  problems/switching_time_problem.cpp
   integrators/input_signal.cpp
   integrators/cvodes_sensitivity.cpp
   integrators/dopri5_sensitivity.cpp

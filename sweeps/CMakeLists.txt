@@ -15,6 +15,7 @@ add_library(attain_sweeps
   time_sweep/thesis_strategy.cpp
   time_sweep/starting_controls.cpp
   time_sweep/optimal_trajectory.cpp
+  time_sweep/polish.cpp
   identification/start_sampler.cpp
   identification/identifiability.cpp
   identification/multistart.cpp

@@ -80,6 +80,24 @@ int journal_rows(const std::string& path, const char* id_column = "task_id") {
   return ds >= 0 ? static_cast<int>(dims[0]) : -1;
 }
 
+// On a loaded machine every seeded moment can fall before the first task finished.
+// Then one more run is killed once its journal holds a row (polled every 5 ms, up
+// to 60 s): the resume is always tested from a journal with finished tasks in it.
+int kill_once_a_row_is_in(const std::vector<std::string>& args, const std::string& journal,
+                          const char* id_column = "task_id") {
+  const pid_t pid = start(args);
+  int rows = 0;
+  for (int i = 0; i < 12000 && rows <= 0; ++i) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return journal_rows(journal, id_column);  // it finished first
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (fs::exists(journal)) rows = journal_rows(journal, id_column);
+  }
+  kill(pid, SIGKILL);
+  wait_for(pid);
+  return fs::exists(journal) ? journal_rows(journal, id_column) : 0;
+}
+
 // Doubles of `name` in both files, element for element (NaN equal to NaN).
 void expect_same_doubles(H5::H5File& fa, H5::H5File& fb, const std::string& name) {
   H5::DataSet da = fa.openDataSet(name), db = fb.openDataSet(name);
@@ -181,6 +199,8 @@ TEST(Resume, SweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
     }
   }
   EXPECT_GT(kills, 0);
+  if (max_rows == 0)
+    max_rows = kill_once_a_row_is_in({"sweep", spec, "-o", out, "--threads", "2", "--resume"}, out + ".partial");
   EXPECT_GT(max_rows, 0) << "no kill happened after a task had finished: the test tested nothing";
   const int status = wait_for(start({"sweep", spec, "-o", out, "--threads", "1", "--resume"}));
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -213,6 +233,9 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
     wait_for(pid);
     if (fs::exists(out + ".partial")) max_rows = std::max(max_rows, journal_rows(out + ".partial", "start_id"));
   }
+  if (max_rows == 0)
+    max_rows = kill_once_a_row_is_in({"identify", spec, "-o", out, "--threads", "2", "--resume"}, out + ".partial",
+                                     "start_id");
   EXPECT_GT(max_rows, 0) << "no kill happened after a start had finished";
   const int status = wait_for(start({"identify", spec, "-o", out, "--threads", "1", "--resume"}));
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -245,6 +268,8 @@ TEST(Resume, ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
     wait_for(pid);
     if (fs::exists(out + ".partial")) max_rows = std::max(max_rows, journal_rows(out + ".partial"));
   }
+  if (max_rows == 0)
+    max_rows = kill_once_a_row_is_in({"sweep", spec, "-o", out, "--threads", "2", "--resume"}, out + ".partial");
   EXPECT_GT(max_rows, 0) << "no kill happened after a task had finished";
   const int status = wait_for(start({"sweep", spec, "-o", out, "--threads", "1", "--resume"}));
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);

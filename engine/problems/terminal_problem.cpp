@@ -9,41 +9,8 @@
 
 namespace attain {
 
-TerminalProblem::TerminalProblem(TerminalProblemData data) : data_(std::move(data)) {
-  if (!data_.model) throw InputError("terminal problem: no model");
-  const ModelInfo& info = data_.model->info();
-  const auto n = static_cast<std::size_t>(info.num_states());
-  const auto m = static_cast<std::size_t>(info.num_controls());
-  if (data_.parameters.empty()) data_.parameters = info.default_parameters();
-  if (data_.weights.empty()) data_.weights.assign(n, 1.0);
-  if (data_.lower.empty()) data_.lower = info.default_lower();
-  if (data_.upper.empty()) data_.upper = info.default_upper();
-
-  const std::string model = "model '" + info.name + "'";
-  // Fields as the sweep spec names them, so that its reader can say where they are.
-  require_size("parameters", data_.parameters, info.num_parameters(), model + " parameters");
-  require_size("problem.x0", data_.x0, static_cast<int>(n), model + " states");
-  require_size("problem.target", data_.target, static_cast<int>(n), model + " states");
-  require_size("problem.weights", data_.weights, static_cast<int>(n), model + " states");
-  require_size("controls.lower", data_.lower, static_cast<int>(m), model + " controls");
-  require_size("controls.upper", data_.upper, static_cast<int>(m), model + " controls");
-  require_finite("parameters", data_.parameters);
-  require_finite("problem.x0", data_.x0);
-  require_finite("problem.target", data_.target);
-  require_finite("problem.weights", data_.weights);
-  require_finite("controls.lower", data_.lower);
-  require_finite("controls.upper", data_.upper);
-  for (std::size_t i = 0; i < n; ++i)
-    if (data_.weights[i] < 0.0)
-      throw InputError("problem.weights[" + std::to_string(i) + "]",
-                       format_number(data_.weights[i]) + ": weights must not be negative");
-  for (std::size_t c = 0; c < m; ++c)
-    if (data_.lower[c] > data_.upper[c])
-      throw InputError("controls.lower", "control '" + info.controls[c].name + "' has lower bound " +
-                                             format_number(data_.lower[c]) + " above its upper bound " +
-                                             format_number(data_.upper[c]));
-  validate_grid(data_.grid);
-
+TerminalProblem::TerminalProblem(TerminalProblemData data) : data_(validated(std::move(data))) {
+  const auto m = static_cast<std::size_t>(num_controls());
   const int N = data_.grid.intervals;
   lower_all_.resize(static_cast<std::size_t>(N) * m);
   upper_all_.resize(static_cast<std::size_t>(N) * m);
@@ -52,6 +19,43 @@ TerminalProblem::TerminalProblem(TerminalProblemData data) : data_(std::move(dat
       lower_all_[j * m + c] = data_.lower[c];
       upper_all_[j * m + c] = data_.upper[c];
     }
+}
+
+TerminalProblemData TerminalProblem::validated(TerminalProblemData d) {
+  if (!d.model) throw InputError("terminal problem: no model");
+  const ModelInfo& info = d.model->info();
+  const auto n = static_cast<std::size_t>(info.num_states());
+  const auto m = static_cast<std::size_t>(info.num_controls());
+  if (d.parameters.empty()) d.parameters = info.default_parameters();
+  if (d.weights.empty()) d.weights.assign(n, 1.0);
+  if (d.lower.empty()) d.lower = info.default_lower();
+  if (d.upper.empty()) d.upper = info.default_upper();
+
+  const std::string model = "model '" + info.name + "'";
+  // Fields as the sweep spec names them, so that its reader can say where they are.
+  require_size("parameters", d.parameters, info.num_parameters(), model + " parameters");
+  require_size("problem.x0", d.x0, static_cast<int>(n), model + " states");
+  require_size("problem.target", d.target, static_cast<int>(n), model + " states");
+  require_size("problem.weights", d.weights, static_cast<int>(n), model + " states");
+  require_size("controls.lower", d.lower, static_cast<int>(m), model + " controls");
+  require_size("controls.upper", d.upper, static_cast<int>(m), model + " controls");
+  require_finite("parameters", d.parameters);
+  require_finite("problem.x0", d.x0);
+  require_finite("problem.target", d.target);
+  require_finite("problem.weights", d.weights);
+  require_finite("controls.lower", d.lower);
+  require_finite("controls.upper", d.upper);
+  for (std::size_t i = 0; i < n; ++i)
+    if (d.weights[i] < 0.0)
+      throw InputError("problem.weights[" + std::to_string(i) + "]",
+                       format_number(d.weights[i]) + ": weights must not be negative");
+  for (std::size_t c = 0; c < m; ++c)
+    if (d.lower[c] > d.upper[c])
+      throw InputError("controls.lower", "control '" + info.controls[c].name + "' has lower bound " +
+                                             format_number(d.lower[c]) + " above its upper bound " +
+                                             format_number(d.upper[c]));
+  validate_grid(d.grid);
+  return d;
 }
 
 TerminalProblem TerminalProblem::with_tau(double tau) const {

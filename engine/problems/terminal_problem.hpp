@@ -27,6 +27,9 @@ class TerminalProblem {
  public:
   // Checks every field; throws InputError naming the offending one.
   explicit TerminalProblem(TerminalProblemData data);
+  // The same checks, and the model's defaults filled in, without building the
+  // problem (which holds N·m bounds: a spec's sizes are checked before that).
+  [[nodiscard]] static TerminalProblemData validated(TerminalProblemData data);
 
   [[nodiscard]] const Model& model() const { return *data_.model; }
   [[nodiscard]] const Rk4Integrator& integrator() const { return data_.model.rk4(); }

@@ -102,7 +102,7 @@ SweepSpec read(SpecFile& file, const ModelRegistry& registry) {
   // Every range in one place: the options' own validate(), located in the file here.
   file.validate([&] {
     c.validate();
-    (void)TerminalProblem(c.problem);
+    (void)TerminalProblem::validated(c.problem);
     // The grid's size is checked by the command, which knows --allow-large-grid.
     if (s.parameter_sweep) parameter_sweep_config(s, true).validate();
   });

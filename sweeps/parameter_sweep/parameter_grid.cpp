@@ -102,7 +102,7 @@ TimeSweepConfig ParameterGrid::config_with(const TimeSweepConfig& base, const st
 
 void ParameterSweepConfig::validate() const {
   base.validate();
-  (void)TerminalProblem(base.problem);
+  (void)TerminalProblem::validated(base.problem);
   const ModelInfo& info = base.problem.model->info();
   if (grid.axes.empty())
     throw InputError("parameter_sweep", "sweeps nothing: name a parameter, x0.<state> or target.<state>");

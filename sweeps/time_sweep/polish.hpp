@@ -1,0 +1,110 @@
+// The polish of τ* (issue #16). The sweep's τ* is the first τ at which the
+// piecewise-constant optimum gets φ ≤ tolerance: biased by about tol/|dφ/dτ|, with
+// the grid's O(τ/N) error, and its switches located only to one interval. Here
+// the sweep's solution gives the structure of the control (which control sits on
+// which bound between which switches), and the switching-time problem
+//   x(τ; s_1..s_K) = x_d   (the weighted states)
+// is solved for the switching times and τ by Gauss–Newton with exact derivatives
+// of the bang-bang trajectory (engine/problems/switching_time_problem.hpp). Nothing
+// in the answer depends on N or on phi_tolerance.
+//
+// The answer comes with a certificate, each part checkable on its own:
+//   - the polished control re-simulated by CVODES (BDF, rtol 1e-12): the distance
+//     it leaves to the target;
+//   - the minimum principle (thesis eqs. 3.2–3.3): with the multiplier μ of
+//     min τ s.t. r(s, τ) = 0 (Jᵀμ = −e_τ), the costate ψ(t) = Φ(τ, t)ᵀ Wμ gives the
+//     switching functions σ_j = ψᵀ ∂f/∂u_j; u_j must sit on its upper bound where
+//     σ_j < 0 and on its lower bound where σ_j > 0, and σ_j must vanish at u_j's
+//     switches. A σ_j that vanishes on a whole arc is a singular arc;
+//   - the Jacobian's singular values (conditioning; full column rank means the
+//     solution is isolated: no other τ with this structure nearby), and the
+//     nearest the same structure gets to the target at τ*(1 − 10⁻³).
+// A control that sits between its bounds on two or more consecutive intervals (an
+// interior or singular arc) is reported and not polished.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/problems/switching_time_problem.hpp"
+#include "sweeps/time_sweep.hpp"
+
+namespace attain {
+
+struct PolishOptions {
+  double rtol = 1e-12;        // the polishing integrator (Dormand–Prince 5(4))
+  double atol = 1e-14;
+  double certify_rtol = 1e-12;  // the independent one (CVODES BDF)
+  int max_iterations = 60;
+  void validate() const;  // InputError naming "polish.rtol", ...
+};
+
+// The control's structure as the grid solution shows it, with switching times
+// estimated inside the interval that holds each switch (its mean value gives the
+// share of the interval on each bound). ok = false with the reason when some
+// control has an interior or singular arc.
+struct BangBangGuess {
+  bool ok = false;
+  std::string reason;
+  BangBangControl control;
+};
+BangBangGuess bang_bang_structure(const std::vector<double>& u, int intervals, double tau,
+                                  const std::vector<double>& lower, const std::vector<double>& upper,
+                                  const ModelInfo& info);
+
+struct PolishCertificate {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::string integrator;              // the independent one, with its tolerances
+  double independent_distance = kNaN;  // ‖W(x(τ) − x_d)‖ by that integrator
+  double integrator_difference = kNaN; // ‖x(τ)‖ difference between the two integrators
+  std::vector<double> singular_values; // of ∂r/∂(s, τ)
+  double condition = kNaN;             // largest / smallest singular value
+  int rank = 0;
+  int unknowns = 0;
+  bool isolated = false;               // full column rank, or τ strictly least (below)
+  double reduced_hessian_min = kNaN;   // more unknowns than equations: the least eigenvalue of
+                                       // the Lagrangian's Hessian on J's null space
+  double multiplier_residual = kNaN;   // ‖Jᵀμ + e_τ‖ (0 at a stationary point)
+  std::vector<double> sign_agreement;  // per control: share of samples on the bound σ_j's sign picks
+  std::vector<double> worst_sign_violation;  // per control: largest wrong-signed |σ_j| / max |σ_j|
+  std::vector<double> switching_function_at_switches;  // per control: max |σ_j(s)| / max |σ_j|
+  std::vector<int> singular;           // per control: 1 if σ_j vanishes on the whole horizon
+  bool abnormal = false;               // the multiplier has ψ0 = 0 (Jᵀμ = 0): a tangential approach
+  double hamiltonian_deviation = kNaN; // max |1 + ψᵀf| / (1 + max |ψᵀf|) (0 for an autonomous model)
+  double shorter_tau = kNaN;           // τ*(1 − 10⁻³)
+  double shorter_tau_distance = kNaN;  // the nearest the structure gets there
+  bool certified = false;
+  std::string verdict;                 // plain words: what holds, or what failed
+  // The switching functions at the samples (for the file and the plots).
+  std::vector<double> t;               // samples
+  std::vector<double> sigma;           // |t| × m
+};
+
+struct PolishResult {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  // "polished", "skipped: <why>" or "failed: <why>".
+  std::string status;
+  bool polished = false;
+  double grid_tau = kNaN;   // the sweep's τ*
+  int from_task = -1;       // the sweep task whose structure was polished
+  double tau = kNaN;        // the polished τ*
+  BangBangControl control;  // its switching times
+  int iterations = 0;
+  double residual = kNaN;   // ‖W(x(τ) − x_d)‖ by the polishing integrator
+  PolishCertificate certificate;
+  double seconds = 0.0;
+};
+
+// From the sweep's outcome: the structure of the solution just below τ* (the
+// bracket's unreached end, where the terminal problem's costate is non-zero and
+// its optimum bang-bang), else at τ*; polished and certified. Never throws on
+// numerical trouble: it is the result's status.
+PolishResult polish_minimum_time(const TimeSweepConfig& config, const SweepOutcome& outcome,
+                                 const PolishOptions& options = {});
+
+// The same from a given structure (tests, and the sweep above).
+PolishResult polish_structure(const TerminalProblemData& problem, const BangBangControl& guess,
+                              const PolishOptions& options = {});
+
+}  // namespace attain
