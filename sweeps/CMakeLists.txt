@@ -16,6 +16,7 @@ add_library(attain_sweeps
   time_sweep/starting_controls.cpp
   time_sweep/optimal_trajectory.cpp
   time_sweep/polish.cpp
+  time_sweep/switching_structure.cpp
   identification/start_sampler.cpp
   identification/identifiability.cpp
   identification/multistart.cpp

@@ -150,6 +150,18 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   EXPECT_NEAR(tau_star, 2.0, 0.02);
   for (const char* attr : {"model", "spec", "attain_version", "command", "created_utc"})
     EXPECT_TRUE(f.openGroup("/").attrExists(attr)) << attr;
+  // τ* polished by switching times (the closed form is 2), with its certificate.
+  {
+    const H5::Group p = g.openGroup("polished");
+    double polished = 0;
+    long long certified = 0;
+    p.openAttribute("tau_star").read(H5::PredType::NATIVE_DOUBLE, &polished);
+    p.openAttribute("certified").read(H5::PredType::NATIVE_LLONG, &certified);
+    EXPECT_NEAR(polished, 2.0, 1e-9);
+    EXPECT_EQ(certified, 1);
+    EXPECT_TRUE(p.nameExists("switching_times/u"));
+    EXPECT_NE(r.output.find("polished: tau* = 2.000000000"), std::string::npos) << r.output;
+  }
   H5::DataSet controls = g.openDataSet("controls");
   hsize_t dims[3];
   controls.getSpace().getSimpleExtentDims(dims);
@@ -205,6 +217,19 @@ TEST(CliSweep, ShowTracePrintsATasksIterationsAndNoTraceKeepsNone) {
   EXPECT_EQ(same.output.find("/sweep/controls"), std::string::npos) << same.output;
   std::filesystem::remove(out);
   std::filesystem::remove(bare);
+}
+
+TEST(CliSweep, NoPolishKeepsTheGridsTauStarAndSaysSo) {
+  const std::string out = temp_path("unpolished.h5");
+  std::filesystem::remove(out);
+  const CliRun r = run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out +
+                       " --threads 2 --no-polish");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("polish: skipped: --no-polish"), std::string::npos) << r.output;
+  const CliRun shown = run("show " + out + " --json");
+  ASSERT_EQ(shown.status, 0) << shown.output;
+  EXPECT_NE(shown.output.find("\"status\": \"skipped: --no-polish\""), std::string::npos) << shown.output;
+  std::filesystem::remove(out);
 }
 
 TEST(CliSweep, RefusesToOverwriteAndLeavesTheOldFileAlone) {

@@ -36,6 +36,7 @@ Needs Debian's python3 (h5py, numpy, matplotlib).
 
 import contextlib
 import io
+import math
 import os
 import shutil
 import sys
@@ -249,6 +250,13 @@ def write_sweep(path, new_layout, model="budworm", time_unit="min"):
         s.attrs["tau_at_phi_min"] = 1.5
         trajectory_group(s.create_group("optimal"), 1.5)
         trajectory_group(s.create_group("optimal_below"), 1.49)
+        if new_layout:
+            p = s.create_group("polished")
+            p.attrs["status"] = "polished"
+            p.attrs["polished"] = 1
+            p.attrs["tau_star"] = 1.5003
+            p.attrs["verdict"] = "certified: (synthetic)"
+            p.create_group("switching_times")["u1"] = np.array([0.7501])
 
 
 def write_identify(path, new_layout, model="robot", time_unit="ms"):
@@ -759,6 +767,22 @@ class SweepFigureTest(PlotTestCase):
         fig = sweep_figures.phi_figure(self.sweep)
         self.assertEqual(len(fig.axes), 3)
         self.assertIn("zoom", fig.axes[1].get_title())
+
+    def test_polished_tau_star_and_switches_are_drawn(self):
+        self.assertAlmostEqual(self.sweep.polished_tau, 1.5003)
+        np.testing.assert_array_equal(self.sweep.polished_switches[0], [0.7501])
+        ax = sweep_figures.phi_axes(self.sweep, Figure().add_subplot())
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        self.assertTrue(any(l.startswith("polished τ* = 1.500300000") for l in labels), labels)
+        ax = sweep_figures.control_axes(self.sweep, 0, Figure().add_subplot())
+        polished = [ln for ln in ax.lines if ln.get_label() == "polished switching time"]
+        self.assertEqual(len(polished), 1)
+        self.assertEqual(polished[0].get_xdata()[0], 0.7501)
+
+    def test_old_files_have_no_polish(self):
+        old = readers.load(self.sweep_old)
+        self.assertTrue(math.isnan(old.polished_tau))
+        self.assertIsNone(old.polished_switches)
 
     def test_costates_use_optimal_below(self):
         traj, note = self.sweep.costate_trajectory()

@@ -216,11 +216,14 @@ TEST(Polish, StructureFromTheGridEstimatesSwitchesInsideTheirInterval) {
   EXPECT_NEAR(g.control.switch_times[0], 0.3 + 0.1 / 3.0, 1e-12);
   EXPECT_EQ(g.control.arc(0)[0], -1.0);
   EXPECT_EQ(g.control.arc(1)[0], 1.0);
-  u[5] = 0.0;
-  u[6] = 0.2;  // two intervals between the bounds: not bang-bang
-  const BangBangGuess interior = bang_bang_structure(u, 10, 1.0, {-1.0}, {1.0}, info);
+  // Three intervals between the bounds, between −1 and +1: an interior arc, not a switch.
+  std::vector<double> w(10, 1.0);
+  w[0] = w[1] = w[2] = -1.0;
+  w[3] = w[4] = w[5] = 0.1;
+  const BangBangGuess interior = bang_bang_structure(w, 10, 1.0, {-1.0}, {1.0}, info);
   EXPECT_FALSE(interior.ok);
-  EXPECT_NE(interior.reason.find("2 consecutive intervals"), std::string::npos) << interior.reason;
+  EXPECT_NE(interior.reason.find("control u is between its bounds from t = 0.3 to 0.6"), std::string::npos)
+      << interior.reason;
 }
 
 }  // namespace

@@ -169,6 +169,12 @@ void expect_same_results(const std::string& a, const std::string& b) {
     fb.openGroup("/sweep").openAttribute(attr).read(H5::PredType::NATIVE_DOUBLE, &y);
     EXPECT_EQ(x, y) << attr;
   }
+  // The polish of τ* starts from the same solved tasks, so it ends at the same number.
+  double x = 0, y = 0;
+  fa.openGroup("/sweep/polished").openAttribute("tau_star").read(H5::PredType::NATIVE_DOUBLE, &x);
+  fb.openGroup("/sweep/polished").openAttribute("tau_star").read(H5::PredType::NATIVE_DOUBLE, &y);
+  EXPECT_EQ(x, y) << "/sweep/polished tau_star";
+  EXPECT_TRUE(std::isfinite(x));
 }
 
 TEST(Resume, SweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/errors.hpp"
+#include "engine/integrators/dopri5_tableau.hpp"
 
 namespace attain {
 
@@ -34,17 +35,7 @@ InputSignal BangBangControl::as_input() const {
 
 namespace {
 
-// Dormand & Prince (1980), the DOPRI5 pair of Hairer, Nørsett & Wanner.
-constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
-constexpr double a21 = 1.0 / 5;
-constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
-constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
-constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
-constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
-                 a65 = -5103.0 / 18656;
-constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784, a76 = 11.0 / 84;
-constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
-                 e7 = -1.0 / 40;
+using namespace dopri5;  // the pair's coefficients (dopri5_tableau.hpp)
 
 // y = [x (n); M (n × q, column-major)] with y' = [f(t, x, u); f_x M]: the state and
 // q columns of its variational equation, under one constant control.

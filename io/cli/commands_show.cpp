@@ -92,6 +92,32 @@ json sweep_summary(const H5::H5File& f) {
     }
     j["optimal"] = opt;
   }
+  if (s.nameExists("polished")) {  // absent in files from before the polish
+    const H5::Group p = s.openGroup("polished");
+    json pj;
+    pj["status"] = read_string_attr(p, "status");
+    pj["polished"] = read_int_attr(p, "polished") != 0;
+    pj["grid_tau_star"] = num(read_double_attr(p, "grid_tau_star"));
+    if (pj["polished"].get<bool>()) {
+      pj["tau_star"] = num(read_double_attr(p, "tau_star"));
+      pj["iterations"] = read_int_attr(p, "iterations");
+      pj["seconds"] = num(read_double_attr(p, "seconds"));
+      pj["certified"] = read_int_attr(p, "certified") != 0;
+      pj["verdict"] = read_string_attr(p, "verdict");
+      pj["independent_integrator"] = read_string_attr(p, "independent_integrator");
+      for (const char* key : {"independent_distance", "condition", "multiplier_residual", "hamiltonian_deviation",
+                              "reduced_hessian_min", "shorter_tau", "shorter_tau_distance"})
+        pj[key] = num(read_double_attr(p, key));
+      pj["isolated"] = read_int_attr(p, "isolated") != 0;
+      pj["abnormal"] = read_int_attr(p, "abnormal") != 0;
+      const auto names = read_strings_attr(root, "control_names");
+      const H5::Group st = p.openGroup("switching_times");
+      pj["switching_times"] = json::object();
+      for (const auto& c : names)
+        if (st.nameExists(c)) pj["switching_times"][c] = h5::read_doubles(st, c);
+    }
+    j["polished"] = pj;
+  }
   return j;
 }
 
@@ -131,6 +157,22 @@ void print_sweep(const json& j) {
         std::cout << "; sign check (eq. 3.2-3.3) "
                   << std::round(1000 * o["sign_agreement"][name].get<double>()) / 10 << "%";
       std::cout << '\n';
+    }
+  }
+  if (j.contains("polished")) {
+    const json& p = j["polished"];
+    if (!p["polished"].get<bool>()) {
+      std::cout << "  polish: " << p["status"].get<std::string>() << '\n';
+    } else {
+      std::cout << "  polished by switching times: tau* = " << std::setprecision(10) << p["tau_star"].get<double>()
+                << " (the grid's " << std::setprecision(7) << p["grid_tau_star"].get<double>() << ")\n";
+      for (const auto& [name, times] : p["switching_times"].items()) {
+        std::cout << "    " << name << " switches at";
+        if (times.empty()) std::cout << " (none)";
+        for (const auto& t : times) std::cout << ' ' << std::setprecision(10) << t.get<double>();
+        std::cout << '\n';
+      }
+      std::cout << "  " << p["verdict"].get<std::string>() << '\n';
     }
   }
 }

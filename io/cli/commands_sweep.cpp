@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <iostream>
 #include <memory>
@@ -30,6 +31,7 @@
 #include "io/store/result_rows.hpp"
 #include "io/store/sweep_store.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
+#include "sweeps/time_sweep/polish.hpp"
 
 namespace attain::cli {
 
@@ -60,9 +62,33 @@ MemoryEstimate sweep_memory(const TimeSweepConfig& c) {
 
 namespace {
 
+// Nine decimals: what the polish resolves (the grid's τ* is good to about four).
+std::string nine_digits(double v) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(9) << v;
+  return os.str();
+}
+
+void print_polished(std::ostream& os, const ModelInfo& info, const PolishResult& p) {
+  if (!p.polished) {
+    os << "  polish: " << p.status << '\n';
+    return;
+  }
+  os << "  polished: tau* = " << nine_digits(p.tau) << " (the grid's " << format_number(p.grid_tau) << "), "
+     << p.iterations << " Newton iterations, " << format_number(std::round(p.seconds * 1000) / 1000) << " s\n";
+  for (int c = 0; c < info.num_controls(); ++c) {
+    const std::vector<double> t = p.control.times_of(c);
+    os << "    " << info.controls[c].name << " switches at";
+    if (t.empty()) os << " (none)";
+    for (double v : t) os << ' ' << nine_digits(v);
+    os << '\n';
+  }
+  os << "  " << p.certificate.verdict << '\n';
+}
+
 void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o,
-                   const OptimalTrajectory* opt, const OptimalTrajectory* below, double seconds,
-                   int threads) {
+                   const OptimalTrajectory* opt, const OptimalTrajectory* below, const PolishResult& polished,
+                   double seconds, int threads) {
   const ModelInfo& info = s.config.problem.model->info();
   std::ostream& std_cout = os;
   std_cout << s.model << ": " << o.message << '\n';
@@ -81,6 +107,7 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
       std_cout << '\n';
     }
   }
+  print_polished(std_cout, info, polished);
   std_cout << "  " << o.tasks.size() << " terminal problems in " << format_number(std::round(seconds * 1000) / 1000)
             << " s on " << threads << " thread(s)\n";
 }
@@ -154,18 +181,29 @@ void run_sweep(const SweepOptions& opt) {
   };
   const std::optional<OptimalTrajectory> optimal = trajectory_of(outcome.optimal_task);
   const std::optional<OptimalTrajectory> below = trajectory_of(outcome.bracket_lo_task);
+  // What the summary's "terminal problems in" line counts: the polish prints its own time.
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PolishResult polished;
+  if (opt.no_polish)
+    polished.status = "skipped: --no-polish";
+  else
+    try {  // the sweep's results are kept whatever happens to their polish
+      polished = polish_minimum_time(s.config, outcome);
+    } catch (const std::exception& e) {
+      polished = PolishResult{};
+      polished.status = std::string("failed: ") + e.what();
+    }
   run.command = command_line();
   run.created_utc = store::utc_now_iso8601();
   run.threads = s.config.threads;
-  run.wall_seconds = seconds;
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr,
-                          below ? &*below : nullptr);
+                          below ? &*below : nullptr, &polished);
   out.commit();
   std::error_code ec;
   std::filesystem::remove(journal_path, ec);
   std::ostringstream summary;
-  print_summary(summary, s, outcome, optimal ? &*optimal : nullptr, below ? &*below : nullptr, seconds,
+  print_summary(summary, s, outcome, optimal ? &*optimal : nullptr, below ? &*below : nullptr, polished, seconds,
                 s.config.threads);
   summary << "  results: " << opt.output << '\n';
   quiet.print(summary.str());
@@ -190,6 +228,9 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
   cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the terminal problems (kept by default)");
+  cmd->add_flag("--no-polish", o->no_polish,
+                "Keep the grid's tau*: do not polish it by switching times (polished and certified by default; "
+                "a parameter sweep's points are not polished)");
   cmd->add_flag("--allow-large", o->allow_large,
                 "Run a sweep whose estimated memory is over half of this machine's (refused otherwise)");
   cmd->add_flag("--allow-large-grid", o->allow_large_grid,

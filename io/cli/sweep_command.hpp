@@ -24,6 +24,7 @@ struct SweepOptions {
   bool allow_large_grid = false;
   bool allow_large = false;  // past the memory guard (memory_guard.hpp)
   bool no_trace = false;
+  bool no_polish = false;  // keep the grid's τ*: no switching-time polish
   std::vector<std::string> models;  // libraries to load
 };
 

@@ -102,11 +102,57 @@ void write_trajectory(H5::H5File& file, const std::string& group, const OptimalT
   h5::attribute(o, "sign_agreement", t.sign_agreement);
 }
 
+void write_polished(H5::H5File& file, const PolishResult& p, const ModelInfo& info) {
+  const int m = info.num_controls();
+  H5::Group g = file.createGroup("/sweep/polished");
+  const PolishCertificate& c = p.certificate;
+  h5::attribute(g, "status", p.status);
+  h5::attribute(g, "polished", static_cast<long long>(p.polished ? 1 : 0));
+  h5::attribute(g, "tau_star", p.tau);
+  h5::attribute(g, "grid_tau_star", p.grid_tau);
+  h5::attribute(g, "from_task", static_cast<long long>(p.from_task));
+  h5::attribute(g, "iterations", static_cast<long long>(p.iterations));
+  h5::attribute(g, "residual", p.residual);
+  h5::attribute(g, "seconds", p.seconds);
+  if (!p.polished) return;
+  h5::attribute(g, "certified", static_cast<long long>(c.certified ? 1 : 0));
+  h5::attribute(g, "verdict", c.verdict);
+  h5::attribute(g, "independent_integrator", c.integrator);
+  h5::attribute(g, "independent_distance", c.independent_distance);
+  h5::attribute(g, "integrator_difference", c.integrator_difference);
+  h5::attribute(g, "condition", c.condition);
+  h5::attribute(g, "rank", static_cast<long long>(c.rank));
+  h5::attribute(g, "unknowns", static_cast<long long>(c.unknowns));
+  h5::attribute(g, "isolated", static_cast<long long>(c.isolated ? 1 : 0));
+  h5::attribute(g, "reduced_hessian_min", c.reduced_hessian_min);
+  h5::attribute(g, "multiplier_residual", c.multiplier_residual);
+  h5::attribute(g, "abnormal", static_cast<long long>(c.abnormal ? 1 : 0));
+  h5::attribute(g, "hamiltonian_deviation", c.hamiltonian_deviation);
+  h5::attribute(g, "shorter_tau", c.shorter_tau);
+  h5::attribute(g, "shorter_tau_distance", c.shorter_tau_distance);
+  h5::attribute(g, "sign_agreement", c.sign_agreement);
+  h5::attribute(g, "worst_sign_violation", c.worst_sign_violation);
+  h5::attribute(g, "switching_function_at_switches", c.switching_function_at_switches);
+  h5::attribute(g, "singular_control", std::vector<double>(c.singular.begin(), c.singular.end()));
+  h5::attribute(g, "singular_values", c.singular_values);
+  H5::Group st = g.createGroup("switching_times");
+  for (int k = 0; k < m; ++k) {
+    const std::vector<double> t = p.control.times_of(k);
+    h5::write(st, info.controls[k].name, t, {static_cast<hsize_t>(t.size())});
+  }
+  const auto K = static_cast<hsize_t>(p.control.num_switches());
+  h5::write(g, "switch_times", p.control.switch_times, {K});
+  h5::write(g, "switch_control", p.control.switch_control, {K});
+  h5::write(g, "arc_controls", p.control.arc_values, {K + 1, static_cast<hsize_t>(m)});
+  h5::write(g, "t", c.t, {static_cast<hsize_t>(c.t.size())});
+  h5::write(g, "switching_function", c.sigma, {static_cast<hsize_t>(c.t.size()), static_cast<hsize_t>(m)});
+}
+
 }  // namespace
 
 void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
                       const SweepOutcome& outcome, const OptimalTrajectory* optimal,
-                      const OptimalTrajectory* below) {
+                      const OptimalTrajectory* below, const PolishResult* polished) {
   H5::Exception::dontPrint();
   const ModelInfo& info = spec.config.problem.model->info();
   const int n = info.num_states(), m = info.num_controls();
@@ -133,6 +179,7 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
+  if (polished != nullptr) write_polished(file, *polished, info);
   // With groups still open, close() only lets go of the file and the writing
   // happens later, in destructors that cannot report a full disk: flush first,
   // so that a failure throws here, before the file is renamed into place.

@@ -7,6 +7,7 @@
 
 #include "io/spec/sweep_spec.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
+#include "sweeps/time_sweep/polish.hpp"
 #include "sweeps/time_sweep.hpp"
 
 namespace attain::store {
@@ -24,10 +25,11 @@ struct RunInfo {
   std::vector<int> task_rank;  // by task id: the rank that solved it (-1: taken from the journal)
 };
 
-// optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null).
+// optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null);
+// polished: τ* polished by switching times, with its certificate (/sweep/polished), or null.
 void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
                       const SweepOutcome& outcome, const OptimalTrajectory* optimal,
-                      const OptimalTrajectory* below = nullptr);
+                      const OptimalTrajectory* below = nullptr, const PolishResult* polished = nullptr);
 
 std::string utc_now_iso8601();
 

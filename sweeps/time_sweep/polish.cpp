@@ -9,6 +9,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/integrators/cvodes_sensitivity.hpp"
+#include "sweeps/time_sweep/switching_structure.hpp"
 
 namespace attain {
 
@@ -23,9 +24,6 @@ void PolishOptions::validate() const {
 }
 
 namespace {
-
-// A control's on-bound test: within this share of its range of a bound.
-constexpr double kOnBound = 1e-3;
 
 // One control's bang-bang sequence: values[k] holds between times[k−1] and times[k].
 struct Sequence {
@@ -209,7 +207,8 @@ NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequ
     for (int k = 0; k < step.size(); ++k) dz[k] = step[k];
     double alpha = feasible_step(seq, z, dz);
     bool improved = false;
-    for (; alpha > 1e-8; alpha *= 0.5) {
+    // A Gauss–Newton direction that needs a step below 1e-4 is not worth following.
+    for (; alpha > 1e-4; alpha *= 0.5) {
       std::vector<double> trial(z.size());
       for (std::size_t k = 0; k < z.size(); ++k) trial[k] = z[k] + alpha * dz[k];
       std::vector<Sequence> seq_trial = seq;
@@ -218,6 +217,8 @@ NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequ
       if (!(tau_trial > 0.0)) continue;
       Evaluation t = evaluate(problem, seq_trial, tau_trial, true);
       if (t.status.ok && t.norm < (1.0 - 1e-4 * alpha) * e.norm) {
+        // A least-squares solve (tolerance 0) ends once ‖r‖ stops falling by 10⁻⁶.
+        if (tolerance == 0.0 && t.norm > (1.0 - 1e-6) * e.norm) max_iterations = out.iterations + 1;
         seq = std::move(seq_trial);
         tau = tau_trial;
         e = std::move(t);
@@ -606,7 +607,7 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
   for (auto& s : shorter)
     for (double& t : s.times) t *= 1.0 - 1e-3;
   double tau_short = cert.shorter_tau;
-  const NewtonOutcome near = gauss_newton(problem, shorter, tau_short, true, 40, 0.0);
+  const NewtonOutcome near = gauss_newton(problem, shorter, tau_short, true, 12, 0.0);
   cert.shorter_tau_distance = near.last.status.ok ? near.last.norm : INFINITY;
   if (!(cert.shorter_tau_distance > 1e3 * std::max(cert.independent_distance, 1e-14 * scale))) {
     std::ostringstream why;
@@ -620,8 +621,12 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
     std::ostringstream v;
     v << "certified" << (cert.abnormal ? " (an abnormal extremal: the target is reached tangentially)" : "")
       << ": CVODES ends " << cert.independent_distance << " from the target; the switching functions "
-      << "have the minimum principle's signs on every arc and vanish at the switches; the solution is isolated "
-      << "(condition " << cert.condition << ")";
+      << "have the minimum principle's signs on every arc and vanish at the switches; ";
+    if (std::isfinite(cert.reduced_hessian_min))
+      v << "tau is strictly least on the structure's " << cert.unknowns - cert.rank
+        << "-dimensional set of solutions (reduced Hessian " << cert.reduced_hessian_min << ")";
+    else
+      v << "the solution is isolated (condition " << cert.condition << ")";
     cert.verdict = v.str();
   } else {
     std::string v = "not certified: ";
@@ -635,72 +640,25 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
 BangBangGuess bang_bang_structure(const std::vector<double>& u, int intervals, double tau,
                                   const std::vector<double>& lower, const std::vector<double>& upper,
                                   const ModelInfo& info) {
-  const int m = info.num_controls(), N = intervals;
-  ATTAIN_ASSERT(static_cast<int>(u.size()) == N * m, "bang_bang_structure: u has the wrong size");
+  const int m = info.num_controls();
+  ATTAIN_ASSERT(static_cast<int>(u.size()) == intervals * m, "bang_bang_structure: u has the wrong size");
   BangBangGuess g;
-  const double dt = tau / N;
+  const std::vector<ControlArcs> arcs = switching_structure(u, intervals, lower, upper, tau);
   std::vector<Sequence> seq(m);
   for (int j = 0; j < m; ++j) {
-    const double lo = lower[j], hi = upper[j], range = hi - lo;
-    // -1: lower bound, +1: upper, 0: between.
-    std::vector<int> label(N);
-    for (int i = 0; i < N; ++i) {
-      const double v = u[i * m + j];
-      label[i] = v <= lo + kOnBound * range ? -1 : (v >= hi - kOnBound * range ? 1 : 0);
+    const ControlArcs& a = arcs[j];
+    const std::size_t interior = a.arcs.find('0');
+    if (interior != std::string::npos) {
+      std::ostringstream why;
+      why << "control " << info.controls[j].name << " is between its bounds from t = "
+          << (interior == 0 ? 0.0 : a.switches[interior - 1]) << " to "
+          << (interior + 1 == a.arcs.size() ? tau : a.switches[interior]) << " (arcs " << a.arcs
+          << "): an interior or singular arc, which a bang-bang polish cannot represent";
+      g.reason = why.str();
+      return g;
     }
-    auto value = [&](int l) { return l < 0 ? lo : hi; };
-    for (int i = 0; i < N;) {
-      if (label[i] != 0) {
-        ++i;
-        continue;
-      }
-      int end = i;
-      while (end < N && label[end] == 0) ++end;
-      if (end - i >= 2 || N == 1) {
-        std::ostringstream why;
-        why << "control " << info.controls[j].name << " is between its bounds on " << end - i
-            << " consecutive intervals (t = " << i * dt << " to " << end * dt
-            << "): an interior or singular arc, which a bang-bang polish cannot represent";
-        g.reason = why.str();
-        return g;
-      }
-      i = end;
-    }
-    Sequence& s = seq[j];
-    int current = 0;  // the bound the control is on
-    for (int i = 0; i < N; ++i)
-      if (label[i] != 0) {
-        current = label[i];
-        break;
-      }
-    if (current == 0) current = -1;
-    // An interior first interval: the other bound first, then the next interval's.
-    if (label[0] == 0) current = -current;
-    s.values.push_back(value(current));
-    for (int i = 0; i < N; ++i) {
-      const double t0 = i * dt, v = u[i * m + j];
-      if (label[i] != 0) {
-        if (label[i] != current) {  // a switch on the interval boundary
-          s.times.push_back(t0);
-          s.values.push_back(value(label[i]));
-          current = label[i];
-        }
-        continue;
-      }
-      const int next = i + 1 < N ? label[i + 1] : -current;
-      if (next != current) {  // one switch inside: share θ of the interval on `current`
-        const double theta = std::clamp((v - value(next)) / (value(current) - value(next)), 0.0, 1.0);
-        s.times.push_back(t0 + theta * dt);
-        s.values.push_back(value(next));
-        current = next;
-      } else {  // a pulse of the other bound inside one interval, centred
-        const double width = std::clamp((v - value(current)) / (value(-current) - value(current)), 0.0, 1.0) * dt;
-        s.times.push_back(t0 + 0.5 * (dt - width));
-        s.values.push_back(value(-current));
-        s.times.push_back(t0 + 0.5 * (dt + width));
-        s.values.push_back(value(current));
-      }
-    }
+    for (char side : a.arcs) seq[j].values.push_back(side == '+' ? upper[j] : lower[j]);
+    seq[j].times = a.switches;
   }
   g.control = merge(seq, tau, nullptr);
   g.ok = true;

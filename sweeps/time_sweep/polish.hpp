@@ -19,8 +19,8 @@
 //   - the Jacobian's singular values (conditioning; full column rank means the
 //     solution is isolated: no other τ with this structure nearby), and the
 //     nearest the same structure gets to the target at τ*(1 − 10⁻³).
-// A control that sits between its bounds on two or more consecutive intervals (an
-// interior or singular arc) is reported and not polished.
+// A control with an interior or singular arc (a run of intervals between its bounds
+// that is not a switch: switching_structure) is reported and not polished.
 #pragma once
 
 #include <limits>
@@ -40,10 +40,10 @@ struct PolishOptions {
   void validate() const;  // InputError naming "polish.rtol", ...
 };
 
-// The control's structure as the grid solution shows it, with switching times
-// estimated inside the interval that holds each switch (its mean value gives the
-// share of the interval on each bound). ok = false with the reason when some
-// control has an interior or singular arc.
+// The control's structure as the grid solution shows it (switching_structure:
+// switches placed inside the intervals that hold them by the intervals' mean
+// values). ok = false with the reason when some control has an interior or
+// singular arc.
 struct BangBangGuess {
   bool ok = false;
   std::string reason;

@@ -440,6 +440,9 @@ class Sweep:
     best_start: Optional[List[str]] = None      # the starting control kept, per task
     optimal_task: int = -1                      # the task_id of /sweep/optimal (-1: unknown)
     trace: Optional[Trace] = None               # per-iteration traces, or None
+    polished_tau: float = float("nan")          # τ* polished by switching times (/sweep/polished)
+    polished_switches: Optional[List[np.ndarray]] = None  # per control, or None
+    polished_verdict: str = ""                  # the certificate's words
 
     def __post_init__(self):
         T = self.tau.size
@@ -545,6 +548,19 @@ def read_sweep(f):
     tau_star = scalar(sa, "tau_star")
     below_group = subgroup(s, "optimal_below")
     optimal_task = scalar(sa, "optimal_task", -1.0)
+    polished_tau, polished_switches, polished_verdict = float("nan"), None, ""
+    polished_group = subgroup(s, "polished")
+    if polished_group is not None and scalar(polished_group.attrs, "polished", 0.0) == 1.0:
+        polished_tau = scalar(polished_group.attrs, "tau_star")
+        st = subgroup(polished_group, "switching_times")
+        if st is not None:
+            polished_switches = []
+            for name in control_names:
+                v = dataset(st, name)
+                polished_switches.append(np.atleast_1d(np.asarray(v, dtype=float))
+                                         if v is not None else np.array([]))
+        if "verdict" in polished_group.attrs:
+            polished_verdict = text(polished_group.attrs["verdict"])
     return Sweep(
         tau=tau, phi=phi, model=model,
         version=text(a["attain_version"]) if "attain_version" in a else "",
@@ -575,7 +591,9 @@ def read_sweep(f):
         task_id=columns.ints("task_id", T),
         best_start=columns.strings("best_start", T),
         optimal_task=int(optimal_task) if math.isfinite(optimal_task) else -1,
-        trace=read_trace(s, columns, T))
+        trace=read_trace(s, columns, T),
+        polished_tau=polished_tau, polished_switches=polished_switches,
+        polished_verdict=polished_verdict)
 
 
 # ---------------------------------------------------------------------------------------

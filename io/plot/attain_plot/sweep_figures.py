@@ -131,6 +131,9 @@ def phi_axes(sweep, ax=None, tau_range=None, zoom=False):
                                           zorder=1, label="final bracket"))
             label += "\n(final bracket [%s, %s])" % (fmt(lo_b, 7), fmt(hi_b, 7))
         handles.append(ax.axvline(s.tau_star, color=C_STAR, lw=1.3, zorder=5, label=label))
+        if math.isfinite(s.polished_tau):  # /sweep/polished: independent of N and the tolerance
+            handles.append(ax.axvline(s.polished_tau, color=C_STAR, lw=1.1, ls="--", zorder=5,
+                                      label="polished τ* = %.9f %s" % (s.polished_tau, unit)))
     elif math.isfinite(s.tau0):
         handles.append(ax.axvline(s.tau0, color=C_STAR, lw=1.3, ls="-.", zorder=5,
                                   label="τ0 = %s %s (nearest approach)"
@@ -281,6 +284,11 @@ def control_axes(sweep, c, ax=None):
         ax.axhline(hi, color=C_BOUND, ls=(0, (4, 3)), lw=1.1,
                    label=None if math.isfinite(lo) else "bounds", zorder=4)
     draw_switches(ax, sweep.optimal, c)
+    # The polished switching times (/sweep/polished) against the grid's.
+    if sweep.polished_switches is not None and c < len(sweep.polished_switches):
+        for k, v in enumerate(sweep.polished_switches[c]):
+            ax.axvline(v, color=C_STAR, ls="-", lw=0.9, zorder=2,
+                       label="polished switching time" if k == 0 else None)
     lim = padded_limits(lo, hi, u, pad=0.12)
     if lim:
         ax.set_ylim(*lim)
@@ -306,7 +314,9 @@ def controls_figure(sweep, fig=None):
     axes[-1].set_xlabel(sweep.time_label())
     suptitle(fig, sweep, "optimal control at τ = %s %s" % (fmt(sweep.tau_opt, 7),
                                                           sweep.time_unit)
-             + ("" if sweep.reached else " (τ0: target not reached)"))
+             + ("" if sweep.reached else " (τ0: target not reached)")
+             + ("; polished τ* = %.9f %s" % (sweep.polished_tau, sweep.time_unit)
+                if math.isfinite(sweep.polished_tau) else ""))
     return fig
 
 
