@@ -100,8 +100,11 @@ TEST(SwitchingTimeProblem, JacobianMatchesFiniteDifferences) {
 }
 
 TEST(Polish, DoubleIntegratorFromManyStartsToNineDigits) {
-  const std::vector<std::pair<double, double>> starts{{1.0, 0.0},  {0.25, 0.0}, {-0.7, 0.3},
-                                                      {0.4, -1.2}, {2.0, 1.0},  {-1.5, -0.5}};
+  std::vector<std::pair<double, double>> starts{{1.0, 0.0},  {0.25, 0.0}, {-0.7, 0.3},
+                                                {0.4, -1.2}, {2.0, 1.0},  {-1.5, -0.5}};
+  // And twenty more, so that τ* takes many values: a last costate sample that missed
+  // τ by one rounding (tau * 400 / 400 > tau) once cost the certificate about 7 % of τ's.
+  for (int k = 1; k <= 20; ++k) starts.emplace_back(0.13 * k * (k % 2 ? 1.0 : -1.0), -0.6 + 0.07 * k);
   for (auto [a, b] : starts) {
     const double exact = double_integrator_minimum_time(a, b);
     const PolishResult p = sweep_and_polish(config("double_integrator", {a, b}, {0.0, 0.0}, 0.2, 6.0, 50));
@@ -147,7 +150,7 @@ TEST(Polish, DegenerateOscillatorArcGivesPi) {
 
 // The shipped time-optimal specs against independent direct-collocation values
 // extrapolated in N (issue #16: 1.163059, 0.988898, 0.726680, 0.924348, given to
-// six decimals, hence the tolerance: their rounding plus 1e-6).
+// six decimals).
 TEST(Polish, ShippedSpecsAgreeWithCollocationReferences) {
   const std::vector<std::pair<std::string, double>> cases{{"cylindrical_robot", 1.163059},
                                                           {"two_link_arm_a", 0.988898},
@@ -159,7 +162,7 @@ TEST(Polish, ShippedSpecsAgreeWithCollocationReferences) {
     s.config.threads = 2;
     const PolishResult p = sweep_and_polish(s.config);
     ASSERT_TRUE(p.polished) << name << ": " << p.status;
-    EXPECT_NEAR(p.tau, reference, 1.5e-6) << name;
+    EXPECT_NEAR(p.tau, reference, 1e-6) << name;
     EXPECT_TRUE(p.certificate.certified) << name << ": " << p.certificate.verdict;
     EXPECT_FALSE(p.certificate.abnormal) << name;
   }

@@ -245,22 +245,47 @@ NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequ
 }
 
 // ∇²_z (μᵀ r) by forward differences of the exact Jᵀμ (K + 1 more integrations).
+// Half the distance from unknown k to its neighbours (the control's switches
+// before and after it, 0 and τ): a difference step that stays inside keeps the order.
+double room_around(const std::vector<Sequence>& seq, double tau, int k) {
+  int at = 0;
+  double last_switch = 0.0;
+  for (const auto& s : seq) {
+    const int n = static_cast<int>(s.times.size());
+    if (k < at + n) {
+      const int i = k - at;
+      const double lo = i == 0 ? 0.0 : s.times[i - 1], hi = i + 1 == n ? tau : s.times[i + 1];
+      return 0.5 * std::min(s.times[i] - lo, hi - s.times[i]);
+    }
+    if (n > 0) last_switch = std::max(last_switch, s.times.back());
+    at += n;
+  }
+  return 0.5 * (tau - last_switch);  // τ itself, after every switch
+}
+
+// ∇²_z (μᵀ r) by central differences of the exact Jᵀμ (2(K + 1) more integrations).
+// The step, 1e-5 τ or less, balances the integration's noise (~1e-12 / h) against
+// the differences' own error (~h²).
 bool lagrangian_hessian(const SwitchingTimeProblem& problem, const std::vector<Sequence>& seq, double tau,
-                        const Evaluation& e, const Eigen::VectorXd& mu, Eigen::MatrixXd& H) {
+                        const Evaluation& /*e*/, const Eigen::VectorXd& mu, Eigen::MatrixXd& H) {
   const std::vector<double> z = pack(seq, tau);
   const int u = static_cast<int>(z.size());
-  const Eigen::VectorXd g0 = e.jac.transpose() * mu;
   H.resize(u, u);
   for (int k = 0; k < u; ++k) {
-    const double h = 1e-7 * std::max(1.0, tau);
-    std::vector<double> zk = z;
-    zk[k] += h;
-    std::vector<Sequence> sk = seq;
-    double tk = tau;
-    unpack(zk, sk, tk);
-    const Evaluation ek = evaluate(problem, sk, tk, true);
-    if (!ek.status.ok) return false;
-    H.col(k) = (ek.jac.transpose() * mu - g0) / h;
+    const double h = std::min(1e-5 * tau, room_around(seq, tau, k));
+    if (!(h > 0.0)) return false;
+    Eigen::VectorXd g[2];
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double> zk = z;
+      zk[k] += side == 0 ? h : -h;
+      std::vector<Sequence> sk = seq;
+      double tk = tau;
+      unpack(zk, sk, tk);
+      const Evaluation ek = evaluate(problem, sk, tk, true);
+      if (!ek.status.ok) return false;
+      g[side] = ek.jac.transpose() * mu;
+    }
+    H.col(k) = (g[0] - g[1]) / (2.0 * h);
   }
   H = 0.5 * (H + H.transpose()).eval();
   return true;
@@ -273,6 +298,11 @@ NewtonOutcome kkt_newton(const SwitchingTimeProblem& problem, std::vector<Sequen
                          int max_iterations, double tolerance, Eigen::VectorXd& mu) {
   NewtonOutcome out;
   Evaluation e = evaluate(problem, seq, tau, true);
+  if (!e.status.ok) {
+    out.why = e.status.message;
+    out.last = std::move(e);
+    return out;
+  }
   const int u = static_cast<int>(e.jac.cols()), rows = static_cast<int>(e.jac.rows());
   Eigen::VectorXd e_tau = Eigen::VectorXd::Zero(u);
   e_tau[u - 1] = 1.0;
@@ -390,7 +420,7 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
   const double smax = sv.size() > 0 ? sv[0] : 0.0;
   cert.rank = 0;
   for (int k = 0; k < sv.size(); ++k)
-    if (sv[k] > 1e-10 * smax) ++cert.rank;
+    if (sv[k] > 1e-8 * smax) ++cert.rank;  // beyond a condition of 1e8, τ is not known to 1e-9
   cert.condition = sv.size() > 0 && sv[sv.size() - 1] > 0.0 ? smax / sv[sv.size() - 1] : INFINITY;
 
   // 3. The multiplier μ (Jᵀμ = −e_τ) and the costates it gives.
@@ -415,7 +445,8 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
       const Eigen::MatrixXd Z = full.matrixV().rightCols(cert.unknowns - rows);
       const Eigen::MatrixXd reduced = Z.transpose() * H * Z;
       cert.reduced_hessian_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(reduced).eigenvalues().minCoeff();
-      cert.isolated = cert.reduced_hessian_min > 1e-8 * std::max(1.0, H.norm());
+      // Above the differences' noise (about 1e-7 of ‖H‖), with a wide margin.
+      cert.isolated = cert.reduced_hessian_min > 1e-4 * H.norm();
     }
   }
   if (!cert.isolated) {
@@ -429,7 +460,8 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
 
   constexpr int kSamples = 400;
   std::vector<double> times;
-  for (int i = 0; i <= kSamples; ++i) times.push_back(tau * i / kSamples);
+  for (int i = 0; i < kSamples; ++i) times.push_back(tau * i / kSamples);
+  times.push_back(tau);  // exactly: Φ(τ, 0) is the last sample
   times.insert(times.end(), c.switch_times.begin(), c.switch_times.end());
   std::sort(times.begin(), times.end());
   TransitionSamples samples;
@@ -438,8 +470,8 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
   cert.worst_sign_violation.assign(m, 0.0);
   cert.switching_function_at_switches.assign(m, 0.0);
   cert.singular.assign(m, 0);
-  if (!ts.ok) {
-    failures.push_back("the costates could not be integrated: " + ts.message);
+  if (!ts.ok || samples.t.size() != times.size() || samples.t.back() != tau) {
+    failures.push_back("the costates could not be integrated: " + (ts.ok ? std::string("samples missing") : ts.message));
   } else {
     // ψ(t) = Φ(t,0)^{-T} Φ(τ,0)ᵀ W μ, so σ_j(t) = a_{t,j}ᵀ μ and ψᵀf = b_tᵀ μ with
     // a_{t,j} = (W Φ(τ,0) Φ(t,0)^{-1} ∂f/∂u_j) on the weighted states: linear in μ.
@@ -544,6 +576,7 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
                              " is not 0 along the trajectory (" + std::to_string(r.hamiltonian.front()) + ")");
       for (int j = 0; j < m; ++j) {
         const std::string& name = model.info().controls[j].name;
+        if (d.upper[j] == d.lower[j]) continue;  // a control held fixed has no bound to choose
         if (!(sigma_max[j] > 1e-9 * sigma_scale[j])) {
           r.singular[j] = 1;
           r.failures.push_back("the switching function of control " + name + " vanishes on the whole horizon (a singular arc)");
@@ -608,8 +641,11 @@ void certify(const TerminalProblemData& d, const SwitchingTimeProblem& problem, 
     for (double& t : s.times) t *= 1.0 - 1e-3;
   double tau_short = cert.shorter_tau;
   const NewtonOutcome near = gauss_newton(problem, shorter, tau_short, true, 12, 0.0);
-  cert.shorter_tau_distance = near.last.status.ok ? near.last.norm : INFINITY;
-  if (!(cert.shorter_tau_distance > 1e3 * std::max(cert.independent_distance, 1e-14 * scale))) {
+  cert.shorter_tau_distance = near.last.status.ok ? near.last.norm : PolishCertificate::kNaN;
+  if (!near.last.status.ok) {
+    failures.push_back("the same structure could not be integrated at tau = " + std::to_string(cert.shorter_tau) +
+                       " (" + near.last.status.message + "): no check for a shorter time");
+  } else if (!(cert.shorter_tau_distance > 1e3 * std::max(cert.independent_distance, 1e-14 * scale))) {
     std::ostringstream why;
     why << "at tau = " << cert.shorter_tau << " the same structure gets within " << cert.shorter_tau_distance
         << " of the target: a shorter time may exist";
@@ -681,18 +717,20 @@ PolishResult polish_structure(const TerminalProblemData& problem_data, const Ban
   const double tolerance = 1e-12 * norm_scale(d);
   NewtonOutcome newton;
   int total = 0;
-  for (int attempt = 0; attempt < 6; ++attempt) {
+  // Every way out of this loop leaves `newton` describing `seq` as it is.
+  for (int attempt = 0;; ++attempt) {
     newton = gauss_newton(problem, seq, tau, false, options.max_iterations, tolerance);
     total += newton.iterations;
+    const bool may_simplify = attempt < 5;
     // Arcs that shrank to nothing: a simpler structure; solve again without them.
-    if (drop_vanished_arcs(seq, tau, 1e-7 * tau)) continue;
+    if (may_simplify && drop_vanished_arcs(seq, tau, 1e-7 * tau)) continue;
     // Solved, but on a nearly singular Jacobian with as many equations as unknowns
     // or more: an arc that is only just there (a switch where the switching function
     // touches zero, as in a tangential approach) leaves r quadratic in its length, so
     // its length and τ are known only to the square root of the tolerance. Without
     // that arc the structure is regular; if it still reaches the target, it is the
     // answer.
-    if (!newton.ok || newton.last.jac.cols() > newton.last.jac.rows()) break;
+    if (!may_simplify || !newton.ok || newton.last.jac.cols() > newton.last.jac.rows()) break;
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(newton.last.jac);
     const Eigen::VectorXd sv = svd.singularValues();
     if (sv.size() == 0 || sv[sv.size() - 1] > 1e-6 * sv[0]) break;
@@ -720,9 +758,11 @@ PolishResult polish_structure(const TerminalProblemData& problem_data, const Ban
   }
   std::vector<double> x_final;
   const Evaluation final_eval = evaluate(problem, seq, tau, true, &x_final);
-  result.polished = final_eval.status.ok;
+  result.polished = final_eval.status.ok && final_eval.norm <= 1e3 * tolerance;
   if (!result.polished) {
-    result.status = "failed: " + final_eval.status.message;
+    result.status = "failed: " + (final_eval.status.ok ? "the polished control ends " + std::to_string(final_eval.norm) +
+                                                             " from the target"
+                                                       : final_eval.status.message);
   } else {
     result.status = "polished";
     result.tau = tau;
