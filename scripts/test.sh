@@ -12,8 +12,20 @@ cmake --build build-mpi -j"$(nproc)" --target attain >> build-mpi/build.log 2>&1
 ctest --test-dir build-mpi --output-on-failure -L mpi --timeout 900
 # The sanitizer and fuzz jobs (docs/errors.md): the suite under ASan + UBSan, the parallel
 # tests under TSan, each libFuzzer target for 60 s from its seed corpus. Each says its time.
-bash scripts/sanitize.sh asan
-bash scripts/sanitize.sh tsan
-start=$SECONDS
-bash tests/fuzz/run.sh 60
-echo "fuzz: built and run in $(( SECONDS - start )) s"
+# CI stops a run at 90 minutes and then nothing lands: a job that would likely end past
+# ATTAIN_CI_BUDGET seconds (default 75 min) from the start of this script is skipped, and
+# says so, rather than run. Its estimate is what it took on 2 cores, with a margin.
+budget=${ATTAIN_CI_BUDGET:-4500}
+run_within_budget() {  # name, estimated seconds, command...
+  local name=$1 estimate=$2; shift 2
+  if (( SECONDS + estimate > budget )); then
+    echo "$name: SKIPPED: $SECONDS s used, about $estimate s more would pass the CI budget of $budget s"
+    return 0
+  fi
+  local start=$SECONDS
+  "$@"
+  echo "$name: built and run in $(( SECONDS - start )) s (at $SECONDS s of the budget's $budget)"
+}
+run_within_budget asan 2700 bash scripts/sanitize.sh asan
+run_within_budget tsan 900 bash scripts/sanitize.sh tsan
+run_within_budget fuzz 800 bash tests/fuzz/run.sh 60

@@ -306,7 +306,14 @@ TEST(Resume, SigintAndSigtermStopCleanlyAndTheRunResumes) {
     SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
     const std::string out = (dir / ("stopped_" + std::to_string(sig) + ".h5")).string();
     const pid_t pid = start({"identify", spec, "-o", out, "--threads", "2"});
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    // The handlers are installed when the journaled run starts, before its first row:
+    // the signal goes once a row is in (a fixed delay fell before that under ASan).
+    int before = 0;
+    for (int i = 0; i < 12000 && before <= 0; ++i) {  // up to 60 s
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (fs::exists(out + ".partial")) before = journal_rows(out + ".partial", "start_id");
+    }
+    ASSERT_GT(before, 0) << "no start finished within 60 s";
     ASSERT_EQ(kill(pid, sig), 0);
     const int status = wait_for(pid);
     ASSERT_TRUE(WIFEXITED(status)) << "ended by the signal instead of stopping";
