@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The suite under the sanitizers (CMakePresets.json), for `bash scripts/sanitize.sh asan|tsan`:
-#   asan  GCC with AddressSanitizer + UBSan: every ctest test but the long stress label.
+#   asan  GCC with AddressSanitizer + UBSan: every ctest test but the long stress label, and
+#         the bad-input battery with every fault and one bad input in four.
 #   tsan  clang with ThreadSanitizer and LLVM's libomp, its Archer tool annotating the
 #         OpenMP runtime (GCC's libgomp is not instrumented, so TSan would see its own
 #         barriers as races): the tests that run tasks on the pool and the journal's thread.
@@ -17,8 +18,11 @@ case "$kind" in
     cmake --build --preset asan -j"$(nproc)" >> build-asan/build.log 2>&1 || { tail -n 60 build-asan/build.log; exit 1; }
     echo "asan: built in $SECONDS s"
     # Leaks are not checked: HDF5 and the OpenMP runtime keep allocations to the end by design.
-    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ATTAIN_BATTERY_TIMEOUT=600 \
-      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE stress --timeout 1800
+    # The battery runs apart: every fault, one bad input in four (the whole of it took 15 of
+    # the job's 55 minutes on 2 cores; the Release suite runs all of it).
+    export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery' --timeout 1800
+    ATTAIN_BATTERY_TIMEOUT=600 /usr/bin/python3 tests/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
     echo "asan: built and run in $SECONDS s"
     ;;
   tsan)

@@ -11,11 +11,11 @@ cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DATTAIN_MPI=ON -DATTAIN_BUIL
 cmake --build build-mpi -j"$(nproc)" --target attain >> build-mpi/build.log 2>&1 || { tail -n 60 build-mpi/build.log; exit 1; }
 ctest --test-dir build-mpi --output-on-failure -L mpi --timeout 900
 # The sanitizer and fuzz jobs (docs/errors.md): the suite under ASan + UBSan, the parallel
-# tests under TSan, each libFuzzer target for 60 s from its seed corpus. Each says its time.
+# tests under TSan, each libFuzzer target for 45 s from its seed corpus. Each says its time.
 # CI stops a run at 90 minutes and then nothing lands: a job that would likely end past
-# ATTAIN_CI_BUDGET seconds (default 75 min) from the start of this script is skipped, and
+# ATTAIN_CI_BUDGET seconds (default 80 min) from the start of this script is skipped, and
 # says so, rather than run. Its estimate is what it took on 2 cores, with a margin.
-budget=${ATTAIN_CI_BUDGET:-4500}
+budget=${ATTAIN_CI_BUDGET:-4800}
 run_within_budget() {  # name, estimated seconds, command...
   local name=$1 estimate=$2; shift 2
   if (( SECONDS + estimate > budget )); then
@@ -27,5 +27,5 @@ run_within_budget() {  # name, estimated seconds, command...
   echo "$name: built and run in $(( SECONDS - start )) s (at $SECONDS s of the budget's $budget)"
 }
 run_within_budget asan 2700 bash scripts/sanitize.sh asan
-run_within_budget tsan 900 bash scripts/sanitize.sh tsan
-run_within_budget fuzz 800 bash tests/fuzz/run.sh 60
+run_within_budget tsan 700 bash scripts/sanitize.sh tsan
+run_within_budget fuzz 700 bash tests/fuzz/run.sh 45

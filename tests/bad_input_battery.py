@@ -35,8 +35,9 @@ TIMEOUT = int(os.environ.get("ATTAIN_BATTERY_TIMEOUT", "60"))
 
 
 class Battery:
-    def __init__(self, attain, work):
+    def __init__(self, attain, work, every=1):
         self.attain, self.work = attain, work
+        self.every, self.offered = every, 0  # --every K: one bad input in K (faults: all)
         self.bad = self.faults = 0
         self.crashes = self.hangs = self.exit0 = self.damaged = 0
         self.failures = []
@@ -55,6 +56,9 @@ class Battery:
 
     def bad_input(self, what, args, fragment, inputs=(), outputs=()):
         """A bad input: exit 2, the fragment in the message, nothing written, inputs intact."""
+        self.offered += 1
+        if (self.offered - 1) % self.every != 0:
+            return None
         self.bad += 1
         digests = {f: digest(f) for f in inputs}
         rc, out, err = self.run(args)
@@ -196,12 +200,16 @@ def main():
     ap.add_argument("--attain", required=True)
     ap.add_argument("--specs", required=True)
     ap.add_argument("--keep")
+    ap.add_argument("--every", type=int, default=1,
+                    help="try one bad input in K, every fault (for slow sanitized builds)")
     a = ap.parse_args()
     attain = os.path.abspath(a.attain)
     a.specs = os.path.abspath(a.specs)
     work = a.keep or tempfile.mkdtemp(prefix="attain_battery_")
     os.makedirs(work, exist_ok=True)
-    b = Battery(attain, work)
+    if a.every < 1:
+        ap.error("--every: %d must be at least 1" % a.every)
+    b = Battery(attain, work, a.every)
     specs = sorted(f for f in os.listdir(a.specs) if f.endswith(".toml"))
     texts = {f: open(os.path.join(a.specs, f)).read() for f in specs}
 
@@ -450,6 +458,8 @@ def main():
         b.fault("a journal with a flipped byte in row data: --resume", ["sweep", slow, "-o", out, "--resume", "--threads", "2"],
                 [slow], allowed=(0,), check=same_as_reference)
 
+    if b.every > 1:
+        print("one bad input in %d of %d (--every %d)" % (b.every, b.offered, b.every))
     print("bad inputs tried: %d; faults injected: %d; crashes: %d; hangs: %d; exit 0 on bad input: %d; files damaged: %d"
           % (b.bad, b.faults, b.crashes, b.hangs, b.exit0, b.damaged))
     print("exit codes: %s" % ", ".join("%s: %d" % (k, v) for k, v in sorted(b.codes.items(), key=lambda kv: str(kv[0]))))
