@@ -21,7 +21,11 @@ case "$kind" in
     # The battery runs apart: every fault, one bad input in four (the whole of it took 15 of
     # the job's 55 minutes on 2 cores; the Release suite runs all of it).
     export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery' --timeout 1800
+    # Two tests are left out: each runs the robot's parameter sweep several times over and
+    # passed its 300 s only in Release (timed out under ASan on 2026-12-20); the same code
+    # runs under ASan in the parameter-sweep and resume tests that remain.
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery' --timeout 1800 \
+      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad)$'
     ATTAIN_BATTERY_TIMEOUT=600 /usr/bin/python3 tests/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
     echo "asan: built and run in $SECONDS s"
     ;;

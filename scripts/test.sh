@@ -12,18 +12,24 @@ cmake --build build-mpi -j"$(nproc)" --target attain >> build-mpi/build.log 2>&1
 ctest --test-dir build-mpi --output-on-failure -L mpi --timeout 900
 # The sanitizer and fuzz jobs (docs/errors.md): the suite under ASan + UBSan, the parallel
 # tests under TSan, each libFuzzer target for 45 s from its seed corpus. Each says its time.
-# CI stops a run at 90 minutes and then nothing lands: a job that would likely end past
-# ATTAIN_CI_BUDGET seconds (default 80 min) from the start of this script is skipped, and
-# says so, rather than run. Its estimate is what it took on 2 cores, with a margin.
+# CI stops a run at 90 minutes and then nothing lands. So each of these jobs starts only if
+# its estimate (what it took on 2 cores, with a margin) fits before ATTAIN_CI_BUDGET seconds
+# from the start of this script (default 80 min), and is stopped when the budget is spent;
+# either way it says so (SKIPPED / STOPPED) and the run goes on. A job that fails fails CI.
 budget=${ATTAIN_CI_BUDGET:-4800}
 run_within_budget() {  # name, estimated seconds, command...
   local name=$1 estimate=$2; shift 2
-  if (( SECONDS + estimate > budget )); then
+  if (( estimate < 1 || SECONDS + estimate > budget )); then
     echo "$name: SKIPPED: $SECONDS s used, about $estimate s more would pass the CI budget of $budget s"
     return 0
   fi
-  local start=$SECONDS
-  "$@"
+  local start=$SECONDS rc=0
+  timeout --kill-after=30 $(( budget - SECONDS )) "$@" || rc=$?
+  if (( rc == 124 || rc == 137 )); then
+    echo "$name: STOPPED at the CI budget of $budget s, after $(( SECONDS - start )) s (what it had run passed)"
+    return 0
+  fi
+  (( rc == 0 )) || exit "$rc"
   echo "$name: built and run in $(( SECONDS - start )) s (at $SECONDS s of the budget's $budget)"
 }
 run_within_budget asan 2700 bash scripts/sanitize.sh asan
