@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The suite under the sanitizers (CMakePresets.json), for `bash scripts/sanitize.sh asan|tsan`:
-#   asan  GCC with AddressSanitizer + UBSan: every ctest test but the long stress label, and
-#         the bad-input battery with every fault and one bad input in four.
+#   asan  GCC with AddressSanitizer + UBSan: every ctest test but the long stress and battery
+#         labels and two parameter-sweep-heavy tests.
 #   tsan  clang with ThreadSanitizer and LLVM's libomp, its Archer tool annotating the
 #         OpenMP runtime (GCC's libgomp is not instrumented, so TSan would see its own
 #         barriers as races): the tests that run tasks on the pool and the journal's thread.
@@ -18,15 +18,16 @@ case "$kind" in
     cmake --build --preset asan -j"$(nproc)" >> build-asan/build.log 2>&1 || { tail -n 60 build-asan/build.log; exit 1; }
     echo "asan: built in $SECONDS s"
     # Leaks are not checked: HDF5 and the OpenMP runtime keep allocations to the end by design.
-    # The battery runs apart: every fault, one bad input in four (the whole of it took 15 of
-    # the job's 55 minutes on 2 cores; the Release suite runs all of it).
+    # The battery is left out: under ASan it took over 20 minutes even with one bad input in
+    # four (`--every 4`), and its slowest numerical fault passed 600 s (9 s in Release). The
+    # Release suite runs all of it; run it here by hand with
+    #   ATTAIN_BATTERY_TIMEOUT=1800 python3 tests/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
     export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # Two tests are left out: each runs the robot's parameter sweep several times over and
     # passed its 300 s only in Release (timed out under ASan on 2026-12-20); the same code
     # runs under ASan in the parameter-sweep and resume tests that remain.
     ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery' --timeout 1800 \
       -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad)$'
-    ATTAIN_BATTERY_TIMEOUT=600 /usr/bin/python3 tests/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
     echo "asan: built and run in $SECONDS s"
     ;;
   tsan)
