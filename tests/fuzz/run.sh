@@ -38,14 +38,18 @@ for target in spec data show; do
   regressions=tests/fuzz/regressions/$target
   if compgen -G "$regressions/*" > /dev/null; then
     echo "fuzz_$target: $(ls "$regressions" | wc -l) regression inputs"
-    "$fuzzer" "$regressions"/* > "$work"/regress_$target.log 2>&1 ||
+    leaks=1; [ "$target" = show ] && leaks=0
+    ASAN_OPTIONS=detect_leaks=$leaks "$fuzzer" -detect_leaks=$leaks "$regressions"/* > "$work"/regress_$target.log 2>&1 ||
       { tail -n 40 "$work"/regress_$target.log; status=1; }
   fi
   len=4096; [ "$target" = show ] && len=$max_len
+  # HDF5 keeps allocations to the end by design (as in the ASan job); a damaged file that
+  # makes show give up leaves some inside libhdf5: leaks are not findings for show.
+  leaks=1; [ "$target" = show ] && leaks=0
   start=$(date +%s)
   found=""
   # -seed fixes the mutations' sequence; the time bound fixes the cost.
-  if ! "$fuzzer" "$work"/$target -seed=1 -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
+  if ! ASAN_OPTIONS=detect_leaks=$leaks "$fuzzer" "$work"/$target -seed=1 -detect_leaks=$leaks -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
       -max_len="$len" -artifact_prefix=build-fuzz/findings/$target- -print_final_stats=1 \
       > "$work"/fuzz_$target.log 2>&1; then
     tail -n 60 "$work"/fuzz_$target.log
