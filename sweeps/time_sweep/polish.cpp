@@ -85,6 +85,14 @@ void unpack(const std::vector<double>& z, std::vector<Sequence>& seq, double& ta
   tau = z[at];
 }
 
+// seq and tau set to the point z + α·dz.
+void step_along(const std::vector<double>& z, const std::vector<double>& dz, double alpha, std::vector<Sequence>& seq,
+                double& tau) {
+  std::vector<double> point(z.size());
+  for (std::size_t k = 0; k < z.size(); ++k) point[k] = z[k] + alpha * dz[k];
+  unpack(point, seq, tau);
+}
+
 // The largest α ≤ 1 keeping every control's switches ordered within [0, τ] along z + α·dz.
 double feasible_step(const std::vector<Sequence>& seq, const std::vector<double>& z, const std::vector<double>& dz) {
   const double tau = z.back(), dtau = dz.back();
@@ -209,11 +217,9 @@ NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequ
     bool improved = false;
     // A Gauss–Newton direction that needs a step below 1e-4 is not worth following.
     for (; alpha > 1e-4; alpha *= 0.5) {
-      std::vector<double> trial(z.size());
-      for (std::size_t k = 0; k < z.size(); ++k) trial[k] = z[k] + alpha * dz[k];
       std::vector<Sequence> seq_trial = seq;
       double tau_trial = tau;
-      unpack(trial, seq_trial, tau_trial);
+      step_along(z, dz, alpha, seq_trial, tau_trial);
       if (!(tau_trial > 0.0)) continue;
       Evaluation t = evaluate(problem, seq_trial, tau_trial, true);
       if (t.status.ok && t.norm < (1.0 - 1e-4 * alpha) * e.norm) {
@@ -327,11 +333,9 @@ NewtonOutcome kkt_newton(const SwitchingTimeProblem& problem, std::vector<Sequen
     double alpha = feasible_step(seq, z, dz);
     bool improved = false;
     for (; alpha > 1e-6; alpha *= 0.5) {
-      std::vector<double> trial(z.size());
-      for (std::size_t k = 0; k < z.size(); ++k) trial[k] = z[k] + alpha * dz[k];
       std::vector<Sequence> seq_trial = seq;
       double tau_trial = tau;
-      unpack(trial, seq_trial, tau_trial);
+      step_along(z, dz, alpha, seq_trial, tau_trial);
       if (!(tau_trial > 0.0)) continue;
       Evaluation t = evaluate(problem, seq_trial, tau_trial, true);
       const Eigen::VectorXd mu_trial = mu + alpha * step.tail(rows);
