@@ -9,7 +9,7 @@ function(attain_test name)
 endfunction()
 
 attain_test(models_test models_test.cpp)
-attain_test(engine_test rk4_test.cpp terminal_problem_test.cpp optimizer_test.cpp)
+attain_test(engine_test rk4_test.cpp terminal_problem_test.cpp optimizer_test.cpp jet_test.cpp)
 attain_test(cli_test cli_test.cpp)
 target_compile_definitions(cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test attain)

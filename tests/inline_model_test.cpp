@@ -341,7 +341,7 @@ struct InlineForcedOscillator {
   template <class T, class P>
   static void rhs([[maybe_unused]] const T& t, [[maybe_unused]] const T* x, [[maybe_unused]] const T* u,
                   [[maybe_unused]] const P* p, T* dx) {
-    // For Jets, argument-dependent lookup finds Eigen's AutoDiff overloads instead.
+    // For Jets, argument-dependent lookup finds attain's Jet overloads instead.
     using std::sin, std::cos, std::tan, std::asin, std::acos, std::exp, std::log, std::sqrt, std::abs,
         std::tanh, std::sinh, std::cosh;
 #line 12 "specs/forced.toml"
@@ -496,21 +496,21 @@ TEST(InlineCodegen, CylindricalRobotMatchesTheBuiltInOperationForOperation) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(built_in[i], pasted[i]) << i;
 
   constexpr int K = 4 + 2 + 5;
-  using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
-  Jet X[4], U[2], P[5], built_in_jet[4], pasted_jet[4];
-  for (int i = 0; i < 4; ++i) X[i] = Jet(x[i], K, i);
-  for (int j = 0; j < 2; ++j) U[j] = Jet(u[j], K, 4 + j);
-  for (int k = 0; k < 5; ++k) P[k] = Jet(p[k], K, 6 + k);
-  const Jet t(0.0, Eigen::Matrix<double, K, 1>::Zero());
-  models::CylindricalRobot::rhs<Jet, Jet>(t, X, U, P, built_in_jet);
-  PastedInlineRobot::rhs<Jet, Jet>(t, X, U, P, pasted_jet);
+  using J = attain::Jet<K>;
+  J X[4], U[2], P[5], built_in_jet[4], pasted_jet[4];
+  for (int i = 0; i < 4; ++i) X[i] = J(x[i], i);
+  for (int j = 0; j < 2; ++j) U[j] = J(u[j], 4 + j);
+  for (int k = 0; k < 5; ++k) P[k] = J(p[k], 6 + k);
+  const J t(0.0);
+  models::CylindricalRobot::rhs<J, J>(t, X, U, P, built_in_jet);
+  PastedInlineRobot::rhs<J, J>(t, X, U, P, pasted_jet);
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(built_in_jet[i].value(), pasted_jet[i].value()) << i;
     for (int k = 0; k < K; ++k) EXPECT_EQ(built_in_jet[i].derivatives()[k], pasted_jet[i].derivatives()[k]) << i << ", " << k;
   }
   // T = Jet, P = double: the combination the RK4 Jacobians use.
-  models::CylindricalRobot::rhs<Jet, double>(t, X, U, p.data(), built_in_jet);
-  PastedInlineRobot::rhs<Jet, double>(t, X, U, p.data(), pasted_jet);
+  models::CylindricalRobot::rhs<J, double>(t, X, U, p.data(), built_in_jet);
+  PastedInlineRobot::rhs<J, double>(t, X, U, p.data(), pasted_jet);
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(built_in_jet[i].value(), pasted_jet[i].value()) << i;
     for (int k = 0; k < K; ++k) EXPECT_EQ(built_in_jet[i].derivatives()[k], pasted_jet[i].derivatives()[k]) << i << ", " << k;
@@ -518,11 +518,11 @@ TEST(InlineCodegen, CylindricalRobotMatchesTheBuiltInOperationForOperation) {
 }
 
 // The helpers the generated code calls, with doubles and Jets mixed.
-// Qualified, as in generated code: unqualified, ADL would pick Eigen's overloads.
+// Qualified, as in generated code: unqualified, ADL would pick attain's Jet overloads.
 namespace fn = ::attain::inline_model;
-using Jet2 = Eigen::AutoDiffScalar<Eigen::Vector2d>;
+using Jet2 = attain::Jet<2>;
 
-Jet2 variable(double value, int direction) { return Jet2(value, 2, direction); }
+Jet2 variable(double value, int direction) { return Jet2(value, direction); }
 
 void expect_jet(const Jet2& jet, double value, double d0, double d1) {
   EXPECT_DOUBLE_EQ(jet.value(), value);
@@ -540,7 +540,7 @@ TEST(InlineFunctions, MinAndMaxPromoteToTheJet) {
   expect_jet(fn::min(a, 5.0), 3.0, 1.0, 0.0);
   expect_jet(fn::max(2.0, a), 3.0, 1.0, 0.0);
   expect_jet(fn::max(a, 5.0), 5.0, 0.0, 0.0);
-  // An Eigen expression argument (a * 2.0 is not a plain Jet) against a Jet.
+  // A computed argument against a Jet.
   const Jet2 b = variable(4.0, 1);
   expect_jet(fn::min(a * 2.0, b), 4.0, 0.0, 1.0);
   expect_jet(fn::max(a * 2.0, b), 6.0, 2.0, 0.0);
@@ -589,7 +589,7 @@ TEST(InlineFunctions, IntegerPowersMultiplyFromTheLeft) {
 }
 
 TEST(InlineFunctions, Atan) {
-  // Eigen's AutoDiff has none; d atan(a) = da / (1 + a^2).
+  // d atan(a) = da / (1 + a^2).
   expect_jet(fn::atan(variable(2.0, 1)), std::atan(2.0), 0.0, 0.2);
   expect_jet(fn::atan(variable(2.0, 1) * 0.5), std::atan(1.0), 0.0, 0.25);
   EXPECT_EQ(fn::atan(0.5), std::atan(0.5));

@@ -214,6 +214,17 @@ TEST(Rk4, CompiledAndGenericIntegratorsAgree) {
     EXPECT_EQ(wg.costate, wc.costate) << name;
     EXPECT_EQ(gg, gc) << name;
 #endif
+    // The residual Jacobian: the compiled integrator's n reverse sweeps side by side
+    // against the generic one's n sweeps one after the other.
+    const int n = c.problem.num_states();
+    std::vector<double> rc(n), rg(n), Sc(n * c.u.size()), Sg(n * c.u.size());
+    ASSERT_TRUE(std::isfinite(c.problem.residual_jacobian(c.u.data(), rc.data(), Sc.data(), wc)));
+    ASSERT_TRUE(std::isfinite(generic.residual_jacobian(c.u.data(), rg.data(), Sg.data(), wg)));
+#ifdef __FMA__
+    EXPECT_LT(testing::relative_error(Sg, Sc), 1e-10) << name;
+#else
+    EXPECT_EQ(Sg, Sc) << name;
+#endif
   }
 }
 

@@ -32,6 +32,12 @@ void Rk4Integrator::adjoint(const TimeGrid& grid, const double* lambda_final, Rk
   reverse_sweep(grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
 }
 
+void Rk4Integrator::adjoint_rows(const TimeGrid& grid, const double* seeds, int rows,
+                                 Rk4Workspace& ws, double* grad_u) const {
+  ATTAIN_ASSERT(ws.has_jacobians, "rk4 adjoint: the forward sweep did not store its Jacobians");
+  reverse_sweep_rows(grid, seeds, rows, ws, grad_u);
+}
+
 namespace {
 
 // The kernels over a Model's virtual calls, sizes at run time.
@@ -68,6 +74,14 @@ class GenericRk4 final : public Rk4Integrator {
   void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
                      double* grad_u, double* grad_tau, double* grad_x0) const override {
     generic_reverse_sweep(*model_, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
+  }
+  void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
+                          double* grad_u) const override {
+    const int n = model_->num_states();
+    const std::size_t V = static_cast<std::size_t>(grid.intervals) * model_->num_controls();
+    for (int r = 0; r < rows; ++r)
+      generic_reverse_sweep(*model_, grid, seeds + static_cast<std::size_t>(r) * n, ws,
+                            grad_u + r * V, nullptr, nullptr);
   }
 
   DynamicsPtr model_;

@@ -45,9 +45,18 @@ class Rk4Integrator {
   void adjoint(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws, double* grad_u,
                double* grad_tau = nullptr, double* grad_x0 = nullptr) const;
 
+  // `rows` reverse sweeps at once: row r of seeds (rows × n) is ∂J_r/∂x(τ), row r
+  // of grad_u (rows × N·m) gets ∂J_r/∂u. The same numbers as `rows` calls of
+  // adjoint; the compiled integrator runs them side by side (for rows = n, the
+  // residual Jacobian of a terminal problem). ws.costate is left undefined.
+  void adjoint_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
+                    double* grad_u) const;
+
  private:
   virtual void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
                              double* grad_u, double* grad_tau, double* grad_x0) const = 0;
+  virtual void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows,
+                                  Rk4Workspace& ws, double* grad_u) const = 0;
 };
 
 using Rk4IntegratorPtr = std::shared_ptr<const Rk4Integrator>;

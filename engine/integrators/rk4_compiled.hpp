@@ -35,6 +35,17 @@ class CompiledRk4 final : public Rk4Integrator {
                      double* grad_u, double* grad_tau, double* grad_x0) const override {
     rk4_adjoint_kernel<n, m, kTime>(n, m, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
   }
+  void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
+                          double* grad_u) const override {
+    if (rows == n) {  // the residual Jacobian's n rows, side by side
+      rk4_adjoint_rows_kernel<n, m, kTime, n>(grid, seeds, ws, grad_u);
+      return;
+    }
+    const std::size_t V = static_cast<std::size_t>(grid.intervals) * m;
+    for (int r = 0; r < rows; ++r)
+      rk4_adjoint_kernel<n, m, kTime>(n, m, grid, seeds + static_cast<std::size_t>(r) * n, ws,
+                                      grad_u + r * V, nullptr, nullptr);
+  }
 };
 
 }  // namespace attain

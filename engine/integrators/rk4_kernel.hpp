@@ -181,4 +181,81 @@ void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
   if (grad_x0 != nullptr) std::copy(lam, lam + n, grad_x0);
 }
 
+// The reverse sweep of rk4_adjoint_kernel for R seeds at once: row r of `seeds`
+// (R × n, row-major) is ∂J_r/∂x(τ), and row r of grad_u (R × N·m, row-major)
+// gets ∂J_r/∂u, in the same arithmetic as R separate sweeps. What the residual
+// Jacobian of a terminal problem needs (R = n rows of ∂x(τ)/∂u): one sweep's
+// dependency chain (λ through the four stages of each step) is latency-bound,
+// and R independent chains side by side fill the pipeline. Neither ∂J/∂τ nor
+// the costate is computed.
+template <int Nc, int Mc, bool kTime, int R>
+void rk4_adjoint_rows_kernel(const TimeGrid& grid, const double* seeds, Rk4Workspace& ws,
+                             double* grad_u) {
+  static_assert(Nc > 0 && Mc >= 0 && R > 0, "the rows kernel needs its sizes at compile time");
+  constexpr int n = Nc, m = Mc;
+  const int steps = grid.steps();
+  const int s = grid.steps_per_interval;
+  const double h = grid.step();
+  const std::size_t V = static_cast<std::size_t>(grid.intervals) * m;
+  constexpr std::size_t jac_size = rk4_jacobian_size<kTime>(n, m);
+
+  double lam[R][n], xbar[R][n], kb1[R][n], kb2[R][n], kb3[R][n], kb4[R][n], xb[R][n];
+  for (int r = 0; r < R; ++r) {
+    std::fill(grad_u + r * V, grad_u + (r + 1) * V, 0.0);
+    for (int i = 0; i < n; ++i) lam[r][i] = seeds[r * n + i];
+  }
+  // xb[r] = f_xᵀ kb[r], gu[r] += f_uᵀ kb[r] for one stage Jacobian Js.
+  auto stage = [&](const double* Js, const double (&kb)[R][n], std::size_t j) {
+    for (int c = 0; c < n; ++c) {
+      const double* col = Js + static_cast<std::size_t>(n) * c;
+      for (int r = 0; r < R; ++r) {
+        double acc = 0.0;
+        for (int i = 0; i < n; ++i) acc += col[i] * kb[r][i];
+        xb[r][c] = acc;
+      }
+    }
+    for (int c = 0; c < m; ++c) {
+      const double* col = Js + static_cast<std::size_t>(n) * (n + c);
+      for (int r = 0; r < R; ++r) {
+        double acc = 0.0;
+        for (int i = 0; i < n; ++i) acc += col[i] * kb[r][i];
+        grad_u[r * V + j + c] += acc;
+      }
+    }
+  };
+  for (int k = steps - 1; k >= 0; --k) {
+    const std::size_t j = static_cast<std::size_t>(k / s) * m;
+    const double* J = ws.jacobians.data() + static_cast<std::size_t>(k) * 4 * jac_size;
+    for (int r = 0; r < R; ++r)
+      for (int i = 0; i < n; ++i) {
+        kb1[r][i] = h / 6.0 * lam[r][i];
+        kb2[r][i] = h / 3.0 * lam[r][i];
+        kb3[r][i] = h / 3.0 * lam[r][i];
+        kb4[r][i] = h / 6.0 * lam[r][i];
+        xbar[r][i] = lam[r][i];
+      }
+    stage(J + 3 * jac_size, kb4, j);
+    for (int r = 0; r < R; ++r)
+      for (int i = 0; i < n; ++i) {
+        xbar[r][i] += xb[r][i];
+        kb3[r][i] += h * xb[r][i];
+      }
+    stage(J + 2 * jac_size, kb3, j);
+    for (int r = 0; r < R; ++r)
+      for (int i = 0; i < n; ++i) {
+        xbar[r][i] += xb[r][i];
+        kb2[r][i] += 0.5 * h * xb[r][i];
+      }
+    stage(J + jac_size, kb2, j);
+    for (int r = 0; r < R; ++r)
+      for (int i = 0; i < n; ++i) {
+        xbar[r][i] += xb[r][i];
+        kb1[r][i] += 0.5 * h * xb[r][i];
+      }
+    stage(J, kb1, j);
+    for (int r = 0; r < R; ++r)
+      for (int i = 0; i < n; ++i) lam[r][i] = xbar[r][i] + xb[r][i];
+  }
+}
+
 }  // namespace attain

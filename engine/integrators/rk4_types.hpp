@@ -27,7 +27,7 @@ struct Rk4Workspace {
   // further model evaluation.
   std::vector<double> jacobians;
   bool has_jacobians = false;
-  std::vector<double> final_costate;  // ∂J/∂x(τ), set by the caller of rk4_adjoint
+  std::vector<double> final_costate;  // ∂J/∂x(τ) (n × n seeds for the residual Jacobian), set by the caller of the adjoint
   std::vector<double> stage, stage_bar, fx, fu, ft, lam, xbar, kbar, tmp;
 
   void resize(int n, int m, int steps, bool with_jacobians);

@@ -1,6 +1,6 @@
 // Turns a model written once as a templated right-hand side into an attain::Model
-// whose Jacobians come from forward-mode automatic differentiation (Eigen's
-// AutoDiffScalar with fixed-size derivative vectors: no heap allocation).
+// whose Jacobians come from forward-mode automatic differentiation (attain::Jet,
+// engine/model/jet.hpp: fixed-size derivative arrays, no heap allocation).
 //
 // The model concept (see models/*.hpp):
 //   struct MyModel {
@@ -12,15 +12,12 @@
 //     template <class T, class P>
 //     static void rhs(const T& t, const T* x, const T* u, const P* p, T* dx);
 //   };
-// Inside rhs, write `using std::sin;` before calling sin so that the AutoDiff
-// overloads are found for Jet scalars.
+// Inside rhs, write `using std::sin;` before calling sin so that the Jet
+// overloads (engine/model/jet.hpp) are found for Jet scalars.
 //
 // This is the dynamics only. make_autodiff_model<M>() (engine/compiled_model.hpp)
 // pairs it with the RK4 integrator compiled for M.
 #pragma once
-
-#include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 
 #include <array>
 #include <memory>
@@ -28,6 +25,7 @@
 #include <string>
 
 #include "engine/errors.hpp"
+#include "engine/model/jet.hpp"
 #include "engine/model/model.hpp"
 
 namespace attain {
@@ -61,19 +59,22 @@ class AutoDiffModel final : public Model {
     jacobian_xu(t, x, u, p, dx, fx, fu, ft);
   }
 
-  void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p,
-                              double* dx, double* fx, double* fp) const override {
+  // flatten: the model's rhs and every Jet operation inlined here. GCC left the
+  // rhs<Jet> of the robot out of line otherwise, which doubled the cost of its RK4
+  // sweep with stage Jacobians.
+  [[gnu::flatten]] void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p,
+                                               double* dx, double* fx, double* fp) const override {
     constexpr int K = n + np;
-    using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
-    std::array<Jet, n> X;
-    std::array<Jet, (m > 0 ? m : 1)> U;
-    std::array<Jet, (np > 0 ? np : 1)> P;
-    std::array<Jet, n> DX;
-    for (int i = 0; i < n; ++i) X[i] = Jet(x[i], K, i);
-    for (int j = 0; j < m; ++j) U[j] = Jet(u[j], Eigen::Matrix<double, K, 1>::Zero());
-    for (int k = 0; k < np; ++k) P[k] = Jet(p[k], K, n + k);
-    const Jet T(t, Eigen::Matrix<double, K, 1>::Zero());
-    M::template rhs<Jet, Jet>(T, X.data(), U.data(), P.data(), DX.data());
+    using J = Jet<K>;
+    std::array<J, n> X;
+    std::array<J, (m > 0 ? m : 1)> U;
+    std::array<J, (np > 0 ? np : 1)> P;
+    std::array<J, n> DX;
+    for (int i = 0; i < n; ++i) X[i] = J(x[i], i);
+    for (int j = 0; j < m; ++j) U[j] = J(u[j]);
+    for (int k = 0; k < np; ++k) P[k] = J(p[k], n + k);
+    const J T(t);
+    M::template rhs<J, J>(T, X.data(), U.data(), P.data(), DX.data());
     for (int i = 0; i < n; ++i) {
       const auto& d = DX[i].derivatives();
       dx[i] = DX[i].value();
@@ -85,18 +86,18 @@ class AutoDiffModel final : public Model {
   // f and [f_x | f_u | f_t] with the sizes fixed at compile time and rhs inlined:
   // what rhs_jacobian computes, callable without the virtual interface (the
   // compiled RK4 integrator, engine/integrators/rk4_compiled.hpp, calls it per stage).
-  static void jacobian_xu(double t, const double* x, const double* u, const double* p, double* dx,
-                          double* fx, double* fu, double* ft) {
+  [[gnu::flatten]] static void jacobian_xu(double t, const double* x, const double* u, const double* p,
+                                           double* dx, double* fx, double* fu, double* ft) {
     // Directions: the n states, the m controls, then time (unless autonomous).
     constexpr int K = kXU;
-    using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
-    std::array<Jet, n> X;
-    std::array<Jet, (m > 0 ? m : 1)> U;
-    std::array<Jet, n> DX;
-    for (int i = 0; i < n; ++i) X[i] = Jet(x[i], K, i);
-    for (int j = 0; j < m; ++j) U[j] = Jet(u[j], K, n + j);
-    const Jet T = time_jet<Jet, K>(t);
-    M::template rhs<Jet, double>(T, X.data(), U.data(), p, DX.data());
+    using J = Jet<K>;
+    std::array<J, n> X;
+    std::array<J, (m > 0 ? m : 1)> U;
+    std::array<J, n> DX;
+    for (int i = 0; i < n; ++i) X[i] = J(x[i], i);
+    for (int j = 0; j < m; ++j) U[j] = J(u[j], n + j);
+    const J T = time_jet<K>(t);
+    M::template rhs<J, double>(T, X.data(), U.data(), p, DX.data());
     for (int i = 0; i < n; ++i) {
       const auto& d = DX[i].derivatives();
       dx[i] = DX[i].value();
@@ -112,10 +113,10 @@ class AutoDiffModel final : public Model {
 
  private:
   // Time as an AD variable (last direction), or a constant for autonomous models.
-  template <class Jet, int K>
-  static Jet time_jet(double t) {
-    if constexpr (autonomous) return Jet(t, Eigen::Matrix<double, K, 1>::Zero());
-    else return Jet(t, K, n + m);
+  template <int K>
+  static Jet<K> time_jet(double t) {
+    if constexpr (autonomous) return Jet<K>(t);
+    else return Jet<K>(t, n + m);
   }
 };
 

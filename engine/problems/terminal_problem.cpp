@@ -120,14 +120,11 @@ double TerminalProblem::residual_jacobian(const double* u, double* r, double* S,
   if (!std::isfinite(J)) return J;
   residual(ws, r);
   const int n = num_states();
-  const std::size_t V = static_cast<std::size_t>(num_variables());
-  ws.final_costate.assign(n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    // ∂r_i/∂x(τ) = W_i e_i: the reverse sweep seeded there gives row i of S.
-    std::fill(ws.final_costate.begin(), ws.final_costate.end(), 0.0);
-    ws.final_costate[i] = data_.weights[i];
-    integrator().adjoint(data_.grid, ws.final_costate.data(), ws, S + i * V);
-  }
+  // ∂r_i/∂x(τ) = W_i e_i: the reverse sweep seeded there gives row i of S; the n
+  // sweeps run side by side.
+  ws.final_costate.assign(static_cast<std::size_t>(n) * n, 0.0);
+  for (int i = 0; i < n; ++i) ws.final_costate[static_cast<std::size_t>(i) * n + i] = data_.weights[i];
+  integrator().adjoint_rows(data_.grid, ws.final_costate.data(), n, ws, S);
   return J;
 }
 

@@ -159,7 +159,7 @@ std::string generate_model_source(const InlineModel& model) {
       << "  template <class T, class P>\n"
       << "  static void rhs([[maybe_unused]] const T& t, [[maybe_unused]] const T* x, [[maybe_unused]] const T* u,\n"
       << "                  [[maybe_unused]] const P* p, T* dx) {\n"
-      << "    // For Jets, argument-dependent lookup finds Eigen's AutoDiff overloads instead.\n"
+      << "    // For Jets, argument-dependent lookup finds attain's Jet overloads instead.\n"
       << "    using std::sin, std::cos, std::tan, std::asin, std::acos, std::exp, std::log, std::sqrt, std::abs,\n"
       << "        std::tanh, std::sinh, std::cosh;\n";
   for (std::size_t i = 0; i < right_hand_sides.size(); ++i) {

@@ -457,7 +457,7 @@ std::string emit_cpp(const Node& node, const CppNames& names) {
     }
     case Node::Kind::kNegate:
       return "(-(" + emit_cpp(node.args.at(0), names) + "))";
-    case Node::Kind::kPlus:  // the identity; AutoDiffScalar has no unary +
+    case Node::Kind::kPlus:  // the identity
       return emit_cpp(node.args.at(0), names);
     case Node::Kind::kBinary: {
       const std::string left = emit_cpp(node.args.at(0), names);

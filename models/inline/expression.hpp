@@ -4,7 +4,7 @@
 //
 // Why hand-written rather than a packaged parser: muParser and exprtk are
 // evaluators (they compute doubles at run time; they cannot produce C++ that is
-// instantiated with Eigen's AutoDiffScalar), and Boost.Spirit would be a new,
+// instantiated with the engine's AD scalar, attain::Jet), and Boost.Spirit would be a new,
 // heavy dependency for a grammar of five precedence levels. What is needed here
 // is an AST we control (to emit fully parenthesized C++ in the parse's exact
 // evaluation order) and errors that name the token and its column: a small
