@@ -19,8 +19,9 @@
 
 namespace attain::plugin {
 
-// Bumped whenever what crosses the library boundary changes (ModelPtr, ModelInfo, Model).
-inline constexpr int kInterfaceVersion = 1;
+// Bumped whenever what crosses the library boundary changes (ModelPtr, ModelInfo, Model,
+// the RK4 integrator's virtual interface). 2: Rk4Integrator::reverse_sweep_rows.
+inline constexpr int kInterfaceVersion = 2;
 
 struct Info {
   int interface_version;

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "support/finite_difference.hpp"
@@ -89,6 +92,10 @@ std::vector<Case> cases() {
   add("hypot", [](const auto& a, const auto& b) { return hypot(a, b); }, 0.7, -1.3);
   add("fmin", [](const auto& a, const auto& b) { return fmin(a, b); }, 0.7, -1.3);
   add("fmax", [](const auto& a, const auto& b) { return fmax(a, b); }, 0.7, -1.3);
+  add("fmin(x, 0.5)", [](const auto& a, const auto&) { return fmin(a, 0.5); }, 0.7, 0.0);
+  add("fmax(0.5, y)", [](const auto&, const auto& b) { return fmax(0.5, b); }, 0.0, -1.3);
+  add("hypot(x, 2)", [](const auto& a, const auto&) { return hypot(a, 2.0); }, 0.7, 0.0);
+  add("pow(x, 0)", [](const auto& a, const auto&) { return pow(a, 0.0); }, 0.7, 0.0);
   return c;
 }
 
@@ -130,11 +137,55 @@ TEST(Jet, ComparisonsCompareValues) {
   EXPECT_TRUE(isinf(J2(-HUGE_VAL)));
 }
 
+// Eigen's std-like min / max through ADL, as user models wrote them for Eigen's
+// AutoDiffScalar: `using std::max; max(x, 0.0)`.
+TEST(Jet, MinAndMaxInEveryMixAsStdHasThem) {
+  using std::max, std::min;
+  const J2 x(0.7, 0), y(-1.3, 1);
+  EXPECT_EQ(max(x, 0.0).value(), 0.7);
+  EXPECT_EQ(max(x, 0.0).derivatives()[0], 1.0);
+  EXPECT_EQ(min(x, 0.0).value(), 0.0);
+  EXPECT_EQ(min(x, 0.0).derivatives()[0], 0.0);
+  EXPECT_EQ(max(2.0, x).value(), 2.0);
+  EXPECT_EQ(min(x, y).derivatives()[1], 1.0);
+  EXPECT_EQ(max(x, x * 1.0).derivatives()[0], 1.0);  // a tie: the first
+  // A NaN loses to a number in fmin / fmax, as in std.
+  EXPECT_EQ(fmin(J2(std::nan("")), 1.0).value(), std::fmin(std::nan(""), 1.0));
+  EXPECT_EQ(fmax(1.0, J2(std::nan(""))).value(), std::fmax(1.0, std::nan("")));
+}
+
+// A model may solve its mass matrix with Eigen: Eigen matrices of Jets, and
+// products with double matrices, differentiate as the scalar code does.
+TEST(Jet, EigenMatricesOfJetsDifferentiate) {
+  auto solve = [](const auto& q, const auto& w) {
+    using S = std::remove_cvref_t<decltype(q)>;
+    using std::cos;
+    Eigen::Matrix<S, 2, 2> M;
+    M << S(2.0) + cos(q), S(0.3) * q, S(0.3) * q, S(1.5);
+    const Eigen::Matrix2d B = (Eigen::Matrix2d() << 1.0, -0.5, 0.25, 2.0).finished();
+    Eigen::Matrix<S, 2, 1> rhs;
+    rhs << w, w * q;
+    const Eigen::Matrix<S, 2, 1> a = M.inverse() * (B * rhs);
+    return S(a(0) + 2.0 * a(1));
+  };
+  const double q = 0.4, w = 1.7;
+  const J2 r = solve(J2(q, 0), J2(w, 1));
+  EXPECT_EQ(r.value(), solve(q, w));
+  const auto fd = testing::central_gradient([&](const std::vector<double>& z) { return solve(z[0], z[1]); }, {q, w});
+  EXPECT_LT(testing::relative_error({r.derivatives()[0], r.derivatives()[1]}, fd), 1e-8);
+}
+
 // Where a derivative is undefined it is NaN, not a number that looks valid.
 TEST(Jet, UndefinedDerivativesAreNaN) {
   EXPECT_TRUE(std::isnan(pow(-2.0, J2(0.5, 0)).derivatives()[0]));
   EXPECT_EQ(pow(0.0, J2(2.0, 0)).derivatives()[0], 0.0);  // 0^y for y > 0: the exponent's term is 0
   EXPECT_FALSE(std::isfinite(sqrt(J2(0.0, 0)).derivatives()[0]));
+  // ... and only along the directions that move the undefined argument: x^y at
+  // x < 0 has no ∂/∂y, but ∂/∂x = y x^(y-1) is defined for an integer y.
+  const J2 p = pow(J2(-2.0, 0), J2(3.0, 1));
+  EXPECT_EQ(p.derivatives()[0], 12.0);
+  EXPECT_TRUE(std::isnan(p.derivatives()[1]));
+  EXPECT_EQ(pow(J2(0.0, 0), 0.0).derivatives()[0], 0.0);  // x^0 = 1 at x = 0 too
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ class CompiledRk4 final : public Rk4Integrator {
   static constexpr int m = Dynamics::m;
   // An autonomous model's f_t = 0 is neither stored per stage nor read back.
   static constexpr bool kTime = !Dynamics::autonomous;
+  static constexpr int kMaxRowsSideBySide = 16;
 
   Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid, const double* u,
                      Rk4Workspace& ws, bool with_jacobians) const override {
@@ -37,9 +38,13 @@ class CompiledRk4 final : public Rk4Integrator {
   }
   void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
                           double* grad_u) const override {
-    if (rows == n) {  // the residual Jacobian's n rows, side by side
-      rk4_adjoint_rows_kernel<n, m, kTime, n>(grid, seeds, ws, grad_u);
-      return;
+    // The residual Jacobian's n rows side by side; its 7·n² doubles live on the
+    // stack, so a large model runs them one after the other instead.
+    if constexpr (n <= kMaxRowsSideBySide) {
+      if (rows == n) {
+        rk4_adjoint_rows_kernel<n, m, kTime, n>(grid, seeds, ws, grad_u);
+        return;
+      }
     }
     const std::size_t V = static_cast<std::size_t>(grid.intervals) * m;
     for (int r = 0; r < rows; ++r)

@@ -4,13 +4,16 @@
 // expression templates cost more than the arithmetic at these sizes (6 to 13
 // directions): the RK4 forward sweep with its stage Jacobians took 2.3x the plain
 // forward sweep with Eigen's AutoDiffScalar, 1.5x with this one (robot, N = 1000,
-// bench_gradient_cost); Ceres 2.1's Jet measured 11x there.
+// the two kernels timed side by side); Ceres 2.1's Jet measured 11x there. The
+// gradient / forward ratios it gives are bench_gradient_cost's (README).
 //
 // Values are always those of the double operations and std functions on the
 // values, so a model evaluated with doubles and with Jets agrees to the last bit.
 // Comparisons compare values. Inside a model, `using std::sin;` before calling
 // sin lets argument-dependent lookup find these overloads for Jets.
 #pragma once
+
+#include <Eigen/Core>
 
 #include <cmath>
 #include <compare>
@@ -194,9 +197,13 @@ template <int K> Jet<K> acosh(const Jet<K>& x) {
 }
 template <int K> Jet<K> atanh(const Jet<K>& x) { return jet_detail::chain(x, std::atanh(x.a), 1.0 / (1.0 - x.a * x.a)); }
 
+namespace jet_detail {
+// ∂(x^y)/∂x = y x^(y-1); 0 for y = 0 (x^0 = 1 everywhere, also at x = 0).
+inline double base_slope(double x, double y) { return y == 0.0 ? 0.0 : y * std::pow(x, y - 1.0); }
+}  // namespace jet_detail
 // x^y for a constant exponent: y x^(y-1) dx.
 template <int K> Jet<K> pow(const Jet<K>& x, double y) {
-  return jet_detail::chain(x, std::pow(x.a, y), y * std::pow(x.a, y - 1.0));
+  return jet_detail::chain(x, std::pow(x.a, y), jet_detail::base_slope(x.a, y));
 }
 namespace jet_detail {
 // ∂(x^y)/∂y = x^y log x, defined for x > 0 (and 0 for x = 0 < y); NaN elsewhere,
@@ -211,9 +218,17 @@ template <int K> Jet<K> pow(double x, const Jet<K>& y) {
   const double r = std::pow(x, y.a);
   return jet_detail::chain(y, r, jet_detail::exponent_slope(x, y.a, r));
 }
+// An undefined partial (NaN: a negative base, or 0^y for y ≤ 0) makes NaN only the
+// directions along which that argument moves, not every direction.
 template <int K> Jet<K> pow(const Jet<K>& x, const Jet<K>& y) {
   const double r = std::pow(x.a, y.a);
-  return jet_detail::chain(x, y, r, y.a * std::pow(x.a, y.a - 1.0), jet_detail::exponent_slope(x.a, y.a, r));
+  const double fx = jet_detail::base_slope(x.a, y.a);
+  const double fy = jet_detail::exponent_slope(x.a, y.a, r);
+  Jet<K> out;
+  out.a = r;
+  for (int i = 0; i < K; ++i)
+    out.v[i] = (x.v[i] != 0.0 ? fx * x.v[i] : 0.0) + (y.v[i] != 0.0 ? fy * y.v[i] : 0.0);
+  return out;
 }
 // atan2(y, x): (x dy - y dx) / (x^2 + y^2), NaN at the origin.
 template <int K> Jet<K> atan2(const Jet<K>& y, const Jet<K>& x) {
@@ -226,12 +241,61 @@ template <int K> Jet<K> hypot(const Jet<K>& x, const Jet<K>& y) {
   const double r = std::hypot(x.a, y.a);
   return jet_detail::chain(x, y, r, x.a / r, y.a / r);
 }
-// As std::fmin / std::fmax on the values, with the chosen argument's derivatives.
-template <int K> Jet<K> fmin(const Jet<K>& x, const Jet<K>& y) { return y.a < x.a ? y : x; }
-template <int K> Jet<K> fmax(const Jet<K>& x, const Jet<K>& y) { return x.a < y.a ? y : x; }
+template <int K> Jet<K> hypot(const Jet<K>& x, double y) { return hypot(x, Jet<K>(y)); }
+template <int K> Jet<K> hypot(double x, const Jet<K>& y) { return hypot(Jet<K>(x), y); }
+// As std::fmin / std::fmax on the values (a NaN argument loses to a number), with
+// the chosen argument's derivatives.
+template <int K> Jet<K> fmin(const Jet<K>& x, const Jet<K>& y) { return std::isnan(x.a) || y.a < x.a ? y : x; }
+template <int K> Jet<K> fmax(const Jet<K>& x, const Jet<K>& y) { return std::isnan(x.a) || x.a < y.a ? y : x; }
+template <int K> Jet<K> fmin(const Jet<K>& x, double y) { return fmin(x, Jet<K>(y)); }
+template <int K> Jet<K> fmin(double x, const Jet<K>& y) { return fmin(Jet<K>(x), y); }
+template <int K> Jet<K> fmax(const Jet<K>& x, double y) { return fmax(x, Jet<K>(y)); }
+template <int K> Jet<K> fmax(double x, const Jet<K>& y) { return fmax(Jet<K>(x), y); }
+// As std::min / std::max (the first argument on a tie), for every mix: with
+// `using std::max;`, max(x, 0.0) finds these for a Jet x, as Eigen's AutoDiff had.
+template <int K> Jet<K> min(const Jet<K>& x, const Jet<K>& y) { return y.a < x.a ? y : x; }
+template <int K> Jet<K> max(const Jet<K>& x, const Jet<K>& y) { return x.a < y.a ? y : x; }
+template <int K> Jet<K> min(const Jet<K>& x, double y) { return min(x, Jet<K>(y)); }
+template <int K> Jet<K> min(double x, const Jet<K>& y) { return min(Jet<K>(x), y); }
+template <int K> Jet<K> max(const Jet<K>& x, double y) { return max(x, Jet<K>(y)); }
+template <int K> Jet<K> max(double x, const Jet<K>& y) { return max(Jet<K>(x), y); }
 
 template <int K> bool isfinite(const Jet<K>& x) { return std::isfinite(x.a); }
 template <int K> bool isnan(const Jet<K>& x) { return std::isnan(x.a); }
 template <int K> bool isinf(const Jet<K>& x) { return std::isinf(x.a); }
 
 }  // namespace attain
+
+// Eigen matrices of Jets (a model that solves its mass matrix with Eigen, as with
+// Eigen's AutoDiffScalar before): the traits Eigen needs, and Jet-double products.
+namespace Eigen {
+template <int K>
+struct NumTraits<attain::Jet<K>> : GenericNumTraits<attain::Jet<K>> {
+  using Real = attain::Jet<K>;
+  using NonInteger = attain::Jet<K>;
+  using Nested = attain::Jet<K>;
+  using Literal = double;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = 1 + K,
+    MulCost = 1 + 2 * K
+  };
+  static Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static Real dummy_precision() { return Real(NumTraits<double>::dummy_precision()); }
+  static Real highest() { return Real(std::numeric_limits<double>::max()); }
+  static Real lowest() { return Real(std::numeric_limits<double>::lowest()); }
+  static int digits10() { return std::numeric_limits<double>::digits10; }
+};
+template <int K, typename BinaryOp>
+struct ScalarBinaryOpTraits<attain::Jet<K>, double, BinaryOp> {
+  using ReturnType = attain::Jet<K>;
+};
+template <int K, typename BinaryOp>
+struct ScalarBinaryOpTraits<double, attain::Jet<K>, BinaryOp> {
+  using ReturnType = attain::Jet<K>;
+};
+}  // namespace Eigen
