@@ -34,4 +34,4 @@ run_within_budget() {  # name, estimated seconds, command...
 }
 run_within_budget asan 2700 bash scripts/sanitize.sh asan
 run_within_budget tsan 700 bash scripts/sanitize.sh tsan
-run_within_budget fuzz 700 bash tests/fuzz/run.sh 45
+run_within_budget fuzz 900 bash tests/fuzz/run.sh 45
