@@ -6,6 +6,7 @@
 // to the last bit.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -31,12 +32,6 @@ constexpr void check_same_jets() {
   if constexpr (is_jet_v<A> && is_jet_v<B>)
     static_assert(std::is_same_v<std::remove_cvref_t<A>, std::remove_cvref_t<B>>,
                   "arguments are Jets of different numbers of directions");
-}
-
-template <class A>
-double value_of(const A& a) {
-  if constexpr (is_jet_v<A>) return a.value();
-  else return static_cast<double>(a);
 }
 
 }  // namespace detail
@@ -90,19 +85,20 @@ detail::common_t<Y, X> atan2(const Y& y, const X& x) {
   }
 }
 
-// As std::min and std::max: the first argument on a tie (and its derivatives).
+// As std::min and std::max: the first argument on a tie (and its derivatives);
+// for Jets, attain::min / attain::max (engine/model/jet.hpp), which keep that rule.
 template <class A, class B>
 detail::common_t<A, B> min(const A& a, const B& b) {
   detail::check_same_jets<A, B>();
-  using R = detail::common_t<A, B>;
-  return detail::value_of(b) < detail::value_of(a) ? R(b) : R(a);
+  if constexpr (!detail::is_jet_v<A> && !detail::is_jet_v<B>) return std::min<double>(a, b);
+  else return attain::min(a, b);
 }
 
 template <class A, class B>
 detail::common_t<A, B> max(const A& a, const B& b) {
   detail::check_same_jets<A, B>();
-  using R = detail::common_t<A, B>;
-  return detail::value_of(a) < detail::value_of(b) ? R(b) : R(a);
+  if constexpr (!detail::is_jet_v<A> && !detail::is_jet_v<B>) return std::max<double>(a, b);
+  else return attain::max(a, b);
 }
 
 }  // namespace attain::inline_model
