@@ -20,6 +20,7 @@ option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan)" OFF)
 option(ATTAIN_MPI "Build the MPI runner (mpirun -np R attain sweep|identify ...); needs libopenmpi-dev" OFF)
+option(ATTAIN_STATIC_HDF5 "Link HDF5's static archives (libhdf5-dev ships them): every command starts faster" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(ATTAIN_SANITIZE)
@@ -37,6 +38,25 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+# Debian's libhdf5_serial.so loads 36 more shared libraries at every start (curl,
+# TLS and Kerberos for its S3 driver): 13 ms of the 26 ms that `attain --version`
+# took, a tenth of a robot sweep. The static archives bring only what attain calls;
+# the unused libraries the archive's link line names are dropped (--as-needed).
+# The sanitizer presets keep the shared library: they test correctness, not start-up.
+if(ATTAIN_STATIC_HDF5)
+  set(HDF5_USE_STATIC_LIBRARIES ON)
+endif()
+# FindHDF5 caches the libraries it found: a build folder configured the other way
+# forgets them, or it would go on linking what it found then.
+if((ATTAIN_STATIC_HDF5 AND HDF5_C_LIBRARY_hdf5 MATCHES "\\.so") OR
+   (NOT ATTAIN_STATIC_HDF5 AND HDF5_C_LIBRARY_hdf5 MATCHES "\\.a$"))
+  get_cmake_property(cached CACHE_VARIABLES)
+  foreach(v IN LISTS cached)
+    if(v MATCHES "^HDF5_(C|CXX)_LIBRARY_")
+      unset(${v} CACHE)
+    endif()
+  endforeach()
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(ZLIB REQUIRED)  # the results file compresses its large datasets itself, in parallel
 find_package(SUNDIALS 6 REQUIRED)

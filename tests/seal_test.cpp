@@ -123,5 +123,39 @@ TEST(Seal, AFileWithoutAUserBlockIsUnsealedAndCannotBeSealed) {
   std::filesystem::remove(path);
 }
 
+// create_results_file: a small file is built in memory and is on disk, whole, once
+// flushed and closed; a large one (raw data of 1 GiB and more) is written as it
+// goes. Either way it seals and reads back, variable-length strings of any count
+// too (their writes get a conversion buffer of their own size).
+TEST(Seal, AResultsFileBuiltInMemoryOrOnDiskReadsBackWhole) {
+  H5::Exception::dontPrint();
+  std::vector<std::string> many;
+  for (int i = 0; i < 5000; ++i) many.push_back("status " + std::string(static_cast<std::size_t>(i % 97), 'x'));
+  for (const std::uintmax_t raw_bytes : {std::uintmax_t{1000}, std::uintmax_t{1} << 30}) {
+    SCOPED_TRACE("raw_bytes " + std::to_string(raw_bytes));
+    const std::string path = temp_path("created.h5");
+    {
+      H5::H5File f = create_results_file(path, raw_bytes);
+      EXPECT_EQ(f.getAccessPlist().getDriver() == H5FD_CORE, raw_bytes < (std::uintmax_t{1} << 30));
+      H5::Group g = f.createGroup("/sweep");
+      h5::write(g, "one", std::vector<std::string>{"ok: cost_change"});
+      h5::write(g, "many", many);
+      h5::write_scalar(g, "spec", "[model]\nname = \"budworm\"\n");
+      f.flush(H5F_SCOPE_GLOBAL);
+      f.close();
+    }
+    seal_results_file(path);
+    EXPECT_EQ(verify_results_file(path), SealState::kSealed);
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    const H5::Group g = f.openGroup("/sweep");
+    EXPECT_EQ(h5::read_strings(g, "one"), std::vector<std::string>{"ok: cost_change"});
+    EXPECT_EQ(h5::read_strings(g, "many"), many);
+    std::string spec;
+    g.openDataSet("spec").read(spec, H5::StrType(H5::PredType::C_S1, H5T_VARIABLE));
+    EXPECT_EQ(spec, "[model]\nname = \"budworm\"\n");
+    std::filesystem::remove(path);
+  }
+}
+
 }  // namespace
 }  // namespace attain::store

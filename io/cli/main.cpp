@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#ifdef __GLIBC__
+#include <malloc.h>  // mallopt
+#endif
 
 #include "attain_version.hpp"
 #include "engine/errors.hpp"
@@ -15,6 +18,20 @@
 #endif
 
 namespace {
+
+// glibc's allocator hands memory back to the system as soon as a block of over
+// 128 KiB is freed, and maps every larger block afresh: each task's workspaces and
+// the results file's column buffers then page-fault anew, page by page. On a
+// virtual machine a page fault costs about 10 microseconds (measured here: 3 400
+// faults, a quarter of a robot sweep's 0.14 s). Keep freed memory for reuse: large
+// blocks come from the heap (up to glibc's own dynamic limit, 32 MiB) and the heap
+// shrinks only past 256 MiB of free memory at its top. The peak is unchanged.
+void keep_freed_memory_for_reuse() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
 
 // After a failed close (a full disk) HDF5's own teardown at exit can crash (seen:
 // H5close → H5G_close segfaults), which would hide the exit code. Every file of
@@ -31,6 +48,7 @@ namespace {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory_for_reuse();
 #ifdef ATTAIN_WITH_MPI
   // Under mpirun/srun: MPI for the life of the process (docs/cluster.md); otherwise nothing.
   const attain::mpi::Session mpi_session(argc, argv);

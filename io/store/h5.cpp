@@ -140,17 +140,35 @@ void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
   write_array(g, name, data.data(), shape, H5::PredType::NATIVE_INT, compress);
 }
 
+H5::DSetMemXferPropList conversion_transfer(hsize_t elements, std::size_t type_bytes) {
+  // HDF5 sizes its strips by the types as stored, which can be larger than what
+  // H5Tget_size says (a variable-length string: 8 bytes in memory, 16 on file), and
+  // fails a write whose buffer holds no element: 4x the size, and at least 4 KiB.
+  constexpr hsize_t kFloor = 4 << 10, kHdf5Default = 1 << 20;
+  const hsize_t bytes = std::max<hsize_t>(elements, 1) * 4 * std::max<std::size_t>(type_bytes, 8);
+  H5::DSetMemXferPropList transfer;
+  transfer.setBuffer(static_cast<std::size_t>(std::clamp(bytes, kFloor, kHdf5Default)), nullptr, nullptr);
+  return transfer;
+}
+
 void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data) {
   const hsize_t n = data.size();
   H5::DataSpace space(1, &n);
-  H5::DataSet ds = g.createDataSet(name, vlen_string(), space);
+  const H5::StrType type = vlen_string();
+  H5::DataSet ds = g.createDataSet(name, type, space);
   std::vector<const char*> ptrs;
   for (const auto& s : data) ptrs.push_back(s.c_str());
-  if (n > 0) ds.write(ptrs.data(), vlen_string());
+  if (n > 0)
+    ds.write(ptrs.data(), type, H5::DataSpace::ALL, H5::DataSpace::ALL,
+             conversion_transfer(n, std::max(type.getSize(), ds.getDataType().getSize())));
 }
 
 void write_scalar(H5::Group& g, const std::string& name, const std::string& text) {
-  g.createDataSet(name, vlen_string(), H5::DataSpace(H5S_SCALAR)).write(text, vlen_string());
+  const H5::StrType type = vlen_string();
+  H5::DataSet ds = g.createDataSet(name, type, H5::DataSpace(H5S_SCALAR));
+  const char* p = text.c_str();
+  ds.write(&p, type, H5::DataSpace::ALL, H5::DataSpace::ALL,
+           conversion_transfer(1, std::max(type.getSize(), ds.getDataType().getSize())));
 }
 
 void attribute(H5::H5Object& o, const std::string& name, double v) {

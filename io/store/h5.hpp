@@ -22,6 +22,14 @@ void write(H5::Group& g, const std::string& name, const std::vector<std::string>
 // A scalar dataset holding one variable-length string.
 void write_scalar(H5::Group& g, const std::string& name, const std::string& text);
 
+// The transfer properties for a write of `elements` elements that HDF5 converts
+// (variable-length strings, compound tables), whose memory and file types are at
+// most `type_bytes` each. HDF5 1.10 allocates and zeroes conversion and background
+// buffers of H5Pset_buffer's size, 1 MiB by default, for every such write however
+// small: half of a robot sweep's results file (31 → 15 ms). These are as large as
+// the write needs, up to that default.
+H5::DSetMemXferPropList conversion_transfer(hsize_t elements, std::size_t type_bytes);
+
 void attribute(H5::H5Object& o, const std::string& name, double v);
 void attribute(H5::H5Object& o, const std::string& name, long long v);
 void attribute(H5::H5Object& o, const std::string& name, const std::string& v);

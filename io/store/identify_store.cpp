@@ -144,7 +144,9 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   const auto q = static_cast<hsize_t>(d.estimated.size());
   const auto S = static_cast<hsize_t>(o.starts.size());
 
-  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
+  const auto schema = start_result_schema(static_cast<int>(q));
+  // The table, and as much again for pyPESTO's layout (a group per start) and its history.
+  H5::H5File file = create_results_file(path, 2 * raw_bytes(schema, o.starts) + (std::uintmax_t{1} << 20));
   H5::Group root = file.openGroup("/");
   write_provenance(root, "identify", info, spec.text, spec.path, run);
 
@@ -157,7 +159,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
     lower.push_back(e.lower);
     upper.push_back(e.upper);
   }
-  write_table(g, start_result_schema(static_cast<int>(q)), o.starts,
+  write_table(g, schema, o.starts,
               {{"optimum", "int", 1, "the optimum the start belongs to: 0 = the best, -1 = failed"}});
   h5::write(g, "optimum", o.optimum, {S});
   h5::attribute(g, "parameter_names", pnames);

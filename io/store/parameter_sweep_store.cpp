@@ -169,7 +169,11 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   const ParameterGrid& grid = spec.parameter_sweep->grid;
   const int d = static_cast<int>(grid.axes.size());
 
-  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
+  // The terminal problems' table dominates; the policy table repeats a point's controls.
+  const auto task_schema = tau_result_schema({n, m, N});
+  std::uintmax_t raw = std::uintmax_t{1} << 20;
+  for (const PointOutcome& p : outcome.points) raw += 2 * raw_bytes(task_schema, p.sweep.tasks);
+  H5::H5File file = create_results_file(path, raw);
   H5::Group root = file.openGroup("/");
   write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run);
   write_sweep_problem(root, spec);  // the base problem; the grid writes its values in

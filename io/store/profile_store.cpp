@@ -87,13 +87,15 @@ void write_profile_file(const std::string& path, const std::string& identificati
   const IdentificationProblemData& d = config.identification.problem;
   const IdentificationProblem problem(d);
   const int q = problem.num_parameters();
-  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
+  const auto schema = profile_point_schema(q);
+  // The table, and as much again for pyPESTO's profile layout.
+  H5::H5File file = create_results_file(path, 2 * raw_bytes(schema, o.points) + (std::uintmax_t{1} << 20));
   H5::Group root = file.openGroup("/");
   write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run);
   h5::attribute(root, "identification_file", identification_file);
 
   H5::Group g = file.createGroup("/profile");
-  write_table(g, profile_point_schema(q), o.points);
+  write_table(g, schema, o.points);
   std::vector<std::string> names, scales;
   for (const auto& e : d.estimated) {
     names.push_back(e.name);

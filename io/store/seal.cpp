@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cinttypes>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "io/store/h5.hpp"
 
 namespace attain::store {
 namespace {
@@ -36,7 +38,8 @@ Content checksum_after_seal(std::FILE* f) {
   Content c;
   if (std::fseek(f, static_cast<long>(kSealBytes), SEEK_SET) != 0) return c;
   c.crc = crc32_z(0L, Z_NULL, 0);
-  std::vector<unsigned char> block(1 << 20);
+  // 64 KiB: a fresh 1 MiB buffer cost more in page faults than the read (2.5 ms in a VM).
+  std::vector<unsigned char> block(std::size_t{1} << 16);
   std::size_t got = 0;
   while ((got = std::fread(block.data(), 1, block.size(), f)) > 0) c.crc = crc32_z(c.crc, block.data(), got);
   if (std::fseek(f, 0, SEEK_END) == 0) c.bytes = static_cast<unsigned long long>(std::ftell(f));
@@ -55,6 +58,25 @@ H5::FileCreatPropList sealed_file_properties() {
   H5::FileCreatPropList p;
   p.setUserblock(kSealBytes);
   return p;
+}
+
+H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes) {
+  constexpr std::uintmax_t kInMemoryBelow = std::uintmax_t{1} << 30;
+  H5::FileAccPropList access;
+  if (raw_bytes < kInMemoryBelow) {
+    // The image grows by a quarter of the estimate at a time (at least 1 MiB): few
+    // reallocations, and little memory over the file's own size.
+    const std::uintmax_t increment = std::max<std::uintmax_t>(raw_bytes / 4, std::uintmax_t{1} << 20);
+    access.setCore(static_cast<std::size_t>(increment), true);
+  }
+  const H5::FileCreatPropList create = sealed_file_properties();
+  try {
+    return H5::H5File(path, H5F_ACC_TRUNC, create, access);
+  } catch (const H5::Exception&) {
+    // The cause is read here: the next HDF5 call (closing the property lists) clears it.
+    const std::string cause = h5::system_cause();
+    throw std::runtime_error("cannot create the results file '" + path + "'" + (cause.empty() ? "" : ": " + cause));
+  }
 }
 
 void seal_results_file(const std::string& path) {

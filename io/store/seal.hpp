@@ -18,6 +18,7 @@
 
 #include <H5Cpp.h>
 
+#include <cstdint>
 #include <string>
 
 namespace attain::store {
@@ -27,6 +28,15 @@ inline constexpr hsize_t kSealBytes = 512;
 
 // The creation properties of a results file: the user block for its seal.
 [[nodiscard]] H5::FileCreatPropList sealed_file_properties();
+
+// Creates (truncates) a results file with sealed_file_properties(). One whose raw
+// data (`raw_bytes`, uncompressed: the writer's estimate) is under 1 GiB is built
+// in memory and written out in one pass when it is flushed (HDF5's core driver
+// with a backing store): HDF5 otherwise writes each object's metadata with a
+// write of its own, and the pyPESTO layout of 1000 starts took 28 000 writes,
+// 0.3 s on a virtual machine. Flush the file before closing it: a full disk then
+// throws there.
+[[nodiscard]] H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes);
 
 // Writes the seal of a complete, closed results file created with
 // sealed_file_properties(). Throws std::runtime_error if the file has no room

@@ -158,13 +158,15 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   const int n = info.num_states(), m = info.num_controls();
   const int N = spec.config.problem.grid.intervals;
 
-  H5::H5File file(path, H5F_ACC_TRUNC, sealed_file_properties());
+  const auto schema = tau_result_schema({n, m, N});
+  constexpr std::uintmax_t kTrajectories = 1 << 20;  // about: two trajectories and the polish
+  H5::H5File file = create_results_file(path, raw_bytes(schema, outcome.tasks) + kTrajectories);
   H5::Group root = file.openGroup("/");
   write_provenance(root, "sweep", info, spec.text, spec.path, run);
   write_sweep_problem(root, spec);
 
   H5::Group g = file.createGroup("/sweep");
-  write_table(g, tau_result_schema({n, m, N}), outcome.tasks);
+  write_table(g, schema, outcome.tasks);
 
   const TimeSweepConfig& c = spec.config;
   h5::attribute(g, "tau_star", outcome.tau_star);

@@ -50,7 +50,14 @@ void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries)
   const hid_t type = entry_type();
   const hid_t space = H5Screate_simple(1, &n, nullptr);
   const hid_t ds = H5Dcreate2(g.getId(), "columns", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t status = ds >= 0 && n > 0 ? H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, records.data()) : 0;
+  herr_t status = 0;
+  if (ds >= 0 && n > 0) {
+    const hid_t file_type = H5Dget_type(ds);
+    const H5::DSetMemXferPropList transfer =
+        h5::conversion_transfer(n, std::max(H5Tget_size(type), H5Tget_size(file_type)));
+    H5Tclose(file_type);
+    status = H5Dwrite(ds, type, H5S_ALL, H5S_ALL, transfer.getId(), records.data());
+  }
   if (ds >= 0) H5Dclose(ds);
   H5Sclose(space);
   H5Tclose(type);

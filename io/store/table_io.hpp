@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,24 @@ void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries)
 std::vector<ColumnEntry> read_column_entries(const H5::Group& g);  // empty when the group has none
 
 inline constexpr hsize_t kChunkBytes = 16 * 1024;
+
+// About what a table holds uncompressed (a string counted as 64 bytes): the scale
+// of the results file it goes into (create_results_file).
+template <class Row>
+std::uintmax_t raw_bytes(const Schema<Row>& schema, const std::vector<Row>& rows) {
+  std::uintmax_t bytes = 0;
+  for (const Column<Row>& c : schema) {
+    switch (c.type) {
+      case ColumnType::kInt: bytes += rows.size() * sizeof(int); break;
+      case ColumnType::kDouble: bytes += rows.size() * c.width() * sizeof(double); break;
+      case ColumnType::kString: bytes += rows.size() * 64; break;
+      case ColumnType::kRagged:
+        for (const Row& r : rows) bytes += c.get_items(r).size() * sizeof(double) + sizeof(long long);
+        break;
+    }
+  }
+  return bytes;
+}
 
 template <class Row>
 void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>& rows,
