@@ -64,9 +64,11 @@ H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes
   constexpr std::uintmax_t kInMemoryBelow = std::uintmax_t{1} << 30;
   H5::FileAccPropList access;
   if (raw_bytes < kInMemoryBelow) {
-    // The image grows by a quarter of the estimate at a time (at least 1 MiB): few
-    // reallocations, and little memory over the file's own size.
-    const std::uintmax_t increment = std::max<std::uintmax_t>(raw_bytes / 4, std::uintmax_t{1} << 20);
+    // The image grows by this much at a time, and each flush writes it whole, rounded
+    // up to it (the create writes one increment of zeros): a sixteenth of the
+    // estimate, 1 to 16 MiB, is few reallocations and few bytes written in vain.
+    const std::uintmax_t increment =
+        std::clamp<std::uintmax_t>(raw_bytes / 16, std::uintmax_t{1} << 20, std::uintmax_t{16} << 20);
     access.setCore(static_cast<std::size_t>(increment), true);
   }
   const H5::FileCreatPropList create = sealed_file_properties();
