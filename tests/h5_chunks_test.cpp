@@ -7,6 +7,7 @@
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -52,12 +53,20 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
       for (hsize_t s : shapes[k].dims) n *= s;
       written.push_back(random_rows(n, static_cast<unsigned>(k)));
       write(g, "d" + std::to_string(k), written.back(), shapes[k].dims, true, shapes[k].chunk_rows);
+      // The same rows handed over one at a time (write_rows), as a results file's tables are.
+      const std::vector<double>& rows = written.back();
+      const std::size_t width = n / shapes[k].dims[0];
+      write_rows(g, "r" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, [&](hsize_t r, double* out) {
+        std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(r * width), width, out);
+      });
     }
   }
   H5::H5File f(path, H5F_ACC_RDONLY);
-  for (std::size_t k = 0; k < shapes.size(); ++k) {
-    SCOPED_TRACE("dataset d" + std::to_string(k));
-    const H5::DataSet ds = f.openDataSet("d" + std::to_string(k));
+  for (std::size_t j = 0; j < 2 * shapes.size(); ++j) {
+    const std::size_t k = j % shapes.size();
+    const std::string dataset = (j < shapes.size() ? "d" : "r") + std::to_string(k);
+    SCOPED_TRACE("dataset " + dataset);
+    const H5::DataSet ds = f.openDataSet(dataset);
     const H5::DSetCreatPropList plist = ds.getCreatePlist();
     ASSERT_EQ(plist.getNfilters(), 2);  // deflate, then Fletcher-32
     unsigned flags = 0;
@@ -68,7 +77,7 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
     EXPECT_EQ(plist.getFilter(0, flags, nelmts, values, namelen, name, config), H5Z_FILTER_DEFLATE);
     nelmts = 1;
     EXPECT_EQ(plist.getFilter(1, flags, nelmts, values, namelen, name, config), H5Z_FILTER_FLETCHER32);
-    EXPECT_EQ(read_doubles(f.openGroup("/"), "d" + std::to_string(k)), written[k]);
+    EXPECT_EQ(read_doubles(f.openGroup("/"), dataset), written[k]);
     hsize_t stored = ds.getStorageSize();
     EXPECT_LT(stored, written[k].size() * sizeof(double)) << "the chunks are compressed";
   }

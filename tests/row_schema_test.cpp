@@ -169,6 +169,27 @@ TEST(RowSchema, AJournalWhoseTraceItemsWereCutShortKeepsTheRowsBeforeTheCut) {
   std::filesystem::remove(path);
 }
 
+// A column that cannot be opened at all (kill -9 once caught a dataset's object
+// header mid-update; here its link is gone): no row can be told complete, so all
+// are solved again, and the resume goes on instead of refusing the journal.
+TEST(RowSchema, AJournalWithAColumnThatCannotBeOpenedHasEveryRowSolvedAgain) {
+  const std::string path = temp_path("unopenable.h5.partial");
+  {
+    SweepJournal j(path, sweep_journal_header("s", "double_integrator", "grid", "lm", kDims), tau_result_schema(kDims),
+                   {});
+    for (const TauResult& r : sample_tau_rows()) j.append(r);
+    j.close();
+  }
+  {
+    H5::H5File f(path, H5F_ACC_RDWR);
+    H5Ldelete(f.getId(), "trace_count", H5P_DEFAULT);
+  }
+  const SweepJournal::Contents c = read_sweep_journal(path);
+  EXPECT_TRUE(c.rows.empty());
+  EXPECT_EQ(c.damaged_rows, 3u);
+  std::filesystem::remove(path);
+}
+
 TEST(RowSchema, AResultsFileWhoseTraceOffsetsDisagreeIsRefused) {
   const std::string path = temp_path("bad_offsets.h5");
   const Schema<TauResult> schema = tau_result_schema(kDims);

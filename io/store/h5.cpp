@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 
 #include <zlib.h>
@@ -51,32 +52,33 @@ std::uint32_t fletcher32(const unsigned char* data, std::size_t bytes) {
   return (sum2 << 16) | sum1;
 }
 
-void write_rows_deflated(const H5::DataSet& ds, const unsigned char* bytes, hsize_t rows,
-                         std::size_t row_bytes, hsize_t chunk_rows, std::size_t rank) {
+// Copies rows [first, first + count) of a dataset into `out` (row_bytes each).
+using RowCopier = std::function<void(hsize_t first, hsize_t count, unsigned char* out)>;
+
+void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsize_t rows, std::size_t row_bytes,
+                         hsize_t chunk_rows, std::size_t rank) {
   const std::size_t chunks = static_cast<std::size_t>((rows + chunk_rows - 1) / chunk_rows);
   const std::size_t chunk_bytes = static_cast<std::size_t>(chunk_rows) * row_bytes;
-  const std::size_t total_bytes = static_cast<std::size_t>(rows) * row_bytes;
   std::vector<std::vector<unsigned char>> packed(chunks);
   std::vector<int> status(chunks, Z_OK);
-#pragma omp parallel for schedule(dynamic)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k) {
-    // A chunk is stored whole: the last one's rows past the end hold the fill value 0.
-    const std::size_t begin = static_cast<std::size_t>(k) * chunk_bytes;
-    const std::size_t used = std::min(chunk_bytes, total_bytes - begin);
-    std::vector<unsigned char> padded;
-    const unsigned char* source = bytes + begin;
-    if (used < chunk_bytes) {
-      padded.assign(chunk_bytes, 0);
-      std::memcpy(padded.data(), source, used);
-      source = padded.data();
+#pragma omp parallel
+  {
+    std::vector<unsigned char> chunk(chunk_bytes);  // one per thread, reused chunk after chunk
+#pragma omp for schedule(dynamic)
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k) {
+      // A chunk is stored whole: the last one's rows past the end hold the fill value 0.
+      const hsize_t first = static_cast<hsize_t>(k) * chunk_rows;
+      const hsize_t count = std::min(chunk_rows, rows - first);
+      copy_rows(first, count, chunk.data());
+      std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(count * row_bytes), chunk.end(), 0);
+      uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
+      packed[k].resize(size);
+      status[k] = compress2(packed[k].data(), &size, chunk.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel);
+      // The pipeline is deflate, then Fletcher-32 over the compressed bytes.
+      const std::uint32_t sum = fletcher32(packed[k].data(), size);
+      packed[k].resize(size + 4);
+      for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
     }
-    uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
-    packed[k].resize(size);
-    status[k] = compress2(packed[k].data(), &size, source, static_cast<uLong>(chunk_bytes), kDeflateLevel);
-    // The pipeline is deflate, then Fletcher-32 over the compressed bytes.
-    const std::uint32_t sum = fletcher32(packed[k].data(), size);
-    packed[k].resize(size + 4);
-    for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
   }
   std::vector<hsize_t> offset(rank, 0);
   for (std::size_t k = 0; k < chunks; ++k) {
@@ -92,32 +94,42 @@ void write_rows_deflated(const H5::DataSet& ds, const unsigned char* bytes, hsiz
   }
 }
 
+// The creation properties of a compressed dataset of `shape`, chunk_rows rows per chunk.
+H5::DSetCreatPropList compressed_rows(const std::vector<hsize_t>& shape, hsize_t chunk_rows) {
+  H5::DSetCreatPropList plist;
+  std::vector<hsize_t> chunk = shape;
+  // One row (one task) per chunk, by default: a reader pulls single tasks cheaply.
+  chunk[0] = std::clamp<hsize_t>(chunk_rows, 1, shape[0]);
+  for (std::size_t i = 1; i < chunk.size(); ++i) chunk[i] = std::max<hsize_t>(1, chunk[i]);
+  plist.setChunk(static_cast<int>(chunk.size()), chunk.data());
+  plist.setDeflate(kDeflateLevel);
+  plist.setFletcher32();  // a damaged chunk fails its read instead of returning wrong numbers
+  return plist;
+}
+
 template <class T>
 void write_array(H5::Group& g, const std::string& name, const T* data,
                  const std::vector<hsize_t>& shape, const H5::PredType& type, bool compress,
                  hsize_t chunk_rows = 1) {
   H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
-  H5::DSetCreatPropList plist;
   hsize_t total = 1;
   for (hsize_t s : shape) total *= s;
   if (compress && total > 0) {
-    std::vector<hsize_t> chunk = shape;
-    // One row (one task) per chunk, by default: a reader pulls single tasks cheaply.
-    chunk[0] = std::clamp<hsize_t>(chunk_rows, 1, shape[0]);
-    for (std::size_t i = 1; i < chunk.size(); ++i) chunk[i] = std::max<hsize_t>(1, chunk[i]);
-    plist.setChunk(static_cast<int>(chunk.size()), chunk.data());
-    plist.setDeflate(kDeflateLevel);
-    plist.setFletcher32();  // a damaged chunk fails its read instead of returning wrong numbers
+    const H5::DSetCreatPropList plist = compressed_rows(shape, chunk_rows);
     const std::size_t row_bytes = static_cast<std::size_t>(total / shape[0]) * sizeof(T);
     const std::size_t total_bytes = static_cast<std::size_t>(total) * sizeof(T);
-    if (total_bytes >= kParallelDeflateBytes && chunk[0] < shape[0] && row_bytes > 0) {
-      H5::DataSet ds = g.createDataSet(name, type, space, plist);
-      write_rows_deflated(ds, reinterpret_cast<const unsigned char*>(data), shape[0], row_bytes, chunk[0],
-                          shape.size());
-      return;
+    H5::DataSet ds = g.createDataSet(name, type, space, plist);
+    if (total_bytes >= kParallelDeflateBytes && std::clamp<hsize_t>(chunk_rows, 1, shape[0]) < shape[0] && row_bytes > 0) {
+      const auto* bytes = reinterpret_cast<const unsigned char*>(data);
+      write_rows_deflated(
+          ds, [&](hsize_t first, hsize_t count, unsigned char* out) { std::memcpy(out, bytes + first * row_bytes, count * row_bytes); },
+          shape[0], row_bytes, std::clamp<hsize_t>(chunk_rows, 1, shape[0]), shape.size());
+    } else {
+      ds.write(data, type);
     }
+    return;
   }
-  H5::DataSet ds = g.createDataSet(name, type, space, plist);
+  H5::DataSet ds = g.createDataSet(name, type, space);
   if (total > 0) ds.write(data, type);
 }
 
@@ -138,6 +150,29 @@ void write(H5::Group& g, const std::string& name, const std::vector<long long>& 
 void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
            const std::vector<hsize_t>& shape, bool compress) {
   write_array(g, name, data.data(), shape, H5::PredType::NATIVE_INT, compress);
+}
+
+void write_rows(H5::Group& g, const std::string& name, const std::vector<hsize_t>& shape, hsize_t chunk_rows,
+                const std::function<void(hsize_t row, double* out)>& fill_row) {
+  hsize_t width = 1;
+  for (std::size_t i = 1; i < shape.size(); ++i) width *= shape[i];
+  const hsize_t rows = shape.empty() ? 0 : shape[0];
+  const std::size_t row_bytes = static_cast<std::size_t>(width) * sizeof(double);
+  const hsize_t per_chunk = std::clamp<hsize_t>(chunk_rows, 1, std::max<hsize_t>(rows, 1));
+  if (rows == 0 || width == 0 || rows * row_bytes < kParallelDeflateBytes || per_chunk >= rows) {
+    std::vector<double> v(static_cast<std::size_t>(rows * width));  // small: one buffer
+    for (hsize_t r = 0; r < rows; ++r) fill_row(r, v.data() + r * width);
+    write(g, name, v, shape, true, chunk_rows);
+    return;
+  }
+  H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
+  H5::DataSet ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space, compressed_rows(shape, chunk_rows));
+  write_rows_deflated(
+      ds,
+      [&](hsize_t first, hsize_t count, unsigned char* out) {
+        for (hsize_t r = 0; r < count; ++r) fill_row(first + r, reinterpret_cast<double*>(out + r * row_bytes));
+      },
+      rows, row_bytes, per_chunk, shape.size());
 }
 
 H5::DSetMemXferPropList conversion_transfer(hsize_t elements, std::size_t type_bytes) {

@@ -4,6 +4,7 @@
 
 #include <H5Cpp.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
 void write(H5::Group& g, const std::string& name, const std::vector<long long>& data,
            const std::vector<hsize_t>& shape, bool compress = false);
 void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
+// A compressed dataset of doubles like write(..., compress = true, chunk_rows),
+// whose row r (the product of shape[1:] doubles) fill_row writes to `out`: large
+// tables go to their chunks without a copy of the whole table first (a robot
+// sweep's controls are 1.2 MB, fresh memory, page-faulted in). fill_row is called
+// from several threads at once, so it must only read.
+void write_rows(H5::Group& g, const std::string& name, const std::vector<hsize_t>& shape, hsize_t chunk_rows,
+                const std::function<void(hsize_t row, double* out)>& fill_row);
 // A scalar dataset holding one variable-length string.
 void write_scalar(H5::Group& g, const std::string& name, const std::string& text);
 

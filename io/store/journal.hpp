@@ -254,9 +254,18 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   for (auto& [k, v] : c.header.settings) v = read_string_attribute(f, k.c_str());
   for (auto& [k, v] : c.header.sizes) v = read_int_attribute(f, k.c_str());
   const Schema<Row> schema = schema_for(c.header);
-  hsize_t rows = rows_of(f, schema.front().name.c_str());
-  for (const Column<Row>& col : schema)
-    rows = std::min(rows, rows_of(f, (col.type == ColumnType::kRagged ? count_name(col) : col.name).c_str()));
+  hsize_t rows = 0;
+  try {
+    rows = rows_of(f, schema.front().name.c_str());
+    for (const Column<Row>& col : schema)
+      rows = std::min(rows, rows_of(f, (col.type == ColumnType::kRagged ? count_name(col) : col.name).c_str()));
+  } catch (const InputError&) {
+    // A column that cannot be opened at all: seen once in 60 kill -9s on a loaded
+    // machine (tests/kill_stress.py), its object header caught mid-update. No row
+    // can be told complete, so every one is solved again, as a cut row would be.
+    c.damaged_rows = std::max<hsize_t>(rows, 1);
+    return c;
+  }
   c.rows.resize(rows);
   std::vector<char> row_complete(rows, 1), unreadable(rows, 0);
   for (const Column<Row>& col : schema) {

@@ -55,16 +55,20 @@ void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>
       }
       case ColumnType::kDouble: {
         const hsize_t w = c.width();
-        std::vector<double> v(static_cast<std::size_t>(T * w));
-        for (hsize_t i = 0; i < T; ++i) c.get_doubles(rows[i], v.data() + i * w);
         std::vector<hsize_t> shape{T};
         shape.insert(shape.end(), c.shape.begin(), c.shape.end());
+        if (c.shape.empty()) {  // one number per row: contiguous
+          std::vector<double> v(static_cast<std::size_t>(T));
+          for (hsize_t i = 0; i < T; ++i) c.get_doubles(rows[i], v.data() + i);
+          h5::write(g, c.name, v, shape);
+          break;
+        }
         // Arrays compressed in chunks of whole rows, of about 16 KiB: a row of a
         // sweep's controls is a chunk of its own (read one task at a time), while a
         // start's 5 estimates share a chunk with 400 others (a chunk per 40-byte
         // row cost more to write and store than the row itself).
         const hsize_t rows_per_chunk = std::max<hsize_t>(1, kChunkBytes / (w * sizeof(double)));
-        h5::write(g, c.name, v, shape, !c.shape.empty(), rows_per_chunk);
+        h5::write_rows(g, c.name, shape, rows_per_chunk, [&](hsize_t i, double* out) { c.get_doubles(rows[i], out); });
         break;
       }
       case ColumnType::kString: {
