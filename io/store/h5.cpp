@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <functional>
 #include <stdexcept>
 
@@ -61,6 +62,7 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
   const std::size_t chunk_bytes = static_cast<std::size_t>(chunk_rows) * row_bytes;
   std::vector<std::vector<unsigned char>> packed(chunks);
   std::vector<int> status(chunks, Z_OK);
+  std::vector<std::exception_ptr> failed(chunks);  // nothing may leave an OpenMP region
 #pragma omp parallel
   {
     std::vector<unsigned char> chunk(chunk_bytes);  // one per thread, reused chunk after chunk
@@ -69,7 +71,12 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
       // A chunk is stored whole: the last one's rows past the end hold the fill value 0.
       const hsize_t first = static_cast<hsize_t>(k) * chunk_rows;
       const hsize_t count = std::min(chunk_rows, rows - first);
-      copy_rows(first, count, chunk.data());
+      try {
+        copy_rows(first, count, chunk.data());
+      } catch (...) {
+        failed[k] = std::current_exception();
+        continue;
+      }
       std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(count * row_bytes), chunk.end(), 0);
       uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
       packed[k].resize(size);
@@ -80,6 +87,8 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
       for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
     }
   }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
   std::vector<hsize_t> offset(rank, 0);
   for (std::size_t k = 0; k < chunks; ++k) {
     if (status[k] != Z_OK)
