@@ -174,20 +174,24 @@ TEST(RowSchema, AJournalWhoseTraceItemsWereCutShortKeepsTheRowsBeforeTheCut) {
 // are solved again, and the resume goes on instead of refusing the journal.
 TEST(RowSchema, AJournalWithAColumnThatCannotBeOpenedHasEveryRowSolvedAgain) {
   const std::string path = temp_path("unopenable.h5.partial");
-  {
-    SweepJournal j(path, sweep_journal_header("s", "double_integrator", "grid", "lm", kDims), tau_result_schema(kDims),
-                   {});
-    for (const TauResult& r : sample_tau_rows()) j.append(r);
-    j.close();
+  for (const char* dataset : {"trace_count", "trace", "task_id"}) {
+    SCOPED_TRACE(dataset);
+    {
+      SweepJournal j(path, sweep_journal_header("s", "double_integrator", "grid", "lm", kDims),
+                     tau_result_schema(kDims), {});
+      for (const TauResult& r : sample_tau_rows()) j.append(r);
+      j.close();
+    }
+    {
+      H5::H5File f(path, H5F_ACC_RDWR);
+      H5Ldelete(f.getId(), dataset, H5P_DEFAULT);
+    }
+    const SweepJournal::Contents c = read_sweep_journal(path);
+    EXPECT_TRUE(c.rows.empty());
+    EXPECT_EQ(c.unopenable_dataset, dataset);
+    EXPECT_EQ(c.damaged_rows, std::string(dataset) == "task_id" ? 0u : 3u);  // task_id lists the rows
+    std::filesystem::remove(path);
   }
-  {
-    H5::H5File f(path, H5F_ACC_RDWR);
-    H5Ldelete(f.getId(), "trace_count", H5P_DEFAULT);
-  }
-  const SweepJournal::Contents c = read_sweep_journal(path);
-  EXPECT_TRUE(c.rows.empty());
-  EXPECT_EQ(c.damaged_rows, 3u);
-  std::filesystem::remove(path);
 }
 
 TEST(RowSchema, AResultsFileWhoseTraceOffsetsDisagreeIsRefused) {

@@ -71,7 +71,11 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
     throw InputError("cannot resume from '" + journal_path + "': it is damaged beyond its rows (" + e.what() +
                      "); pass --overwrite to start over");
   }
-  if (previous.damaged_rows > 0)
+  if (!previous.unopenable_dataset.empty())
+    std::cerr << "attain: the dataset '" << previous.unopenable_dataset << "' of '" << journal_path
+              << "' cannot be opened (a kill caught it mid-update, or another attain wrote it): its "
+              << previous.damaged_rows << " row(s) are solved again\n";
+  else if (previous.damaged_rows > 0)
     std::cerr << "attain: " << previous.damaged_rows << " row(s) of '" << journal_path
               << "' could not be read (cut off or failing their checksum): they are solved again\n";
   if (previous.header.model != now.model)

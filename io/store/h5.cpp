@@ -73,18 +73,17 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
       const hsize_t count = std::min(chunk_rows, rows - first);
       try {
         copy_rows(first, count, chunk.data());
+        std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(count * row_bytes), chunk.end(), 0);
+        uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
+        packed[k].resize(size);
+        status[k] = compress2(packed[k].data(), &size, chunk.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel);
+        // The pipeline is deflate, then Fletcher-32 over the compressed bytes.
+        const std::uint32_t sum = fletcher32(packed[k].data(), size);
+        packed[k].resize(size + 4);
+        for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
       } catch (...) {
         failed[k] = std::current_exception();
-        continue;
       }
-      std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(count * row_bytes), chunk.end(), 0);
-      uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
-      packed[k].resize(size);
-      status[k] = compress2(packed[k].data(), &size, chunk.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel);
-      // The pipeline is deflate, then Fletcher-32 over the compressed bytes.
-      const std::uint32_t sum = fletcher32(packed[k].data(), size);
-      packed[k].resize(size + 4);
-      for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
     }
   }
   for (const std::exception_ptr& e : failed)
@@ -163,9 +162,10 @@ void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
 
 void write_rows(H5::Group& g, const std::string& name, const std::vector<hsize_t>& shape, hsize_t chunk_rows,
                 const std::function<void(hsize_t row, double* out)>& fill_row) {
+  ATTAIN_ASSERT(!shape.empty(), "write_rows writes rows: its shape starts with their number");
   hsize_t width = 1;
   for (std::size_t i = 1; i < shape.size(); ++i) width *= shape[i];
-  const hsize_t rows = shape.empty() ? 0 : shape[0];
+  const hsize_t rows = shape[0];
   const std::size_t row_bytes = static_cast<std::size_t>(width) * sizeof(double);
   const hsize_t per_chunk = std::clamp<hsize_t>(chunk_rows, 1, std::max<hsize_t>(rows, 1));
   if (rows == 0 || width == 0 || rows * row_bytes < kParallelDeflateBytes || per_chunk >= rows) {

@@ -112,6 +112,9 @@ class Journal {
     // Rows written but unreadable (a chunk cut off or failing its checksum), and the
     // rows after the first of them: dropped, so that a resume solves them again.
     std::size_t damaged_rows = 0;
+    // A dataset of the journal that cannot be opened at all (then no row is kept,
+    // and damaged_rows counts the rows it listed).
+    std::string unopenable_dataset;
   };
 
   // Reads a journal left by a finished or killed run. `expected` names its kind,
@@ -254,16 +257,25 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   for (auto& [k, v] : c.header.settings) v = read_string_attribute(f, k.c_str());
   for (auto& [k, v] : c.header.sizes) v = read_int_attribute(f, k.c_str());
   const Schema<Row> schema = schema_for(c.header);
-  hsize_t rows = 0;
+  // Every dataset is opened first. One that cannot be (seen once in 60 kill -9s on a
+  // loaded machine, tests/kill_stress.py: its object header caught mid-update; or a
+  // journal of another attain, with other columns) leaves no row that can be told
+  // complete: every one is solved again, as a cut row would be.
+  hsize_t listed = 0, rows = 0;
+  std::string opening;
+  const auto rows_in = [&](const std::string& dataset) {
+    opening = dataset;
+    return rows_of(f, dataset.c_str());
+  };
   try {
-    rows = rows_of(f, schema.front().name.c_str());
-    for (const Column<Row>& col : schema)
-      rows = std::min(rows, rows_of(f, (col.type == ColumnType::kRagged ? count_name(col) : col.name).c_str()));
+    listed = rows = rows_in(schema.front().name);
+    for (const Column<Row>& col : schema) {
+      rows = std::min(rows, rows_in(col.type == ColumnType::kRagged ? count_name(col) : col.name));
+      if (col.type == ColumnType::kRagged) (void)rows_in(col.name);  // its items
+    }
   } catch (const InputError&) {
-    // A column that cannot be opened at all: seen once in 60 kill -9s on a loaded
-    // machine (tests/kill_stress.py), its object header caught mid-update. No row
-    // can be told complete, so every one is solved again, as a cut row would be.
-    c.damaged_rows = std::max<hsize_t>(rows, 1);
+    c.unopenable_dataset = opening;
+    c.damaged_rows = listed;
     return c;
   }
   c.rows.resize(rows);

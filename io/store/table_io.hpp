@@ -67,7 +67,7 @@ void write_table(H5::Group& g, const Schema<Row>& schema, const std::vector<Row>
         // sweep's controls is a chunk of its own (read one task at a time), while a
         // start's 5 estimates share a chunk with 400 others (a chunk per 40-byte
         // row cost more to write and store than the row itself).
-        const hsize_t rows_per_chunk = std::max<hsize_t>(1, kChunkBytes / (w * sizeof(double)));
+        const hsize_t rows_per_chunk = w == 0 ? 1 : std::max<hsize_t>(1, kChunkBytes / (w * sizeof(double)));
         h5::write_rows(g, c.name, shape, rows_per_chunk, [&](hsize_t i, double* out) { c.get_doubles(rows[i], out); });
         break;
       }
