@@ -127,11 +127,13 @@ void write_array(H5::Group& g, const std::string& name, const T* data,
     const std::size_t row_bytes = static_cast<std::size_t>(total / shape[0]) * sizeof(T);
     const std::size_t total_bytes = static_cast<std::size_t>(total) * sizeof(T);
     H5::DataSet ds = g.createDataSet(name, type, space, plist);
-    if (total_bytes >= kParallelDeflateBytes && std::clamp<hsize_t>(chunk_rows, 1, shape[0]) < shape[0] && row_bytes > 0) {
+    const hsize_t per_chunk = std::clamp<hsize_t>(chunk_rows, 1, shape[0]);  // as compressed_rows chunks it
+    if (total_bytes >= kParallelDeflateBytes && per_chunk < shape[0] && row_bytes > 0) {
       const auto* bytes = reinterpret_cast<const unsigned char*>(data);
-      write_rows_deflated(
-          ds, [&](hsize_t first, hsize_t count, unsigned char* out) { std::memcpy(out, bytes + first * row_bytes, count * row_bytes); },
-          shape[0], row_bytes, std::clamp<hsize_t>(chunk_rows, 1, shape[0]), shape.size());
+      const auto copy = [&](hsize_t first, hsize_t count, unsigned char* out) {
+        std::memcpy(out, bytes + first * row_bytes, count * row_bytes);
+      };
+      write_rows_deflated(ds, copy, shape[0], row_bytes, per_chunk, shape.size());
     } else {
       ds.write(data, type);
     }
