@@ -20,7 +20,7 @@ option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan)" OFF)
 option(ATTAIN_MPI "Build the MPI runner (mpirun -np R attain sweep|identify ...); needs libopenmpi-dev" OFF)
-option(ATTAIN_STATIC_HDF5 "Link HDF5's static archives (libhdf5-dev ships them): every command starts faster" ON)
+option(ATTAIN_STATIC_LIBS "Link HDF5, SUNDIALS, L-BFGS-B (with BLAS, LAPACK and the Fortran runtime), szip and zlib from Debian's static archives: every command starts faster" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(ATTAIN_SANITIZE)
@@ -38,32 +38,69 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
-# Debian's libhdf5_serial.so loads 36 more shared libraries at every start (curl,
-# TLS and Kerberos for its S3 driver): 13 ms of the 26 ms that `attain --version`
-# took, a tenth of a robot sweep. The static archives bring only what attain calls;
-# the unused libraries the archive's link line names are dropped (--as-needed).
-# The sanitizer presets keep the shared library: they test correctness, not start-up.
-if(ATTAIN_STATIC_HDF5)
+# Static archives (ATTAIN_STATIC_LIBS). Every shared library costs each start its
+# mapping, relocations and constructors. Debian's libhdf5_serial.so alone loads 36
+# more (curl, TLS and Kerberos for its S3 driver): 13 ms of the 26 ms `attain
+# --version` took. L-BFGS-B brings BLAS, LAPACK, libgfortran and libquadmath, and
+# SUNDIALS, szip and zlib one each: 2 ms more. The archives bring only what attain
+# calls. The unused libraries that HDF5's link line names are dropped (--as-needed).
+# The C, C++ and OpenMP runtimes stay shared, since model libraries (models/plugin.hpp)
+# are built against them, and one process must hold one copy of each.
+# The sanitizer presets keep the shared libraries: they test correctness, not start-up.
+set(ATTAIN_STATIC_SUFFIX shared)
+if(ATTAIN_STATIC_LIBS)
+  set(ATTAIN_STATIC_SUFFIX static)
   set(HDF5_USE_STATIC_LIBRARIES ON)
+  set(ZLIB_USE_STATIC_LIBS ON)
 endif()
-# FindHDF5 caches the libraries it found: a build folder configured the other way
-# forgets them, or it would go on linking what it found then.
-if((ATTAIN_STATIC_HDF5 AND HDF5_C_LIBRARY_hdf5 MATCHES "\\.so") OR
-   (NOT ATTAIN_STATIC_HDF5 AND HDF5_C_LIBRARY_hdf5 MATCHES "\\.a$"))
+# find_package and find_library cache what they found: a build folder configured the
+# other way (or before this option, when only HDF5 could be static) forgets it, or it
+# would go on linking what it found then.
+if(NOT DEFINED CACHE{ATTAIN_LINKED_SUFFIX} OR NOT ATTAIN_LINKED_SUFFIX STREQUAL ATTAIN_STATIC_SUFFIX)
   get_cmake_property(cached CACHE_VARIABLES)
   foreach(v IN LISTS cached)
-    if(v MATCHES "^HDF5_(C|CXX)_LIBRARY_")
+    if(v MATCHES "^(HDF5_(C|CXX)_LIBRARY_|ZLIB_LIBRARY|ATTAIN_ARCHIVE_)" OR v STREQUAL "LBFGSB_LIBRARY")
       unset(${v} CACHE)
     endif()
   endforeach()
 endif()
+set(ATTAIN_LINKED_SUFFIX ${ATTAIN_STATIC_SUFFIX} CACHE INTERNAL "how the last configure linked the libraries")
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(ZLIB REQUIRED)  # the results file compresses its large datasets itself, in parallel
 find_package(SUNDIALS 6 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_library(LBFGSB_LIBRARY NAMES lbfgsb REQUIRED)
+# An archive, found by its file name (find_library would take the .so beside it).
+function(attain_find_archive var file)
+  find_library(ATTAIN_ARCHIVE_${var} NAMES ${file} PATHS ${ARGN} REQUIRED)
+  set(${var} ${ATTAIN_ARCHIVE_${var}} PARENT_SCOPE)
+endfunction()
+set(ATTAIN_HDF5_LIBRARIES ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES})
+if(ATTAIN_STATIC_LIBS)
+  # The Fortran runtime of L-BFGS-B is the compiler's own archive.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgfortran.a
+                  OUTPUT_VARIABLE gfortran_archive OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libquadmath.a
+                  OUTPUT_VARIABLE quadmath_archive OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT IS_ABSOLUTE "${gfortran_archive}" OR NOT EXISTS "${gfortran_archive}" OR
+     NOT IS_ABSOLUTE "${quadmath_archive}" OR NOT EXISTS "${quadmath_archive}")
+    message(FATAL_ERROR "ATTAIN_STATIC_LIBS: ${CMAKE_CXX_COMPILER} has no libgfortran.a or libquadmath.a "
+                        "(install libgfortran-12-dev, or configure with -DATTAIN_STATIC_LIBS=OFF)")
+  endif()
+  attain_find_archive(lbfgsb_archive liblbfgsb.a)
+  attain_find_archive(lapack_archive liblapack.a)
+  attain_find_archive(blas_archive libblas.a)
+  attain_find_archive(sz_archive libsz.a)
+  attain_find_archive(aec_archive libaec.a)
+  set(ATTAIN_LBFGSB_LIBRARIES ${lbfgsb_archive} ${lapack_archive} ${blas_archive} ${gfortran_archive} ${quadmath_archive})
+  # HDF5's link line names szip and zlib as shared libraries: their archives instead.
+  list(TRANSFORM ATTAIN_HDF5_LIBRARIES REPLACE ".*/libsz\\.so$" "${sz_archive};${aec_archive}")
+  list(TRANSFORM ATTAIN_HDF5_LIBRARIES REPLACE ".*/libz\\.so$" "${ZLIB_LIBRARIES}")
+else()
+  find_library(LBFGSB_LIBRARY NAMES lbfgsb REQUIRED)
+  set(ATTAIN_LBFGSB_LIBRARIES ${LBFGSB_LIBRARY})
+endif()
 
 # Version and git commit, refreshed at every build (not only at configure time).
 add_custom_target(attain_version_header

@@ -16,4 +16,6 @@ add_library(attain_engine
   optim/projected_lm.cpp
 )
 attain_include_root(attain_engine engine)
-target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${LBFGSB_LIBRARY} SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${ATTAIN_LBFGSB_LIBRARIES}
+  SUNDIALS::cvodes_${ATTAIN_STATIC_SUFFIX} SUNDIALS::nvecserial_${ATTAIN_STATIC_SUFFIX}
+  SUNDIALS::sunmatrixdense_${ATTAIN_STATIC_SUFFIX} SUNDIALS::sunlinsoldense_${ATTAIN_STATIC_SUFFIX})

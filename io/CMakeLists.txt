@@ -36,11 +36,11 @@ add_library(attain_io
 )
 attain_include_root(attain_io io)
 target_include_directories(attain_io PUBLIC ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-if(ATTAIN_STATIC_HDF5)
-  target_link_options(attain_io INTERFACE "LINKER:--as-needed")  # see ATTAIN_STATIC_HDF5 in ../CMakeLists.txt
+if(ATTAIN_STATIC_LIBS)
+  target_link_options(attain_io INTERFACE "LINKER:--as-needed")  # see ATTAIN_STATIC_LIBS in ../CMakeLists.txt
 endif()
 target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 toml11::toml11
-  nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} ZLIB::ZLIB OpenMP::OpenMP_CXX Threads::Threads)
+  nlohmann_json::nlohmann_json ${ATTAIN_HDF5_LIBRARIES} ZLIB::ZLIB OpenMP::OpenMP_CXX Threads::Threads)
 add_dependencies(attain_io attain_version_header)
 target_compile_definitions(attain_io PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
 # What `attain build-model` compiles model libraries with: this build's compiler and headers.

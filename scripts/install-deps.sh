@@ -11,6 +11,8 @@ packages=(
   libcli11-dev             # command-line parsing
   libtoml11-dev            # spec files, with line numbers in errors
   liblbfgsb-dev            # reference L-BFGS-B 3.0 (Fortran), the default optimiser
+  # the static archives attain links by default (ATTAIN_STATIC_LIBS in CMakeLists.txt)
+  libblas-dev liblapack-dev libgfortran-12-dev libaec-dev zlib1g-dev
   nlohmann-json3-dev       # `attain show --json`
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # the optional MPI build (-DATTAIN_MPI=ON), tested by scripts/test.sh
