@@ -4,7 +4,8 @@
 #         labels and two parameter-sweep-heavy tests.
 #   tsan  clang with ThreadSanitizer and LLVM's libomp, its Archer tool annotating the
 #         OpenMP runtime (GCC's libgomp is not instrumented, so TSan would see its own
-#         barriers as races): the tests that run tasks on the pool and the journal's thread.
+#         barriers as races): the tests that run tasks on the pool and the journal's thread,
+#         the chunks compressed by a team's tasks and a sweep whose polish is a task.
 # HDF5, SUNDIALS and the BLAS are not instrumented; what runs inside them is not checked.
 # scripts/test.sh (what CI runs) runs both after the Release suite.
 set -euo pipefail
@@ -38,7 +39,7 @@ case "$kind" in
     archer=$(ls /usr/lib/llvm-*/lib/libarcher.so | head -1)
     OMP_TOOL_LIBRARIES="$archer" TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ignore_noninstrumented_modules=1" \
       ctest --test-dir build-tsan --output-on-failure -j"$(nproc)" \
-        -R '^(RoundExecutor|Campaign|TimeSweep|MultiStart|ParameterSweep|BackgroundWriter|Journal|Identification)' \
+        -R '^(RoundExecutor|Campaign|TimeSweep|MultiStart|ParameterSweep|BackgroundWriter|Journal|Identification|H5Chunks|CliSweep\.TheResultsFileWithItsPolishDoesNotDependOnTheThreadCount)' \
         --timeout 1800
     echo "tsan: built and run in $SECONDS s"
     ;;

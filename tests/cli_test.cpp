@@ -219,6 +219,28 @@ TEST(CliSweep, ShowTracePrintsATasksIterationsAndNoTraceKeepsNone) {
   std::filesystem::remove(bare);
 }
 
+// With 2 threads the polish runs as a task beside the writing of the results file (its
+// controls compressed by tasks of the same team), with 1 after it: the files are the same,
+// the polish included, but for timing.
+TEST(CliSweep, TheResultsFileWithItsPolishDoesNotDependOnTheThreadCount) {
+  const std::string spec = std::string(ATTAIN_SOURCE_DIR) + "/specs/cylindrical_robot.toml";
+  const std::string one = temp_path("one_thread.h5"), two = temp_path("two_threads.h5");
+  const CliRun a = run("sweep " + spec + " -o " + one + " --overwrite --threads 1");
+  ASSERT_EQ(a.status, 0) << a.output;
+  const CliRun b = run("sweep " + spec + " -o " + two + " --overwrite --threads 2");
+  ASSERT_EQ(b.status, 0) << b.output;
+  for (const CliRun* r : {&a, &b})
+    EXPECT_NE(r->output.find("polished: tau* = 1.1630"), std::string::npos) << r->output;
+  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) +
+                                  "/tests/compare_results.py " + one + " " + two);
+  EXPECT_NE(same.output.find("identical"), std::string::npos) << same.output;
+  H5::H5File f(two, H5F_ACC_RDONLY);
+  EXPECT_TRUE(f.nameExists("/sweep/polished")) << "the polish is in the file";
+  f.close();
+  std::filesystem::remove(one);
+  std::filesystem::remove(two);
+}
+
 TEST(CliSweep, NoPolishKeepsTheGridsTauStarAndSaysSo) {
   const std::string out = temp_path("unpolished.h5");
   std::filesystem::remove(out);

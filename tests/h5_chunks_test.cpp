@@ -56,15 +56,21 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
       // The same rows handed over one at a time (write_rows), as a results file's tables are.
       const std::vector<double>& rows = written.back();
       const std::size_t width = n / shapes[k].dims[0];
-      write_rows(g, "r" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, [&](hsize_t r, double* out) {
+      const auto copy_row = [&](hsize_t r, double* out) {
         std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(r * width), width, out);
-      });
+      };
+      write_rows(g, "r" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, copy_row);
+      // Again from inside a team of two threads, as a sweep writes its file beside its
+      // polish: the chunks are compressed by the team's tasks.
+#pragma omp parallel num_threads(2)
+#pragma omp single
+      write_rows(g, "t" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, copy_row);
     }
   }
   H5::H5File f(path, H5F_ACC_RDONLY);
-  for (std::size_t j = 0; j < 2 * shapes.size(); ++j) {
+  for (std::size_t j = 0; j < 3 * shapes.size(); ++j) {
     const std::size_t k = j % shapes.size();
-    const std::string dataset = (j < shapes.size() ? "d" : "r") + std::to_string(k);
+    const std::string dataset = std::string(1, "drt"[j / shapes.size()]) + std::to_string(k);
     SCOPED_TRACE("dataset " + dataset);
     const H5::DataSet ds = f.openDataSet(dataset);
     const H5::DSetCreatPropList plist = ds.getCreatePlist();
@@ -80,6 +86,8 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
     EXPECT_EQ(read_doubles(f.openGroup("/"), dataset), written[k]);
     hsize_t stored = ds.getStorageSize();
     EXPECT_LT(stored, written[k].size() * sizeof(double)) << "the chunks are compressed";
+    // Every way stores the same chunks: the same zlib streams, so the same bytes.
+    EXPECT_EQ(stored, f.openDataSet("d" + std::to_string(k)).getStorageSize());
   }
   std::filesystem::remove(path);
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <iostream>
 #include <memory>
+#include <exception>
 #include <optional>
 
 #include "engine/errors.hpp"
@@ -112,6 +113,20 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
             << " s on " << threads << " thread(s)\n";
 }
 
+// The sweep's results are kept whatever happens to their polish: a failure is its status.
+// Nothing leaves: this runs as an OpenMP task.
+PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const SweepOutcome& outcome) noexcept {
+  PolishResult failed;
+  try {
+    return polish_minimum_time(config, outcome);
+  } catch (const std::exception& e) {
+    failed.status = std::string("failed: ") + e.what();
+  } catch (...) {
+    failed.status = "failed: an exception that is not a std::exception";
+  }
+  return failed;
+}
+
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> inputs = opt.models;
@@ -183,22 +198,37 @@ void run_sweep(const SweepOptions& opt) {
   const std::optional<OptimalTrajectory> below = trajectory_of(outcome.bracket_lo_task);
   // What the summary's "terminal problems in" line counts: the polish prints its own time.
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The polish runs beside the writing of the file's tables and trajectories, which do
+  // not need it: the robot's 4 ms of polish hide behind the file's 7. It is a task for
+  // the second thread of OpenMP's team: that thread is still awake from the sweep, and a
+  // new thread would wait for the core it spins on. With --threads 1 the two run in turn.
+  // The polish is deterministic, so the file does not depend on this.
   PolishResult polished;
-  if (opt.no_polish)
-    polished.status = "skipped: --no-polish";
-  else
-    try {  // the sweep's results are kept whatever happens to their polish
-      polished = polish_minimum_time(s.config, outcome);
-    } catch (const std::exception& e) {
-      polished = PolishResult{};
-      polished.status = std::string("failed: ") + e.what();
+  if (opt.no_polish) polished.status = "skipped: --no-polish";
+  std::exception_ptr write_failure;
+#pragma omp parallel num_threads(opt.no_polish ? 1 : std::min(2, s.config.threads))
+#pragma omp single
+  {
+    if (!opt.no_polish) {
+#pragma omp task default(shared)
+      polished = polish_keeping_the_sweep(s.config, outcome);
     }
-  run.command = command_line();
-  run.created_utc = store::utc_now_iso8601();
-  run.threads = s.config.threads;
-  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  store::write_sweep_file(out.temporary_path(), s, run, outcome, optimal ? &*optimal : nullptr,
-                          below ? &*below : nullptr, &polished);
+    try {  // nothing may leave an OpenMP region
+      store::write_sweep_file(out.temporary_path(), s, outcome, optimal ? &*optimal : nullptr,
+                              below ? &*below : nullptr, [&] {
+#pragma omp taskwait
+                                run.command = command_line();
+                                run.created_utc = store::utc_now_iso8601();
+                                run.threads = s.config.threads;
+                                run.wall_seconds =
+                                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                return store::SweepFileEnd{run, &polished};
+                              });
+    } catch (...) {
+      write_failure = std::current_exception();
+    }
+  }  // the region's barrier: the polish has finished, also when the writing failed
+  if (write_failure) std::rethrow_exception(write_failure);
   out.commit();
   std::error_code ec;
   std::filesystem::remove(journal_path, ec);

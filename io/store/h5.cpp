@@ -8,6 +8,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include <omp.h>
 #include <zlib.h>
 
 #include "engine/errors.hpp"
@@ -63,27 +64,39 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
   std::vector<std::vector<unsigned char>> packed(chunks);
   std::vector<int> status(chunks, Z_OK);
   std::vector<std::exception_ptr> failed(chunks);  // nothing may leave an OpenMP region
+  const auto pack = [&](std::size_t k, std::vector<unsigned char>& chunk) {
+    // A chunk is stored whole: the last one's rows past the end hold the fill value 0.
+    const hsize_t first = static_cast<hsize_t>(k) * chunk_rows;
+    const hsize_t count = std::min(chunk_rows, rows - first);
+    try {
+      chunk.resize(chunk_bytes);
+      copy_rows(first, count, chunk.data());
+      std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(count * row_bytes), chunk.end(), 0);
+      uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
+      packed[k].resize(size);
+      status[k] = compress2(packed[k].data(), &size, chunk.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel);
+      // The pipeline is deflate, then Fletcher-32 over the compressed bytes.
+      const std::uint32_t sum = fletcher32(packed[k].data(), size);
+      packed[k].resize(size + 4);
+      for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
+    } catch (...) {
+      failed[k] = std::current_exception();
+    }
+  };
+  if (omp_in_parallel()) {
+    // Inside a team (a sweep writes its file while the polish runs as a task beside
+    // it), a nested region would have one thread: the chunks are tasks instead, and a
+    // thread of the team that is done with its own work joins in.
+    std::vector<std::vector<unsigned char>> buffers(static_cast<std::size_t>(omp_get_num_threads()));
+#pragma omp taskloop grainsize(1) default(shared)
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k)
+      pack(static_cast<std::size_t>(k), buffers[static_cast<std::size_t>(omp_get_thread_num())]);  // a tied task stays on its thread
+  } else {
 #pragma omp parallel
-  {
-    std::vector<unsigned char> chunk(chunk_bytes);  // one per thread, reused chunk after chunk
+    {
+      std::vector<unsigned char> chunk;  // one per thread, reused chunk after chunk
 #pragma omp for schedule(dynamic)
-    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k) {
-      // A chunk is stored whole: the last one's rows past the end hold the fill value 0.
-      const hsize_t first = static_cast<hsize_t>(k) * chunk_rows;
-      const hsize_t count = std::min(chunk_rows, rows - first);
-      try {
-        copy_rows(first, count, chunk.data());
-        std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(count * row_bytes), chunk.end(), 0);
-        uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
-        packed[k].resize(size);
-        status[k] = compress2(packed[k].data(), &size, chunk.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel);
-        // The pipeline is deflate, then Fletcher-32 over the compressed bytes.
-        const std::uint32_t sum = fletcher32(packed[k].data(), size);
-        packed[k].resize(size + 4);
-        for (int b = 0; b < 4; ++b) packed[k][size + b] = static_cast<unsigned char>(sum >> (8 * b));
-      } catch (...) {
-        failed[k] = std::current_exception();
-      }
+      for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k) pack(static_cast<std::size_t>(k), chunk);
     }
   }
   for (const std::exception_ptr& e : failed)

@@ -62,14 +62,19 @@ H5::FileCreatPropList sealed_file_properties() {
 
 H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes) {
   constexpr std::uintmax_t kInMemoryBelow = std::uintmax_t{1} << 30;
+  constexpr std::size_t kTrackedPageBytes = 64 << 10;
   H5::FileAccPropList access;
   if (raw_bytes < kInMemoryBelow) {
-    // The image grows by this much at a time, and each flush writes it whole, rounded
-    // up to it (the create writes one increment of zeros): a sixteenth of the
-    // estimate, 1 to 16 MiB, is few reallocations and few bytes written in vain.
+    // The image grows by this much at a time: a sixteenth of the estimate, 1 to 16
+    // MiB, is few reallocations. A flush writes only the pages written since the last
+    // one. Without write tracking each flush wrote the image whole, rounded up to the
+    // increment: the create's flush wrote 1 MiB of zeros (2 ms of a robot sweep's
+    // results file), and the close wrote it all over again.
     const std::uintmax_t increment =
         std::clamp<std::uintmax_t>(raw_bytes / 16, std::uintmax_t{1} << 20, std::uintmax_t{16} << 20);
     access.setCore(static_cast<std::size_t>(increment), true);
+    if (H5Pset_core_write_tracking(access.getId(), true, kTrackedPageBytes) < 0)
+      throw std::runtime_error("HDF5 refused write tracking for the results file '" + path + "'");
   }
   const H5::FileCreatPropList create = sealed_file_properties();
   try {

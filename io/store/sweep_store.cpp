@@ -79,6 +79,9 @@ namespace {
 // A trajectory is read whole: chunks of many rows, not the per-task rows' one (a
 // chunk per node meant a deflate stream per node — 8000 of them, most of the
 // results file's writing time, measured with perf on the robot's sweep).
+// Only the control is compressed. The states, costates and switching functions are
+// floating-point noise to deflate: the robot's shrank by 4, 26 and 4 %, and deflating
+// them was 1.3 ms of each trajectory's 1.5 ms of writing. The seal's CRC guards them.
 constexpr hsize_t kTrajectoryChunk = 4096;
 
 void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t,
@@ -88,11 +91,11 @@ void write_trajectory(H5::H5File& file, const std::string& group, const OptimalT
   const auto nodes = static_cast<hsize_t>(t.t.size());
   const auto Ni = static_cast<hsize_t>(t.intervals);
   h5::write(o, "t", t.t, {nodes});
-  h5::write(o, "x", t.x, {nodes, static_cast<hsize_t>(n)}, true, kTrajectoryChunk);
-  h5::write(o, "psi", t.psi, {nodes, static_cast<hsize_t>(n)}, true, kTrajectoryChunk);
+  h5::write(o, "x", t.x, {nodes, static_cast<hsize_t>(n)});
+  h5::write(o, "psi", t.psi, {nodes, static_cast<hsize_t>(n)});
   h5::write(o, "t_interval_start", t.t_interval_start, {Ni});
   h5::write(o, "u", t.u, {Ni, static_cast<hsize_t>(m)}, true, kTrajectoryChunk);
-  h5::write(o, "switching_function", t.switching_function, {Ni, static_cast<hsize_t>(m)}, true, kTrajectoryChunk);
+  h5::write(o, "switching_function", t.switching_function, {Ni, static_cast<hsize_t>(m)});
   H5::Group st = o.createGroup("switching_times");
   for (int k = 0; k < m; ++k)
     h5::write(st, info.controls[k].name, t.switching_times[k],
@@ -150,9 +153,9 @@ void write_polished(H5::H5File& file, const PolishResult& p, const ModelInfo& in
 
 }  // namespace
 
-void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
-                      const SweepOutcome& outcome, const OptimalTrajectory* optimal,
-                      const OptimalTrajectory* below, const PolishResult* polished) {
+void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const SweepOutcome& outcome,
+                      const OptimalTrajectory* optimal, const OptimalTrajectory* below,
+                      const std::function<SweepFileEnd()>& end) {
   H5::Exception::dontPrint();
   const ModelInfo& info = spec.config.problem.model->info();
   const int n = info.num_states(), m = info.num_controls();
@@ -162,7 +165,6 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   constexpr std::uintmax_t kTrajectories = 1 << 20;  // about: two trajectories and the polish
   H5::H5File file = create_results_file(path, raw_bytes(schema, outcome.tasks) + kTrajectories);
   H5::Group root = file.openGroup("/");
-  write_provenance(root, "sweep", info, spec.text, spec.path, run);
   write_sweep_problem(root, spec);
 
   H5::Group g = file.createGroup("/sweep");
@@ -181,7 +183,9 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
-  if (polished != nullptr) write_polished(file, *polished, info);
+  const SweepFileEnd last = end();
+  write_provenance(root, "sweep", info, spec.text, spec.path, last.run);
+  if (last.polished != nullptr) write_polished(file, *last.polished, info);
   // With groups still open, close() only lets go of the file and the writing
   // happens later, in destructors that cannot report a full disk: flush first,
   // so that a failure throws here, before the file is renamed into place.

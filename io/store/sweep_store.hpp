@@ -3,6 +3,7 @@
 
 #include <H5Cpp.h>
 
+#include <functional>
 #include <string>
 
 #include "io/spec/sweep_spec.hpp"
@@ -25,11 +26,18 @@ struct RunInfo {
   std::vector<int> task_rank;  // by task id: the rank that solved it (-1: taken from the journal)
 };
 
-// optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null);
-// polished: τ* polished by switching times, with its certificate (/sweep/polished), or null.
-void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
-                      const SweepOutcome& outcome, const OptimalTrajectory* optimal,
-                      const OptimalTrajectory* below = nullptr, const PolishResult* polished = nullptr);
+// What a sweep's file ends with, asked for once everything else is written, so that the
+// caller can still be computing it meanwhile (the polish runs beside the writing):
+// the provenance (the run's wall time counts the polish) and the polish, or null.
+struct SweepFileEnd {
+  RunInfo run;
+  const PolishResult* polished = nullptr;  // τ* polished by switching times (/sweep/polished)
+};
+
+// optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null).
+void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const SweepOutcome& outcome,
+                      const OptimalTrajectory* optimal, const OptimalTrajectory* below,
+                      const std::function<SweepFileEnd()>& end);
 
 std::string utc_now_iso8601();
 
