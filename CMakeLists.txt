@@ -20,6 +20,10 @@ option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan)" OFF)
 option(ATTAIN_MPI "Build the MPI runner (mpirun -np R attain sweep|identify ...); needs libopenmpi-dev" OFF)
+# A build folder configured before the option had its present name keeps its choice.
+if(DEFINED CACHE{ATTAIN_STATIC_HDF5} AND NOT DEFINED CACHE{ATTAIN_STATIC_LIBS})
+  set(ATTAIN_STATIC_LIBS ${ATTAIN_STATIC_HDF5} CACHE BOOL "")
+endif()
 option(ATTAIN_STATIC_LIBS "Link HDF5, SUNDIALS, L-BFGS-B (with BLAS, LAPACK and the Fortran runtime), szip and zlib from Debian's static archives: every command starts faster" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -56,7 +60,9 @@ endif()
 # find_package and find_library cache what they found: a build folder configured the
 # other way (or before this option, when only HDF5 could be static) forgets it, or it
 # would go on linking what it found then.
-if(NOT DEFINED CACHE{ATTAIN_LINKED_SUFFIX} OR NOT ATTAIN_LINKED_SUFFIX STREQUAL ATTAIN_STATIC_SUFFIX)
+# A new folder clears nothing: what a first configure is given (-DLBFGSB_LIBRARY=...) stays.
+if((DEFINED CACHE{ATTAIN_LINKED_SUFFIX} AND NOT ATTAIN_LINKED_SUFFIX STREQUAL ATTAIN_STATIC_SUFFIX) OR
+   (NOT DEFINED CACHE{ATTAIN_LINKED_SUFFIX} AND DEFINED CACHE{ATTAIN_STATIC_HDF5}))
   get_cmake_property(cached CACHE_VARIABLES)
   foreach(v IN LISTS cached)
     if(v MATCHES "^(HDF5_(C|CXX)_LIBRARY_|ZLIB_LIBRARY|ATTAIN_ARCHIVE_)" OR v STREQUAL "LBFGSB_LIBRARY")
@@ -65,6 +71,7 @@ if(NOT DEFINED CACHE{ATTAIN_LINKED_SUFFIX} OR NOT ATTAIN_LINKED_SUFFIX STREQUAL 
   endforeach()
 endif()
 set(ATTAIN_LINKED_SUFFIX ${ATTAIN_STATIC_SUFFIX} CACHE INTERNAL "how the last configure linked the libraries")
+unset(ATTAIN_STATIC_HDF5 CACHE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(ZLIB REQUIRED)  # the results file compresses its large datasets itself, in parallel
 find_package(SUNDIALS 6 REQUIRED)
@@ -101,6 +108,16 @@ else()
   find_library(LBFGSB_LIBRARY NAMES lbfgsb REQUIRED)
   set(ATTAIN_LBFGSB_LIBRARIES ${LBFGSB_LIBRARY})
 endif()
+# A program that loads model libraries (models/plugin.hpp) exports its symbols, since
+# the models call into the engine. Not those of the static archives above: a model that
+# uses zlib, BLAS or a Fortran runtime of its own must find its own, not attain's copy.
+function(attain_exports_for_model_libraries target)
+  set_target_properties(${target} PROPERTIES ENABLE_EXPORTS ON)
+  if(ATTAIN_STATIC_LIBS)
+    target_link_options(${target} PRIVATE
+      "LINKER:--exclude-libs,libhdf5.a:libhdf5_cpp.a:libz.a:libsz.a:libaec.a:liblbfgsb.a:liblapack.a:libblas.a:libgfortran.a:libquadmath.a:libsundials_cvodes.a:libsundials_nvecserial.a:libsundials_sunmatrixdense.a:libsundials_sunlinsoldense.a")
+  endif()
+endfunction()
 
 # Version and git commit, refreshed at every build (not only at configure time).
 add_custom_target(attain_version_header

@@ -7,7 +7,7 @@ function(attain_bench name source library)
 endfunction()
 
 attain_bench(bench_gradient_cost gradient_cost.cpp attain_io)
-set_target_properties(bench_gradient_cost PROPERTIES ENABLE_EXPORTS ON)  # model libraries call into the engine
+attain_exports_for_model_libraries(bench_gradient_cost)
 attain_bench(bench_terminal_solvers terminal_solvers.cpp attain_models)
 attain_bench(bench_sweep_job sweep_job.cpp attain_io)
 attain_bench(bench_identify_job identify_job.cpp attain_io)

@@ -17,5 +17,9 @@ add_library(attain_engine
 )
 attain_include_root(attain_engine engine)
 target_link_libraries(attain_engine PUBLIC Eigen3::Eigen PRIVATE ${ATTAIN_LBFGSB_LIBRARIES}
+  # Debian's sunlinsoldense_static names sunmatrixdense_shared as its dependency, which
+  # the link line then carries after it: the static matrix, listed before the linear
+  # solver, has resolved every matrix symbol by then, and --as-needed drops the .so
+  # (`ldd build/attain` lists no SUNDIALS library).
   SUNDIALS::cvodes_${ATTAIN_STATIC_SUFFIX} SUNDIALS::nvecserial_${ATTAIN_STATIC_SUFFIX}
   SUNDIALS::sunmatrixdense_${ATTAIN_STATIC_SUFFIX} SUNDIALS::sunlinsoldense_${ATTAIN_STATIC_SUFFIX})

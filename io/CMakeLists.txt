@@ -59,5 +59,4 @@ endif()
 
 add_executable(attain cli/main.cpp)
 target_link_libraries(attain PRIVATE attain_io)
-# Model libraries (models/plugin.hpp) call into the engine's non-inline code.
-set_target_properties(attain PROPERTIES ENABLE_EXPORTS ON)
+attain_exports_for_model_libraries(attain)  # models call into the engine's non-inline code

@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <H5Cpp.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "engine/errors.hpp"
@@ -31,6 +33,28 @@ std::vector<double> random_rows(std::size_t n, unsigned seed) {
   // Mostly bound values, like a control, with some smooth numbers between.
   for (std::size_t i = 0; i < n; ++i) v[i] = (i % 7 == 0) ? d(rng) : (d(rng) > 0 ? 1.0 : -1.0);
   return v;
+}
+
+// A dataset's stored chunks, as HDF5 keeps them (compressed, with their checksum), by offset.
+std::map<std::vector<hsize_t>, std::vector<unsigned char>> stored_chunks(const H5::DataSet& ds) {
+  hsize_t count = 0;
+  const H5::DataSpace space = ds.getSpace();
+  EXPECT_GE(H5Dget_num_chunks(ds.getId(), space.getId(), &count), 0);
+  EXPECT_GT(count, 0u);
+  const int rank = space.getSimpleExtentNdims();
+  std::map<std::vector<hsize_t>, std::vector<unsigned char>> chunks;
+  for (hsize_t i = 0; i < count; ++i) {
+    std::vector<hsize_t> offset(static_cast<std::size_t>(rank));
+    unsigned mask = 0;
+    haddr_t address = 0;
+    hsize_t size = 0;
+    EXPECT_GE(H5Dget_chunk_info(ds.getId(), space.getId(), i, offset.data(), &mask, &address, &size), 0);
+    std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+    std::uint32_t filters = 0;
+    EXPECT_GE(H5Dread_chunk(ds.getId(), H5P_DEFAULT, offset.data(), &filters, bytes.data()), 0);
+    chunks[offset] = std::move(bytes);
+  }
+  return chunks;
 }
 
 struct Shape {
@@ -62,9 +86,14 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
       write_rows(g, "r" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, copy_row);
       // Again from inside a team of two threads, as a sweep writes its file beside its
       // polish: the chunks are compressed by the team's tasks.
+      int team = 0;
 #pragma omp parallel num_threads(2)
 #pragma omp single
-      write_rows(g, "t" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, copy_row);
+      {
+        team = omp_get_num_threads();
+        write_rows(g, "t" + std::to_string(k), shapes[k].dims, shapes[k].chunk_rows, copy_row);
+      }
+      ASSERT_EQ(team, 2) << "the team this variant needs (OMP_THREAD_LIMIT?)";
     }
   }
   H5::H5File f(path, H5F_ACC_RDONLY);
@@ -86,8 +115,10 @@ TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
     EXPECT_EQ(read_doubles(f.openGroup("/"), dataset), written[k]);
     hsize_t stored = ds.getStorageSize();
     EXPECT_LT(stored, written[k].size() * sizeof(double)) << "the chunks are compressed";
-    // Every way stores the same chunks: the same zlib streams, so the same bytes.
-    EXPECT_EQ(stored, f.openDataSet("d" + std::to_string(k)).getStorageSize());
+    // Every way stores the same chunks, byte for byte.
+    if (dataset[0] != 'd') {
+      EXPECT_EQ(stored_chunks(ds), stored_chunks(f.openDataSet("d" + std::to_string(k))));
+    }
   }
   std::filesystem::remove(path);
 }

@@ -6,6 +6,7 @@
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -122,6 +123,37 @@ TEST(RowSchema, SweepRowsRoundTripThroughTheResultsFileWithTheirTable) {
   }
   EXPECT_EQ(h5::read_ints(g, "failed"), (std::vector<int>{0, 1, 0}));
   EXPECT_EQ(h5::read_ints(g, "stop_reason"), (std::vector<int>{3, 6, 2}));
+  std::filesystem::remove(path);
+}
+
+// An array column can be empty in every row: a policy's switches_<control> when no grid
+// point switches. Its chunking once divided by its width (SIGFPE).
+TEST(RowSchema, AnArrayColumnOfWidthZeroRoundTripsThroughTheResultsFile) {
+  struct Row {
+    int id = 0;
+    std::vector<double> pair = {0, 0};
+  };
+  const Schema<Row> schema = {
+      int_column<Row>("id", "", [](const Row& r) { return r.id; }, [](Row& r, int v) { r.id = v; }),
+      array_column<Row>("none", "no values in any row", {0}, [](const Row&, double*) {}, [](Row&, const double*) {}),
+      array_column<Row>("pair", "", {2}, [](const Row& r, double* out) { std::copy_n(r.pair.begin(), 2, out); },
+                        [](Row& r, const double* in) { r.pair.assign(in, in + 2); })};
+  std::vector<Row> rows(3);
+  for (int i = 0; i < 3; ++i) rows[i] = Row{i, {0.5 * i, -1.0 * i}};
+  const std::string path = temp_path("zero_width.h5");
+  {
+    H5::H5File f(path, H5F_ACC_TRUNC);
+    H5::Group g = f.createGroup("/t");
+    write_table(g, schema, rows);
+  }
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  const std::vector<Row> back = read_table(f.openGroup("/t"), schema);
+  ASSERT_EQ(back.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(back[i].id, i);
+    EXPECT_EQ(back[i].pair, rows[i].pair);
+  }
+  f.close();
   std::filesystem::remove(path);
 }
 

@@ -200,18 +200,28 @@ void run_sweep(const SweepOptions& opt) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The polish runs beside the writing of the file's tables and trajectories, which do
   // not need it: the robot's 4 ms of polish hide behind the file's 7. It is a task for
-  // the second thread of OpenMP's team: that thread is still awake from the sweep, and a
-  // new thread would wait for the core it spins on. With --threads 1 the two run in turn.
-  // The polish is deterministic, so the file does not depend on this.
+  // OpenMP's team, whose threads are still awake from the sweep (a new thread would wait
+  // for a core they spin on); the other threads help compress the tables' chunks. With
+  // one thread the polish comes first. The polish is deterministic, so the file does not
+  // depend on this; the run's wall time ends with it, as it would without the overlap.
   PolishResult polished;
-  if (opt.no_polish) polished.status = "skipped: --no-polish";
+  std::chrono::steady_clock::time_point polish_end;
+  const auto polish = [&] {
+    if (opt.no_polish)
+      polished.status = "skipped: --no-polish";
+    else
+      polished = polish_keeping_the_sweep(s.config, outcome);
+    polish_end = std::chrono::steady_clock::now();
+  };
   std::exception_ptr write_failure;
-#pragma omp parallel num_threads(opt.no_polish ? 1 : std::min(2, s.config.threads))
+#pragma omp parallel num_threads(opt.no_polish ? 1 : s.config.threads)
 #pragma omp single
   {
-    if (!opt.no_polish) {
+    if (omp_get_num_threads() > 1) {
 #pragma omp task default(shared)
-      polished = polish_keeping_the_sweep(s.config, outcome);
+      polish();
+    } else {
+      polish();
     }
     try {  // nothing may leave an OpenMP region
       store::write_sweep_file(out.temporary_path(), s, outcome, optimal ? &*optimal : nullptr,
@@ -220,8 +230,7 @@ void run_sweep(const SweepOptions& opt) {
                                 run.command = command_line();
                                 run.created_utc = store::utc_now_iso8601();
                                 run.threads = s.config.threads;
-                                run.wall_seconds =
-                                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                run.wall_seconds = std::chrono::duration<double>(polish_end - t0).count();
                                 return store::SweepFileEnd{run, &polished};
                               });
     } catch (...) {

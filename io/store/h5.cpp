@@ -87,8 +87,12 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
     // Inside a team (a sweep writes its file while the polish runs as a task beside
     // it), a nested region would have one thread: the chunks are tasks instead, and a
     // thread of the team that is done with its own work joins in.
-    std::vector<std::vector<unsigned char>> buffers(static_cast<std::size_t>(omp_get_num_threads()));
-#pragma omp taskloop grainsize(1) default(shared)
+    // A few tasks per thread, not one per chunk: libgomp runs a taskloop of more than
+    // 64 tasks per thread on the encountering thread alone.
+    const int threads = omp_get_num_threads();
+    const auto tasks = static_cast<std::ptrdiff_t>(std::clamp<std::size_t>(chunks, 1, 4 * static_cast<std::size_t>(threads)));
+    std::vector<std::vector<unsigned char>> buffers(static_cast<std::size_t>(threads));
+#pragma omp taskloop num_tasks(tasks) default(shared)
     for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k)
       pack(static_cast<std::size_t>(k), buffers[static_cast<std::size_t>(omp_get_thread_num())]);  // a tied task stays on its thread
   } else {

@@ -223,9 +223,8 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
     h5::write(f, "x_at_data", fit.x_at_data, {K, static_cast<hsize_t>(n)});
     h5::attribute(f, "start", static_cast<long long>(fit.start));
   }
-  // With groups still open, close() only lets go of the file and the writing
-  // happens later, in destructors that cannot report a full disk: flush first,
-  // so that a failure throws here, before the file is renamed into place.
+  // Flushed, then closed for real with the groups still open (create_results_file
+  // closes strongly): a full disk throws here, before the file is renamed into place.
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();
 }

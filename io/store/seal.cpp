@@ -76,6 +76,10 @@ H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes
     if (H5Pset_core_write_tracking(access.getId(), true, kTrackedPageBytes) < 0)
       throw std::runtime_error("HDF5 refused write tracking for the results file '" + path + "'");
   }
+  // close() closes the file for real, with whatever objects the writer still holds
+  // open in it, so that its last writes (the core driver's truncation to the file's
+  // end) report a failure there and not in a destructor that can only print it.
+  access.setFcloseDegree(H5F_CLOSE_STRONG);
   const H5::FileCreatPropList create = sealed_file_properties();
   try {
     return H5::H5File(path, H5F_ACC_TRUNC, create, access);

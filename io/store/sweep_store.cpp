@@ -186,9 +186,8 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   const SweepFileEnd last = end();
   write_provenance(root, "sweep", info, spec.text, spec.path, last.run);
   if (last.polished != nullptr) write_polished(file, *last.polished, info);
-  // With groups still open, close() only lets go of the file and the writing
-  // happens later, in destructors that cannot report a full disk: flush first,
-  // so that a failure throws here, before the file is renamed into place.
+  // Flushed, then closed for real with the groups still open (create_results_file
+  // closes strongly): a full disk throws here, before the file is renamed into place.
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();
 }
