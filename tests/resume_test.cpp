@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -81,21 +82,41 @@ int journal_rows(const std::string& path, const char* id_column = "task_id") {
 }
 
 // On a loaded machine every seeded moment can fall before the first task finished.
-// Then one more run is killed once its journal holds a row (polled every 5 ms, up
-// to 60 s): the resume is always tested from a journal with finished tasks in it.
-int kill_once_a_row_is_in(const std::vector<std::string>& args, const std::string& journal,
+// Then one more run is killed once its journal holds a row (polled every 2 ms, up to
+// 60 s): the resume is always tested from a journal with finished tasks in it. Up to 5
+// such runs: the kill can catch the journal's id column mid-update, so that it does
+// not open (journal_rows is -1; a resume solves every row again, see RowSchema.
+// AJournalWithAColumnThatCannotBeOpenedHasEveryRowSolvedAgain), and a run can finish
+// between two polls (its results are removed and it starts afresh). A local CI run
+// failed once here, with -1. The rows of the journal left, or 0.
+int kill_once_a_row_is_in(std::vector<std::string> args, const std::string& journal,
                           const char* id_column = "task_id") {
-  const pid_t pid = start(args);
-  int rows = 0;
-  for (int i = 0; i < 12000 && rows <= 0; ++i) {
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) return journal_rows(journal, id_column);  // it finished first
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (fs::exists(journal)) rows = journal_rows(journal, id_column);
+  const std::string output = journal.substr(0, journal.size() - std::string(".partial").size());
+  for (int run = 0; run < 5; ++run) {
+    const pid_t pid = start(args);
+    bool finished = false;
+    for (int i = 0; i < 30000; ++i) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        finished = true;
+        break;
+      }
+      if (fs::exists(journal) && journal_rows(journal, id_column) > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    if (finished) {  // the whole run fitted between two polls: again, from nothing
+      std::error_code ec;
+      fs::remove(output, ec);
+      fs::remove(journal, ec);
+      std::replace(args.begin(), args.end(), std::string("--resume"), std::string("--overwrite"));
+      continue;
+    }
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    const int rows = fs::exists(journal) ? journal_rows(journal, id_column) : 0;
+    if (rows > 0) return rows;
   }
-  kill(pid, SIGKILL);
-  wait_for(pid);
-  return fs::exists(journal) ? journal_rows(journal, id_column) : 0;
+  return 0;
 }
 
 // Doubles of `name` in both files, element for element (NaN equal to NaN).
