@@ -19,7 +19,7 @@ option(ATTAIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan)" OFF)
-option(ATTAIN_MPI "Build the MPI runner (mpirun -np R attain sweep|identify ...); needs libopenmpi-dev" OFF)
+option(ATTAIN_MPI "Also build attain-mpi, the runner across MPI ranks (mpirun -np R attain-mpi sweep|identify ...), when MPI (libopenmpi-dev) is found" ON)
 # A build folder configured before the option had its present name keeps its choice.
 if(DEFINED CACHE{ATTAIN_STATIC_HDF5} AND NOT DEFINED CACHE{ATTAIN_STATIC_LIBS})
   set(ATTAIN_STATIC_LIBS ${ATTAIN_STATIC_HDF5} CACHE BOOL "")

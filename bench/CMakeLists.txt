@@ -2,7 +2,7 @@
 function(attain_bench name source library)
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${library})
+  target_link_libraries(${name} PRIVATE ${library} attain_single_process)
   target_compile_definitions(${name} PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 

@@ -32,6 +32,13 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A file that cannot be created, written, moved or read back (a full disk, a folder
+// that vanished, HDF5 refusing a write): the CLI exits with its I/O code.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A sweep or multi-start run that stopped early because its caller asked it to
 // (its journal can no longer be written): the work done so far is in the journal.
 class RunStopped : public std::runtime_error {

@@ -30,6 +30,7 @@ add_library(attain_io
   cli/memory_guard.cpp
   cli/interrupt.cpp
   cli/progress.cpp
+  cli/run_options.cpp
   cli/model_libraries.cpp
   cli/commands_model_tools.cpp
   models/model_builder.cpp
@@ -49,14 +50,29 @@ list(GET ATTAIN_EIGEN_DIRS 0 ATTAIN_EIGEN_DIR)
 set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITIONS
   "ATTAIN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER}\";ATTAIN_HEADERS_DIR=\"${PROJECT_SOURCE_DIR}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
 
-# Across MPI ranks (docs/cluster.md): optional; the default build needs no MPI.
-if(ATTAIN_MPI)
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  target_sources(attain_io PRIVATE mpi/mpi_run.cpp)
-  target_compile_definitions(attain_io PUBLIC ATTAIN_WITH_MPI)
-  target_link_libraries(attain_io PUBLIC MPI::MPI_CXX)
-endif()
+# How a run reaches other ranks is the one thing `attain` and `attain-mpi` do not share:
+# every other object is the same, built once. attain_single_process (no MPI in it,
+# nothing to load at run time) for `attain`, the tests and the benchmarks;
+# attain_mpi_transport (mpi_run.cpp, MPI_Init and the batches) for `attain-mpi`
+# (docs/cluster.md). Object libraries: their objects go into the program itself, so no
+# archive order decides which transport a program gets.
+add_library(attain_single_process OBJECT mpi/single_process.cpp)
+target_link_libraries(attain_single_process PUBLIC attain_io)
 
 add_executable(attain cli/main.cpp)
-target_link_libraries(attain PRIVATE attain_io)
+target_link_libraries(attain PRIVATE attain_io attain_single_process)
 attain_exports_for_model_libraries(attain)  # models call into the engine's non-inline code
+
+# Across MPI ranks: built whenever MPI is found (libopenmpi-dev); -DATTAIN_MPI=OFF skips it.
+if(ATTAIN_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_library(attain_mpi_transport OBJECT mpi/mpi_run.cpp)
+    target_link_libraries(attain_mpi_transport PUBLIC attain_io MPI::MPI_CXX)
+    add_executable(attain-mpi cli/main.cpp)
+    target_link_libraries(attain-mpi PRIVATE attain_io attain_mpi_transport)
+    attain_exports_for_model_libraries(attain-mpi)
+  else()
+    message(STATUS "MPI not found (libopenmpi-dev): attain-mpi is not built")
+  endif()
+endif()

@@ -4,7 +4,7 @@ include(GoogleTest)
 function(attain_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE attain_io GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE attain_io attain_single_process GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -132,9 +132,9 @@ target_compile_definitions(model_plugins_test PRIVATE ATTAIN_BINARY="$<TARGET_FI
 add_dependencies(model_plugins_test attain)
 # Across MPI ranks (only in a build with -DATTAIN_MPI=ON; scripts/test.sh makes one):
 # 3 and 2 ranks give the single-process files, a killed or silent rank, --resume.
-if(ATTAIN_MPI)
+if(TARGET attain-mpi)
   add_test(NAME mpi_runs
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py --attain $<TARGET_FILE:attain>
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py --attain $<TARGET_FILE:attain-mpi>
             --specs ${PROJECT_SOURCE_DIR}/specs)
   set_tests_properties(mpi_runs PROPERTIES LABELS mpi TIMEOUT 600)
 endif()

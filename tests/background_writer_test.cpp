@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 
@@ -14,6 +15,7 @@ namespace {
 TEST(BackgroundWriter, WritesEveryRowInOrderFromManyThreads) {
   std::vector<int> written;
   std::atomic<int> batches{0};
+  const auto start = std::chrono::steady_clock::now();
   store::BackgroundWriter<int> writer([&](const std::vector<int>& rows) {
     written.insert(written.end(), rows.begin(), rows.end());
     ++batches;
@@ -25,6 +27,7 @@ TEST(BackgroundWriter, WritesEveryRowInOrderFromManyThreads) {
     });
   for (auto& t : producers) t.join();
   writer.stop();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(written.size(), 2000u);
   // Each producer's rows keep their order.
   for (int p = 0; p < 4; ++p) {
@@ -35,7 +38,9 @@ TEST(BackgroundWriter, WritesEveryRowInOrderFromManyThreads) {
         last = v;
       }
   }
-  EXPECT_LE(batches.load(), 2000);
+  // Batched: at most one batch per 20 ms (the writer's kMinInterval) and the first
+  // and the last. A batch per row would be 2000 in a few milliseconds.
+  EXPECT_LE(batches.load(), static_cast<int>(elapsed / 0.020) + 2) << "in " << elapsed << " s";
 }
 
 TEST(BackgroundWriter, AWriteErrorComesBackFromStopNotFromPush) {

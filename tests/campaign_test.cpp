@@ -78,19 +78,28 @@ std::vector<FakeTask> tasks() {
 
 TEST(RoundExecutor, ResultsDoNotDependOnTheThreadCount) {
   std::vector<std::vector<FakeResult>> runs;
-  for (int threads : {1, 2, 4}) {
+  std::vector<double> round_seconds;
+  const std::vector<int> thread_counts = {1, 2, 4};
+  for (int threads : thread_counts) {
     FakeClient client;
     Campaign<FakeResult> c({threads, {}, nullptr, {}});
+    const auto t0 = std::chrono::steady_clock::now();
     runs.push_back(c.run_round(client, tasks()));
+    round_seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     EXPECT_EQ(c.rounds(), 1);
   }
-  for (const auto& run : runs) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& run = runs[k];
     ASSERT_EQ(run.size(), 12u);
     for (std::size_t i = 0; i < run.size(); ++i) {
       EXPECT_EQ(run[i].id, static_cast<int>(i));  // in task order, whatever finished first
       EXPECT_EQ(run[i].value, runs[0][i].value);
       EXPECT_EQ(run[i].kept_part, runs[0][i].kept_part);
-      EXPECT_GE(run[i].wall_seconds, 0.0);
+      // A task's own time: at least its first part's sleep (always solved), at most
+      // what its parts could take side by side within the round.
+      const double first_part_sleep = ((static_cast<int>(i) * 7) % 5) * 200e-6;
+      EXPECT_GE(run[i].wall_seconds, first_part_sleep) << "task " << i;
+      EXPECT_LE(run[i].wall_seconds, thread_counts[k] * round_seconds[k]) << "task " << i;
     }
   }
   // Task 0: parts 3, -1, 0, 0.5 → the first that settled (part 1), not the least.

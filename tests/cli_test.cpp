@@ -6,25 +6,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "support/cli_run.hpp"
+
 namespace {
 
-struct CliRun {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-// A shell command line, stdout and stderr together.
-CliRun run_command(const std::string& command) {
-  const std::string cmd = command + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-CliRun run(const std::string& args) { return run_command(std::string(ATTAIN_BINARY) + " " + args); }
+using attain::test::CliRun;
+using attain::test::run_command;
+CliRun run(const std::string& args) { return attain::test::run_attain(args); }
 
 TEST(Cli, ModelsListsEveryBuiltinModel) {
   const CliRun r = run("models");
@@ -86,10 +74,7 @@ TEST(Cli, UnknownCommandOrOptionIsBadInputWithExitCode2) {
 
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("attain_cli_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return attain::test::temp_path("attain_cli", name); }
 
 TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   const std::string out = temp_path("di.h5");

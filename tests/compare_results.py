@@ -8,7 +8,10 @@ value (the second may hold more: an MPI run's /mpi provenance).
 """
 import sys, h5py, numpy as np
 SKIP = {"wall_seconds", "cpu_seconds", "created_utc", "command", "threads", "host_cores", "attain_version", "spec_path",
-        "time", "mpi", "mpi_ranks", "mpi_threads", "mpi_hosts", "seconds"}
+        "time", "mpi", "mpi_ranks", "mpi_threads", "mpi_hosts", "seconds",
+        # a profile's: the identification it started from (a path, as spec_path) and
+        # pyPESTO's profile timings
+        "identification_file", "time_total", "time_path"}
 TIMING_FIELDS = {"thread_seconds"}
 def cmp(a, b, path, out):
     for k, v in a.attrs.items():

@@ -18,13 +18,12 @@
 #include "engine/errors.hpp"
 #include "io/store/h5.hpp"
 
+#include "support/cli_run.hpp"
+
 namespace attain::h5 {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("attain_chunks_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return attain::test::temp_path("attain_chunks", name); }
 
 std::vector<double> random_rows(std::size_t n, unsigned seed) {
   std::mt19937 rng(seed);

@@ -15,14 +15,13 @@
 #include "io/store/h5.hpp"
 
 namespace attain {
+#include "support/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using attain::test::CliRun;
 
 // A folder of its own per test, with its own model cache.
 class ModelPlugins : public ::testing::Test {
@@ -37,15 +36,7 @@ class ModelPlugins : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  CliRun attain(const std::string& args) const {
-    const std::string log = (dir_ / "out.txt").string();
-    const std::string cmd = std::string(ATTAIN_BINARY) + " " + args + " > " + log + " 2>&1";
-    const int rc = std::system(cmd.c_str());
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
-  }
+  static CliRun attain(const std::string& args) { return attain::test::run_attain(args); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::string write(const std::string& name, const std::string& text) const {
     std::ofstream(path(name)) << text;

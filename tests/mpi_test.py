@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""attain across MPI ranks (a build with -DATTAIN_MPI=ON), as a user runs it:
+"""attain-mpi across MPI ranks, as a user runs it:
 
-    /usr/bin/python3 tests/mpi_test.py --attain build-mpi/attain --specs specs
+    /usr/bin/python3 tests/mpi_test.py --attain build/attain-mpi --specs specs
 
 - a sweep, a parameter sweep (its grid points' rounds pooled) and an identification on 3 ranks, and on 2 ranks with
   OMP_NUM_THREADS=1, give the single-process file, dataset for dataset

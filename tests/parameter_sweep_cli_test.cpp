@@ -13,29 +13,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-struct CliRun {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun run(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(ATTAIN_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-std::string temp_path(const std::string& name) {
-  return (fs::temp_directory_path() / ("attain_psweep_" + std::to_string(::getpid()) + "_" + name)).string();
-}
+using attain::test::CliRun;
+CliRun run(const std::string& args, bool with_stderr = true) { return attain::test::run_attain(args, with_stderr); }
+std::string temp_path(const std::string& name) { return attain::test::temp_path("attain_psweep", name); }
 
 double minimum_time(double a, double b) {  // the double integrator to rest at 0 (see parameter_sweep_test.cpp)
   const double s = a + 0.5 * b * std::abs(b);

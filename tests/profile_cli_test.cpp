@@ -12,27 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ATTAIN_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  return {WEXITSTATUS(pclose(pipe)), out};
-}
-
-std::string temp_path(const std::string& name) {
-  return (fs::temp_directory_path() / ("attain_profile_" + std::to_string(::getpid()) + "_" + name)).string();
-}
+using attain::test::CliRun;
+CliRun run(const std::string& args) { return attain::test::run_attain(args); }
+std::string temp_path(const std::string& name) { return attain::test::temp_path("attain_profile", name); }
 
 std::vector<double> doubles(const std::string& file, const std::string& dataset) {
   H5::H5File f(file, H5F_ACC_RDONLY);

@@ -18,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/cli_run.hpp"
+
 extern char** environ;
 
 namespace {
@@ -416,6 +418,65 @@ TEST(Resume, RefusesADifferentSpecAndSaysWhatDiffers) {
   EXPECT_NE(output.find("different spec"), std::string::npos) << output;
   EXPECT_NE(output.find("points = 25"), std::string::npos) << output;
   EXPECT_TRUE(fs::exists(out + ".partial"));  // the interrupted run is kept
+  fs::remove_all(dir);
+}
+
+// `attain show` on the journal a killed run leaves, for each of the four kinds of
+// journaled run: it names the kind and the model, counts the finished tasks, and
+// prints the command that continues the run, which then completes it.
+TEST(Resume, ShowNamesEachKindOfJournalAndTheCommandThatResumesIt) {
+  const fs::path dir = fs::temp_directory_path() / ("attain_show_journal_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string sweep_spec = (dir / "robot.toml").string();
+  std::ofstream(sweep_spec) << kSpec;
+  const std::string grid_spec = (dir / "robot_load.toml").string();
+  std::ofstream(grid_spec) << kSpec << "[parameter_sweep]\nm_l = [3.0, 4.6, 6.0]\n";
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("starts = 100"), 12, "starts = 2000");  // about 1.5 s on 2 threads
+  const std::string identify_spec = (dir / "robot_id.toml").string();
+  std::ofstream(identify_spec) << text;
+  const std::string identification = (dir / "robot_id_done.h5").string();
+  ASSERT_EQ(wait_for(start({"identify", identify_spec, "-o", identification, "--threads", "2"})), 0);
+
+  struct Case {
+    std::vector<std::string> args;  // without -o
+    const char* id_column;
+    std::string words;  // the summary's first words
+  };
+  const std::vector<Case> cases = {
+      {{"sweep", sweep_spec}, "task_id", "interrupted sweep of cylindrical_robot: "},
+      {{"sweep", grid_spec}, "task_id", "interrupted parameter sweep of cylindrical_robot: "},
+      {{"identify", identify_spec}, "start_id", "interrupted identification of cylindrical_robot: "},
+      {{"profile", identification}, "point_id", "interrupted profile of cylindrical_robot: "},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.words);
+    const std::string out = (dir / (c.args[0] + "_" + std::to_string(&c - cases.data()) + ".h5")).string();
+    std::vector<std::string> args = c.args;
+    for (const char* a : {"-o", "", "--threads", "2", "--overwrite"}) args.emplace_back(a);
+    args[args.size() - 4] = out;
+    const int rows = kill_once_a_row_is_in(args, out + ".partial", c.id_column);
+    ASSERT_GT(rows, 0) << "no kill happened after a task had finished";
+
+    const attain::test::CliRun as_text = attain::test::run_attain("show " + out + ".partial");
+    EXPECT_EQ(as_text.status, 0) << as_text.output;
+    EXPECT_EQ(as_text.output.rfind(c.words, 0), 0u) << as_text.output;
+    const std::string command = "attain " + c.args[0] + " " + c.args[1] + " -o " + out + " --resume";
+    const std::size_t at = as_text.output.find("continue with: " + command + "\n");
+    EXPECT_NE(at, std::string::npos) << as_text.output;
+    const attain::test::CliRun as_json = attain::test::run_attain("show --json " + out + ".partial", false);
+    ASSERT_EQ(as_json.status, 0) << as_json.output;
+    EXPECT_NE(as_json.output.find("\"resume_command\": \"" + command + "\""), std::string::npos) << as_json.output;
+    EXPECT_NE(as_json.output.find("\"tasks_done\": "), std::string::npos) << as_json.output;
+
+    // The printed command, run as printed, finishes the run.
+    const attain::test::CliRun resumed = attain::test::run_attain(command.substr(std::string("attain ").size()));
+    EXPECT_EQ(resumed.status, 0) << resumed.output;
+    EXPECT_TRUE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out + ".partial"));
+  }
   fs::remove_all(dir);
 }
 

@@ -14,13 +14,12 @@
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
+#include "support/cli_run.hpp"
+
 namespace attain::store {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("attain_schema_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return attain::test::temp_path("attain_schema", name); }
 
 const SweepDims kDims{2, 1, 8};
 

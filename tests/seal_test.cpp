@@ -17,13 +17,12 @@
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
 
+#include "support/cli_run.hpp"
+
 namespace attain::store {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("attain_seal_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return attain::test::temp_path("attain_seal", name); }
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

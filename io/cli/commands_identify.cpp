@@ -11,15 +11,10 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
-#include "io/cli/model_libraries.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/memory_guard.hpp"
+#include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
-#include "io/cli/progress.hpp"
-#include "io/cli/quiet_stdout.hpp"
-#ifdef ATTAIN_WITH_MPI
-#include "io/mpi/mpi_coordinator.hpp"
-#endif
 #include "io/spec/identify_spec.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/identify_store.hpp"
@@ -30,25 +25,24 @@ namespace attain::cli {
 namespace {
 
 struct IdentifyOptions {
-  std::string spec, output, method;
-  int threads = kEveryCore;
-  bool overwrite = false, progress = false, resume = false, no_trace = false, pypesto_history = false;
+  std::string spec, method;
+  RunOptions run;  // -o, --threads, --overwrite, --resume, --progress, --no-trace, --models
+  bool pypesto_history = false;
   bool allow_large = false;
-  std::vector<std::string> models;  // libraries to load
 };
 
 void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::string> inputs = opt.models;
+  std::vector<std::string> inputs = opt.run.models;
   inputs.push_back(opt.spec);
-  store::refuse_output_over_inputs(opt.output, inputs);
-  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.models));
-  store::refuse_output_over_inputs(opt.output, {s.data_path});
+  store::refuse_output_over_inputs(opt.run.output, inputs);
+  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
+  store::refuse_output_over_inputs(opt.run.output, {s.data_path});
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
-  s.config.optimizer.record_trace = !opt.no_trace;
-  if (opt.pypesto_history && opt.no_trace)
+  s.config.optimizer.record_trace = !opt.run.no_trace;
+  if (opt.pypesto_history && opt.run.no_trace)
     throw InputError("--pypesto-history", "writes the starts' traces, which --no-trace turns off");
-  s.config.threads = resolve_threads(opt.threads);
+  s.config.threads = resolve_threads(opt.run.threads);
   const int q = static_cast<int>(s.config.problem.estimated.size());
   {
     // Kept per start: its parameters, gradient, Hessian and trace (about 60 iterates);
@@ -63,55 +57,27 @@ void run_identify(const IdentifyOptions& opt) {
     e.lower = "[multistart] starts or [data] samples";
     check_memory(e, opt.allow_large);
   }
-#ifdef ATTAIN_WITH_MPI
-  // Across ranks: every rank has read and checked the same spec; all but rank 0 serve starts.
-  if (mpi::RankedRun<StartResult, StartServer>::serve_if_worker(store::start_result_schema(q), s.config,
-                                                                 s.config.threads))
-    return;
-#endif
-  const store::JournalHeader header =
-      store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q,
-                                      s.config.optimizer.record_trace);
-  const store::OutputLock lock(opt.output);  // one run per output at a time
-  const auto previous_or_done =
-      previous_run<StartResult>(opt.output, opt.resume, opt.overwrite, header, store::read_identify_journal);
-  if (!previous_or_done) return;
-  const store::IdentifyJournal::Contents& previous = *previous_or_done;
-  store::OutputFile out(opt.output, opt.overwrite || opt.resume);
+  JournaledKind<StartResult> kind{store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)),
+                                                                 q, s.config.optimizer.record_trace),
+                                  store::start_result_schema(q), store::read_identify_journal, "best cost"};
+  // Across ranks, every rank has read and checked the same spec; all but rank 0 serve starts.
+  kind.header.source = opt.spec;
+  JournaledCommand<StartResult, StartServer> run(opt.run, std::move(kind), s.config, s.config.threads);
+  if (run.nothing_to_do()) return;
   if (!s.write_data.empty()) spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
-
-  const QuietFortranStdout quiet;
-  const std::string journal_path = opt.output + ".partial";
-  store::IdentifyJournal journal(journal_path, header, store::start_result_schema(q), previous.rows);
-  ProgressLine progress(s.config.starts - static_cast<int>(previous.rows.size()), "best cost", opt.progress);
-  store::RunInfo run;
-#ifdef ATTAIN_WITH_MPI
-  mpi::RankedRun<StartResult, StartServer> ranks(store::start_result_schema(q), s.config, s.config.threads);
-#endif
-  const MultiStartOutcome o = run_journaled(
-      journal, progress, [](const StartResult& r) { return r.cost; },
-      [&](const StartSink& sink, const std::function<bool()>& stop) {
-#ifdef ATTAIN_WITH_MPI
-        return run_multistart(s.config, sink, &previous.rows, stop, ranks.remote());
-#else
-        return run_multistart(s.config, sink, &previous.rows, stop);
-#endif
+  const MultiStartOutcome o = run.solve(
+      s.config.starts, [](const StartResult& r) { return r.cost; },
+      [](const MultiStartOutcome& o) { return o.starts.size(); },
+      [&](const StartSink& sink, const std::vector<StartResult>* previous, const std::function<bool()>& stop,
+          campaign::RemoteSolver<StartResult>* remote) {
+        return run_multistart(s.config, sink, previous, stop, remote);
       });
-#ifdef ATTAIN_WITH_MPI
-  ranks.record(run, o.starts.size());
-#endif
-  progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(t1 - t0).count();
   const IdentificationFit fit = compute_fit(s.config.problem, o);
   const SearchScaleView search_scale = search_scale_view(s.config.problem, o);
-  run.command = command_line();
-  run.created_utc = store::utc_now_iso8601();
-  run.threads = s.config.threads;
-  run.wall_seconds = seconds;
-  store::write_identify_file(out.temporary_path(), s, run, o, fit, search_scale, opt.pypesto_history);
-  out.commit();
-  std::error_code ec;
-  std::filesystem::remove(journal_path, ec);
+  run.stamp(s.config.threads, t0, t1);
+  store::write_identify_file(run.temporary_path(), s, run.info(), o, fit, search_scale, opt.pypesto_history);
 
   int failed = 0;
   for (const auto& r : o.starts) failed += r.status.failed();
@@ -134,13 +100,12 @@ void run_identify(const IdentifyOptions& opt) {
     std::string line;
     while (std::getline(lines, line)) std_cout << "  " << line << '\n';
   }
-  std_cout << "  data: " << s.data_source << "\n  results: " << opt.output << '\n';
-  quiet.print(report.str());
-  // A file of failures is kept (it says why), but the run produced no estimate: exit 1.
-  if (failed == static_cast<int>(o.starts.size())) {
-    std::cerr << "attain: every start failed; the first: " << o.starts.front().status.text() << '\n';
-    throw ExitCode{kExitNumericalError};
-  }
+  std_cout << "  data: " << s.data_source << "\n  results: " << opt.run.output << '\n';
+  run.commit();
+  run.print(report.str());
+  // A file of failures is kept (it says why), but the run produced no estimate.
+  if (failed == static_cast<int>(o.starts.size()))
+    throw EveryTaskFailed("every start failed; the first: " + o.starts.front().status.text());
 }
 
 }  // namespace
@@ -151,20 +116,13 @@ void add_identify_command(CLI::App& app) {
       "identify", "Estimate model parameters from observed trajectories from many starting points at once; "
                   "group the optima and report which parameters the data determine.");
   cmd->add_option("spec", o->spec, "Identification spec (TOML), e.g. specs/identify_cylindrical_robot.toml")->required();
-  cmd->add_option("-o,--output", o->output, "Results file (HDF5)")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
+  add_run_options(cmd, o->run, "Results file (HDF5)", "starts");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
-  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file");
-  cmd->add_flag("--allow-large", o->allow_large,
-                "Run an identification whose estimated memory is over half of this machine's (refused otherwise)");
-  cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the starts (kept by default)");
+  add_allow_large_option(cmd, o->allow_large, "an identification");
   cmd->add_flag("--pypesto-history", o->pypesto_history,
                 "Also write every start's trace as pyPESTO's /history, for pypesto.visualize.optimizer_history "
                 "(about 1.7 kB per iteration)");
-  cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
-  cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial: only the missing starts are solved");
   cmd->footer("Example:\n  attain identify specs/identify_cylindrical_robot.toml -o robot_id.h5 --threads 2");
-  add_models_option(cmd, o->models);
   cmd->callback([o] { run_identify(*o); });
 }
 

@@ -12,13 +12,7 @@
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/policy_report.hpp"
-#include "io/cli/progress.hpp"
-#include "io/cli/quiet_stdout.hpp"
 #include "io/cli/sweep_command.hpp"
-#ifdef ATTAIN_WITH_MPI
-#include "io/mpi/mpi_coordinator.hpp"
-#endif
-#include "io/store/output_file.hpp"
 #include "io/store/parameter_sweep_store.hpp"
 
 namespace attain::cli {
@@ -30,68 +24,39 @@ void run_parameter_sweep_command(const SweepOptions& opt, const spec::SweepSpec&
   const ModelInfo& info = s.config.problem.model->info();
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
   const int axes = static_cast<int>(config.grid.axes.size());
-  const store::Schema<PointTauResult> schema = store::point_tau_result_schema(dims, axes);
-#ifdef ATTAIN_WITH_MPI
-  if (mpi::RankedRun<PointTauResult, PointTaskServer>::serve_if_worker(schema, config, config.base.threads)) return;
-#endif
-  const store::JournalHeader header = store::parameter_sweep_journal_header(
-      s.text, info.name, std::string(to_string(s.config.strategy)), std::string(to_string(s.config.solve.method)),
-      dims, axes, s.config.solve.optimizer.record_trace);
-  const store::OutputLock lock(opt.output);  // one run per output at a time
-  const auto previous_or_done = previous_run<PointTauResult>(opt.output, opt.resume, opt.overwrite, header,
-                                                             store::read_parameter_sweep_journal);
-  if (!previous_or_done) return;
-  const store::ParameterSweepJournal::Contents& previous = *previous_or_done;
-  store::OutputFile out(opt.output, opt.overwrite || opt.resume);  // refuse before computing
-
-  const QuietFortranStdout quiet;
-  const std::string journal_path = opt.output + ".partial";
-  store::ParameterSweepJournal journal(journal_path, header, schema, previous.rows);
-  const std::int64_t expected = config.grid.size() * expected_sweep_tasks(s.config);
-  ProgressLine progress(static_cast<int>(std::min<std::int64_t>(expected, INT32_MAX)) -
-                            static_cast<int>(previous.rows.size()),
-                        "best phi", opt.progress);
-  store::RunInfo run;
-#ifdef ATTAIN_WITH_MPI
-  mpi::RankedRun<PointTauResult, PointTaskServer> ranks(schema, config, config.base.threads);
-#endif
-  const ParameterSweepOutcome outcome = run_journaled(
-      journal, progress, [](const PointTauResult& r) { return r.phi; },
-      [&](const PointSink& sink, const StopRequest& stop) {
-#ifdef ATTAIN_WITH_MPI
-        return run_parameter_sweep(config, sink, &previous.rows, stop, ranks.remote());
-#else
-        return run_parameter_sweep(config, sink, &previous.rows, stop);
-#endif
+  JournaledKind<PointTauResult> kind{
+      store::parameter_sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
+                                            std::string(to_string(s.config.solve.method)), dims, axes,
+                                            s.config.solve.optimizer.record_trace),
+      store::point_tau_result_schema(dims, axes), store::read_parameter_sweep_journal, "best phi"};
+  kind.header.source = opt.spec;
+  JournaledCommand<PointTauResult, PointTaskServer> run(opt.run, std::move(kind), config, config.base.threads);
+  if (run.nothing_to_do()) return;
+  const ParameterSweepOutcome outcome = run.solve(
+      config.grid.size() * expected_sweep_tasks(s.config), [](const PointTauResult& r) { return r.phi; },
+      [](const ParameterSweepOutcome& o) { return o.tasks; },
+      [&](const PointSink& sink, const std::vector<PointTauResult>* previous, const StopRequest& stop,
+          campaign::RemoteSolver<PointTauResult>* remote) {
+        return run_parameter_sweep(config, sink, previous, stop, remote);
       });
-#ifdef ATTAIN_WITH_MPI
-  ranks.record(run, static_cast<std::size_t>(outcome.tasks));
-#endif
-  progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.command = command_line();
-  run.created_utc = store::utc_now_iso8601();
-  run.threads = config.base.threads;
-  run.wall_seconds = seconds;
-  store::write_parameter_sweep_file(out.temporary_path(), s, run, outcome);
-  out.commit();
-  std::error_code ec;
-  std::filesystem::remove(journal_path, ec);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(t1 - t0).count();
+  run.stamp(config.base.threads, t0, t1);
+  store::write_parameter_sweep_file(run.temporary_path(), s, run.info(), outcome);
+  run.commit();
 
   // The summary is read back from the file, as `attain show` reads it.
-  const store::PolicyFile written = store::read_policy_file(opt.output);
+  const store::PolicyFile written = store::read_policy_file(opt.run.output);
   std::ostringstream summary;
   print_policy_table(summary, info.name, written.table, 20);
   summary << "  " << outcome.tasks << " terminal problems in " << format_number(std::round(seconds * 1000) / 1000)
           << " s on " << config.base.threads << " thread(s), " << outcome.rounds << " pooled rounds\n";
-  summary << "  results: " << opt.output << '\n';
-  quiet.print(summary.str());
+  summary << "  results: " << opt.run.output << '\n';
+  run.print(summary.str());
   if (std::all_of(written.table.entries.begin(), written.table.entries.end(),
-                  [](const PolicyEntry& e) { return e.failed; })) {
-    std::cerr << "attain: every terminal problem of every grid point failed; the first: "
-              << written.table.entries.front().message << '\n';
-    throw ExitCode{kExitNumericalError};
-  }
+                  [](const PolicyEntry& e) { return e.failed; }))
+    throw EveryTaskFailed("every terminal problem of every grid point failed; the first: " +
+                          written.table.entries.front().message);
 }
 
 }  // namespace attain::cli

@@ -12,6 +12,7 @@
 
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/run_options.hpp"
 #include "io/store/seal.hpp"
 
 extern char** environ;
@@ -46,7 +47,7 @@ int run_plot(const std::string& file, const std::string& dir, bool ignore_checks
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + py);
+    throw IoError("cannot start " + py);
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : kExitIoError;
@@ -64,7 +65,7 @@ void add_plot_command(CLI::App& app) {
               "switching functions.");
   cmd->add_option("file", *file, "Results file (HDF5) written by attain")->required();
   cmd->add_option("-o,--output", *dir, "Folder for the PNG files (created if missing)")->required();
-  cmd->add_flag("--ignore-checksum", *ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
+  add_ignore_checksum_option(cmd, *ignore_checksum);
   cmd->footer("Example:\n  attain plot robot.h5 -o figures/");
   cmd->callback([file, dir, ignore_checksum] {
     const int rc = run_plot(*file, *dir, *ignore_checksum);

@@ -14,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/run_options.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/policy_report.hpp"
@@ -100,7 +101,7 @@ void write_csv(const std::string& path, const PolicyTable& table, const Recalled
     for (std::size_t c = 0; c < m; ++c) out << (c ? "," : "") << r.u[static_cast<std::size_t>(j) * m + c];
     out << '\n';
   }
-  if (!out) throw std::runtime_error("writing '" + path + "' failed");
+  if (!out) throw IoError("writing '" + path + "' failed");
 }
 
 std::string values_text(const PolicyTable& t, const std::vector<double>& v) {
@@ -200,7 +201,7 @@ void add_policy_command(CLI::App& app) {
   cmd->add_flag("--extrapolate", o->extrapolate, "Allow values outside the grid (extrapolated from its edge)");
   cmd->add_flag("--json", o->as_json, "Print one JSON object instead of text");
   cmd->add_option("--csv", o->csv, "Write the recalled control (N rows, one column per control) to this CSV");
-  cmd->add_flag("--ignore-checksum", o->ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
+  add_ignore_checksum_option(cmd, o->ignore_checksum);
   cmd->footer("Example:\n  attain sweep specs/cylindrical_robot_load.toml -o load.h5\n"
               "  attain policy load.h5 --at m_l=5.2 --csv policy.csv");
   add_models_option(cmd, o->models);

@@ -19,11 +19,7 @@
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
-#include "io/cli/progress.hpp"
-#include "io/cli/quiet_stdout.hpp"
-#ifdef ATTAIN_WITH_MPI
 #include "io/mpi/mpi_run.hpp"
-#endif
 #include "io/spec/identify_spec.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/output_file.hpp"
@@ -37,14 +33,13 @@ namespace attain::cli {
 namespace {
 
 struct ProfileOptions {
-  std::string identification, output;
+  std::string identification;
+  RunOptions run;  // -o, --threads, --overwrite, --resume, --progress, --no-trace, --models
   bool ignore_checksum = false;
   std::vector<std::string> parameters;
   std::vector<std::string> combinations;  // "m_k+m_l", "2*a - b"
   double level = 0.95, step = 0.02;
-  int max_steps = 100, threads = kEveryCore;
-  bool overwrite = false, resume = false, progress = false, no_trace = false;
-  std::vector<std::string> models;
+  int max_steps = 100;
 };
 
 // The identification to profile: its spec (rebuilt from the file's copy, with the
@@ -150,25 +145,23 @@ std::string joined(const std::vector<double>& v) {
 
 void run_profile(const ProfileOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-#ifdef ATTAIN_WITH_MPI
   // Every rank would write the same file; a round holds at most two points per parameter.
   if (mpi::Session::active())
     throw InputError("attain profile", "runs in one process (a round holds at most two points per parameter, "
                                        "for its threads): run it without mpirun");
-#endif
-  std::vector<std::string> inputs = opt.models;
+  std::vector<std::string> inputs = opt.run.models;
   inputs.push_back(opt.identification);
-  store::refuse_output_over_inputs(opt.output, inputs);
-  Identified id = read_identification(opt.identification, opt.models, opt.ignore_checksum);
+  store::refuse_output_over_inputs(opt.run.output, inputs);
+  Identified id = read_identification(opt.identification, opt.run.models, opt.ignore_checksum);
   spec::IdentifySpec& s = id.spec;
-  s.config.threads = resolve_threads(opt.threads);
+  s.config.threads = resolve_threads(opt.run.threads);
   const IdentificationProblem problem(s.config.problem);
   const auto& est = s.config.problem.estimated;
   const int q = static_cast<int>(est.size());
 
   ProfileConfig c;
   c.identification = s.config;
-  c.identification.optimizer.record_trace = !opt.no_trace;
+  c.identification.optimizer.record_trace = !opt.run.no_trace;
   c.theta_hat = problem.theta_from_alpha(id.alpha_hat);
   c.best_cost = id.best_cost;
   c.hessian = id.hessian;
@@ -201,45 +194,32 @@ void run_profile(const ProfileOptions& opt) {
   std::string profiled;
   for (int j : c.parameters) profiled += (profiled.empty() ? "" : ",") + est[j].name;
   for (const ProfileCombination& comb : c.combinations) profiled += (profiled.empty() ? "" : ",") + comb.name;
-  const store::JournalHeader header = store::profile_journal_header(
-      s.text, s.model,
-      {{"identification", joined(c.theta_hat) + " J=" + format_number(c.best_cost)},
-       {"level", format_number(c.level)},
-       {"step", format_number(c.step)},
-       {"max_steps", std::to_string(c.max_steps)},
-       {"parameters", profiled.empty() ? "all" : profiled},
-       store::trace_setting(c.identification.optimizer.record_trace)},
-      q);
-  const store::OutputLock lock(opt.output);  // one run per output at a time
-  const auto previous_or_done =
-      previous_run<ProfilePoint>(opt.output, opt.resume, opt.overwrite, header, store::read_profile_journal);
-  if (!previous_or_done) return;
-  const store::ProfileJournal::Contents& previous = *previous_or_done;
-  store::OutputFile out(opt.output, opt.overwrite || opt.resume);
-
-  const QuietFortranStdout quiet;
-  const std::string journal_path = opt.output + ".partial";
-  store::ProfileJournal journal(journal_path, header, store::profile_point_schema(q), previous.rows);
-  ProgressLine progress(2 * q * 20, "cost", opt.progress);
-  const ProfileOutcome o = run_journaled(journal, progress, [](const ProfilePoint& p) { return p.cost; },
-                                         [&](const ProfileSink& sink, const std::function<bool()>& stop) {
-                                           return run_profiles(c, sink, &previous.rows, stop);
-                                         });
-  progress.finish();
-  store::RunInfo run;
-  run.command = command_line();
-  run.created_utc = store::utc_now_iso8601();
-  run.threads = s.config.threads;
-  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  store::write_profile_file(out.temporary_path(), opt.identification, s, run, c, o);
-  out.commit();
-  std::error_code ec;
-  std::filesystem::remove(journal_path, ec);
+  JournaledKind<ProfilePoint> kind{
+      store::profile_journal_header(s.text, s.model,
+                                    {{"identification", joined(c.theta_hat) + " J=" + format_number(c.best_cost)},
+                                     {"level", format_number(c.level)},
+                                     {"step", format_number(c.step)},
+                                     {"max_steps", std::to_string(c.max_steps)},
+                                     {"parameters", profiled.empty() ? "all" : profiled},
+                                     store::trace_setting(c.identification.optimizer.record_trace)},
+                                    q),
+      store::profile_point_schema(q), store::read_profile_journal, "cost"};
+  kind.header.source = opt.identification;
+  JournaledCommand<ProfilePoint, OneProcessOnly> run(opt.run, std::move(kind), c, s.config.threads);
+  if (run.nothing_to_do()) return;
+  const ProfileOutcome o = run.solve(
+      2 * q * 20, [](const ProfilePoint& p) { return p.cost; }, [](const ProfileOutcome& o) { return o.points.size(); },
+      [&](const ProfileSink& sink, const std::vector<ProfilePoint>* previous, const std::function<bool()>& stop,
+          campaign::RemoteSolver<ProfilePoint>* /*one process*/) { return run_profiles(c, sink, previous, stop); });
+  run.stamp(s.config.threads, t0, std::chrono::steady_clock::now());
+  const store::RunInfo& info = run.info();
+  store::write_profile_file(run.temporary_path(), opt.identification, s, info, c, o);
+  run.commit();
 
   std::ostringstream r;
   const bool gaussian = s.config.problem.data.noise.kind == NoiseKind::kGaussian;
   r << s.model << ": profiles of " << o.profiles.size() << " parameter(s) or combination(s), " << o.points.size()
-    << " points in " << o.rounds << " rounds, " << format_number(std::round(run.wall_seconds * 1000) / 1000)
+    << " points in " << o.rounds << " rounds, " << format_number(std::round(info.wall_seconds * 1000) / 1000)
     << " s on " << s.config.threads << " thread(s)\n";
   r << "  " << format_number(100 * c.level) << "% intervals where J rises by " << format_number(o.threshold) << " ("
     << (gaussian ? "likelihood ratio, Gaussian noise"
@@ -260,8 +240,8 @@ void run_profile(const ProfileOptions& opt) {
     if (p.lower_end == "bound" && p.upper_end == "bound") r << "  not identifiable: flat across its bounds";
     r << '\n';
   }
-  r << "  results: " << opt.output << '\n';
-  quiet.print(r.str());
+  r << "  results: " << opt.run.output << '\n';
+  run.print(r.str());
 }
 
 }  // namespace
@@ -273,7 +253,7 @@ void add_profile_command(CLI::App& app) {
                  "re-optimised along each parameter, both ways, until the likelihood-ratio threshold or the "
                  "bound; the confidence intervals they give.");
   cmd->add_option("identification", o->identification, "Results file of `attain identify`")->required();
-  cmd->add_option("-o,--output", o->output, "Results file for the profiles (HDF5)")->required();
+  add_run_options(cmd, o->run, "Results file for the profiles (HDF5)", "profile points");
   cmd->add_option("--parameters", o->parameters,
                   "Parameters to profile (default: every one estimated, or none when --combination is given)")
       ->delimiter(',');
@@ -283,15 +263,9 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--level", o->level, "Confidence level of the intervals, in (0, 1)")->capture_default_str();
   cmd->add_option("--step", o->step, "A walk's step, as a fraction of the parameter's range")->capture_default_str();
   cmd->add_option("--max-steps", o->max_steps, "Steps per direction at most")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
-  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
-  cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the profile points (kept by default)");
-  cmd->add_flag("--resume", o->resume, "Continue an interrupted run from OUTPUT.partial");
-  cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
-  cmd->add_flag("--ignore-checksum", o->ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
+  add_ignore_checksum_option(cmd, o->ignore_checksum);
   cmd->footer("Example:\n  attain identify specs/identify_budworm_B_noise.toml -o bud.h5\n"
               "  attain profile bud.h5 -o bud_profiles.h5 --level 0.95");
-  add_models_option(cmd, o->models);
   cmd->callback([o] { run_profile(*o); });
 }
 

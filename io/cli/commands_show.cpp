@@ -12,10 +12,13 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/run_options.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/cli/trace_report.hpp"
 #include "io/store/h5.hpp"
+#include "io/store/journal.hpp"
 #include "io/store/parameter_sweep_store.hpp"
+#include "io/store/profile_store.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/seal.hpp"
 #include "io/store/table_io.hpp"
@@ -233,6 +236,68 @@ void print_identify(const json& j) {
   std::cout << "  data: " << j["data_source"].get<std::string>() << '\n';
 }
 
+// The journals an interrupted run leaves, by their `kind`: what each is a journal of,
+// what its rows are, the command that continues it, and its kind's reader.
+struct JournalKindText {
+  const char* kind;
+  const char* run;      // "sweep"
+  const char* tasks;    // what a row is, in the plural
+  const char* command;  // the attain command that continues it
+  const char* source;   // what that command is given first, when the journal does not say
+  json (*summarise)(const JournalKindText& kind, const std::string& path);
+};
+
+template <auto read_journal>
+json journal_json(const JournalKindText& k, const std::string& path) {
+  const auto c = read_journal(path);
+  json j;
+  j["kind"] = k.kind;
+  j["journal_of"] = k.run;
+  j["model"] = c.header.model;
+  j["tasks_done"] = c.rows.size();
+  j["tasks"] = k.tasks;
+  j["damaged_rows"] = c.damaged_rows;
+  json settings = json::object();
+  for (const auto& [key, value] : c.header.settings) settings[key] = value;
+  j["settings"] = settings;
+  std::string output = path;
+  if (output.size() > 8 && output.compare(output.size() - 8, 8, ".partial") == 0) output.resize(output.size() - 8);
+  const std::string source = c.header.source.empty() ? k.source : c.header.source;
+  j["resume_command"] = "attain " + std::string(k.command) + " " + source + " -o " + output + " --resume";
+  return j;
+}
+
+constexpr JournalKindText kJournalKinds[] = {
+    {"sweep_journal", "sweep", "terminal problems", "sweep", "SPEC", journal_json<store::read_sweep_journal>},
+    {"parameter_sweep_journal", "parameter sweep", "terminal problems", "sweep", "SPEC",
+     journal_json<store::read_parameter_sweep_journal>},
+    {"identify_journal", "identification", "starts", "identify", "SPEC", journal_json<store::read_identify_journal>},
+    {"profile_journal", "profile", "profile points", "profile", "IDENTIFICATION",
+     journal_json<store::read_profile_journal>},
+};
+
+// A journal, read by the reader of its own kind.
+json journal_summary(const std::string& path, const std::string& why_not_a_results_file) {
+  const std::string kind = store::journal_kind(path);
+  for (const JournalKindText& k : kJournalKinds)
+    if (kind == k.kind) return k.summarise(k, path);
+  throw InputError("'" + path + "' is not a complete attain results file (" + why_not_a_results_file + ")" +
+                   (kind.empty() ? "" : "; it is a journal of kind '" + kind + "', which this attain does not know"));
+}
+
+void print_journal(const json& j) {
+  std::cout << "interrupted " << j["journal_of"].get<std::string>() << " of " << j["model"].get<std::string>() << ": "
+            << j["tasks_done"] << ' ' << j["tasks"].get<std::string>() << " finished";
+  std::string settings;
+  for (const auto& [key, value] : j["settings"].items())
+    settings += (settings.empty() ? "" : ", ") + key + " " + value.get<std::string>();
+  if (!settings.empty()) std::cout << " (" << settings << ")";
+  std::cout << '\n';
+  if (j["damaged_rows"].get<std::size_t>() > 0)
+    std::cout << "  " << j["damaged_rows"] << " more row(s) cannot be read: a resume solves them again\n";
+  std::cout << "  continue with: " << j["resume_command"].get<std::string>() << '\n';
+}
+
 struct ShowOptions {
   std::string path;
   bool as_json = false;
@@ -334,34 +399,12 @@ void run_show(const ShowOptions& opt) {
     if (opt.trace >= 0)
       throw InputError("--trace", "reads a complete results file; '" + path +
                                       "' is not one (an interrupted run's journal? finish it with --resume)");
-    try {
-      const auto c = store::read_sweep_journal(path);
-      j = {{"kind", "sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
-    } catch (const InputError&) {
-      try {
-        const auto c = store::read_identify_journal(path);
-        j = {{"kind", "identify_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
-      } catch (const InputError&) {
-        try {
-          const auto c = store::read_parameter_sweep_journal(path);
-          j = {{"kind", "parameter_sweep_journal"}, {"model", c.header.model}, {"tasks_done", c.rows.size()}};
-        } catch (const InputError&) {
-          throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
-        }
-      }
-    }
+    j = journal_summary(path, e.getDetailMsg());
   }
   if (as_json) {
     std::cout << j.dump(2) << '\n';
-  } else if (j["kind"] == "sweep_journal") {
-    std::cout << "interrupted sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
-              << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
-  } else if (j["kind"] == "parameter_sweep_journal") {
-    std::cout << "interrupted parameter sweep of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
-              << " terminal problems finished; continue with 'attain sweep SPEC -o OUT --resume'\n";
-  } else if (j["kind"] == "identify_journal") {
-    std::cout << "interrupted identification of " << j["model"].get<std::string>() << ": " << j["tasks_done"]
-              << " starts finished; continue with 'attain identify SPEC -o OUT --resume'\n";
+  } else if (j.contains("journal_of")) {
+    print_journal(j);
   } else if (j["kind"] == "identify") {
     print_identify(j);
   } else {
@@ -383,7 +426,7 @@ void add_show_command(CLI::App& app) {
                   "Print the per-iteration trace of the task with this id (a sweep's task_id, an "
                   "identification's start_id, a profile's point_id)");
   cmd->add_option("--every", o->every, "With --trace: every K-th iteration (and each solve's first and last)");
-  cmd->add_flag("--ignore-checksum", o->ignore_checksum, "Read a results file whose checksum does not match (one you changed yourself); a damaged file may then crash HDF5");
+  add_ignore_checksum_option(cmd, o->ignore_checksum);
   cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star\n"
               "  attain show robot.h5 --trace 12\n  attain show robot_id.h5 --trace 0 --every 10");
   cmd->callback([o] { run_show(*o); });

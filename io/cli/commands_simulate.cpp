@@ -77,7 +77,7 @@ void run_simulate(const SimulateOptions& o) {
   std::ostream* os = &std::cout;
   if (o.output != "-") {
     file.open(o.output);
-    if (!file) throw std::runtime_error("cannot open output file '" + o.output + "' for writing");
+    if (!file) throw IoError("cannot open output file '" + o.output + "' for writing");
     os = &file;
   }
   *os << "t";
@@ -95,7 +95,7 @@ void run_simulate(const SimulateOptions& o) {
   }
   if (file.is_open()) {
     file.close();
-    if (!file) throw std::runtime_error("writing '" + o.output + "' failed");
+    if (!file) throw IoError("writing '" + o.output + "' failed");
   }
   std::cerr << "simulated " << info.name << " over [0, " << format_number(grid.tau) << "] with "
             << grid.intervals << " control intervals × " << grid.steps_per_interval

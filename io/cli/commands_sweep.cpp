@@ -17,16 +17,11 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
-#include "io/cli/model_libraries.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/memory_guard.hpp"
+#include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
-#include "io/cli/progress.hpp"
-#include "io/cli/quiet_stdout.hpp"
 #include "io/cli/sweep_command.hpp"
-#ifdef ATTAIN_WITH_MPI
-#include "io/mpi/mpi_coordinator.hpp"
-#endif
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/result_rows.hpp"
@@ -129,14 +124,14 @@ PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const Sweep
 
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::string> inputs = opt.models;
+  std::vector<std::string> inputs = opt.run.models;
   inputs.push_back(opt.spec);
-  store::refuse_output_over_inputs(opt.output, inputs);
-  spec::SweepSpec s = spec::read_sweep_spec(opt.spec, command_registry(opt.models));
+  store::refuse_output_over_inputs(opt.run.output, inputs);
+  spec::SweepSpec s = spec::read_sweep_spec(opt.spec, command_registry(opt.run.models));
   if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy, "--strategy");
   if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method, "--method");
-  s.config.solve.optimizer.record_trace = !opt.no_trace;
-  s.config.threads = resolve_threads(opt.threads);
+  s.config.solve.optimizer.record_trace = !opt.run.no_trace;
+  s.config.threads = resolve_threads(opt.run.threads);
   s.config.validate();
   if (s.parameter_sweep) {
     run_parameter_sweep_command(opt, s, t0);
@@ -147,45 +142,22 @@ void run_sweep(const SweepOptions& opt) {
   check_memory(sweep_memory(s.config), opt.allow_large);
   const ModelInfo& info = s.config.problem.model->info();
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};
-#ifdef ATTAIN_WITH_MPI
-  // Across ranks: every rank has read and checked the same spec; all but rank 0 serve tasks.
-  if (mpi::RankedRun<TauResult, TauTaskServer>::serve_if_worker(store::tau_result_schema(dims), s.config,
-                                                                  s.config.threads))
-    return;
-#endif
-  const store::JournalHeader header =
+  JournaledKind<TauResult> kind{
       store::sweep_journal_header(s.text, info.name, std::string(to_string(s.config.strategy)),
                                   std::string(to_string(s.config.solve.method)), dims,
-                                  s.config.solve.optimizer.record_trace);
-  const store::OutputLock lock(opt.output);  // one run per output at a time
-  const auto previous_or_done =
-      previous_run<TauResult>(opt.output, opt.resume, opt.overwrite, header, store::read_sweep_journal);
-  if (!previous_or_done) return;
-  const store::SweepJournal::Contents& previous = *previous_or_done;
-  store::OutputFile out(opt.output, opt.overwrite || opt.resume);  // refuse before computing
-
-  const QuietFortranStdout quiet;
-  const std::string journal_path = opt.output + ".partial";
-  store::SweepJournal journal(journal_path, header, store::tau_result_schema(dims), previous.rows);
-  ProgressLine progress(expected_sweep_tasks(s.config) - static_cast<int>(previous.rows.size()),
-                        "best phi", opt.progress);
-  store::RunInfo run;
-#ifdef ATTAIN_WITH_MPI
-  mpi::RankedRun<TauResult, TauTaskServer> ranks(store::tau_result_schema(dims), s.config, s.config.threads);
-#endif
-  const SweepOutcome outcome = run_journaled(
-      journal, progress, [](const TauResult& r) { return r.phi; },
-      [&](const TaskSink& sink, const StopRequest& stop) {
-#ifdef ATTAIN_WITH_MPI
-        return run_time_sweep(s.config, sink, &previous.rows, stop, ranks.remote());
-#else
-        return run_time_sweep(s.config, sink, &previous.rows, stop);
-#endif
+                                  s.config.solve.optimizer.record_trace),
+      store::tau_result_schema(dims), store::read_sweep_journal, "best phi"};
+  // Across ranks, every rank has read and checked the same spec; all but rank 0 serve tasks.
+  kind.header.source = opt.spec;
+  JournaledCommand<TauResult, TauTaskServer> run(opt.run, std::move(kind), s.config, s.config.threads);
+  if (run.nothing_to_do()) return;
+  const SweepOutcome outcome = run.solve(
+      expected_sweep_tasks(s.config), [](const TauResult& r) { return r.phi; },
+      [](const SweepOutcome& o) { return o.tasks.size(); },
+      [&](const TaskSink& sink, const std::vector<TauResult>* previous, const StopRequest& stop,
+          campaign::RemoteSolver<TauResult>* remote) {
+        return run_time_sweep(s.config, sink, previous, stop, remote);
       });
-#ifdef ATTAIN_WITH_MPI
-  ranks.record(run, outcome.tasks.size());
-#endif
-  progress.finish();
   auto trajectory_of = [&](int task) -> std::optional<OptimalTrajectory> {
     if (task < 0 || outcome.tasks[task].status.failed()) return std::nullopt;
     const TauResult& r = outcome.tasks[task];
@@ -224,33 +196,25 @@ void run_sweep(const SweepOptions& opt) {
       polish();
     }
     try {  // nothing may leave an OpenMP region
-      store::write_sweep_file(out.temporary_path(), s, outcome, optimal ? &*optimal : nullptr,
+      store::write_sweep_file(run.temporary_path(), s, outcome, optimal ? &*optimal : nullptr,
                               below ? &*below : nullptr, [&] {
 #pragma omp taskwait
-                                run.command = command_line();
-                                run.created_utc = store::utc_now_iso8601();
-                                run.threads = s.config.threads;
-                                run.wall_seconds = std::chrono::duration<double>(polish_end - t0).count();
-                                return store::SweepFileEnd{run, &polished};
+                                run.stamp(s.config.threads, t0, polish_end);
+                                return store::SweepFileEnd{run.info(), &polished};
                               });
     } catch (...) {
       write_failure = std::current_exception();
     }
   }  // the region's barrier: the polish has finished, also when the writing failed
   if (write_failure) std::rethrow_exception(write_failure);
-  out.commit();
-  std::error_code ec;
-  std::filesystem::remove(journal_path, ec);
   std::ostringstream summary;
   print_summary(summary, s, outcome, optimal ? &*optimal : nullptr, below ? &*below : nullptr, polished, seconds,
                 s.config.threads);
-  summary << "  results: " << opt.output << '\n';
-  quiet.print(summary.str());
-  // A file of failures is kept (it says why), but the run produced no result: exit 1.
-  if (std::all_of(outcome.tasks.begin(), outcome.tasks.end(), [](const TauResult& r) { return r.status.failed(); })) {
-    std::cerr << "attain: every terminal problem failed; the first: " << outcome.tasks.front().status.text() << '\n';
-    throw ExitCode{kExitNumericalError};
-  }
+  summary << "  results: " << opt.run.output << '\n';
+  run.commit();
+  run.print(summary.str());
+  if (std::all_of(outcome.tasks.begin(), outcome.tasks.end(), [](const TauResult& r) { return r.status.failed(); }))
+    throw EveryTaskFailed("every terminal problem failed; the first: " + outcome.tasks.front().status.text());
 }
 
 }  // namespace
@@ -261,29 +225,21 @@ void add_sweep_command(CLI::App& app) {
       "sweep", "Solve the terminal problems min ½‖W(x(τ) − x_d)‖² over a grid of final times τ "
                "concurrently, map φ(τ), locate the minimum time τ* and refine it.");
   cmd->add_option("spec", o->spec, "Sweep spec (TOML), e.g. specs/cylindrical_robot.toml")->required();
-  cmd->add_option("-o,--output", o->output, "Results file (HDF5)")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (default: every core); results do not depend on it");
+  add_run_options(cmd, o->run, "Results file (HDF5)", "terminal problems");
   cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
-  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing results file (or interrupted run)");
-  cmd->add_flag("--no-trace", o->no_trace, "Keep no per-iteration trace of the terminal problems (kept by default)");
   cmd->add_flag("--no-polish", o->no_polish,
                 "Keep the grid's tau*: do not polish it by switching times (polished and certified by default; "
                 "a parameter sweep's points are not polished)");
-  cmd->add_flag("--allow-large", o->allow_large,
-                "Run a sweep whose estimated memory is over half of this machine's (refused otherwise)");
+  add_allow_large_option(cmd, o->allow_large, "a sweep");
   cmd->add_flag("--allow-large-grid", o->allow_large_grid,
                 "Run a [parameter_sweep] of more than a million grid points (each is a whole sweep)");
-  cmd->add_flag("--progress", o->progress, "Draw the live progress line even when stderr is not a terminal");
-  cmd->add_flag("--resume", o->resume,
-                "Continue an interrupted run from OUTPUT.partial: only the missing tasks are solved");
   cmd->footer("Every finished task is appended to OUTPUT.partial at once; OUTPUT appears when the\n"
               "run completes. A killed run continues with --resume.\n"
               "A spec with [parameter_sweep] runs the sweep at every point of its grid and stores the\n"
               "policy table (recall a policy with `attain policy`).\n"
               "Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2\n"
               "  attain sweep specs/cylindrical_robot.toml -o robot.h5 --resume");
-  add_models_option(cmd, o->models);
   cmd->callback([o] { run_sweep(*o); });
 }
 

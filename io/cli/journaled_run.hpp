@@ -1,27 +1,41 @@
-// What the sweep and the identification commands share around their run: the
-// decision to start afresh, resume or refuse (an interrupted run's journal, a
-// finished file), the journal and progress line every finished row goes to, and
-// the early stop when the journal can no longer be written (a full disk).
+// The journaled command, once for every run kind (sweep, parameter sweep,
+// identification, profile): refuse or resume what an earlier run left, hold the
+// output's lock, journal every finished task with a progress line, spread the
+// rounds over MPI ranks when there are any (attain-mpi), and make the results file
+// appear whole at the end. A command reads its spec, builds its kind's journal
+// header and schema, hands the runner its engine call and writes its file.
 #pragma once
 
+#include <chrono>
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "engine/errors.hpp"
-#include "io/cli/parse_util.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/interrupt.hpp"
+#include "io/cli/parse_util.hpp"
 #include "io/cli/progress.hpp"
+#include "io/cli/quiet_stdout.hpp"
+#include "io/cli/run_options.hpp"
+#include "io/mpi/mpi_coordinator.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/journal.hpp"
+#include "io/store/output_file.hpp"
 #include "io/store/seal.hpp"
+#include "io/store/sweep_store.hpp"
 
 namespace attain::cli {
-
 // The rows an interrupted run left for this one, or nullopt when there is nothing
 // to do (the output is complete and --resume was asked). `read` reads the journal.
 // Refuses (InputError) a journal without --resume or --overwrite, and a resume
@@ -124,5 +138,127 @@ auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, R
   journal.close();
   return result;
 }
+
+
+// The Server of a kind that runs in one process only (its runner makes no RankedRun).
+struct OneProcessOnly {};
+
+// What the runner needs of a run kind: its journal's header, its row schema, how its
+// journal is read back, and what the progress line shows.
+template <class Row>
+struct JournaledKind {
+  store::JournalHeader header;
+  store::Schema<Row> schema;
+  typename store::Journal<Row>::Contents (*read_journal)(const std::string& path) = nullptr;
+  std::string progress_label;  // "best phi"
+};
+
+// One journaled run of a kind whose rows are Row; Server solves its tasks on another
+// rank (TauTaskServer, StartServer, PointTaskServer; OneProcessOnly for none).
+//   JournaledCommand<StartResult, StartServer> run(options, kind, config, threads);
+//   if (run.nothing_to_do()) return;
+//   const auto outcome = run.solve(expected, value_of, task_count, engine_call);
+//   ... stamp run.info(), write run.temporary_path() ...
+//   run.commit();
+//   run.print(summary);
+template <class Row, class Server>
+class JournaledCommand {
+ public:
+  using Contents = typename store::Journal<Row>::Contents;
+
+  // On a worker rank: serves rank 0 until it says stop. Otherwise takes the output's
+  // lock, reads what an earlier run left (refusing what it may not continue) and
+  // makes sure the output can be written, before anything is computed.
+  template <class Config>
+  JournaledCommand(const RunOptions& options, JournaledKind<Row> kind, const Config& config, int threads)
+      : options_(options), kind_(std::move(kind)) {
+    if constexpr (!std::is_same_v<Server, OneProcessOnly>) {
+      if (mpi::RankedRun<Row, Server>::serve_if_worker(kind_.schema, config, threads)) {
+        nothing_to_do_ = true;
+        return;
+      }
+      make_ranks_ = [this, &config, threads] {
+        ranks_ = std::make_unique<mpi::RankedRun<Row, Server>>(kind_.schema, config, threads);
+      };
+    }
+    lock_.emplace(options_.output);  // one run per output at a time
+    auto previous = previous_run<Row>(options_.output, options_.resume, options_.overwrite, kind_.header,
+                                      kind_.read_journal);
+    if (!previous) {
+      nothing_to_do_ = true;
+      return;
+    }
+    previous_ = std::move(*previous);
+    out_.emplace(options_.output, options_.overwrite || options_.resume);  // refuse before computing
+  }
+
+  // A worker rank that has served, or an output that is complete (--resume).
+  [[nodiscard]] bool nothing_to_do() const { return nothing_to_do_; }
+  // The rows the interrupted run left (taken as done by the engine).
+  [[nodiscard]] const std::vector<Row>& previous_rows() const { return previous_.rows; }
+
+  // Runs engine(sink, &previous rows, stop, remote) with the journal and the progress
+  // line as its sink; remote is null in one process. expected_tasks: the progress
+  // line's estimate; value_of(row): the value it shows; task_count(outcome): the run's
+  // task ids, for the ranks' provenance.
+  template <class ValueOf, class TaskCount, class Engine>
+  auto solve(std::int64_t expected_tasks, ValueOf value_of, TaskCount task_count, Engine engine) {
+    ATTAIN_ASSERT(!nothing_to_do_ && !journal_, "a journaled command solves once");
+    quiet_.emplace();
+    journal_ = std::make_unique<store::Journal<Row>>(journal_path(), kind_.header, kind_.schema, previous_.rows);
+    const std::int64_t left = std::min<std::int64_t>(expected_tasks, INT32_MAX) -
+                              static_cast<std::int64_t>(previous_.rows.size());
+    ProgressLine progress(static_cast<int>(left), kind_.progress_label, options_.progress);
+    if (make_ranks_) make_ranks_();
+    campaign::RemoteSolver<Row>* remote = nullptr;
+    if constexpr (!std::is_same_v<Server, OneProcessOnly>) remote = ranks_->remote();
+    auto outcome = run_journaled(*journal_, progress, value_of, [&](const auto& sink, const auto& stop) {
+      return engine(sink, &previous_.rows, stop, remote);
+    });
+    if constexpr (!std::is_same_v<Server, OneProcessOnly>)
+      ranks_->record(info_, static_cast<std::size_t>(task_count(outcome)));
+    progress.finish();
+    return outcome;
+  }
+
+  // The run's provenance: the ranks are filled in by solve(); stamp() the rest.
+  [[nodiscard]] store::RunInfo& info() { return info_; }
+  void stamp(int threads, std::chrono::steady_clock::time_point start, std::chrono::steady_clock::time_point end) {
+    info_.command = command_line();
+    info_.created_utc = store::utc_now_iso8601();
+    info_.threads = threads;
+    info_.wall_seconds = std::chrono::duration<double>(end - start).count();
+  }
+
+  // Where the results file is written until commit().
+  [[nodiscard]] const std::string& temporary_path() const { return out_->temporary_path(); }
+
+  // Seals the written file and renames it onto the output; removes the journal.
+  void commit() {
+    out_->commit();
+    std::error_code ec;
+    std::filesystem::remove(journal_path(), ec);
+  }
+
+  // The summary on standard output, which the Fortran optimiser's stray prints do not reach.
+  void print(const std::string& summary) const { quiet_->print(summary); }
+
+ private:
+  [[nodiscard]] std::string journal_path() const { return options_.output + ".partial"; }
+
+  const RunOptions& options_;
+  JournaledKind<Row> kind_;
+  bool nothing_to_do_ = false;
+  std::optional<store::OutputLock> lock_;
+  Contents previous_;
+  std::optional<store::OutputFile> out_;
+  std::optional<QuietFortranStdout> quiet_;
+  std::unique_ptr<store::Journal<Row>> journal_;
+  std::function<void()> make_ranks_;
+  std::conditional_t<std::is_same_v<Server, OneProcessOnly>, std::nullptr_t,
+                     std::unique_ptr<mpi::RankedRun<Row, Server>>>
+      ranks_{};
+  store::RunInfo info_;
+};
 
 }  // namespace attain::cli

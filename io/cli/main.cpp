@@ -12,10 +12,9 @@
 #include "attain_version.hpp"
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/run_options.hpp"
 #include "io/store/h5.hpp"
-#ifdef ATTAIN_WITH_MPI
 #include "io/mpi/mpi_run.hpp"
-#endif
 
 namespace {
 
@@ -37,9 +36,7 @@ void keep_freed_memory_for_reuse() {
 // H5close → H5G_close segfaults), which would hide the exit code. Every file of
 // ours is closed or abandoned when this runs: leave without that teardown.
 [[noreturn]] void exit_without_hdf5_teardown(int code) {
-#ifdef ATTAIN_WITH_MPI
   attain::mpi::Session::release_workers();  // they wait for work that will not come
-#endif
   std::cout.flush();
   std::cerr.flush();
   std::_Exit(code);
@@ -49,10 +46,9 @@ void keep_freed_memory_for_reuse() {
 
 int main(int argc, char** argv) {
   keep_freed_memory_for_reuse();
-#ifdef ATTAIN_WITH_MPI
-  // Under mpirun/srun: MPI for the life of the process (docs/cluster.md); otherwise nothing.
+  // attain-mpi under mpirun/srun: MPI for the life of the process (docs/cluster.md);
+  // otherwise nothing.
   const attain::mpi::Session mpi_session(argc, argv);
-#endif
   CLI::App app{
       "attain — time-optimal control by terminal problems over a grid of final times\n"
       "(Sellami 1988), and multi-start parameter identification.",
@@ -93,11 +89,15 @@ int main(int argc, char** argv) {
   } catch (const attain::NumericalError& e) {
     std::cerr << "attain: error: " << e.what() << '\n';
     return attain::cli::kExitNumericalError;
-#ifdef ATTAIN_WITH_MPI
+  } catch (const attain::cli::EveryTaskFailed& e) {  // its file is kept and says why
+    std::cerr << "attain: " << e.what() << '\n';
+    return attain::cli::kExitNumericalError;
   } catch (const attain::mpi::RankFailure& e) {  // a rank died or fell silent: the job cannot finish
     std::cerr << "attain: error: " << e.what() << '\n';
     attain::mpi::Session::abort(attain::cli::kExitIoError);
-#endif
+  } catch (const attain::IoError& e) {  // a file that cannot be written, moved or read back
+    std::cerr << "attain: error: " << e.what() << '\n';
+    exit_without_hdf5_teardown(attain::cli::kExitIoError);
   } catch (const std::logic_error& e) {  // InternalError (ATTAIN_ASSERT) and the library's own logic errors
     std::cerr << "attain: internal error: " << e.what()
               << "\n  (this is a bug in attain, not in your input: please report it with the command and spec)\n";

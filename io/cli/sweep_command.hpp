@@ -8,24 +8,19 @@
 
 #include "io/cli/memory_guard.hpp"
 #include "io/cli/parse_util.hpp"
+#include "io/cli/run_options.hpp"
 #include "io/spec/sweep_spec.hpp"
 
 namespace attain::cli {
 
 struct SweepOptions {
   std::string spec;
-  std::string output;
-  int threads = kEveryCore;  // --threads not given: every core
+  RunOptions run;  // -o, --threads, --overwrite, --resume, --progress, --no-trace, --models
   std::string strategy;
   std::string method;
-  bool overwrite = false;
-  bool resume = false;
-  bool progress = false;
   bool allow_large_grid = false;
   bool allow_large = false;  // past the memory guard (memory_guard.hpp)
-  bool no_trace = false;
-  bool no_polish = false;  // keep the grid's τ*: no switching-time polish
-  std::vector<std::string> models;  // libraries to load
+  bool no_polish = false;    // keep the grid's τ*: no switching-time polish
 };
 
 // Tasks a sweep will likely run: the grid, the bracket check and the k-section rounds.

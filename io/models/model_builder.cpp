@@ -104,7 +104,7 @@ void build_library(const std::string& source, const std::string& output, std::st
     throw CompileError("'" + source + "' does not compile:" + first_errors(log) + "\n  (the whole log: " + log + ")");
   }
   fs::rename(tmp, output, ec);
-  if (ec) throw std::runtime_error("cannot move the built library to '" + output + "': " + ec.message());
+  if (ec) throw IoError("cannot move the built library to '" + output + "': " + ec.message());
   fs::remove(log, ec);
 }
 

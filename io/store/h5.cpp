@@ -108,12 +108,12 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
   std::vector<hsize_t> offset(rank, 0);
   for (std::size_t k = 0; k < chunks; ++k) {
     if (status[k] != Z_OK)
-      throw std::runtime_error("zlib could not compress chunk " + std::to_string(k) + " of dataset '" + ds.getObjName() +
+      throw IoError("zlib could not compress chunk " + std::to_string(k) + " of dataset '" + ds.getObjName() +
                     "' (zlib status " + std::to_string(status[k]) + ")");
     offset[0] = static_cast<hsize_t>(k) * chunk_rows;
     if (H5Dwrite_chunk(ds.getId(), H5P_DEFAULT, 0, offset.data(), packed[k].size(), packed[k].data()) < 0) {
       const std::string cause = system_cause();  // a full disk, a vanished file
-      throw std::runtime_error("HDF5 could not write chunk " + std::to_string(k) + " of dataset '" +
+      throw IoError("HDF5 could not write chunk " + std::to_string(k) + " of dataset '" +
                                ds.getObjName() + "'" + (cause.empty() ? "" : ": " + cause));
     }
   }

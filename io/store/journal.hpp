@@ -22,6 +22,7 @@
 
 #include "attain_version.hpp"
 #include "io/store/background_writer.hpp"
+#include "engine/errors.hpp"
 #include "io/store/row_schema.hpp"
 #include "io/store/swmr_rows.hpp"
 
@@ -34,6 +35,9 @@ struct JournalHeader {
   std::string model;
   std::vector<std::pair<std::string, std::string>> settings;  // command-line choices a resume must repeat
   std::vector<std::pair<std::string, long long>> sizes;       // what the columns' widths are made of
+  // What the run was started from, as given (the spec, or a profile's identification
+  // file): for the resume command `attain show` prints. Not compared on resume.
+  std::string source = {};
 
   [[nodiscard]] long long size(const std::string& name) const {
     for (const auto& [k, v] : sizes)
@@ -55,7 +59,7 @@ class Journal {
     H5Pclose(fapl);
     if (file_ < 0) {
       const std::string cause = h5::system_cause();
-      throw std::runtime_error("cannot create the journal '" + tmp + "'" + (cause.empty() ? "" : ": " + cause));
+      throw IoError("cannot create the journal '" + tmp + "'" + (cause.empty() ? "" : ": " + cause));
     }
     try {
       write_header();
@@ -64,7 +68,7 @@ class Journal {
       check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
       writer_ = std::make_unique<BackgroundWriter<Row>>([this](const std::vector<Row>& rows) { write_rows(rows); });
       if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw std::runtime_error("cannot move the journal into place at '" + path + "'");
+        throw IoError("cannot move the journal into place at '" + path + "'");
     } catch (...) {
       writer_.reset();
       H5Fclose(file_);
@@ -130,6 +134,7 @@ class Journal {
     string_attribute(file_, "attain_version", ATTAIN_VERSION);
     string_attribute(file_, "spec", header_.spec_text);
     string_attribute(file_, "model", header_.model);
+    string_attribute(file_, "source", header_.source);
     for (const auto& [k, v] : header_.settings) string_attribute(file_, k.c_str(), v);
     for (const auto& [k, v] : header_.sizes) int_attribute(file_, k.c_str(), v);
     for (std::size_t c = 0; c < schema_.size(); ++c) {
@@ -232,6 +237,20 @@ class Journal {
   std::unique_ptr<BackgroundWriter<Row>> writer_;  // last: its thread uses everything above
 };
 
+// The `kind` attribute of an attain journal ("sweep_journal", ...), or "" when `path`
+// is not an HDF5 file opened as a journal is (a complete results file, another file).
+inline std::string journal_kind(const std::string& path) {
+  using namespace swmr;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = latest_format_fapl();
+  H5Pset_metadata_read_attempts(fapl, 2);  // as Journal::read: a damaged block is told at once
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+  H5Pclose(fapl);
+  if (f < 0) return "";
+  const Handle file(f, H5Fclose);
+  return read_string_attribute(f, "kind");
+}
+
 template <class Row>
 typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, const JournalHeader& expected,
                                                    const std::string& what,
@@ -254,6 +273,7 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   c.header = expected;
   c.header.spec_text = read_string_attribute(f, "spec");
   c.header.model = read_string_attribute(f, "model");
+  c.header.source = read_string_attribute(f, "source");  // "" in a journal from before it was kept
   for (auto& [k, v] : c.header.settings) v = read_string_attribute(f, k.c_str());
   for (auto& [k, v] : c.header.sizes) v = read_int_attribute(f, k.c_str());
   const Schema<Row> schema = schema_for(c.header);

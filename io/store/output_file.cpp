@@ -91,7 +91,7 @@ void OutputFile::commit() {
   // Sealed here, when every HDF5 handle of the writer is gone and the bytes are final.
   seal_results_file(tmp_);
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-    throw std::runtime_error("cannot move '" + tmp_ + "' to '" + path_ + "': " + std::strerror(errno));
+    throw IoError("cannot move '" + tmp_ + "' to '" + path_ + "': " + std::strerror(errno));
   committed_ = true;
 }
 

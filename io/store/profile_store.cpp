@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/errors.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
 #include "io/store/identify_store.hpp"
@@ -199,7 +200,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
       if (H5Lexists(src, grp, H5P_DEFAULT) > 0 &&
           H5Ocopy(src, grp, file.getId(), grp, H5P_DEFAULT, H5P_DEFAULT) < 0) {
         H5Fclose(src);
-        throw std::runtime_error(std::string("copying /") + grp + " from '" + identification_file + "' failed");
+        throw IoError(std::string("copying /") + grp + " from '" + identification_file + "' failed");
       }
     H5Fclose(src);
   }

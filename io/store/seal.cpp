@@ -74,7 +74,7 @@ H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes
         std::clamp<std::uintmax_t>(raw_bytes / 16, std::uintmax_t{1} << 20, std::uintmax_t{16} << 20);
     access.setCore(static_cast<std::size_t>(increment), true);
     if (H5Pset_core_write_tracking(access.getId(), true, kTrackedPageBytes) < 0)
-      throw std::runtime_error("HDF5 refused write tracking for the results file '" + path + "'");
+      throw IoError("HDF5 refused write tracking for the results file '" + path + "'");
   }
   // close() closes the file for real, with whatever objects the writer still holds
   // open in it, so that its last writes (the core driver's truncation to the file's
@@ -86,20 +86,20 @@ H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes
   } catch (const H5::Exception&) {
     // The cause is read here: the next HDF5 call (closing the property lists) clears it.
     const std::string cause = h5::system_cause();
-    throw std::runtime_error("cannot create the results file '" + path + "'" + (cause.empty() ? "" : ": " + cause));
+    throw IoError("cannot create the results file '" + path + "'" + (cause.empty() ? "" : ": " + cause));
   }
 }
 
 void seal_results_file(const std::string& path) {
   File f(std::fopen(path.c_str(), "r+b"));
-  if (!f) throw std::runtime_error("cannot reopen '" + path + "' to seal it: " + std::strerror(errno));
+  if (!f) throw IoError("cannot reopen '" + path + "' to seal it: " + std::strerror(errno));
   unsigned char head[sizeof kHdf5Signature] = {};
   if (std::fread(head, 1, sizeof head, f.get()) != sizeof head || std::memcmp(head, kHdf5Signature, sizeof head) == 0)
-    throw std::runtime_error("'" + path + "' has no user block for its seal (created without sealed_file_properties)");
+    throw IoError("'" + path + "' has no user block for its seal (created without sealed_file_properties)");
   const std::string text = seal_text(checksum_after_seal(f.get()));
   if (std::fseek(f.get(), 0, SEEK_SET) != 0 || std::fwrite(text.data(), 1, text.size(), f.get()) != text.size() ||
       std::fflush(f.get()) != 0)
-    throw std::runtime_error("cannot write the seal of '" + path + "': " + std::strerror(errno));
+    throw IoError("cannot write the seal of '" + path + "': " + std::strerror(errno));
 }
 
 SealState verify_results_file(const std::string& path, bool ignore_checksum) {

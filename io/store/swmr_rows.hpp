@@ -18,7 +18,7 @@ namespace attain::store::swmr {
 
 // The cause must be read at once: the next HDF5 API call clears the error stack.
 [[noreturn]] inline void fail(const char* what, std::string cause = h5::system_cause()) {
-  throw std::runtime_error(std::string("HDF5 error while ") + what + (cause.empty() ? "" : ": " + cause));
+  throw IoError(std::string("HDF5 error while ") + what + (cause.empty() ? "" : ": " + cause));
 }
 inline void check(herr_t status, const char* what) {
   if (status < 0) fail(what);
