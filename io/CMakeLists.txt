@@ -12,6 +12,7 @@ add_library(attain_io
   store/parameter_sweep_store.cpp
   store/result_rows.cpp
   store/table_io.cpp
+  store/attribute_schema.cpp
   store/identify_store.cpp
   store/profile_store.cpp
   cli/command_line.cpp

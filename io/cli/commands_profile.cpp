@@ -1,6 +1,5 @@
 // `attain profile`: profile likelihoods of an identification's parameters, from
 // its best estimate, with the confidence intervals they give.
-#include <H5Cpp.h>
 #include <omp.h>
 
 #include <cctype>
@@ -21,12 +20,10 @@
 #include "io/cli/parse_util.hpp"
 #include "io/mpi/mpi_run.hpp"
 #include "io/spec/identify_spec.hpp"
-#include "io/store/h5.hpp"
+#include "io/store/identify_store.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/profile_store.hpp"
 #include "io/store/result_rows.hpp"
-#include "io/store/seal.hpp"
-#include "io/store/table_io.hpp"
 
 namespace attain::cli {
 
@@ -51,53 +48,39 @@ struct Identified {
 };
 
 Identified read_identification(const std::string& path, const std::vector<std::string>& models, bool ignore_checksum) {
-  H5::Exception::dontPrint();
-  store::verify_results_file(path, ignore_checksum);  // before HDF5 parses a byte of it
-  H5::H5File f;
-  try {
-    f.openFile(path, H5F_ACC_RDONLY);
-  } catch (const H5::Exception&) {
-    throw InputError("cannot open '" + path + "' as an attain results file");
-  }
-  const H5::Group root = f.openGroup("/");
-  const std::string kind = h5::read_string_attr(root, "kind");
-  if (kind != "identify" || !f.nameExists("/identify"))
-    throw InputError("'" + path + "' is not an identification's results file (kind '" + kind +
-                     "'; `attain identify SPEC -o FILE` makes one)");
+  const store::IdentifyFile file = store::read_identify_file(path, ignore_checksum);
+  const store::IdentifyAttributes& a = file.identify;
   Identified id;
-  id.spec = spec::read_identify_spec_text(h5::read_string_attr(root, "spec_path"), h5::read_string_attr(root, "spec"),
-                                          command_registry(models));
-  const H5::Group g = f.openGroup("/identify");
+  id.spec = spec::read_identify_spec_text(file.provenance.spec_path, file.provenance.spec, command_registry(models));
   // The identification's own integrator, as its file names it (the model's
   // default may have changed since). A file from before it was recorded, of a
   // spec that named none, was integrated by CVODES BDF.
-  const std::string integrator = h5::read_string_attr(g, "integrator");
   CvodesOptions& cv = id.spec.config.problem.cvodes;
-  if (integrator.empty()) {
+  if (a.integrator.empty()) {
     if (id.spec.integrator_from_model) cv = CvodesOptions{};
-  } else if (integrator != spec::integrator_name(cv)) {
-    if (integrator != "dopri5" && integrator != "cvodes_bdf" && integrator != "cvodes_adams")
-      throw InputError("'" + path + "' names the integrator '" + integrator +
+  } else if (a.integrator != spec::integrator_name(cv)) {
+    if (a.integrator != "dopri5" && a.integrator != "cvodes_bdf" && a.integrator != "cvodes_adams")
+      throw InputError("'" + path + "' names the integrator '" + a.integrator +
                        "', which this attain does not know (dopri5, cvodes_bdf, cvodes_adams)");
-    cv.dopri5 = integrator == "dopri5";
-    cv.bdf = integrator == "cvodes_bdf";
+    cv.dopri5 = a.integrator == "dopri5";
+    cv.bdf = a.integrator == "cvodes_bdf";
     cv.newton = cv.bdf;
-    cv.rtol = h5::read_double_attr(g, "integrator_rtol");
-    cv.atol = h5::read_double_attr(g, "integrator_atol");
+    cv.rtol = a.integrator_rtol;
+    cv.atol = a.integrator_atol;
     cv.validate();
   }
   const int q = static_cast<int>(id.spec.config.problem.estimated.size());
-  const std::vector<StartResult> rows = store::read_table(g, store::start_result_schema(q));
-  const long long best = h5::read_int_attr(g, "best_start");
+  const std::vector<StartResult>& rows = file.starts;
+  const long long best = a.best_start;
   if (best < 0 || best >= static_cast<long long>(rows.size()) || rows[best].alpha.size() != static_cast<std::size_t>(q))
     throw InputError("'" + path + "' has no best estimate to profile from (every start failed?)");
   id.alpha_hat = rows[best].alpha;
   id.hessian = rows[best].hessian;
   id.best_cost = rows[best].cost;
   // The data as that run used them (the spec's file may have moved since).
-  if (f.nameExists("/identify/data/t")) {
-    id.spec.config.problem.data.t = h5::read_doubles(f.openGroup("/identify/data"), "t");
-    id.spec.config.problem.data.y = h5::read_doubles(f.openGroup("/identify/data"), "y");
+  if (!file.data_t.empty()) {
+    id.spec.config.problem.data.t = file.data_t;
+    id.spec.config.problem.data.y = file.data_y;
   }
   return id;
 }

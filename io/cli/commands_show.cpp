@@ -16,6 +16,7 @@
 #include "io/cli/policy_report.hpp"
 #include "io/cli/trace_report.hpp"
 #include "io/store/h5.hpp"
+#include "io/store/identify_store.hpp"
 #include "io/store/journal.hpp"
 #include "io/store/parameter_sweep_store.hpp"
 #include "io/store/profile_store.hpp"
@@ -29,95 +30,83 @@ namespace {
 
 using json = nlohmann::ordered_json;  // keys in the order written: parameters as in the spec
 
-using h5::read_double_attr;
-using h5::read_int_attr;
-using h5::read_string_attr;
-using h5::read_strings_attr;
 
-// The root attributes every results file carries (store::write_provenance writes them).
-json provenance(const H5::Group& root, const std::string& kind) {
+// The root attributes every results file carries.
+json provenance(const store::Provenance& p) {
   json j;
-  j["kind"] = kind;
-  j["model"] = read_string_attr(root, "model");
-  j["attain_version"] = read_string_attr(root, "attain_version");
-  j["created_utc"] = read_string_attr(root, "created_utc");
-  j["command"] = read_string_attr(root, "command");
-  j["threads"] = read_int_attr(root, "threads");
-  j["wall_seconds"] = read_double_attr(root, "wall_seconds");
-  if (root.attrExists("mpi_ranks")) {
-    j["mpi_ranks"] = read_int_attr(root, "mpi_ranks");
-    j["mpi_hosts"] = read_strings_attr(root, "mpi_hosts");
+  j["kind"] = p.kind;
+  j["model"] = p.model;
+  j["attain_version"] = p.attain_version;
+  j["created_utc"] = p.created_utc;
+  j["command"] = p.command;
+  j["threads"] = p.threads;
+  j["wall_seconds"] = p.wall_seconds;
+  if (p.mpi_ranks > 1) {
+    j["mpi_ranks"] = p.mpi_ranks;
+    j["mpi_hosts"] = p.mpi_hosts;
   }
   return j;
 }
 
-json sweep_summary(const H5::H5File& f) {
-  const H5::Group root = f.openGroup("/");
-  json j = provenance(root, "sweep");
-  const H5::Group s = f.openGroup("/sweep");
+json sweep_summary(const store::SweepFile& file) {
+  json j = provenance(file.provenance);
+  const store::SweepAttributes& s = file.sweep;
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  j["reached"] = read_int_attr(s, "reached") != 0;
-  j["tau_star"] = num(read_double_attr(s, "tau_star"));
-  j["bracket"] = {num(read_double_attr(s, "bracket_lo")), num(read_double_attr(s, "bracket_hi"))};
-  j["phi_min"] = num(read_double_attr(s, "phi_min"));
-  j["tau_at_phi_min"] = num(read_double_attr(s, "tau_at_phi_min"));
-  j["phi_tolerance"] = read_double_attr(s, "phi_tolerance");
-  j["message"] = read_string_attr(s, "message");
-  j["strategy"] = read_string_attr(s, "strategy");
-  j["method"] = read_string_attr(s, "method");
-  // The rows by the schema the file was written with (sizes from its attributes).
-  const store::SweepDims dims{static_cast<int>(read_strings_attr(root, "state_names").size()),
-                              static_cast<int>(read_strings_attr(root, "control_names").size()),
-                              static_cast<int>(read_int_attr(s, "full_intervals"))};
-  const std::vector<TauResult> rows = store::read_table(s, store::tau_result_schema(dims));
-  j["tasks"] = rows.size();
+  j["reached"] = s.reached;
+  j["tau_star"] = num(s.tau_star);
+  j["bracket"] = {num(s.bracket_lo), num(s.bracket_hi)};
+  j["phi_min"] = num(s.phi_min);
+  j["tau_at_phi_min"] = num(s.tau_at_phi_min);
+  j["phi_tolerance"] = s.settings.phi_tolerance;
+  j["message"] = s.message;
+  j["strategy"] = s.settings.strategy;
+  j["method"] = s.settings.method;
+  j["tasks"] = file.tasks.size();
   int failed = 0;
-  for (const TauResult& r : rows) failed += r.status.failed();
+  for (const TauResult& r : file.tasks) failed += r.status.failed();
   j["failed_tasks"] = failed;
   json grid = json::array();
-  for (const TauResult& r : rows)
+  for (const TauResult& r : file.tasks)
     if (r.round == 0) grid.push_back({{"tau", r.tau}, {"phi", num(r.phi)}});
   j["grid"] = grid;
-  if (s.nameExists("optimal")) {
-    const H5::Group o = s.openGroup("optimal");
+  const std::vector<std::string>& names = file.problem.control_names;
+  if (file.optimal) {
+    const store::TrajectorySummary& o = *file.optimal;
     json opt;
-    opt["tau"] = read_double_attr(o, "tau");
-    const auto names = read_strings_attr(root, "control_names");
-    const H5::Group st = o.openGroup("switching_times");
-    for (const auto& c : names)
-      if (st.nameExists(c)) opt["switching_times"][c] = h5::read_doubles(st, c);
-    std::vector<double> bang(names.size()), sign(names.size());
-    if (o.attrExists("bang_fraction")) o.openAttribute("bang_fraction").read(H5::PredType::NATIVE_DOUBLE, bang.data());
-    if (o.attrExists("sign_agreement")) o.openAttribute("sign_agreement").read(H5::PredType::NATIVE_DOUBLE, sign.data());
+    opt["tau"] = o.tau;
+    for (std::size_t c = 0; c < names.size(); ++c) opt["switching_times"][names[c]] = o.switching_times[c];
     for (std::size_t c = 0; c < names.size(); ++c) {
-      opt["bang_fraction"][names[c]] = bang[c];
-      opt["sign_agreement"][names[c]] = num(sign[c]);
+      opt["bang_fraction"][names[c]] = o.bang_fraction[c];
+      opt["sign_agreement"][names[c]] = num(o.sign_agreement[c]);
     }
     j["optimal"] = opt;
   }
-  if (s.nameExists("polished")) {  // absent in files from before the polish
-    const H5::Group p = s.openGroup("polished");
+  if (file.polished) {
+    const PolishResult& p = *file.polished;
+    const PolishCertificate& c = p.certificate;
     json pj;
-    pj["status"] = read_string_attr(p, "status");
-    pj["polished"] = read_int_attr(p, "polished") != 0;
-    pj["grid_tau_star"] = num(read_double_attr(p, "grid_tau_star"));
-    if (pj["polished"].get<bool>()) {
-      pj["tau_star"] = num(read_double_attr(p, "tau_star"));
-      pj["iterations"] = read_int_attr(p, "iterations");
-      pj["seconds"] = num(read_double_attr(p, "seconds"));
-      pj["certified"] = read_int_attr(p, "certified") != 0;
-      pj["verdict"] = read_string_attr(p, "verdict");
-      pj["independent_integrator"] = read_string_attr(p, "independent_integrator");
-      for (const char* key : {"independent_distance", "condition", "multiplier_residual", "hamiltonian_deviation",
-                              "reduced_hessian_min", "shorter_tau", "shorter_tau_distance"})
-        pj[key] = num(read_double_attr(p, key));
-      pj["isolated"] = read_int_attr(p, "isolated") != 0;
-      pj["abnormal"] = read_int_attr(p, "abnormal") != 0;
-      const auto names = read_strings_attr(root, "control_names");
-      const H5::Group st = p.openGroup("switching_times");
+    pj["status"] = p.status;
+    pj["polished"] = p.polished;
+    pj["grid_tau_star"] = num(p.grid_tau);
+    if (p.polished) {
+      pj["tau_star"] = num(p.tau);
+      pj["iterations"] = p.iterations;
+      pj["seconds"] = num(p.seconds);
+      pj["certified"] = c.certified;
+      pj["verdict"] = c.verdict;
+      pj["independent_integrator"] = c.integrator;
+      pj["independent_distance"] = num(c.independent_distance);
+      pj["condition"] = num(c.condition);
+      pj["multiplier_residual"] = num(c.multiplier_residual);
+      pj["hamiltonian_deviation"] = num(c.hamiltonian_deviation);
+      pj["reduced_hessian_min"] = num(c.reduced_hessian_min);
+      pj["shorter_tau"] = num(c.shorter_tau);
+      pj["shorter_tau_distance"] = num(c.shorter_tau_distance);
+      pj["isolated"] = c.isolated;
+      pj["abnormal"] = c.abnormal;
       pj["switching_times"] = json::object();
-      for (const auto& c : names)
-        if (st.nameExists(c)) pj["switching_times"][c] = h5::read_doubles(st, c);
+      for (std::size_t k = 0; k < names.size(); ++k)
+        pj["switching_times"][names[k]] = p.control.times_of(static_cast<int>(k));
     }
     j["polished"] = pj;
   }
@@ -180,29 +169,26 @@ void print_sweep(const json& j) {
   }
 }
 
-json identify_summary(const H5::H5File& f) {
-  const H5::Group root = f.openGroup("/");
-  json j = provenance(root, "identify");
-  const H5::Group g = f.openGroup("/identify");
-  const auto names = read_strings_attr(g, "parameter_names");
+json identify_summary(const store::IdentifyFile& file) {
+  const store::IdentifyAttributes& a = file.identify;
+  json j = provenance(file.provenance);
+  const auto& names = a.parameter_names;
   j["parameter_names"] = names;
-  j["best_cost"] = read_double_attr(g, "best_cost");
-  j["noise_model"] = read_string_attr(g, "noise_model");
-  if (j["noise_model"] == "gaussian")
-    j["best_negative_log_likelihood"] = read_double_attr(g, "best_cost") + read_double_attr(g, "cost_offset");
-  j["starts_at_best"] = read_int_attr(g, "starts_at_best");
-  j["optima"] = read_int_attr(g, "optima");
-  j["rank"] = read_int_attr(g, "rank");
-  j["summary"] = read_string_attr(g, "summary");
-  j["method"] = read_string_attr(g, "method");
-  j["data_source"] = read_string_attr(g, "data_source");
-  const std::vector<StartResult> rows =
-      store::read_table(g, store::start_result_schema(static_cast<int>(names.size())));
+  j["best_cost"] = a.best_cost;
+  j["noise_model"] = a.noise_model;
+  if (j["noise_model"] == "gaussian") j["best_negative_log_likelihood"] = a.best_cost + a.cost_offset;
+  j["starts_at_best"] = a.starts_at_best;
+  j["optima"] = a.optima;
+  j["rank"] = a.rank;
+  j["summary"] = a.summary;
+  j["method"] = a.method;
+  j["data_source"] = a.data_source;
+  const std::vector<StartResult>& rows = file.starts;
   j["starts"] = rows.size();
   int failed = 0;
   for (const StartResult& r : rows) failed += r.status.failed();
   j["failed_starts"] = failed;
-  const long long best = read_int_attr(g, "best_start");
+  const long long best = a.best_start;
   if (best >= static_cast<long long>(rows.size()))
     throw InputError("the results file is inconsistent: best_start = " + std::to_string(best) + " but it holds " +
                      std::to_string(rows.size()) + " starts");
@@ -211,7 +197,7 @@ json identify_summary(const H5::H5File& f) {
     for (std::size_t k = 0; k < names.size(); ++k) b[names[k]] = rows[best].alpha[k];
     j["best_estimate"] = b;
   }
-  j["singular_values"] = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
+  j["singular_values"] = file.singular_values;
   return j;
 }
 
@@ -309,52 +295,43 @@ struct ShowOptions {
 void run_show(const ShowOptions& opt) {
   const std::string& path = opt.path;
   const bool as_json = opt.as_json;
-  H5::Exception::dontPrint();
   json j;
-  if (!std::filesystem::exists(path)) throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
-  store::verify_results_file(path, opt.ignore_checksum);  // before HDF5 parses a byte of it
-  try {
-    if (!H5::H5File::isHdf5(path)) throw InputError("'" + path + "' is not an HDF5 file");
-  } catch (const H5::Exception&) {
-    throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
-  }
   if (opt.every < 1) throw InputError("--every", std::to_string(opt.every) + " must be at least 1");
   if (opt.trace < -1) throw InputError("--trace", std::to_string(opt.trace) + " is not a task id (ids start at 0)");
-  try {
-    H5::H5File f(path, H5F_ACC_RDONLY);
-    const std::string kind = read_string_attr(f.openGroup("/"), "kind");
+  const store::ResultsFileProbe probe = store::probe_results_file(path, opt.ignore_checksum);
+  const std::string& kind = probe.kind;
+  if (kind.empty()) {
+    // An SWMR journal left by an interrupted run opens only in SWMR-read mode.
+    if (opt.trace >= 0)
+      throw InputError("--trace", "reads a complete results file; '" + path +
+                                      "' is not one (an interrupted run's journal? finish it with --resume)");
+    j = journal_summary(path, probe.why_not);
+  } else {
     if (opt.trace >= 0) {
-      const TaskTraceTable t = read_task_trace(f, kind, opt.trace);
+      const TaskTraceTable t = read_task_trace(path, kind, opt.trace);
       if (as_json)
         std::cout << task_trace_json(t).dump(2) << '\n';
       else
         print_task_trace(std::cout, t, opt.every);
       return;
     }
-    const std::string group = kind == "sweep" ? "/sweep" : "/identify";
-    if ((kind == "sweep" || kind == "identify") && f.nameExists(group) &&
-        store::read_column_entries(f.openGroup(group)).empty())
-      throw InputError("'" + path + "' was written by attain " + read_string_attr(f.openGroup("/"), "attain_version") +
+    if (!probe.describes_columns)
+      throw InputError("'" + path + "' was written by attain " + probe.attain_version +
                        ", before results files described their columns; this attain reads files from 0.2 on "
                        "(rerun the spec, or read it with h5py)");
     if (kind == "sweep") {
-      j = sweep_summary(f);
+      j = sweep_summary(store::read_sweep_file(path, true));
     } else if (kind == "identify") {
-      j = identify_summary(f);
+      j = identify_summary(store::read_identify_file(path, true));
     } else if (kind == "profile") {
-      j = provenance(f.openGroup("/"), kind);
-      const H5::Group g = f.openGroup("/profile");
-      j["level"] = read_double_attr(g, "level");
-      j["threshold"] = read_double_attr(g, "threshold");
-      j["noise_model"] = read_string_attr(g, "noise_model");
-      const H5::Group iv = g.openGroup("intervals");
-      const std::vector<std::string> names = h5::read_strings(iv, "name"), lo_end = h5::read_strings(iv, "lower_end"),
-                                     hi_end = h5::read_strings(iv, "upper_end");
-      const std::vector<double> lo = h5::read_doubles(iv, "lower"), hi = h5::read_doubles(iv, "upper"),
-                                hlo = h5::read_doubles(iv, "hessian_lower"), hhi = h5::read_doubles(iv, "hessian_upper");
-      if (lo.size() != names.size() || hi.size() != names.size() || lo_end.size() != names.size() ||
-          hi_end.size() != names.size() || hlo.size() != names.size() || hhi.size() != names.size())
-        throw InputError("the results file is inconsistent: /profile/intervals has columns of unequal length");
+      const store::ProfileFile pf = store::read_profile_file(path, true);
+      j = provenance(pf.provenance);
+      j["level"] = pf.profile.level;
+      j["threshold"] = pf.profile.threshold;
+      j["noise_model"] = pf.profile.noise_model;
+      const std::vector<std::string>& names = pf.interval_names;
+      const std::vector<std::string>&lo_end = pf.lower_end, &hi_end = pf.upper_end;
+      const std::vector<double>&lo = pf.lower, &hi = pf.upper, &hlo = pf.hessian_lower, &hhi = pf.hessian_upper;
       json intervals = json::array();
       for (std::size_t k = 0; k < names.size(); ++k)
         intervals.push_back({{"parameter", names[k]},
@@ -388,18 +365,12 @@ void run_show(const ShowOptions& opt) {
         print_policy_table(std::cout, pf.model, pf.table, 100000);
         return;
       }
-      j = provenance(f.openGroup("/"), kind);
+      j = provenance(pf.provenance);
       const json table = policy_table_json(pf.table);
       for (const auto& [k, v] : table.items()) j[k] = v;
     } else {
       throw InputError("'" + path + "' is not an attain results file (no 'kind' attribute)");
     }
-  } catch (const H5::Exception& e) {
-    // An SWMR journal left by an interrupted run opens only in SWMR-read mode.
-    if (opt.trace >= 0)
-      throw InputError("--trace", "reads a complete results file; '" + path +
-                                      "' is not one (an interrupted run's journal? finish it with --resume)");
-    j = journal_summary(path, e.getDetailMsg());
   }
   if (as_json) {
     std::cout << j.dump(2) << '\n';

@@ -96,6 +96,16 @@ TaskTraceTable read_task_trace(const H5::H5File& f, const std::string& kind, int
   return t;
 }
 
+TaskTraceTable read_task_trace(const std::string& path, const std::string& kind, int id) {
+  try {
+    const H5::H5File f(path, H5F_ACC_RDONLY);
+    return read_task_trace(f, kind, id);
+  } catch (const H5::Exception&) {
+    throw InputError("--trace", "reads a complete results file; '" + path +
+                                    "' is not one (an interrupted run's journal? finish it with --resume)");
+  }
+}
+
 void print_task_trace(std::ostream& os, const TaskTraceTable& t, int every) {
   os << t.id_column << ' ' << t.id << ":";
   for (const auto& [k, v] : t.row) os << ' ' << k << " = " << v << (k == "status" ? "" : ",");

@@ -25,6 +25,7 @@ struct TaskTraceTable {
 
 // InputError when the file's kind has no task rows, or no row has that id.
 TaskTraceTable read_task_trace(const H5::H5File& f, const std::string& kind, int id);
+TaskTraceTable read_task_trace(const std::string& path, const std::string& kind, int id);
 
 // Every entry, or with every > 1 each solve's first, every `every`-th and last.
 void print_task_trace(std::ostream& os, const TaskTraceTable& t, int every);

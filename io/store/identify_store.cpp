@@ -134,6 +134,92 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
 
 }  // namespace
 
+const AttributeSchema<IdentifyAttributes>& identify_attributes_schema() {
+  using A = IdentifyAttributes;
+  static const AttributeSchema<A> schema = {
+      attr<A>("parameter_names", "the estimated parameters, in the order of the estimates' columns",
+              &A::parameter_names),
+      attr<A>("parameter_scales", "each one's search scale: linear or log", &A::parameter_scales),
+      attr<A>("lower", "their lower bounds (the parameters' own units)", &A::lower),
+      attr<A>("upper", "their upper bounds", &A::upper),
+      attr<A>("best_cost", "the least J over the starts", &A::best_cost),
+      attr<A>("best_start", "the start that reached it (-1: every start failed)", &A::best_start),
+      attr<A>("starts_at_best", "starts within the 'equally good' tolerance of the best cost", &A::starts_at_best),
+      attr<A>("optima", "distinct optima among the starts", &A::optima),
+      attr<A>("rank", "the rank of S = dr/dtheta at the best start", &A::rank),
+      attr<A>("summary", "the identifiability in words", &A::summary),
+      attr<A>("method", "the local method: lm, lbfgs or cg", &A::method),
+      attr<A>("integrator", "dopri5, cvodes_bdf or cvodes_adams, as resolved for the model", &A::integrator),
+      attr<A>("integrator_rtol", "its relative tolerance", &A::integrator_rtol),
+      attr<A>("integrator_atol", "its absolute tolerance", &A::integrator_atol),
+      attr<A>("trace", "on: every start's iterations are kept (trace, trace_offsets)", &A::trace),
+      attr<A>("sampler", "how the starts were drawn: sobol, lhs or uniform", &A::sampler),
+      Attribute<A>{"seed", AttributeType::kInt, "the starts' seed (a start's point depends on it and its index only)",
+                   [](const A& a) { return AttributeValue(static_cast<long long>(a.seed)); },
+                   [](A& a, const AttributeValue& v) { a.seed = static_cast<std::uint64_t>(std::get<long long>(v)); }},
+      attr<A>("data_source", "where the data came from (a file, or synthesised)", &A::data_source),
+      attr<A>("noise_model", "gaussian (cost + cost_offset = -ln L) or least_squares", &A::noise_model),
+      attr<A>("objective", "what the cost is, in words", &A::objective),
+      when(attr<A>("noise_sigma", "per state: the noise's standard deviation (Gaussian noise)", &A::noise_sigma),
+           [](const A& a) { return a.noise_model == "gaussian"; }),
+      attr<A>("cost_offset", "-ln L = cost + cost_offset (0 for least squares)", &A::cost_offset),
+  };
+  return schema;
+}
+
+namespace {
+
+const AttributeSchema<IdentifiabilityReport>& identifiability_schema() {
+  using R = IdentifiabilityReport;
+  static const AttributeSchema<R> schema = {
+      attr<R>("weakly_determined",
+              "parameters the rank calls determined that still vary by more than 1 % across the best optimum's starts",
+              &R::weakly_determined),
+  };
+  return schema;
+}
+
+struct DataAttributes {
+  std::vector<double> weights;
+  std::string form;
+};
+const AttributeSchema<DataAttributes>& data_schema() {
+  using D = DataAttributes;
+  static const AttributeSchema<D> schema = {
+      attr<D>("weights", "per state: the weights W of the residuals", &D::weights),
+      attr<D>("form", "sum (over the samples) or integral (trapezoidal, over time)", &D::form),
+  };
+  return schema;
+}
+
+const AttributeSchema<IdentificationFit>& fit_schema() {
+  using F = IdentificationFit;
+  static const AttributeSchema<F> schema = {
+      attr<F>("start", "the start whose estimate the fitted trajectory is of", &F::start),
+  };
+  return schema;
+}
+
+}  // namespace
+
+IdentifyFile read_identify_file(const H5::H5File& f) {
+  IdentifyFile id;
+  id.provenance = read_provenance(f);
+  if (id.provenance.kind != "identify" || !f.nameExists("/identify"))
+    throw InputError("'" + f.getFileName() + "' is not an identification's results file (kind '" +
+                     id.provenance.kind + "'; `attain identify SPEC -o FILE` makes one)");
+  const H5::Group g = f.openGroup("/identify");
+  read_attributes(g, identify_attributes_schema(), id.identify);
+  id.starts = read_table(g, start_result_schema(static_cast<int>(id.identify.parameter_names.size())));
+  if (g.nameExists("identifiability"))
+    id.singular_values = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
+  if (f.nameExists("/identify/data/t")) {
+    id.data_t = h5::read_doubles(f.openGroup("/identify/data"), "t");
+    id.data_y = h5::read_doubles(f.openGroup("/identify/data"), "y");
+  }
+  return id;
+}
+
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
                          const MultiStartOutcome& o, const IdentificationFit& fit, const SearchScaleView& search_scale,
                          bool pypesto_history) {
@@ -151,38 +237,32 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   write_provenance(root, "identify", info, spec.text, spec.path, run);
 
   H5::Group g = file.createGroup("/identify");
-  std::vector<std::string> pnames, pscales;
-  std::vector<double> lower, upper;
+  IdentifyAttributes a;
   for (const auto& e : d.estimated) {
-    pnames.push_back(e.name);
-    pscales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
-    lower.push_back(e.lower);
-    upper.push_back(e.upper);
+    a.parameter_names.push_back(e.name);
+    a.parameter_scales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
+    a.lower.push_back(e.lower);
+    a.upper.push_back(e.upper);
   }
+  a.best_cost = o.best_cost;
+  a.best_start = o.best_start;
+  a.starts_at_best = o.starts_at_best;
+  a.optima = o.optima;
+  a.rank = o.identifiability.rank;
+  a.summary = o.identifiability.summary;
+  a.method = std::string(to_string(spec.config.method));
+  // The integrator as resolved (a spec may leave it to the model): what a profile
+  // of this file integrates with.
+  a.integrator = spec::integrator_name(d.cvodes);
+  a.integrator_rtol = d.cvodes.rtol;
+  a.integrator_atol = d.cvodes.atol;
+  a.trace = trace_setting(spec.config.optimizer.record_trace).second;
+  a.sampler = spec.config.sampler;
+  a.seed = spec.config.seed;
+  a.data_source = spec.data_source;
   write_table(g, schema, o.starts,
               {{"optimum", "int", 1, "the optimum the start belongs to: 0 = the best, -1 = failed"}});
   h5::write(g, "optimum", o.optimum, {S});
-  h5::attribute(g, "parameter_names", pnames);
-  h5::attribute(g, "parameter_scales", pscales);
-  h5::attribute(g, "lower", lower);
-  h5::attribute(g, "upper", upper);
-  h5::attribute(g, "best_cost", o.best_cost);
-  h5::attribute(g, "best_start", static_cast<long long>(o.best_start));
-  h5::attribute(g, "starts_at_best", static_cast<long long>(o.starts_at_best));
-  h5::attribute(g, "optima", static_cast<long long>(o.optima));
-  h5::attribute(g, "rank", static_cast<long long>(o.identifiability.rank));
-  h5::attribute(g, "summary", o.identifiability.summary);
-  h5::attribute(g, "method", std::string(to_string(spec.config.method)));
-  // The integrator as resolved (a spec may leave it to the model): what a profile
-  // of this file integrates with.
-  h5::attribute(g, "integrator", spec::integrator_name(d.cvodes));
-  h5::attribute(g, "integrator_rtol", d.cvodes.rtol);
-  h5::attribute(g, "integrator_atol", d.cvodes.atol);
-  h5::attribute(g, "trace", trace_setting(spec.config.optimizer.record_trace).second);
-  h5::attribute(g, "sampler", spec.config.sampler);
-  h5::attribute(g, "seed", static_cast<long long>(spec.config.seed));
-  h5::attribute(g, "data_source", spec.data_source);
-
   H5::Group id_group = file.createGroup("/identify/identifiability");
   const IdentifiabilityReport& r = o.identifiability;
   h5::write(id_group, "singular_values", r.singular_values, {static_cast<hsize_t>(r.singular_values.size())});
@@ -195,16 +275,16 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   write_matrix("null_space", r.null_space);
   write_matrix("identifiable", r.identifiable);
   h5::write(id_group, "spread", r.spread, {static_cast<hsize_t>(r.spread.size())});
-  h5::attribute(id_group, "weakly_determined", r.weakly_determined);
+  write_attributes(id_group, identifiability_schema(), r);
 
   const IdentificationProblem problem(d);
   const bool gaussian = d.data.noise.kind == NoiseKind::kGaussian;
-  h5::attribute(g, "noise_model", std::string(gaussian ? "gaussian" : "least_squares"));
-  h5::attribute(g, "objective",
-                std::string(gaussian ? "negative log-likelihood -ln L = cost + cost_offset (Gaussian noise, sigma given)"
-                                     : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2"));
-  if (gaussian) h5::attribute(g, "noise_sigma", d.data.noise.sigma);
-  h5::attribute(g, "cost_offset", problem.cost_offset());
+  a.noise_model = gaussian ? "gaussian" : "least_squares";
+  a.objective = gaussian ? "negative log-likelihood -ln L = cost + cost_offset (Gaussian noise, sigma given)"
+                         : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2";
+  if (gaussian) a.noise_sigma = d.data.noise.sigma;
+  a.cost_offset = problem.cost_offset();
+  write_attributes(g, identify_attributes_schema(), a);
   write_pypesto_layout(file, spec, search_scale, o, problem.cost_offset(), pypesto_history);
 
   // The data as used, so that the study can be rerun from this file alone.
@@ -212,8 +292,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   const auto K = static_cast<hsize_t>(d.data.t.size());
   h5::write(data, "t", d.data.t, {K});
   h5::write(data, "y", d.data.y, {K, static_cast<hsize_t>(n)}, true, 4096);  // read whole: not a chunk per sample
-  h5::attribute(data, "weights", d.data.weights);
-  h5::attribute(data, "form", std::string(d.data.integral ? "integral" : "sum"));
+  write_attributes(data, data_schema(), DataAttributes{d.data.weights, d.data.integral ? "integral" : "sum"});
 
   // The fitted trajectory at the best estimate, on a fine grid and at the data times.
   if (fit.start >= 0) {
@@ -221,12 +300,16 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
     h5::write(f, "t", fit.t, {static_cast<hsize_t>(fit.t.size())});
     h5::write(f, "x", fit.x, {static_cast<hsize_t>(fit.t.size()), static_cast<hsize_t>(n)});
     h5::write(f, "x_at_data", fit.x_at_data, {K, static_cast<hsize_t>(n)});
-    h5::attribute(f, "start", static_cast<long long>(fit.start));
+    write_attributes(f, fit_schema(), fit);
   }
   // Flushed, then closed for real with the groups still open (create_results_file
   // closes strongly): a full disk throws here, before the file is renamed into place.
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();
+}
+
+IdentifyFile read_identify_file(const std::string& path, bool ignore_checksum) {
+  return read_results(path, ignore_checksum, [](const H5::H5File& f) { return read_identify_file(f); });
 }
 
 }  // namespace attain::store

@@ -1,7 +1,12 @@
 // The HDF5 layout of a multi-start identification (docs/results.md).
 #pragma once
 
+#include <H5Cpp.h>
+
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "io/spec/identify_spec.hpp"
 #include "io/store/sweep_store.hpp"
@@ -23,5 +28,36 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
                          const MultiStartOutcome& outcome, const IdentificationFit& fit,
                          const SearchScaleView& search_scale,
                          bool pypesto_history = false);
+
+// /identify's attributes: the parameters, the outcome in brief, the settings that a
+// profile of the file repeats, and the noise model.
+struct IdentifyAttributes {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> parameter_names, parameter_scales;
+  std::vector<double> lower, upper;
+  double best_cost = kNaN;
+  int best_start = -1, starts_at_best = 0, optima = 0, rank = 0;
+  std::string summary, method;
+  std::string integrator;  // "" in a file from before it was recorded
+  double integrator_rtol = kNaN, integrator_atol = kNaN;
+  std::string trace, sampler;
+  std::uint64_t seed = 0;
+  std::string data_source, noise_model, objective;
+  std::vector<double> noise_sigma;  // Gaussian noise only
+  double cost_offset = 0.0;
+};
+const AttributeSchema<IdentifyAttributes>& identify_attributes_schema();
+
+// An identification's results file, read back (attain show, attain profile).
+struct IdentifyFile {
+  Provenance provenance;
+  IdentifyAttributes identify;
+  std::vector<StartResult> starts;
+  std::vector<double> singular_values;
+  std::vector<double> data_t, data_y;  // the data as the run used them (empty in older files)
+};
+// The file's kind must be "identify" (InputError otherwise); f is open.
+IdentifyFile read_identify_file(const H5::H5File& f);
+IdentifyFile read_identify_file(const std::string& path, bool ignore_checksum = false);
 
 }  // namespace attain::store

@@ -160,6 +160,55 @@ Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::
   return s;
 }
 
+namespace {
+
+// /policy's attributes.
+struct PolicyAttributes {
+  std::vector<std::string> axes;
+  std::vector<double> switch_columns;
+  int points = 0, points_reached = 0, points_failed = 0, rounds = 0, concurrent_points = 0;
+  SweepSettings settings;
+};
+const AttributeSchema<PolicyAttributes>& policy_attributes_schema() {
+  using A = PolicyAttributes;
+  static const AttributeSchema<A> schema = [] {
+    AttributeSchema<A> s = {
+        attr<A>("axes", "the swept quantities' names, in the order of the values' columns", &A::axes),
+        attr<A>("switch_columns", "per control: the width of switches_<control> (the most switches at any point)",
+                &A::switch_columns),
+        attr<A>("points", "the grid points", &A::points),
+        attr<A>("points_reached", "grid points at which the target is reached", &A::points_reached),
+        attr<A>("points_failed", "grid points whose every terminal problem failed", &A::points_failed),
+        attr<A>("rounds", "the pooled rounds of the run", &A::rounds),
+        attr<A>("concurrent_points", "grid points whose sweeps ran at once", &A::concurrent_points),
+    };
+    for (const Attribute<SweepSettings>& a : sweep_settings_schema("tau_points"))
+      s.push_back({a.name, a.type, a.description, [get = a.get](const A& x) { return get(x.settings); },
+                   [set = a.set](A& x, const AttributeValue& v) { set(x.settings, v); }});
+    return s;
+  }();
+  return schema;
+}
+
+// An axis dataset's attributes (/policy/axes/<name>).
+struct AxisAttributes {
+  std::string quantity;
+  int index = 0;
+  std::string spacing, unit;
+};
+const AttributeSchema<AxisAttributes>& axis_schema() {
+  using A = AxisAttributes;
+  static const AttributeSchema<A> schema = {
+      attr<A>("quantity", "what is swept: parameter, x0 or target", &A::quantity),
+      attr<A>("index", "its index among the model's parameters or states", &A::index),
+      attr<A>("spacing", "listed, linear or log", &A::spacing),
+      attr<A>("unit", "its unit", &A::unit),
+  };
+  return schema;
+}
+
+}  // namespace
+
 void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
                                 const ParameterSweepOutcome& outcome) {
   H5::Exception::dontPrint();
@@ -175,23 +224,21 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   for (const PointOutcome& p : outcome.points) raw += 2 * raw_bytes(task_schema, p.sweep.tasks);
   H5::H5File file = create_results_file(path, raw);
   H5::Group root = file.openGroup("/");
-  write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run);
-  write_sweep_problem(root, spec);  // the base problem; the grid writes its values in
+  write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run, attribute_entries(sweep_problem_schema()));
+  // The base problem; the grid writes its values in.
+  write_attributes(root, sweep_problem_schema(), sweep_problem_attributes(spec), false);
   std::vector<std::string> names;
   for (const auto& c : info.controls) names.push_back(c.name);
 
   H5::Group g = file.createGroup("/policy");
-  std::vector<std::string> axis_names;
-  for (const SweptAxis& a : grid.axes) axis_names.push_back(a.name);
-  h5::attribute(g, "axes", axis_names);
+  PolicyAttributes pa;
+  for (const SweptAxis& a : grid.axes) pa.axes.push_back(a.name);
   H5::Group ag = g.createGroup("axes");
   for (const SweptAxis& a : grid.axes) {
     h5::write(ag, a.name, a.values, {static_cast<hsize_t>(a.values.size())});
     H5::DataSet ds = ag.openDataSet(a.name);
-    h5::attribute(ds, "quantity", std::string(to_string(a.quantity)));
-    h5::attribute(ds, "index", static_cast<long long>(a.index));
-    h5::attribute(ds, "spacing", std::string(to_string(a.spacing)));
-    h5::attribute(ds, "unit", a.unit);
+    write_attributes_only(ds, axis_schema(),
+                          AxisAttributes{std::string(to_string(a.quantity)), a.index, std::string(to_string(a.spacing)), a.unit});
   }
 
   std::vector<PolicyEntry> entries;
@@ -203,18 +250,14 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
         switches[c] = std::max(switches[c], static_cast<int>(p.policy.controls[c].switches.size()));
   }
   write_table(g, policy_schema({n, m, N}, names, d, switches), entries);
-  std::vector<double> switch_widths(switches.begin(), switches.end());
-  h5::attribute(g, "switch_columns", switch_widths);
-
+  pa.switch_columns.assign(switches.begin(), switches.end());
   const TimeSweepConfig& c = spec.config;
-  long long reached = 0, failed = 0;
-  for (const PolicyEntry& e : entries) reached += e.reached ? 1 : 0, failed += e.failed ? 1 : 0;
-  h5::attribute(g, "points", static_cast<long long>(entries.size()));
-  h5::attribute(g, "points_reached", reached);
-  h5::attribute(g, "points_failed", failed);
-  h5::attribute(g, "rounds", static_cast<long long>(outcome.rounds));
-  h5::attribute(g, "concurrent_points", static_cast<long long>(spec.parameter_sweep->concurrent_points));
-  write_sweep_settings(g, c, "tau_points");
+  for (const PolicyEntry& e : entries) pa.points_reached += e.reached ? 1 : 0, pa.points_failed += e.failed ? 1 : 0;
+  pa.points = static_cast<int>(entries.size());
+  pa.rounds = outcome.rounds;
+  pa.concurrent_points = spec.parameter_sweep->concurrent_points;
+  pa.settings = sweep_settings(c);
+  write_attributes(g, policy_attributes_schema(), pa);
 
   // Every terminal problem, grouped by grid point (the φ(τ) curve of point p: rows with point = p).
   std::vector<PointTauResult> rows;
@@ -245,40 +288,46 @@ PolicyFile read_policy_file(const std::string& path) {
     throw InputError("cannot open '" + path + "' as an HDF5 results file");
   }
   H5::Group root = file.openGroup("/");
-  if (h5::read_string_attr(root, "kind") != "parameter_sweep" || !file.nameExists("/policy"))
-    throw InputError("'" + path + "' is not a parameter sweep's results file (kind '" +
-                     h5::read_string_attr(root, "kind") + "'; `attain sweep` on a spec with [parameter_sweep] makes one)");
-  f.model = h5::read_string_attr(root, "model");
-  f.spec_text = h5::read_string_attr(root, "spec");
-  f.spec_path = h5::read_string_attr(root, "spec_path");
+  const Provenance p = read_provenance(file);
+  if (p.kind != "parameter_sweep" || !file.nameExists("/policy"))
+    throw InputError("'" + path + "' is not a parameter sweep's results file (kind '" + p.kind +
+                     "'; `attain sweep` on a spec with [parameter_sweep] makes one)");
+  f.provenance = p;
+  f.model = p.model;
+  f.spec_text = p.spec;
+  f.spec_path = p.spec_path;
+  SweepProblemAttributes problem;
+  read_attributes(root, sweep_problem_schema(), problem);
   PolicyTable& t = f.table;
-  t.control_names = h5::read_strings_attr(root, "control_names");
-  t.lower = h5::read_doubles_attr(root, "control_lower");
-  t.upper = h5::read_doubles_attr(root, "control_upper");
+  t.control_names = problem.control_names;
+  t.lower = problem.control_lower;
+  t.upper = problem.control_upper;
   H5::Group g = file.openGroup("/policy");
-  t.intervals = static_cast<int>(h5::read_int_attr(g, "full_intervals"));
-  t.phi_tolerance = h5::read_double_attr(g, "phi_tolerance");
+  PolicyAttributes pa;
+  read_attributes(g, policy_attributes_schema(), pa);
+  t.intervals = pa.settings.full_intervals;
+  t.phi_tolerance = pa.settings.phi_tolerance;
   H5::Group ag = g.openGroup("axes");
-  for (const std::string& name : h5::read_strings_attr(g, "axes")) {
+  for (const std::string& name : pa.axes) {
     SweptAxis a;
     a.name = name;
     a.values = h5::read_doubles(ag, name);
-    H5::DataSet ds = ag.openDataSet(name);
-    const std::string q = h5::read_string_attr(ds, "quantity");
-    a.quantity = q == "x0" ? SweptQuantity::kInitialState : q == "target" ? SweptQuantity::kTarget
-                                                                          : SweptQuantity::kParameter;
-    a.index = static_cast<int>(h5::read_int_attr(ds, "index"));
-    const std::string sp = h5::read_string_attr(ds, "spacing");
-    a.spacing = sp == "log" ? AxisSpacing::kLog : sp == "linear" ? AxisSpacing::kLinear : AxisSpacing::kListed;
-    a.unit = h5::read_string_attr(ds, "unit");
+    AxisAttributes aa;
+    read_attributes(ag.openDataSet(name), axis_schema(), aa);
+    a.quantity = aa.quantity == "x0"       ? SweptQuantity::kInitialState
+                 : aa.quantity == "target" ? SweptQuantity::kTarget
+                                           : SweptQuantity::kParameter;
+    a.index = aa.index;
+    a.spacing = aa.spacing == "log" ? AxisSpacing::kLog : aa.spacing == "linear" ? AxisSpacing::kLinear : AxisSpacing::kListed;
+    a.unit = aa.unit;
     t.grid.axes.push_back(std::move(a));
   }
-  const std::vector<double> widths = h5::read_doubles_attr(g, "switch_columns");
+  const std::vector<double>& widths = pa.switch_columns;
   const int m = static_cast<int>(t.control_names.size());
   if (static_cast<int>(widths.size()) != m || static_cast<int>(t.lower.size()) != m ||
       static_cast<int>(t.upper.size()) != m || t.intervals < 1 || t.grid.axes.empty())
     throw InputError("the results file '" + path + "' is inconsistent: its policy table's sizes do not agree");
-  const std::vector<double> x0 = h5::read_doubles_attr(root, "x0");
+  const std::vector<double>& x0 = problem.x0;
   const std::vector<int> switches(widths.begin(), widths.end());
   t.entries = read_table(g, policy_schema({static_cast<int>(x0.size()), m, t.intervals}, t.control_names,
                                           static_cast<int>(t.grid.axes.size()), switches));

@@ -36,6 +36,7 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
 
 // What `attain policy` needs of a results file: the table and the spec that made it.
 struct PolicyFile {
+  Provenance provenance;
   PolicyTable table;
   std::string model;
   std::string spec_text;

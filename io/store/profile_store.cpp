@@ -81,6 +81,69 @@ ProfileJournal::Contents read_profile_journal(const std::string& path) {
       [](const JournalHeader& h) { return profile_point_schema(static_cast<int>(h.size("num_parameters"))); });
 }
 
+namespace {
+
+struct ProfileRootAttributes {
+  std::string identification_file;
+};
+const AttributeSchema<ProfileRootAttributes>& profile_root_schema() {
+  using R = ProfileRootAttributes;
+  static const AttributeSchema<R> schema = {
+      attr<R>("identification_file", "the identification's results file the profiles start from",
+              &R::identification_file),
+  };
+  return schema;
+}
+
+}  // namespace
+
+const AttributeSchema<ProfileAttributes>& profile_attributes_schema() {
+  using A = ProfileAttributes;
+  static const AttributeSchema<A> schema = {
+      attr<A>("parameter_names", "the estimated parameters (theta's columns)", &A::parameter_names),
+      attr<A>("parameter_scales", "each one's search scale: linear or log", &A::parameter_scales),
+      attr<A>("theta_hat", "the best estimate the walks start from, on the search scale", &A::theta_hat),
+      attr<A>("best_cost", "J at the best estimate", &A::best_cost),
+      attr<A>("cost_offset", "-ln L = cost + cost_offset (0 for least squares)", &A::cost_offset),
+      attr<A>("level", "the intervals' confidence level", &A::level),
+      attr<A>("trace", "on: every point's iterations are kept (trace, trace_offsets)", &A::trace),
+      attr<A>("chi2", "the chi-square quantile of one degree of freedom at the level", &A::chi2),
+      attr<A>("threshold", "the rise of J that ends an interval", &A::threshold),
+      attr<A>("noise_model", "gaussian or least_squares", &A::noise_model),
+      attr<A>("threshold_meaning", "how the threshold is made, in words", &A::threshold_meaning),
+      attr<A>("step", "a walk's step, as a fraction of the parameter's range", &A::step),
+      attr<A>("max_steps", "steps per direction at most", &A::max_steps),
+      attr<A>("rounds", "the rounds of the run", &A::rounds),
+      when(attr<A>("combination_names", "the profiled linear combinations (rows with parameter = q + m)",
+                   &A::combination_names),
+           [](const A& a) { return !a.combination_names.empty(); }),
+  };
+  return schema;
+}
+
+ProfileFile read_profile_file(const H5::H5File& f) {
+  ProfileFile p;
+  p.provenance = read_provenance(f);
+  if (p.provenance.kind != "profile" || !f.nameExists("/profile"))
+    throw InputError("'" + f.getFileName() + "' is not a profile's results file (kind '" + p.provenance.kind +
+                     "'; `attain profile IDENTIFICATION -o FILE` makes one)");
+  const H5::Group g = f.openGroup("/profile");
+  read_attributes(g, profile_attributes_schema(), p.profile);
+  const H5::Group iv = g.openGroup("intervals");
+  p.interval_names = h5::read_strings(iv, "name");
+  p.lower_end = h5::read_strings(iv, "lower_end");
+  p.upper_end = h5::read_strings(iv, "upper_end");
+  p.lower = h5::read_doubles(iv, "lower");
+  p.upper = h5::read_doubles(iv, "upper");
+  p.hessian_lower = h5::read_doubles(iv, "hessian_lower");
+  p.hessian_upper = h5::read_doubles(iv, "hessian_upper");
+  const std::size_t n = p.interval_names.size();
+  if (p.lower.size() != n || p.upper.size() != n || p.lower_end.size() != n || p.upper_end.size() != n ||
+      p.hessian_lower.size() != n || p.hessian_upper.size() != n)
+    throw InputError("the results file is inconsistent: /profile/intervals has columns of unequal length");
+  return p;
+}
+
 void write_profile_file(const std::string& path, const std::string& identification_file,
                         const spec::IdentifySpec& spec, const RunInfo& run, const ProfileConfig& config,
                         const ProfileOutcome& o) {
@@ -92,44 +155,41 @@ void write_profile_file(const std::string& path, const std::string& identificati
   // The table, and as much again for pyPESTO's profile layout.
   H5::H5File file = create_results_file(path, 2 * raw_bytes(schema, o.points) + (std::uintmax_t{1} << 20));
   H5::Group root = file.openGroup("/");
-  write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run);
-  h5::attribute(root, "identification_file", identification_file);
+  ProfileRootAttributes ra{identification_file};
+  write_attributes(root, profile_root_schema(), ra, false);
+  write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run, attribute_entries(profile_root_schema()));
 
   H5::Group g = file.createGroup("/profile");
   write_table(g, schema, o.points);
-  std::vector<std::string> names, scales;
+  std::vector<std::string> names;
+  ProfileAttributes a;
   for (const auto& e : d.estimated) {
     names.push_back(e.name);
-    scales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
+    a.parameter_scales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
   }
+  a.parameter_names = names;
   const bool gaussian = d.data.noise.kind == NoiseKind::kGaussian;
-  h5::attribute(g, "parameter_names", names);
-  h5::attribute(g, "parameter_scales", scales);
-  h5::attribute(g, "theta_hat", config.theta_hat);
-  h5::attribute(g, "best_cost", config.best_cost);
-  h5::attribute(g, "cost_offset", problem.cost_offset());
-  h5::attribute(g, "level", config.level);
-  h5::attribute(g, "trace", trace_setting(config.identification.optimizer.record_trace).second);
-  h5::attribute(g, "chi2", chi2_quantile_1(config.level));
-  h5::attribute(g, "threshold", o.threshold);
-  h5::attribute(g, "noise_model", std::string(gaussian ? "gaussian" : "least_squares"));
-  h5::attribute(g, "threshold_meaning",
-                std::string(gaussian ? "likelihood ratio: J - J* <= chi2_1(level)/2"
-                                     : "least squares: J - J* <= chi2_1(level)/2 s^2, s^2 = 2 J*/(N - q) from the fit, "
-                                       "and at least the multistart's 'equally good'"));
-  h5::attribute(g, "step", config.step);
-  h5::attribute(g, "max_steps", static_cast<long long>(config.max_steps));
-  h5::attribute(g, "rounds", static_cast<long long>(o.rounds));
+  a.theta_hat = config.theta_hat;
+  a.best_cost = config.best_cost;
+  a.cost_offset = problem.cost_offset();
+  a.level = config.level;
+  a.trace = trace_setting(config.identification.optimizer.record_trace).second;
+  a.chi2 = chi2_quantile_1(config.level);
+  a.threshold = o.threshold;
+  a.noise_model = gaussian ? "gaussian" : "least_squares";
+  a.threshold_meaning = gaussian ? "likelihood ratio: J - J* <= chi2_1(level)/2"
+                                 : "least squares: J - J* <= chi2_1(level)/2 s^2, s^2 = 2 J*/(N - q) from the fit, "
+                                   "and at least the multistart's 'equally good'";
+  a.step = config.step;
+  a.max_steps = config.max_steps;
+  a.rounds = o.rounds;
+  for (const ProfileCombination& c : config.combinations) a.combination_names.push_back(c.name);
+  write_attributes(g, profile_attributes_schema(), a);
   if (!config.combinations.empty()) {
     // Profiled combinations: rows with parameter = q + m hold combination m's value.
-    std::vector<std::string> cnames;
     std::vector<double> weights;
-    for (const ProfileCombination& c : config.combinations) {
-      cnames.push_back(c.name);
-      weights.insert(weights.end(), c.weights.begin(), c.weights.end());
-    }
-    h5::attribute(g, "combination_names", cnames);
-    h5::write(g, "combination_weights", weights, {cnames.size(), static_cast<hsize_t>(q)});
+    for (const ProfileCombination& c : config.combinations) weights.insert(weights.end(), c.weights.begin(), c.weights.end());
+    h5::write(g, "combination_weights", weights, {a.combination_names.size(), static_cast<hsize_t>(q)});
   }
 
   // The intervals, per profiled parameter, on θ and in the parameter's own units,
@@ -252,6 +312,10 @@ void write_profile_file(const std::string& path, const std::string& identificati
   }
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();
+}
+
+ProfileFile read_profile_file(const std::string& path, bool ignore_checksum) {
+  return read_results(path, ignore_checksum, [](const H5::H5File& f) { return read_profile_file(f); });
 }
 
 }  // namespace attain::store

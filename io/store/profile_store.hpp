@@ -29,4 +29,29 @@ void write_profile_file(const std::string& path, const std::string& identificati
                         const spec::IdentifySpec& spec, const RunInfo& run, const ProfileConfig& config,
                         const ProfileOutcome& outcome);
 
+// /profile's attributes.
+struct ProfileAttributes {
+  std::vector<std::string> parameter_names, parameter_scales;
+  std::vector<double> theta_hat;
+  double best_cost = 0, cost_offset = 0, level = 0;
+  std::string trace;
+  double chi2 = 0, threshold = 0;
+  std::string noise_model, threshold_meaning;
+  double step = 0;
+  int max_steps = 0, rounds = 0;
+  std::vector<std::string> combination_names;
+};
+const AttributeSchema<ProfileAttributes>& profile_attributes_schema();
+
+// A profile's results file, read back (attain show): its attributes and intervals.
+struct ProfileFile {
+  Provenance provenance;
+  ProfileAttributes profile;
+  std::vector<std::string> interval_names, lower_end, upper_end;
+  std::vector<double> lower, upper, hessian_lower, hessian_upper;
+};
+// The file's kind must be "profile" (InputError otherwise); f is open.
+ProfileFile read_profile_file(const H5::H5File& f);
+ProfileFile read_profile_file(const std::string& path, bool ignore_checksum = false);
+
 }  // namespace attain::store

@@ -5,8 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 
 #include "attain_version.hpp"
+#include "engine/errors.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
 #include "io/store/result_rows.hpp"
@@ -23,56 +25,229 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
+const AttributeSchema<Provenance>& provenance_schema() {
+  using P = Provenance;
+  static const AttributeSchema<P> schema = {
+      attr<P>("attain_version", "version and git commit, e.g. 0.2.0+git.1a2b3c4d5e6f", &P::attain_version),
+      attr<P>("kind", "what the file holds: sweep, parameter_sweep, identify or profile", &P::kind),
+      attr<P>("model", "the model's name", &P::model),
+      attr<P>("spec", "the spec's full text", &P::spec),
+      attr<P>("spec_path", "where the spec was read from", &P::spec_path),
+      attr<P>("command", "the command line", &P::command),
+      attr<P>("created_utc", "when the file was written (ISO 8601, UTC)", &P::created_utc),
+      attr<P>("threads", "the run's threads (rank 0's, across MPI ranks)", &P::threads),
+      attr<P>("wall_seconds", "the run's wall time", &P::wall_seconds),
+      attr<P>("host_cores", "the cores of the machine that wrote the file", &P::host_cores),
+      attr<P>("time_unit", "the model's unit of time", &P::time_unit),
+      when(attr<P>("mpi_ranks", "MPI ranks of a run across ranks (absent for one process)", &P::mpi_ranks),
+           [](const P& p) { return p.mpi_ranks > 1; }),
+      when(attr<P>("mpi_threads", "each rank's threads (a run across ranks)", &P::mpi_threads),
+           [](const P& p) { return p.mpi_ranks > 1; }),
+      when(attr<P>("mpi_hosts", "each rank's host (a run across ranks)", &P::mpi_hosts),
+           [](const P& p) { return p.mpi_ranks > 1; }),
+      attr<P>("state_names", "the states' names", &P::state_names),
+      attr<P>("state_units", "the states' units", &P::state_units),
+  };
+  return schema;
+}
+
+Provenance provenance_of(const std::string& kind, const ModelInfo& info, const std::string& spec_text,
+                         const std::string& spec_path, const RunInfo& run) {
+  Provenance p;
+  p.attain_version = ATTAIN_VERSION;
+  p.kind = kind;
+  p.model = info.name;
+  p.spec = spec_text;
+  p.spec_path = spec_path;
+  p.command = run.command;
+  p.created_utc = run.created_utc;
+  p.threads = run.threads;
+  p.wall_seconds = run.wall_seconds;
+  p.host_cores = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+  p.time_unit = info.time_unit;
+  p.mpi_ranks = run.ranks;
+  p.mpi_threads.assign(run.rank_threads.begin(), run.rank_threads.end());
+  p.mpi_hosts = run.rank_hosts;
+  for (const auto& s : info.states) p.state_names.push_back(s.name), p.state_units.push_back(s.unit);
+  return p;
+}
+
 void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
-                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run) {
-  h5::attribute(root, "attain_version", std::string(ATTAIN_VERSION));
-  h5::attribute(root, "kind", kind);
-  h5::attribute(root, "model", info.name);
-  h5::attribute(root, "spec", spec_text);
-  h5::attribute(root, "spec_path", spec_path);
-  h5::attribute(root, "command", run.command);
-  h5::attribute(root, "created_utc", run.created_utc);
-  h5::attribute(root, "threads", static_cast<long long>(run.threads));
-  h5::attribute(root, "wall_seconds", run.wall_seconds);
-  h5::attribute(root, "host_cores", static_cast<long long>(sysconf(_SC_NPROCESSORS_ONLN)));
-  h5::attribute(root, "time_unit", info.time_unit);
+                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run,
+                      const std::vector<ColumnEntry>& more) {
+  write_attributes(root, provenance_schema(), provenance_of(kind, info, spec_text, spec_path, run), false);
   if (run.ranks > 1) {
-    h5::attribute(root, "mpi_ranks", static_cast<long long>(run.ranks));
-    h5::attribute(root, "mpi_threads", std::vector<double>(run.rank_threads.begin(), run.rank_threads.end()));
-    h5::attribute(root, "mpi_hosts", run.rank_hosts);
     H5::Group m = root.createGroup("mpi");
     h5::write(m, "task_rank", run.task_rank, {static_cast<hsize_t>(run.task_rank.size())});
   }
-  std::vector<std::string> names, units;
-  for (const auto& s : info.states) names.push_back(s.name), units.push_back(s.unit);
-  h5::attribute(root, "state_names", names);
-  h5::attribute(root, "state_units", units);
+  std::vector<ColumnEntry> entries = attribute_entries(provenance_schema());
+  entries.insert(entries.end(), more.begin(), more.end());
+  write_attribute_entries(root, entries);
 }
 
-void write_sweep_problem(H5::Group& root, const spec::SweepSpec& spec) {
+Provenance read_provenance(const H5::H5File& f) {
+  Provenance p;
+  read_attributes(f.openGroup("/"), provenance_schema(), p);
+  return p;
+}
+
+const AttributeSchema<SweepProblemAttributes>& sweep_problem_schema() {
+  using A = SweepProblemAttributes;
+  static const AttributeSchema<A> schema = {
+      attr<A>("control_names", "the controls' names", &A::control_names),
+      attr<A>("control_units", "the controls' units", &A::control_units),
+      attr<A>("control_lower", "the controls' lower bounds", &A::control_lower),
+      attr<A>("control_upper", "the controls' upper bounds", &A::control_upper),
+      attr<A>("x0", "the initial state", &A::x0),
+      attr<A>("target", "the target state x_d", &A::target),
+      attr<A>("weights", "the weights W of the terminal cost ½‖W(x(τ) − x_d)‖²", &A::weights),
+  };
+  return schema;
+}
+
+SweepProblemAttributes sweep_problem_attributes(const spec::SweepSpec& spec) {
   const TerminalProblemData& d = spec.config.problem;
-  std::vector<std::string> names, units;
-  for (const auto& c : d.model->info().controls) names.push_back(c.name), units.push_back(c.unit);
-  h5::attribute(root, "control_names", names);
-  h5::attribute(root, "control_units", units);
-  h5::attribute(root, "control_lower", d.lower);
-  h5::attribute(root, "control_upper", d.upper);
-  h5::attribute(root, "x0", d.x0);
-  h5::attribute(root, "target", d.target);
-  h5::attribute(root, "weights", d.weights);
+  SweepProblemAttributes a;
+  for (const auto& c : d.model->info().controls) a.control_names.push_back(c.name), a.control_units.push_back(c.unit);
+  a.control_lower = d.lower;
+  a.control_upper = d.upper;
+  a.x0 = d.x0;
+  a.target = d.target;
+  a.weights = d.weights;
+  return a;
 }
 
-void write_sweep_settings(H5::Group& g, const TimeSweepConfig& c, const std::string& points_name) {
-  h5::attribute(g, "tau_min", c.tau_min);
-  h5::attribute(g, "tau_max", c.tau_max);
-  h5::attribute(g, points_name, static_cast<long long>(c.points));
-  h5::attribute(g, "phi_tolerance", c.phi_tolerance);
-  h5::attribute(g, "refine_to", c.refine_to);
-  h5::attribute(g, "strategy", std::string(to_string(c.strategy)));
-  h5::attribute(g, "method", std::string(to_string(c.solve.method)));
-  h5::attribute(g, "trace", trace_setting(c.solve.optimizer.record_trace).second);
-  h5::attribute(g, "full_intervals", static_cast<long long>(c.problem.grid.intervals));
+AttributeSchema<SweepSettings> sweep_settings_schema(const std::string& points_name) {
+  using S = SweepSettings;
+  return {
+      attr<S>("tau_min", "the smallest final time of the grid", &S::tau_min),
+      attr<S>("tau_max", "the largest final time of the grid", &S::tau_max),
+      attr<S>(points_name, "the grid's final times", &S::points),
+      attr<S>("phi_tolerance", "phi at or below which the target counts as reached", &S::phi_tolerance),
+      attr<S>("refine_to", "the bracket's width at which the k-section stops", &S::refine_to),
+      attr<S>("strategy", "grid or thesis", &S::strategy),
+      attr<S>("method", "the terminal problems' optimiser: lm, lbfgs or cg", &S::method),
+      attr<S>("trace", "on: every task's iterations are kept (trace, trace_offsets)", &S::trace),
+      attr<S>("full_intervals", "N, the control intervals of the spec", &S::full_intervals),
+  };
 }
+
+SweepSettings sweep_settings(const TimeSweepConfig& c) {
+  SweepSettings s;
+  s.tau_min = c.tau_min;
+  s.tau_max = c.tau_max;
+  s.points = c.points;
+  s.phi_tolerance = c.phi_tolerance;
+  s.refine_to = c.refine_to;
+  s.strategy = std::string(to_string(c.strategy));
+  s.method = std::string(to_string(c.solve.method));
+  s.trace = trace_setting(c.solve.optimizer.record_trace).second;
+  s.full_intervals = c.problem.grid.intervals;
+  return s;
+}
+
+const AttributeSchema<SweepAttributes>& sweep_attributes_schema() {
+  using A = SweepAttributes;
+  static const AttributeSchema<A> schema = [] {
+    AttributeSchema<A> s = {
+        attr<A>("tau_star", "the grid's tau*: the first tau at which phi <= phi_tolerance (NaN: not reached)",
+                &A::tau_star),
+        attr<A>("reached", "1 when the target is reached in [tau_min, tau_max]", &A::reached),
+        attr<A>("phi_min", "m0: the least phi over the sweep", &A::phi_min),
+        attr<A>("tau_at_phi_min", "tau0: the first tau where phi_min is attained", &A::tau_at_phi_min),
+        attr<A>("bracket_lo", "the final bracket's lower end (phi above the tolerance)", &A::bracket_lo),
+        attr<A>("bracket_hi", "the final bracket's upper end (reached)", &A::bracket_hi),
+        attr<A>("optimal_task", "the task at tau* (or tau0), whose control is /sweep/optimal", &A::optimal_task),
+        attr<A>("message", "the outcome in words", &A::message),
+    };
+    // The settings, nested: each of their attributes on the same group.
+    for (const Attribute<SweepSettings>& a : sweep_settings_schema("points"))
+      s.push_back({a.name, a.type, a.description, [get = a.get](const A& x) { return get(x.settings); },
+                   [set = a.set](A& x, const AttributeValue& v) { set(x.settings, v); }});
+    return s;
+  }();
+  return schema;
+}
+
+namespace {
+
+struct TrajectoryAttributes {
+  double tau = 0;
+  std::vector<double> bang_fraction, sign_agreement;
+};
+const AttributeSchema<TrajectoryAttributes>& trajectory_schema() {
+  using T = TrajectoryAttributes;
+  static const AttributeSchema<T> schema = {
+      attr<T>("tau", "the final time of this solution", &T::tau),
+      attr<T>("bang_fraction", "per control: the share of intervals on a bound", &T::bang_fraction),
+      attr<T>("sign_agreement",
+              "per control: the share of intervals where the control sits on the bound the switching function's "
+              "sign picks (eqs. 3.2-3.3; NaN: no costate)",
+              &T::sign_agreement),
+  };
+  return schema;
+}
+
+// /sweep/polished: the polish's outcome, and when it polished, its certificate.
+const AttributeSchema<PolishResult>& polished_schema() {
+  using P = PolishResult;
+  using C = PolishCertificate;
+  const auto polished = [](const P& p) { return p.polished; };
+  // A certificate's member, written only for a polished tau*.
+  const auto cert = [polished](auto member, std::string name, std::string description) {
+    Attribute<C> a = attr<C>(std::move(name), std::move(description), member);
+    return Attribute<P>{a.name, a.type, a.description, [get = a.get](const P& p) { return get(p.certificate); },
+                        [set = a.set](P& p, const AttributeValue& v) { set(p.certificate, v); }, polished};
+  };
+  static const AttributeSchema<P> schema = {
+      attr<P>("status", "polished, skipped: <why>, or failed: <why>", &P::status),
+      attr<P>("polished", "1 when tau* was polished by switching times", &P::polished),
+      attr<P>("tau_star", "the polished tau* (NaN: not polished)", &P::tau),
+      attr<P>("grid_tau_star", "the sweep's own tau*", &P::grid_tau),
+      attr<P>("from_task", "the sweep task whose switching structure was polished", &P::from_task),
+      attr<P>("iterations", "Newton iterations", &P::iterations),
+      attr<P>("residual", "||W(x(tau) - x_d)|| by the polishing integrator", &P::residual),
+      attr<P>("seconds", "the polish's wall time", &P::seconds),
+      cert(&C::certified, "certified", "1 when every check of the certificate holds"),
+      cert(&C::verdict, "verdict", "the certificate in words: what holds, or what failed"),
+      cert(&C::integrator, "independent_integrator", "the integrator that re-simulates the polished control"),
+      cert(&C::independent_distance, "independent_distance", "||W(x(tau) - x_d)|| by that integrator"),
+      cert(&C::integrator_difference, "integrator_difference", "||x(tau)|| difference between the two integrators"),
+      cert(&C::condition, "condition", "the largest over the smallest singular value of dr/d(s, tau)"),
+      cert(&C::rank, "rank", "the rank of dr/d(s, tau)"),
+      cert(&C::unknowns, "unknowns", "switching times and tau"),
+      cert(&C::isolated, "isolated", "1: the solution is isolated (full column rank, or tau strictly least)"),
+      cert(&C::reduced_hessian_min, "reduced_hessian_min",
+           "more unknowns than equations: the least eigenvalue of the Lagrangian's Hessian on the null space"),
+      cert(&C::multiplier_residual, "multiplier_residual", "||J^T mu + e_tau|| (0 at a stationary point)"),
+      cert(&C::abnormal, "abnormal", "1: the multiplier has psi0 = 0 (a tangential approach)"),
+      cert(&C::hamiltonian_deviation, "hamiltonian_deviation",
+           "max |1 + psi^T f| / (1 + max |psi^T f|) (0 for an autonomous model)"),
+      cert(&C::shorter_tau, "shorter_tau", "tau*(1 - 1e-3), where the same structure must miss the target"),
+      cert(&C::shorter_tau_distance, "shorter_tau_distance", "the nearest the structure gets there"),
+      cert(&C::sign_agreement, "sign_agreement",
+           "per control: the share of samples on the bound the switching function's sign picks"),
+      cert(&C::worst_sign_violation, "worst_sign_violation",
+           "per control: the largest wrong-signed |sigma_j| / max |sigma_j|"),
+      cert(&C::switching_function_at_switches, "switching_function_at_switches",
+           "per control: max |sigma_j(s)| / max |sigma_j| at its switches"),
+      Attribute<P>{"singular_control", AttributeType::kDoubles,
+                   "per control: 1 if its switching function vanishes on the whole horizon",
+                   [](const P& p) {
+                     return AttributeValue(
+                         std::vector<double>(p.certificate.singular.begin(), p.certificate.singular.end()));
+                   },
+                   [](P& p, const AttributeValue& v) {
+                     const auto& d = std::get<std::vector<double>>(v);
+                     p.certificate.singular.assign(d.begin(), d.end());
+                   },
+                   polished},
+      cert(&C::singular_values, "singular_values", "of dr/d(s, tau)"),
+  };
+  return schema;
+}
+
+}  // namespace
 
 namespace {
 
@@ -100,44 +275,15 @@ void write_trajectory(H5::H5File& file, const std::string& group, const OptimalT
   for (int k = 0; k < m; ++k)
     h5::write(st, info.controls[k].name, t.switching_times[k],
               {static_cast<hsize_t>(t.switching_times[k].size())});
-  h5::attribute(o, "tau", t.tau);
-  h5::attribute(o, "bang_fraction", t.bang_fraction);
-  h5::attribute(o, "sign_agreement", t.sign_agreement);
+  write_attributes(o, trajectory_schema(), TrajectoryAttributes{t.tau, t.bang_fraction, t.sign_agreement});
 }
 
 void write_polished(H5::H5File& file, const PolishResult& p, const ModelInfo& info) {
   const int m = info.num_controls();
   H5::Group g = file.createGroup("/sweep/polished");
   const PolishCertificate& c = p.certificate;
-  h5::attribute(g, "status", p.status);
-  h5::attribute(g, "polished", static_cast<long long>(p.polished ? 1 : 0));
-  h5::attribute(g, "tau_star", p.tau);
-  h5::attribute(g, "grid_tau_star", p.grid_tau);
-  h5::attribute(g, "from_task", static_cast<long long>(p.from_task));
-  h5::attribute(g, "iterations", static_cast<long long>(p.iterations));
-  h5::attribute(g, "residual", p.residual);
-  h5::attribute(g, "seconds", p.seconds);
+  write_attributes(g, polished_schema(), p);
   if (!p.polished) return;
-  h5::attribute(g, "certified", static_cast<long long>(c.certified ? 1 : 0));
-  h5::attribute(g, "verdict", c.verdict);
-  h5::attribute(g, "independent_integrator", c.integrator);
-  h5::attribute(g, "independent_distance", c.independent_distance);
-  h5::attribute(g, "integrator_difference", c.integrator_difference);
-  h5::attribute(g, "condition", c.condition);
-  h5::attribute(g, "rank", static_cast<long long>(c.rank));
-  h5::attribute(g, "unknowns", static_cast<long long>(c.unknowns));
-  h5::attribute(g, "isolated", static_cast<long long>(c.isolated ? 1 : 0));
-  h5::attribute(g, "reduced_hessian_min", c.reduced_hessian_min);
-  h5::attribute(g, "multiplier_residual", c.multiplier_residual);
-  h5::attribute(g, "abnormal", static_cast<long long>(c.abnormal ? 1 : 0));
-  h5::attribute(g, "hamiltonian_deviation", c.hamiltonian_deviation);
-  h5::attribute(g, "shorter_tau", c.shorter_tau);
-  h5::attribute(g, "shorter_tau_distance", c.shorter_tau_distance);
-  h5::attribute(g, "sign_agreement", c.sign_agreement);
-  h5::attribute(g, "worst_sign_violation", c.worst_sign_violation);
-  h5::attribute(g, "switching_function_at_switches", c.switching_function_at_switches);
-  h5::attribute(g, "singular_control", std::vector<double>(c.singular.begin(), c.singular.end()));
-  h5::attribute(g, "singular_values", c.singular_values);
   H5::Group st = g.createGroup("switching_times");
   for (int k = 0; k < m; ++k) {
     const std::vector<double> t = p.control.times_of(k);
@@ -165,31 +311,109 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   constexpr std::uintmax_t kTrajectories = 1 << 20;  // about: two trajectories and the polish
   H5::H5File file = create_results_file(path, raw_bytes(schema, outcome.tasks) + kTrajectories);
   H5::Group root = file.openGroup("/");
-  write_sweep_problem(root, spec);
+  write_attributes(root, sweep_problem_schema(), sweep_problem_attributes(spec), false);
 
   H5::Group g = file.createGroup("/sweep");
   write_table(g, schema, outcome.tasks);
 
-  const TimeSweepConfig& c = spec.config;
-  h5::attribute(g, "tau_star", outcome.tau_star);
-  h5::attribute(g, "reached", static_cast<long long>(outcome.reached ? 1 : 0));
-  h5::attribute(g, "phi_min", outcome.phi_min);
-  h5::attribute(g, "tau_at_phi_min", outcome.tau_at_phi_min);
-  h5::attribute(g, "bracket_lo", outcome.bracket_lo);
-  h5::attribute(g, "bracket_hi", outcome.bracket_hi);
-  h5::attribute(g, "optimal_task", static_cast<long long>(outcome.optimal_task));
-  h5::attribute(g, "message", outcome.message);
-  write_sweep_settings(g, c, "points");
+  SweepAttributes a;
+  a.tau_star = outcome.tau_star;
+  a.reached = outcome.reached;
+  a.phi_min = outcome.phi_min;
+  a.tau_at_phi_min = outcome.tau_at_phi_min;
+  a.bracket_lo = outcome.bracket_lo;
+  a.bracket_hi = outcome.bracket_hi;
+  a.optimal_task = outcome.optimal_task;
+  a.message = outcome.message;
+  a.settings = sweep_settings(spec.config);
+  write_attributes(g, sweep_attributes_schema(), a);
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
   const SweepFileEnd last = end();
-  write_provenance(root, "sweep", info, spec.text, spec.path, last.run);
+  write_provenance(root, "sweep", info, spec.text, spec.path, last.run, attribute_entries(sweep_problem_schema()));
   if (last.polished != nullptr) write_polished(file, *last.polished, info);
   // Flushed, then closed for real with the groups still open (create_results_file
   // closes strongly): a full disk throws here, before the file is renamed into place.
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();
+}
+
+namespace {
+
+TrajectorySummary read_trajectory(const H5::Group& o, const std::vector<std::string>& control_names) {
+  TrajectoryAttributes a;
+  read_attributes(o, trajectory_schema(), a);
+  TrajectorySummary t;
+  t.tau = a.tau;
+  t.bang_fraction = a.bang_fraction;
+  t.sign_agreement = a.sign_agreement;
+  t.bang_fraction.resize(control_names.size(), 0.0);
+  t.sign_agreement.resize(control_names.size(), std::numeric_limits<double>::quiet_NaN());
+  const H5::Group st = o.openGroup("switching_times");
+  for (const std::string& c : control_names)
+    t.switching_times.push_back(st.nameExists(c) ? h5::read_doubles(st, c) : std::vector<double>{});
+  return t;
+}
+
+}  // namespace
+
+SweepFile read_sweep_file(const H5::H5File& f) {
+  SweepFile s;
+  s.provenance = read_provenance(f);
+  if (s.provenance.kind != "sweep")
+    throw InputError("'" + f.getFileName() + "' is not a sweep's results file (its kind is '" + s.provenance.kind + "')");
+  const H5::Group root = f.openGroup("/");
+  read_attributes(root, sweep_problem_schema(), s.problem);
+  const H5::Group g = f.openGroup("/sweep");
+  read_attributes(g, sweep_attributes_schema(), s.sweep);
+  // The rows by the schema the file was written with (sizes from its attributes).
+  const SweepDims dims{static_cast<int>(s.provenance.state_names.size()),
+                       static_cast<int>(s.problem.control_names.size()), s.sweep.settings.full_intervals};
+  s.tasks = read_table(g, tau_result_schema(dims));
+  if (g.nameExists("optimal")) s.optimal = read_trajectory(g.openGroup("optimal"), s.problem.control_names);
+  if (g.nameExists("polished")) {
+    const H5::Group p = g.openGroup("polished");
+    PolishResult polished;
+    read_attributes(p, polished_schema(), polished);
+    polished.control.num_controls = static_cast<int>(s.problem.control_names.size());
+    if (polished.polished && p.nameExists("switch_times")) {
+      polished.control.switch_times = h5::read_doubles(p, "switch_times");
+      polished.control.switch_control = h5::read_ints(p, "switch_control");
+      polished.control.arc_values = h5::read_doubles(p, "arc_controls");
+    }
+    s.polished = std::move(polished);
+  }
+  return s;
+}
+
+SweepFile read_sweep_file(const std::string& path, bool ignore_checksum) {
+  return read_results(path, ignore_checksum, [](const H5::H5File& f) { return read_sweep_file(f); });
+}
+
+ResultsFileProbe probe_results_file(const std::string& path, bool ignore_checksum) {
+  H5::Exception::dontPrint();
+  if (!std::filesystem::exists(path)) throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
+  verify_results_file(path, ignore_checksum);  // before HDF5 parses a byte of it
+  try {
+    if (!H5::H5File::isHdf5(path)) throw InputError("'" + path + "' is not an HDF5 file");
+  } catch (const H5::Exception&) {
+    throw InputError("cannot read '" + path + "' (missing, unreadable or truncated)");
+  }
+  ResultsFileProbe probe;
+  try {
+    const H5::H5File f(path, H5F_ACC_RDONLY);
+    const Provenance p = read_provenance(f);
+    probe.kind = p.kind;
+    probe.attain_version = p.attain_version;
+    const std::string group = p.kind == "sweep" ? "/sweep" : "/identify";
+    if ((p.kind == "sweep" || p.kind == "identify") && f.nameExists(group))
+      probe.describes_columns = !read_column_entries(f.openGroup(group)).empty();
+  } catch (const H5::Exception& e) {
+    probe.kind.clear();
+    probe.why_not = e.getDetailMsg();
+  }
+  return probe;
 }
 
 }  // namespace attain::store

@@ -3,10 +3,16 @@
 
 #include <H5Cpp.h>
 
+#include <limits>
+
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "io/spec/sweep_spec.hpp"
+#include "io/store/attribute_schema.hpp"
+#include "io/store/seal.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
 #include "sweeps/time_sweep/polish.hpp"
 #include "sweeps/time_sweep.hpp"
@@ -41,15 +47,114 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
 
 std::string utc_now_iso8601();
 
+// The root attributes every results file carries (docs/results.md, "provenance").
+struct Provenance {
+  std::string attain_version, kind, model, spec, spec_path, command, created_utc;
+  int threads = 1;
+  double wall_seconds = 0.0;
+  int host_cores = 0;
+  std::string time_unit;
+  int mpi_ranks = 1;  // a run across MPI ranks (> 1) also has the three below
+  std::vector<double> mpi_threads;
+  std::vector<std::string> mpi_hosts;
+  std::vector<std::string> state_names, state_units;
+};
+const AttributeSchema<Provenance>& provenance_schema();
+
+// A sweep's (and a parameter sweep's base) problem, beside the provenance in the root.
+struct SweepProblemAttributes {
+  std::vector<std::string> control_names, control_units;
+  std::vector<double> control_lower, control_upper, x0, target, weights;
+};
+const AttributeSchema<SweepProblemAttributes>& sweep_problem_schema();
+
+// The sweep's settings. points_name: "points" for a single sweep; a parameter sweep's
+// "points" are its grid points, so it says "tau_points".
+struct SweepSettings {
+  double tau_min = 0, tau_max = 0;
+  int points = 0;
+  double phi_tolerance = 0, refine_to = 0;
+  std::string strategy, method, trace;
+  int full_intervals = 0;
+};
+AttributeSchema<SweepSettings> sweep_settings_schema(const std::string& points_name);
+SweepSettings sweep_settings(const TimeSweepConfig& c);
+
+// What /sweep says of the run besides its rows: how it ended, and its settings.
+struct SweepAttributes {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double tau_star = kNaN;
+  bool reached = false;
+  double phi_min = kNaN, tau_at_phi_min = kNaN, bracket_lo = kNaN, bracket_hi = kNaN;
+  int optimal_task = -1;
+  std::string message;
+  SweepSettings settings;
+};
+const AttributeSchema<SweepAttributes>& sweep_attributes_schema();
+
+// /sweep/optimal and /sweep/optimal_below in brief: where, the switching times per
+// control, the share on a bound and the sign check.
+struct TrajectorySummary {
+  double tau = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> bang_fraction, sign_agreement;
+  std::vector<std::vector<double>> switching_times;  // per control
+};
+
+// A sweep's results file, read back (attain show; the plots read it from Python).
+struct SweepFile {
+  Provenance provenance;
+  SweepProblemAttributes problem;
+  SweepAttributes sweep;
+  std::vector<TauResult> tasks;
+  std::optional<TrajectorySummary> optimal;
+  std::optional<PolishResult> polished;  // absent in files from before the polish
+};
+// The file's own kind must be "sweep" (InputError otherwise); f is open.
+SweepFile read_sweep_file(const H5::H5File& f);
+SweepFile read_sweep_file(const std::string& path, bool ignore_checksum = false);
+// The provenance alone, of a results file of any kind.
+Provenance read_provenance(const H5::H5File& f);
+
+// What a results file is, before it is read: its kind ("sweep", "identify", "profile",
+// "parameter_sweep"; "" when HDF5 cannot open it as a complete file: why_not then
+// says why — an interrupted run's journal opens only in SWMR-read mode) and its
+// version. InputError for a file that is missing, not HDF5, or fails its seal.
+struct ResultsFileProbe {
+  std::string kind, attain_version, why_not;
+  bool describes_columns = true;  // false: written before results files had `columns` (before 0.2)
+};
+ResultsFileProbe probe_results_file(const std::string& path, bool ignore_checksum);
+
+// read(f) of the results file at `path`, once its seal is checked (seal.hpp: before
+// HDF5 parses a byte of it) and it opens: InputError naming the file otherwise.
+template <class Read>
+auto read_results(const std::string& path, bool ignore_checksum, Read read) {
+  H5::Exception::dontPrint();
+  verify_results_file(path, ignore_checksum);
+  H5::H5File f;
+  try {
+    f.openFile(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception&) {
+    throw InputError("cannot open '" + path + "' as an attain results file");
+  }
+  try {
+    return read(f);
+  } catch (const H5::Exception& e) {  // a part the file's kind should have is not there
+    throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
+  }
+}
+
 // Beside the provenance, the root attributes of every sweep's file: the controls'
 // names, units and bounds, and the (base) problem's x0, target and weights.
-void write_sweep_problem(H5::Group& root, const spec::SweepSpec& spec);
-// The sweep's settings as attributes of g. points_name: "points" for a single
-// sweep; a parameter sweep's "points" are its grid points, so it says "tau_points".
-void write_sweep_settings(H5::Group& g, const TimeSweepConfig& c, const std::string& points_name);
+SweepProblemAttributes sweep_problem_attributes(const spec::SweepSpec& spec);
 
-// The root attributes every results file carries (docs/results.md, "provenance").
+// The provenance of a run: its attributes and /mpi/task_rank (a run across ranks).
+Provenance provenance_of(const std::string& kind, const ModelInfo& info, const std::string& spec_text,
+                         const std::string& spec_path, const RunInfo& run);
+// Writes the provenance and the root's `attributes` table: the provenance's entries and
+// `more` (what the kind writes in the root besides: a sweep's problem).
 void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
-                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run);
+                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run,
+                      const std::vector<ColumnEntry>& more = {});
 
 }  // namespace attain::store

@@ -41,7 +41,7 @@ hid_t entry_type() {
 
 }  // namespace
 
-void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries) {
+void write_entries(H5::Group& g, const std::string& dataset, const std::vector<ColumnEntry>& entries) {
   std::vector<EntryRecord> records;
   for (const ColumnEntry& e : entries)
     records.push_back({const_cast<char*>(e.name.c_str()), const_cast<char*>(e.type.c_str()),
@@ -49,7 +49,7 @@ void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries)
   const hsize_t n = records.size();
   const hid_t type = entry_type();
   const hid_t space = H5Screate_simple(1, &n, nullptr);
-  const hid_t ds = H5Dcreate2(g.getId(), "columns", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t ds = H5Dcreate2(g.getId(), dataset.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t status = 0;
   if (ds >= 0 && n > 0) {
     const hid_t file_type = H5Dget_type(ds);
@@ -61,12 +61,12 @@ void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries)
   if (ds >= 0) H5Dclose(ds);
   H5Sclose(space);
   H5Tclose(type);
-  if (ds < 0 || status < 0) throw H5::GroupIException("write_column_entries", "cannot write the columns table");
+  if (ds < 0 || status < 0) throw H5::GroupIException("write_entries", "cannot write the " + dataset + " table");
 }
 
-std::vector<ColumnEntry> read_column_entries(const H5::Group& g) {
-  if (!g.nameExists("columns")) return {};
-  const hid_t ds = H5Dopen2(g.getId(), "columns", H5P_DEFAULT);
+std::vector<ColumnEntry> read_entries(const H5::Group& g, const std::string& dataset) {
+  if (!g.nameExists(dataset)) return {};
+  const hid_t ds = H5Dopen2(g.getId(), dataset.c_str(), H5P_DEFAULT);
   if (ds < 0) return {};
   const hid_t space = H5Dget_space(ds);
   const hssize_t n = H5Sget_simple_extent_npoints(space);
@@ -83,5 +83,9 @@ std::vector<ColumnEntry> read_column_entries(const H5::Group& g) {
   H5Dclose(ds);
   return entries;
 }
+
+void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries) { write_entries(g, "columns", entries); }
+
+std::vector<ColumnEntry> read_column_entries(const H5::Group& g) { return read_entries(g, "columns"); }
 
 }  // namespace attain::store

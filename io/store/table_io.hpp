@@ -17,6 +17,10 @@
 
 namespace attain::store {
 
+// A compound table (name, type, width, description) of entries, as `dataset` of g:
+// the `columns` of a table, the `attributes` of a group (attribute_schema.hpp).
+void write_entries(H5::Group& g, const std::string& dataset, const std::vector<ColumnEntry>& entries);
+std::vector<ColumnEntry> read_entries(const H5::Group& g, const std::string& dataset);  // empty when absent
 // The `columns` dataset: a compound table (name, type, width, description), one entry per column.
 void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries);
 std::vector<ColumnEntry> read_column_entries(const H5::Group& g);  // empty when the group has none
