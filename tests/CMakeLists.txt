@@ -49,6 +49,12 @@ add_test(NAME plot_figures
           --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
+# Every group's `attributes` table against what the group carries, and docs/results.md's
+# attribute tables against the layouts.
+add_test(NAME attribute_layouts
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.py --attain $<TARGET_FILE:attain>
+          --specs ${PROJECT_SOURCE_DIR}/specs --docs ${PROJECT_SOURCE_DIR}/docs/results.md)
+set_tests_properties(attribute_layouts PROPERTIES TIMEOUT 300)
 # The plot package's readers and figure functions on small synthetic results files.
 add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_unit_test.py)
 set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
