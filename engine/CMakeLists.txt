@@ -6,6 +6,8 @@ add_library(attain_engine
   problems/terminal_problem.cpp
   problems/terminal_solve.cpp
   problems/switching_time_problem.cpp
+  problems/switching_time_newton.cpp
+  problems/minimum_time_certificate.cpp
   integrators/input_signal.cpp
   integrators/cvodes_sensitivity.cpp
   integrators/dopri5_sensitivity.cpp
