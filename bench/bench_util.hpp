@@ -38,8 +38,8 @@ inline double seconds_per_call(const std::function<void()>& f, double min_second
 }
 
 // Runs a and b alternately `reps` times; returns the per-call times of each.
-inline std::pair<std::vector<double>, std::vector<double>> interleaved(
-    const std::function<void()>& a, const std::function<void()>& b, int reps) {
+inline std::pair<std::vector<double>, std::vector<double>> interleaved(const std::function<void()>& a,
+                                                                       const std::function<void()>& b, int reps) {
   std::vector<double> ta, tb;
   for (int r = 0; r < reps; ++r) {
     ta.push_back(seconds_per_call(a));

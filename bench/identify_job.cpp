@@ -58,10 +58,11 @@ int main(int argc, char** argv) {
     ratio.push_back(one.seconds / two.seconds);
     converged = share_converged(two.outcome);
   }
-  std::printf("%d starts (%s; median of %d interleaved pairs): 2 threads %.2f s, 1 thread %.2f s, "
-              "speed-up %.2fx; J < 1e-10: %.1f %%\n\n",
-              starts, std::string(to_string(c.method)).c_str(), reps, bench::median(t2), bench::median(t1),
-              bench::median(ratio), 100.0 * converged);
+  std::printf(
+      "%d starts (%s; median of %d interleaved pairs): 2 threads %.2f s, 1 thread %.2f s, "
+      "speed-up %.2fx; J < 1e-10: %.1f %%\n\n",
+      starts, std::string(to_string(c.method)).c_str(), reps, bench::median(t2), bench::median(t1),
+      bench::median(ratio), 100.0 * converged);
   // Each integrator and each local method on 1 and 2 threads, interleaved, the
   // medians; as rates (starts per second), so the slow CVODES runs use fewer starts.
   struct Variant {
@@ -95,12 +96,14 @@ int main(int argc, char** argv) {
                                    integrator("cvodes_adams (fixed point)", false, false, slow_starts),
                                    integrator("cvodes_bdf (Newton)", false, true, slow_starts)};
   measure(integrators);
-  std::printf("| integrator (lm, rtol 1e-8; median of %d interleaved) | starts | starts/s, 1 thread | starts/s, 2 threads "
-              "| speed-up | J < 1e-10 | best J |\n|---|---:|---:|---:|---:|---:|---:|\n", reps);
+  std::printf(
+      "| integrator (lm, rtol 1e-8; median of %d interleaved) | starts | starts/s, 1 thread | starts/s, 2 threads "
+      "| speed-up | J < 1e-10 | best J |\n|---|---:|---:|---:|---:|---:|---:|\n",
+      reps);
   for (const Variant& v : integrators)
     std::printf("| %s | %d | %.0f | %.0f | %.2fx | %.1f %% | %.2e |\n", v.name.c_str(), v.config.starts,
-                v.config.starts / bench::median(v.one), v.config.starts / bench::median(v.two),
-                bench::median(v.ratio), 100.0 * share_converged(v.last), v.last.best_cost);
+                v.config.starts / bench::median(v.one), v.config.starts / bench::median(v.two), bench::median(v.ratio),
+                100.0 * share_converged(v.last), v.last.best_cost);
   std::printf("\n");
   std::vector<Variant> methods;
   for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
@@ -110,8 +113,9 @@ int main(int argc, char** argv) {
     methods.push_back(std::move(v));
   }
   measure(methods);
-  std::printf("| local method (the spec's integrator) | starts | J < 1e-10 | starts/s, 1 thread | starts/s, 2 threads | "
-              "speed-up | evaluations per start |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| local method (the spec's integrator) | starts | J < 1e-10 | starts/s, 1 thread | starts/s, 2 threads | "
+      "speed-up | evaluations per start |\n|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Variant& v : methods) {
     long ev = 0;
     for (const auto& st : v.last.starts) ev += st.evaluations;

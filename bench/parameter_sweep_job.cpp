@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
   ParameterSweepConfig grid = spec::parameter_sweep_config(s);
   for (SweptAxis& a : grid.grid.axes) {  // thinned, both ends kept
     std::vector<double> v;
-    for (std::size_t k = 0; k < a.values.size(); k += static_cast<std::size_t>(std::max(keep, 1))) v.push_back(a.values[k]);
+    for (std::size_t k = 0; k < a.values.size(); k += static_cast<std::size_t>(std::max(keep, 1)))
+      v.push_back(a.values[k]);
     if (v.back() != a.values.back()) v.push_back(a.values.back());
     a.values = v;
   }
@@ -104,10 +105,12 @@ int main(int argc, char** argv) {
               bench::median(single1) / bench::median(single2), 100.0 * bench::median(eff_single));
   std::printf("| the grid, pooled (%lld points, %lld terminal problems) | %.3f | %.3f | %.2fx | %.0f%% |\n",
               static_cast<long long>(points), static_cast<long long>(tasks), bench::median(pooled1),
-              bench::median(pooled2), bench::median(pooled1) / bench::median(pooled2), 100.0 * bench::median(eff_pooled));
+              bench::median(pooled2), bench::median(pooled1) / bench::median(pooled2),
+              100.0 * bench::median(eff_pooled));
   std::printf("| the grid, point by point (each on 2 threads) | | %.3f | | |\n\n", bench::median(one_by_one2));
-  std::printf("Pooled rounds: %d (and %d on 1 thread: the rounds do not depend on the threads); results on 1 and 2 "
-              "threads identical: %s\n",
-              rounds2, rounds1, identical ? "yes" : "NO");
+  std::printf(
+      "Pooled rounds: %d (and %d on 1 thread: the rounds do not depend on the threads); results on 1 and 2 "
+      "threads identical: %s\n",
+      rounds2, rounds1, identical ? "yes" : "NO");
   return identical ? 0 : 1;
 }

@@ -19,11 +19,12 @@ int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::atoi(argv[1]) : 5;
   std::printf("CPU: %s; %d repetitions, medians; the sweep on 2 threads, the polish on one\n\n",
               bench::cpu_name().c_str(), reps);
-  std::printf("| spec | sweep s | polish s | polish / sweep | polished tau* | certified |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| spec | sweep s | polish s | polish / sweep | polished tau* | certified |\n|---|---|---|---|---|---|\n");
   for (const char* name : {"cylindrical_robot", "two_link_arm_a", "two_link_arm_b", "two_link_arm_c",
                            "double_integrator", "harmonic_oscillator"}) {
-    spec::SweepSpec s = spec::read_sweep_spec(std::string(ATTAIN_SOURCE_DIR) + "/specs/" + name + ".toml",
-                                              ModelRegistry::builtin());
+    spec::SweepSpec s =
+        spec::read_sweep_spec(std::string(ATTAIN_SOURCE_DIR) + "/specs/" + name + ".toml", ModelRegistry::builtin());
     s.config.threads = 2;
     std::vector<double> sweep_s, polish_s, ratio;
     PolishResult last;
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
       ratio.push_back(polish_s.back() / sweep_s.back());
     }
     std::printf("| %s | %.3f | %.3f | %.2f | %.9f | %s |\n", name, bench::median(sweep_s), bench::median(polish_s),
-                bench::median(ratio), last.tau, last.polished ? (last.certificate.certified ? "yes" : "no") : last.status.c_str());
+                bench::median(ratio), last.tau,
+                last.polished ? (last.certificate.certified ? "yes" : "no") : last.status.c_str());
   }
   return 0;
 }

@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
   for (int seed = 1; seed <= draws; ++seed) {
     std::string spec = text;
     spec.replace(spec.find("seed = 7"), 8, "seed = " + std::to_string(1000 + seed));
-    spec::IdentifySpec s = spec::read_identify_spec_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml",
-                                                         spec, ModelRegistry::builtin());
+    spec::IdentifySpec s = spec::read_identify_spec_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml", spec,
+                                                         ModelRegistry::builtin());
     s.config.starts = 8;
     s.config.threads = 2;
     const MultiStartOutcome o = run_multistart(s.config);
@@ -59,12 +59,13 @@ int main(int argc, char** argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("CPU: %s; budworm case B, Gaussian noise of known sigma, %d draws, level %.2f, %.1f s\n\n",
               bench::cpu_name().c_str(), draws, level, seconds);
-  std::printf("| parameter | profile intervals holding the truth | closed at both ends | Hessian intervals holding it |\n");
+  std::printf(
+      "| parameter | profile intervals holding the truth | closed at both ends | Hessian intervals holding it |\n");
   std::printf("|---|---:|---:|---:|\n");
   const char* names[] = {"a", "beta", "gamma"};
   for (int j = 0; j < 3; ++j)
-    std::printf("| %s | %d / %d (%.0f %%) | %d | %d / %d (%.0f %%) |\n", names[j], held[j], draws, 100.0 * held[j] / draws,
-                closed[j], held_hessian[j], draws, 100.0 * held_hessian[j] / draws);
+    std::printf("| %s | %d / %d (%.0f %%) | %d | %d / %d (%.0f %%) |\n", names[j], held[j], draws,
+                100.0 * held[j] / draws, closed[j], held_hessian[j], draws, 100.0 * held_hessian[j] / draws);
   // The binomial spread of the count at the nominal level, for reading the table.
   const double sd = std::sqrt(draws * level * (1 - level));
   std::printf("\nAt the nominal %.0f %%, the count is %.1f ± %.1f (one binomial standard deviation).\n", 100 * level,

@@ -50,20 +50,20 @@ bool same(const SweepOutcome& a, const SweepOutcome& b) {
 }
 
 void row(const char* label, const Run& r) {
-  std::printf("| %s | %.3f | %zu | %ld | %.6f |\n", label, r.seconds, r.outcome.tasks.size(),
-              evaluations(r.outcome), r.outcome.reached ? r.outcome.tau_star : r.outcome.tau_at_phi_min);
+  std::printf("| %s | %.3f | %zu | %ld | %.6f |\n", label, r.seconds, r.outcome.tasks.size(), evaluations(r.outcome),
+              r.outcome.reached ? r.outcome.tau_star : r.outcome.tau_at_phi_min);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 && argv[1][0] != '\0' ? argv[1] : std::string(ATTAIN_SOURCE_DIR) + "/specs/cylindrical_robot.toml";
+  const std::string path =
+      argc > 1 && argv[1][0] != '\0' ? argv[1] : std::string(ATTAIN_SOURCE_DIR) + "/specs/cylindrical_robot.toml";
   const int reps = argc > 2 ? std::atoi(argv[2]) : 3;
   spec::SweepSpec s = spec::read_sweep_spec(path, ModelRegistry::builtin());
   TimeSweepConfig c = s.config;
-  std::printf("CPU: %s; spec %s; N = %d (grid at N = %d), %d grid points, refine_to %g\n\n",
-              bench::cpu_name().c_str(), path.c_str(), c.problem.grid.intervals, c.coarse_intervals,
-              c.points, c.refine_to);
+  std::printf("CPU: %s; spec %s; N = %d (grid at N = %d), %d grid points, refine_to %g\n\n", bench::cpu_name().c_str(),
+              path.c_str(), c.problem.grid.intervals, c.coarse_intervals, c.points, c.refine_to);
 
   std::vector<double> t1, t2, ratio, work1, work2;
   bool identical = true;
@@ -81,9 +81,10 @@ int main(int argc, char** argv) {
     work2.push_back(task_seconds(b.outcome));
     if (r == 0) first = std::move(b);
   }
-  std::printf("Threads (median of %d interleaved pairs): 1 thread %.3f s, 2 threads %.3f s, "
-              "speed-up %.2fx; results identical: %s\n\n",
-              reps, bench::median(t1), bench::median(t2), bench::median(ratio), identical ? "yes" : "NO");
+  std::printf(
+      "Threads (median of %d interleaved pairs): 1 thread %.3f s, 2 threads %.3f s, "
+      "speed-up %.2fx; results identical: %s\n\n",
+      reps, bench::median(t1), bench::median(t2), bench::median(ratio), identical ? "yes" : "NO");
   // The terminal problems' own time, summed: what is left of the wall time on one
   // thread is serial (planning, the optimal trajectory); a larger sum on two threads
   // means each problem ran slower beside the other (shared caches, clock).
@@ -104,12 +105,13 @@ int main(int argc, char** argv) {
       with.push_back(run(c, &journal).seconds);
     }
     std::remove(jpath.c_str());
-    std::printf("Journal (2 threads, median of %d interleaved pairs): without %.3f s, with %.3f s (%+.1f%%)\n\n",
-                reps, bench::median(without), bench::median(with),
+    std::printf("Journal (2 threads, median of %d interleaved pairs): without %.3f s, with %.3f s (%+.1f%%)\n\n", reps,
+                bench::median(without), bench::median(with),
                 100.0 * (bench::median(with) / bench::median(without) - 1.0));
   }
 
-  std::printf("| run (2 threads) | wall s | terminal problems | evaluations | tau* (or tau0) |\n|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "| run (2 threads) | wall s | terminal problems | evaluations | tau* (or tau0) |\n|---|---:|---:|---:|---:|\n");
   c.threads = 2;
   for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
     c.solve.method = m;

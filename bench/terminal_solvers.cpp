@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
       const TerminalSolution s = solve_terminal(problem, std::vector<double>(problem.num_variables(), 0.0), o, ws);
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf("| %.3f | %s | %s | %d | %d | %.3e | %.3f |\n", tau, std::string(to_string(method)).c_str(),
-                  std::string(to_string(s.summary.reason)).c_str(), s.summary.iterations,
-                  s.summary.evaluations(), s.cost, dt);
+                  std::string(to_string(s.summary.reason)).c_str(), s.summary.iterations, s.summary.evaluations(),
+                  s.cost, dt);
     }
   }
 }

@@ -35,8 +35,8 @@ struct Pair {
 
 void report(const char* job, const Pair& p, int reps) {
   const double on = bench::median(p.on), off = bench::median(p.off);
-  std::printf("| %s | %.3f | %.3f | %+.1f %% | %lld | %.1f | %.1f |\n", job, off, on, 100.0 * (on / off - 1.0), p.entries,
-              p.bytes_off / 1e6, p.bytes_on / 1e6);
+  std::printf("| %s | %.3f | %.3f | %+.1f %% | %lld | %.1f | %.1f |\n", job, off, on, 100.0 * (on / off - 1.0),
+              p.entries, p.bytes_off / 1e6, p.bytes_on / 1e6);
   (void)reps;
 }
 
@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
   const std::string jpath = "/tmp/attain_bench_trace_" + std::to_string(::getpid()) + ".h5.partial";
   std::printf("CPU: %s; 2 threads, every task journaled; median of %d interleaved pairs\n\n", bench::cpu_name().c_str(),
               reps);
-  std::printf("| job | traces off, s | traces on, s | cost | trace entries | journal off, MB | journal on, MB |\n"
-              "|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| job | traces off, s | traces on, s | cost | trace entries | journal off, MB | journal on, MB |\n"
+      "|---|---:|---:|---:|---:|---:|---:|\n");
 
   {
     const spec::SweepSpec s = spec::read_sweep_spec(dir + "cylindrical_robot.toml", ModelRegistry::builtin());

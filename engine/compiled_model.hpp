@@ -39,13 +39,12 @@ class CompiledModel {
 
   // A model known only through its virtual interface: the generic integrator.
   template <class T>
-    requires std::derived_from<T, Model>
-  CompiledModel(std::shared_ptr<T> model)  // NOLINT: implicit, like shared_ptr's conversion
+  requires std::derived_from<T, Model> CompiledModel(
+      std::shared_ptr<T> model)  // NOLINT: implicit, like shared_ptr's conversion
       : model_(std::move(model)), rk4_(model_ ? make_generic_rk4(model_) : nullptr) {}
 
   // The dynamics with the integrator made for them.
-  CompiledModel(DynamicsPtr model, Rk4IntegratorPtr rk4)
-      : model_(std::move(model)), rk4_(std::move(rk4)) {
+  CompiledModel(DynamicsPtr model, Rk4IntegratorPtr rk4) : model_(std::move(model)), rk4_(std::move(rk4)) {
     ATTAIN_ASSERT(!model_ == !rk4_, "CompiledModel: a model needs an integrator and vice versa");
   }
 
@@ -68,8 +67,7 @@ using ModelPtr = CompiledModel;
 // dynamics and the RK4 integrator compiled for it.
 template <class M>
 ModelPtr make_autodiff_model() {
-  return CompiledModel(std::make_shared<const AutoDiffModel<M>>(),
-                       std::make_shared<const CompiledRk4<M>>());
+  return CompiledModel(std::make_shared<const AutoDiffModel<M>>(), std::make_shared<const CompiledRk4<M>>());
 }
 
 }  // namespace attain

@@ -65,7 +65,7 @@ namespace detail {
 
 // Checks an invariant of the code (not of user input, which gets an InputError)
 // in every build type: the checks are cheap and kept out of inner loops.
-#define ATTAIN_ASSERT(condition, message)                                          \
-  do {                                                                             \
+#define ATTAIN_ASSERT(condition, message)                                                            \
+  do {                                                                                               \
     if (!(condition)) ::attain::detail::assertion_failed(#condition, __FILE__, __LINE__, (message)); \
   } while (false)

@@ -35,7 +35,9 @@ struct Budworm {
                     {{"beta", "acre branch area/larva/yr", "foliage consumption by budworm"}, 1e-3},
                     {{"gamma", "1/yr", "branch growth rate"}, 1.0},
                     {{"delta", "branch area/acre", "branch carrying capacity at full foliage"}, 3e4}};
-    i.example = {{10000.0, 0.20, 3000.0}, {1360.0, 0.65, 9087.0}, 2.0,
+    i.example = {{10000.0, 0.20, 3000.0},
+                 {1360.0, 0.65, 9087.0},
+                 2.0,
                  "thesis §3.4: from [10000, .2, 3000] toward [1360, .65, 9087]"};
     return i;
   }
@@ -44,8 +46,7 @@ struct Budworm {
   static void rhs(const T& /*t*/, const T* x, const T* u, const P* p, T* dx) {
     const P &a = p[0], &b = p[1], &c = p[2], &d = p[3];
     const P &alpha = p[4], &beta = p[5], &gamma = p[6], &delta = p[7];
-    dx[0] = a * x[0] * (1.0 - x[0] / (b * x[2])) -
-            c * x[0] * x[0] / (d * x[2] * x[2] + x[0] * x[0]) - u[0] * x[0];
+    dx[0] = a * x[0] * (1.0 - x[0] / (b * x[2])) - c * x[0] * x[0] / (d * x[2] * x[2] + x[0] * x[0]) - u[0] * x[0];
     dx[1] = alpha * x[1] * (1.0 - x[1]) - beta * x[0] * x[1] * x[1] / x[2];
     dx[2] = gamma * x[2] * (1.0 - x[2] / (delta * x[1]));
   }

@@ -24,14 +24,15 @@ struct CylindricalRobot {
                 {"d_dot", "m/s", "radial velocity"},
                 {"theta", "rad", "azimuth rotation"},
                 {"theta_dot", "rad/s", "azimuth angular velocity"}};
-    i.controls = {{{"F", "N", "radial force"}, -15.0, 15.0},
-                  {{"T", "N m", "azimuth torque"}, -5.0, 5.0}};
+    i.controls = {{{"F", "N", "radial force"}, -15.0, 15.0}, {{"T", "N m", "azimuth torque"}, -5.0, 5.0}};
     i.parameters = {{{"m_k", "kg", "mass of the naked arm"}, 3.7},
                     {{"m_l", "kg", "mass of hand and load"}, 4.6},
                     {{"d0", "m", "distance from the load to the arm's centre of gravity"}, 0.37},
                     {{"M_z", "kg m^2", "inertia of the robot without arm about the axis"}, 0.28},
                     {{"M_c", "kg m^2", "inertia of the naked arm about its centre of gravity"}, 0.09}};
-    i.example = {{0.15, 0.0, 0.0, 0.0}, {0.15, 0.0, std::numbers::pi / 2, 0.0}, 1.16,
+    i.example = {{0.15, 0.0, 0.0, 0.0},
+                 {0.15, 0.0, std::numbers::pi / 2, 0.0},
+                 1.16,
                  "thesis §3.2: rotate by π/2 at rest; reported τ* = 1.16 s"};
     return i;
   }
@@ -43,7 +44,7 @@ struct CylindricalRobot {
     const P& d0 = p[2];
     const P& Mz = p[3];
     const P& Mc = p[4];
-    const T r = d0 + x[0];  // distance of the load from the axis
+    const T r = d0 + x[0];                                      // distance of the load from the axis
     const T inertia = Mz + Mc + mk * x[0] * x[0] + ml * r * r;  // M[x1]
     dx[0] = x[1];
     dx[1] = (u[0] + mk * x[0] * x[3] * x[3] + ml * r * x[3] * x[3]) / (mk + ml);

@@ -76,7 +76,8 @@ ModelCheckReport check_model(const ModelPtr& model, int points, std::uint64_t se
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
   const std::vector<double> p = info.default_parameters();
-  std::vector<double> x_ref = info.example.x0.size() == static_cast<std::size_t>(n) ? info.example.x0 : std::vector<double>(n, 0.0);
+  std::vector<double> x_ref =
+      info.example.x0.size() == static_cast<std::size_t>(n) ? info.example.x0 : std::vector<double>(n, 0.0);
 
   ModelCheckReport report;
   DerivativeCheck fx = named("df/dx (AD)"), fu = named("df/du (AD)"), ft = named("df/dt (AD)"),
@@ -116,10 +117,15 @@ ModelCheckReport check_model(const ModelPtr& model, int points, std::uint64_t se
       return finite(out);
     };
     // The AD Jacobians are column-major n × k.
-    compare(fx, x, n, f_of_x, [&](int r, int j) { return Jx[r + n * j]; }, xn);
-    if (m > 0) compare(fu, u, n, f_of_u, [&](int r, int j) { return Ju[r + n * j]; }, un);
+    compare(
+        fx, x, n, f_of_x, [&](int r, int j) { return Jx[r + n * j]; }, xn);
+    if (m > 0)
+      compare(
+          fu, u, n, f_of_u, [&](int r, int j) { return Ju[r + n * j]; }, un);
     compare(ft, {t}, n, f_of_t, [&](int r, int) { return Jt[r]; }, {"t"});
-    if (np > 0) compare(fpar, p, n, f_of_p, [&](int r, int j) { return Jp[r + n * j]; }, pn);
+    if (np > 0)
+      compare(
+          fpar, p, n, f_of_p, [&](int r, int j) { return Jp[r + n * j]; }, pn);
   }
   // A model that declares itself autonomous reports ∂f/∂t = 0: a nonzero
   // difference then fails the t row, and this says why.
@@ -168,7 +174,8 @@ ModelCheckReport check_model(const ModelPtr& model, int points, std::uint64_t se
     std::vector<std::string> names;
     for (int j = 0; j < d.grid.intervals; ++j)
       for (int c = 0; c < m; ++c) names.push_back(info.controls[c].name + "[" + std::to_string(j) + "]");
-    compare(gu, u, 1, J_of_u, [&](int, int j) { return grad[j]; }, names);
+    compare(
+        gu, u, 1, J_of_u, [&](int, int j) { return grad[j]; }, names);
     auto J_of_tau = [&](const std::vector<double>& z, std::vector<double>& out) {
       out[0] = problem.with_tau(z[0]).cost(u.data(), w2);
       return std::isfinite(out[0]);
@@ -180,7 +187,8 @@ ModelCheckReport check_model(const ModelPtr& model, int points, std::uint64_t se
       out[0] = TerminalProblem(e).cost(u.data(), w2);
       return std::isfinite(out[0]);
     };
-    compare(gx, d.x0, 1, J_of_x0, [&](int, int j) { return grad_x0[j]; }, xn);
+    compare(
+        gx, d.x0, 1, J_of_x0, [&](int, int j) { return grad_x0[j]; }, xn);
   }
   report.checks.insert(report.checks.end(), {gu, gt, gx});
   return report;

@@ -16,13 +16,13 @@
 namespace attain {
 
 struct DerivativeCheck {
-  std::string what;         // "df/dx", "dJ/du (adjoint)", ...
-  int compared = 0;         // entries compared
-  double max_error = 0.0;   // the largest |derivative − difference|
-  double max_allowed = 0.0; // the tolerance at that entry
-  double worst_ratio = 0.0; // max over entries of error / tolerance (≤ 1: passed)
+  std::string what;          // "df/dx", "dJ/du (adjoint)", ...
+  int compared = 0;          // entries compared
+  double max_error = 0.0;    // the largest |derivative − difference|
+  double max_allowed = 0.0;  // the tolerance at that entry
+  double worst_ratio = 0.0;  // max over entries of error / tolerance (≤ 1: passed)
   bool passed = true;
-  std::string note;         // e.g. which entry was worst
+  std::string note;  // e.g. which entry was worst
 };
 
 struct ModelCheckReport {

@@ -38,14 +38,12 @@ struct Info {
 #define ATTAIN_PLUGIN_ENGINE_BUILD "unknown (not built by attain build-model)"
 #endif
 
-#define ATTAIN_MODEL(Struct)                                                                       \
-  extern "C" __attribute__((visibility("default"))) const ::attain::plugin::Info*                 \
-  attain_plugin_info() {                                                                           \
-    static const ::attain::plugin::Info info{::attain::plugin::kInterfaceVersion,                  \
-                                             ATTAIN_PLUGIN_ENGINE_BUILD, __VERSION__, #Struct};    \
-    return &info;                                                                                  \
-  }                                                                                                \
-  extern "C" __attribute__((visibility("default"))) void attain_plugin_make_model(                 \
-      ::attain::ModelPtr* out) {                                                                   \
-    *out = ::attain::make_autodiff_model<Struct>();                                                \
+#define ATTAIN_MODEL(Struct)                                                                                  \
+  extern "C" __attribute__((visibility("default"))) const ::attain::plugin::Info* attain_plugin_info() {      \
+    static const ::attain::plugin::Info info{::attain::plugin::kInterfaceVersion, ATTAIN_PLUGIN_ENGINE_BUILD, \
+                                             __VERSION__, #Struct};                                           \
+    return &info;                                                                                             \
+  }                                                                                                           \
+  extern "C" __attribute__((visibility("default"))) void attain_plugin_make_model(::attain::ModelPtr* out) {  \
+    *out = ::attain::make_autodiff_model<Struct>();                                                           \
   }

@@ -19,7 +19,10 @@ namespace {
 bool looks_like_elf(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char magic[4] = {};
-  return in.read(magic, 4) && std::memcmp(magic, "\x7f" "ELF", 4) == 0;
+  return in.read(magic, 4) && std::memcmp(magic,
+                                          "\x7f"
+                                          "ELF",
+                                          4) == 0;
 }
 
 }  // namespace
@@ -45,8 +48,9 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
     throw InputError("model library '" + path + "' " + why);
   };
   if (info_fn == nullptr || make_fn == nullptr)
-    refuse("is not an attain model (it lacks attain_plugin_info or attain_plugin_make_model: build it with "
-           "ATTAIN_MODEL(...) and 'attain build-model')");
+    refuse(
+        "is not an attain model (it lacks attain_plugin_info or attain_plugin_make_model: build it with "
+        "ATTAIN_MODEL(...) and 'attain build-model')");
   const plugin::Info* info = info_fn();
   if (info == nullptr || info->engine_build == nullptr || info->compiler == nullptr ||
       info->interface_version != plugin::kInterfaceVersion)
@@ -56,8 +60,8 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
     refuse("was built for attain " + std::string(info->engine_build) + ", this is attain " + expected.engine_build +
            ": rebuild it with 'attain build-model'");
   if (expected.compiler != info->compiler)
-    refuse("was built with the compiler '" + std::string(info->compiler) + "', this attain with '" +
-           expected.compiler + "': rebuild it with 'attain build-model'");
+    refuse("was built with the compiler '" + std::string(info->compiler) + "', this attain with '" + expected.compiler +
+           "': rebuild it with 'attain build-model'");
   ModelPtr model;
   std::string failure;
   try {
@@ -78,7 +82,8 @@ void add_model_libraries(ModelRegistry& registry, const std::vector<std::string>
     if (registry.contains(model->name()))
       throw InputError("model library '" + path + "' defines the model '" + model->name() +
                        "', but that name is taken (a built-in model or an earlier library): rename it");
-    registry.add(model->name(), [model] { return model; }, path);
+    registry.add(
+        model->name(), [model] { return model; }, path);
   }
 }
 

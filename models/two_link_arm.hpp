@@ -27,17 +27,17 @@ struct TwoLinkArm {
                 {"theta2_dot", "rad/s", "angular velocity of the outer link"}};
     i.controls = {{{"T1", "N m", "torque on the inner link"}, -25.0, 25.0},
                   {{"T2", "N m", "torque on the outer link"}, -9.0, 9.0}};
-    i.parameters = {
-        {{"L1", "m", "length of the first link"}, 0.4},
-        {{"L2", "m", "length of the second link"}, 0.25},
-        {{"ds", "m", "distance from the second axis to the second link's centre of gravity"},
-         0.125},
-        {{"ms", "kg", "mass of the second link"}, 15.0},
-        {{"mh", "kg", "mass of hand and load"}, 6.0},
-        {{"Mf", "kg m^2", "inertia of the first link about the first axis"}, 1.6},
-        {{"Ms", "kg m^2", "inertia of the second link about the second axis"}, 0.43},
-        {{"Mh", "kg m^2", "inertia of hand and load about the hand"}, 0.01}};
-    i.example = {{0.0, 0.0, 0.0, 0.0}, {2.0, 0.0, -2.0 * M_PI, 0.0}, 0.964,
+    i.parameters = {{{"L1", "m", "length of the first link"}, 0.4},
+                    {{"L2", "m", "length of the second link"}, 0.25},
+                    {{"ds", "m", "distance from the second axis to the second link's centre of gravity"}, 0.125},
+                    {{"ms", "kg", "mass of the second link"}, 15.0},
+                    {{"mh", "kg", "mass of hand and load"}, 6.0},
+                    {{"Mf", "kg m^2", "inertia of the first link about the first axis"}, 1.6},
+                    {{"Ms", "kg m^2", "inertia of the second link about the second axis"}, 0.43},
+                    {{"Mh", "kg m^2", "inertia of hand and load about the hand"}, 0.01}};
+    i.example = {{0.0, 0.0, 0.0, 0.0},
+                 {2.0, 0.0, -2.0 * M_PI, 0.0},
+                 0.964,
                  "thesis §3.3 case (a): θ1 = 2, θ2 = -2π; reported τ* = .964 s"};
     return i;
   }
@@ -55,8 +55,8 @@ struct TwoLinkArm {
     const T c = cos(x[2]);
     const T s = sin(x[2]);
     const T w = x[1] + x[3];
-    const T a = u[0] - u[1] + M3 * w * w * s;   // {u1 - u2 + M3 (x2 + x4)^2 sin x3}
-    const T b = u[1] - M3 * x[1] * x[1] * s;    // {u2 - M3 x2^2 sin x3}
+    const T a = u[0] - u[1] + M3 * w * w * s;  // {u1 - u2 + M3 (x2 + x4)^2 sin x3}
+    const T b = u[1] - M3 * x[1] * x[1] * s;   // {u2 - M3 x2^2 sin x3}
     const T det = M4 * M2 - M3 * M3 * c * c;
     // det is the mass matrix's determinant, positive for any physical arm. Where it
     // is not (parameters an identification tries, with M3² cos² x3 ≥ M2·M4), eq. 3.5

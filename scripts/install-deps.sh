@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
+  clang-format             # the code's layout (.clang-format), checked by the ctest code_format
   libeigen3-dev            # dense linear algebra, AutoDiff module for model Jacobians
   libhdf5-dev              # results store (C++ API: libhdf5_cpp)
   libsundials-dev          # CVODES (identification sensitivities)

@@ -67,16 +67,16 @@ struct SweepOutcome {
   std::vector<TauResult> tasks;  // in id order
   bool reached = false;
   double tau_star = std::numeric_limits<double>::quiet_NaN();
-  double bracket_lo = std::numeric_limits<double>::quiet_NaN();  // φ > tol here …
-  double bracket_hi = std::numeric_limits<double>::quiet_NaN();  // … and ≤ tol here
-  double phi_min = std::numeric_limits<double>::quiet_NaN();     // m0
+  double bracket_lo = std::numeric_limits<double>::quiet_NaN();      // φ > tol here …
+  double bracket_hi = std::numeric_limits<double>::quiet_NaN();      // … and ≤ tol here
+  double phi_min = std::numeric_limits<double>::quiet_NaN();         // m0
   double tau_at_phi_min = std::numeric_limits<double>::quiet_NaN();  // τ0
-  int optimal_task = -1;  // the task at τ* (or τ0), full resolution
+  int optimal_task = -1;                                             // the task at τ* (or τ0), full resolution
   // The unreached end of the final bracket: there J* > 0, so its costate is the
   // terminal problem's (ψ(τ) = W²(x(τ) − x_d) ≠ 0) and the sign check of eqs. 3.2–3.3
   // is meaningful; at τ* itself ψ vanishes with J.
   int bracket_lo_task = -1;
-  std::string message;    // plain words: reached or not, and where
+  std::string message;  // plain words: reached or not, and where
 };
 
 // Called once per finished task, never concurrently (the single writer).

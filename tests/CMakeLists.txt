@@ -49,6 +49,14 @@ add_test(NAME plot_figures
           --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
+# The code follows .clang-format (clang-format 14): a change that does not fails here.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME code_format
+    COMMAND sh -c "find engine models sweeps io tests bench examples -name '*.cpp' -o -name '*.hpp' | xargs '${CLANG_FORMAT}' --dry-run --Werror"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(code_format PROPERTIES TIMEOUT 300)
+endif()
 # Every group's `attributes` table against what the group carries, and docs/results.md's
 # attribute tables against the layouts.
 add_test(NAME attribute_layouts

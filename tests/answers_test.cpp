@@ -42,7 +42,8 @@ Values sweep_values(const std::string& path) {
   const H5::Group s = f.openGroup("/sweep");
   const int n = static_cast<int>(f.openGroup("/").openAttribute("state_names").getSpace().getSimpleExtentNpoints());
   const int m = static_cast<int>(f.openGroup("/").openAttribute("control_names").getSpace().getSimpleExtentNpoints());
-  const auto rows = store::read_table(s, store::tau_result_schema({n, m, static_cast<int>(attr_int(s, "full_intervals"))}));
+  const auto rows =
+      store::read_table(s, store::tau_result_schema({n, m, static_cast<int>(attr_int(s, "full_intervals"))}));
   Values v{{"reached", static_cast<double>(attr_int(s, "reached"))},
            {"tau_star", attr_double(s, "tau_star")},
            {"bracket_lo", attr_double(s, "bracket_lo")},
@@ -55,13 +56,15 @@ Values sweep_values(const std::string& path) {
     evaluations += r.evaluations;
     rounds = std::max(rounds, static_cast<double>(r.round + 1));
   }
-  v.insert(v.end(), {{"failed_tasks", failed}, {"rounds", rounds}, {"iterations", iterations}, {"evaluations", evaluations}});
+  v.insert(v.end(),
+           {{"failed_tasks", failed}, {"rounds", rounds}, {"iterations", iterations}, {"evaluations", evaluations}});
   const H5::Group st = s.openGroup("optimal/switching_times");
   for (hsize_t k = 0; k < st.getNumObjs(); ++k) {
     const std::string c = st.getObjnameByIdx(k);
     const std::vector<double> times = h5::read_doubles(st, c);
     v.emplace_back("switches_" + c, static_cast<double>(times.size()));
-    for (std::size_t i = 0; i < times.size(); ++i) v.emplace_back("switch_" + c + "_" + std::to_string(i + 1), times[i]);
+    for (std::size_t i = 0; i < times.size(); ++i)
+      v.emplace_back("switch_" + c + "_" + std::to_string(i + 1), times[i]);
   }
   return v;
 }
@@ -184,7 +187,8 @@ std::string run_attain(const std::string& command, const std::string& spec, cons
 }
 
 std::string temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("attain_answers_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("attain_answers_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 TEST(Answers, CylindricalRobotSweep) {

@@ -37,7 +37,7 @@ TEST(Bracket, GuidedPointsClusterAroundTheSecantEstimate) {
   const auto t = ksection_points(a, &prev, b, true, 3, 0.1);
   ASSERT_EQ(t.size(), 3u);
   const double h = (b.tau - a.tau) / 4 / kGuidedShrink;  // kGuidedShrink times closer than uniform
-  EXPECT_NEAR(t[1], 3.0, 1e-12);  // centred on the estimate
+  EXPECT_NEAR(t[1], 3.0, 1e-12);                         // centred on the estimate
   EXPECT_NEAR(t[0], 3.0 - h, 1e-12);
   EXPECT_NEAR(t[2], 3.0 + h, 1e-12);
   // Unguided (after a round that missed), the same bracket is split uniformly.
@@ -65,8 +65,11 @@ TEST(Bracket, NoSecantWhenPhiDoesNotFallTowardsA) {
 
 TEST(Bracket, NarrowMovesBothEndsToTheFirstCrossing) {
   // Binary fractions, so that the width test is exact.
-  std::vector<TauPoint> p{{0.0, 0.3, false}, {1.0, 0.0, true},  // a = 0, b = 1
-                          {0.25, 0.2, false}, {0.5, 0.1, false}, {0.75, 0.0, true}};
+  std::vector<TauPoint> p{{0.0, 0.3, false},
+                          {1.0, 0.0, true},  // a = 0, b = 1
+                          {0.25, 0.2, false},
+                          {0.5, 0.1, false},
+                          {0.75, 0.0, true}};
   Bracket br{0, 1, -1};
   EXPECT_TRUE(narrow(p, {2, 3, 4}, br, 3));  // width 1 → 0.25 = 1/(3 + 1): narrowed as a round should
   EXPECT_EQ(br.a, 3);
@@ -95,7 +98,7 @@ TEST(Bracket, NearerPrefersLowerPhiThenLowerTauAndNeverAFailure) {
   const TauPoint best{2.0, 0.1, false};
   EXPECT_TRUE(nearer({3.0, 0.05, false}, best));
   EXPECT_FALSE(nearer({1.0, 0.2, false}, best));
-  EXPECT_TRUE(nearer({1.5, 0.1, false}, best));   // a tie goes to the lower τ
+  EXPECT_TRUE(nearer({1.5, 0.1, false}, best));  // a tie goes to the lower τ
   EXPECT_FALSE(nearer({2.5, 0.1, false}, best));
   EXPECT_FALSE(nearer({1.0, 0.0, false, true}, best));  // failed
 }

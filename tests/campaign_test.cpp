@@ -176,10 +176,12 @@ TEST(RoundExecutor, AClientExceptionReachesTheCallerNotTerminate) {
 
 TEST(RoundExecutor, ASinkThatThrowsReachesTheCaller) {
   FakeClient client;
-  Campaign<FakeResult> c({2, [](const FakeResult& r) {
+  Campaign<FakeResult> c({2,
+                          [](const FakeResult& r) {
                             if (r.id == 3) throw std::runtime_error("the sink failed");
                           },
-                          nullptr, {}});
+                          nullptr,
+                          {}});
   EXPECT_THROW((void)c.run_round(client, tasks()), std::runtime_error);
 }
 

@@ -17,8 +17,7 @@ CliRun run(const std::string& args) { return attain::test::run_attain(args); }
 TEST(Cli, ModelsListsEveryBuiltinModel) {
   const CliRun r = run("models");
   EXPECT_EQ(r.status, 0);
-  for (const char* name : {"cylindrical_robot", "two_link_arm", "budworm", "double_integrator",
-                           "harmonic_oscillator"})
+  for (const char* name : {"cylindrical_robot", "two_link_arm", "budworm", "double_integrator", "harmonic_oscillator"})
     EXPECT_NE(r.output.find(name), std::string::npos) << name;
   EXPECT_NE(r.output.find("-15 ≤ F ≤ 15"), std::string::npos);
 }
@@ -79,8 +78,8 @@ std::string temp_path(const std::string& name) { return attain::test::temp_path(
 TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   const std::string out = temp_path("di.h5");
   std::filesystem::remove(out);
-  const CliRun r = run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out +
-                       " --threads 2");
+  const CliRun r =
+      run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out + " --threads 2");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("the target is reached: tau* = "), std::string::npos) << r.output;
   // `attain show` reads it back, in words and as JSON.
@@ -127,8 +126,8 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
 
   H5::H5File f(out, H5F_ACC_RDONLY);
   H5::Group g = f.openGroup("/sweep");
-  for (const char* name : {"tau", "phi", "J", "iterations", "status", "final_state", "controls",
-                           "optimal/t", "optimal/u", "optimal/x", "optimal/psi", "optimal/switching_times/u"})
+  for (const char* name : {"tau", "phi", "J", "iterations", "status", "final_state", "controls", "optimal/t",
+                           "optimal/u", "optimal/x", "optimal/psi", "optimal/switching_times/u"})
     EXPECT_TRUE(g.nameExists(name)) << name;
   double tau_star = 0;
   g.openAttribute("tau_star").read(H5::PredType::NATIVE_DOUBLE, &tau_star);
@@ -195,8 +194,8 @@ TEST(CliSweep, ShowTracePrintsATasksIterationsAndNoTraceKeepsNone) {
     EXPECT_EQ(trace, "off");
   }
   // The rest of the results are those of the traced run (compare_results skips the timing).
-  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) + "/tests/compare_results.py " + out +
-                          " " + bare);
+  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) + "/tests/compare_results.py " +
+                                  out + " " + bare);
   EXPECT_NE(same.output.find("/sweep/trace: data differ"), std::string::npos) << same.output;
   EXPECT_EQ(same.output.find("/sweep/J"), std::string::npos) << same.output;
   EXPECT_EQ(same.output.find("/sweep/controls"), std::string::npos) << same.output;
@@ -214,10 +213,9 @@ TEST(CliSweep, TheResultsFileWithItsPolishDoesNotDependOnTheThreadCount) {
   ASSERT_EQ(a.status, 0) << a.output;
   const CliRun b = run("sweep " + spec + " -o " + two + " --overwrite --threads 2");
   ASSERT_EQ(b.status, 0) << b.output;
-  for (const CliRun* r : {&a, &b})
-    EXPECT_NE(r->output.find("polished: tau* = 1.1630"), std::string::npos) << r->output;
-  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) +
-                                  "/tests/compare_results.py " + one + " " + two);
+  for (const CliRun* r : {&a, &b}) EXPECT_NE(r->output.find("polished: tau* = 1.1630"), std::string::npos) << r->output;
+  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) + "/tests/compare_results.py " +
+                                  one + " " + two);
   EXPECT_NE(same.output.find("identical"), std::string::npos) << same.output;
   H5::H5File f(two, H5F_ACC_RDONLY);
   EXPECT_TRUE(f.nameExists("/sweep/polished")) << "the polish is in the file";
@@ -290,12 +288,13 @@ TEST(CliStore, AFullDiskIsAnIoErrorAndTheRunResumesOnceThereIsRoom) {
     const char* spec;
     const char* size;  // small enough to fill: the sweep's journal, the identification's results
   };
-  for (const Case& c : {Case{"sweep", "cylindrical_robot.toml", "300k"}, Case{"identify", "identify_budworm_B.toml", "40k"}}) {
+  for (const Case& c :
+       {Case{"sweep", "cylindrical_robot.toml", "300k"}, Case{"identify", "identify_budworm_B.toml", "40k"}}) {
     for (const auto& e : std::filesystem::directory_iterator(dir)) std::filesystem::remove(e.path());
     ASSERT_EQ(sh("mount -o remount,size=" + std::string(c.size) + " " + dir), 0);
     const std::string out = dir + "/" + c.command + ".h5";
-    const std::string args = std::string(c.command) + " " + ATTAIN_SOURCE_DIR + "/specs/" + c.spec + " -o " + out +
-                             " --threads 2";
+    const std::string args =
+        std::string(c.command) + " " + ATTAIN_SOURCE_DIR + "/specs/" + c.spec + " -o " + out + " --threads 2";
     const CliRun full = run(args);
     EXPECT_EQ(full.status, 3) << c.command << ": " << full.output;
     EXPECT_NE(full.output.find("No space left on device"), std::string::npos) << c.command << ": " << full.output;

@@ -84,8 +84,10 @@ TEST(Dopri5, AgreesWithATighterCvodesOnStatesAndSensitivities) {
     ASSERT_TRUE(a.ok) << a.message;
     ASSERT_TRUE(cvodes.integrate(c.p.data(), c.x0.data(), c.input, c.times, xr.data(), sr.data()).ok);
     double ex = 0.0, es = 0.0, sx = 0.0, ss = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) ex = std::max(ex, std::abs(x[i] - xr[i])), sx = std::max(sx, std::abs(xr[i]));
-    for (std::size_t i = 0; i < s.size(); ++i) es = std::max(es, std::abs(s[i] - sr[i])), ss = std::max(ss, std::abs(sr[i]));
+    for (std::size_t i = 0; i < x.size(); ++i)
+      ex = std::max(ex, std::abs(x[i] - xr[i])), sx = std::max(sx, std::abs(xr[i]));
+    for (std::size_t i = 0; i < s.size(); ++i)
+      es = std::max(es, std::abs(s[i] - sr[i])), ss = std::max(ss, std::abs(sr[i]));
     // The global error of an error-per-step controller: within a hundred tolerances.
     EXPECT_LT(ex, 100 * rtol * sx) << "rtol " << rtol << ", " << a.steps << " steps";
     EXPECT_LT(es, 100 * rtol * ss) << "rtol " << rtol << ": the sensitivities' error is controlled too";

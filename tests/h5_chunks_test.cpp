@@ -64,8 +64,8 @@ struct Shape {
 TEST(H5Chunks, LargeChunkedDatasetsReadBackExactlyThroughHdf5sOwnFilters) {
   // Whole chunks, a last chunk cut short, one row per chunk, a 1-D array, and one
   // too small for the parallel path (HDF5's own filters write it).
-  const std::vector<Shape> shapes = {{{74, 1000, 2}, 1}, {{10001, 4}, 4096}, {{333, 50}, 7},
-                                     {{70000}, 4096},    {{10, 10}, 3}};
+  const std::vector<Shape> shapes = {
+      {{74, 1000, 2}, 1}, {{10001, 4}, 4096}, {{333, 50}, 7}, {{70000}, 4096}, {{10, 10}, 3}};
   const std::string path = temp_path("roundtrip.h5");
   std::vector<std::vector<double>> written;
   {

@@ -49,8 +49,8 @@ const Eigen::VectorXd kRobotAlpha = (Eigen::VectorXd(5) << 3.7, 4.6, 0.37, 0.28,
 Eigen::MatrixXd robot_combination_jacobian() {
   const double m_l = kRobotAlpha(1), d0 = kRobotAlpha(2);
   Eigen::MatrixXd C(3, 5);
-  C << 1, 1, 0, 0, 0,             //
-      0, d0, m_l, 0, 0,           //
+  C << 1, 1, 0, 0, 0,    //
+      0, d0, m_l, 0, 0,  //
       0, d0 * d0, 2 * m_l * d0, 1, 1;
   return C;
 }
@@ -64,10 +64,9 @@ TEST(AnalyseIdentifiability, CylindricalRobotDeterminesThreeCombinations) {
 
   EXPECT_EQ(r.rank, 3);
   ASSERT_EQ(r.singular_values.size(), 5u);
-  for (std::size_t i = 1; i < r.singular_values.size(); ++i)
-    EXPECT_LE(r.singular_values[i], r.singular_values[i - 1]);
+  for (std::size_t i = 1; i < r.singular_values.size(); ++i) EXPECT_LE(r.singular_values[i], r.singular_values[i - 1]);
   const double s_max = r.singular_values[0];
-  EXPECT_GT(r.singular_values[2], 1e-4 * s_max);  // three large
+  EXPECT_GT(r.singular_values[2], 1e-4 * s_max);   // three large
   EXPECT_LT(r.singular_values[3], 1e-13 * s_max);  // two at rounding level
   EXPECT_LT(r.singular_values[4], 1e-13 * s_max);
 
@@ -142,8 +141,7 @@ TEST(AnalyseIdentifiability, NamesAParameterDeterminedAlone) {
   EXPECT_TRUE(has_line(r.summary, "Determined alone: a")) << r.summary;
   EXPECT_TRUE(has_line(r.summary, "Not determined: b, c")) << r.summary;
   EXPECT_TRUE(has_line(r.summary, "These move together without changing the fit: 1·b − 1·c")) << r.summary;
-  EXPECT_EQ(lines_of(r.summary)[0].rfind("The data determine 2 combinations of the 3 parameters (rank 2 of 3; ", 0),
-            0u)
+  EXPECT_EQ(lines_of(r.summary)[0].rfind("The data determine 2 combinations of the 3 parameters (rank 2 of 3; ", 0), 0u)
       << r.summary;
 }
 
@@ -191,7 +189,8 @@ TEST(AnalyseIdentifiability, ZeroSensitivitiesDetermineNothing) {
 }
 
 TEST(AnalyseIdentifiability, OneParameter) {
-  const IdentifiabilityReport determined = analyse_identifiability(Eigen::MatrixXd::Constant(5, 1, 2.0), {"k"}, {{1.0}, {1.5}});
+  const IdentifiabilityReport determined =
+      analyse_identifiability(Eigen::MatrixXd::Constant(5, 1, 2.0), {"k"}, {{1.0}, {1.5}});
   EXPECT_EQ(determined.rank, 1);
   EXPECT_EQ(determined.null_space.cols(), 0);
   EXPECT_EQ(lines_of(determined.summary)[0].rfind("The data determine the parameter (rank 1 of 1; ", 0), 0u)
@@ -222,7 +221,8 @@ TEST(AnalyseIdentifiability, RejectsBadInput) {
 
 TEST(GroupOptima, TwoClustersOfCost) {
   const std::vector<double> costs{3e-3, 1e-12, 1.0000001e-12, 3.0000001e-3, 1e-12 * (1 + 1e-9)};
-  const std::vector<std::vector<double>> estimates{{1.0, 2.0}, {0.5, 0.5}, {0.5, 0.5000001}, {1.0, 2.0000001}, {0.5000001, 0.5}};
+  const std::vector<std::vector<double>> estimates{
+      {1.0, 2.0}, {0.5, 0.5}, {0.5, 0.5000001}, {1.0, 2.0000001}, {0.5000001, 0.5}};
   EXPECT_EQ(group_optima(costs, estimates, 1e-3, 1e-20, 1e-3), (std::vector<int>{1, 0, 0, 1, 0}));
   EXPECT_EQ(group_optima(costs, estimates, 1e-3, 1e-20, 1e-3, false), (std::vector<int>{1, 0, 0, 1, 0}));
 }

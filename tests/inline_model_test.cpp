@@ -143,9 +143,7 @@ TEST(InlineExpression, RejectionsNameTheTokenAndColumn) {
   }
 }
 
-TEST(InlineExpression, ErrorsAreInputErrors) {
-  EXPECT_THROW((void)parse_expression("x1 +", kDeclared), InputError);
-}
+TEST(InlineExpression, ErrorsAreInputErrors) { EXPECT_THROW((void)parse_expression("x1 +", kDeclared), InputError); }
 
 int rejected_column(const std::string& text) {
   try {
@@ -283,7 +281,7 @@ TEST(InlineCodegen, StringLiteralsAndStructNames) {
   EXPECT_EQ(string_literal("kg m^2"), "\"kg m^2\"");
   EXPECT_EQ(string_literal("a\"b\\c\nd"), "\"a\\\"b\\\\c\\012d\"");
   EXPECT_EQ(string_literal("m\xc2\xb2"), "\"m\\302\\262\"");  // m² byte for byte
-  EXPECT_EQ(string_literal("\t1"), "\"\\0111\"");              // octal stops after three digits
+  EXPECT_EQ(string_literal("\t1"), "\"\\0111\"");             // octal stops after three digits
   EXPECT_EQ(string_literal(""), "\"\"");
   EXPECT_EQ(struct_name("damped pendulum-2"), "InlineDampedPendulum2");
   EXPECT_EQ(struct_name("cylindrical_robot"), "InlineCylindricalRobot");
@@ -420,7 +418,8 @@ TEST(InlineCodegen, BadExpressionsAreLocatedInTheSpec) {
     (void)generate_model_source(m);
     ADD_FAILURE() << "accepted";
   } catch (const InlineModelError& error) {
-    EXPECT_EQ(std::string(error.what()), "specs/forced.toml: inline model 'forced oscillator' has 2 states but 1 equations");
+    EXPECT_EQ(std::string(error.what()),
+              "specs/forced.toml: inline model 'forced oscillator' has 2 states but 1 equations");
   }
   m = oscillator();
   m.parameters[1].name = "x2";
@@ -458,20 +457,24 @@ struct PastedInlineRobot {
     dx[0] = x[1];
     dx[1] = (((u[0] + (((p[0] * x[0]) * x[3]) * x[3])) + (((p[1] * (p[2] + x[0])) * x[3]) * x[3])) / (p[0] + p[1]));
     dx[2] = x[3];
-    dx[3] = (((u[1] - ((((2.0 * p[0]) * x[0]) * x[1]) * x[3])) - ((((2.0 * p[1]) * (p[2] + x[0])) * x[1]) * x[3])) / (((p[3] + p[4]) + ((p[0] * x[0]) * x[0])) + ((p[1] * (p[2] + x[0])) * (p[2] + x[0]))));
+    dx[3] = (((u[1] - ((((2.0 * p[0]) * x[0]) * x[1]) * x[3])) - ((((2.0 * p[1]) * (p[2] + x[0])) * x[1]) * x[3])) /
+             (((p[3] + p[4]) + ((p[0] * x[0]) * x[0])) + ((p[1] * (p[2] + x[0])) * (p[2] + x[0]))));
   }
 };
 const char* const kPastedRobotLines[] = {
     "    dx[0] = x[1];\n",
-    "    dx[1] = (((u[0] + (((p[0] * x[0]) * x[3]) * x[3])) + (((p[1] * (p[2] + x[0])) * x[3]) * x[3])) / (p[0] + p[1]));\n",
+    "    dx[1] = (((u[0] + (((p[0] * x[0]) * x[3]) * x[3])) + (((p[1] * (p[2] + x[0])) * x[3]) * x[3])) / (p[0] + "
+    "p[1]));\n",
     "    dx[2] = x[3];\n",
-    "    dx[3] = (((u[1] - ((((2.0 * p[0]) * x[0]) * x[1]) * x[3])) - ((((2.0 * p[1]) * (p[2] + x[0])) * x[1]) * x[3])) / (((p[3] + p[4]) + ((p[0] * x[0]) * x[0])) + ((p[1] * (p[2] + x[0])) * (p[2] + x[0]))));\n",
+    "    dx[3] = (((u[1] - ((((2.0 * p[0]) * x[0]) * x[1]) * x[3])) - ((((2.0 * p[1]) * (p[2] + x[0])) * x[1]) * "
+    "x[3])) / (((p[3] + p[4]) + ((p[0] * x[0]) * x[0])) + ((p[1] * (p[2] + x[0])) * (p[2] + x[0]))));\n",
 };
 
 TEST(InlineCodegen, CylindricalRobotMatchesTheBuiltInOperationForOperation) {
   const std::string source = generate_model_source(inline_cylindrical_robot());
   for (int i = 0; i < 4; ++i) {
-    const std::string line = "#line " + std::to_string(20 + i) + " \"specs/robot_inline.toml\"\n" + kPastedRobotLines[i];
+    const std::string line =
+        "#line " + std::to_string(20 + i) + " \"specs/robot_inline.toml\"\n" + kPastedRobotLines[i];
     EXPECT_NE(source.find(line), std::string::npos) << line << "\nnot in\n" << source;
   }
   EXPECT_NE(source.find("struct InlineCylindricalRobot {"), std::string::npos);
@@ -506,14 +509,16 @@ TEST(InlineCodegen, CylindricalRobotMatchesTheBuiltInOperationForOperation) {
   PastedInlineRobot::rhs<J, J>(t, X, U, P, pasted_jet);
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(built_in_jet[i].value(), pasted_jet[i].value()) << i;
-    for (int k = 0; k < K; ++k) EXPECT_EQ(built_in_jet[i].derivatives()[k], pasted_jet[i].derivatives()[k]) << i << ", " << k;
+    for (int k = 0; k < K; ++k)
+      EXPECT_EQ(built_in_jet[i].derivatives()[k], pasted_jet[i].derivatives()[k]) << i << ", " << k;
   }
   // T = Jet, P = double: the combination the RK4 Jacobians use.
   models::CylindricalRobot::rhs<J, double>(t, X, U, p.data(), built_in_jet);
   PastedInlineRobot::rhs<J, double>(t, X, U, p.data(), pasted_jet);
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(built_in_jet[i].value(), pasted_jet[i].value()) << i;
-    for (int k = 0; k < K; ++k) EXPECT_EQ(built_in_jet[i].derivatives()[k], pasted_jet[i].derivatives()[k]) << i << ", " << k;
+    for (int k = 0; k < K; ++k)
+      EXPECT_EQ(built_in_jet[i].derivatives()[k], pasted_jet[i].derivatives()[k]) << i << ", " << k;
   }
 }
 

@@ -29,10 +29,9 @@ struct Case {
 // Each function once with two Jet arguments (the two directions), and the
 // mixes with doubles through the same lambdas where the function takes them.
 std::vector<Case> cases() {
-  using std::abs, std::sqrt, std::cbrt, std::exp, std::expm1, std::log, std::log1p, std::log10,
-      std::log2, std::sin, std::cos, std::tan, std::asin, std::acos, std::atan, std::sinh, std::cosh,
-      std::tanh, std::asinh, std::acosh, std::atanh, std::pow, std::atan2, std::hypot, std::fmin,
-      std::fmax;
+  using std::abs, std::sqrt, std::cbrt, std::exp, std::expm1, std::log, std::log1p, std::log10, std::log2, std::sin,
+      std::cos, std::tan, std::asin, std::acos, std::atan, std::sinh, std::cosh, std::tanh, std::asinh, std::acosh,
+      std::atanh, std::pow, std::atan2, std::hypot, std::fmin, std::fmax;
   auto both = [](auto f) {
     return std::pair{std::function<J2(const J2&, const J2&)>([f](const J2& a, const J2& b) { return f(a, b); }),
                      std::function<double(double, double)>([f](double a, double b) { return f(a, b); })};
@@ -42,60 +41,107 @@ std::vector<Case> cases() {
     auto [jet, value] = both(f);
     c.push_back({std::move(name), jet, value, x, y});
   };
-  add("x + y", [](const auto& a, const auto& b) { return a + b; }, 0.7, -1.3);
-  add("x - y", [](const auto& a, const auto& b) { return a - b; }, 0.7, -1.3);
-  add("x * y", [](const auto& a, const auto& b) { return a * b; }, 0.7, -1.3);
-  add("x / y", [](const auto& a, const auto& b) { return a / b; }, 0.7, -1.3);
-  add("-x + 2", [](const auto& a, const auto&) { return -a + 2.0; }, 0.7, 0.0);
-  add("+x", [](const auto& a, const auto&) { return +a; }, 0.7, 0.0);
-  add("2 - x", [](const auto& a, const auto&) { return 2.0 - a; }, 0.7, 0.0);
-  add("x * 3", [](const auto& a, const auto&) { return a * 3.0; }, 0.7, 0.0);
-  add("3 / x", [](const auto& a, const auto&) { return 3.0 / a; }, 0.7, 0.0);
-  add("x / 3", [](const auto& a, const auto&) { return a / 3.0; }, 0.7, 0.0);
-  add("compound", [](const auto& a, const auto& b) {
-    auto r = a;
-    r += b;
-    r *= a;
-    r -= 0.5;
-    r /= b;
-    r *= 2.0;
-    r /= 3.0;
-    return r;
-  }, 0.7, -1.3);
-  add("abs", [](const auto& a, const auto&) { return abs(a); }, -0.7, 0.0);
-  add("sqrt", [](const auto& a, const auto&) { return sqrt(a); }, 0.7, 0.0);
-  add("cbrt", [](const auto& a, const auto&) { return cbrt(a); }, 0.7, 0.0);
-  add("exp", [](const auto& a, const auto&) { return exp(a); }, 0.7, 0.0);
-  add("expm1", [](const auto& a, const auto&) { return expm1(a); }, 0.7, 0.0);
-  add("log", [](const auto& a, const auto&) { return log(a); }, 0.7, 0.0);
-  add("log1p", [](const auto& a, const auto&) { return log1p(a); }, 0.7, 0.0);
-  add("log10", [](const auto& a, const auto&) { return log10(a); }, 0.7, 0.0);
-  add("log2", [](const auto& a, const auto&) { return log2(a); }, 0.7, 0.0);
-  add("sin", [](const auto& a, const auto&) { return sin(a); }, 0.7, 0.0);
-  add("cos", [](const auto& a, const auto&) { return cos(a); }, 0.7, 0.0);
-  add("tan", [](const auto& a, const auto&) { return tan(a); }, 0.7, 0.0);
-  add("asin", [](const auto& a, const auto&) { return asin(a); }, 0.7, 0.0);
-  add("acos", [](const auto& a, const auto&) { return acos(a); }, 0.7, 0.0);
-  add("atan", [](const auto& a, const auto&) { return atan(a); }, 0.7, 0.0);
-  add("sinh", [](const auto& a, const auto&) { return sinh(a); }, 0.7, 0.0);
-  add("cosh", [](const auto& a, const auto&) { return cosh(a); }, 0.7, 0.0);
-  add("tanh", [](const auto& a, const auto&) { return tanh(a); }, 0.7, 0.0);
-  add("asinh", [](const auto& a, const auto&) { return asinh(a); }, 0.7, 0.0);
-  add("acosh", [](const auto& a, const auto&) { return acosh(a); }, 1.7, 0.0);
-  add("atanh", [](const auto& a, const auto&) { return atanh(a); }, 0.7, 0.0);
-  add("pow(x, 2.5)", [](const auto& a, const auto&) { return pow(a, 2.5); }, 0.7, 0.0);
-  add("pow(2.5, y)", [](const auto&, const auto& b) { return pow(2.5, b); }, 0.0, -1.3);
-  add("pow(x, y)", [](const auto& a, const auto& b) { return pow(a, b); }, 0.7, -1.3);
-  add("atan2(x, y)", [](const auto& a, const auto& b) { return atan2(a, b); }, 0.7, -1.3);
-  add("atan2(x, 2)", [](const auto& a, const auto&) { return atan2(a, 2.0); }, 0.7, 0.0);
-  add("atan2(2, y)", [](const auto&, const auto& b) { return atan2(2.0, b); }, 0.0, -1.3);
-  add("hypot", [](const auto& a, const auto& b) { return hypot(a, b); }, 0.7, -1.3);
-  add("fmin", [](const auto& a, const auto& b) { return fmin(a, b); }, 0.7, -1.3);
-  add("fmax", [](const auto& a, const auto& b) { return fmax(a, b); }, 0.7, -1.3);
-  add("fmin(x, 0.5)", [](const auto& a, const auto&) { return fmin(a, 0.5); }, 0.7, 0.0);
-  add("fmax(0.5, y)", [](const auto&, const auto& b) { return fmax(0.5, b); }, 0.0, -1.3);
-  add("hypot(x, 2)", [](const auto& a, const auto&) { return hypot(a, 2.0); }, 0.7, 0.0);
-  add("pow(x, 0)", [](const auto& a, const auto&) { return pow(a, 0.0); }, 0.7, 0.0);
+  add(
+      "x + y", [](const auto& a, const auto& b) { return a + b; }, 0.7, -1.3);
+  add(
+      "x - y", [](const auto& a, const auto& b) { return a - b; }, 0.7, -1.3);
+  add(
+      "x * y", [](const auto& a, const auto& b) { return a * b; }, 0.7, -1.3);
+  add(
+      "x / y", [](const auto& a, const auto& b) { return a / b; }, 0.7, -1.3);
+  add(
+      "-x + 2", [](const auto& a, const auto&) { return -a + 2.0; }, 0.7, 0.0);
+  add(
+      "+x", [](const auto& a, const auto&) { return +a; }, 0.7, 0.0);
+  add(
+      "2 - x", [](const auto& a, const auto&) { return 2.0 - a; }, 0.7, 0.0);
+  add(
+      "x * 3", [](const auto& a, const auto&) { return a * 3.0; }, 0.7, 0.0);
+  add(
+      "3 / x", [](const auto& a, const auto&) { return 3.0 / a; }, 0.7, 0.0);
+  add(
+      "x / 3", [](const auto& a, const auto&) { return a / 3.0; }, 0.7, 0.0);
+  add(
+      "compound",
+      [](const auto& a, const auto& b) {
+        auto r = a;
+        r += b;
+        r *= a;
+        r -= 0.5;
+        r /= b;
+        r *= 2.0;
+        r /= 3.0;
+        return r;
+      },
+      0.7, -1.3);
+  add(
+      "abs", [](const auto& a, const auto&) { return abs(a); }, -0.7, 0.0);
+  add(
+      "sqrt", [](const auto& a, const auto&) { return sqrt(a); }, 0.7, 0.0);
+  add(
+      "cbrt", [](const auto& a, const auto&) { return cbrt(a); }, 0.7, 0.0);
+  add(
+      "exp", [](const auto& a, const auto&) { return exp(a); }, 0.7, 0.0);
+  add(
+      "expm1", [](const auto& a, const auto&) { return expm1(a); }, 0.7, 0.0);
+  add(
+      "log", [](const auto& a, const auto&) { return log(a); }, 0.7, 0.0);
+  add(
+      "log1p", [](const auto& a, const auto&) { return log1p(a); }, 0.7, 0.0);
+  add(
+      "log10", [](const auto& a, const auto&) { return log10(a); }, 0.7, 0.0);
+  add(
+      "log2", [](const auto& a, const auto&) { return log2(a); }, 0.7, 0.0);
+  add(
+      "sin", [](const auto& a, const auto&) { return sin(a); }, 0.7, 0.0);
+  add(
+      "cos", [](const auto& a, const auto&) { return cos(a); }, 0.7, 0.0);
+  add(
+      "tan", [](const auto& a, const auto&) { return tan(a); }, 0.7, 0.0);
+  add(
+      "asin", [](const auto& a, const auto&) { return asin(a); }, 0.7, 0.0);
+  add(
+      "acos", [](const auto& a, const auto&) { return acos(a); }, 0.7, 0.0);
+  add(
+      "atan", [](const auto& a, const auto&) { return atan(a); }, 0.7, 0.0);
+  add(
+      "sinh", [](const auto& a, const auto&) { return sinh(a); }, 0.7, 0.0);
+  add(
+      "cosh", [](const auto& a, const auto&) { return cosh(a); }, 0.7, 0.0);
+  add(
+      "tanh", [](const auto& a, const auto&) { return tanh(a); }, 0.7, 0.0);
+  add(
+      "asinh", [](const auto& a, const auto&) { return asinh(a); }, 0.7, 0.0);
+  add(
+      "acosh", [](const auto& a, const auto&) { return acosh(a); }, 1.7, 0.0);
+  add(
+      "atanh", [](const auto& a, const auto&) { return atanh(a); }, 0.7, 0.0);
+  add(
+      "pow(x, 2.5)", [](const auto& a, const auto&) { return pow(a, 2.5); }, 0.7, 0.0);
+  add(
+      "pow(2.5, y)", [](const auto&, const auto& b) { return pow(2.5, b); }, 0.0, -1.3);
+  add(
+      "pow(x, y)", [](const auto& a, const auto& b) { return pow(a, b); }, 0.7, -1.3);
+  add(
+      "atan2(x, y)", [](const auto& a, const auto& b) { return atan2(a, b); }, 0.7, -1.3);
+  add(
+      "atan2(x, 2)", [](const auto& a, const auto&) { return atan2(a, 2.0); }, 0.7, 0.0);
+  add(
+      "atan2(2, y)", [](const auto&, const auto& b) { return atan2(2.0, b); }, 0.0, -1.3);
+  add(
+      "hypot", [](const auto& a, const auto& b) { return hypot(a, b); }, 0.7, -1.3);
+  add(
+      "fmin", [](const auto& a, const auto& b) { return fmin(a, b); }, 0.7, -1.3);
+  add(
+      "fmax", [](const auto& a, const auto& b) { return fmax(a, b); }, 0.7, -1.3);
+  add(
+      "fmin(x, 0.5)", [](const auto& a, const auto&) { return fmin(a, 0.5); }, 0.7, 0.0);
+  add(
+      "fmax(0.5, y)", [](const auto&, const auto& b) { return fmax(0.5, b); }, 0.0, -1.3);
+  add(
+      "hypot(x, 2)", [](const auto& a, const auto&) { return hypot(a, 2.0); }, 0.7, 0.0);
+  add(
+      "pow(x, 0)", [](const auto& a, const auto&) { return pow(a, 0.0); }, 0.7, 0.0);
   return c;
 }
 
@@ -103,8 +149,8 @@ TEST(Jet, ValuesAreTheDoubleOnesAndDerivativesMatchFiniteDifferences) {
   for (const Case& c : cases()) {
     const J2 r = c.jet(J2(c.x, 0), J2(c.y, 1));
     EXPECT_EQ(r.value(), c.value(c.x, c.y)) << c.name;
-    const auto fd = testing::central_gradient([&](const std::vector<double>& z) { return c.value(z[0], z[1]); },
-                                              {c.x, c.y});
+    const auto fd =
+        testing::central_gradient([&](const std::vector<double>& z) { return c.value(z[0], z[1]); }, {c.x, c.y});
     EXPECT_LT(testing::relative_error({r.derivatives()[0], r.derivatives()[1]}, fd), 1e-8) << c.name;
   }
 }

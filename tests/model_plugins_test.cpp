@@ -27,8 +27,8 @@ using attain::test::CliRun;
 class ModelPlugins : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("attain_plugins_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("attain_plugins_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     setenv("ATTAIN_CACHE_DIR", (dir_ / "cache").c_str(), 1);
@@ -57,9 +57,12 @@ class ModelPlugins : public ::testing::Test {
 // The inline double integrator: rest to rest over distance 1 with |u| <= 1 takes
 // 2 (bang-bang, one switch at 1), the closed form the test compares with.
 std::string inline_double_integrator(const std::string& second_rhs = "u", const std::string& name = "inline_di") {
-  return "[model]\nname = \"" + name + "\"\nstates = [\"pos\", \"vel\"]\n"
+  return "[model]\nname = \"" + name +
+         "\"\nstates = [\"pos\", \"vel\"]\n"
          "controls = [{name = \"u\", lower = -1, upper = 1}]\n"
-         "rhs = [\"vel\", \"" + second_rhs + "\"]\n"
+         "rhs = [\"vel\", \"" +
+         second_rhs +
+         "\"]\n"
          "[problem]\nx0 = [1.0, 0.0]\ntarget = [0.0, 0.0]\n[controls]\nintervals = 200\n"
          "[sweep]\ntau_min = 0.5\ntau_max = 3.0\npoints = 11\n";
 }
@@ -139,7 +142,7 @@ TEST_F(ModelPlugins, EquationsInTheSpecCompileOnceAndGiveTheClosedForm) {
 
 TEST_F(ModelPlugins, TheInlineRobotIsTheBuiltInRobotBitForBit) {
   CliRun a = attain("sweep " + source("tests/specs/inline_cylindrical_robot.toml") + " -o " + path("inline.h5") +
-                 " --threads 2");
+                    " --threads 2");
   ASSERT_EQ(a.status, 0) << a.output;
   CliRun b = attain("sweep " + source("specs/cylindrical_robot.toml") + " -o " + path("builtin.h5") + " --threads 2");
   ASSERT_EQ(b.status, 0) << b.output;
@@ -169,9 +172,9 @@ TEST_F(ModelPlugins, BadEquationsAreRefusedBeforeCompilingWithTheLineAndToken) {
   struct Case {
     std::string rhs, fragment;
   };
-  for (const Case& c : {Case{"u + omgea", "unknown name 'omgea'"}, Case{"u; x", "';'"},
-                        Case{"system(u)", "unknown function 'system'"}, Case{"(u", "parenthes"},
-                        Case{"pos = u", "'='"}, Case{"sin(u, u)", "sin"}}) {
+  for (const Case& c :
+       {Case{"u + omgea", "unknown name 'omgea'"}, Case{"u; x", "';'"}, Case{"system(u)", "unknown function 'system'"},
+        Case{"(u", "parenthes"}, Case{"pos = u", "'='"}, Case{"sin(u, u)", "sin"}}) {
     const CliRun r = attain("sweep " + write("bad.toml", inline_double_integrator(c.rhs)) + " -o " + path("bad.h5"));
     EXPECT_EQ(r.status, 2) << c.rhs << "\n" << r.output;
     EXPECT_NE(r.output.find("bad.toml:5"), std::string::npos) << c.rhs << "\n" << r.output;  // the rhs line
@@ -181,7 +184,7 @@ TEST_F(ModelPlugins, BadEquationsAreRefusedBeforeCompilingWithTheLineAndToken) {
   }
   // A name a built-in model has is refused.
   const CliRun clash = attain("sweep " + write("clash.toml", inline_double_integrator("u", "double_integrator")) +
-                           " -o " + path("c.h5"));
+                              " -o " + path("c.h5"));
   EXPECT_EQ(clash.status, 2) << clash.output;
   EXPECT_NE(clash.output.find("built-in model"), std::string::npos) << clash.output;
 }
@@ -189,11 +192,12 @@ TEST_F(ModelPlugins, BadEquationsAreRefusedBeforeCompilingWithTheLineAndToken) {
 TEST_F(ModelPlugins, ACompilerErrorNamesTheSpecLineNotAWallOfOutput) {
   // A compiler that refuses everything, saying so at the place the generated code's
   // #line directive points to, as g++ does for an error in an equation.
-  const std::string compiler = write("refusing_compiler.sh",
-                                     "#!/bin/sh\nfor a; do case $a in *.cpp) src=$a;; esac; done\n"
-                                     "where=$(grep '^#line' \"$src\" | sed -n '2s/#line \\([0-9]*\\) \"\\(.*\\)\"/\\2:\\1/p')\n"
-                                     "i=0; while [ $i -lt 200 ]; do echo \"note: noise $i\"; i=$((i+1)); done\n"
-                                     "echo \"$where:12: error: no matching function for call\" >&2\nexit 1\n");
+  const std::string compiler =
+      write("refusing_compiler.sh",
+            "#!/bin/sh\nfor a; do case $a in *.cpp) src=$a;; esac; done\n"
+            "where=$(grep '^#line' \"$src\" | sed -n '2s/#line \\([0-9]*\\) \"\\(.*\\)\"/\\2:\\1/p')\n"
+            "i=0; while [ $i -lt 200 ]; do echo \"note: noise $i\"; i=$((i+1)); done\n"
+            "echo \"$where:12: error: no matching function for call\" >&2\nexit 1\n");
   fs::permissions(compiler, fs::perms::owner_all);
   setenv("ATTAIN_CXX", compiler.c_str(), 1);
   const CliRun r = attain("sweep " + write("di.toml", inline_double_integrator("u")) + " -o " + path("di.h5"));
@@ -206,7 +210,8 @@ TEST_F(ModelPlugins, ACompilerErrorNamesTheSpecLineNotAWallOfOutput) {
 }
 
 TEST_F(ModelPlugins, ADivisionByZeroAtRunTimeIsATaskStatusNotACrash) {
-  const CliRun r = attain("sweep " + write("div.toml", inline_double_integrator("u/(pos - pos)")) + " -o " + path("d.h5"));
+  const CliRun r =
+      attain("sweep " + write("div.toml", inline_double_integrator("u/(pos - pos)")) + " -o " + path("d.h5"));
   EXPECT_EQ(r.status, 1) << r.output;  // a computation that could not produce its result: never a crash
   EXPECT_NE(r.output.find("every terminal problem failed"), std::string::npos) << r.output;
   ASSERT_TRUE(fs::exists(path("d.h5"))) << r.output;
@@ -226,14 +231,16 @@ TEST_F(ModelPlugins, LibrariesThatAreNotModelsOrForAnotherBuildAreRefused) {
   // A library without the attain symbols.
   const std::string flags = std::string(" -std=c++20 -shared -fPIC -I") + ATTAIN_SOURCE_DIR + " -I" ATTAIN_EIGEN_DIR;
   ASSERT_EQ(std::system((std::string(ATTAIN_CXX) + flags + " " + source("tests/plugins/not_a_model.cpp") + " -o " +
-                         path("libplain.so")).c_str()),
+                         path("libplain.so"))
+                            .c_str()),
             0);
   r = attain("models --models " + path("libplain.so"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("is not an attain model"), std::string::npos) << r.output;
   // A model built for another attain.
   ASSERT_EQ(std::system((std::string(ATTAIN_CXX) + flags + " -DATTAIN_PLUGIN_ENGINE_BUILD='\"0.0.1\"' " +
-                         source("examples/pendulum.cpp") + " -o " + path("libold.so")).c_str()),
+                         source("examples/pendulum.cpp") + " -o " + path("libold.so"))
+                            .c_str()),
             0);
   r = attain("models --models " + path("libold.so"));
   EXPECT_EQ(r.status, 2);

@@ -91,8 +91,7 @@ TEST_P(EveryModel, StateControlTimeJacobianMatchesFiniteDifferences) {
   for (unsigned seed : {1u, 2u, 3u}) {
     Point pt = random_point(*m, seed);
     std::vector<double> dx(n), fx(n * n), fu(n * nu), ft(n), f0(n);
-    m->rhs_jacobian(pt.t, pt.x.data(), pt.u.data(), pt.p.data(), dx.data(), fx.data(), fu.data(),
-                    ft.data());
+    m->rhs_jacobian(pt.t, pt.x.data(), pt.u.data(), pt.p.data(), dx.data(), fx.data(), fu.data(), ft.data());
     m->rhs(pt.t, pt.x.data(), pt.u.data(), pt.p.data(), f0.data());
     for (int i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(dx[i], f0[i]);
     for (int i = 0; i < n; ++i) {
@@ -149,8 +148,7 @@ TEST_P(EveryModel, ParameterJacobianMatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, EveryModel,
-                         ::testing::ValuesIn(ModelRegistry::builtin().names()),
+INSTANTIATE_TEST_SUITE_P(Registry, EveryModel, ::testing::ValuesIn(ModelRegistry::builtin().names()),
                          [](const auto& info) { return info.param; });
 
 TEST(ModelRegistry, UnknownNameIsAnInputErrorListingTheKnownModels) {

@@ -24,7 +24,7 @@ spec::IdentifySpec load(const std::string& name) {
 Eigen::Matrix<double, 3, 5> robot_combination_gradients(const std::vector<double>& a) {
   const double ml = a[1], d0 = a[2];
   Eigen::Matrix<double, 3, 5> C;
-  C << 1, 1, 0, 0, 0,  //
+  C << 1, 1, 0, 0, 0,   //
       0, d0, ml, 0, 0,  //
       0, d0 * d0, 2 * ml * d0, 1, 1;
   return C;
@@ -84,9 +84,9 @@ TEST(MultiStart, BudwormCaseBIsRecoveredToTheThesisPrecision) {
   const MultiStartOutcome o = run_multistart(s.config);
   ASSERT_GE(o.best_start, 0);
   const auto& a = o.starts[o.best_start].alpha;  // a, beta, gamma
-  EXPECT_NEAR(a[0], 0.5, 0.5e-5);     // the thesis: .50001
+  EXPECT_NEAR(a[0], 0.5, 0.5e-5);                // the thesis: .50001
   EXPECT_NEAR(a[1], 1e-3, 1e-3 * 1e-4);
-  EXPECT_NEAR(a[2], 1.0, 3e-5);      // the thesis: 1.00003
+  EXPECT_NEAR(a[2], 1.0, 3e-5);  // the thesis: 1.00003
   EXPECT_EQ(o.identifiability.rank, 3);
 }
 
@@ -291,8 +291,7 @@ namespace {
 spec::IdentifySpec noisy_budworm(const std::string& noise_table, const std::string& data_extra = "") {
   std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text.replace(text.find("weights = [1e-4, 1.0, 1e-4]\n"), 28,
-               "noise = [100.0, 0.01, 30.0]\nseed = 7\n" + data_extra);
+  text.replace(text.find("weights = [1e-4, 1.0, 1e-4]\n"), 28, "noise = [100.0, 0.01, 30.0]\nseed = 7\n" + data_extra);
   text += noise_table;
   const std::string path = ::testing::TempDir() + "/noisy_budworm.toml";
   std::ofstream(path) << text;
@@ -329,7 +328,8 @@ TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {
     std::string noise, data_extra, message;
   };
   for (const Case& c : {
-           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 0.0, 30.0]\n", "", "noise] sigma[1]: 0 must be a positive"},
+           Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 0.0, 30.0]\n", "",
+                "noise] sigma[1]: 0 must be a positive"},
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, -1.0, 30.0]\n", "", "sigma[1]: -1 must be a positive"},
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, nan, 30.0]\n", "", "sigma"},
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 30.0]\n", "", "sigma: has 2 values"},
@@ -417,12 +417,14 @@ TEST(Profiles, AStoppedProfileResumesToTheSamePoints) {
   const ProfileConfig c = profile_of(s, o);
   const ProfileOutcome whole = run_profiles(c);
   std::vector<ProfilePoint> kept;
-  EXPECT_THROW(run_profiles(c, [&](const ProfilePoint& p) { kept.push_back(p); }, nullptr,
-                            [&] { return kept.size() >= whole.points.size() / 2; }),
+  EXPECT_THROW(run_profiles(
+                   c, [&](const ProfilePoint& p) { kept.push_back(p); }, nullptr,
+                   [&] { return kept.size() >= whole.points.size() / 2; }),
                RunStopped);
   ASSERT_FALSE(kept.empty());
   int solved = 0;
-  const ProfileOutcome resumed = run_profiles(c, [&](const ProfilePoint&) { ++solved; }, &kept);
+  const ProfileOutcome resumed = run_profiles(
+      c, [&](const ProfilePoint&) { ++solved; }, &kept);
   EXPECT_EQ(solved + kept.size(), whole.points.size());
   ASSERT_EQ(resumed.points.size(), whole.points.size());
   for (std::size_t k = 0; k < whole.points.size(); ++k) EXPECT_EQ(resumed.points[k].cost, whole.points[k].cost) << k;
@@ -488,12 +490,14 @@ TEST(Profiles, TheRobotsIdentifiableCombinationHasAFiniteIntervalAroundTheTruth)
   Eigen::MatrixXd H(5, 5);
   for (int i = 0; i < 25; ++i) H(i / 5, i % 5) = c.hessian[i];
   const IdentificationProblem p(s.config.problem);
-  const double var = combination_variance(H, combination_gradient(p, c.combinations[0], p.alpha_from_theta(c.theta_hat)));
+  const double var =
+      combination_variance(H, combination_gradient(p, c.combinations[0], p.alpha_from_theta(c.theta_hat)));
   ASSERT_TRUE(std::isfinite(var) && var > 0.0);
   const double half = std::sqrt(2.0 * r.threshold * var);
   EXPECT_NEAR(prof.upper - prof.lower, 2.0 * half, 0.05 * 2.0 * half) << "a quadratic profile: the two agree";
   // m_k alone leans on the null space: no finite Hessian interval.
-  EXPECT_TRUE(std::isinf(combination_variance(H, combination_gradient(p, {"m_k", {1, 0, 0, 0, 0}}, p.alpha_from_theta(c.theta_hat)))));
+  EXPECT_TRUE(std::isinf(
+      combination_variance(H, combination_gradient(p, {"m_k", {1, 0, 0, 0, 0}}, p.alpha_from_theta(c.theta_hat)))));
 }
 
 TEST(Profiles, AHeldCombinationsGradientMatchesFiniteDifferences) {

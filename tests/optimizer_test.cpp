@@ -14,8 +14,7 @@ class Rosenbrock final : public BoxObjective {
  public:
   double cost(const double* x) override {
     double f = 0.0;
-    for (int i = 0; i + 1 < n; ++i)
-      f += 100.0 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1.0 - x[i], 2);
+    for (int i = 0; i + 1 < n; ++i) f += 100.0 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1.0 - x[i], 2);
     return f;
   }
   double cost_gradient(const double* x, double* g) override {
@@ -45,9 +44,8 @@ class ShiftedQuadratic final : public BoxObjective {
   double c[5] = {0.3, -2.0, 2.0, 0.0, -0.7};
 };
 
-using Minimizer = OptimizerSummary (*)(BoxObjective&, const std::vector<double>&,
-                                       const std::vector<double>&, std::vector<double>&,
-                                       const OptimizerOptions&);
+using Minimizer = OptimizerSummary (*)(BoxObjective&, const std::vector<double>&, const std::vector<double>&,
+                                       std::vector<double>&, const OptimizerOptions&);
 
 class EveryOptimizer : public ::testing::TestWithParam<Minimizer> {};
 
@@ -98,8 +96,7 @@ TEST_P(EveryOptimizer, ReportsANonFiniteStartAsNumericalFailure) {
   EXPECT_EQ(s.reason, StopReason::kNumericalFailure);
 }
 
-INSTANTIATE_TEST_SUITE_P(Optimizers, EveryOptimizer,
-                         ::testing::Values(&minimize_lbfgsb, &minimize_thesis_cg),
+INSTANTIATE_TEST_SUITE_P(Optimizers, EveryOptimizer, ::testing::Values(&minimize_lbfgsb, &minimize_thesis_cg),
                          [](const auto& info) { return info.index == 0 ? "lbfgsb" : "thesis_cg"; });
 
 }  // namespace

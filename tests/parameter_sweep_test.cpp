@@ -180,8 +180,8 @@ TEST(ParameterSweep, AStoppedRunResumesToTheSameResults) {
   ASSERT_FALSE(kept.empty());
   ASSERT_LT(static_cast<std::int64_t>(kept.size()), whole.tasks);
   int solved_again = 0;
-  const ParameterSweepOutcome resumed =
-      run_parameter_sweep(c, [&](const PointTauResult&) { ++solved_again; }, &kept);
+  const ParameterSweepOutcome resumed = run_parameter_sweep(
+      c, [&](const PointTauResult&) { ++solved_again; }, &kept);
   EXPECT_EQ(solved_again + static_cast<int>(kept.size()), whole.tasks);
   for (std::size_t p = 0; p < whole.points.size(); ++p) {
     expect_same_sweep(whole.points[p].sweep, resumed.points[p].sweep, c.grid.describe(static_cast<int>(p)));

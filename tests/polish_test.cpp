@@ -17,8 +17,8 @@
 namespace attain {
 namespace {
 
-TimeSweepConfig config(const ModelPtr& model, std::vector<double> x0, std::vector<double> target,
-                       double tau_min, double tau_max, int intervals) {
+TimeSweepConfig config(const ModelPtr& model, std::vector<double> x0, std::vector<double> target, double tau_min,
+                       double tau_max, int intervals) {
   TimeSweepConfig c;
   c.problem.model = model;
   c.problem.x0 = std::move(x0);
@@ -33,10 +33,9 @@ TimeSweepConfig config(const ModelPtr& model, std::vector<double> x0, std::vecto
   return c;
 }
 
-TimeSweepConfig config(const std::string& model, std::vector<double> x0, std::vector<double> target,
-                       double tau_min, double tau_max, int intervals) {
-  return config(ModelRegistry::builtin().create(model), std::move(x0), std::move(target), tau_min, tau_max,
-                intervals);
+TimeSweepConfig config(const std::string& model, std::vector<double> x0, std::vector<double> target, double tau_min,
+                       double tau_max, int intervals) {
+  return config(ModelRegistry::builtin().create(model), std::move(x0), std::move(target), tau_min, tau_max, intervals);
 }
 
 PolishResult sweep_and_polish(const TimeSweepConfig& c) {
@@ -190,8 +189,8 @@ struct TwoIntegrators {
 };
 
 TEST(Polish, SingularArcIsReportedNotPolished) {
-  const PolishResult p = sweep_and_polish(
-      config(make_autodiff_model<TwoIntegrators>(), {0.0, 0.0}, {1.0, 0.5}, 0.2, 2.0, 40));
+  const PolishResult p =
+      sweep_and_polish(config(make_autodiff_model<TwoIntegrators>(), {0.0, 0.0}, {1.0, 0.5}, 0.2, 2.0, 40));
   EXPECT_FALSE(p.polished);
   EXPECT_NE(p.status.find("skipped"), std::string::npos) << p.status;
   EXPECT_NE(p.status.find("u2"), std::string::npos) << p.status;

@@ -40,7 +40,8 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("95% intervals where J rises by 1.92"), std::string::npos) << r.output;
   // Each interval holds the truth (a = 0.5, beta = 1e-3, gamma = 1).
-  const std::vector<double> lo = doubles(prof, "/profile/intervals/lower"), hi = doubles(prof, "/profile/intervals/upper");
+  const std::vector<double> lo = doubles(prof, "/profile/intervals/lower"),
+                            hi = doubles(prof, "/profile/intervals/upper");
   const std::vector<double> truth{0.5, 1e-3, 1.0};
   ASSERT_EQ(lo.size(), 3u);
   for (int j = 0; j < 3; ++j) {
@@ -52,7 +53,8 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
   const CliRun rc = run("profile " + id + " -o " + comb + " --threads 2 --combination '2*a - gamma' --parameters a");
   ASSERT_EQ(rc.status, 0) << rc.output;
   EXPECT_NE(rc.output.find("2*a-gamma estimate "), std::string::npos) << rc.output;
-  const std::vector<double> clo = doubles(comb, "/profile/intervals/lower"), chi = doubles(comb, "/profile/intervals/upper");
+  const std::vector<double> clo = doubles(comb, "/profile/intervals/lower"),
+                            chi = doubles(comb, "/profile/intervals/upper");
   ASSERT_EQ(clo.size(), 2u);
   EXPECT_LT(clo[1], 0.0);
   EXPECT_GT(chi[1], 0.0);
@@ -79,8 +81,7 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
            Case{"profile " + id + " -o " + out + " --combination a-a", "'a-a' has no parameter with a non-zero weight"},
            Case{"profile " + id + " -o " + out + " --combination 0*a", "the weight of 'a' must be a non-zero number"},
            Case{"profile " + prof + " -o " + out, "is not an identification's results file (kind 'profile'"},
-           Case{"profile " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out,
-                "cannot open"},
+           Case{"profile " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out, "cannot open"},
        }) {
     const CliRun b = run(c.args);
     EXPECT_EQ(b.status, 2) << c.args << "\n" << b.output;

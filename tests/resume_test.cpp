@@ -167,9 +167,8 @@ void expect_same_trace(H5::H5File& fa, H5::H5File& fb, const std::string& group)
 // Every dataset of /sweep (except per-task timings), element for element.
 void expect_same_results(const std::string& a, const std::string& b) {
   H5::H5File fa(a, H5F_ACC_RDONLY), fb(b, H5F_ACC_RDONLY);
-  for (const char* name : {"task_id", "round", "tau", "intervals", "phi", "J", "reached", "iterations",
-                           "evaluations", "final_state", "controls", "optimal/u", "optimal/x",
-                           "optimal/psi"})
+  for (const char* name : {"task_id", "round", "tau", "intervals", "phi", "J", "reached", "iterations", "evaluations",
+                           "final_state", "controls", "optimal/u", "optimal/x", "optimal/psi"})
     expect_same_doubles(fa, fb, std::string("/sweep/") + name);
   expect_same_trace(fa, fb, "/sweep");
   for (const char* name : {"status", "best_start"}) {
@@ -243,7 +242,8 @@ TEST(Resume, IdentificationKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   fs::create_directories(dir);
   std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text.replace(text.find("starts = 100"), 12, "starts = 600");  // ~0.5 s (Dormand-Prince): killed mid-way, not at start-up
+  text.replace(text.find("starts = 100"), 12,
+               "starts = 600");  // ~0.5 s (Dormand-Prince): killed mid-way, not at start-up
   const std::string spec = (dir / "robot_id.toml").string();
   std::ofstream(spec) << text;
   const std::string reference = (dir / "reference.h5").string();
@@ -304,9 +304,9 @@ TEST(Resume, ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedR
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   EXPECT_FALSE(fs::exists(out + ".partial"));
   H5::H5File fa(reference, H5F_ACC_RDONLY), fb(out, H5F_ACC_RDONLY);
-  for (const char* name : {"values", "tau_star", "bracket_lo", "bracket_hi", "controls", "switches_F", "switches_T",
-                           "sign_agreement", "tasks/task_id", "tasks/point", "tasks/point_task", "tasks/tau",
-                           "tasks/J", "tasks/phi", "tasks/round"})
+  for (const char* name :
+       {"values", "tau_star", "bracket_lo", "bracket_hi", "controls", "switches_F", "switches_T", "sign_agreement",
+        "tasks/task_id", "tasks/point", "tasks/point_task", "tasks/tau", "tasks/J", "tasks/phi", "tasks/round"})
     expect_same_doubles(fa, fb, std::string("/policy/") + name);
   expect_same_trace(fa, fb, "/policy/tasks");
   fs::remove_all(dir);

@@ -111,8 +111,8 @@ TEST_P(AdjointEveryModel, GradientWithRespectToControlsMatchesFiniteDifferences)
     std::vector<double> g(c.u.size());
     const double J = c.problem.cost_gradient(c.u.data(), g.data(), ws);
     ASSERT_TRUE(std::isfinite(J));
-    const auto fd = testing::central_gradient(
-        [&](const std::vector<double>& u) { return c.problem.cost(u.data(), ws); }, c.u);
+    const auto fd =
+        testing::central_gradient([&](const std::vector<double>& u) { return c.problem.cost(u.data(), ws); }, c.u);
     EXPECT_LT(testing::relative_error(g, fd), 1e-6) << GetParam() << ", s = " << s;
   }
 }
@@ -125,8 +125,7 @@ TEST_P(AdjointEveryModel, GradientWithRespectToFinalTimeAndInitialStateMatchesFi
   double dJdtau = 0.0;
   ASSERT_TRUE(std::isfinite(c.problem.cost_gradient(c.u.data(), g.data(), ws, &dJdtau)));
   const auto fd_tau = testing::central_gradient(
-      [&](const std::vector<double>& t) { return c.problem.with_tau(t[0]).cost(c.u.data(), ws); },
-      {d.grid.tau});
+      [&](const std::vector<double>& t) { return c.problem.with_tau(t[0]).cost(c.u.data(), ws); }, {d.grid.tau});
   EXPECT_LT(testing::relative_error({dJdtau}, fd_tau), 1e-6) << GetParam();
 
   // ∂J/∂x0 is the discrete costate at t = 0.
@@ -142,8 +141,7 @@ TEST_P(AdjointEveryModel, GradientWithRespectToFinalTimeAndInitialStateMatchesFi
   EXPECT_LT(testing::relative_error(psi0, fd_x0), 1e-6) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, AdjointEveryModel,
-                         ::testing::ValuesIn(registry_with_test_models().names()),
+INSTANTIATE_TEST_SUITE_P(Registry, AdjointEveryModel, ::testing::ValuesIn(registry_with_test_models().names()),
                          [](const auto& info) { return info.param; });
 
 TEST(Adjoint, FinalCostateIsTheWeightedTerminalResidual) {
@@ -237,15 +235,15 @@ TEST(Rk4, ABareModelRunsThroughTheGenericIntegrator) {
     void rhs(double, const double* x, const double* u, const double*, double* dx) const override {
       dx[0] = -x[0] + u[0];
     }
-    void rhs_jacobian(double, const double* x, const double* u, const double*, double* dx,
-                      double* fx, double* fu, double* ft) const override {
+    void rhs_jacobian(double, const double* x, const double* u, const double*, double* dx, double* fx, double* fu,
+                      double* ft) const override {
       dx[0] = -x[0] + u[0];
       fx[0] = -1.0;
       fu[0] = 1.0;
       ft[0] = 0.0;
     }
-    void rhs_parameter_jacobian(double, const double* x, const double* u, const double*,
-                                double* dx, double* fx, double*) const override {
+    void rhs_parameter_jacobian(double, const double* x, const double* u, const double*, double* dx, double* fx,
+                                double*) const override {
       dx[0] = -x[0] + u[0];
       fx[0] = -1.0;
     }
@@ -269,8 +267,8 @@ TEST(Rk4, ABareModelRunsThroughTheGenericIntegrator) {
   Rk4Workspace ws;
   std::vector<double> g(u.size());
   ASSERT_TRUE(std::isfinite(problem.cost_gradient(u.data(), g.data(), ws)));
-  const auto fd = testing::central_gradient(
-      [&](const std::vector<double>& v) { return problem.cost(v.data(), ws); }, u);
+  const auto fd =
+      testing::central_gradient([&](const std::vector<double>& v) { return problem.cost(v.data(), ws); }, u);
   EXPECT_LT(testing::relative_error(g, fd), 1e-6);
 }
 

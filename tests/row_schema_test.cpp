@@ -41,7 +41,7 @@ std::vector<TauResult> sample_tau_rows() {
   ok.wall_seconds = 0.25;
   ok.cpu_seconds = 0.24;
   // Three entries of two solves (TaskTrace's seven fields each).
-  ok.trace.values = {0, 0, 2.0, 0.1, 0.0, 1, 1e-5,  0, 1, 1.0, 0.01, 0.5, 3, 2e-5,  1, 0, 1e-12, 1e-9, 0.0, 4, 3e-5};
+  ok.trace.values = {0, 0, 2.0, 0.1, 0.0, 1, 1e-5, 0, 1, 1.0, 0.01, 0.5, 3, 2e-5, 1, 0, 1e-12, 1e-9, 0.0, 4, 3e-5};
   TauResult coarse = ok;  // a grid task at N = 4: stored resampled to 8, read back at 4
   coarse.id = 0;
   coarse.round = 0;
@@ -133,10 +133,13 @@ TEST(RowSchema, AnArrayColumnOfWidthZeroRoundTripsThroughTheResultsFile) {
     std::vector<double> pair = {0, 0};
   };
   const Schema<Row> schema = {
-      int_column<Row>("id", "", [](const Row& r) { return r.id; }, [](Row& r, int v) { r.id = v; }),
-      array_column<Row>("none", "no values in any row", {0}, [](const Row&, double*) {}, [](Row&, const double*) {}),
-      array_column<Row>("pair", "", {2}, [](const Row& r, double* out) { std::copy_n(r.pair.begin(), 2, out); },
-                        [](Row& r, const double* in) { r.pair.assign(in, in + 2); })};
+      int_column<Row>(
+          "id", "", [](const Row& r) { return r.id; }, [](Row& r, int v) { r.id = v; }),
+      array_column<Row>(
+          "none", "no values in any row", {0}, [](const Row&, double*) {}, [](Row&, const double*) {}),
+      array_column<Row>(
+          "pair", "", {2}, [](const Row& r, double* out) { std::copy_n(r.pair.begin(), 2, out); },
+          [](Row& r, const double* in) { r.pair.assign(in, in + 2); })};
   std::vector<Row> rows(3);
   for (int i = 0; i < 3; ++i) rows[i] = Row{i, {0.5 * i, -1.0 * i}};
   const std::string path = temp_path("zero_width.h5");
@@ -256,7 +259,7 @@ TEST(RowSchema, StartRowsRoundTripThroughTheJournal) {
   ok.iterations = 12;
   ok.evaluations = 30;
   ok.trace.parameters = 2;  // and the two parameters per entry
-  ok.trace.values = {0, 0, 5.0, 1.0, 0.0, 1, 1e-4, 1.0, 2.0,  0, 1, 3e-20, 1e-12, 0.7, 2, 2e-4, 1.5, 2.5};
+  ok.trace.values = {0, 0, 5.0, 1.0, 0.0, 1, 1e-4, 1.0, 2.0, 0, 1, 3e-20, 1e-12, 0.7, 2, 2e-4, 1.5, 2.5};
   StartResult failed;
   failed.id = 2;
   failed.alpha0 = {0.5, 0.25};

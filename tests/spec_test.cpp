@@ -78,8 +78,7 @@ TEST(SweepSpec, RejectsAMissingKey) {
 TEST(SweepSpec, RejectsAWrongVectorLength) {
   expect_rejected(replace(kGood, "x0 = [1.0, 0.0]", "x0 = [1.0, 0.0, 2.0]"),
                   {":3:", "x0", "has 3 values", "states number 2"});
-  expect_rejected(replace(kGood, "intervals = 50", "intervals = 50\nlower = [-1, -2]"),
-                  {"lower", "has 2 values"});
+  expect_rejected(replace(kGood, "intervals = 50", "intervals = 50\nlower = [-1, -2]"), {"lower", "has 2 values"});
 }
 
 TEST(SweepSpec, RejectsBadSweepRanges) {
@@ -124,11 +123,14 @@ TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {
 // toml11 reads past its buffer on malformed UTF-8 in a literal string (found by
 // tests/fuzz/fuzz_spec: a heap overflow under ASan); the bytes are checked first.
 TEST(SweepSpec, RejectsBytesThatAreNotUtf8AtTheirLineAndColumn) {
-  expect_rejected(replace(kGood, "points = 8", "points = 8\n'\xff\xff\xff" "a' = 1"),
+  expect_rejected(replace(kGood, "points = 8",
+                          "points = 8\n'\xff\xff\xff"
+                          "a' = 1"),
                   {":13: byte 0xff at column 2 is not UTF-8"});
-  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xc3"), {"byte 0xc3", "not UTF-8"});         // cut short
-  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xc0\xaf"), {"byte 0xc0", "not UTF-8"});    // overlong
-  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xed\xa0\x80"), {"byte 0xed", "not UTF-8"});  // a surrogate
+  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xc3"), {"byte 0xc3", "not UTF-8"});      // cut short
+  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xc0\xaf"), {"byte 0xc0", "not UTF-8"});  // overlong
+  expect_rejected(replace(kGood, "points = 8", "points = 8 # \xed\xa0\x80"),
+                  {"byte 0xed", "not UTF-8"});  // a surrogate
   // UTF-8 itself is welcome, in comments and strings.
   const std::string path = write_spec(replace(kGood, "points = 8", "points = 8  # τ ∈ [0.5, 3] s, 🤖"));
   EXPECT_EQ(spec::read_sweep_spec(path, ModelRegistry::builtin()).config.points, 8);
@@ -203,7 +205,8 @@ TEST(IdentifySpec, RejectsBadData) {
 TEST(IdentifySpec, RejectsBadParametersAndStarts) {
   std::string s = kIdentify;
   expect_identify_rejected(replace(s, "names = [\"omega\"]", "names = [\"omgea\"]"), kCsv, {"no parameter 'omgea'"});
-  expect_identify_rejected(replace(s, "lower = [0.5]", "lower = [3.0]"), kCsv, {"lower bound 3 above its upper bound 2"});
+  expect_identify_rejected(replace(s, "lower = [0.5]", "lower = [3.0]"), kCsv,
+                           {"lower bound 3 above its upper bound 2"});
   expect_identify_rejected(replace(s, "lower = [0.5]", "lower = [0.0]"), kCsv, {"log scale", "must be positive"});
   expect_identify_rejected(replace(s, "starts = 4", "starts = 0"), kCsv, {"starts", "at least 1"});
   expect_identify_rejected(replace(s, "scale = [\"log\"]", "scale = [\"logarithmic\"]"), kCsv, {"'logarithmic'"});
@@ -229,8 +232,9 @@ TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
   EXPECT_TRUE(fast.config.problem.cvodes.dopri5);
   EXPECT_EQ(fast.config.problem.cvodes.rtol, 1e-9);
   std::filesystem::remove(d5_path);
-  expect_identify_rejected(std::string(kIdentify) + "[integrator]\nmethod = \"rk45\"\n", kCsv,
-                           {"[integrator] method: 'rk45' is not one of \"dopri5\", \"cvodes_bdf\" or \"cvodes_adams\""});
+  expect_identify_rejected(
+      std::string(kIdentify) + "[integrator]\nmethod = \"rk45\"\n", kCsv,
+      {"[integrator] method: 'rk45' is not one of \"dopri5\", \"cvodes_bdf\" or \"cvodes_adams\""});
   expect_identify_rejected(std::string(kIdentify) + "[integrator]\nmethod = \"dopri5\"\n[cvodes]\nrtol = 1e-8\n", kCsv,
                            {"[integrator] and [cvodes] both choose the integrator"});
   expect_identify_rejected(std::string(kIdentify) + "[integrator]\nrtol = -1.0\n", kCsv, {"rtol", "must be positive"});
@@ -267,7 +271,8 @@ TEST(InlineModelSpec, StiffChoosesTheStiffnessAndNothingElseIsAccepted) {
   m.rhs = {{"-x", 1, 1}};
   EXPECT_EQ(inline_model::generate_model_source(m).find("i.stiffness"), std::string::npos);
   m.stiffness = Stiffness::kStiff;
-  EXPECT_NE(inline_model::generate_model_source(m).find("i.stiffness = ::attain::Stiffness::kStiff;"), std::string::npos);
+  EXPECT_NE(inline_model::generate_model_source(m).find("i.stiffness = ::attain::Stiffness::kStiff;"),
+            std::string::npos);
 }
 
 // Every range is checked by the options' own validate(), and the reader puts the

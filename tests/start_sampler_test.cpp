@@ -155,7 +155,9 @@ TEST(StartSampler, ParsesAndNamesTheKinds) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("halton"), std::string::npos) << message;
-    EXPECT_NE(message.find("multistart.sampler: 'halton' is not one of \"sobol\", \"lhs\" or \"uniform\""), std::string::npos) << message;
+    EXPECT_NE(message.find("multistart.sampler: 'halton' is not one of \"sobol\", \"lhs\" or \"uniform\""),
+              std::string::npos)
+        << message;
   }
 }
 

@@ -25,8 +25,7 @@ void expect_input_error(const TerminalProblemData& d, const std::string& fragmen
     TerminalProblem p(d);
     FAIL() << "accepted input that should mention '" << fragment << "'";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
-        << "message: " << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << "message: " << e.what();
   }
 }
 

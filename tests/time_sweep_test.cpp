@@ -16,8 +16,8 @@
 namespace attain {
 namespace {
 
-TimeSweepConfig config(const std::string& model, std::vector<double> x0, std::vector<double> target,
-                       double tau_min, double tau_max, int intervals) {
+TimeSweepConfig config(const std::string& model, std::vector<double> x0, std::vector<double> target, double tau_min,
+                       double tau_max, int intervals) {
   TimeSweepConfig c;
   c.problem.model = ModelRegistry::builtin().create(model);
   c.problem.x0 = std::move(x0);
@@ -166,8 +166,7 @@ TEST(TimeSweep, ABlowUpIsATaskStatusAndTheSweepGoesOn) {
 }
 
 TEST(TimeSweep, ResultsDoNotDependOnTheThreadCount) {
-  TimeSweepConfig c = config("cylindrical_robot", {0.15, 0, 0, 0}, {0.15, 0, std::numbers::pi / 2, 0},
-                             0.6, 1.8, 60);
+  TimeSweepConfig c = config("cylindrical_robot", {0.15, 0, 0, 0}, {0.15, 0, std::numbers::pi / 2, 0}, 0.6, 1.8, 60);
   c.coarse_intervals = 20;
   c.points = 9;
   c.refine_to = 1e-3;
@@ -194,8 +193,7 @@ TEST(TimeSweepConfig, RejectsBadValuesNamingTheKey) {
         try {
           c.validate();
         } catch (const std::exception& e) {
-          EXPECT_NE(std::string(e.what()).find("sweep.tau_min: 2 must be below tau_max = 1"),
-                    std::string::npos)
+          EXPECT_NE(std::string(e.what()).find("sweep.tau_min: 2 must be below tau_max = 1"), std::string::npos)
               << e.what();
           throw;
         }

@@ -65,9 +65,12 @@ enum class Method { kLbfgsb, kThesisCg, kProjectedLm };
 OptimizerSummary minimise(Method m, RosenbrockResiduals& f, const std::vector<double>& lo,
                           const std::vector<double>& hi, std::vector<double>& x, const OptimizerOptions& o) {
   switch (m) {
-    case Method::kLbfgsb: return minimize_lbfgsb(f, lo, hi, x, o);
-    case Method::kThesisCg: return minimize_thesis_cg(f, lo, hi, x, o);
-    case Method::kProjectedLm: return minimize_projected_lm(f, lo, hi, x, o);
+    case Method::kLbfgsb:
+      return minimize_lbfgsb(f, lo, hi, x, o);
+    case Method::kThesisCg:
+      return minimize_thesis_cg(f, lo, hi, x, o);
+    case Method::kProjectedLm:
+      return minimize_projected_lm(f, lo, hi, x, o);
   }
   return {};
 }
@@ -94,7 +97,8 @@ TEST_P(EveryOptimizerTrace, EachRecordIsTheIterateItNames) {
     double g[4];
     const double J = f.cost_gradient(xk, g);
     EXPECT_NEAR(r.cost, J, 1e-13 * std::max(1.0, J)) << "record " << k;
-    EXPECT_NEAR(r.projected_gradient, projected_gradient_norm(xk, g, lo, hi), 1e-10 * std::max(1.0, r.projected_gradient))
+    EXPECT_NEAR(r.projected_gradient, projected_gradient_norm(xk, g, lo, hi),
+                1e-10 * std::max(1.0, r.projected_gradient))
         << "record " << k;
     if (k == 0) {
       EXPECT_EQ(r.step, 0.0);
@@ -138,9 +142,12 @@ TEST_P(EveryOptimizerTrace, KeepingATraceChangesNothing) {
 
 std::string method_name(const ::testing::TestParamInfo<Method>& info) {
   switch (info.param) {
-    case Method::kLbfgsb: return "lbfgsb";
-    case Method::kThesisCg: return "thesis_cg";
-    case Method::kProjectedLm: return "projected_lm";
+    case Method::kLbfgsb:
+      return "lbfgsb";
+    case Method::kThesisCg:
+      return "thesis_cg";
+    case Method::kProjectedLm:
+      return "projected_lm";
   }
   return "unknown";
 }

@@ -22,7 +22,6 @@ void CvodesOptions::validate() const {
   if (max_steps < 1) throw InputError("cvodes.max_steps", std::to_string(max_steps) + " must be at least 1");
 }
 
-
 struct CvodesSensitivityIntegrator::Impl {
   DynamicsPtr model;
   std::vector<int> sens;
@@ -86,13 +85,13 @@ int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* data) noexcept {
   }
 }
 
-int jacobian_callback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, N_Vector,
-                      N_Vector, N_Vector) noexcept {
+int jacobian_callback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, N_Vector, N_Vector,
+                      N_Vector) noexcept {
   auto* s = static_cast<Impl*>(data);
   try {
     s->input_at(t);
-    s->model->rhs_jacobian(t, N_VGetArrayPointer(y), s->u.data(), s->p, s->dx.data(), s->fx.data(),
-                           s->fu.data(), s->ft.data());
+    s->model->rhs_jacobian(t, N_VGetArrayPointer(y), s->u.data(), s->p, s->dx.data(), s->fx.data(), s->fu.data(),
+                           s->ft.data());
     if (!all_finite(s->fx.data(), s->n * s->n)) return 1;
     for (int j = 0; j < s->n; ++j)
       for (int i = 0; i < s->n; ++i) SM_ELEMENT_D(J, i, j) = s->fx[i + s->n * j];
@@ -107,14 +106,14 @@ int jacobian_callback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void
 }
 
 // ṡ_j = f_x s_j + ∂f/∂p_j for every sensitivity j at once.
-int sensitivity_callback(int Ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS,
-                         N_Vector* ySdot, void* data, N_Vector, N_Vector) noexcept {
+int sensitivity_callback(int Ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS, N_Vector* ySdot, void* data,
+                         N_Vector, N_Vector) noexcept {
   auto* s = static_cast<Impl*>(data);
   try {
     s->input_at(t);
     const int n = s->n;
-    s->model->rhs_parameter_jacobian(t, N_VGetArrayPointer(y), s->u.data(), s->p, s->dx.data(),
-                                     s->fx.data(), s->fp.data());
+    s->model->rhs_parameter_jacobian(t, N_VGetArrayPointer(y), s->u.data(), s->p, s->dx.data(), s->fx.data(),
+                                     s->fp.data());
     for (int j = 0; j < Ns; ++j) {
       const double* sj = N_VGetArrayPointer(yS[j]);
       double* out = N_VGetArrayPointer(ySdot[j]);
@@ -149,7 +148,8 @@ std::string failure_message(int flag, double t) {
   switch (flag) {
     case CV_FIRST_RHSFUNC_ERR:
       return "the model's right-hand side is not finite at the initial state: the parameters lie outside "
-             "the model's domain" + code;
+             "the model's domain" +
+             code;
     case CV_REPTD_RHSFUNC_ERR:
     case CV_RHSFUNC_FAIL:
       return "the model's right-hand side stays non-finite near t = " + std::to_string(t) + code;
@@ -162,7 +162,8 @@ std::string failure_message(int flag, double t) {
 }
 
 void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODES: ") + what + " failed (flag " + std::to_string(flag) + ")");
+  if (flag < 0)
+    throw std::runtime_error(std::string("CVODES: ") + what + " failed (flag " + std::to_string(flag) + ")");
 }
 
 }  // namespace
@@ -178,8 +179,7 @@ CvodesSensitivityIntegrator::CvodesSensitivityIntegrator(DynamicsPtr model, std:
   s.m = s.model->num_controls();
   s.np = s.model->num_parameters();
   s.q = static_cast<int>(s.sens.size());
-  for (int j : s.sens)
-    ATTAIN_ASSERT(j >= 0 && j < s.np, "CvodesSensitivityIntegrator: parameter index out of range");
+  for (int j : s.sens) ATTAIN_ASSERT(j >= 0 && j < s.np, "CvodesSensitivityIntegrator: parameter index out of range");
   s.u.assign(std::max(s.m, 1), 0.0);
   s.fx.resize(static_cast<std::size_t>(s.n) * s.n);
   s.fu.resize(static_cast<std::size_t>(s.n) * std::max(s.m, 1));
@@ -208,7 +208,8 @@ CvodesSensitivityIntegrator::CvodesSensitivityIntegrator(DynamicsPtr model, std:
     if (s.NLS == nullptr) throw std::runtime_error("CVODES: out of memory");
     check(CVodeSetNonlinearSolver(s.mem, s.NLS), "CVodeSetNonlinearSolver");
   }
-  CVodeSetErrHandlerFn(s.mem, [](int, const char*, const char*, char*, void*) {}, nullptr);
+  CVodeSetErrHandlerFn(
+      s.mem, [](int, const char*, const char*, char*, void*) {}, nullptr);
   if (s.q > 0) {
     s.yS = N_VCloneVectorArray(s.q, s.y);
     for (int j = 0; j < s.q; ++j) N_VConst(0.0, s.yS[j]);
@@ -217,10 +218,8 @@ CvodesSensitivityIntegrator::CvodesSensitivityIntegrator(DynamicsPtr model, std:
 
 CvodesSensitivityIntegrator::~CvodesSensitivityIntegrator() = default;
 
-IntegrationStatus CvodesSensitivityIntegrator::integrate(const double* p, const double* x0,
-                                                         const InputSignal& input,
-                                                   const std::vector<double>& times, double* x,
-                                                   double* sens) {
+IntegrationStatus CvodesSensitivityIntegrator::integrate(const double* p, const double* x0, const InputSignal& input,
+                                                         const std::vector<double>& times, double* x, double* sens) {
   Impl& s = *impl_;
   IntegrationStatus status;
   const int n = s.n, q = s.q;

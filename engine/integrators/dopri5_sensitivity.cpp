@@ -35,8 +35,7 @@ Dopri5SensitivityIntegrator::Dopri5SensitivityIntegrator(DynamicsPtr model, std:
   m_ = model_->num_controls();
   np_ = model_->num_parameters();
   q_ = static_cast<int>(sens_.size());
-  for (int j : sens_)
-    ATTAIN_ASSERT(j >= 0 && j < np_, "Dopri5SensitivityIntegrator: parameter index out of range");
+  for (int j : sens_) ATTAIN_ASSERT(j >= 0 && j < np_, "Dopri5SensitivityIntegrator: parameter index out of range");
   const int full = n_ * (1 + q_);
   u_.assign(std::max(m_, 1), 0.0);
   fx_.resize(static_cast<std::size_t>(n_) * n_);
@@ -114,8 +113,7 @@ IntegrationStatus Dopri5SensitivityIntegrator::integrate(const double* p, const 
   long steps = 0;
   // Each segment between the input's jumps is a fresh start (FSAL and step size restart).
   while (next < times.size()) {
-    const double seg_end =
-        std::min(segment < static_cast<int>(stops.size()) ? stops[segment] : t_end, t_end);
+    const double seg_end = std::min(segment < static_cast<int>(stops.size()) ? stops[segment] : t_end, t_end);
     if (piecewise_) input.segment_value(segment, u_.data());
     if (!derivative(t, z_.data(), k_[0].data()))
       return fail(steps == 0 ? "the model's right-hand side is not finite at the initial state: the parameters lie "

@@ -41,7 +41,7 @@ class Dopri5SensitivityIntegrator final : public SensitivityIntegrator {
   std::vector<int> sens_;
   CvodesOptions options_;
   int n_ = 0, m_ = 0, np_ = 0, q_ = 0;
-  int size_ = 0;       // of z: n, or n(1 + q) with sensitivities
+  int size_ = 0;  // of z: n, or n(1 + q) with sensitivities
   bool with_sens_ = false;
 
   const double* p_ = nullptr;
@@ -49,7 +49,7 @@ class Dopri5SensitivityIntegrator final : public SensitivityIntegrator {
   bool piecewise_ = true;
   std::vector<double> u_, fx_, fp_, dx_, stops_;
   std::vector<double> z_, z_new_, err_, stage_;
-  std::vector<std::vector<double>> k_;  // the seven stages
+  std::vector<std::vector<double>> k_;          // the seven stages
   std::vector<double> r1_, r2_, r3_, r4_, r5_;  // dense output
 };
 

@@ -20,8 +20,8 @@ InputSignal InputSignal::piecewise_constant(std::vector<double> times, std::vect
       throw InputError("input: breakpoint times must increase (times[" + std::to_string(k) +
                        "] = " + format_number(times[k]) + ")");
   if (values.size() != times.size() * static_cast<std::size_t>(m))
-    throw InputError("input: " + std::to_string(values.size()) + " values for " +
-                     std::to_string(times.size()) + " segments of " + std::to_string(m) + " controls");
+    throw InputError("input: " + std::to_string(values.size()) + " values for " + std::to_string(times.size()) +
+                     " segments of " + std::to_string(m) + " controls");
   require_finite("input values", values);
   InputSignal s;
   s.kind_ = Kind::kPiecewise;
@@ -31,8 +31,8 @@ InputSignal InputSignal::piecewise_constant(std::vector<double> times, std::vect
   return s;
 }
 
-InputSignal InputSignal::sines(std::vector<double> offset, std::vector<double> amplitude,
-                               std::vector<double> frequency, std::vector<double> phase) {
+InputSignal InputSignal::sines(std::vector<double> offset, std::vector<double> amplitude, std::vector<double> frequency,
+                               std::vector<double> phase) {
   const std::size_t m = offset.size();
   if (amplitude.size() != m || frequency.size() != m || phase.size() != m)
     throw InputError("input: offset, amplitude, frequency and phase need one value per control each");

@@ -15,8 +15,8 @@ class InputSignal {
   // times[0] must be 0 and times increasing.
   static InputSignal piecewise_constant(std::vector<double> times, std::vector<double> values, int m);
   // u_c(t) = offset_c + amplitude_c · sin(frequency_c · t + phase_c): smooth, no breakpoints.
-  static InputSignal sines(std::vector<double> offset, std::vector<double> amplitude,
-                           std::vector<double> frequency, std::vector<double> phase);
+  static InputSignal sines(std::vector<double> offset, std::vector<double> amplitude, std::vector<double> frequency,
+                           std::vector<double> phase);
 
   [[nodiscard]] int num_controls() const { return m_; }
   void eval(double t, double* u) const;

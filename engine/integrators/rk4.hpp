@@ -34,8 +34,8 @@ class Rk4Integrator {
   // Integrates x' = f(t, x, u, p) from x0 under the controls u (interval-major:
   // u[j*m + c] is control c on interval j). Fills ws.nodes and ws.slopes, and with
   // `with_jacobians` the stage Jacobians that adjoint needs.
-  virtual Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid,
-                             const double* u, Rk4Workspace& ws, bool with_jacobians) const = 0;
+  virtual Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid, const double* u, Rk4Workspace& ws,
+                             bool with_jacobians) const = 0;
 
   // Reverse sweep after simulate(..., with_jacobians = true) on the same grid. It
   // reads only the workspace (trajectory, slopes, stage Jacobians). lambda_final
@@ -49,14 +49,13 @@ class Rk4Integrator {
   // of grad_u (rows × N·m) gets ∂J_r/∂u. The same numbers as `rows` calls of
   // adjoint; the compiled integrator runs them side by side (for rows = n, the
   // residual Jacobian of a terminal problem). ws.costate is left undefined.
-  void adjoint_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
-                    double* grad_u) const;
+  void adjoint_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws, double* grad_u) const;
 
  private:
-  virtual void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
-                             double* grad_u, double* grad_tau, double* grad_x0) const = 0;
-  virtual void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows,
-                                  Rk4Workspace& ws, double* grad_u) const = 0;
+  virtual void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws, double* grad_u,
+                             double* grad_tau, double* grad_x0) const = 0;
+  virtual void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
+                                  double* grad_u) const = 0;
 };
 
 using Rk4IntegratorPtr = std::shared_ptr<const Rk4Integrator>;
@@ -66,11 +65,9 @@ Rk4IntegratorPtr make_generic_rk4(DynamicsPtr model);
 
 // One-off integrations of a bare Model through the generic path (the CLI's
 // `simulate`, tests). The problems go through their ModelPtr's integrator instead.
-Rk4Result rk4_simulate(const Model& model, const double* p, const double* x0,
-                       const TimeGrid& grid, const double* u, Rk4Workspace& ws,
-                       bool with_jacobians = false);
-void rk4_adjoint(const Model& model, const TimeGrid& grid, const double* lambda_final,
-                 Rk4Workspace& ws, double* grad_u, double* grad_tau = nullptr,
-                 double* grad_x0 = nullptr);
+Rk4Result rk4_simulate(const Model& model, const double* p, const double* x0, const TimeGrid& grid, const double* u,
+                       Rk4Workspace& ws, bool with_jacobians = false);
+void rk4_adjoint(const Model& model, const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws, double* grad_u,
+                 double* grad_tau = nullptr, double* grad_x0 = nullptr);
 
 }  // namespace attain

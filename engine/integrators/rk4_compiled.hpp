@@ -20,8 +20,8 @@ class CompiledRk4 final : public Rk4Integrator {
   static constexpr bool kTime = !Dynamics::autonomous;
   static constexpr int kMaxRowsSideBySide = 16;
 
-  Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid, const double* u,
-                     Rk4Workspace& ws, bool with_jacobians) const override {
+  Rk4Result simulate(const double* p, const double* x0, const TimeGrid& grid, const double* u, Rk4Workspace& ws,
+                     bool with_jacobians) const override {
     auto eval = [p](double t, const double* X, const double* uj, double* f) {
       M::template rhs<double, double>(t, X, uj, p, f);
     };
@@ -32,8 +32,8 @@ class CompiledRk4 final : public Rk4Integrator {
   }
 
  private:
-  void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws,
-                     double* grad_u, double* grad_tau, double* grad_x0) const override {
+  void reverse_sweep(const TimeGrid& grid, const double* lambda_final, Rk4Workspace& ws, double* grad_u,
+                     double* grad_tau, double* grad_x0) const override {
     rk4_adjoint_kernel<n, m, kTime>(n, m, grid, lambda_final, ws, grad_u, grad_tau, grad_x0);
   }
   void reverse_sweep_rows(const TimeGrid& grid, const double* seeds, int rows, Rk4Workspace& ws,
@@ -48,8 +48,8 @@ class CompiledRk4 final : public Rk4Integrator {
     }
     const std::size_t V = static_cast<std::size_t>(grid.intervals) * m;
     for (int r = 0; r < rows; ++r)
-      rk4_adjoint_kernel<n, m, kTime>(n, m, grid, seeds + static_cast<std::size_t>(r) * n, ws,
-                                      grad_u + r * V, nullptr, nullptr);
+      rk4_adjoint_kernel<n, m, kTime>(n, m, grid, seeds + static_cast<std::size_t>(r) * n, ws, grad_u + r * V, nullptr,
+                                      nullptr);
   }
 };
 

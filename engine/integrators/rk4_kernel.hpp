@@ -22,9 +22,8 @@ constexpr std::size_t rk4_jacobian_size(int n, int m) {
 }
 
 template <int Nc, bool kTime = true, class Eval, class EvalJac>
-Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJac& eval_jac,
-                             const double* x0, const TimeGrid& grid, const double* u,
-                             Rk4Workspace& ws, bool with_jacobians) {
+Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJac& eval_jac, const double* x0,
+                             const TimeGrid& grid, const double* u, Rk4Workspace& ws, bool with_jacobians) {
   const int n = Nc > 0 ? Nc : n_runtime;
   const int steps = grid.steps();
   const int s = grid.steps_per_interval;
@@ -46,8 +45,7 @@ Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJ
     const double t = k * h;  // written as k*h, not accumulated, so ∂t/∂h = k exactly
     const double tm = (k + 0.5) * h;
     const double te = (k + 1) * h;
-    double* J = with_jacobians ? ws.jacobians.data() + static_cast<std::size_t>(k) * 4 * jac_size
-                               : nullptr;
+    double* J = with_jacobians ? ws.jacobians.data() + static_cast<std::size_t>(k) * 4 * jac_size : nullptr;
     auto stage = [&](int i, double ti, const double* Xi, double* f) {
       if (with_jacobians)
         eval_jac(ti, Xi, uj, f, J + i * jac_size);
@@ -71,8 +69,7 @@ Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJ
       result.finite = false;
       result.failed_step = k;
       // Leave the rest of the trajectory defined (NaN) so callers never read stale data.
-      std::fill(ws.nodes.begin() + static_cast<std::ptrdiff_t>(k + 1) * n, ws.nodes.end(),
-                std::nan(""));
+      std::fill(ws.nodes.begin() + static_cast<std::ptrdiff_t>(k + 1) * n, ws.nodes.end(), std::nan(""));
       return result;
     }
   }
@@ -83,9 +80,8 @@ Rk4Result rk4_forward_kernel(int n_runtime, int m, const Eval& eval, const EvalJ
 // Nc, Mc > 0: dimensions known at compile time, so the small loops unroll and
 // the adjoint vectors live in registers. kTime as in rk4_forward_kernel.
 template <int Nc, int Mc, bool kTime = true>
-void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
-                        const double* lambda_final, Rk4Workspace& ws, double* grad_u,
-                        double* grad_tau, double* grad_x0) {
+void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid, const double* lambda_final,
+                        Rk4Workspace& ws, double* grad_u, double* grad_tau, double* grad_x0) {
   const int n = Nc > 0 ? Nc : n_runtime;
   const int m = Mc > 0 ? Mc : m_runtime;
   const int steps = grid.steps();
@@ -189,8 +185,7 @@ void rk4_adjoint_kernel(int n_runtime, int m_runtime, const TimeGrid& grid,
 // and R independent chains side by side fill the pipeline. Neither ∂J/∂τ nor
 // the costate is computed.
 template <int Nc, int Mc, bool kTime, int R>
-void rk4_adjoint_rows_kernel(const TimeGrid& grid, const double* seeds, Rk4Workspace& ws,
-                             double* grad_u) {
+void rk4_adjoint_rows_kernel(const TimeGrid& grid, const double* seeds, Rk4Workspace& ws, double* grad_u) {
   static_assert(Nc > 0 && Mc >= 0 && R > 0, "the rows kernel needs its sizes at compile time");
   constexpr int n = Nc, m = Mc;
   const int steps = grid.steps();
@@ -205,7 +200,7 @@ void rk4_adjoint_rows_kernel(const TimeGrid& grid, const double* seeds, Rk4Works
     for (int i = 0; i < n; ++i) lam[r][i] = seeds[r * n + i];
   }
   // xb[r] = f_xᵀ kb[r], gu[r] += f_uᵀ kb[r] for one stage Jacobian Js.
-  auto stage = [&](const double* Js, const double (&kb)[R][n], std::size_t j) {
+  auto stage = [&](const double* Js, const double(&kb)[R][n], std::size_t j) {
     for (int c = 0; c < n; ++c) {
       const double* col = Js + static_cast<std::size_t>(n) * c;
       for (int r = 0; r < R; ++r) {

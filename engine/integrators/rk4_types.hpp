@@ -27,15 +27,16 @@ struct Rk4Workspace {
   // further model evaluation.
   std::vector<double> jacobians;
   bool has_jacobians = false;
-  std::vector<double> final_costate;  // ∂J/∂x(τ) (n × n seeds for the residual Jacobian), set by the caller of the adjoint
+  std::vector<double>
+      final_costate;  // ∂J/∂x(τ) (n × n seeds for the residual Jacobian), set by the caller of the adjoint
   std::vector<double> stage, stage_bar, fx, fu, ft, lam, xbar, kbar, tmp;
 
   void resize(int n, int m, int steps, bool with_jacobians);
 };
 
 struct Rk4Result {
-  bool finite = true;     // false when a state became NaN or infinite
-  int failed_step = -1;   // the first step that produced a non-finite state
+  bool finite = true;    // false when a state became NaN or infinite
+  int failed_step = -1;  // the first step that produced a non-finite state
 };
 
 }  // namespace attain

@@ -49,21 +49,20 @@ class AutoDiffModel final : public Model {
                   "model '" + i.name + "': info() names do not match its compile-time dimensions");
   }
 
-  void rhs(double t, const double* x, const double* u, const double* p,
-           double* dx) const override {
+  void rhs(double t, const double* x, const double* u, const double* p, double* dx) const override {
     M::template rhs<double, double>(t, x, u, p, dx);
   }
 
-  void rhs_jacobian(double t, const double* x, const double* u, const double* p, double* dx,
-                    double* fx, double* fu, double* ft) const override {
+  void rhs_jacobian(double t, const double* x, const double* u, const double* p, double* dx, double* fx, double* fu,
+                    double* ft) const override {
     jacobian_xu(t, x, u, p, dx, fx, fu, ft);
   }
 
   // flatten: the model's rhs and every Jet operation inlined here. GCC left the
   // rhs<Jet> of the robot out of line otherwise, which doubled the cost of its RK4
   // sweep with stage Jacobians.
-  [[gnu::flatten]] void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p,
-                                               double* dx, double* fx, double* fp) const override {
+  [[gnu::flatten]] void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p, double* dx,
+                                               double* fx, double* fp) const override {
     constexpr int K = n + np;
     using J = Jet<K>;
     std::array<J, n> X;
@@ -86,8 +85,8 @@ class AutoDiffModel final : public Model {
   // f and [f_x | f_u | f_t] with the sizes fixed at compile time and rhs inlined:
   // what rhs_jacobian computes, callable without the virtual interface (the
   // compiled RK4 integrator, engine/integrators/rk4_compiled.hpp, calls it per stage).
-  [[gnu::flatten]] static void jacobian_xu(double t, const double* x, const double* u, const double* p,
-                                           double* dx, double* fx, double* fu, double* ft) {
+  [[gnu::flatten]] static void jacobian_xu(double t, const double* x, const double* u, const double* p, double* dx,
+                                           double* fx, double* fu, double* ft) {
     // Directions: the n states, the m controls, then time (unless autonomous).
     constexpr int K = kXU;
     using J = Jet<K>;
@@ -115,8 +114,10 @@ class AutoDiffModel final : public Model {
   // Time as an AD variable (last direction), or a constant for autonomous models.
   template <int K>
   static Jet<K> time_jet(double t) {
-    if constexpr (autonomous) return Jet<K>(t);
-    else return Jet<K>(t, n + m);
+    if constexpr (autonomous)
+      return Jet<K>(t);
+    else
+      return Jet<K>(t, n + m);
   }
 };
 

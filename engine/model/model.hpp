@@ -30,18 +30,16 @@ class Model {
   [[nodiscard]] int num_parameters() const { return info_.num_parameters(); }
 
   // dx = f(t, x, u, p).
-  virtual void rhs(double t, const double* x, const double* u, const double* p,
-                   double* dx) const = 0;
+  virtual void rhs(double t, const double* x, const double* u, const double* p, double* dx) const = 0;
 
   // dx = f and, column-major: fx (n×n) = ∂f/∂x, fu (n×m) = ∂f/∂u, ft (n) = ∂f/∂t.
-  virtual void rhs_jacobian(double t, const double* x, const double* u, const double* p,
-                            double* dx, double* fx, double* fu, double* ft) const = 0;
+  virtual void rhs_jacobian(double t, const double* x, const double* u, const double* p, double* dx, double* fx,
+                            double* fu, double* ft) const = 0;
 
   // dx = f and, column-major: fx (n×n) = ∂f/∂x, fp (n×np) = ∂f/∂p.
   // Used by forward sensitivities for identification.
-  virtual void rhs_parameter_jacobian(double t, const double* x, const double* u,
-                                      const double* p, double* dx, double* fx,
-                                      double* fp) const = 0;
+  virtual void rhs_parameter_jacobian(double t, const double* x, const double* u, const double* p, double* dx,
+                                      double* fx, double* fp) const = 0;
 
  private:
   ModelInfo info_;

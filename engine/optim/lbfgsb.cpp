@@ -8,11 +8,10 @@
 
 #include "engine/optim/optimizer.hpp"
 
-extern "C" void setulb_(const int* n, const int* m, double* x, const double* l, const double* u,
-                        const int* nbd, double* f, double* g, const double* factr,
-                        const double* pgtol, double* wa, int* iwa, char* task, const int* iprint,
-                        char* csave, int* lsave, int* isave, double* dsave, std::size_t task_len,
-                        std::size_t csave_len);
+extern "C" void setulb_(const int* n, const int* m, double* x, const double* l, const double* u, const int* nbd,
+                        double* f, double* g, const double* factr, const double* pgtol, double* wa, int* iwa,
+                        char* task, const int* iprint, char* csave, int* lsave, int* isave, double* dsave,
+                        std::size_t task_len, std::size_t csave_len);
 
 namespace attain {
 
@@ -20,9 +19,7 @@ namespace {
 
 constexpr std::size_t kTaskLength = 60;
 
-bool task_is(const char* task, const char* prefix) {
-  return std::strncmp(task, prefix, std::strlen(prefix)) == 0;
-}
+bool task_is(const char* task, const char* prefix) { return std::strncmp(task, prefix, std::strlen(prefix)) == 0; }
 
 void set_task(char* task, const char* text) {
   std::memset(task, ' ', kTaskLength);
@@ -67,9 +64,8 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
   };
   set_task(task, "START");
   for (;;) {
-    setulb_(&n, &m, x.data(), lower.data(), upper.data(), nbd.data(), &f, g.data(), &factr, &pgtol,
-            wa.data(), iwa.data(), task, &iprint, csave, lsave, isave, dsave, kTaskLength,
-            kTaskLength);
+    setulb_(&n, &m, x.data(), lower.data(), upper.data(), nbd.data(), &f, g.data(), &factr, &pgtol, wa.data(),
+            iwa.data(), task, &iprint, csave, lsave, isave, dsave, kTaskLength, kTaskLength);
     if (task_is(task, "FG")) {
       if (summary.evaluations() >= options.max_evaluations) {
         summary.reason = StopReason::kEvaluationLimit;
@@ -79,9 +75,8 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
       ++summary.gradient_evaluations;
       if (!std::isfinite(f)) {
         // L-BFGS-B cannot step around an infeasible point: stop with the best iterate.
-        summary.reason = summary.iterations == 0 && !std::isfinite(best_f)
-                             ? StopReason::kNumericalFailure
-                             : StopReason::kLineSearchFailure;
+        summary.reason = summary.iterations == 0 && !std::isfinite(best_f) ? StopReason::kNumericalFailure
+                                                                           : StopReason::kLineSearchFailure;
         summary.message = "the model's integration blew up at a trial point";
         break;
       }
@@ -109,9 +104,8 @@ OptimizerSummary minimize_lbfgsb(BoxObjective& objective, const std::vector<doub
       }
     } else if (task_is(task, "CONV")) {
       summary.message = task_text(task);
-      summary.reason = summary.message.find("PROJ") != std::string::npos
-                           ? StopReason::kProjectedGradient
-                           : StopReason::kCostChange;
+      summary.reason =
+          summary.message.find("PROJ") != std::string::npos ? StopReason::kProjectedGradient : StopReason::kCostChange;
       if (f < best_f) {
         best_f = f;
         best_x = x;

@@ -12,20 +12,26 @@ namespace attain {
 
 std::string_view to_string(StopReason r) {
   switch (r) {
-    case StopReason::kCostChange: return "cost_change";
-    case StopReason::kProjectedGradient: return "projected_gradient";
-    case StopReason::kCostFloor: return "cost_floor";
-    case StopReason::kIterationLimit: return "iteration_limit";
-    case StopReason::kEvaluationLimit: return "evaluation_limit";
-    case StopReason::kLineSearchFailure: return "line_search_failure";
-    case StopReason::kNumericalFailure: return "numerical_failure";
+    case StopReason::kCostChange:
+      return "cost_change";
+    case StopReason::kProjectedGradient:
+      return "projected_gradient";
+    case StopReason::kCostFloor:
+      return "cost_floor";
+    case StopReason::kIterationLimit:
+      return "iteration_limit";
+    case StopReason::kEvaluationLimit:
+      return "evaluation_limit";
+    case StopReason::kLineSearchFailure:
+      return "line_search_failure";
+    case StopReason::kNumericalFailure:
+      return "numerical_failure";
   }
   return "unknown";
 }
 
 bool is_converged(StopReason r) {
-  return r == StopReason::kCostChange || r == StopReason::kProjectedGradient ||
-         r == StopReason::kCostFloor;
+  return r == StopReason::kCostChange || r == StopReason::kProjectedGradient || r == StopReason::kCostFloor;
 }
 
 void OptimizerOptions::validate(const std::string& table) const {
@@ -33,7 +39,8 @@ void OptimizerOptions::validate(const std::string& table) const {
     if (v < 1) throw InputError(table + "." + key, std::to_string(v) + " must be at least 1");
   };
   auto non_negative = [&](double v, const char* key) {
-    if (!std::isfinite(v) || v < 0.0) throw InputError(table + "." + key, format_number(v) + " must be a non-negative number");
+    if (!std::isfinite(v) || v < 0.0)
+      throw InputError(table + "." + key, format_number(v) + " must be a non-negative number");
   };
   at_least_one(max_iterations, "max_iterations");
   at_least_one(max_evaluations, "max_evaluations");

@@ -66,8 +66,8 @@ struct IterationRecord {
   // ‖∇J‖∞ with the components that push a variable out of an active bound zeroed
   // (what the optimisers' projected-gradient test measures), in the optimiser's variables.
   double projected_gradient = 0.0;
-  double step = 0.0;           // ‖x_k − x_{k−1}‖₂ in the optimiser's variables (0 at the start)
-  int evaluations = 0;         // cost + gradient evaluations so far
+  double step = 0.0;            // ‖x_k − x_{k−1}‖₂ in the optimiser's variables (0 at the start)
+  int evaluations = 0;          // cost + gradient evaluations so far
   double thread_seconds = 0.0;  // thread CPU time since the solve began
 };
 
@@ -75,9 +75,9 @@ struct OptimizerSummary {
   StopReason reason = StopReason::kNumericalFailure;
   double cost = 0.0;
   int iterations = 0;
-  int cost_evaluations = 0;      // J only (line-search trials)
-  int gradient_evaluations = 0;  // J and ∇J
-  std::string message;           // the optimiser's own words, for the record
+  int cost_evaluations = 0;            // J only (line-search trials)
+  int gradient_evaluations = 0;        // J and ∇J
+  std::string message;                 // the optimiser's own words, for the record
   std::vector<IterationRecord> trace;  // with OptimizerOptions::record_trace
   std::vector<double> iterates;        // with record_iterates: trace.size() × n, row-major
   double thread_seconds = 0.0;         // the whole solve's thread CPU time, with record_trace
@@ -112,17 +112,15 @@ class IterationTracer {
 
 // L-BFGS-B 3.0 (Zhu, Byrd, Lu, Nocedal; Morales & Nocedal 2011), Debian's
 // liblbfgsb, through its reverse-communication entry point. x: start in, result out.
-OptimizerSummary minimize_lbfgsb(BoxObjective& f, const std::vector<double>& lower,
-                                 const std::vector<double>& upper, std::vector<double>& x,
-                                 const OptimizerOptions& options);
+OptimizerSummary minimize_lbfgsb(BoxObjective& f, const std::vector<double>& lower, const std::vector<double>& upper,
+                                 std::vector<double>& x, const OptimizerOptions& options);
 
 // The thesis's method (chapter II §2.5, Appendix A): conjugate gradient with the
 // Fletcher–Reeves ratio s_n = −g_n + (‖g_n‖²/‖g_{n−1}‖²) s_{n−1}, iterates clipped to
 // the bounds (Step 6), the step from Lagrange cubic interpolation through four
 // trial steps, and a restart along −g whenever s is not a descent direction.
-OptimizerSummary minimize_thesis_cg(BoxObjective& f, const std::vector<double>& lower,
-                                    const std::vector<double>& upper, std::vector<double>& x,
-                                    const OptimizerOptions& options);
+OptimizerSummary minimize_thesis_cg(BoxObjective& f, const std::vector<double>& lower, const std::vector<double>& upper,
+                                    std::vector<double>& x, const OptimizerOptions& options);
 
 // Projected Levenberg–Marquardt for least squares with fewer residuals than
 // variables (Kanzow, Yamashita & Fukushima 2004): on the variables not held by an

@@ -21,14 +21,14 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
   require_size("problem.x0", data_.x0, n, of_model + " states");
   require_finite("problem.x0", data_.x0);
   if (data_.input.num_controls() != info.num_controls())
-    throw InputError("the input has " + std::to_string(data_.input.num_controls()) + " controls, " +
-                     of_model + " has " + std::to_string(info.num_controls()));
+    throw InputError("the input has " + std::to_string(data_.input.num_controls()) + " controls, " + of_model +
+                     " has " + std::to_string(info.num_controls()));
   Observations& o = data_.data;
   const std::size_t K = o.t.size();
   if (K == 0) throw InputError("the data hold no observation");
   if (o.y.size() != K * n)
-    throw InputError("the data have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) +
-                     " times of " + std::to_string(n) + " states");
+    throw InputError("the data have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) + " times of " +
+                     std::to_string(n) + " states");
   require_finite("data times", o.t);
   require_finite("data values", o.y);
   for (std::size_t k = 0; k < K; ++k) {
@@ -68,15 +68,17 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
       const double w = o.weights[static_cast<std::size_t>(i)];
       if (w != 0.0 && w != 1.0)
         throw InputError("data.weights[" + std::to_string(i) + "]",
-                         format_number(w) + ": with Gaussian noise the weights only say which states are observed "
-                                            "(1) or not (0); sigma scales the residuals");
+                         format_number(w) +
+                             ": with Gaussian noise the weights only say which states are observed "
+                             "(1) or not (0); sigma scales the residuals");
       if (w == 0.0) continue;
       state_w_[static_cast<std::size_t>(i)] = 1.0 / sigma;
       cost_offset_ += static_cast<double>(K) * std::log(std::sqrt(2.0 * M_PI) * sigma);
     }
     if (o.integral)
-      throw InputError("data.form", "'integral' weighs samples by their spacing, which a likelihood does not; "
-                                    "use form = \"sum\" with Gaussian noise");
+      throw InputError("data.form",
+                       "'integral' weighs samples by their spacing, which a likelihood does not; "
+                       "use form = \"sum\" with Gaussian noise");
   }
   sqrt_w_.assign(K, 1.0);
   if (o.integral && K > 1)
@@ -123,8 +125,8 @@ std::unique_ptr<SensitivityIntegrator> IdentificationProblem::make_integrator() 
   return make_sensitivity_integrator(data_.model.dynamics(), indices_, data_.cvodes);
 }
 
-double IdentificationProblem::residuals(const double* theta, double* r, double* S,
-                                        SensitivityIntegrator& integrator, std::string* why) const {
+double IdentificationProblem::residuals(const double* theta, double* r, double* S, SensitivityIntegrator& integrator,
+                                        std::string* why) const {
   const int n = num_states(), q = num_parameters();
   const std::size_t K = data_.data.t.size();
   const std::vector<double> alpha = alpha_from_theta(std::vector<double>(theta, theta + q));
@@ -162,8 +164,7 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
 }
 
 std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
-                                            const std::vector<double>& parameters,
-                                            const std::vector<double>& times,
+                                            const std::vector<double>& parameters, const std::vector<double>& times,
                                             const std::vector<double>& sigma, std::uint64_t seed) {
   const int n = setup.model->num_states();
   const std::string of_model = "model '" + setup.model->name() + "'";

@@ -41,8 +41,8 @@ struct NoiseModel {
 };
 
 struct Observations {
-  std::vector<double> t;  // K increasing, ≥ 0
-  std::vector<double> y;  // K × n, row-major
+  std::vector<double> t;        // K increasing, ≥ 0
+  std::vector<double> y;        // K × n, row-major
   std::vector<double> weights;  // W's diagonal (n); empty: ones. Gaussian: 1 observed, 0 not
   bool integral = false;        // trapezoidal weights (eq. 4.2) instead of the plain sum
   NoiseModel noise;
@@ -64,8 +64,7 @@ struct IdentificationProblemData {
 // alone (so the data can be regenerated). Row-major K × n.
 inline constexpr double kSynthesisRtol = 1e-12;
 std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
-                                            const std::vector<double>& parameters,
-                                            const std::vector<double>& times,
+                                            const std::vector<double>& parameters, const std::vector<double>& times,
                                             const std::vector<double>& sigma, std::uint64_t seed);
 
 class IdentificationProblem {
@@ -96,7 +95,7 @@ class IdentificationProblem {
 
  private:
   IdentificationProblemData data_;
-  std::vector<double> sqrt_w_;  // per sample: √(trapezoid weight) or 1
+  std::vector<double> sqrt_w_;   // per sample: √(trapezoid weight) or 1
   std::vector<double> state_w_;  // per state: W's diagonal, or 1/σ where observed (Gaussian)
   double cost_offset_ = 0.0;
   std::vector<int> indices_;

@@ -11,17 +11,18 @@
 namespace attain {
 
 using switching_time::Evaluation;
-using switching_time::NewtonOutcome;
-using switching_time::Sequence;
 using switching_time::gauss_newton;
 using switching_time::lagrangian_hessian;
 using switching_time::merge;
+using switching_time::NewtonOutcome;
 using switching_time::norm_scale;
+using switching_time::Sequence;
 
 void CertificateOptions::validate() const {
   auto in = [](double v, double lo, double hi, const char* field) {
     if (!(v > lo && v < hi))
-      throw InputError(field, "must be in (" + std::to_string(lo) + ", " + std::to_string(hi) + "), got " + std::to_string(v));
+      throw InputError(field,
+                       "must be in (" + std::to_string(lo) + ", " + std::to_string(hi) + "), got " + std::to_string(v));
   };
   in(rtol, 0.0, 1e-3, "polish.certificate.rtol");
   if (max_steps < 1) throw InputError("polish.certificate.max_steps", "must be at least 1");
@@ -61,13 +62,15 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
   cv.newton = cv.bdf;
   {
     std::ostringstream name;
-    name << "CVODES " << (cv.bdf ? "BDF" : "Adams") << ", rtol " << cv.rtol << ", atol " << cv.atol << ", restarted at every switch";
+    name << "CVODES " << (cv.bdf ? "BDF" : "Adams") << ", rtol " << cv.rtol << ", atol " << cv.atol
+         << ", restarted at every switch";
     cert.integrator = name.str();
   }
   std::vector<double> x_cv(n);
   try {
     CvodesSensitivityIntegrator integrator(d.model.dynamics(), {}, cv);
-    const IntegrationStatus s = integrator.integrate(d.parameters.data(), d.x0.data(), c.as_input(), {tau}, x_cv.data(), nullptr);
+    const IntegrationStatus s =
+        integrator.integrate(d.parameters.data(), d.x0.data(), c.as_input(), {tau}, x_cv.data(), nullptr);
     if (!s.ok) failures.push_back("the independent integration failed: " + s.message);
   } catch (const std::exception& ex) {
     failures.push_back(std::string("the independent integration failed: ") + ex.what());
@@ -126,7 +129,8 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
     std::ostringstream why;
     why << "the switching-time equations have rank " << cert.rank << " for " << cert.unknowns << " unknowns";
     if (cert.unknowns > rows && std::isfinite(cert.reduced_hessian_min))
-      why << " and tau is not strictly least on their solution set (reduced Hessian " << cert.reduced_hessian_min << ")";
+      why << " and tau is not strictly least on their solution set (reduced Hessian " << cert.reduced_hessian_min
+          << ")";
     why << ": the solution is not isolated";
     failures.push_back(why.str());
   }
@@ -144,7 +148,8 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
   cert.switching_function_at_switches.assign(m, 0.0);
   cert.singular.assign(m, 0);
   if (!ts.ok || samples.t.size() != times.size() || samples.t.back() != tau) {
-    failures.push_back("the costates could not be integrated: " + (ts.ok ? std::string("samples missing") : ts.message));
+    failures.push_back("the costates could not be integrated: " +
+                       (ts.ok ? std::string("samples missing") : ts.message));
   } else {
     // ψ(t) = Φ(t,0)^{-T} Φ(τ,0)ᵀ W μ, so σ_j(t) = a_{t,j}ᵀ μ and ψᵀf = b_tᵀ μ with
     // a_{t,j} = (W Φ(τ,0) Φ(t,0)^{-1} ∂f/∂u_j) on the weighted states: linear in μ.
@@ -198,9 +203,12 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
         for (int j = 0; j < m; ++j) {
           const double req = required_sign(s, j), g = req * A[s].col(j).dot(mu_least), h = req * A[s].col(j).dot(v);
           const double tol = 1e-9 * A[s].col(j).norm() * (1.0 + mu_least.norm());
-          if (h > 0.0) lo = std::max(lo, (-tol - g) / h);
-          else if (h < 0.0) hi = std::min(hi, (-tol - g) / h);
-          else if (g < -tol) lo = INFINITY;
+          if (h > 0.0)
+            lo = std::max(lo, (-tol - g) / h);
+          else if (h < 0.0)
+            hi = std::min(hi, (-tol - g) / h);
+          else if (g < -tol)
+            lo = INFINITY;
         }
       }
       if (lo <= hi) {
@@ -252,7 +260,8 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
         if (d.upper[j] == d.lower[j]) continue;  // a control held fixed has no bound to choose
         if (!(sigma_max[j] > options.singular * sigma_scale[j])) {
           r.singular[j] = 1;
-          r.failures.push_back("the switching function of control " + name + " vanishes on the whole horizon (a singular arc)");
+          r.failures.push_back("the switching function of control " + name +
+                               " vanishes on the whole horizon (a singular arc)");
           continue;
         }
         int agree = 0, counted = 0;
@@ -268,7 +277,8 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
         for (int s = 0; s < S; ++s)
           for (int k = 0; k < c.num_switches(); ++k)
             if (c.switch_control[k] == j && samples.t[s] == c.switch_times[k])
-              r.at_switches[j] = std::max(r.at_switches[j], std::abs(r.sigma[static_cast<std::size_t>(s) * m + j]) / sigma_max[j]);
+              r.at_switches[j] =
+                  std::max(r.at_switches[j], std::abs(r.sigma[static_cast<std::size_t>(s) * m + j]) / sigma_max[j]);
         if (r.worst[j] > options.violation) {
           std::ostringstream why;
           why << "control " << name << " is on the bound its switching function rejects (eqs. 3.2-3.3) on "
@@ -318,7 +328,8 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
   if (!near.last.status.ok) {
     failures.push_back("the same structure could not be integrated at tau = " + std::to_string(cert.shorter_tau) +
                        " (" + near.last.status.message + "): no check for a shorter time");
-  } else if (!(cert.shorter_tau_distance > options.shorter_margin * std::max(cert.independent_distance, 1e-14 * scale))) {
+  } else if (!(cert.shorter_tau_distance >
+               options.shorter_margin * std::max(cert.independent_distance, 1e-14 * scale))) {
     std::ostringstream why;
     why << "at tau = " << cert.shorter_tau << " the same structure gets within " << cert.shorter_tau_distance
         << " of the target: a shorter time may exist";
@@ -343,6 +354,5 @@ void certify_minimum_time(const TerminalProblemData& d, const SwitchingTimeProbl
     cert.verdict = v;
   }
 }
-
 
 }  // namespace attain

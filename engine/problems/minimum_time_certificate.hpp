@@ -27,30 +27,30 @@ namespace attain {
 
 struct MinimumTimeCertificate {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::string integrator;              // the independent one, with its tolerances
-  double independent_distance = kNaN;  // ‖W(x(τ) − x_d)‖ by that integrator
-  double integrator_difference = kNaN; // ‖x(τ)‖ difference between the two integrators
-  std::vector<double> singular_values; // of ∂r/∂(s, τ)
-  double condition = kNaN;             // largest / smallest singular value
+  std::string integrator;               // the independent one, with its tolerances
+  double independent_distance = kNaN;   // ‖W(x(τ) − x_d)‖ by that integrator
+  double integrator_difference = kNaN;  // ‖x(τ)‖ difference between the two integrators
+  std::vector<double> singular_values;  // of ∂r/∂(s, τ)
+  double condition = kNaN;              // largest / smallest singular value
   int rank = 0;
   int unknowns = 0;
-  bool isolated = false;               // full column rank, or τ strictly least (below)
-  double reduced_hessian_min = kNaN;   // more unknowns than equations: the least eigenvalue of
-                                       // the Lagrangian's Hessian on J's null space
-  double multiplier_residual = kNaN;   // ‖Jᵀμ + e_τ‖ (0 at a stationary point)
-  std::vector<double> sign_agreement;  // per control: share of samples on the bound σ_j's sign picks
-  std::vector<double> worst_sign_violation;  // per control: largest wrong-signed |σ_j| / max |σ_j|
+  bool isolated = false;                               // full column rank, or τ strictly least (below)
+  double reduced_hessian_min = kNaN;                   // more unknowns than equations: the least eigenvalue of
+                                                       // the Lagrangian's Hessian on J's null space
+  double multiplier_residual = kNaN;                   // ‖Jᵀμ + e_τ‖ (0 at a stationary point)
+  std::vector<double> sign_agreement;                  // per control: share of samples on the bound σ_j's sign picks
+  std::vector<double> worst_sign_violation;            // per control: largest wrong-signed |σ_j| / max |σ_j|
   std::vector<double> switching_function_at_switches;  // per control: max |σ_j(s)| / max |σ_j|
-  std::vector<int> singular;           // per control: 1 if σ_j vanishes on the whole horizon
-  bool abnormal = false;               // the multiplier has ψ0 = 0 (Jᵀμ = 0): a tangential approach
-  double hamiltonian_deviation = kNaN; // max |1 + ψᵀf| / (1 + max |ψᵀf|) (0 for an autonomous model)
-  double shorter_tau = kNaN;           // τ*(1 − 10⁻³)
-  double shorter_tau_distance = kNaN;  // the nearest the structure gets there
+  std::vector<int> singular;                           // per control: 1 if σ_j vanishes on the whole horizon
+  bool abnormal = false;                               // the multiplier has ψ0 = 0 (Jᵀμ = 0): a tangential approach
+  double hamiltonian_deviation = kNaN;  // max |1 + ψᵀf| / (1 + max |ψᵀf|) (0 for an autonomous model)
+  double shorter_tau = kNaN;            // τ*(1 − 10⁻³)
+  double shorter_tau_distance = kNaN;   // the nearest the structure gets there
   bool certified = false;
-  std::string verdict;                 // plain words: what holds, or what failed
+  std::string verdict;  // plain words: what holds, or what failed
   // The switching functions at the samples (for the file and the plots).
-  std::vector<double> t;               // samples
-  std::vector<double> sigma;           // |t| × m
+  std::vector<double> t;      // samples
+  std::vector<double> sigma;  // |t| × m
 };
 
 struct CertificateOptions {

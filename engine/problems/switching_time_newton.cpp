@@ -125,7 +125,8 @@ BangBangControl merge(const std::vector<Sequence>& seq, double tau, std::vector<
   std::vector<Event> events;
   int unknown = 0;
   for (int j = 0; j < static_cast<int>(seq.size()); ++j)
-    for (int k = 0; k < static_cast<int>(seq[j].times.size()); ++k) events.push_back({seq[j].times[k], j, unknown++, k});
+    for (int k = 0; k < static_cast<int>(seq[j].times.size()); ++k)
+      events.push_back({seq[j].times[k], j, unknown++, k});
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
   BangBangControl c;
   c.num_controls = static_cast<int>(seq.size());
@@ -181,8 +182,8 @@ Evaluation evaluate(const SwitchingTimeProblem& problem, const std::vector<Seque
 // Gauss–Newton on r(z) = 0 (minimum-norm steps when there are more unknowns than
 // equations), damped to keep each control's switches ordered, with backtracking
 // on ‖r‖. τ may be held fixed (the shorter-τ check).
-NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequence>& seq, double& tau,
-                           bool fix_tau, int max_iterations, double tolerance) {
+NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequence>& seq, double& tau, bool fix_tau,
+                           int max_iterations, double tolerance) {
   NewtonOutcome out;
   Evaluation e = evaluate(problem, seq, tau, true);
   for (;; ++out.iterations) {
@@ -226,8 +227,8 @@ NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequ
   out.ok = e.norm <= tolerance * 1e3;  // the floor is the integration's accuracy
   if (!out.ok) {
     std::ostringstream why;
-    why << "the switching-time equations stop at a distance " << e.norm << " from the target after "
-        << out.iterations << " Gauss-Newton iterations";
+    why << "the switching-time equations stop at a distance " << e.norm << " from the target after " << out.iterations
+        << " Gauss-Newton iterations";
     out.why = why.str();
   }
   out.last = std::move(e);
@@ -322,8 +323,9 @@ NewtonOutcome kkt_newton(const SwitchingTimeProblem& problem, std::vector<Sequen
   if (!out.ok) {
     std::ostringstream why;
     why << "the structure has more switching times than the target needs, and the least time on their "
-           "solution set was not found (distance " << e.norm << ", stationarity "
-        << (e_tau + e.jac.transpose() * mu).norm() << " after " << out.iterations << " iterations)";
+           "solution set was not found (distance "
+        << e.norm << ", stationarity " << (e_tau + e.jac.transpose() * mu).norm() << " after " << out.iterations
+        << " iterations)";
     out.why = e.status.ok ? why.str() : e.status.message;
   }
   out.last = std::move(e);
@@ -336,7 +338,6 @@ double norm_scale(const TerminalProblemData& d) {
   for (double v : d.target) s = std::max(s, std::abs(v));
   return s;
 }
-
 
 void SolveOptions::validate() const {
   if (max_iterations < 1) throw InputError("polish.max_iterations", "must be at least 1");

@@ -52,8 +52,8 @@ struct NewtonOutcome {
 
 // Gauss–Newton on r(z) = 0 from seq and tau (updated), τ held fixed if asked (the
 // certificate's shorter-τ check); tolerance 0: a least-squares solve.
-NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequence>& seq, double& tau,
-                           bool fix_tau, int max_iterations, double tolerance);
+NewtonOutcome gauss_newton(const SwitchingTimeProblem& problem, std::vector<Sequence>& seq, double& tau, bool fix_tau,
+                           int max_iterations, double tolerance);
 // ∇²_z (μᵀ r) by central differences of the exact Jᵀμ; false when a step cannot be made.
 bool lagrangian_hessian(const SwitchingTimeProblem& problem, const std::vector<Sequence>& seq, double tau,
                         const Eigen::VectorXd& mu, Eigen::MatrixXd& H);
@@ -84,7 +84,7 @@ struct Solution {
   NewtonOutcome newton;  // describes seq and tau as they are
   std::vector<Sequence> seq;
   double tau = 0.0;
-  int iterations = 0;  // over every solve
+  int iterations = 0;      // over every solve
   double tolerance = 0.0;  // the absolute tolerance used
 };
 // The switching times and τ of `guess`'s structure (or a simpler one) that reach the target.

@@ -42,8 +42,15 @@ using namespace dopri5;  // the pair's coefficients (dopri5_tableau.hpp)
 class ArcIntegrator {
  public:
   ArcIntegrator(const Model& model, const double* p, int q, const ArcIntegrationOptions& options)
-      : model_(model), p_(p), n_(model.num_states()), q_(q), options_(options),
-        size_(n_ * (1 + q)), fx_(n_ * n_), fu_(n_ * model.num_controls()), ft_(n_) {
+      : model_(model),
+        p_(p),
+        n_(model.num_states()),
+        q_(q),
+        options_(options),
+        size_(n_ * (1 + q)),
+        fx_(n_ * n_),
+        fu_(n_ * model.num_controls()),
+        ft_(n_) {
     for (auto& k : k_) k.resize(size_);
     stage_.resize(size_);
     y_new_.resize(size_);
@@ -53,8 +60,7 @@ class ArcIntegrator {
   void rhs(double t, const double* x, const double* u, double* dx) const { model_.rhs(t, x, u, p_, dx); }
 
   // Advances y from t to t_end (exactly) under u; h is the step carried from call to call.
-  bool advance(double& t, double t_end, const double* u, Eigen::VectorXd& y, double& h, long& steps,
-               std::string& why) {
+  bool advance(double& t, double t_end, const double* u, Eigen::VectorXd& y, double& h, long& steps, std::string& why) {
     if (!(t_end > t)) return true;
     if (!derivative(t, y.data(), u, k_[0].data())) {
       why = "the model's right-hand side is not finite at t = " + std::to_string(t);
@@ -73,16 +79,22 @@ class ArcIntegrator {
         for (int i = 0; i < size_; ++i) stage_[i] = y[i] + step * combine(i);
         finite = finite && derivative(tc, stage_.data(), u, k_out.data());
       };
-      const auto &k1 = k_[0];
+      const auto& k1 = k_[0];
       auto &k2 = k_[1], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5], &k7 = k_[6];
-      stage(t + c2 * step, [&](int i) { return a21 * k1[i]; }, k2);
-      if (finite) stage(t + c3 * step, [&](int i) { return a31 * k1[i] + a32 * k2[i]; }, k3);
-      if (finite) stage(t + c4 * step, [&](int i) { return a41 * k1[i] + a42 * k2[i] + a43 * k3[i]; }, k4);
+      stage(
+          t + c2 * step, [&](int i) { return a21 * k1[i]; }, k2);
       if (finite)
-        stage(t + c5 * step, [&](int i) { return a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]; }, k5);
+        stage(
+            t + c3 * step, [&](int i) { return a31 * k1[i] + a32 * k2[i]; }, k3);
       if (finite)
-        stage(t + step,
-              [&](int i) { return a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]; }, k6);
+        stage(
+            t + c4 * step, [&](int i) { return a41 * k1[i] + a42 * k2[i] + a43 * k3[i]; }, k4);
+      if (finite)
+        stage(
+            t + c5 * step, [&](int i) { return a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]; }, k5);
+      if (finite)
+        stage(
+            t + step, [&](int i) { return a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]; }, k6);
       double err = INFINITY;
       if (finite) {
         for (int i = 0; i < size_; ++i)
@@ -149,7 +161,8 @@ IntegrationStatus failed(std::string why, long steps) {
 
 std::string check_control(const BangBangControl& c, int m) {
   const int K = c.num_switches();
-  if (c.num_controls != m) return "the control has " + std::to_string(c.num_controls) + " components, the model " + std::to_string(m);
+  if (c.num_controls != m)
+    return "the control has " + std::to_string(c.num_controls) + " components, the model " + std::to_string(m);
   if (static_cast<int>(c.arc_values.size()) != (K + 1) * m || static_cast<int>(c.switch_control.size()) != K)
     return "the control's arcs do not match its switches";
   if (!(c.tau > 0.0) || !std::isfinite(c.tau)) return "the final time is not positive";
@@ -163,20 +176,29 @@ std::string check_control(const BangBangControl& c, int m) {
 
 }  // namespace
 
-SwitchingTimeProblem::SwitchingTimeProblem(DynamicsPtr model, std::vector<double> parameters,
-                                           std::vector<double> x0, std::vector<double> target,
-                                           std::vector<double> weights, ArcIntegrationOptions options)
-    : model_(std::move(model)), p_(std::move(parameters)), x0_(std::move(x0)), target_(std::move(target)),
-      weights_(std::move(weights)), options_(options) {
+SwitchingTimeProblem::SwitchingTimeProblem(DynamicsPtr model, std::vector<double> parameters, std::vector<double> x0,
+                                           std::vector<double> target, std::vector<double> weights,
+                                           ArcIntegrationOptions options)
+    : model_(std::move(model)),
+      p_(std::move(parameters)),
+      x0_(std::move(x0)),
+      target_(std::move(target)),
+      weights_(std::move(weights)),
+      options_(options) {
   ATTAIN_ASSERT(model_ != nullptr, "SwitchingTimeProblem: no model");
   const auto n = static_cast<std::size_t>(model_->num_states());
-  if (x0_.size() != n) throw InputError("x0", "has " + std::to_string(x0_.size()) + " values, the model " + std::to_string(n) + " states");
-  if (target_.size() != n) throw InputError("target", "has " + std::to_string(target_.size()) + " values, the model " + std::to_string(n) + " states");
+  if (x0_.size() != n)
+    throw InputError("x0", "has " + std::to_string(x0_.size()) + " values, the model " + std::to_string(n) + " states");
+  if (target_.size() != n)
+    throw InputError("target",
+                     "has " + std::to_string(target_.size()) + " values, the model " + std::to_string(n) + " states");
   if (p_.size() != static_cast<std::size_t>(model_->num_parameters()))
     throw InputError("parameters", "has " + std::to_string(p_.size()) + " values, the model " +
                                        std::to_string(model_->num_parameters()) + " parameters");
   if (weights_.empty()) weights_.assign(n, 1.0);
-  if (weights_.size() != n) throw InputError("weights", "has " + std::to_string(weights_.size()) + " values, the model " + std::to_string(n) + " states");
+  if (weights_.size() != n)
+    throw InputError("weights",
+                     "has " + std::to_string(weights_.size()) + " values, the model " + std::to_string(n) + " states");
   for (std::size_t i = 0; i < n; ++i)
     if (weights_[i] != 0.0) rows_.push_back(static_cast<int>(i));
 }

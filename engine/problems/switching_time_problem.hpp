@@ -34,7 +34,9 @@ struct BangBangControl {
   double tau = 0.0;
 
   [[nodiscard]] int num_switches() const { return static_cast<int>(switch_times.size()); }
-  [[nodiscard]] const double* arc(int a) const { return arc_values.data() + static_cast<std::size_t>(a) * num_controls; }
+  [[nodiscard]] const double* arc(int a) const {
+    return arc_values.data() + static_cast<std::size_t>(a) * num_controls;
+  }
   // The switching times of control j, in order.
   [[nodiscard]] std::vector<double> times_of(int j) const;
   // The same control as a piecewise-constant input (for an independent integrator).
@@ -58,8 +60,7 @@ class SwitchingTimeProblem {
  public:
   // weights empty: all ones. Throws InputError on mismatched sizes.
   SwitchingTimeProblem(DynamicsPtr model, std::vector<double> parameters, std::vector<double> x0,
-                       std::vector<double> target, std::vector<double> weights,
-                       ArcIntegrationOptions options = {});
+                       std::vector<double> target, std::vector<double> weights, ArcIntegrationOptions options = {});
 
   [[nodiscard]] const Model& model() const { return *model_; }
   [[nodiscard]] const std::vector<double>& parameters() const { return p_; }
@@ -70,8 +71,7 @@ class SwitchingTimeProblem {
 
   // r (num_residuals) and, when jac is not null, ∂r/∂(s_1..s_K, τ), row-major
   // num_residuals × (K+1). x_final (n), when not null, gets x(τ).
-  IntegrationStatus residual(const BangBangControl& control, double* r, double* jac,
-                             double* x_final = nullptr) const;
+  IntegrationStatus residual(const BangBangControl& control, double* r, double* jac, double* x_final = nullptr) const;
 
   // x(t) and Φ(t, 0) at `times` (non-decreasing, within [0, τ]); a time equal to a
   // switch is taken after it.

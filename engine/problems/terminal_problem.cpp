@@ -70,13 +70,11 @@ TerminalProblem TerminalProblem::with_intervals(int intervals) const {
   return TerminalProblem(std::move(d));
 }
 
-double TerminalProblem::cost(const double* u, Rk4Workspace& ws) const {
-  return simulate_cost(u, ws, false);
-}
+double TerminalProblem::cost(const double* u, Rk4Workspace& ws) const { return simulate_cost(u, ws, false); }
 
 double TerminalProblem::simulate_cost(const double* u, Rk4Workspace& ws, bool with_jacobians) const {
-  const Rk4Result r = integrator().simulate(data_.parameters.data(), data_.x0.data(), data_.grid,
-                                            u, ws, with_jacobians);
+  const Rk4Result r =
+      integrator().simulate(data_.parameters.data(), data_.x0.data(), data_.grid, u, ws, with_jacobians);
   if (!r.finite) return std::numeric_limits<double>::infinity();
   const int n = num_states();
   const double* xf = ws.nodes.data() + static_cast<std::size_t>(data_.grid.steps()) * n;
@@ -88,8 +86,7 @@ double TerminalProblem::simulate_cost(const double* u, Rk4Workspace& ws, bool wi
   return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
 }
 
-double TerminalProblem::cost_gradient(const double* u, double* grad, Rk4Workspace& ws,
-                                      double* grad_tau) const {
+double TerminalProblem::cost_gradient(const double* u, double* grad, Rk4Workspace& ws, double* grad_tau) const {
   const double J = simulate_cost(u, ws, true);
   if (!std::isfinite(J)) return J;
   const int n = num_states();
@@ -114,8 +111,7 @@ void TerminalProblem::residual(const Rk4Workspace& ws, double* r) const {
 
 namespace attain {
 
-double TerminalProblem::residual_jacobian(const double* u, double* r, double* S,
-                                          Rk4Workspace& ws) const {
+double TerminalProblem::residual_jacobian(const double* u, double* r, double* S, Rk4Workspace& ws) const {
   const double J = simulate_cost(u, ws, true);
   if (!std::isfinite(J)) return J;
   residual(ws, r);

@@ -16,9 +16,9 @@ struct TerminalProblemData {
   ModelPtr model;                  // the dynamics and the RK4 integrator that runs them
   std::vector<double> parameters;  // p, one value per model parameter
   std::vector<double> x0;
-  std::vector<double> target;      // x_d
-  std::vector<double> weights;     // diagonal of W (empty: all ones)
-  std::vector<double> lower;       // per control (empty: the model's defaults)
+  std::vector<double> target;   // x_d
+  std::vector<double> weights;  // diagonal of W (empty: all ones)
+  std::vector<double> lower;    // per control (empty: the model's defaults)
   std::vector<double> upper;
   TimeGrid grid;
 };
@@ -53,8 +53,7 @@ class TerminalProblem {
   // J and ∂J/∂u (size N·m) in one forward and one reverse sweep; optionally
   // ∂J/∂τ. Leaves the trajectory and the costate in ws. Returns +inf (and
   // leaves grad untouched) when the trajectory blows up.
-  double cost_gradient(const double* u, double* grad, Rk4Workspace& ws,
-                       double* grad_tau = nullptr) const;
+  double cost_gradient(const double* u, double* grad, Rk4Workspace& ws, double* grad_tau = nullptr) const;
 
   // Residual r = W (x(τ) − x_d) of the trajectory currently in ws.
   void residual(const Rk4Workspace& ws, double* r) const;

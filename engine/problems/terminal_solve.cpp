@@ -10,9 +10,12 @@ namespace attain {
 
 std::string_view to_string(OptimizerMethod m) {
   switch (m) {
-    case OptimizerMethod::kLbfgsb: return "lbfgs";
-    case OptimizerMethod::kThesisCg: return "cg";
-    case OptimizerMethod::kProjectedLm: return "lm";
+    case OptimizerMethod::kLbfgsb:
+      return "lbfgs";
+    case OptimizerMethod::kThesisCg:
+      return "cg";
+    case OptimizerMethod::kProjectedLm:
+      return "lm";
   }
   return "unknown";
 }

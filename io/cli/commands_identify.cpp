@@ -57,14 +57,16 @@ void run_identify(const IdentifyOptions& opt) {
     e.lower = "[multistart] starts or [data] samples";
     check_memory(e, opt.allow_large);
   }
-  JournaledKind<StartResult> kind{store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)),
-                                                                 q, s.config.optimizer.record_trace),
-                                  store::start_result_schema(q), store::read_identify_journal, "best cost"};
+  JournaledKind<StartResult> kind{
+      store::identify_journal_header(s.text, s.model, std::string(to_string(s.config.method)), q,
+                                     s.config.optimizer.record_trace),
+      store::start_result_schema(q), store::read_identify_journal, "best cost"};
   // Across ranks, every rank has read and checked the same spec; all but rank 0 serve starts.
   kind.header.source = opt.spec;
   JournaledCommand<StartResult, StartServer> run(opt.run, std::move(kind), s.config, s.config.threads);
   if (run.nothing_to_do()) return;
-  if (!s.write_data.empty()) spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
+  if (!s.write_data.empty())
+    spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
   const MultiStartOutcome o = run.solve(
       s.config.starts, [](const StartResult& r) { return r.cost; },
       [](const MultiStartOutcome& o) { return o.starts.size(); },
@@ -84,14 +86,15 @@ void run_identify(const IdentifyOptions& opt) {
   std::ostringstream report;
   std::ostream& std_cout = report;
   std_cout << s.model << ": " << o.starts.size() << " starts (" << failed << " failed) in "
-            << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
+           << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
   if (o.best_start >= 0) {
     std_cout << "  best cost " << format_number(o.best_cost);
     if (s.config.problem.data.noise.kind == NoiseKind::kGaussian)
       std_cout << " (negative log-likelihood "
                << format_number(o.best_cost + IdentificationProblem(s.config.problem).cost_offset())
                << ", Gaussian noise)";
-    std_cout << ", reached by " << o.starts_at_best << " start(s); " << o.optima << " distinct optima\n  best estimate:";
+    std_cout << ", reached by " << o.starts_at_best << " start(s); " << o.optima
+             << " distinct optima\n  best estimate:";
     const auto& e = s.config.problem.estimated;
     for (std::size_t j = 0; j < e.size(); ++j)
       std_cout << ' ' << e[j].name << " = " << format_number(o.starts[o.best_start].alpha[j]);
@@ -112,10 +115,12 @@ void run_identify(const IdentifyOptions& opt) {
 
 void add_identify_command(CLI::App& app) {
   auto o = std::make_shared<IdentifyOptions>();
-  auto* cmd = app.add_subcommand(
-      "identify", "Estimate model parameters from observed trajectories from many starting points at once; "
-                  "group the optima and report which parameters the data determine.");
-  cmd->add_option("spec", o->spec, "Identification spec (TOML), e.g. specs/identify_cylindrical_robot.toml")->required();
+  auto* cmd =
+      app.add_subcommand("identify",
+                         "Estimate model parameters from observed trajectories from many starting points at once; "
+                         "group the optima and report which parameters the data determine.");
+  cmd->add_option("spec", o->spec, "Identification spec (TOML), e.g. specs/identify_cylindrical_robot.toml")
+      ->required();
   add_run_options(cmd, o->run, "Results file (HDF5)", "starts");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   add_allow_large_option(cmd, o->allow_large, "an identification");

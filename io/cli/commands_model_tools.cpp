@@ -24,8 +24,8 @@ void run_build_model(const std::string& source, const std::string& output) {
   // Load what was built, so that a library attain cannot use is reported now.
   const ModelPtr model = load_model_library(output, model_build::this_build());
   const ModelInfo& i = model->info();
-  std::cout << "built " << output << ": model '" << i.name << "' (" << i.num_states() << " states, "
-            << i.num_controls() << " controls, " << i.num_parameters() << " parameters)\n"
+  std::cout << "built " << output << ": model '" << i.name << "' (" << i.num_states() << " states, " << i.num_controls()
+            << " controls, " << i.num_parameters() << " parameters)\n"
             << "  use it with: model = \"" << output << "\" in a spec, or --models " << output << '\n';
 }
 
@@ -36,16 +36,16 @@ void run_check_model(const std::string& name, const std::vector<std::string>& li
   const ModelPtr model = is_spec ? spec::read_spec_model(name, registry) : registry.create(name);
   const std::string origin = is_spec ? "from " + name : registry.origin(name);
   const ModelCheckReport report = check_model(model, points);
-  std::cout << "derivatives of " << model->name() << " (" << origin << ") against central differences, at "
-            << points << " random points; tolerance: 10 x (Richardson truncation estimate + rounding)\n";
-  std::cout << "  " << std::left << std::setw(24) << "check" << std::right << std::setw(9) << "entries"
-            << std::setw(13) << "max error" << std::setw(13) << "tolerance" << std::setw(12) << "error/tol"
+  std::cout << "derivatives of " << model->name() << " (" << origin << ") against central differences, at " << points
+            << " random points; tolerance: 10 x (Richardson truncation estimate + rounding)\n";
+  std::cout << "  " << std::left << std::setw(24) << "check" << std::right << std::setw(9) << "entries" << std::setw(13)
+            << "max error" << std::setw(13) << "tolerance" << std::setw(12) << "error/tol"
             << "  result\n";
   for (const DerivativeCheck& c : report.checks) {
     std::ostringstream row;
-    row << "  " << std::left << std::setw(24) << c.what << std::right << std::setw(9) << c.compared
-        << std::setw(13) << std::setprecision(3) << c.max_error << std::setw(13) << c.max_allowed << std::setw(12)
-        << c.worst_ratio << "  " << (c.passed ? "ok" : "FAILED");
+    row << "  " << std::left << std::setw(24) << c.what << std::right << std::setw(9) << c.compared << std::setw(13)
+        << std::setprecision(3) << c.max_error << std::setw(13) << c.max_allowed << std::setw(12) << c.worst_ratio
+        << "  " << (c.passed ? "ok" : "FAILED");
     std::cout << row.str() << (c.passed || c.note.empty() ? "" : "  (" + c.note + ")") << '\n';
   }
   std::cout << (report.passed() ? "all derivatives agree\n" : "some derivatives disagree\n");
@@ -57,13 +57,14 @@ void run_check_model(const std::string& name, const std::vector<std::string>& li
 void add_model_tools_commands(CLI::App& app) {
   auto source = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
-  auto* build = app.add_subcommand(
-      "build-model", "Build a model written in one C++ file (the struct form of models/*.hpp and "
-                     "ATTAIN_MODEL(Struct), see models/plugin.hpp) into a library attain loads.");
+  auto* build = app.add_subcommand("build-model",
+                                   "Build a model written in one C++ file (the struct form of models/*.hpp and "
+                                   "ATTAIN_MODEL(Struct), see models/plugin.hpp) into a library attain loads.");
   build->add_option("source", *source, "The model's C++ file")->required();
   build->add_option("-o,--output", *output, "The library to write, e.g. libpendulum.so")->required();
-  build->footer("Example:\n  attain build-model examples/pendulum.cpp -o examples/libpendulum.so\n"
-                "  attain sweep examples/pendulum_sweep.toml -o pendulum.h5   # model = \"libpendulum.so\", next to the spec");
+  build->footer(
+      "Example:\n  attain build-model examples/pendulum.cpp -o examples/libpendulum.so\n"
+      "  attain sweep examples/pendulum_sweep.toml -o pendulum.h5   # model = \"libpendulum.so\", next to the spec");
   build->callback([source, output] { run_build_model(*source, *output); });
 
   auto name = std::make_shared<std::string>();
@@ -75,8 +76,9 @@ void add_model_tools_commands(CLI::App& app) {
       ->required();
   check->add_option("--points", *points, "Random points to check at (default 5)");
   add_models_option(check, *libraries);
-  check->footer("Exit code 0 when every derivative agrees, 1 otherwise.\nExample:\n  attain check-model two_link_arm\n"
-                "  attain check-model damped_pendulum --models libpendulum.so\n  attain check-model examples/rayleigh.toml");
+  check->footer(
+      "Exit code 0 when every derivative agrees, 1 otherwise.\nExample:\n  attain check-model two_link_arm\n"
+      "  attain check-model damped_pendulum --models libpendulum.so\n  attain check-model examples/rayleigh.toml");
   check->callback([name, libraries, points] {
     if (*points < 1) throw InputError("--points", std::to_string(*points) + " must be at least 1");
     run_check_model(*name, *libraries, *points);

@@ -46,8 +46,7 @@ int run_plot(const std::string& file, const std::string& dir, bool ignore_checks
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  if (posix_spawn(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw IoError("cannot start " + py);
+  if (posix_spawn(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ) != 0) throw IoError("cannot start " + py);
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : kExitIoError;
@@ -59,17 +58,18 @@ void add_plot_command(CLI::App& app) {
   auto file = std::make_shared<std::string>();
   auto dir = std::make_shared<std::string>();
   auto ignore_checksum = std::make_shared<bool>(false);
-  auto* cmd = app.add_subcommand(
-      "plot", "Draw the figures of a results file as PNGs: phi(tau) with tau* (or tau0 and m0), the "
-              "optimal controls with their bounds and switching times, the states, the costates and "
-              "switching functions.");
+  auto* cmd = app.add_subcommand("plot",
+                                 "Draw the figures of a results file as PNGs: phi(tau) with tau* (or tau0 and m0), the "
+                                 "optimal controls with their bounds and switching times, the states, the costates and "
+                                 "switching functions.");
   cmd->add_option("file", *file, "Results file (HDF5) written by attain")->required();
   cmd->add_option("-o,--output", *dir, "Folder for the PNG files (created if missing)")->required();
   add_ignore_checksum_option(cmd, *ignore_checksum);
   cmd->footer("Example:\n  attain plot robot.h5 -o figures/");
   cmd->callback([file, dir, ignore_checksum] {
     const int rc = run_plot(*file, *dir, *ignore_checksum);
-    if (rc != 0) throw ExitCode{rc};  // the script has said why on stderr (braces: clang 14 has no parenthesised aggregate init)
+    if (rc != 0)
+      throw ExitCode{rc};  // the script has said why on stderr (braces: clang 14 has no parenthesised aggregate init)
   });
 }
 

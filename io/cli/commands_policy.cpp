@@ -57,9 +57,12 @@ std::vector<double> query_values(const PolicyTable& table, const std::vector<std
   std::vector<double> v;
   for (const auto& a : axes) {
     const auto it = given.find(a.name);
-    if (it != given.end()) v.push_back(it->second);
-    else if (a.values.size() == 1) v.push_back(a.values.front());
-    else throw InputError("--at", "no value for the axis '" + a.name + "' (give every axis: " + names + ")");
+    if (it != given.end())
+      v.push_back(it->second);
+    else if (a.values.size() == 1)
+      v.push_back(a.values.front());
+    else
+      throw InputError("--at", "no value for the axis '" + a.name + "' (give every axis: " + names + ")");
   }
   return v;
 }
@@ -140,7 +143,9 @@ void run_policy(const PolicyOptions& o) {
     j["intervals"] = r.intervals;
     j["note"] = r.note;
     if (sim.not_simulated.empty())
-      j["simulated"] = {{"phi", sim.phi}, {"within_tolerance", within}, {"phi_tolerance", table.phi_tolerance},
+      j["simulated"] = {{"phi", sim.phi},
+                        {"within_tolerance", within},
+                        {"phi_tolerance", table.phi_tolerance},
                         {"final_state", sim.final_state}};
     else
       j["simulated"] = {{"error", sim.not_simulated}};
@@ -150,7 +155,9 @@ void run_policy(const PolicyOptions& o) {
   }
   std::cout << pf.model << " at " << values_text(table, at) << ": ";
   switch (r.method) {
-    case RecallMethod::kGridPoint: std::cout << "the policy of that grid point\n"; break;
+    case RecallMethod::kGridPoint:
+      std::cout << "the policy of that grid point\n";
+      break;
     case RecallMethod::kNearest:
       std::cout << "the policy of the nearest grid point, "
                 << values_text(table, table.entries[static_cast<std::size_t>(r.points[0])].values) << '\n';
@@ -178,9 +185,9 @@ void run_policy(const PolicyOptions& o) {
   if (!sim.not_simulated.empty()) {
     std::cout << "  not simulated: " << sim.not_simulated << '\n';
   } else {
-    std::cout << "  simulated at " << values_text(table, at) << " on N = " << r.intervals << " intervals: "
-              << (within ? "reaches the target, phi = " : "misses the target by phi = ") << format_number(sim.phi)
-              << " (the sweep's tolerance: " << format_number(table.phi_tolerance) << ")\n";
+    std::cout << "  simulated at " << values_text(table, at) << " on N = " << r.intervals
+              << " intervals: " << (within ? "reaches the target, phi = " : "misses the target by phi = ")
+              << format_number(sim.phi) << " (the sweep's tolerance: " << format_number(table.phi_tolerance) << ")\n";
   }
   if (!o.csv.empty())
     std::cout << "  control: " << o.csv << " (" << r.intervals << " rows on [0, " << format_number(r.tau)
@@ -191,10 +198,11 @@ void run_policy(const PolicyOptions& o) {
 
 void add_policy_command(CLI::App& app) {
   auto o = std::make_shared<PolicyOptions>();
-  auto* cmd = app.add_subcommand(
-      "policy", "Recall the time-optimal policy for given parameter values from a parameter sweep's results: "
-                "the nearest grid point, or tau* and the switching times interpolated between neighbours with "
-                "the same switching structure; simulated to report how close it gets.");
+  auto* cmd =
+      app.add_subcommand("policy",
+                         "Recall the time-optimal policy for given parameter values from a parameter sweep's results: "
+                         "the nearest grid point, or tau* and the switching times interpolated between neighbours with "
+                         "the same switching structure; simulated to report how close it gets.");
   cmd->add_option("file", o->file, "Results file of `attain sweep` on a spec with [parameter_sweep]")->required();
   cmd->add_option("--at", o->at, "AXIS=VALUE, one per swept axis (repeatable), e.g. --at m_l=5.2")->required();
   cmd->add_flag("--nearest", o->nearest, "Take the nearest grid point's policy; never interpolate");
@@ -202,8 +210,9 @@ void add_policy_command(CLI::App& app) {
   cmd->add_flag("--json", o->as_json, "Print one JSON object instead of text");
   cmd->add_option("--csv", o->csv, "Write the recalled control (N rows, one column per control) to this CSV");
   add_ignore_checksum_option(cmd, o->ignore_checksum);
-  cmd->footer("Example:\n  attain sweep specs/cylindrical_robot_load.toml -o load.h5\n"
-              "  attain policy load.h5 --at m_l=5.2 --csv policy.csv");
+  cmd->footer(
+      "Example:\n  attain sweep specs/cylindrical_robot_load.toml -o load.h5\n"
+      "  attain policy load.h5 --at m_l=5.2 --csv policy.csv");
   add_models_option(cmd, o->models);
   cmd->callback([o] { run_policy(*o); });
 }

@@ -98,13 +98,15 @@ ProfileCombination parse_combination(const std::string& text, const std::vector<
     return InputError("--combination", "'" + text + "': " + why + " (write e.g. m_k+m_l or 2*a-b with " + names + ")");
   };
   // A term: an optional sign, an optional number and '*', a name.
-  static const std::regex term(R"(([+-]?)(?:((?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\*)?([A-Za-z_][A-Za-z0-9_]*))");
+  static const std::regex term(
+      R"(([+-]?)(?:((?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\*)?([A-Za-z_][A-Za-z0-9_]*))");
   int terms = 0;
   for (auto at = c.name.cbegin(); at != c.name.cend();) {
     std::smatch m;
     if (!std::regex_search(at, c.name.cend(), m, term, std::regex_constants::match_continuous) ||
         (terms > 0 && m[1].length() == 0))
-      throw bad("no term of a linear combination (a number times a parameter) at '" + std::string(at, c.name.cend()) + "'");
+      throw bad("no term of a linear combination (a number times a parameter) at '" + std::string(at, c.name.cend()) +
+                "'");
     const std::string name = m[3];
     const double weight = (m[1] == "-" ? -1.0 : 1.0) * (m[2].matched ? std::stod(m[2]) : 1.0);
     int j = -1;
@@ -130,8 +132,9 @@ void run_profile(const ProfileOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   // Every rank would write the same file; a round holds at most two points per parameter.
   if (mpi::Session::active())
-    throw InputError("attain profile", "runs in one process (a round holds at most two points per parameter, "
-                                       "for its threads): run it without mpirun");
+    throw InputError("attain profile",
+                     "runs in one process (a round holds at most two points per parameter, "
+                     "for its threads): run it without mpirun");
   std::vector<std::string> inputs = opt.run.models;
   inputs.push_back(opt.identification);
   store::refuse_output_over_inputs(opt.run.output, inputs);
@@ -157,7 +160,8 @@ void run_profile(const ProfileOptions& opt) {
     int j = -1;
     for (int k = 0; k < q; ++k)
       if (est[k].name == name) j = k;
-    if (j < 0) throw InputError("--parameters", "'" + name + "' is not estimated in this identification (" + names + ")");
+    if (j < 0)
+      throw InputError("--parameters", "'" + name + "' is not estimated in this identification (" + names + ")");
     c.parameters.push_back(j);
   }
   for (const std::string& text : opt.combinations) {
@@ -231,10 +235,11 @@ void run_profile(const ProfileOptions& opt) {
 
 void add_profile_command(CLI::App& app) {
   auto o = std::make_shared<ProfileOptions>();
-  auto* cmd = app.add_subcommand(
-      "profile", "Profile likelihoods of an identification's parameters from its best estimate: the others "
-                 "re-optimised along each parameter, both ways, until the likelihood-ratio threshold or the "
-                 "bound; the confidence intervals they give.");
+  auto* cmd =
+      app.add_subcommand("profile",
+                         "Profile likelihoods of an identification's parameters from its best estimate: the others "
+                         "re-optimised along each parameter, both ways, until the likelihood-ratio threshold or the "
+                         "bound; the confidence intervals they give.");
   cmd->add_option("identification", o->identification, "Results file of `attain identify`")->required();
   add_run_options(cmd, o->run, "Results file for the profiles (HDF5)", "profile points");
   cmd->add_option("--parameters", o->parameters,
@@ -247,8 +252,9 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--step", o->step, "A walk's step, as a fraction of the parameter's range")->capture_default_str();
   cmd->add_option("--max-steps", o->max_steps, "Steps per direction at most")->capture_default_str();
   add_ignore_checksum_option(cmd, o->ignore_checksum);
-  cmd->footer("Example:\n  attain identify specs/identify_budworm_B_noise.toml -o bud.h5\n"
-              "  attain profile bud.h5 -o bud_profiles.h5 --level 0.95");
+  cmd->footer(
+      "Example:\n  attain identify specs/identify_budworm_B_noise.toml -o bud.h5\n"
+      "  attain profile bud.h5 -o bud_profiles.h5 --level 0.95");
   cmd->callback([o] { run_profile(*o); });
 }
 

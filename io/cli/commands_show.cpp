@@ -30,7 +30,6 @@ namespace {
 
 using json = nlohmann::ordered_json;  // keys in the order written: parameters as in the spec
 
-
 // The root attributes every results file carries.
 json provenance(const store::Provenance& p) {
   json j;
@@ -114,26 +113,28 @@ json sweep_summary(const store::SweepFile& file) {
 }
 
 void print_sweep(const json& j) {
-  std::cout << "sweep of " << j["model"].get<std::string>() << " (" << j["strategy"].get<std::string>()
-            << ", " << j["method"].get<std::string>() << "; attain " << j["attain_version"].get<std::string>()
-            << ", " << j["created_utc"].get<std::string>() << ")\n";
+  std::cout << "sweep of " << j["model"].get<std::string>() << " (" << j["strategy"].get<std::string>() << ", "
+            << j["method"].get<std::string>() << "; attain " << j["attain_version"].get<std::string>() << ", "
+            << j["created_utc"].get<std::string>() << ")\n";
   std::cout << "  " << j["message"].get<std::string>() << '\n';
   if (!j["reached"].get<bool>())
-    std::cout << "  m0 = " << j["phi_min"] << " (least distance to the target), at tau0 = "
-              << j["tau_at_phi_min"] << '\n';
-  std::cout << "  " << j["tasks"] << " terminal problems (" << j["failed_tasks"] << " failed), "
-            << std::setprecision(3) << j["wall_seconds"].get<double>() << " s on " << j["threads"]
-            << " thread(s)" << (j.contains("mpi_ranks") ? ", across " + std::to_string(j["mpi_ranks"].get<long long>()) + " MPI ranks" : std::string())
+    std::cout << "  m0 = " << j["phi_min"] << " (least distance to the target), at tau0 = " << j["tau_at_phi_min"]
+              << '\n';
+  std::cout << "  " << j["tasks"] << " terminal problems (" << j["failed_tasks"] << " failed), " << std::setprecision(3)
+            << j["wall_seconds"].get<double>() << " s on " << j["threads"] << " thread(s)"
+            << (j.contains("mpi_ranks") ? ", across " + std::to_string(j["mpi_ranks"].get<long long>()) + " MPI ranks"
+                                        : std::string())
             << "\n";
   std::cout << "  phi on the grid (tau: phi):\n";
   int k = 0;
   for (const auto& g : j["grid"]) {
     std::ostringstream cell;
     cell << std::setprecision(4) << g["tau"].get<double>() << ": ";
-    if (g["phi"].is_null()) cell << "failed";
-    else cell << std::scientific << std::setprecision(2) << g["phi"].get<double>();
-    std::cout << (k % 4 == 0 ? "    " : "") << std::left << std::setw(22) << cell.str()
-              << (k % 4 == 3 ? "\n" : "");
+    if (g["phi"].is_null())
+      cell << "failed";
+    else
+      cell << std::scientific << std::setprecision(2) << g["phi"].get<double>();
+    std::cout << (k % 4 == 0 ? "    " : "") << std::left << std::setw(22) << cell.str() << (k % 4 == 3 ? "\n" : "");
     ++k;
   }
   if (k % 4 != 0) std::cout << '\n';
@@ -146,8 +147,8 @@ void print_sweep(const json& j) {
       for (const auto& t : times) std::cout << ' ' << std::setprecision(4) << t.get<double>();
       std::cout << "; " << std::round(100 * o["bang_fraction"][name].get<double>()) << "% on a bound";
       if (!o["sign_agreement"][name].is_null())
-        std::cout << "; sign check (eq. 3.2-3.3) "
-                  << std::round(1000 * o["sign_agreement"][name].get<double>()) / 10 << "%";
+        std::cout << "; sign check (eq. 3.2-3.3) " << std::round(1000 * o["sign_agreement"][name].get<double>()) / 10
+                  << "%";
       std::cout << '\n';
     }
   }
@@ -209,8 +210,7 @@ void print_identify(const json& j) {
             << (j.contains("best_negative_log_likelihood")
                     ? " (negative log-likelihood " + j["best_negative_log_likelihood"].dump() + ", Gaussian noise)"
                     : std::string())
-            << ", reached by " << j["starts_at_best"] << " start(s); " << j["optima"]
-            << " distinct optima\n";
+            << ", reached by " << j["starts_at_best"] << " start(s); " << j["optima"] << " distinct optima\n";
   if (j.contains("best_estimate")) {
     std::cout << "  best estimate:";
     for (const auto& [k, v] : j["best_estimate"].items()) std::cout << ' ' << k << " = " << v;
@@ -343,12 +343,14 @@ void run_show(const ShowOptions& opt) {
                              {"hessian_upper", std::isfinite(hhi[k]) ? json(hhi[k]) : json()}});
       j["intervals"] = intervals;
       if (!as_json) {
-        std::cout << "profiles of " << j["model"].get<std::string>() << ": " << format_number(100 * j["level"].get<double>())
-                  << "% intervals (" << j["noise_model"].get<std::string>() << ", J rises by "
+        std::cout << "profiles of " << j["model"].get<std::string>() << ": "
+                  << format_number(100 * j["level"].get<double>()) << "% intervals ("
+                  << j["noise_model"].get<std::string>() << ", J rises by "
                   << format_number(j["threshold"].get<double>()) << ")\n";
         for (const json& i : intervals) {
           auto end = [&](const char* key, const char* which) {
-            return i[which] == "crossed" ? format_number(i[key].get<double>()) : "open (" + i[which].get<std::string>() + ")";
+            return i[which] == "crossed" ? format_number(i[key].get<double>())
+                                         : "open (" + i[which].get<std::string>() + ")";
           };
           std::cout << "  " << std::left << std::setw(10) << i["parameter"].get<std::string>() << " ["
                     << end("lower", "lower_end") << ", " << end("upper", "upper_end") << "]";
@@ -387,10 +389,11 @@ void run_show(const ShowOptions& opt) {
 
 void add_show_command(CLI::App& app) {
   auto o = std::make_shared<ShowOptions>();
-  auto* cmd = app.add_subcommand("show", "Summarise a results file: for a sweep tau* (or m0 and tau0), phi "
-                                         "on the grid, the switching times; for an identification the best "
-                                         "cost, the optima, the rank and the identifiable combinations; for a "
-                                         "parameter sweep the policy table.");
+  auto* cmd = app.add_subcommand("show",
+                                 "Summarise a results file: for a sweep tau* (or m0 and tau0), phi "
+                                 "on the grid, the switching times; for an identification the best "
+                                 "cost, the optima, the rank and the identifiable combinations; for a "
+                                 "parameter sweep the policy table.");
   cmd->add_option("file", o->path, "Results file (HDF5) written by attain")->required();
   cmd->add_flag("--json", o->as_json, "Print one JSON object instead of text");
   cmd->add_option("--trace", o->trace,
@@ -398,8 +401,9 @@ void add_show_command(CLI::App& app) {
                   "identification's start_id, a profile's point_id)");
   cmd->add_option("--every", o->every, "With --trace: every K-th iteration (and each solve's first and last)");
   add_ignore_checksum_option(cmd, o->ignore_checksum);
-  cmd->footer("Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star\n"
-              "  attain show robot.h5 --trace 12\n  attain show robot_id.h5 --trace 0 --every 10");
+  cmd->footer(
+      "Example:\n  attain show robot.h5\n  attain show robot.h5 --json | jq .tau_star\n"
+      "  attain show robot.h5 --trace 12\n  attain show robot_id.h5 --trace 0 --every 10");
   cmd->callback([o] { run_show(*o); });
 }
 

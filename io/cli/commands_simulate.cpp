@@ -67,8 +67,8 @@ void run_simulate(const SimulateOptions& o) {
     }
     if (outside > 0)
       std::cerr << "attain: warning: control '" << info.controls[c].name << "' is outside the model's bounds ["
-                << format_number(info.controls[c].lower) << ", " << format_number(info.controls[c].upper)
-                << "] on " << outside << " interval(s), the first being interval " << first << "\n";
+                << format_number(info.controls[c].lower) << ", " << format_number(info.controls[c].upper) << "] on "
+                << outside << " interval(s), the first being interval " << first << "\n";
   }
   Rk4Workspace ws;
   const Rk4Result r = model.rk4().simulate(p.data(), x0.data(), grid, u.data(), ws, false);
@@ -87,8 +87,7 @@ void run_simulate(const SimulateOptions& o) {
   const int steps = grid.steps();
   for (int k = 0; k <= steps; ++k) {
     *os << format_number(k * grid.step());
-    for (int i = 0; i < n; ++i)
-      *os << ',' << format_number(ws.nodes[static_cast<std::size_t>(k) * n + i]);
+    for (int i = 0; i < n; ++i) *os << ',' << format_number(ws.nodes[static_cast<std::size_t>(k) * n + i]);
     const int j = std::min(k / grid.steps_per_interval, grid.intervals - 1);
     for (int c = 0; c < m; ++c) *os << ',' << format_number(u[static_cast<std::size_t>(j) * m + c]);
     *os << '\n';
@@ -97,12 +96,11 @@ void run_simulate(const SimulateOptions& o) {
     file.close();
     if (!file) throw IoError("writing '" + o.output + "' failed");
   }
-  std::cerr << "simulated " << info.name << " over [0, " << format_number(grid.tau) << "] with "
-            << grid.intervals << " control intervals × " << grid.steps_per_interval
-            << " RK4 steps";
+  std::cerr << "simulated " << info.name << " over [0, " << format_number(grid.tau) << "] with " << grid.intervals
+            << " control intervals × " << grid.steps_per_interval << " RK4 steps";
   if (!r.finite) {
-    std::cerr << ": the state became non-finite at step " << r.failed_step << " (t = "
-              << format_number(r.failed_step * grid.step()) << ")\n";
+    std::cerr << ": the state became non-finite at step " << r.failed_step
+              << " (t = " << format_number(r.failed_step * grid.step()) << ")\n";
     throw NumericalError("integration blew up");
   }
   std::cerr << "; x(tau) = [";
@@ -115,23 +113,20 @@ void run_simulate(const SimulateOptions& o) {
 
 void add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  auto* cmd = app.add_subcommand(
-      "simulate", "Integrate one model with RK4 under a piecewise-constant control and write "
-                  "the trajectory as CSV (t, states, controls).");
+  auto* cmd = app.add_subcommand("simulate",
+                                 "Integrate one model with RK4 under a piecewise-constant control and write "
+                                 "the trajectory as CSV (t, states, controls).");
   cmd->add_option("model", o->model, "Model name (see 'attain models')")->required();
   cmd->add_option("--tau", o->tau, "Final time (default: the model's example)");
   cmd->add_option("--intervals,-N", o->intervals, "Number of control intervals")->capture_default_str();
   cmd->add_option("--steps-per-interval", o->steps_per_interval, "RK4 steps per control interval")
       ->capture_default_str();
-  cmd->add_option("--x0", o->x0, "Initial state, comma-separated (default: the model's example)")
-      ->delimiter(',');
-  cmd->add_option("--control", o->control, "Constant control, comma-separated (default: zeros)")
-      ->delimiter(',');
+  cmd->add_option("--x0", o->x0, "Initial state, comma-separated (default: the model's example)")->delimiter(',');
+  cmd->add_option("--control", o->control, "Constant control, comma-separated (default: zeros)")->delimiter(',');
   cmd->add_option("--controls", o->controls_file,
                   "CSV file with one row of m control values per interval (a header row is allowed)");
   cmd->add_option("--param", o->params, "Parameter override NAME=VALUE (repeatable)");
-  cmd->add_option("-o,--output", o->output, "Output CSV file ('-' for standard output)")
-      ->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Output CSV file ('-' for standard output)")->capture_default_str();
   cmd->footer("Example:\n  attain simulate cylindrical_robot --tau 1.16 --control 15,5 --param m_l=2.0 -o robot.csv");
   add_models_option(cmd, o->models);
   cmd->callback([o] { run_simulate(*o); });

@@ -33,8 +33,8 @@ namespace attain::cli {
 
 int expected_sweep_tasks(const TimeSweepConfig& c) {
   const double spacing = (c.tau_max - c.tau_min) / (c.points - 1);
-  const int rounds = static_cast<int>(std::ceil(std::log(std::max(spacing / c.refine_to, 1.0)) /
-                                                std::log(c.refine_points + 1.0)));
+  const int rounds =
+      static_cast<int>(std::ceil(std::log(std::max(spacing / c.refine_to, 1.0)) / std::log(c.refine_points + 1.0)));
   return c.points + 2 + rounds * c.refine_points;
 }
 
@@ -50,8 +50,8 @@ MemoryEstimate sweep_memory(const TimeSweepConfig& c) {
   const double per_thread = steps * n * (6.0 + 4.0 * (n + m + 1.0)) * 8.0 + 3.0 * n * N * m * 8.0;
   MemoryEstimate e;
   e.bytes = tasks * per_task + c.threads * per_thread;
-  e.made_of = format_number(tasks) + " terminal problems × " + format_number(N) + " intervals × " +
-              format_number(m) + " control(s) × 16 bytes, and " + format_bytes(per_thread) + " per thread";
+  e.made_of = format_number(tasks) + " terminal problems × " + format_number(N) + " intervals × " + format_number(m) +
+              " control(s) × 16 bytes, and " + format_bytes(per_thread) + " per thread";
   e.lower = "[controls] intervals or [sweep] points";
   return e;
 }
@@ -82,16 +82,14 @@ void print_polished(std::ostream& os, const ModelInfo& info, const PolishResult&
   os << "  " << p.certificate.verdict << '\n';
 }
 
-void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o,
-                   const OptimalTrajectory* opt, const OptimalTrajectory* below, const PolishResult& polished,
-                   double seconds, int threads) {
+void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcome& o, const OptimalTrajectory* opt,
+                   const OptimalTrajectory* below, const PolishResult& polished, double seconds, int threads) {
   const ModelInfo& info = s.config.problem.model->info();
   std::ostream& std_cout = os;
   std_cout << s.model << ": " << o.message << '\n';
   if (opt != nullptr) {
     for (int c = 0; c < info.num_controls(); ++c) {
-      std_cout << "  " << info.controls[c].name << ": " << opt->switching_times[c].size()
-                << " switch(es)";
+      std_cout << "  " << info.controls[c].name << ": " << opt->switching_times[c].size() << " switch(es)";
       for (double t : opt->switching_times[c]) std_cout << ' ' << format_number(std::round(t * 1e4) / 1e4);
       std_cout << "; " << std::round(100.0 * opt->bang_fraction[c]) << "% of intervals on a bound";
       // The check needs the terminal problem's costate, which vanishes at τ*: take it
@@ -99,13 +97,13 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
       const OptimalTrajectory* check = below != nullptr ? below : opt;
       if (std::isfinite(check->sign_agreement[c]))
         std_cout << "; sign check (eq. 3.2-3.3) " << std::round(1000.0 * check->sign_agreement[c]) / 10.0
-                  << "% at tau = " << format_number(check->tau);
+                 << "% at tau = " << format_number(check->tau);
       std_cout << '\n';
     }
   }
   print_polished(std_cout, info, polished);
   std_cout << "  " << o.tasks.size() << " terminal problems in " << format_number(std::round(seconds * 1000) / 1000)
-            << " s on " << threads << " thread(s)\n";
+           << " s on " << threads << " thread(s)\n";
 }
 
 // The sweep's results are kept whatever happens to their polish: a failure is its status.
@@ -221,12 +219,13 @@ void run_sweep(const SweepOptions& opt) {
 
 void add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
-  auto* cmd = app.add_subcommand(
-      "sweep", "Solve the terminal problems min ½‖W(x(τ) − x_d)‖² over a grid of final times τ "
-               "concurrently, map φ(τ), locate the minimum time τ* and refine it.");
+  auto* cmd = app.add_subcommand("sweep",
+                                 "Solve the terminal problems min ½‖W(x(τ) − x_d)‖² over a grid of final times τ "
+                                 "concurrently, map φ(τ), locate the minimum time τ* and refine it.");
   cmd->add_option("spec", o->spec, "Sweep spec (TOML), e.g. specs/cylindrical_robot.toml")->required();
   add_run_options(cmd, o->run, "Results file (HDF5)", "terminal problems");
-  cmd->add_option("--strategy", o->strategy, "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
+  cmd->add_option("--strategy", o->strategy,
+                  "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--no-polish", o->no_polish,
                 "Keep the grid's tau*: do not polish it by switching times (polished and certified by default; "
@@ -234,12 +233,13 @@ void add_sweep_command(CLI::App& app) {
   add_allow_large_option(cmd, o->allow_large, "a sweep");
   cmd->add_flag("--allow-large-grid", o->allow_large_grid,
                 "Run a [parameter_sweep] of more than a million grid points (each is a whole sweep)");
-  cmd->footer("Every finished task is appended to OUTPUT.partial at once; OUTPUT appears when the\n"
-              "run completes. A killed run continues with --resume.\n"
-              "A spec with [parameter_sweep] runs the sweep at every point of its grid and stores the\n"
-              "policy table (recall a policy with `attain policy`).\n"
-              "Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2\n"
-              "  attain sweep specs/cylindrical_robot.toml -o robot.h5 --resume");
+  cmd->footer(
+      "Every finished task is appended to OUTPUT.partial at once; OUTPUT appears when the\n"
+      "run completes. A killed run continues with --resume.\n"
+      "A spec with [parameter_sweep] runs the sweep at every point of its grid and stores the\n"
+      "policy table (recall a policy with `attain policy`).\n"
+      "Example:\n  attain sweep specs/cylindrical_robot.toml -o robot.h5 --threads 2\n"
+      "  attain sweep specs/cylindrical_robot.toml -o robot.h5 --resume");
   cmd->callback([o] { run_sweep(*o); });
 }
 

@@ -58,7 +58,8 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
         const H5::H5File f(output, H5F_ACC_RDONLY);
         stored = h5::read_string_attr(f.openGroup("/"), "spec");
       } catch (const H5::Exception&) {
-        throw InputError("cannot resume '" + output + "': it is not a complete attain results file "
+        throw InputError("cannot resume '" + output +
+                         "': it is not a complete attain results file "
                          "(pass --overwrite to replace it)");
       }
       const std::string diff = first_difference(now.spec_text, stored);
@@ -128,8 +129,8 @@ auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, R
       progress.finish();
       journal.close();  // throws the write error that stopped the run
       if (const int signal = interrupt_signal(); signal != 0) {
-        std::cerr << "attain: stopped by " << signal_name(signal) << ": the finished tasks are in '"
-                  << journal.path() << "'; continue with --resume\n";
+        std::cerr << "attain: stopped by " << signal_name(signal) << ": the finished tasks are in '" << journal.path()
+                  << "'; continue with --resume\n";
         throw ExitCode{128 + signal};
       }
       throw;
@@ -138,7 +139,6 @@ auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, R
   journal.close();
   return result;
 }
-
 
 // The Server of a kind that runs in one process only (its runner makes no RankedRun).
 struct OneProcessOnly {};
@@ -182,8 +182,8 @@ class JournaledCommand {
       };
     }
     lock_.emplace(options_.output);  // one run per output at a time
-    auto previous = previous_run<Row>(options_.output, options_.resume, options_.overwrite, kind_.header,
-                                      kind_.read_journal);
+    auto previous =
+        previous_run<Row>(options_.output, options_.resume, options_.overwrite, kind_.header, kind_.read_journal);
     if (!previous) {
       nothing_to_do_ = true;
       return;
@@ -206,8 +206,8 @@ class JournaledCommand {
     ATTAIN_ASSERT(!nothing_to_do_ && !journal_, "a journaled command solves once");
     quiet_.emplace();
     journal_ = std::make_unique<store::Journal<Row>>(journal_path(), kind_.header, kind_.schema, previous_.rows);
-    const std::int64_t left = std::min<std::int64_t>(expected_tasks, INT32_MAX) -
-                              static_cast<std::int64_t>(previous_.rows.size());
+    const std::int64_t left =
+        std::min<std::int64_t>(expected_tasks, INT32_MAX) - static_cast<std::int64_t>(previous_.rows.size());
     ProgressLine progress(static_cast<int>(left), kind_.progress_label, options_.progress);
     if (make_ranks_) make_ranks_();
     campaign::RemoteSolver<Row>* remote = nullptr;

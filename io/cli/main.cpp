@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
       "attain"};
   app.set_version_flag("--version", std::string(ATTAIN_VERSION));
   app.require_subcommand(1);
-  app.footer("Example:\n  attain models\n  attain sweep specs/cylindrical_robot.toml -o robot.h5\n"
-             "Run 'attain <command> --help' for a command's options.");
+  app.footer(
+      "Example:\n  attain models\n  attain sweep specs/cylindrical_robot.toml -o robot.h5\n"
+      "Run 'attain <command> --help' for a command's options.");
   attain::cli::add_models_command(app);
   attain::cli::add_simulate_command(app);
   attain::cli::add_sweep_command(app);

@@ -30,9 +30,8 @@ void check_memory(const MemoryEstimate& e, bool allow_large) {
   const double limit = 0.5 * physical_memory_bytes();
   if (allow_large || !(e.bytes > limit)) return;
   throw InputError("--allow-large", "the run needs about " + format_bytes(e.bytes) + " of memory (" + e.made_of +
-                                        "), more than half of this machine's " +
-                                        format_bytes(physical_memory_bytes()) + ": lower " + e.lower +
-                                        ", or pass --allow-large to run it anyway");
+                                        "), more than half of this machine's " + format_bytes(physical_memory_bytes()) +
+                                        ": lower " + e.lower + ", or pass --allow-large to run it anyway");
 }
 
 }  // namespace attain::cli

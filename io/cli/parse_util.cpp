@@ -14,7 +14,8 @@ namespace attain::cli {
 int resolve_threads(int requested) {
   if (requested == kEveryCore) return omp_get_num_procs();
   if (requested < 1 || requested > 4096)
-    throw InputError("--threads", std::to_string(requested) + " is not a thread count (1 to 4096; leave it out for every core)");
+    throw InputError("--threads",
+                     std::to_string(requested) + " is not a thread count (1 to 4096; leave it out for every core)");
   return requested;
 }
 
@@ -25,14 +26,12 @@ double parse_number(const std::string& text, const std::string& what) {
   while (b < e && *b == ' ') ++b;
   while (e > b && (e[-1] == ' ' || e[-1] == '\r')) --e;
   const auto res = std::from_chars(b, e, v);
-  if (res.ec != std::errc() || res.ptr != e)
-    throw InputError(what + ": '" + text + "' is not a number");
+  if (res.ec != std::errc() || res.ptr != e) throw InputError(what + ": '" + text + "' is not a number");
   if (!std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a finite number");
   return v;
 }
 
-std::vector<double> parameters_with_overrides(const ModelInfo& info,
-                                              const std::vector<std::string>& overrides) {
+std::vector<double> parameters_with_overrides(const ModelInfo& info, const std::vector<std::string>& overrides) {
   std::vector<double> p = info.default_parameters();
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
@@ -77,8 +76,8 @@ std::vector<double> read_controls_csv(const std::string& path, int intervals, in
     ++row;
   }
   if (row != intervals)
-    throw InputError("controls file '" + path + "' has " + std::to_string(row) +
-                     " rows, but there are " + std::to_string(intervals) + " control intervals");
+    throw InputError("controls file '" + path + "' has " + std::to_string(row) + " rows, but there are " +
+                     std::to_string(intervals) + " control intervals");
   return u;
 }
 

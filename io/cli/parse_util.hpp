@@ -9,8 +9,7 @@
 namespace attain::cli {
 
 // The model's default parameters with NAME=VALUE overrides applied.
-std::vector<double> parameters_with_overrides(const ModelInfo& info,
-                                              const std::vector<std::string>& overrides);
+std::vector<double> parameters_with_overrides(const ModelInfo& info, const std::vector<std::string>& overrides);
 
 // A strict number: the whole text must parse and be finite.
 double parse_number(const std::string& text, const std::string& what);

@@ -16,7 +16,9 @@ std::string rounded(double v, int digits) {
   return s.str();
 }
 
-nlohmann::ordered_json number(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+}
 
 }  // namespace
 
@@ -39,7 +41,8 @@ void print_policy_table(std::ostream& os, const std::string& model, const Policy
      << reached << ", not reached at " << points - reached - failed << ", failed at " << failed << '\n';
   os << "  ";
   for (const SweptAxis& a : table.grid.axes) os << std::left << std::setw(12) << a.name << ' ';
-  os << std::setw(13) << "tau*" << "structure and switching times\n";
+  os << std::setw(13) << "tau*"
+     << "structure and switching times\n";
   for (int p = 0; p < points && p < max_rows; ++p) {
     const PolicyEntry& e = table.entries[static_cast<std::size_t>(p)];
     os << "  ";
@@ -79,8 +82,12 @@ nlohmann::ordered_json policy_table_json(const PolicyTable& table) {
   json j;
   json axes = json::array();
   for (const SweptAxis& a : table.grid.axes)
-    axes.push_back({{"name", a.name}, {"quantity", to_string(a.quantity)}, {"index", a.index},
-                    {"spacing", to_string(a.spacing)}, {"unit", a.unit}, {"values", a.values}});
+    axes.push_back({{"name", a.name},
+                    {"quantity", to_string(a.quantity)},
+                    {"index", a.index},
+                    {"spacing", to_string(a.spacing)},
+                    {"unit", a.unit},
+                    {"values", a.values}});
   j["axes"] = axes;
   j["phi_tolerance"] = table.phi_tolerance;
   j["intervals"] = table.intervals;
@@ -101,8 +108,8 @@ nlohmann::ordered_json policy_table_json(const PolicyTable& table) {
     if (e.policy.available)
       for (std::size_t c = 0; c < e.policy.controls.size(); ++c)
         controls[table.control_names[c]] = {{"arcs", e.policy.controls[c].arcs},
-                                             {"switches", e.policy.controls[c].switches},
-                                             {"bang_fraction", e.policy.controls[c].bang_fraction}};
+                                            {"switches", e.policy.controls[c].switches},
+                                            {"bang_fraction", e.policy.controls[c].bang_fraction}};
     p["controls"] = controls;
     points.push_back(p);
   }
@@ -111,8 +118,9 @@ nlohmann::ordered_json policy_table_json(const PolicyTable& table) {
   for (const auto& [a, b] : structure_changes(table))
     changes.push_back({{"between", {table.grid.describe(a), table.grid.describe(b)}},
                        {"points", {a, b}},
-                       {"structures", {structure_words(table, table.entries[static_cast<std::size_t>(a)].policy),
-                                       structure_words(table, table.entries[static_cast<std::size_t>(b)].policy)}}});
+                       {"structures",
+                        {structure_words(table, table.entries[static_cast<std::size_t>(a)].policy),
+                         structure_words(table, table.entries[static_cast<std::size_t>(b)].policy)}}});
   j["structure_changes"] = changes;
   return j;
 }

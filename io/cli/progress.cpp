@@ -20,8 +20,10 @@ ProgressLine::~ProgressLine() { finish(); }
 
 void ProgressLine::task_done(double value) {
   ++done_;
-  if (std::isnan(value)) ++failed_;
-  else if (value < best_) best_ = value;
+  if (std::isnan(value))
+    ++failed_;
+  else if (value < best_)
+    best_ = value;
   const auto now = std::chrono::steady_clock::now();
   if (enabled_ && (now - last_draw_ > std::chrono::milliseconds(100) || done_ == 1)) {
     last_draw_ = now;
@@ -34,8 +36,8 @@ void ProgressLine::draw(bool final_draw) {
   const int expected = std::max(expected_, done_);
   const double eta = done_ > 0 ? elapsed / done_ * (expected - done_) : 0.0;
   char line[200];
-  std::snprintf(line, sizeof line, "%s %d/~%d tasks, %.1f s, ETA ~%.1f s, %s %.3g%s",
-                final_draw ? "done" : "[attain]", done_, expected, elapsed, eta, label_.c_str(), best_,
+  std::snprintf(line, sizeof line, "%s %d/~%d tasks, %.1f s, ETA ~%.1f s, %s %.3g%s", final_draw ? "done" : "[attain]",
+                done_, expected, elapsed, eta, label_.c_str(), best_,
                 failed_ > 0 ? (", " + std::to_string(failed_) + " failed").c_str() : "");
   std::fprintf(stderr, "\r%-100s", line);
   std::fflush(stderr);

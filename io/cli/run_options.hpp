@@ -24,8 +24,7 @@ struct RunOptions {
 // -o/--output, --threads, --overwrite, --resume, --progress, --no-trace and --models.
 // output_help: what -o holds ("Results file (HDF5)"); tasks: what the run is made of,
 // in the plural ("terminal problems", "starts", "profile points").
-void add_run_options(CLI::App* command, RunOptions& options, const std::string& output_help,
-                     const std::string& tasks);
+void add_run_options(CLI::App* command, RunOptions& options, const std::string& output_help, const std::string& tasks);
 
 // --allow-large: past the memory guard (memory_guard.hpp). run: "a sweep".
 void add_allow_large_option(CLI::App* command, bool& allow_large, const std::string& run);

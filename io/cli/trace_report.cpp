@@ -24,9 +24,8 @@ std::string group_of(const std::string& kind) {
 }
 
 // The row's own numbers worth a line above its trace, those of them the group has.
-constexpr const char* kRowColumns[] = {"point", "round", "tau",      "intervals",   "parameter", "direction",
-                                       "value", "J",     "phi",      "cost",        "iterations", "evaluations",
-                                       "best_start", "status"};
+constexpr const char* kRowColumns[] = {"point", "round", "tau",  "intervals",  "parameter",   "direction",  "value",
+                                       "J",     "phi",   "cost", "iterations", "evaluations", "best_start", "status"};
 
 std::string number_text(double v) { return std::isfinite(v) ? format_number(v) : (std::isnan(v) ? "nan" : "inf"); }
 
@@ -54,8 +53,9 @@ TaskTraceTable read_task_trace(const H5::H5File& f, const std::string& kind, int
   const auto at = std::find(ids.begin(), ids.end(), id);
   if (at == ids.end()) {
     const auto [lo, hi] = std::minmax_element(ids.begin(), ids.end());
-    throw InputError("--trace", std::to_string(id) + " is not a " + t.id_column + " of this file" +
-                                    (ids.empty() ? "" : " (" + std::to_string(*lo) + " .. " + std::to_string(*hi) + ")"));
+    throw InputError("--trace",
+                     std::to_string(id) + " is not a " + t.id_column + " of this file" +
+                         (ids.empty() ? "" : " (" + std::to_string(*lo) + " .. " + std::to_string(*hi) + ")"));
   }
   const auto row = static_cast<std::size_t>(at - ids.begin());
 
@@ -74,7 +74,8 @@ TaskTraceTable read_task_trace(const H5::H5File& f, const std::string& kind, int
   }
 
   const bool has = std::any_of(columns.begin(), columns.end(), [](const auto& e) { return e.name == "trace"; });
-  if (!has || !g.nameExists("trace")) throw InputError("'" + t.group + "' keeps no traces (written before attain had them)");
+  if (!has || !g.nameExists("trace"))
+    throw InputError("'" + t.group + "' keeps no traces (written before attain had them)");
   t.traced = h5::read_string_attr(g, "trace") != "off";
   const H5::DataSet ds = g.openDataSet("trace");
   t.fields = h5::read_strings_attr(ds, "fields");

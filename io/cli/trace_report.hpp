@@ -18,9 +18,9 @@ struct TaskTraceTable {
   std::string id_column;  // "task_id", "start_id", "point_id"
   int id = 0;
   std::vector<std::pair<std::string, std::string>> row;  // the task's own numbers, as printed
-  std::vector<std::string> fields;  // of an entry; alpha_j named by the file's parameter names
-  std::vector<double> entries;      // entries × fields.size()
-  bool traced = true;               // false: the run kept no traces (--no-trace)
+  std::vector<std::string> fields;                       // of an entry; alpha_j named by the file's parameter names
+  std::vector<double> entries;                           // entries × fields.size()
+  bool traced = true;                                    // false: the run kept no traces (--no-trace)
 };
 
 // InputError when the file's kind has no task rows, or no row has that id.

@@ -28,9 +28,15 @@ std::string env_or(const char* name, const std::string& fallback) {
 
 // The command that builds a model library, without its input and output.
 std::vector<std::string> compile_command() {
-  std::vector<std::string> cmd{env_or("ATTAIN_CXX", ATTAIN_CXX_COMPILER), "-std=c++20", "-O3", "-DNDEBUG", "-fPIC",
-                               "-shared", "-fvisibility=hidden",
-                               "-I" + env_or("ATTAIN_INCLUDE_DIR", ATTAIN_HEADERS_DIR), "-I" ATTAIN_EIGEN_INCLUDE_DIR,
+  std::vector<std::string> cmd{env_or("ATTAIN_CXX", ATTAIN_CXX_COMPILER),
+                               "-std=c++20",
+                               "-O3",
+                               "-DNDEBUG",
+                               "-fPIC",
+                               "-shared",
+                               "-fvisibility=hidden",
+                               "-I" + env_or("ATTAIN_INCLUDE_DIR", ATTAIN_HEADERS_DIR),
+                               "-I" ATTAIN_EIGEN_INCLUDE_DIR,
                                "-DATTAIN_PLUGIN_ENGINE_BUILD=\"" + this_build().engine_build + "\""};
   return cmd;
 }
@@ -85,7 +91,8 @@ std::string cache_folder() {
   if (const char* dir = std::getenv("ATTAIN_CACHE_DIR"); dir != nullptr && *dir != '\0') return dir;
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0')
     return std::string(xdg) + "/attain";
-  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') return std::string(home) + "/.cache/attain";
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
+    return std::string(home) + "/.cache/attain";
   return (fs::temp_directory_path() / ("attain-cache-" + std::to_string(getuid()))).string();
 }
 

@@ -201,8 +201,7 @@ class RankedRun {
     transport_ = std::make_unique<Transport>();
     server_ = std::make_unique<Server>(config);
     coordinator_ = std::make_unique<Coordinator<Row>>(
-        *transport_, schema, [this](const std::vector<std::string>& batch) { return server_->solve(batch); },
-        threads);
+        *transport_, schema, [this](const std::vector<std::string>& batch) { return server_->solve(batch); }, threads);
   }
 
   [[nodiscard]] campaign::RemoteSolver<Row>* remote() { return coordinator_.get(); }

@@ -51,7 +51,8 @@ bool probe(int source, int tag, MPI_Status& status, double timeout_seconds = -1.
       return false;
     timespec ts{0, sleep_ns};
     nanosleep(&ts, nullptr);
-    if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(2)) sleep_ns = std::min(2 * sleep_ns, 1000000L);
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(2))
+      sleep_ns = std::min(2 * sleep_ns, 1000000L);
   }
 }
 
@@ -132,7 +133,7 @@ Transport::Transport() {
     MPI_Status status;
     if (!probe(MPI_ANY_SOURCE, kHello, status, timeout_seconds_))
       throw RankFailure("a rank did not report for work within " + std::to_string(timeout_seconds_) +
-                               " s (ATTAIN_RANK_TIMEOUT)");
+                        " s (ATTAIN_RANK_TIMEOUT)");
     const std::string bytes = receive_bytes(status);
     campaign::ByteReader r(bytes);
     layout_.threads[status.MPI_SOURCE] = static_cast<int>(r.i64());
@@ -162,10 +163,10 @@ std::optional<std::pair<int, std::string>> Transport::try_receive(const std::vec
     const auto now = std::chrono::steady_clock::now();
     for (int rank : busy_ranks)
       if (std::chrono::duration<double>(now - since_[rank]).count() > timeout_seconds_)
-        throw RankFailure("rank " + std::to_string(rank) + " (host " + layout_.hosts[rank] +
-                                 ") has not answered for " + std::to_string(static_cast<int>(timeout_seconds_)) +
-                                 " s (ATTAIN_RANK_TIMEOUT): stopping; the journal holds every finished task, "
-                                 "--resume continues");
+        throw RankFailure("rank " + std::to_string(rank) + " (host " + layout_.hosts[rank] + ") has not answered for " +
+                          std::to_string(static_cast<int>(timeout_seconds_)) +
+                          " s (ATTAIN_RANK_TIMEOUT): stopping; the journal holds every finished task, "
+                          "--resume continues");
   }
   return std::nullopt;
 }

@@ -17,15 +17,21 @@ std::string pack_rows(const store::Schema<Row>& schema, const std::vector<Row>& 
   w.i64(static_cast<std::int64_t>(rows.size()));
   for (const Row& row : rows)
     for (const store::Column<Row>& c : schema) switch (c.type) {
-        case store::ColumnType::kInt: w.i64(c.get_int(row)); break;
+        case store::ColumnType::kInt:
+          w.i64(c.get_int(row));
+          break;
         case store::ColumnType::kDouble: {
           std::vector<double> v(c.width());
           c.get_doubles(row, v.data());
           w.f64s(v);
           break;
         }
-        case store::ColumnType::kString: w.str(c.get_string(row)); break;
-        case store::ColumnType::kRagged: w.f64s(c.get_items(row)); break;
+        case store::ColumnType::kString:
+          w.str(c.get_string(row));
+          break;
+        case store::ColumnType::kRagged:
+          w.f64s(c.get_items(row));
+          break;
       }
   return w.take();
 }
@@ -36,14 +42,18 @@ std::vector<Row> unpack_rows(const store::Schema<Row>& schema, const std::string
   std::vector<Row> rows(static_cast<std::size_t>(r.i64()));
   for (Row& row : rows)
     for (const store::Column<Row>& c : schema) switch (c.type) {
-        case store::ColumnType::kInt: c.set_int(row, static_cast<int>(r.i64())); break;
+        case store::ColumnType::kInt:
+          c.set_int(row, static_cast<int>(r.i64()));
+          break;
         case store::ColumnType::kDouble: {
           const std::vector<double> v = r.f64s();
           ATTAIN_ASSERT(v.size() == c.width(), "a row message has a column of the wrong width");
           c.set_doubles(row, v.data());
           break;
         }
-        case store::ColumnType::kString: c.set_string(row, r.str()); break;
+        case store::ColumnType::kString:
+          c.set_string(row, r.str());
+          break;
         case store::ColumnType::kRagged: {
           std::vector<double> v = r.f64s();
           ATTAIN_ASSERT(v.size() % c.width() == 0, "a row message has a ragged column of the wrong width");

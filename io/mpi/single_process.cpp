@@ -47,12 +47,8 @@ void serve(int /*threads*/, const std::function<std::string(const std::vector<st
 }
 
 Transport::Transport() { no_ranks(); }
-void Transport::send_batch(int /*rank*/, const std::vector<std::string>& /*packed_tasks*/) {
-  no_ranks();
-}
-std::pair<int, std::string> Transport::receive(const std::vector<int>& /*busy_ranks*/) {
-  no_ranks();
-}
+void Transport::send_batch(int /*rank*/, const std::vector<std::string>& /*packed_tasks*/) { no_ranks(); }
+std::pair<int, std::string> Transport::receive(const std::vector<int>& /*busy_ranks*/) { no_ranks(); }
 std::optional<std::pair<int, std::string>> Transport::try_receive(const std::vector<int>& /*busy_ranks*/,
                                                                   double /*wait_seconds*/) {
   no_ranks();

@@ -35,7 +35,8 @@ Observations read_observations_h5(const std::string& path, const std::string& da
     H5::H5File f(path, H5F_ACC_RDONLY);
     H5::DataSet ds = f.openDataSet(dataset);
     hsize_t dims[2] = {0, 0};
-    if (ds.getSpace().getSimpleExtentNdims() != 2) throw InputError("data: '" + dataset + "' in '" + path + "' is not a 2-D table");
+    if (ds.getSpace().getSimpleExtentNdims() != 2)
+      throw InputError("data: '" + dataset + "' in '" + path + "' is not a 2-D table");
     ds.getSpace().getSimpleExtentDims(dims);
     if (static_cast<int>(dims[1]) != n + 1)
       throw InputError("data: '" + dataset + "' has " + std::to_string(dims[1]) + " columns; expected t and " +
@@ -70,8 +71,8 @@ Observations read_observations_csv(const std::string& path, const ModelInfo& inf
   bool ok = static_cast<int>(header.size()) == n + 1 && header[0] == "t";
   for (int i = 0; ok && i < n; ++i) ok = header[i + 1] == info.states[i].name;
   if (!ok)
-    throw InputError("data: the header of '" + path + "' is '" + line + "'; model '" + info.name +
-                     "' needs '" + expected + "'");
+    throw InputError("data: the header of '" + path + "' is '" + line + "'; model '" + info.name + "' needs '" +
+                     expected + "'");
   Observations o;
   int row = 1;
   while (std::getline(in, line)) {
@@ -80,7 +81,8 @@ Observations read_observations_csv(const std::string& path, const ModelInfo& inf
     const auto cells = split_csv(line);
     const std::string where = path + ":" + std::to_string(row);
     if (static_cast<int>(cells.size()) != n + 1)
-      throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " + std::to_string(n + 1));
+      throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
+                       std::to_string(n + 1));
     o.t.push_back(cli::parse_number(cells[0], where + " t"));
     for (int i = 0; i < n; ++i) o.y.push_back(cli::parse_number(cells[i + 1], where + " " + info.states[i].name));
   }
@@ -165,8 +167,8 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
       throw InputError(est->where("names") + ": " + of_model + " has no parameter '" + names[j] +
                        "' (its parameters: " + known + ")");
     }
-    d.estimated.push_back({names[j], idx, lower[j], upper[j],
-                           scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear});
+    d.estimated.push_back(
+        {names[j], idx, lower[j], upper[j], scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear});
   }
   est->reject_unknown_keys({"names", "lower", "upper", "scale"});
 
@@ -187,8 +189,8 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
         d.input = InputSignal::piecewise_constant(times, flat, m);
         input->reject_unknown_keys({"kind", "times", "values"});
       } else if (kind == "sines") {
-        d.input = InputSignal::sines(input->numbers("offset"), input->numbers("amplitude"),
-                                     input->numbers("frequency"), input->numbers("phase"));
+        d.input = InputSignal::sines(input->numbers("offset"), input->numbers("amplitude"), input->numbers("frequency"),
+                                     input->numbers("phase"));
         input->reject_unknown_keys({"kind", "offset", "amplitude", "frequency", "phase"});
       }
     } catch (const InputError& e) {
@@ -197,8 +199,8 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
       throw InputError(what.rfind(path, 0) == 0 ? what : path + ": [input] " + what);
     }
     if (d.input.num_controls() != m)
-      throw InputError(path + ": [input] gives " + std::to_string(d.input.num_controls()) + " controls; " +
-                       of_model + " has " + std::to_string(m));
+      throw InputError(path + ": [input] gives " + std::to_string(d.input.num_controls()) + " controls; " + of_model +
+                       " has " + std::to_string(m));
   }
 
   // No integrator named: the model's stiffness chooses (ModelInfo::stiffness).
@@ -209,15 +211,16 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
   auto integ = root.table("integrator");
   if (integ) {
     if (root.table("cvodes"))
-      throw InputError(path + ": [integrator] and [cvodes] both choose the integrator: keep one ([integrator] "
-                              "method = \"cvodes_bdf\" is [cvodes] method = \"bdf\")");
+      throw InputError(path +
+                       ": [integrator] and [cvodes] both choose the integrator: keep one ([integrator] "
+                       "method = \"cvodes_bdf\" is [cvodes] method = \"bdf\")");
     const std::string method = integ->choice("method", {"dopri5", "cvodes_bdf", "cvodes_adams"}, model_default);
     d.cvodes.dopri5 = method == "dopri5";
     d.cvodes.bdf = method == "cvodes_bdf";
     d.cvodes.rtol = integ->number_or("rtol", d.cvodes.rtol);
     d.cvodes.atol = integ->number_or("atol", d.cvodes.atol);
-    d.cvodes.newton = integ->choice("iteration", {"newton", "fixed_point"}, d.cvodes.bdf ? "newton" : "fixed_point") ==
-                      "newton";
+    d.cvodes.newton =
+        integ->choice("iteration", {"newton", "fixed_point"}, d.cvodes.bdf ? "newton" : "fixed_point") == "newton";
     integ->reject_unknown_keys({"method", "rtol", "atol", "iteration"});
     file.validate([&] { d.cvodes.validate(); });
   }
@@ -261,16 +264,17 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
       throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
     const int seed = data->integer_or("seed", 1);
     for (int k = 1; k <= samples; ++k) d.data.t.push_back(t_end * k / samples);
-    file.validate([&] { d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed)); });
-    s.data_source = sigma.empty() ? std::string("synthesized from the true parameters, noise-free")
-                                  : "synthesized from the true parameters, Gaussian noise (seed " +
-                                        std::to_string(seed) + ")";
+    file.validate(
+        [&] { d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed)); });
+    s.data_source = sigma.empty()
+                        ? std::string("synthesized from the true parameters, noise-free")
+                        : "synthesized from the true parameters, Gaussian noise (seed " + std::to_string(seed) + ")";
     s.write_data = data->string_or("write", "");
   }
   d.data.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
   d.data.integral = data->choice("form", {"sum", "integral"}, "sum") == "integral";
-  data->reject_unknown_keys({"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write",
-                             "weights", "form"});
+  data->reject_unknown_keys(
+      {"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write", "weights", "form"});
 
   // How the residuals are read: plain least squares, or a Gaussian likelihood.
   if (auto noise = root.table("noise")) {
@@ -294,13 +298,14 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
     c.cost_floor = ms->number_or("cost_floor", c.cost_floor);
     c.distance_tolerance = ms->number_or("distance_tolerance", c.distance_tolerance);
     c.rank_tolerance = ms->number_or("rank_tolerance", c.rank_tolerance);
-    ms->reject_unknown_keys({"starts", "sampler", "seed", "cost_tolerance", "cost_floor", "distance_tolerance",
-                             "rank_tolerance"});
+    ms->reject_unknown_keys(
+        {"starts", "sampler", "seed", "cost_tolerance", "cost_floor", "distance_tolerance", "rank_tolerance"});
   }
   c.optimizer.cost_floor = 1e-20;
-  if (auto solver = root.table("solver")) solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
-  root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes", "integrator", "data",
-                            "noise", "multistart", "solver"});
+  if (auto solver = root.table("solver"))
+    solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
+  root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes",
+                            "integrator", "data", "noise", "multistart", "solver"});
   // Every range in one place: the options' own validate(), located in the file here.
   file.validate([&] {
     c.validate();

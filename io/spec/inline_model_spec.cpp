@@ -33,9 +33,12 @@ double number_field(const std::string& file, const toml::value& t, const char* k
   if (!t.contains(key)) fail_at(file, t, what, std::string("is missing '") + key + "'");
   const toml::value& v = t.at(key);
   double d = 0.0;
-  if (v.is_floating()) d = v.as_floating();
-  else if (v.is_integer()) d = static_cast<double>(v.as_integer());
-  else fail_at(file, v, what + "." + key, "expected a number");
+  if (v.is_floating())
+    d = v.as_floating();
+  else if (v.is_integer())
+    d = static_cast<double>(v.as_integer());
+  else
+    fail_at(file, v, what + "." + key, "expected a number");
   if (!std::isfinite(d)) fail_at(file, v, what + "." + key, "is not a finite number");
   return d;
 }
@@ -105,9 +108,12 @@ std::vector<Parameter> read_parameters(TableReader& t) {
     p.name = k;
     p.unit = "1";
     const toml::value& e = v.at(k);
-    if (e.is_floating()) p.default_value = e.as_floating();
-    else if (e.is_integer()) p.default_value = static_cast<double>(e.as_integer());
-    else fail_at(t.file(), e, "parameters." + k, "expected a number");
+    if (e.is_floating())
+      p.default_value = e.as_floating();
+    else if (e.is_integer())
+      p.default_value = static_cast<double>(e.as_integer());
+    else
+      fail_at(t.file(), e, "parameters." + k, "expected a number");
     if (!std::isfinite(p.default_value)) fail_at(t.file(), e, "parameters." + k, "is not a finite number");
     out.push_back(p);
   }
@@ -121,10 +127,10 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
   m.spec_path = t.file();
   m.name = t.string("name");
   // The name is a registry key and part of the cache's file names: an identifier.
-  const bool identifier = !m.name.empty() && m.name.size() <= 64 && std::isalpha(static_cast<unsigned char>(m.name[0])) &&
-                          std::all_of(m.name.begin(), m.name.end(), [](char c) {
-                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-                          });
+  const bool identifier = !m.name.empty() && m.name.size() <= 64 &&
+                          std::isalpha(static_cast<unsigned char>(m.name[0])) &&
+                          std::all_of(m.name.begin(), m.name.end(),
+                                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
   if (!identifier)
     throw InputError(t.where("name") + ": '" + m.name +
                      "' is not a model name: a letter, then letters, digits or '_' (at most 64)");
@@ -143,12 +149,12 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
   for (const auto& e : rhs.as_array()) {
     if (!e.is_string()) fail_at(t.file(), e, "rhs", "expected an expression in quotes");
     // The column of the text after the opening quote.
-    m.rhs.push_back({e.as_string().str, static_cast<int>(e.location().line()),
-                     static_cast<int>(e.location().column())});
+    m.rhs.push_back(
+        {e.as_string().str, static_cast<int>(e.location().line()), static_cast<int>(e.location().column())});
   }
   if (m.rhs.size() != m.states.size())
-    fail_at(t.file(), rhs, "rhs", "has " + std::to_string(m.rhs.size()) + " expressions for " +
-                                      std::to_string(m.states.size()) + " states");
+    fail_at(t.file(), rhs, "rhs",
+            "has " + std::to_string(m.rhs.size()) + " expressions for " + std::to_string(m.states.size()) + " states");
   t.reject_unknown_keys({"name", "states", "controls", "parameters", "time_unit", "stiff", "rhs"});
 
   std::string source;

@@ -47,8 +47,7 @@ SweptAxis read_axis(TableReader& t, const std::string& key, SweptAxis a) {
 }
 
 // The states under [parameter_sweep.x0] or [parameter_sweep.target].
-void read_state_axes(TableReader& table, const ModelInfo& info, SweptQuantity quantity,
-                     std::vector<SweptAxis>& axes) {
+void read_state_axes(TableReader& table, const ModelInfo& info, SweptQuantity quantity, std::vector<SweptAxis>& axes) {
   std::vector<std::string> states;
   for (const auto& s : info.states) states.push_back(s.name);
   for (const std::string& key : table.keys()) {
@@ -57,8 +56,12 @@ void read_state_axes(TableReader& table, const ModelInfo& info, SweptQuantity qu
       if (info.states[i].name == key) index = i;
     if (index < 0) continue;  // reject_unknown_keys names it, with the states
     axes.push_back(read_axis(table, key,
-                             {std::string(to_string(quantity)) + "." + key, quantity, index, AxisSpacing::kListed,
-                              {}, info.states[index].unit}));
+                             {std::string(to_string(quantity)) + "." + key,
+                              quantity,
+                              index,
+                              AxisSpacing::kListed,
+                              {},
+                              info.states[index].unit}));
   }
   table.reject_unknown_keys(states);
 }
@@ -79,11 +82,10 @@ std::optional<ParameterSweepSection> read_parameter_sweep(TableReader& root, con
         throw InputError(t->where(key) + ": expected a table of states, e.g. [parameter_sweep." + key + "] " +
                          (info.states.empty() ? "" : info.states[0].name) + " = [...]");
       TableReader states = *t->table(key);
-      read_state_axes(states, info, key == "x0" ? SweptQuantity::kInitialState : SweptQuantity::kTarget,
-                      s.grid.axes);
+      read_state_axes(states, info, key == "x0" ? SweptQuantity::kInitialState : SweptQuantity::kTarget, s.grid.axes);
     } else if (const int idx = info.parameter_index(key); idx >= 0) {
-      s.grid.axes.push_back(
-          read_axis(*t, key, {key, SweptQuantity::kParameter, idx, AxisSpacing::kListed, {}, info.parameters[idx].unit}));
+      s.grid.axes.push_back(read_axis(
+          *t, key, {key, SweptQuantity::kParameter, idx, AxisSpacing::kListed, {}, info.parameters[idx].unit}));
     }
   }
   // A name the model lacks: the message lists its parameters (and x0, target).

@@ -61,7 +61,7 @@ std::vector<std::string> read_solver_table(TableReader& solver, OptimizerMethod&
   o.projected_gradient_tolerance = solver.number_or("projected_gradient_tolerance", o.projected_gradient_tolerance);
   o.cost_floor = solver.number_or("cost_floor", o.cost_floor);
   o.lbfgs_memory = solver.integer_or("lbfgs_memory", o.lbfgs_memory);
-  return {"method", "max_iterations", "max_evaluations", "cost_change_tolerance", "projected_gradient_tolerance",
+  return {"method",     "max_iterations", "max_evaluations", "cost_change_tolerance", "projected_gradient_tolerance",
           "cost_floor", "lbfgs_memory"};
 }
 
@@ -71,18 +71,18 @@ void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::ve
     if (idx < 0) {
       std::string known;
       for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
-      throw InputError(table.where(name) + ": model '" + info.name + "' has no such parameter (its parameters: " +
-                       (known.empty() ? "none" : known) + ")");
+      throw InputError(table.where(name) + ": model '" + info.name +
+                       "' has no such parameter (its parameters: " + (known.empty() ? "none" : known) + ")");
     }
     p[idx] = value;
   }
 }
 
-void require_length(TableReader& t, const std::string& key, const std::vector<double>& v,
-                    int expected, const std::string& what) {
+void require_length(TableReader& t, const std::string& key, const std::vector<double>& v, int expected,
+                    const std::string& what) {
   if (static_cast<int>(v.size()) != expected)
-    throw InputError(t.where(key) + ": has " + std::to_string(v.size()) + " values, but " + what +
-                     " number " + std::to_string(expected));
+    throw InputError(t.where(key) + ": has " + std::to_string(v.size()) + " values, but " + what + " number " +
+                     std::to_string(expected));
 }
 
 }  // namespace attain::spec

@@ -92,8 +92,8 @@ SweepSpec read(SpecFile& file, const ModelRegistry& registry) {
   // The grid round at a tenth of the resolution (the final bracket is solved at full N).
   c.coarse_intervals = sweep->integer_or("coarse_intervals", default_coarse_intervals(d.grid.intervals));
   c.strategy = parse_sweep_strategy(sweep->choice("strategy", {"grid", "thesis"}, "grid"));
-  sweep->reject_unknown_keys({"tau_min", "tau_max", "points", "phi_tolerance", "refine_to", "refine_points",
-                              "coarse_intervals", "strategy"});
+  sweep->reject_unknown_keys(
+      {"tau_min", "tau_max", "points", "phi_tolerance", "refine_to", "refine_points", "coarse_intervals", "strategy"});
 
   s.parameter_sweep = read_parameter_sweep(root, info);
   root.reject_unknown_keys(

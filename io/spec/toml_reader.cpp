@@ -38,14 +38,12 @@ std::string type_name(const toml::value& v) {
 
 }  // namespace
 
-TableReader::TableReader(const toml::value& table, std::string name,
-                         std::shared_ptr<const std::string> file)
+TableReader::TableReader(const toml::value& table, std::string name, std::shared_ptr<const std::string> file)
     : table_(table), name_(std::move(name)), file_(std::move(file)) {}
 
 std::string TableReader::where(const std::string& key) const {
   std::string s = *file_;
-  if (table_.is_table() && table_.contains(key))
-    s += ":" + std::to_string(table_.at(key).location().line());
+  if (table_.is_table() && table_.contains(key)) s += ":" + std::to_string(table_.at(key).location().line());
   return s + ": " + (name_.empty() ? "" : "[" + name_ + "] ") + key;
 }
 
@@ -69,8 +67,8 @@ const toml::value& TableReader::get(const std::string& key) {
         hint = " (found '" + k + "' at line " + std::to_string(v.location().line()) + ": misspelt?)";
       }
     }
-    throw InputError(*file_ + ": " + (name_.empty() ? "the spec" : "[" + name_ + "]") +
-                     " is missing the key '" + key + "'" + hint);
+    throw InputError(*file_ + ": " + (name_.empty() ? "the spec" : "[" + name_ + "]") + " is missing the key '" + key +
+                     "'" + hint);
   }
   read_.insert(key);
   return table_.at(key);
@@ -93,9 +91,7 @@ double TableReader::as_number(const toml::value& v, const std::string& key) cons
 
 double TableReader::number(const std::string& key) { return as_number(get(key), key); }
 
-double TableReader::number_or(const std::string& key, double fallback) {
-  return has(key) ? number(key) : fallback;
-}
+double TableReader::number_or(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
 
 int TableReader::integer(const std::string& key) {
   const toml::value& v = get(key);
@@ -105,9 +101,7 @@ int TableReader::integer(const std::string& key) {
   return static_cast<int>(i);
 }
 
-int TableReader::integer_or(const std::string& key, int fallback) {
-  return has(key) ? integer(key) : fallback;
-}
+int TableReader::integer_or(const std::string& key, int fallback) { return has(key) ? integer(key) : fallback; }
 
 std::string TableReader::string(const std::string& key) {
   const toml::value& v = get(key);
@@ -130,8 +124,7 @@ std::vector<double> TableReader::numbers(const std::string& key) {
   if (!v.is_array()) fail(v, key, "expected an array of numbers, found " + type_name(v));
   std::vector<double> out;
   const auto& arr = v.as_array();
-  for (std::size_t i = 0; i < arr.size(); ++i)
-    out.push_back(as_number(arr[i], key + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < arr.size(); ++i) out.push_back(as_number(arr[i], key + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -139,8 +132,7 @@ std::vector<double> TableReader::numbers_or(const std::string& key, std::vector<
   return has(key) ? numbers(key) : std::move(fallback);
 }
 
-std::vector<std::string> TableReader::strings_or(const std::string& key,
-                                                 std::vector<std::string> fallback) {
+std::vector<std::string> TableReader::strings_or(const std::string& key, std::vector<std::string> fallback) {
   if (!has(key)) return fallback;
   const toml::value& v = get(key);
   if (!v.is_array()) fail(v, key, "expected an array of strings, found " + type_name(v));
@@ -217,8 +209,9 @@ void TableReader::reject_unknown_keys(const std::vector<std::string>& known_keys
     }
     std::string list;
     for (const auto& cand : known) list += (list.empty() ? "" : ", ") + cand;
-    fail(v, k, "unknown key" + (suggestion.empty() ? "" : " (did you mean '" + suggestion + "'?)") +
-                   "; known keys here: " + list);
+    fail(v, k,
+         "unknown key" + (suggestion.empty() ? "" : " (did you mean '" + suggestion + "'?)") +
+             "; known keys here: " + list);
   }
 }
 
@@ -248,10 +241,14 @@ void check_utf8(const std::string& text, const std::string& path) {
     // Length and smallest value of the sequence a lead byte starts (RFC 3629).
     std::size_t length = 1;
     std::uint32_t code = c, smallest = 0;
-    if (c >= 0xC2 && c <= 0xDF) length = 2, code = c & 0x1F, smallest = 0x80;
-    else if (c >= 0xE0 && c <= 0xEF) length = 3, code = c & 0x0F, smallest = 0x800;
-    else if (c >= 0xF0 && c <= 0xF4) length = 4, code = c & 0x07, smallest = 0x10000;
-    else if (c >= 0x80) length = 0;  // a continuation byte, or a lead byte UTF-8 never uses
+    if (c >= 0xC2 && c <= 0xDF)
+      length = 2, code = c & 0x1F, smallest = 0x80;
+    else if (c >= 0xE0 && c <= 0xEF)
+      length = 3, code = c & 0x0F, smallest = 0x800;
+    else if (c >= 0xF0 && c <= 0xF4)
+      length = 4, code = c & 0x07, smallest = 0x10000;
+    else if (c >= 0x80)
+      length = 0;  // a continuation byte, or a lead byte UTF-8 never uses
     bool valid = length > 0 && i + length <= text.size();
     for (std::size_t k = 1; valid && k < length; ++k) {
       const auto next = static_cast<unsigned char>(text[i + k]);

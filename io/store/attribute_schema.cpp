@@ -6,11 +6,16 @@ namespace attain::store {
 
 const char* to_string(AttributeType type) {
   switch (type) {
-    case AttributeType::kDouble: return "double";
-    case AttributeType::kInt: return "int";
-    case AttributeType::kString: return "string";
-    case AttributeType::kDoubles: return "doubles";
-    case AttributeType::kStrings: return "strings";
+    case AttributeType::kDouble:
+      return "double";
+    case AttributeType::kInt:
+      return "int";
+    case AttributeType::kString:
+      return "string";
+    case AttributeType::kDoubles:
+      return "doubles";
+    case AttributeType::kStrings:
+      return "strings";
   }
   return "?";
 }
@@ -22,11 +27,21 @@ void write_attribute_value(H5::H5Object& o, const std::string& name, const Attri
 bool read_attribute_value(const H5::H5Object& o, const std::string& name, AttributeType type, AttributeValue& v) {
   if (!o.attrExists(name)) return false;
   switch (type) {
-    case AttributeType::kDouble: v = h5::read_double_attr(o, name); break;
-    case AttributeType::kInt: v = h5::read_int_attr(o, name); break;
-    case AttributeType::kString: v = h5::read_string_attr(o, name); break;
-    case AttributeType::kDoubles: v = h5::read_doubles_attr(o, name); break;
-    case AttributeType::kStrings: v = h5::read_strings_attr(o, name); break;
+    case AttributeType::kDouble:
+      v = h5::read_double_attr(o, name);
+      break;
+    case AttributeType::kInt:
+      v = h5::read_int_attr(o, name);
+      break;
+    case AttributeType::kString:
+      v = h5::read_string_attr(o, name);
+      break;
+    case AttributeType::kDoubles:
+      v = h5::read_doubles_attr(o, name);
+      break;
+    case AttributeType::kStrings:
+      v = h5::read_strings_attr(o, name);
+      break;
   }
   return true;
 }

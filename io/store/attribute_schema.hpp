@@ -92,8 +92,8 @@ template <class T>
 std::vector<ColumnEntry> attribute_entries(const AttributeSchema<T>& schema) {
   std::vector<ColumnEntry> entries;
   for (const Attribute<T>& a : schema) {
-    const bool scalar = a.type == AttributeType::kDouble || a.type == AttributeType::kInt ||
-                        a.type == AttributeType::kString;
+    const bool scalar =
+        a.type == AttributeType::kDouble || a.type == AttributeType::kInt || a.type == AttributeType::kString;
     entries.push_back({a.name, to_string(a.type), scalar ? 1 : -1, a.description});
   }
   return entries;

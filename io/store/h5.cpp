@@ -26,11 +26,10 @@ constexpr std::size_t kParallelDeflateBytes = 64 * 1024;
 // Compresses and checksums the chunks of a dataset chunked along its first axis
 // on every thread and hands HDF5 the finished chunks (H5Dwrite_chunk): what
 // HDF5's deflate and Fletcher-32 filters would store (a zlib stream and its
-// checksum per chunk), so every reader verifies and decompresses it as usual. Writing a results file is then not held up by
-// one core's zlib (a robot sweep's 74 controls: 11 ms → 4 ms).
-// HDF5's Fletcher-32 (H5Z_FILTER_FLETCHER32): sums of big-endian 16-bit words
-// from 0, folded every 360 words, an odd last byte as the high half of a word;
-// stored after the chunk little-endian. HDF5 verifies it on every read.
+// checksum per chunk), so every reader verifies and decompresses it as usual. Writing a results file is then not held
+// up by one core's zlib (a robot sweep's 74 controls: 11 ms → 4 ms). HDF5's Fletcher-32 (H5Z_FILTER_FLETCHER32): sums
+// of big-endian 16-bit words from 0, folded every 360 words, an odd last byte as the high half of a word; stored after
+// the chunk little-endian. HDF5 verifies it on every read.
 std::uint32_t fletcher32(const unsigned char* data, std::size_t bytes) {
   std::uint32_t sum1 = 0, sum2 = 0;
   for (std::size_t words = bytes / 2; words > 0;) {
@@ -90,11 +89,13 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
     // A few tasks per thread, not one per chunk: libgomp runs a taskloop of more than
     // 64 tasks per thread on the encountering thread alone.
     const int threads = omp_get_num_threads();
-    const auto tasks = static_cast<std::ptrdiff_t>(std::clamp<std::size_t>(chunks, 1, 4 * static_cast<std::size_t>(threads)));
+    const auto tasks =
+        static_cast<std::ptrdiff_t>(std::clamp<std::size_t>(chunks, 1, 4 * static_cast<std::size_t>(threads)));
     std::vector<std::vector<unsigned char>> buffers(static_cast<std::size_t>(threads));
 #pragma omp taskloop num_tasks(tasks) default(shared)
     for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chunks); ++k)
-      pack(static_cast<std::size_t>(k), buffers[static_cast<std::size_t>(omp_get_thread_num())]);  // a tied task stays on its thread
+      pack(static_cast<std::size_t>(k),
+           buffers[static_cast<std::size_t>(omp_get_thread_num())]);  // a tied task stays on its thread
   } else {
 #pragma omp parallel
     {
@@ -113,8 +114,8 @@ void write_rows_deflated(const H5::DataSet& ds, const RowCopier& copy_rows, hsiz
     offset[0] = static_cast<hsize_t>(k) * chunk_rows;
     if (H5Dwrite_chunk(ds.getId(), H5P_DEFAULT, 0, offset.data(), packed[k].size(), packed[k].data()) < 0) {
       const std::string cause = system_cause();  // a full disk, a vanished file
-      throw IoError("HDF5 could not write chunk " + std::to_string(k) + " of dataset '" +
-                               ds.getObjName() + "'" + (cause.empty() ? "" : ": " + cause));
+      throw IoError("HDF5 could not write chunk " + std::to_string(k) + " of dataset '" + ds.getObjName() + "'" +
+                    (cause.empty() ? "" : ": " + cause));
     }
   }
 }
@@ -133,9 +134,8 @@ H5::DSetCreatPropList compressed_rows(const std::vector<hsize_t>& shape, hsize_t
 }
 
 template <class T>
-void write_array(H5::Group& g, const std::string& name, const T* data,
-                 const std::vector<hsize_t>& shape, const H5::PredType& type, bool compress,
-                 hsize_t chunk_rows = 1) {
+void write_array(H5::Group& g, const std::string& name, const T* data, const std::vector<hsize_t>& shape,
+                 const H5::PredType& type, bool compress, hsize_t chunk_rows = 1) {
   H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
   hsize_t total = 1;
   for (hsize_t s : shape) total *= s;
@@ -164,18 +164,18 @@ H5::StrType vlen_string() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE)
 
 }  // namespace
 
-void write(H5::Group& g, const std::string& name, const std::vector<double>& data,
-           const std::vector<hsize_t>& shape, bool compress, hsize_t chunk_rows) {
+void write(H5::Group& g, const std::string& name, const std::vector<double>& data, const std::vector<hsize_t>& shape,
+           bool compress, hsize_t chunk_rows) {
   write_array(g, name, data.data(), shape, H5::PredType::NATIVE_DOUBLE, compress, chunk_rows);
 }
 
-void write(H5::Group& g, const std::string& name, const std::vector<long long>& data,
-           const std::vector<hsize_t>& shape, bool compress) {
+void write(H5::Group& g, const std::string& name, const std::vector<long long>& data, const std::vector<hsize_t>& shape,
+           bool compress) {
   write_array(g, name, data.data(), shape, H5::PredType::NATIVE_LLONG, compress);
 }
 
-void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
-           const std::vector<hsize_t>& shape, bool compress) {
+void write(H5::Group& g, const std::string& name, const std::vector<int>& data, const std::vector<hsize_t>& shape,
+           bool compress) {
   write_array(g, name, data.data(), shape, H5::PredType::NATIVE_INT, compress);
 }
 
@@ -240,8 +240,7 @@ void attribute(H5::H5Object& o, const std::string& name, double v) {
 }
 
 void attribute(H5::H5Object& o, const std::string& name, long long v) {
-  o.createAttribute(name, H5::PredType::NATIVE_LLONG, H5::DataSpace(H5S_SCALAR))
-      .write(H5::PredType::NATIVE_LLONG, &v);
+  o.createAttribute(name, H5::PredType::NATIVE_LLONG, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_LLONG, &v);
 }
 
 void attribute(H5::H5Object& o, const std::string& name, const std::string& v) {

@@ -13,12 +13,12 @@ namespace attain::h5 {
 // Dataset of doubles with the given shape, chunked along the first axis
 // (chunk_rows rows per chunk) and deflate-compressed (large arrays), or
 // contiguous (compress = false).
-void write(H5::Group& g, const std::string& name, const std::vector<double>& data,
-           const std::vector<hsize_t>& shape, bool compress = false, hsize_t chunk_rows = 1);
-void write(H5::Group& g, const std::string& name, const std::vector<int>& data,
-           const std::vector<hsize_t>& shape, bool compress = false);
-void write(H5::Group& g, const std::string& name, const std::vector<long long>& data,
-           const std::vector<hsize_t>& shape, bool compress = false);
+void write(H5::Group& g, const std::string& name, const std::vector<double>& data, const std::vector<hsize_t>& shape,
+           bool compress = false, hsize_t chunk_rows = 1);
+void write(H5::Group& g, const std::string& name, const std::vector<int>& data, const std::vector<hsize_t>& shape,
+           bool compress = false);
+void write(H5::Group& g, const std::string& name, const std::vector<long long>& data, const std::vector<hsize_t>& shape,
+           bool compress = false);
 void write(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
 // A compressed dataset of doubles like write(..., compress = true, chunk_rows),
 // whose row r (the product of shape[1:] doubles) fill_row writes to `out`: large

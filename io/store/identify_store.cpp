@@ -95,8 +95,9 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
   h5::write(pr, "ub_init_full", v.upper, {q});
   h5::write(pr, "x_names", names);
   h5::write(pr, "x_scales", scales);
-  h5::write_scalar(pr, "config", "{'type': 'attain', 'model': '" + spec.config.problem.model->name() +
-                                     "', 'method': '" + std::string(to_string(spec.config.method)) + "'}");
+  h5::write_scalar(pr, "config",
+                   "{'type': 'attain', 'model': '" + spec.config.problem.model->name() + "', 'method': '" +
+                       std::string(to_string(spec.config.method)) + "'}");
   h5::attribute(pr, "dim_full", static_cast<long long>(q));
 
   file.createGroup("/optimization");
@@ -206,8 +207,8 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
   IdentifyFile id;
   id.provenance = read_provenance(f);
   if (id.provenance.kind != "identify" || !f.nameExists("/identify"))
-    throw InputError("'" + f.getFileName() + "' is not an identification's results file (kind '" +
-                     id.provenance.kind + "'; `attain identify SPEC -o FILE` makes one)");
+    throw InputError("'" + f.getFileName() + "' is not an identification's results file (kind '" + id.provenance.kind +
+                     "'; `attain identify SPEC -o FILE` makes one)");
   const H5::Group g = f.openGroup("/identify");
   read_attributes(g, identify_attributes_schema(), id.identify);
   id.starts = read_table(g, start_result_schema(static_cast<int>(id.identify.parameter_names.size())));

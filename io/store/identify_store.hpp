@@ -26,8 +26,7 @@ int pypesto_exitflag(const TaskStatus& status);
 // pypesto_history: also every start's trace as pyPESTO's /history (large: a group per iterate).
 void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
                          const MultiStartOutcome& outcome, const IdentificationFit& fit,
-                         const SearchScaleView& search_scale,
-                         bool pypesto_history = false);
+                         const SearchScaleView& search_scale, bool pypesto_history = false);
 
 // /identify's attributes: the parameters, the outcome in brief, the settings that a
 // profile of the file repeats, and the noise model.

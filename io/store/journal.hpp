@@ -141,8 +141,12 @@ class Journal {
       const Column<Row>& col = schema_[c];
       const int no_row = -1;  // the id's fill value: a row whose writing was cut short
       switch (col.type) {
-        case ColumnType::kInt: create_rows(file_, col.name.c_str(), H5T_NATIVE_INT, 1, c == 0 ? &no_row : nullptr); break;
-        case ColumnType::kDouble: create_rows(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, col.width(), nullptr); break;
+        case ColumnType::kInt:
+          create_rows(file_, col.name.c_str(), H5T_NATIVE_INT, 1, c == 0 ? &no_row : nullptr);
+          break;
+        case ColumnType::kDouble:
+          create_rows(file_, col.name.c_str(), H5T_NATIVE_DOUBLE, col.width(), nullptr);
+          break;
         case ColumnType::kString: {
           const Handle t(fixed_string(col.string_width), H5Tclose);
           create_rows(file_, col.name.c_str(), t.get(), 1, nullptr);
@@ -233,7 +237,7 @@ class Journal {
   Schema<Row> schema_;
   hid_t file_ = -1;
   hsize_t rows_ = 0;
-  std::map<std::string, hsize_t> items_;  // per ragged column, items written
+  std::map<std::string, hsize_t> items_;           // per ragged column, items written
   std::unique_ptr<BackgroundWriter<Row>> writer_;  // last: its thread uses everything above
 };
 

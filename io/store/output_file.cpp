@@ -43,12 +43,13 @@ OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
       std::string holder = got > 0 ? std::string(pid, static_cast<std::size_t>(got)) : std::string();
       while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
       throw InputError("-o", "'" + output + "' is being written by another attain run" +
-                                 (holder.empty() ? std::string() : " (process " + holder + ")") +
-                                 ", which holds '" + path_ + "': wait for it to finish, or stop it and --resume");
+                                 (holder.empty() ? std::string() : " (process " + holder + ")") + ", which holds '" +
+                                 path_ + "': wait for it to finish, or stop it and --resume");
     }
     // Locked; but the holder before us may have removed the file between our
     // open and our lock: then the lock is on a file nobody else will see. Again.
-    struct stat held {}, named {};
+    struct stat held {
+    }, named{};
     if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
         held.st_dev == named.st_dev)
       break;
@@ -77,8 +78,7 @@ OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)
   // Probe now that the folder takes a file, so a bad path fails before any work;
   // the temporary itself is written only at the end.
   FILE* f = std::fopen(tmp_.c_str(), "wb");
-  if (f == nullptr)
-    throw InputError("cannot write output file '" + path_ + "': " + std::strerror(errno));
+  if (f == nullptr) throw InputError("cannot write output file '" + path_ + "': " + std::strerror(errno));
   std::fclose(f);
   std::remove(tmp_.c_str());
 }

@@ -54,13 +54,13 @@ JournalHeader parameter_sweep_journal_header(const std::string& spec_text, const
 }
 
 ParameterSweepJournal::Contents read_parameter_sweep_journal(const std::string& path) {
-  return ParameterSweepJournal::read(
-      path, parameter_sweep_journal_header("", "", "", "", {}, 0), "parameter sweep journal",
-      [](const JournalHeader& h) {
-        return point_tau_result_schema({static_cast<int>(h.size("num_states")), static_cast<int>(h.size("num_controls")),
-                                        static_cast<int>(h.size("full_intervals"))},
-                                       static_cast<int>(h.size("grid_axes")));
-      });
+  return ParameterSweepJournal::read(path, parameter_sweep_journal_header("", "", "", "", {}, 0),
+                                     "parameter sweep journal", [](const JournalHeader& h) {
+                                       return point_tau_result_schema({static_cast<int>(h.size("num_states")),
+                                                                       static_cast<int>(h.size("num_controls")),
+                                                                       static_cast<int>(h.size("full_intervals"))},
+                                                                      static_cast<int>(h.size("grid_axes")));
+                                     });
 }
 
 Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::string>& control_names, int axes,
@@ -75,14 +75,16 @@ Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::
     return e.policy.controls;
   };
   Schema<E> s;
-  s.push_back(int_column<E>("point", "the grid point (row-major over the axes)", [](const E& e) { return e.point; },
-                            [](E& e, int v) { e.point = v; }));
+  s.push_back(int_column<E>(
+      "point", "the grid point (row-major over the axes)", [](const E& e) { return e.point; },
+      [](E& e, int v) { e.point = v; }));
   s.push_back(array_column<E>(
-      "values", "the grid point's swept values, one per axis", {d}, [d](const E& e, double* out) { put(e.values, d, out); },
+      "values", "the grid point's swept values, one per axis", {d},
+      [d](const E& e, double* out) { put(e.values, d, out); },
       [d](E& e, const double* in) { e.values.assign(in, in + d); }));
   s.push_back(int_column<E>(
-      "failed", "1: every terminal problem of the point failed (no policy)", [](const E& e) { return e.failed ? 1 : 0; },
-      [](E& e, int v) { e.failed = v != 0; }));
+      "failed", "1: every terminal problem of the point failed (no policy)",
+      [](const E& e) { return e.failed ? 1 : 0; }, [](E& e, int v) { e.failed = v != 0; }));
   s.push_back(int_column<E>(
       "reached", "1: the target is reached; tau_star is the minimum time", [](const E& e) { return e.reached ? 1 : 0; },
       [](E& e, int v) { e.reached = v != 0; }));
@@ -96,8 +98,8 @@ Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::
   number("phi_min", "m0: the least distance to the target found", &E::phi_min);
   number("tau_at_phi_min", "tau0: the first time at which it is found", &E::tau_at_phi_min);
   s.push_back(int_column<E>(
-      "task_count", "terminal problems solved for this point (its rows in /policy/tasks)", [](const E& e) { return e.tasks; },
-      [](E& e, int v) { e.tasks = v; }));
+      "task_count", "terminal problems solved for this point (its rows in /policy/tasks)",
+      [](const E& e) { return e.tasks; }, [](E& e, int v) { e.tasks = v; }));
   s.push_back(string_column<E>(
       "message", "the point's outcome in words", kMessageWidth, [](const E& e) { return e.message; },
       [](E& e, const std::string& v) { e.message = v; }));
@@ -237,8 +239,9 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   for (const SweptAxis& a : grid.axes) {
     h5::write(ag, a.name, a.values, {static_cast<hsize_t>(a.values.size())});
     H5::DataSet ds = ag.openDataSet(a.name);
-    write_attributes_only(ds, axis_schema(),
-                          AxisAttributes{std::string(to_string(a.quantity)), a.index, std::string(to_string(a.spacing)), a.unit});
+    write_attributes_only(
+        ds, axis_schema(),
+        AxisAttributes{std::string(to_string(a.quantity)), a.index, std::string(to_string(a.spacing)), a.unit});
   }
 
   std::vector<PolicyEntry> entries;
@@ -318,7 +321,9 @@ PolicyFile read_policy_file(const std::string& path) {
                  : aa.quantity == "target" ? SweptQuantity::kTarget
                                            : SweptQuantity::kParameter;
     a.index = aa.index;
-    a.spacing = aa.spacing == "log" ? AxisSpacing::kLog : aa.spacing == "linear" ? AxisSpacing::kLinear : AxisSpacing::kListed;
+    a.spacing = aa.spacing == "log"      ? AxisSpacing::kLog
+                : aa.spacing == "linear" ? AxisSpacing::kLinear
+                                         : AxisSpacing::kListed;
     a.unit = aa.unit;
     t.grid.axes.push_back(std::move(a));
   }

@@ -27,8 +27,8 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
       "point_id", "stable id: round-major, the walks in order (parameter, down then up)",
       [](const R& r) { return r.id; }, [](R& r, int v) { r.id = v; }));
   s.push_back(int_column<R>(
-      "parameter", "the parameter held (index into the estimated ones; q + m: combination m)", [](const R& r) { return r.parameter; },
-      [](R& r, int v) { r.parameter = v; }));
+      "parameter", "the parameter held (index into the estimated ones; q + m: combination m)",
+      [](const R& r) { return r.parameter; }, [](R& r, int v) { r.parameter = v; }));
   s.push_back(int_column<R>(
       "direction", "-1 down from the best estimate, +1 up", [](const R& r) { return r.direction; },
       [](R& r, int v) { r.direction = v; }));
@@ -36,8 +36,8 @@ Schema<ProfilePoint> profile_point_schema(int num_parameters) {
       "step", "the walk's step number (bisections of a crossing included)", [](const R& r) { return r.step; },
       [](R& r, int v) { r.step = v; }));
   s.push_back(double_column<R>(
-      "value", "theta of the parameter held, on the search scale (a combination: its value, natural units)", [](const R& r) { return r.value; },
-      [](R& r, double v) { r.value = v; }));
+      "value", "theta of the parameter held, on the search scale (a combination: its value, natural units)",
+      [](const R& r) { return r.value; }, [](R& r, double v) { r.value = v; }));
   add_status_columns(s);
   s.push_back(double_column<R>(
       "cost", "J at the optimum over the other parameters", [](const R& r) { return r.cost; },
@@ -69,14 +69,10 @@ JournalHeader profile_journal_header(const std::string& spec_text, const std::st
 ProfileJournal::Contents read_profile_journal(const std::string& path) {
   return ProfileJournal::read(
       path,
-      profile_journal_header("", "",
-                             {{"identification", ""},
-                              {"level", ""},
-                              {"step", ""},
-                              {"max_steps", ""},
-                              {"parameters", ""},
-                              {"trace", ""}},
-                             0),
+      profile_journal_header(
+          "", "",
+          {{"identification", ""}, {"level", ""}, {"step", ""}, {"max_steps", ""}, {"parameters", ""}, {"trace", ""}},
+          0),
       "profile journal",
       [](const JournalHeader& h) { return profile_point_schema(static_cast<int>(h.size("num_parameters"))); });
 }
@@ -144,9 +140,8 @@ ProfileFile read_profile_file(const H5::H5File& f) {
   return p;
 }
 
-void write_profile_file(const std::string& path, const std::string& identification_file,
-                        const spec::IdentifySpec& spec, const RunInfo& run, const ProfileConfig& config,
-                        const ProfileOutcome& o) {
+void write_profile_file(const std::string& path, const std::string& identification_file, const spec::IdentifySpec& spec,
+                        const RunInfo& run, const ProfileConfig& config, const ProfileOutcome& o) {
   H5::Exception::dontPrint();
   const IdentificationProblemData& d = config.identification.problem;
   const IdentificationProblem problem(d);
@@ -157,7 +152,8 @@ void write_profile_file(const std::string& path, const std::string& identificati
   H5::Group root = file.openGroup("/");
   ProfileRootAttributes ra{identification_file};
   write_attributes(root, profile_root_schema(), ra, false);
-  write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run, attribute_entries(profile_root_schema()));
+  write_provenance(root, "profile", d.model->info(), spec.text, spec.path, run,
+                   attribute_entries(profile_root_schema()));
 
   H5::Group g = file.createGroup("/profile");
   write_table(g, schema, o.points);
@@ -188,7 +184,8 @@ void write_profile_file(const std::string& path, const std::string& identificati
   if (!config.combinations.empty()) {
     // Profiled combinations: rows with parameter = q + m hold combination m's value.
     std::vector<double> weights;
-    for (const ProfileCombination& c : config.combinations) weights.insert(weights.end(), c.weights.begin(), c.weights.end());
+    for (const ProfileCombination& c : config.combinations)
+      weights.insert(weights.end(), c.weights.begin(), c.weights.end());
     h5::write(g, "combination_weights", weights, {a.combination_names.size(), static_cast<hsize_t>(q)});
   }
 
@@ -257,8 +254,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
     const hid_t src = H5Fopen(identification_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (src < 0) throw InputError("cannot reopen '" + identification_file + "'");
     for (const char* grp : {"problem", "optimization"})
-      if (H5Lexists(src, grp, H5P_DEFAULT) > 0 &&
-          H5Ocopy(src, grp, file.getId(), grp, H5P_DEFAULT, H5P_DEFAULT) < 0) {
+      if (H5Lexists(src, grp, H5P_DEFAULT) > 0 && H5Ocopy(src, grp, file.getId(), grp, H5P_DEFAULT, H5P_DEFAULT) < 0) {
         H5Fclose(src);
         throw IoError(std::string("copying /") + grp + " from '" + identification_file + "' failed");
       }

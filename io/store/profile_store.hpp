@@ -25,9 +25,8 @@ ProfileJournal::Contents read_profile_journal(const std::string& path);
 
 // identification_file: the file profiled, whose /problem and /optimization are
 // copied so that pyPESTO reads the profiles with their problem.
-void write_profile_file(const std::string& path, const std::string& identification_file,
-                        const spec::IdentifySpec& spec, const RunInfo& run, const ProfileConfig& config,
-                        const ProfileOutcome& outcome);
+void write_profile_file(const std::string& path, const std::string& identification_file, const spec::IdentifySpec& spec,
+                        const RunInfo& run, const ProfileConfig& config, const ProfileOutcome& outcome);
 
 // /profile's attributes.
 struct ProfileAttributes {

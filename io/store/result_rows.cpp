@@ -35,7 +35,8 @@ Schema<TauResult> tau_result_schema(const SweepDims& dims) {
   s.push_back(double_column<R>(
       "tau", "final time", [](const R& r) { return r.tau; }, [](R& r, double v) { r.tau = v; }));
   s.push_back(double_column<R>(
-      "J", "least cost found, 1/2 |W (x(tau) - x_d)|^2", [](const R& r) { return r.J; }, [](R& r, double v) { r.J = v; }));
+      "J", "least cost found, 1/2 |W (x(tau) - x_d)|^2", [](const R& r) { return r.J; },
+      [](R& r, double v) { r.J = v; }));
   s.push_back(double_column<R>(
       "phi", "sqrt(2 J): distance from the attainable set to the target", [](const R& r) { return r.phi; },
       [](R& r, double v) { r.phi = v; }));
@@ -89,7 +90,8 @@ Schema<StartResult> start_result_schema(int num_parameters) {
       [](R& r, int v) { r.id = v; }));
   add_status_columns(s);
   s.push_back(double_column<R>(
-      "cost", "final cost J (NaN or inf: failed)", [](const R& r) { return r.cost; }, [](R& r, double v) { r.cost = v; }));
+      "cost", "final cost J (NaN or inf: failed)", [](const R& r) { return r.cost; },
+      [](R& r, double v) { r.cost = v; }));
   s.push_back(double_column<R>(
       "cost0", "J at the starting point", [](const R& r) { return r.cost0; }, [](R& r, double v) { r.cost0 = v; }));
   s.push_back(int_column<R>(
@@ -131,31 +133,35 @@ Schema<StartResult> start_result_schema(int num_parameters) {
 
 JournalHeader sweep_journal_header(const std::string& spec_text, const std::string& model, const std::string& strategy,
                                    const std::string& method, const SweepDims& dims, bool trace) {
-  return {"sweep_journal",
-          spec_text,
-          model,
-          {{"strategy", strategy}, {"method", method}, trace_setting(trace)},
-          {{"full_intervals", dims.full_intervals}, {"num_states", dims.num_states}, {"num_controls", dims.num_controls}}};
+  return {
+      "sweep_journal",
+      spec_text,
+      model,
+      {{"strategy", strategy}, {"method", method}, trace_setting(trace)},
+      {{"full_intervals", dims.full_intervals}, {"num_states", dims.num_states}, {"num_controls", dims.num_controls}}};
 }
 
 JournalHeader identify_journal_header(const std::string& spec_text, const std::string& model, const std::string& method,
                                       int num_parameters, bool trace) {
-  return {"identify_journal", spec_text, model, {{"method", method}, trace_setting(trace)},
+  return {"identify_journal",
+          spec_text,
+          model,
+          {{"method", method}, trace_setting(trace)},
           {{"num_parameters", num_parameters}}};
 }
 
 SweepJournal::Contents read_sweep_journal(const std::string& path) {
-  return SweepJournal::read(path, sweep_journal_header("", "", "", "", {}), "sweep journal", [](const JournalHeader& h) {
-    return tau_result_schema({static_cast<int>(h.size("num_states")), static_cast<int>(h.size("num_controls")),
-                              static_cast<int>(h.size("full_intervals"))});
-  });
+  return SweepJournal::read(
+      path, sweep_journal_header("", "", "", "", {}), "sweep journal", [](const JournalHeader& h) {
+        return tau_result_schema({static_cast<int>(h.size("num_states")), static_cast<int>(h.size("num_controls")),
+                                  static_cast<int>(h.size("full_intervals"))});
+      });
 }
 
 IdentifyJournal::Contents read_identify_journal(const std::string& path) {
-  return IdentifyJournal::read(path, identify_journal_header("", "", "", 0), "identification journal",
-                               [](const JournalHeader& h) {
-                                 return start_result_schema(static_cast<int>(h.size("num_parameters")));
-                               });
+  return IdentifyJournal::read(
+      path, identify_journal_header("", "", "", 0), "identification journal",
+      [](const JournalHeader& h) { return start_result_schema(static_cast<int>(h.size("num_parameters"))); });
 }
 
 }  // namespace attain::store

@@ -33,7 +33,7 @@ struct Column {
   ColumnType type = ColumnType::kDouble;
   std::vector<hsize_t> shape;  // of one row's value: {} a scalar, {n}, {N, m}
   std::string description;
-  std::size_t string_width = 0;  // kString: the journal's fixed width in bytes, NUL included
+  std::size_t string_width = 0;     // kString: the journal's fixed width in bytes, NUL included
   std::vector<std::string> fields;  // kRagged: the name of each of an item's width() values
 
   std::function<int(const Row&)> get_int;
@@ -92,7 +92,8 @@ Column<Row> array_column(std::string name, std::string description, std::vector<
 
 template <class Row>
 Column<Row> string_column(std::string name, std::string description, std::size_t width,
-                          std::function<std::string(const Row&)> get, std::function<void(Row&, const std::string&)> set) {
+                          std::function<std::string(const Row&)> get,
+                          std::function<void(Row&, const std::string&)> set) {
   Column<Row> c;
   c.name = std::move(name);
   c.type = ColumnType::kString;
@@ -124,8 +125,7 @@ inline std::string offsets_name(const std::string& ragged) { return ragged + "_o
 // A base row's column for a row type derived from it (a parameter sweep's row is
 // a sweep's row with its grid point added): the same name, type and meaning.
 template <class Derived, class Base>
-  requires std::derived_from<Derived, Base>
-Column<Derived> derived_column(const Column<Base>& c) {
+requires std::derived_from<Derived, Base> Column<Derived> derived_column(const Column<Base>& c) {
   Column<Derived> d;
   d.name = c.name;
   d.type = c.type;

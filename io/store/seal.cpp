@@ -108,7 +108,8 @@ SealState verify_results_file(const std::string& path, bool ignore_checksum) {
   std::array<char, kSealBytes + sizeof kHdf5Signature> head{};
   const std::size_t got = std::fread(head.data(), 1, head.size(), f.get());
   const auto hdf5_at = [&](std::size_t at) {
-    return got >= at + sizeof kHdf5Signature && std::memcmp(head.data() + at, kHdf5Signature, sizeof kHdf5Signature) == 0;
+    return got >= at + sizeof kHdf5Signature &&
+           std::memcmp(head.data() + at, kHdf5Signature, sizeof kHdf5Signature) == 0;
   };
   const std::string damaged = "'" + path + "' is damaged: ";
   if (got >= sizeof kMagic - 1 && std::memcmp(head.data(), kMagic, sizeof kMagic - 1) == 0) {
@@ -131,7 +132,8 @@ SealState verify_results_file(const std::string& path, bool ignore_checksum) {
     return SealState::kSealed;
   }
   if (hdf5_at(0)) return SealState::kUnsealed;
-  if (hdf5_at(kSealBytes)) throw InputError(damaged + "its seal (the first " + std::to_string(kSealBytes) + " bytes) is unreadable");
+  if (hdf5_at(kSealBytes))
+    throw InputError(damaged + "its seal (the first " + std::to_string(kSealBytes) + " bytes) is unreadable");
   return SealState::kUnsealed;  // not HDF5 at all: the caller's open says so
 }
 

@@ -72,9 +72,8 @@ Provenance provenance_of(const std::string& kind, const ModelInfo& info, const s
   return p;
 }
 
-void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
-                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run,
-                      const std::vector<ColumnEntry>& more) {
+void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info, const std::string& spec_text,
+                      const std::string& spec_path, const RunInfo& run, const std::vector<ColumnEntry>& more) {
   write_attributes(root, provenance_schema(), provenance_of(kind, info, spec_text, spec_path, run), false);
   if (run.ranks > 1) {
     H5::Group m = root.createGroup("mpi");
@@ -196,8 +195,12 @@ const AttributeSchema<PolishResult>& polished_schema() {
   // A certificate's member, written only for a polished tau*.
   const auto cert = [polished](auto member, std::string name, std::string description) {
     Attribute<C> a = attr<C>(std::move(name), std::move(description), member);
-    return Attribute<P>{a.name, a.type, a.description, [get = a.get](const P& p) { return get(p.certificate); },
-                        [set = a.set](P& p, const AttributeValue& v) { set(p.certificate, v); }, polished};
+    return Attribute<P>{a.name,
+                        a.type,
+                        a.description,
+                        [get = a.get](const P& p) { return get(p.certificate); },
+                        [set = a.set](P& p, const AttributeValue& v) { set(p.certificate, v); },
+                        polished};
   };
   static const AttributeSchema<P> schema = {
       attr<P>("status", "polished, skipped: <why>, or failed: <why>", &P::status),
@@ -212,7 +215,8 @@ const AttributeSchema<PolishResult>& polished_schema() {
       cert(&C::verdict, "verdict", "the certificate in words: what holds, or what failed"),
       cert(&C::integrator, "independent_integrator", "the integrator that re-simulates the polished control"),
       cert(&C::independent_distance, "independent_distance", "norm(W (x(tau) - x_d)) by that integrator"),
-      cert(&C::integrator_difference, "integrator_difference", "norm of the difference of x(tau) between the two integrators"),
+      cert(&C::integrator_difference, "integrator_difference",
+           "norm of the difference of x(tau) between the two integrators"),
       cert(&C::condition, "condition", "the largest over the smallest singular value of dr/d(s, tau)"),
       cert(&C::rank, "rank", "the rank of dr/d(s, tau)"),
       cert(&C::unknowns, "unknowns", "switching times and tau"),
@@ -259,8 +263,7 @@ namespace {
 // them was 1.3 ms of each trajectory's 1.5 ms of writing. The seal's CRC guards them.
 constexpr hsize_t kTrajectoryChunk = 4096;
 
-void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t,
-                      const ModelInfo& info) {
+void write_trajectory(H5::H5File& file, const std::string& group, const OptimalTrajectory& t, const ModelInfo& info) {
   const int n = info.num_states(), m = info.num_controls();
   H5::Group o = file.createGroup(group);
   const auto nodes = static_cast<hsize_t>(t.t.size());
@@ -273,8 +276,7 @@ void write_trajectory(H5::H5File& file, const std::string& group, const OptimalT
   h5::write(o, "switching_function", t.switching_function, {Ni, static_cast<hsize_t>(m)});
   H5::Group st = o.createGroup("switching_times");
   for (int k = 0; k < m; ++k)
-    h5::write(st, info.controls[k].name, t.switching_times[k],
-              {static_cast<hsize_t>(t.switching_times[k].size())});
+    h5::write(st, info.controls[k].name, t.switching_times[k], {static_cast<hsize_t>(t.switching_times[k].size())});
   write_attributes(o, trajectory_schema(), TrajectoryAttributes{t.tau, t.bang_fraction, t.sign_agreement});
 }
 
@@ -362,7 +364,8 @@ SweepFile read_sweep_file(const H5::H5File& f) {
   SweepFile s;
   s.provenance = read_provenance(f);
   if (s.provenance.kind != "sweep")
-    throw InputError("'" + f.getFileName() + "' is not a sweep's results file (its kind is '" + s.provenance.kind + "')");
+    throw InputError("'" + f.getFileName() + "' is not a sweep's results file (its kind is '" + s.provenance.kind +
+                     "')");
   const H5::Group root = f.openGroup("/");
   read_attributes(root, sweep_problem_schema(), s.problem);
   const H5::Group g = f.openGroup("/sweep");

@@ -20,8 +20,8 @@
 namespace attain::store {
 
 struct RunInfo {
-  std::string command;       // the full command line
-  std::string created_utc;   // ISO 8601
+  std::string command;      // the full command line
+  std::string created_utc;  // ISO 8601
   int threads = 1;
   double wall_seconds = 0.0;
   // A run across MPI ranks (ranks > 1): written as the root attributes mpi_ranks,
@@ -153,8 +153,7 @@ Provenance provenance_of(const std::string& kind, const ModelInfo& info, const s
                          const std::string& spec_path, const RunInfo& run);
 // Writes the provenance and the root's `attributes` table: the provenance's entries and
 // `more` (what the kind writes in the root besides: a sweep's problem).
-void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info,
-                      const std::string& spec_text, const std::string& spec_path, const RunInfo& run,
-                      const std::vector<ColumnEntry>& more = {});
+void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info, const std::string& spec_text,
+                      const std::string& spec_path, const RunInfo& run, const std::vector<ColumnEntry>& more = {});
 
 }  // namespace attain::store

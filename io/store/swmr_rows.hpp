@@ -14,8 +14,6 @@
 
 namespace attain::store::swmr {
 
-
-
 // The cause must be read at once: the next HDF5 API call clears the error stack.
 [[noreturn]] inline void fail(const char* what, std::string cause = h5::system_cause()) {
   throw IoError(std::string("HDF5 error while ") + what + (cause.empty() ? "" : ": " + cause));
@@ -198,6 +196,5 @@ inline hid_t latest_format_fapl() {
   H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
   return fapl;
 }
-
 
 }  // namespace attain::store::swmr

@@ -8,10 +8,14 @@ namespace attain::store {
 
 std::string_view to_string(ColumnType t) {
   switch (t) {
-    case ColumnType::kInt: return "int";
-    case ColumnType::kDouble: return "double";
-    case ColumnType::kString: return "string";
-    case ColumnType::kRagged: return "ragged";
+    case ColumnType::kInt:
+      return "int";
+    case ColumnType::kDouble:
+      return "double";
+    case ColumnType::kString:
+      return "string";
+    case ColumnType::kRagged:
+      return "ragged";
   }
   return "unknown";
 }
@@ -44,8 +48,8 @@ hid_t entry_type() {
 void write_entries(H5::Group& g, const std::string& dataset, const std::vector<ColumnEntry>& entries) {
   std::vector<EntryRecord> records;
   for (const ColumnEntry& e : entries)
-    records.push_back({const_cast<char*>(e.name.c_str()), const_cast<char*>(e.type.c_str()),
-                       static_cast<int>(e.width), const_cast<char*>(e.description.c_str())});
+    records.push_back({const_cast<char*>(e.name.c_str()), const_cast<char*>(e.type.c_str()), static_cast<int>(e.width),
+                       const_cast<char*>(e.description.c_str())});
   const hsize_t n = records.size();
   const hid_t type = entry_type();
   const hid_t space = H5Screate_simple(1, &n, nullptr);
@@ -84,7 +88,9 @@ std::vector<ColumnEntry> read_entries(const H5::Group& g, const std::string& dat
   return entries;
 }
 
-void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries) { write_entries(g, "columns", entries); }
+void write_column_entries(H5::Group& g, const std::vector<ColumnEntry>& entries) {
+  write_entries(g, "columns", entries);
+}
 
 std::vector<ColumnEntry> read_column_entries(const H5::Group& g) { return read_entries(g, "columns"); }
 

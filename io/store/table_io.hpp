@@ -34,9 +34,15 @@ std::uintmax_t raw_bytes(const Schema<Row>& schema, const std::vector<Row>& rows
   std::uintmax_t bytes = 0;
   for (const Column<Row>& c : schema) {
     switch (c.type) {
-      case ColumnType::kInt: bytes += rows.size() * sizeof(int); break;
-      case ColumnType::kDouble: bytes += rows.size() * c.width() * sizeof(double); break;
-      case ColumnType::kString: bytes += rows.size() * 64; break;
+      case ColumnType::kInt:
+        bytes += rows.size() * sizeof(int);
+        break;
+      case ColumnType::kDouble:
+        bytes += rows.size() * c.width() * sizeof(double);
+        break;
+      case ColumnType::kString:
+        bytes += rows.size() * 64;
+        break;
       case ColumnType::kRagged:
         for (const Row& r : rows) bytes += c.get_items(r).size() * sizeof(double) + sizeof(long long);
         break;
@@ -149,7 +155,8 @@ std::vector<Row> read_table(const H5::Group& g, const Schema<Row>& schema) {
     switch (c.type) {
       case ColumnType::kInt: {
         const std::vector<int> v = h5::read_ints(g, c.name);
-        if (v.size() != T) throw InputError("the results file is inconsistent: '" + c.name + "' is not one value per row");
+        if (v.size() != T)
+          throw InputError("the results file is inconsistent: '" + c.name + "' is not one value per row");
         for (hsize_t i = 0; i < T; ++i) c.set_int(rows[i], v[i]);
         break;
       }
@@ -164,11 +171,13 @@ std::vector<Row> read_table(const H5::Group& g, const Schema<Row>& schema) {
       }
       case ColumnType::kString: {
         const std::vector<std::string> v = h5::read_strings(g, c.name);
-        if (v.size() != T) throw InputError("the results file is inconsistent: '" + c.name + "' is not one text per row");
+        if (v.size() != T)
+          throw InputError("the results file is inconsistent: '" + c.name + "' is not one text per row");
         for (hsize_t i = 0; i < T; ++i) c.set_string(rows[i], v[i]);
         break;
       }
-      case ColumnType::kRagged: break;  // read above
+      case ColumnType::kRagged:
+        break;  // read above
     }
   }
   return rows;

@@ -91,8 +91,8 @@ std::string generate_model_source(const InlineModel& model) {
     throw InputError(location(model.spec_path, 0, 0) + "inline model '" + model.name + "' declares no state");
   if (model.rhs.size() != model.states.size())
     throw InlineModelError(location(model.spec_path, 0, 0) + "inline model '" + model.name + "' has " +
-                               std::to_string(model.states.size()) + " states but " +
-                               std::to_string(model.rhs.size()) + " equations",
+                               std::to_string(model.states.size()) + " states but " + std::to_string(model.rhs.size()) +
+                               " equations",
                            model.spec_path, 0, 0);
 
   const CppNames names = rhs_argument_names(declared);

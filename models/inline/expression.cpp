@@ -17,15 +17,15 @@ namespace {
 struct Function {
   std::string_view name;
   int arity;
-  bool via_helper;  // emitted as ::attain::inline_model::name (functions.hpp), else unqualified after `using std::name;`
+  bool
+      via_helper;  // emitted as ::attain::inline_model::name (functions.hpp), else unqualified after `using std::name;`
 };
 
 constexpr Function kFunctions[] = {
-    {"sin", 1, false},  {"cos", 1, false},  {"tan", 1, false},   {"asin", 1, false},
-    {"acos", 1, false}, {"atan", 1, true}, {"exp", 1, false},   {"log", 1, false},
-    {"sqrt", 1, false}, {"abs", 1, false},  {"tanh", 1, false},  {"sinh", 1, false},
-    {"cosh", 1, false}, {"pow", 2, true},   {"atan2", 2, true},  {"min", 2, true},
-    {"max", 2, true},
+    {"sin", 1, false},  {"cos", 1, false},  {"tan", 1, false},  {"asin", 1, false}, {"acos", 1, false},
+    {"atan", 1, true},  {"exp", 1, false},  {"log", 1, false},  {"sqrt", 1, false}, {"abs", 1, false},
+    {"tanh", 1, false}, {"sinh", 1, false}, {"cosh", 1, false}, {"pow", 2, true},   {"atan2", 2, true},
+    {"min", 2, true},   {"max", 2, true},
 };
 
 const Function* find_function(std::string_view name) {
@@ -54,9 +54,12 @@ std::string character_at(std::string_view text, std::size_t at) {
   const auto c = static_cast<unsigned char>(text[at]);
   if (c >= 0x20 && c < 0x7f) return std::string(1, static_cast<char>(c));
   std::size_t length = 0;
-  if ((c & 0xe0) == 0xc0) length = 2;
-  else if ((c & 0xf0) == 0xe0) length = 3;
-  else if ((c & 0xf8) == 0xf0) length = 4;
+  if ((c & 0xe0) == 0xc0)
+    length = 2;
+  else if ((c & 0xf0) == 0xe0)
+    length = 3;
+  else if ((c & 0xf8) == 0xf0)
+    length = 4;
   if (length > 0 && at + length <= text.size()) {
     bool continuation = true;
     for (std::size_t k = 1; k < length; ++k)
@@ -106,9 +109,9 @@ std::vector<Token> tokenize(std::string_view text) {
           std::size_t shown = exponent;
           while (shown < text.size() && is_identifier_char(text[shown])) ++shown;
           const std::string literal(text.substr(at, shown - at));
-          throw ExpressionError("malformed number '" + literal + "'" + at_column(column) +
-                                    " (the exponent needs digits, as in 1e-3)",
-                                column, literal);
+          throw ExpressionError(
+              "malformed number '" + literal + "'" + at_column(column) + " (the exponent needs digits, as in 1e-3)",
+              column, literal);
         }
         end = exponent;
         while (end < text.size() && is_digit(text[end])) ++end;
@@ -167,9 +170,7 @@ class Parser {
  private:
   const Token& peek() const { return tokens_[next_]; }
   const Token& take() { return tokens_[next_++]; }
-  bool at_operator(char op) const {
-    return peek().kind == Token::Kind::kOperator && peek().text[0] == op;
-  }
+  bool at_operator(char op) const { return peek().kind == Token::Kind::kOperator && peek().text[0] == op; }
 
   // One level of nesting for as long as it lives.
   class Nesting {
@@ -195,8 +196,8 @@ class Parser {
     node.column = token.column;
     for (const Node& arg : args) node.height = std::max(node.height, arg.height + 1);
     if (node.height > kMaxHeight)
-      throw ExpressionError("expression too long: more than " + std::to_string(kMaxHeight) +
-                                " operations chained" + at_column(token.column),
+      throw ExpressionError("expression too long: more than " + std::to_string(kMaxHeight) + " operations chained" +
+                                at_column(token.column),
                             token.column, token.text);
     node.args = std::move(args);
     return node;
@@ -273,9 +274,9 @@ class Parser {
         throw ExpressionError("expected a number, a name or '(' but the expression ends" + at_column(token.column),
                               token.column, "");
       default:
-        throw ExpressionError("expected a number, a name or '(' but found '" + token.text + "'" +
-                                  at_column(token.column),
-                              token.column, token.text);
+        throw ExpressionError(
+            "expected a number, a name or '(' but found '" + token.text + "'" + at_column(token.column), token.column,
+            token.text);
     }
   }
 
@@ -285,20 +286,21 @@ class Parser {
     const Function* function = find_function(name.text);
     if (!called) {
       if (function != nullptr)
-        throw ExpressionError("function '" + name.text + "'" + at_column(name.column) + " needs its arguments in parentheses",
-                              name.column, name.text);
+        throw ExpressionError(
+            "function '" + name.text + "'" + at_column(name.column) + " needs its arguments in parentheses",
+            name.column, name.text);
       if (name.text != "t" && std::find(declared_.begin(), declared_.end(), name.text) == declared_.end())
-        throw ExpressionError("unknown name '" + name.text + "'" + at_column(name.column) + " (declared: " +
-                                  declared_list() + ")",
-                              name.column, name.text);
+        throw ExpressionError(
+            "unknown name '" + name.text + "'" + at_column(name.column) + " (declared: " + declared_list() + ")",
+            name.column, name.text);
       if (std::find(names_used_.begin(), names_used_.end(), name.text) == names_used_.end())
         names_used_.push_back(name.text);
       return make(Node::Kind::kName, name, {});
     }
     if (function == nullptr)
-      throw ExpressionError("unknown function '" + name.text + "'" + at_column(name.column) + " (functions: " +
-                                function_list() + ")",
-                            name.column, name.text);
+      throw ExpressionError(
+          "unknown function '" + name.text + "'" + at_column(name.column) + " (functions: " + function_list() + ")",
+          name.column, name.text);
     const Token& open = take();
     const Nesting level(*this, open);
     std::vector<Node> args;
@@ -325,8 +327,9 @@ class Parser {
     if (token.kind == Token::Kind::kEnd)
       throw ExpressionError("unbalanced parenthesis: '('" + at_column(open.column) + " is not closed", open.column,
                             open.text);
-    throw ExpressionError("unexpected '" + token.text + "'" + at_column(token.column) + " (expected an operator or ')')",
-                          token.column, token.text);
+    throw ExpressionError(
+        "unexpected '" + token.text + "'" + at_column(token.column) + " (expected an operator or ')')", token.column,
+        token.text);
   }
 
   std::string declared_list() const {
@@ -345,16 +348,20 @@ class Parser {
 // C++20 keywords and alternative tokens: a declared name stays usable as an
 // identifier wherever it ends up (a hand-written model, a generated one's comments).
 constexpr std::string_view kCppKeywords[] = {
-    "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch",
-    "char", "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr",
-    "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default", "delete",
-    "do", "double", "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for",
-    "friend", "goto", "if", "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq",
-    "nullptr", "operator", "or", "or_eq", "private", "protected", "public", "register", "reinterpret_cast",
-    "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct",
-    "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename",
-    "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq", "final",
-    "override", "import", "module",
+    "alignas",     "alignof",   "and",        "and_eq",    "asm",      "auto",         "bitand",
+    "bitor",       "bool",      "break",      "case",      "catch",    "char",         "char8_t",
+    "char16_t",    "char32_t",  "class",      "compl",     "concept",  "const",        "consteval",
+    "constexpr",   "constinit", "const_cast", "continue",  "co_await", "co_return",    "co_yield",
+    "decltype",    "default",   "delete",     "do",        "double",   "dynamic_cast", "else",
+    "enum",        "explicit",  "export",     "extern",    "false",    "float",        "for",
+    "friend",      "goto",      "if",         "inline",    "int",      "long",         "mutable",
+    "namespace",   "new",       "noexcept",   "not",       "not_eq",   "nullptr",      "operator",
+    "or",          "or_eq",     "private",    "protected", "public",   "register",     "reinterpret_cast",
+    "requires",    "return",    "short",      "signed",    "sizeof",   "static",       "static_assert",
+    "static_cast", "struct",    "switch",     "template",  "this",     "thread_local", "throw",
+    "true",        "try",       "typedef",    "typeid",    "typename", "union",        "unsigned",
+    "using",       "virtual",   "void",       "volatile",  "wchar_t",  "while",        "xor",
+    "xor_eq",      "final",     "override",   "import",    "module",
 };
 
 // t is time in every expression. The rhs's argument names (x, u, p, dx) need no
@@ -363,8 +370,8 @@ constexpr std::string_view kCppKeywords[] = {
 constexpr std::string_view kReservedNames[] = {"t"};
 
 void validate_name(const std::string& name, const std::string& role) {
-  const bool identifier = !name.empty() && is_identifier_start(name[0]) &&
-                          std::all_of(name.begin(), name.end(), is_identifier_char);
+  const bool identifier =
+      !name.empty() && is_identifier_start(name[0]) && std::all_of(name.begin(), name.end(), is_identifier_char);
   if (!identifier) {
     std::string shown;
     for (std::size_t k = 0; k < name.size();) {
@@ -372,8 +379,8 @@ void validate_name(const std::string& name, const std::string& role) {
       shown += character;
       k += character.starts_with("\\x") ? 1 : character.size();  // an escaped byte, or a whole character
     }
-    throw DeclarationError(role + " name '" + shown + "' is not an identifier (letters, digits and '_', not starting with a digit)",
-                           name);
+    throw DeclarationError(
+        role + " name '" + shown + "' is not an identifier (letters, digits and '_', not starting with a digit)", name);
   }
   if (std::ranges::find(kCppKeywords, name) != std::end(kCppKeywords))
     throw DeclarationError(role + " name '" + name + "' is a C++ keyword", name);
@@ -407,8 +414,7 @@ void validate_declarations(const Declarations& declared) {
     for (const std::string& name : names) {
       validate_name(name, role);
       const auto [it, inserted] = role_of.emplace(name, role);
-      if (!inserted)
-        throw DeclarationError(role + " name '" + name + "' is already declared as a " + it->second, name);
+      if (!inserted) throw DeclarationError(role + " name '" + name + "' is already declared as a " + it->second, name);
     }
   };
   check(declared.states, "state");
@@ -423,8 +429,7 @@ ParsedExpression parse_expression(std::string_view text, const Declarations& dec
 CppNames rhs_argument_names(const Declarations& declared) {
   CppNames names;
   const auto add = [&](const std::vector<std::string>& group, const char* array) {
-    for (std::size_t i = 0; i < group.size(); ++i)
-      names[group[i]] = std::string(array) + "[" + std::to_string(i) + "]";
+    for (std::size_t i = 0; i < group.size(); ++i) names[group[i]] = std::string(array) + "[" + std::to_string(i) + "]";
   };
   add(declared.states, "x");
   add(declared.controls, "u");
@@ -464,8 +469,7 @@ std::string emit_cpp(const Node& node, const CppNames& names) {
       if (node.text == "^") {
         const Node& exponent = node.args.at(1);
         if (is_small_integer_literal(exponent))
-          return "::attain::inline_model::ipow<" + std::to_string(static_cast<int>(exponent.value)) + ">(" + left +
-                 ")";
+          return "::attain::inline_model::ipow<" + std::to_string(static_cast<int>(exponent.value)) + ">(" + left + ")";
         return "::attain::inline_model::pow(" + left + ", " + emit_cpp(exponent, names) + ")";
       }
       return "(" + left + " " + node.text + " " + emit_cpp(node.args.at(1), names) + ")";

@@ -62,8 +62,7 @@ class ExpressionError : public InputError {
 // A bad declared name (not an identifier, a C++ keyword, reserved, or declared twice).
 class DeclarationError : public InputError {
  public:
-  DeclarationError(const std::string& message, std::string name)
-      : InputError(message), name_(std::move(name)) {}
+  DeclarationError(const std::string& message, std::string name) : InputError(message), name_(std::move(name)) {}
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
 
  private:
@@ -72,12 +71,12 @@ class DeclarationError : public InputError {
 
 struct Node {
   enum class Kind {
-    kNumber,     // value; text is the literal as written
-    kName,       // text is the name
-    kNegate,     // -args[0]
-    kPlus,       // +args[0]
-    kBinary,     // args[0] text args[1]; text is "+", "-", "*", "/" or "^"
-    kCall,       // text(args...); text is the function
+    kNumber,  // value; text is the literal as written
+    kName,    // text is the name
+    kNegate,  // -args[0]
+    kPlus,    // +args[0]
+    kBinary,  // args[0] text args[1]; text is "+", "-", "*", "/" or "^"
+    kCall,    // text(args...); text is the function
   };
   Kind kind = Kind::kNumber;
   std::string text;

@@ -69,8 +69,10 @@ detail::common_t<A, B> pow(const A& a, const B& b) {
 // atan(a), derivative da / (1 + a^2).
 template <class A>
 std::remove_cvref_t<A> atan(const A& a) {
-  if constexpr (!detail::is_jet_v<A>) return std::atan(static_cast<double>(a));
-  else return attain::atan(a);
+  if constexpr (!detail::is_jet_v<A>)
+    return std::atan(static_cast<double>(a));
+  else
+    return attain::atan(a);
 }
 
 // atan2(y, x), derivative (x dy - y dx) / (x^2 + y^2) (NaN at the origin).
@@ -90,15 +92,19 @@ detail::common_t<Y, X> atan2(const Y& y, const X& x) {
 template <class A, class B>
 detail::common_t<A, B> min(const A& a, const B& b) {
   detail::check_same_jets<A, B>();
-  if constexpr (!detail::is_jet_v<A> && !detail::is_jet_v<B>) return std::min<double>(a, b);
-  else return attain::min(a, b);
+  if constexpr (!detail::is_jet_v<A> && !detail::is_jet_v<B>)
+    return std::min<double>(a, b);
+  else
+    return attain::min(a, b);
 }
 
 template <class A, class B>
 detail::common_t<A, B> max(const A& a, const B& b) {
   detail::check_same_jets<A, B>();
-  if constexpr (!detail::is_jet_v<A> && !detail::is_jet_v<B>) return std::max<double>(a, b);
-  else return attain::max(a, b);
+  if constexpr (!detail::is_jet_v<A> && !detail::is_jet_v<B>)
+    return std::max<double>(a, b);
+  else
+    return attain::max(a, b);
 }
 
 }  // namespace attain::inline_model

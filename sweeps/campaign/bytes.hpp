@@ -63,7 +63,8 @@ class ByteReader {
  private:
   std::size_t size() {
     const std::int64_t n = i64();
-    if (n < 0 || static_cast<std::size_t>(n) > in_.size() - pos_) ATTAIN_ASSERT(false, "a message's length field is corrupt");
+    if (n < 0 || static_cast<std::size_t>(n) > in_.size() - pos_)
+      ATTAIN_ASSERT(false, "a message's length field is corrupt");
     return static_cast<std::size_t>(n);
   }
   void raw(void* p, std::size_t n) {

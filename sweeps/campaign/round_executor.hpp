@@ -78,8 +78,8 @@ class RemoteSolver {
   virtual ~RemoteSolver() = default;
   // done(k, result) for each packed_tasks[k] as it finishes; stop() is asked while
   // waiting. Throws (naming the rank) when a rank fails or falls silent.
-  virtual void solve(const std::vector<std::string>& packed_tasks,
-                     const std::function<void(std::size_t, Result)>& done, const StopRequest& stop) = 0;
+  virtual void solve(const std::vector<std::string>& packed_tasks, const std::function<void(std::size_t, Result)>& done,
+                     const StopRequest& stop) = 0;
 };
 
 template <class Result>
@@ -89,10 +89,10 @@ class Campaign {
 
   struct Options {
     int threads = 1;
-    Sink sink;                               // may be empty
+    Sink sink;                                    // may be empty
     const std::vector<Result>* resume = nullptr;  // rows of an interrupted run, any order
-    StopRequest stop;                        // may be empty
-    RemoteSolver<Result>* remote = nullptr;  // set: tasks are solved there, not on these threads
+    StopRequest stop;                             // may be empty
+    RemoteSolver<Result>* remote = nullptr;       // set: tasks are solved there, not on these threads
     // Keep each thread's scratch from round to round (a worker rank's many small
     // rounds: CVODES memory is made once per thread, not once per batch).
     bool keep_scratch = false;
@@ -106,8 +106,8 @@ class Campaign {
 
   // Solves a round's tasks; returns their results in task order.
   template <RoundClient Client>
-    requires std::same_as<typename Client::Result, Result>
-  std::vector<Result> run_round(const Client& client, const std::vector<typename Client::Task>& tasks);
+  requires std::same_as<typename Client::Result, Result> std::vector<Result> run_round(
+      const Client& client, const std::vector<typename Client::Task>& tasks);
 
   [[nodiscard]] int rounds() const { return rounds_; }
   [[nodiscard]] int finished_tasks() const { return finished_; }  // in the rounds so far, resumed ones included
@@ -122,9 +122,8 @@ class Campaign {
 
 template <class Result>
 template <RoundClient Client>
-  requires std::same_as<typename Client::Result, Result>
-std::vector<Result> Campaign<Result>::run_round(const Client& client,
-                                                const std::vector<typename Client::Task>& tasks) {
+requires std::same_as<typename Client::Result, Result> std::vector<Result> Campaign<Result>::run_round(
+    const Client& client, const std::vector<typename Client::Task>& tasks) {
   using Part = typename Client::Part;
   const int count = static_cast<int>(tasks.size());
   std::vector<Result> done(count);
@@ -158,30 +157,30 @@ std::vector<Result> Campaign<Result>::run_round(const Client& client,
       if (!is_resumed[i] && j < parts[i].size()) items.emplace_back(i, static_cast<int>(j));
 
   if constexpr (requires(const typename Client::Task& t) { client.pack_task(t); }) {
-   if (options_.remote != nullptr) {
-    // Whole tasks go out (a task's parts then run on the remote rank's threads); the
-    // results, pure functions of their tasks, are the ones the threads here would give.
-    std::vector<std::string> packed;
-    std::vector<int> index;
-    for (int i = 0; i < count; ++i)
-      if (!is_resumed[i]) {
-        packed.push_back(client.pack_task(tasks[i]));
-        index.push_back(i);
-      }
-    bool stop_asked = false;
-    options_.remote->solve(
-        packed,
-        [&](std::size_t k, Result r) {
-          done[index[k]] = std::move(r);
-          if (options_.sink) options_.sink(done[index[k]]);
-        },
-        [&] { return stop_asked = stop_asked || (options_.stop && options_.stop()); });
-    if (stop_asked)
-      throw RunStopped("the run was stopped after " + std::to_string(finished_) + " tasks of earlier rounds");
-    ++rounds_;
-    finished_ += count;
-    return done;
-   }
+    if (options_.remote != nullptr) {
+      // Whole tasks go out (a task's parts then run on the remote rank's threads); the
+      // results, pure functions of their tasks, are the ones the threads here would give.
+      std::vector<std::string> packed;
+      std::vector<int> index;
+      for (int i = 0; i < count; ++i)
+        if (!is_resumed[i]) {
+          packed.push_back(client.pack_task(tasks[i]));
+          index.push_back(i);
+        }
+      bool stop_asked = false;
+      options_.remote->solve(
+          packed,
+          [&](std::size_t k, Result r) {
+            done[index[k]] = std::move(r);
+            if (options_.sink) options_.sink(done[index[k]]);
+          },
+          [&] { return stop_asked = stop_asked || (options_.stop && options_.stop()); });
+      if (stop_asked)
+        throw RunStopped("the run was stopped after " + std::to_string(finished_) + " tasks of earlier rounds");
+      ++rounds_;
+      finished_ += count;
+      return done;
+    }
   } else {
     ATTAIN_ASSERT(options_.remote == nullptr, "this kind of task cannot be solved on other ranks");
   }
@@ -259,8 +258,7 @@ std::vector<Result> Campaign<Result>::run_round(const Client& client,
     }
   }
   if (error) std::rethrow_exception(error);
-  if (stopped)
-    throw RunStopped("the run was stopped after " + std::to_string(finished_) + " tasks of earlier rounds");
+  if (stopped) throw RunStopped("the run was stopped after " + std::to_string(finished_) + " tasks of earlier rounds");
   ++rounds_;
   finished_ += count;
   return done;

@@ -15,9 +15,15 @@ TaskStatus TaskStatus::failure(std::string why, StopReason reason) {
 std::string TaskStatus::text() const {
   std::string s;
   switch (kind) {
-    case TaskKind::kOk: s = "ok: " + std::string(to_string(reason)); break;
-    case TaskKind::kStopped: s = "stopped: " + std::string(to_string(reason)); break;
-    case TaskKind::kFailed: s = "failed: " + message; break;
+    case TaskKind::kOk:
+      s = "ok: " + std::string(to_string(reason));
+      break;
+    case TaskKind::kStopped:
+      s = "stopped: " + std::string(to_string(reason));
+      break;
+    case TaskKind::kFailed:
+      s = "failed: " + message;
+      break;
   }
   if (s.size() > kMaxStatusLength) {
     std::size_t cut = kMaxStatusLength;

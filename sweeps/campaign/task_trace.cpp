@@ -9,9 +9,9 @@ void TaskTrace::append(int solve, const OptimizerSummary& s, const std::vector<d
   ATTAIN_ASSERT(x.size() == s.trace.size() * p, "a trace's parameters do not match its records");
   for (std::size_t k = 0; k < s.trace.size(); ++k) {
     const IterationRecord& r = s.trace[k];
-    values.insert(values.end(), {static_cast<double>(solve), static_cast<double>(r.iteration), r.cost,
-                                 r.projected_gradient, r.step, static_cast<double>(evaluations_before_ + r.evaluations),
-                                 seconds_before_ + r.thread_seconds});
+    values.insert(values.end(),
+                  {static_cast<double>(solve), static_cast<double>(r.iteration), r.cost, r.projected_gradient, r.step,
+                   static_cast<double>(evaluations_before_ + r.evaluations), seconds_before_ + r.thread_seconds});
     values.insert(values.end(), x.begin() + static_cast<std::ptrdiff_t>(k * p),
                   x.begin() + static_cast<std::ptrdiff_t>((k + 1) * p));
   }

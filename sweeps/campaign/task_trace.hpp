@@ -18,8 +18,8 @@ struct TaskTrace {
   // An entry's fixed fields, then `parameters` values (an identification's
   // estimates at that iterate, natural units). Evaluations and thread time count
   // from the task's first solve.
-  static constexpr std::array<const char*, 7> kFields = {"solve",       "iteration",   "cost",          "projected_gradient",
-                                                        "step",        "evaluations", "thread_seconds"};
+  static constexpr std::array<const char*, 7> kFields = {"solve", "iteration",   "cost",          "projected_gradient",
+                                                         "step",  "evaluations", "thread_seconds"};
   enum Field { kSolve, kIteration, kCost, kProjectedGradient, kStep, kEvaluations, kThreadSeconds };
 
   int parameters = 0;

@@ -72,8 +72,7 @@ Eigen::MatrixXd readable_basis(const Eigen::MatrixXd& null_space) {
 
 // "1·M_z − 1·M_c": scaled so the largest |coefficient| is 1 and positive (the
 // first of equal ones), terms below 1e-3 dropped.
-std::string describe_direction(Eigen::VectorXd direction, const std::vector<std::string>& names,
-                               int* terms_shown) {
+std::string describe_direction(Eigen::VectorXd direction, const std::vector<std::string>& names, int* terms_shown) {
   const double largest = direction.cwiseAbs().maxCoeff();
   Eigen::Index lead = 0;
   while (std::abs(direction(lead)) < largest * (1.0 - 1e-9)) ++lead;
@@ -103,9 +102,8 @@ double median(std::vector<double> values) {
 }  // namespace
 
 std::vector<int> group_optima(const std::vector<double>& costs,
-                              const std::vector<std::vector<double>>& scaled_estimates,
-                              double cost_tolerance, double cost_floor, double distance_tolerance,
-                              bool merge_equal_cost) {
+                              const std::vector<std::vector<double>>& scaled_estimates, double cost_tolerance,
+                              double cost_floor, double distance_tolerance, bool merge_equal_cost) {
   if (costs.size() != scaled_estimates.size())
     throw InputError("group_optima: " + std::to_string(costs.size()) + " costs but " +
                      std::to_string(scaled_estimates.size()) + " estimates");
@@ -117,8 +115,7 @@ std::vector<int> group_optima(const std::vector<double>& costs,
   for (std::size_t i = 0; i < costs.size(); ++i)
     if (std::isfinite(costs[i])) order.push_back(i);
   // Stable: equal costs keep the order of the start index.
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return costs[a] < costs[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return costs[a] < costs[b]; });
   if (!order.empty()) {
     const std::size_t p = scaled_estimates[order.front()].size();
     for (const std::size_t i : order)
@@ -154,23 +151,20 @@ std::vector<int> group_optima(const std::vector<double>& costs,
   return optimum;
 }
 
-IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
-                                              const std::vector<std::string>& names,
+IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S, const std::vector<std::string>& names,
                                               const std::vector<std::vector<double>>& best_optimum_estimates,
                                               double rank_tolerance) {
   const Eigen::Index p = S.cols();
   if (p < 1) throw InputError("analyse_identifiability: the sensitivity matrix has no columns");
   if (static_cast<Eigen::Index>(names.size()) != p)
-    throw InputError("analyse_identifiability: " + std::to_string(names.size()) + " names for " +
-                     std::to_string(p) + " parameters");
-  if (!S.allFinite())
-    throw InputError("analyse_identifiability: the sensitivity matrix has a non-finite entry");
+    throw InputError("analyse_identifiability: " + std::to_string(names.size()) + " names for " + std::to_string(p) +
+                     " parameters");
+  if (!S.allFinite()) throw InputError("analyse_identifiability: the sensitivity matrix has a non-finite entry");
   require_non_negative(rank_tolerance, "rank_tolerance");
   for (std::size_t s = 0; s < best_optimum_estimates.size(); ++s)
     if (static_cast<Eigen::Index>(best_optimum_estimates[s].size()) != p)
       throw InputError("analyse_identifiability: estimate " + std::to_string(s) + " has " +
-                       std::to_string(best_optimum_estimates[s].size()) + " parameters, expected " +
-                       std::to_string(p));
+                       std::to_string(best_optimum_estimates[s].size()) + " parameters, expected " + std::to_string(p));
 
   IdentifiabilityReport report;
   Eigen::MatrixXd V = Eigen::MatrixXd::Identity(p, p);  // no residuals: nothing is determined
@@ -222,14 +216,16 @@ IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
   std::ostringstream out;
   std::vector<std::string> values;
   for (const double s : report.singular_values) values.push_back(short_number(s));
-  const std::string numbers = "(rank " + std::to_string(rank) + " of " + std::to_string(p) +
-                              "; singular values " + (values.empty() ? "none" : join(values, ", ")) + ")";
+  const std::string numbers = "(rank " + std::to_string(rank) + " of " + std::to_string(p) + "; singular values " +
+                              (values.empty() ? "none" : join(values, ", ")) + ")";
   const int pi = static_cast<int>(p), ri = report.rank;
   if (rank == p) {
-    out << "The data determine " << (p == 1 ? "the parameter" : "all " + std::to_string(p) + " parameters")
-        << " " << numbers << ".\n";
-    if (loose.empty()) out << "Fully identifiable: every parameter is determined by the data.\n";
-    else out << "Identifiable in principle (full rank), but not every parameter in practice:\n";
+    out << "The data determine " << (p == 1 ? "the parameter" : "all " + std::to_string(p) + " parameters") << " "
+        << numbers << ".\n";
+    if (loose.empty())
+      out << "Fully identifiable: every parameter is determined by the data.\n";
+    else
+      out << "Identifiable in principle (full rank), but not every parameter in practice:\n";
   } else if (rank == 0) {
     out << "The data determine none of the " << counted(pi, "parameter", "parameters") << " " << numbers
         << ": the fit does not depend on them.\n";
@@ -260,8 +256,8 @@ IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
     const double s_weak = report.singular_values[static_cast<std::size_t>(rank - 1)];
     out << "Weakly determined: " << join(loose, ", ")
         << " vary across the best optimum's equally good starts. The weakest determined direction, "
-        << describe_direction(V.col(rank - 1), names, &terms) << ", has singular value " << short_number(s_weak)
-        << " (" << short_number(s_weak / s_max) << " of the largest).\n";
+        << describe_direction(V.col(rank - 1), names, &terms) << ", has singular value " << short_number(s_weak) << " ("
+        << short_number(s_weak / s_max) << " of the largest).\n";
   }
   if (!best_optimum_estimates.empty()) {
     out << "Spread across the best optimum's "

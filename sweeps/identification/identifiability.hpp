@@ -28,22 +28,22 @@ namespace attain {
 // InputError: sizes differ (costs vs estimates, or estimates of successful starts
 // among themselves), a tolerance or the floor is negative or NaN.
 std::vector<int> group_optima(const std::vector<double>& costs,
-                              const std::vector<std::vector<double>>& scaled_estimates,
-                              double cost_tolerance, double cost_floor, double distance_tolerance,
-                              bool merge_equal_cost = true);
+                              const std::vector<std::vector<double>>& scaled_estimates, double cost_tolerance,
+                              double cost_floor, double distance_tolerance, bool merge_equal_cost = true);
 
 struct IdentifiabilityReport {
   std::vector<double> singular_values;  // of S (residuals × parameters), descending; min(rows, p) of them
   int rank = 0;                         // number of singular values > rank_tolerance · s_max
-  Eigen::MatrixXd identifiable;         // p × rank: right singular vectors of the nonzero singular values (directions the data determine)
-  Eigen::MatrixXd null_space;           // p × (p − rank): orthonormal, the non-identifiable directions
-  std::vector<double> spread;           // per parameter: max − min over the given estimates (empty when none are given)
+  Eigen::MatrixXd
+      identifiable;  // p × rank: right singular vectors of the nonzero singular values (directions the data determine)
+  Eigen::MatrixXd null_space;  // p × (p − rank): orthonormal, the non-identifiable directions
+  std::vector<double> spread;  // per parameter: max − min over the given estimates (empty when none are given)
   std::vector<double> relative_spread;  // spread / max(|median|, tiny) (empty when none are given)
   // Parameters the rank calls determined (alone) whose relative spread across the
   // best optimum's starts still exceeds kWeakSpread: determined in principle, not in practice.
   std::vector<std::string> weakly_determined;
   static constexpr double kWeakSpread = 0.01;
-  std::string summary;                  // plain words, several lines
+  std::string summary;  // plain words, several lines
 };
 
 // S: sensitivities of the residuals to the parameters at the best estimate
@@ -58,8 +58,7 @@ struct IdentifiabilityReport {
 //
 // InputError: names.size() != S.cols(), S has no columns or a non-finite entry,
 // an estimate's length is not p, rank_tolerance is negative or NaN.
-IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S,
-                                              const std::vector<std::string>& names,
+IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S, const std::vector<std::string>& names,
                                               const std::vector<std::vector<double>>& best_optimum_estimates,
                                               double rank_tolerance = 1e-8);
 

@@ -100,8 +100,8 @@ class StartSolver {
         r.hessian.clear();
       }
     } catch (const InternalError&) {
-    throw;  // a bug: not a task's numerical trouble
-  } catch (const std::exception& e) {
+      throw;  // a bug: not a task's numerical trouble
+    } catch (const std::exception& e) {
       r.status = TaskStatus::failure(e.what());
     }
     return r;

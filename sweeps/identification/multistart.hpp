@@ -61,7 +61,7 @@ struct MultiStartOutcome {
   std::vector<int> optimum;         // per start: 0 = best optimum, -1 = failed
   int best_start = -1;
   double best_cost = std::numeric_limits<double>::quiet_NaN();
-  int optima = 0;                   // how many distinct optima
+  int optima = 0;  // how many distinct optima
   int starts_at_best = 0;
   IdentifiabilityReport identifiability;  // at the best start, w.r.t. θ
 };
@@ -69,9 +69,9 @@ struct MultiStartOutcome {
 // The model integrated at the best estimate, to draw it against the data: on a
 // fine grid over [0, last data time] and at the data times.
 struct IdentificationFit {
-  int start = -1;  // the start whose estimate it is; -1: none (no best start, or it cannot be integrated)
-  std::vector<double> t;          // the fine grid
-  std::vector<double> x;          // t.size() × n
+  int start = -1;         // the start whose estimate it is; -1: none (no best start, or it cannot be integrated)
+  std::vector<double> t;  // the fine grid
+  std::vector<double> x;  // t.size() × n
   std::vector<double> x_at_data;  // data times × n
 };
 IdentificationFit compute_fit(const IdentificationProblemData& problem, const MultiStartOutcome& outcome);

@@ -35,10 +35,11 @@ void ProfileConfig::validate() const {
                                                    " weights for " + std::to_string(q) + " parameters");
     bool any = false;
     for (int j = 0; j < q; ++j) {
-      if (!std::isfinite(c.weights[j])) throw InputError("profile.combinations", "'" + c.name + "' has a non-finite weight");
+      if (!std::isfinite(c.weights[j]))
+        throw InputError("profile.combinations", "'" + c.name + "' has a non-finite weight");
       if (c.weights[j] != 0.0 && !(hi[j] > lo[j]))
-        throw InputError("profile.combinations", "'" + c.name + "' holds '" + p.data().estimated[j].name +
-                                                     "', which is fixed (equal bounds)");
+        throw InputError("profile.combinations",
+                         "'" + c.name + "' holds '" + p.data().estimated[j].name + "', which is fixed (equal bounds)");
       any = any || c.weights[j] != 0.0;
     }
     if (!any) throw InputError("profile.combinations", "'" + c.name + "' has no parameter with a non-zero weight");
@@ -46,8 +47,8 @@ void ProfileConfig::validate() const {
   for (int j : parameters) {
     if (j < 0 || j >= q) throw InputError("profile.parameters", "index " + std::to_string(j) + " is not estimated");
     if (!(hi[j] > lo[j]))
-      throw InputError("profile.parameters", "'" + p.data().estimated[j].name +
-                                                 "' is held fixed (equal bounds): it has no profile");
+      throw InputError("profile.parameters",
+                       "'" + p.data().estimated[j].name + "' is held fixed (equal bounds): it has no profile");
   }
 }
 
@@ -163,8 +164,9 @@ class ProfileSolver {
       if (ak >= est[k].lower && ak <= est[k].upper && here > room) pivot = k, room = here;
     }
     if (pivot < 0) {
-      r.status = TaskStatus::failure("no member of the combination can take up the change from the last point "
-                                     "within its bounds");
+      r.status = TaskStatus::failure(
+          "no member of the combination can take up the change from the last point "
+          "within its bounds");
       return r;
     }
     identification::HeldCombination f(problem_, integrator, w, pivot, t.value);
@@ -184,13 +186,13 @@ constexpr int kBisections = 4;
 
 struct Walk {
   int parameter = 0, direction = 0;
-  double h = 0.0;      // the step in θ
-  int steps = 0;       // taken so far
-  int last = -1;       // index of the walk's last point (−1: the best estimate)
-  int below = -1;      // its last point under the threshold (−1: the best estimate)
-  int above = -1;      // once crossed: the nearest point over it
+  double h = 0.0;  // the step in θ
+  int steps = 0;   // taken so far
+  int last = -1;   // index of the walk's last point (−1: the best estimate)
+  int below = -1;  // its last point under the threshold (−1: the best estimate)
+  int above = -1;  // once crossed: the nearest point over it
   int bisections = 0;
-  std::string end;     // why it ended; empty while it goes on
+  std::string end;  // why it ended; empty while it goes on
 };
 
 // The θ where the walk's profile crosses ΔJ, between its last two points: linear
@@ -334,8 +336,10 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
         if (kBisections == 0) walk.end = "crossed";
       } else {
         walk.below = index;
-        if (p.value == (walk.direction < 0 ? lo[p.parameter] : hi[p.parameter])) walk.end = "bound";
-        else if (walk.steps >= config.max_steps) walk.end = "steps";
+        if (p.value == (walk.direction < 0 ? lo[p.parameter] : hi[p.parameter]))
+          walk.end = "bound";
+        else if (walk.steps >= config.max_steps)
+          walk.end = "steps";
       }
     }
   }

@@ -45,11 +45,11 @@ struct ProfileConfig {
   // sets each walk's first step (a quarter of the interval it predicts), so that a
   // steep profile is not stepped over.
   std::vector<double> hessian;
-  std::vector<int> parameters;      // indices into the estimated parameters; empty: all (unless combinations)
+  std::vector<int> parameters;  // indices into the estimated parameters; empty: all (unless combinations)
   std::vector<ProfileCombination> combinations;  // profiled too, as indices q, q + 1, ...
-  double level = 0.95;              // confidence level of the threshold
-  double step = 0.02;               // a walk's step, as a fraction of the parameter's θ range
-  int max_steps = 100;              // per direction
+  double level = 0.95;                           // confidence level of the threshold
+  double step = 0.02;                            // a walk's step, as a fraction of the parameter's θ range
+  int max_steps = 100;                           // per direction
 
   void validate() const;  // InputError naming the field ("profile.level", ...)
 };
@@ -67,9 +67,9 @@ double profile_threshold(const ProfileConfig& config);
 // What a profile holds: an estimated parameter j < q (its value θ_j on the search
 // scale), or combination m as index q + m (its value Σ w α in natural units).
 struct ProfilePoint : TaskRecord {
-  int parameter = 0;   // index into the estimated parameters, or q + m for combination m
-  int direction = 0;   // −1 down, +1 up
-  int step = 0;        // 1, 2, ... along the walk
+  int parameter = 0;  // index into the estimated parameters, or q + m for combination m
+  int direction = 0;  // −1 down, +1 up
+  int step = 0;       // 1, 2, ... along the walk
   double value = std::numeric_limits<double>::quiet_NaN();  // θ_j held (a combination's value)
   std::vector<double> theta;  // every parameter at the optimum over the others (θ_j = value)
   double cost = std::numeric_limits<double>::quiet_NaN();
@@ -89,9 +89,9 @@ struct ParameterProfile {
 };
 
 struct ProfileOutcome {
-  std::vector<ProfilePoint> points;  // by id (round-major)
+  std::vector<ProfilePoint> points;        // by id (round-major)
   std::vector<ParameterProfile> profiles;  // in the order of config.parameters
-  double threshold = 0.0;  // ΔJ
+  double threshold = 0.0;                  // ΔJ
   int rounds = 0;
 };
 

@@ -35,17 +35,21 @@ class ParameterObjective : public BoxObjective, public BoxLeastSquares {
     const std::vector<double> lo(q_, 0.0), hi(q_, 1.0);
     options.record_iterates = options.record_trace;
     switch (method) {
-      case OptimizerMethod::kLbfgsb: return minimize_lbfgsb(*this, lo, hi, v, options);
-      case OptimizerMethod::kThesisCg: return minimize_thesis_cg(*this, lo, hi, v, options);
-      case OptimizerMethod::kProjectedLm: return minimize_projected_lm(*this, lo, hi, v, options);
+      case OptimizerMethod::kLbfgsb:
+        return minimize_lbfgsb(*this, lo, hi, v, options);
+      case OptimizerMethod::kThesisCg:
+        return minimize_thesis_cg(*this, lo, hi, v, options);
+      case OptimizerMethod::kProjectedLm:
+        return minimize_projected_lm(*this, lo, hi, v, options);
     }
     ATTAIN_ASSERT(false, "every optimiser method is handled");
     return {};
   }
   // A solve's status: finished for its stop reason, or failed with the integrator's words.
   [[nodiscard]] TaskStatus status_of(const OptimizerSummary& s) const {
-    return std::isfinite(s.cost) ? TaskStatus::finished(s.reason)
-                                 : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
+    return std::isfinite(s.cost)
+               ? TaskStatus::finished(s.reason)
+               : TaskStatus::failure(why_.empty() ? std::string(to_string(s.reason)) : why_, s.reason);
   }
   // A solve's trace as a task's, its iterates as natural parameters (empty when it kept none).
   [[nodiscard]] TaskTrace trace_of(const OptimizerSummary& s) {

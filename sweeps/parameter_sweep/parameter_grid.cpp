@@ -13,18 +13,24 @@ namespace attain {
 
 std::string_view to_string(SweptQuantity q) {
   switch (q) {
-    case SweptQuantity::kParameter: return "parameter";
-    case SweptQuantity::kInitialState: return "x0";
-    case SweptQuantity::kTarget: return "target";
+    case SweptQuantity::kParameter:
+      return "parameter";
+    case SweptQuantity::kInitialState:
+      return "x0";
+    case SweptQuantity::kTarget:
+      return "target";
   }
   return "?";
 }
 
 std::string_view to_string(AxisSpacing s) {
   switch (s) {
-    case AxisSpacing::kListed: return "listed";
-    case AxisSpacing::kLinear: return "linear";
-    case AxisSpacing::kLog: return "log";
+    case AxisSpacing::kListed:
+      return "listed";
+    case AxisSpacing::kLinear:
+      return "linear";
+    case AxisSpacing::kLog:
+      return "log";
   }
   return "?";
 }
@@ -94,7 +100,7 @@ TimeSweepConfig ParameterGrid::config_with(const TimeSweepConfig& base, const st
     const SweptAxis& ax = axes[a];
     std::vector<double>& into = ax.quantity == SweptQuantity::kParameter      ? d.parameters
                                 : ax.quantity == SweptQuantity::kInitialState ? d.x0
-                                                                               : d.target;
+                                                                              : d.target;
     into[static_cast<std::size_t>(ax.index)] = v[a];
   }
   return c;
@@ -135,9 +141,9 @@ void ParameterSweepConfig::validate() const {
                                             std::to_string(kLargeGrid) +
                                             "), each a whole time sweep; pass --allow-large-grid to run it");
   if (concurrent_points < 1 || concurrent_points > kMostConcurrentPoints)
-    throw InputError("parameter_sweep.concurrent_points", std::to_string(concurrent_points) + " must be between 1 and " +
-                                                              std::to_string(kMostConcurrentPoints) +
-                                                              " (each is a thread and a whole sweep's state)");
+    throw InputError("parameter_sweep.concurrent_points",
+                     std::to_string(concurrent_points) + " must be between 1 and " +
+                         std::to_string(kMostConcurrentPoints) + " (each is a thread and a whole sweep's state)");
   // Run-wide task ids are 32-bit: a grid point's sweep takes its grid, the
   // bracket's checks and a few dozen refinement tasks.
   const std::int64_t tasks_per_point = base.points + 200;

@@ -89,8 +89,8 @@ class PointTaskClient {
                        std::to_string(t.point) + " under that id");
     if (r.values != grid_.values(t.point))
       throw InputError("cannot resume: stored task " + std::to_string(t.id) + " was solved at " +
-                       describe_values(r.values) + ", but grid point " + std::to_string(t.point) +
-                       " of this spec is " + grid_.describe(t.point));
+                       describe_values(r.values) + ", but grid point " + std::to_string(t.point) + " of this spec is " +
+                       grid_.describe(t.point));
     TauResult local = r;
     local.id = r.point_task;
     t.solver->check_resumed(t.task, local);
@@ -214,7 +214,7 @@ ParameterSweepOutcome PooledRounds::run() {
   const auto points = static_cast<int>(config_.grid.size());
   ParameterSweepOutcome out;
   out.points.resize(static_cast<std::size_t>(points));
-  std::vector<std::unique_ptr<Driver>> live;  // in grid order
+  std::vector<std::unique_ptr<Driver>> live;                                            // in grid order
   live.reserve(static_cast<std::size_t>(std::min(config_.concurrent_points, points)));  // no throw once started
   int next_point = 0, next_id = 0;
   try {
@@ -340,8 +340,10 @@ std::vector<PointTauResult> PointTaskServer::solve(const std::vector<std::string
   while (state_->seen.size() > keep && look-- > 0) {
     const int oldest = state_->seen.front();
     state_->seen.pop_front();
-    if (std::find(in_batch.begin(), in_batch.end(), oldest) != in_batch.end()) state_->seen.push_back(oldest);
-    else state_->solvers.erase(oldest);
+    if (std::find(in_batch.begin(), in_batch.end(), oldest) != in_batch.end())
+      state_->seen.push_back(oldest);
+    else
+      state_->solvers.erase(oldest);
   }
   return state_->campaign.run_round(state_->client, tasks);
 }

@@ -12,8 +12,8 @@ PolicyEntry make_policy_entry(const ParameterGrid& grid, const PointOutcome& o) 
   PolicyEntry e;
   e.point = o.point;
   e.values = grid.values(o.point);
-  e.failed = std::all_of(o.sweep.tasks.begin(), o.sweep.tasks.end(),
-                         [](const TauResult& r) { return r.status.failed(); });
+  e.failed =
+      std::all_of(o.sweep.tasks.begin(), o.sweep.tasks.end(), [](const TauResult& r) { return r.status.failed(); });
   e.reached = o.sweep.reached;
   e.tau_star = o.sweep.tau_star;
   e.bracket_lo = o.sweep.bracket_lo;
@@ -28,10 +28,14 @@ PolicyEntry make_policy_entry(const ParameterGrid& grid, const PointOutcome& o) 
 
 std::string_view to_string(RecallMethod m) {
   switch (m) {
-    case RecallMethod::kGridPoint: return "grid point";
-    case RecallMethod::kNearest: return "nearest";
-    case RecallMethod::kInterpolated: return "interpolated";
-    case RecallMethod::kExtrapolated: return "extrapolated";
+    case RecallMethod::kGridPoint:
+      return "grid point";
+    case RecallMethod::kNearest:
+      return "nearest";
+    case RecallMethod::kInterpolated:
+      return "interpolated";
+    case RecallMethod::kExtrapolated:
+      return "extrapolated";
   }
   return "?";
 }
@@ -143,8 +147,8 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
   auto use_nearest = [&](std::string note) {
     const PolicyEntry& e = table.entries[static_cast<std::size_t>(nearest)];
     if (!e.policy.available)
-      throw InputError("--at", "the nearest grid point, " + table.grid.describe(nearest) + ", has no policy: " +
-                                   e.message + (note.empty() ? "" : " (" + note + ")"));
+      throw InputError("--at", "the nearest grid point, " + table.grid.describe(nearest) +
+                                   ", has no policy: " + e.message + (note.empty() ? "" : " (" + note + ")"));
     r.method = on_grid ? RecallMethod::kGridPoint : RecallMethod::kNearest;
     r.points = {nearest};
     r.weights = {1.0};
@@ -181,8 +185,7 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
     weights.push_back(w);
   }
   for (int c : corners)
-    if (std::string why = unusable(table, c); !why.empty())
-      return use_nearest("not interpolated: " + why);
+    if (std::string why = unusable(table, c); !why.empty()) return use_nearest("not interpolated: " + why);
   const Policy& first = table.entries[static_cast<std::size_t>(corners[0])].policy;
   for (int c : corners) {
     const Policy& p = table.entries[static_cast<std::size_t>(c)].policy;

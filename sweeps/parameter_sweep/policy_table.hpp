@@ -53,11 +53,11 @@ struct RecallOptions {
 
 struct RecalledPolicy {
   RecallMethod method = RecallMethod::kNearest;
-  std::vector<double> at;            // the values asked for
-  std::vector<int> points;           // the grid points used
-  std::vector<double> weights;       // their weights (interpolation), or {1}
-  bool reached = false;              // the points used reach the target
-  double tau = 0.0;                  // τ* (or τ0 of the nearest point)
+  std::vector<double> at;             // the values asked for
+  std::vector<int> points;            // the grid points used
+  std::vector<double> weights;        // their weights (interpolation), or {1}
+  bool reached = false;               // the points used reach the target
+  double tau = 0.0;                   // τ* (or τ0 of the nearest point)
   std::vector<ControlArcs> controls;  // the arcs and switching times
   int intervals = 0;
   std::vector<double> u;  // intervals × m on [0, tau]

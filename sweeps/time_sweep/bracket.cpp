@@ -37,8 +37,7 @@ std::vector<double> ksection_points(const TauPoint& a, const TauPoint* prev, con
   return taus;
 }
 
-bool narrow(const std::vector<TauPoint>& points, const std::vector<int>& round, Bracket& bracket,
-            int refine_points) {
+bool narrow(const std::vector<TauPoint>& points, const std::vector<int>& round, Bracket& bracket, int refine_points) {
   const double width = points[bracket.b].tau - points[bracket.a].tau;
   Bracket next = bracket;
   for (int idx : round) {
@@ -61,7 +60,8 @@ bool nearer(const TauPoint& x, const TauPoint& incumbent) {
 std::vector<double> minimum_round_taus(const MinimumWindow& w, int refine_points, bool first_round) {
   const int p = refine_points;
   std::vector<double> taus;
-  for (int j = first_round ? 0 : 1; j <= (first_round ? p + 1 : p); ++j) taus.push_back(w.lo + j * (w.hi - w.lo) / (p + 1));
+  for (int j = first_round ? 0 : 1; j <= (first_round ? p + 1 : p); ++j)
+    taus.push_back(w.lo + j * (w.hi - w.lo) / (p + 1));
   return taus;
 }
 

@@ -63,7 +63,6 @@ struct MinimumWindow {
 };
 std::vector<double> minimum_round_taus(const MinimumWindow& w, int refine_points, bool first_round);
 // The next window: one round's spacing either side of the best τ so far, kept in [tau_min, tau_max].
-MinimumWindow shrink_window(const MinimumWindow& w, double best_tau, int refine_points, double tau_min,
-                            double tau_max);
+MinimumWindow shrink_window(const MinimumWindow& w, double best_tau, int refine_points, double tau_min, double tau_max);
 
 }  // namespace attain::bracket

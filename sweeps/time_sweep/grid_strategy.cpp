@@ -22,8 +22,10 @@ class GridStrategy final : public SearchStrategy {
       grid.push_back(plan.task(tau, plan.coarse_intervals(), c.grid_starts));
     const std::vector<int> g = plan.run_round(grid);
     const int first = bracket::first_reached(plan.points(), g);
-    if (first >= 0) refine_reached(plan, g, first);
-    else refine_minimum(plan, g);
+    if (first >= 0)
+      refine_reached(plan, g, first);
+    else
+      refine_minimum(plan, g);
   }
 
  private:
@@ -80,9 +82,9 @@ class GridStrategy final : public SearchStrategy {
         a = lo >= 0 ? plan.run_one(full(lo, {plan.warm_from(b)})) : -1;
       }
       if (early.empty() && !reached(b)) {
-        plan.finish_not_reached("the target is reached on the coarse grid (N = " +
-                                std::to_string(plan.coarse_intervals()) + ") but not at full resolution (N = " +
-                                std::to_string(full_n) + ") on [tau_min, tau_max]");
+        plan.finish_not_reached(
+            "the target is reached on the coarse grid (N = " + std::to_string(plan.coarse_intervals()) +
+            ") but not at full resolution (N = " + std::to_string(full_n) + ") on [tau_min, tau_max]");
         return;
       }
     }
@@ -107,8 +109,8 @@ class GridStrategy final : public SearchStrategy {
     const TimeSweepConfig& c = plan.config();
     std::vector<TauTask> round;
     const bracket::TauPoint* prev = br.prev >= 0 ? &plan.point(br.prev) : nullptr;
-    for (double tau : bracket::ksection_points(plan.point(br.a), prev, plan.point(br.b), guided, c.refine_points,
-                                               c.phi_tolerance)) {
+    for (double tau :
+         bracket::ksection_points(plan.point(br.a), prev, plan.point(br.b), guided, c.refine_points, c.phi_tolerance)) {
       std::vector<std::string> starts{"warm"};
       for (const auto& s : c.refine_starts)
         if (s != "warm") starts.push_back(s);

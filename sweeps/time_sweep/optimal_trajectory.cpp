@@ -5,8 +5,7 @@
 
 namespace attain {
 
-OptimalTrajectory compute_optimal_trajectory(const TerminalProblem& problem,
-                                             const std::vector<double>& u) {
+OptimalTrajectory compute_optimal_trajectory(const TerminalProblem& problem, const std::vector<double>& u) {
   OptimalTrajectory o;
   const TimeGrid& grid = problem.grid();
   const int n = problem.num_states(), m = problem.num_controls(), N = grid.intervals;

@@ -30,8 +30,7 @@ void SweepPlan::finish_reached(int a, int b) {
       << format_number(config_.phi_tolerance) << " first in [" << format_number(out_.bracket_lo) << ", "
       << format_number(out_.bracket_hi) << "])";
   if (results_[out_.bracket_lo_task].reached)
-    msg << "; polishing the lower end reached the target too, so tau* may be below "
-        << format_number(out_.bracket_lo);
+    msg << "; polishing the lower end reached the target too, so tau* may be below " << format_number(out_.bracket_lo);
   out_.message = msg.str();
   locate_phi_min();
 }
@@ -64,8 +63,7 @@ void SweepPlan::locate_phi_min() {
   for (int i = 0; i < static_cast<int>(results_.size()); ++i) {
     const TauResult& r = results_[i];
     if (r.status.failed() || r.intervals != full_intervals()) continue;
-    if (best < 0 || r.phi < results_[best].phi || (r.phi == results_[best].phi && r.tau < results_[best].tau))
-      best = i;
+    if (best < 0 || r.phi < results_[best].phi || (r.phi == results_[best].phi && r.tau < results_[best].tau)) best = i;
   }
   if (best < 0) {  // only coarse results
     for (int i = 0; i < static_cast<int>(results_.size()); ++i)

@@ -24,8 +24,8 @@ void PolishOptions::validate() const {
 }
 
 using switching_time::Evaluation;
-using switching_time::Sequence;
 using switching_time::merge;
+using switching_time::Sequence;
 
 BangBangGuess bang_bang_structure(const std::vector<double>& u, int intervals, double tau,
                                   const std::vector<double>& lower, const std::vector<double>& upper,
@@ -40,8 +40,8 @@ BangBangGuess bang_bang_structure(const std::vector<double>& u, int intervals, d
     const std::size_t interior = a.arcs.find('0');
     if (interior != std::string::npos) {
       std::ostringstream why;
-      why << "control " << info.controls[j].name << " is between its bounds from t = "
-          << (interior == 0 ? 0.0 : a.switches[interior - 1]) << " to "
+      why << "control " << info.controls[j].name
+          << " is between its bounds from t = " << (interior == 0 ? 0.0 : a.switches[interior - 1]) << " to "
           << (interior + 1 == a.arcs.size() ? tau : a.switches[interior]) << " (arcs " << a.arcs
           << "): an interior or singular arc, which a bang-bang polish cannot represent";
       g.reason = why.str();
@@ -82,8 +82,8 @@ PolishResult polish_structure(const TerminalProblemData& problem_data, const Ban
   const Evaluation final_eval = switching_time::evaluate(problem, seq, tau, true, &x_final);
   result.polished = final_eval.status.ok && final_eval.norm <= 1e3 * tolerance;
   if (!result.polished) {
-    result.status = "failed: " + (final_eval.status.ok ? "the polished control ends " + std::to_string(final_eval.norm) +
-                                                             " from the target"
+    result.status = "failed: " + (final_eval.status.ok ? "the polished control ends " +
+                                                             std::to_string(final_eval.norm) + " from the target"
                                                        : final_eval.status.message);
   } else {
     result.status = "polished";

@@ -35,11 +35,11 @@
 namespace attain {
 
 struct PolishOptions {
-  double rtol = 1e-12;        // the polishing integrator (Dormand–Prince 5(4))
+  double rtol = 1e-12;  // the polishing integrator (Dormand–Prince 5(4))
   double atol = 1e-14;
   switching_time::SolveOptions solve;  // the Newton solves and the simplifications
   CertificateOptions certificate;      // the independent integrator and every check's threshold
-  void validate() const;  // InputError naming "polish.rtol", ...
+  void validate() const;               // InputError naming "polish.rtol", ...
 };
 
 // The control's structure as the grid solution shows it (switching_structure:
@@ -57,7 +57,6 @@ BangBangGuess bang_bang_structure(const std::vector<double>& u, int intervals, d
 
 using PolishCertificate = MinimumTimeCertificate;
 
-
 struct PolishResult {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   // "polished", "skipped: <why>" or "failed: <why>".
@@ -68,7 +67,7 @@ struct PolishResult {
   double tau = kNaN;        // the polished τ*
   BangBangControl control;  // its switching times
   int iterations = 0;
-  double residual = kNaN;   // ‖W(x(τ) − x_d)‖ by the polishing integrator
+  double residual = kNaN;  // ‖W(x(τ) − x_d)‖ by the polishing integrator
   PolishCertificate certificate;
   double seconds = 0.0;
 };

@@ -38,15 +38,13 @@ std::vector<double> starting_control(const TerminalProblem& problem, const std::
   return u;
 }
 
-std::vector<double> resample_control(const std::vector<double>& u, int from_intervals,
-                                     int to_intervals, int m) {
+std::vector<double> resample_control(const std::vector<double>& u, int from_intervals, int to_intervals, int m) {
   std::vector<double> v(static_cast<std::size_t>(to_intervals) * m);
   for (int j = 0; j < to_intervals; ++j) {
     // The source interval holding the midpoint of target interval j.
-    const int src = std::min(from_intervals - 1,
-                             static_cast<int>((2.0 * j + 1.0) * from_intervals / (2.0 * to_intervals)));
-    for (int c = 0; c < m; ++c)
-      v[static_cast<std::size_t>(j) * m + c] = u[static_cast<std::size_t>(src) * m + c];
+    const int src =
+        std::min(from_intervals - 1, static_cast<int>((2.0 * j + 1.0) * from_intervals / (2.0 * to_intervals)));
+    for (int c = 0; c < m; ++c) v[static_cast<std::size_t>(j) * m + c] = u[static_cast<std::size_t>(src) * m + c];
   }
   return v;
 }

@@ -18,8 +18,7 @@ namespace attain {
 // "warm": the solution at a neighbouring τ, its interval values kept (so rescaled
 //   to the new τ), resampled to this problem's N.
 inline const std::vector<std::string>& known_start_kinds() {
-  static const std::vector<std::string> kinds{"zero",         "upper",        "lower",
-                                              "bang_up_down", "bang_down_up", "warm"};
+  static const std::vector<std::string> kinds{"zero", "upper", "lower", "bang_up_down", "bang_down_up", "warm"};
   return kinds;
 }
 
@@ -30,7 +29,6 @@ std::vector<double> starting_control(const TerminalProblem& problem, const std::
 
 // A piecewise-constant control on `from_intervals` intervals, resampled to the
 // problem's N (exact when N is a multiple; otherwise the value at each interval's midpoint).
-std::vector<double> resample_control(const std::vector<double>& u, int from_intervals,
-                                     int to_intervals, int m);
+std::vector<double> resample_control(const std::vector<double>& u, int from_intervals, int to_intervals, int m);
 
 }  // namespace attain

@@ -37,8 +37,10 @@ std::vector<ControlArcs> switching_structure(const std::vector<double>& u, int i
     for (int j = 0; j < intervals; ++j) {
       const int s = side(j);
       on_bound += s != 0 ? 1 : 0;
-      if (!runs.empty() && runs.back().side == s) runs.back().end = j + 1;
-      else runs.push_back({s, j, j + 1});
+      if (!runs.empty() && runs.back().side == s)
+        runs.back().end = j + 1;
+      else
+        runs.push_back({s, j, j + 1});
     }
     // Short runs off the bounds are switches (between different bounds), blips
     // (between the same bound: merged into it) or, at either end of [0, τ], part of
@@ -51,8 +53,10 @@ std::vector<ControlArcs> switching_structure(const std::vector<double>& u, int i
       const bool between_different = r > 0 && r + 1 < runs.size() && runs[r - 1].side != runs[r + 1].side;
       const bool absorbed = length <= (between_different ? longest_switch : kMaxSwitchIntervals);
       if (run.side == 0 && absorbed && runs.size() > 1) continue;
-      if (!arcs.empty() && arcs.back().side == run.side) arcs.back().end = run.end;
-      else arcs.push_back(run);
+      if (!arcs.empty() && arcs.back().side == run.side)
+        arcs.back().end = run.end;
+      else
+        arcs.push_back(run);
     }
     ControlArcs& a = out[c];
     a.bang_fraction = intervals > 0 ? static_cast<double>(on_bound) / intervals : 0.0;

@@ -53,10 +53,12 @@ class ThesisStrategy final : public SearchStrategy {
   static void bisect(SweepPlan& plan, int a, int b) {
     while (plan.result(b).tau - plan.result(a).tau > plan.config().refine_to) {
       const double mid = 0.5 * (plan.result(a).tau + plan.result(b).tau);
-      const int r = plan.run_one(
-          plan.task(mid, plan.full_intervals(), {"warm"}, {plan.warm_from(b), plan.warm_from(a)}));
-      if (plan.result(r).reached) b = r;
-      else a = r;
+      const int r =
+          plan.run_one(plan.task(mid, plan.full_intervals(), {"warm"}, {plan.warm_from(b), plan.warm_from(a)}));
+      if (plan.result(r).reached)
+        b = r;
+      else
+        a = r;
     }
     plan.finish_reached(a, b);
   }

@@ -31,8 +31,7 @@ void TimeSweepConfig::validate() const {
   positive(tau_min, "sweep.tau_min");
   positive(tau_max, "sweep.tau_max");
   if (tau_min >= tau_max)
-    throw InputError("sweep.tau_min",
-                     format_number(tau_min) + " must be below tau_max = " + format_number(tau_max));
+    throw InputError("sweep.tau_min", format_number(tau_min) + " must be below tau_max = " + format_number(tau_max));
   if (points < 2) throw InputError("sweep.points", std::to_string(points) + " must be at least 2");
   positive(phi_tolerance, "sweep.phi_tolerance");
   positive(refine_to, "sweep.refine_to");
@@ -44,9 +43,9 @@ void TimeSweepConfig::validate() const {
                                             format_number(tau_max) + ": at least " + format_number(resolvable));
   if (refine_points < 1) throw InputError("sweep.refine_points", std::to_string(refine_points) + " must be at least 1");
   if (coarse_intervals < 0 || coarse_intervals > problem.grid.intervals)
-    throw InputError("sweep.coarse_intervals", std::to_string(coarse_intervals) +
-                                                   " must be between 0 (off) and controls.intervals = " +
-                                                   std::to_string(problem.grid.intervals));
+    throw InputError("sweep.coarse_intervals",
+                     std::to_string(coarse_intervals) +
+                         " must be between 0 (off) and controls.intervals = " + std::to_string(problem.grid.intervals));
   if (coarse_intervals > 0 && problem.grid.intervals % coarse_intervals != 0)
     throw InputError("sweep.coarse_intervals", std::to_string(coarse_intervals) + " must divide controls.intervals = " +
                                                    std::to_string(problem.grid.intervals) +

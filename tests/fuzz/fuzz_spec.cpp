@@ -25,7 +25,8 @@ bool slow_on_purpose(const std::string& text) {
     std::size_t k = at + 7;
     while (k < text.size() && (text[k] == ' ' || text[k] == '\t' || text[k] == '=' || text[k] == '"')) ++k;
     std::size_t digits = 0;
-    while (k + digits < text.size() && (std::isdigit(static_cast<unsigned char>(text[k + digits])) || text[k + digits] == '_'))
+    while (k + digits < text.size() &&
+           (std::isdigit(static_cast<unsigned char>(text[k + digits])) || text[k + digits] == '_'))
       ++digits;
     if (digits > 4 || (k < text.size() && (text[k] == '+' || text[k] == '0'))) return true;  // 10^4 or more, or odd
   }
