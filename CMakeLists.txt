@@ -135,13 +135,15 @@ add_custom_target(attain_version_header
 
 # Include walls. Each library's include path exposes only its own folder, and a
 # library sees another's only by linking it, so the rules are the link graph:
-#   engine  -> engine (+ Eigen, SUNDIALS, lbfgsb)
-#   models  -> engine, models
-#   sweeps  -> engine, models, sweeps (never io)
-#   io      -> everything
+#   engine    -> engine (+ Eigen, SUNDIALS, lbfgsb)
+#   models    -> engine, models
+#   sweeps    -> engine, models, sweeps (never io)
+#   io/spec   -> engine, models, sweeps, io/spec, io/models (never io/store, io/cli)
+#   io/store  -> engine, models, sweeps, io/store (never io/spec, io/cli)
+#   io/cli    -> everything
 # A forbidden include ("io/..." in sweeps/, "sweeps/..." in engine/) then fails to
-# compile. The root of library <room> is ${ATTAIN_INCLUDE_ROOTS}/<room>, holding a
-# single entry: a symbolic link <room> -> the source folder. A link rather than a
+# compile. The root of library <room> is ${ATTAIN_INCLUDE_ROOTS}/<room> ('/' as '_'),
+# holding a single entry: a symbolic link <room> -> the source folder. A link rather than a
 # copy: it is made at configure time, so a fresh clone needs nothing more, and it
 # follows every edit, so incremental builds never read a stale header (a copy
 # would need a copy step per header and still shows the copy in diagnostics).
@@ -151,13 +153,20 @@ add_custom_target(attain_version_header
 # Not covered: a "../" relative include walks out of any root; none is used.
 set(ATTAIN_INCLUDE_ROOTS ${CMAKE_BINARY_DIR}/include_roots)
 function(attain_include_root target room)
-  set(root ${ATTAIN_INCLUDE_ROOTS}/${room})
-  file(MAKE_DIRECTORY ${root})
+  string(REPLACE "/" "_" name ${room})
+  set(root ${ATTAIN_INCLUDE_ROOTS}/${name})
+  get_filename_component(parent ${root}/${room} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${room} ${root}/${room} RESULT failed SYMBOLIC)
   if(failed)
     message(FATAL_ERROR "cannot link ${root}/${room} -> ${PROJECT_SOURCE_DIR}/${room}: ${failed}")
   endif()
-  target_include_directories(${target} PUBLIC ${root})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
 endfunction()
 
 add_subdirectory(engine)

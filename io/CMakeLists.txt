@@ -1,10 +1,35 @@
-add_library(attain_io
+# io/ is four libraries behind their own include walls (../CMakeLists.txt):
+#   attain_spec   io/spec, io/models: a spec read into the configs the engine runs
+#                 (and an inline model built for it); never the store or the CLI
+#   attain_store  io/store: journals and results files, written and read by the
+#                 kinds' schemas; never a spec or the CLI
+#   attain_cli    io/cli: the commands, on top of both
+#   a transport   io/mpi: how a run reaches other ranks (below)
+# HDF5's C and C++ APIs, for what reads or writes HDF5 files (the tests that read results too).
+add_library(attain_hdf5 INTERFACE)
+target_include_directories(attain_hdf5 INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(attain_hdf5 INTERFACE ${ATTAIN_HDF5_LIBRARIES} ZLIB::ZLIB)
+if(ATTAIN_STATIC_LIBS)
+  target_link_options(attain_hdf5 INTERFACE "LINKER:--as-needed")  # see ATTAIN_STATIC_LIBS in ../CMakeLists.txt
+endif()
+
+add_library(attain_spec
   spec/toml_reader.cpp
   spec/spec_common.cpp
   spec/inline_model_spec.cpp
   spec/sweep_spec.cpp
   spec/parameter_sweep_spec.cpp
   spec/identify_spec.cpp
+  models/model_builder.cpp
+)
+attain_include_root(attain_spec io/spec)
+attain_include_root(attain_spec io/models)
+# HDF5: an identification's data may be a dataset of an HDF5 file (read with the spec).
+target_include_directories(attain_spec PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(attain_spec PUBLIC attain_models attain_sweeps toml11::toml11 attain_hdf5)
+add_dependencies(attain_spec attain_version_header)
+
+add_library(attain_store
   store/h5.cpp
   store/output_file.cpp
   store/seal.cpp
@@ -15,6 +40,18 @@ add_library(attain_io
   store/attribute_schema.cpp
   store/identify_store.cpp
   store/profile_store.cpp
+)
+attain_include_root(attain_store io/store)
+target_include_directories(attain_store PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(attain_store PUBLIC attain_sweeps attain_hdf5 OpenMP::OpenMP_CXX Threads::Threads)
+add_dependencies(attain_store attain_version_header)
+
+# The transport's interface (mpi_run.hpp, the coordinator): headers over the store's rows.
+add_library(attain_mpi_headers INTERFACE)
+attain_include_root(attain_mpi_headers io/mpi)
+target_link_libraries(attain_mpi_headers INTERFACE attain_store)
+
+add_library(attain_cli
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp
@@ -34,17 +71,15 @@ add_library(attain_io
   cli/run_options.cpp
   cli/model_libraries.cpp
   cli/commands_model_tools.cpp
-  models/model_builder.cpp
 )
-attain_include_root(attain_io io)
-target_include_directories(attain_io PUBLIC ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-if(ATTAIN_STATIC_LIBS)
-  target_link_options(attain_io INTERFACE "LINKER:--as-needed")  # see ATTAIN_STATIC_LIBS in ../CMakeLists.txt
-endif()
-target_link_libraries(attain_io PUBLIC attain_models attain_sweeps CLI11::CLI11 toml11::toml11
-  nlohmann_json::nlohmann_json ${ATTAIN_HDF5_LIBRARIES} ZLIB::ZLIB OpenMP::OpenMP_CXX Threads::Threads)
-add_dependencies(attain_io attain_version_header)
-target_compile_definitions(attain_io PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
+attain_include_root(attain_cli io/cli)
+target_link_libraries(attain_cli PUBLIC attain_spec attain_store attain_mpi_headers CLI11::CLI11
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_compile_definitions(attain_cli PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
+# Everything of io/, for the programs on top (attain, the tests, the benchmarks).
+add_library(attain_io INTERFACE)
+target_link_libraries(attain_io INTERFACE attain_cli)
+
 # What `attain build-model` compiles model libraries with: this build's compiler and headers.
 get_target_property(ATTAIN_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET ATTAIN_EIGEN_DIRS 0 ATTAIN_EIGEN_DIR)
@@ -58,7 +93,7 @@ set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITI
 # (docs/cluster.md). Object libraries: their objects go into the program itself, so no
 # archive order decides which transport a program gets.
 add_library(attain_single_process OBJECT mpi/single_process.cpp)
-target_link_libraries(attain_single_process PUBLIC attain_io)
+target_link_libraries(attain_single_process PUBLIC attain_mpi_headers)
 
 add_executable(attain cli/main.cpp)
 target_link_libraries(attain PRIVATE attain_io attain_single_process)
@@ -69,7 +104,7 @@ if(ATTAIN_MPI)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
     add_library(attain_mpi_transport OBJECT mpi/mpi_run.cpp)
-    target_link_libraries(attain_mpi_transport PUBLIC attain_io MPI::MPI_CXX)
+    target_link_libraries(attain_mpi_transport PUBLIC attain_mpi_headers MPI::MPI_CXX)
     add_executable(attain-mpi cli/main.cpp)
     target_link_libraries(attain-mpi PRIVATE attain_io attain_mpi_transport)
     attain_exports_for_model_libraries(attain-mpi)

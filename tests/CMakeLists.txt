@@ -1,31 +1,35 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# attain_test(NAME SOURCES... LINKS LIBRARIES...): a GoogleTest program linking only
+# the libraries of what it tests (none for the tests that run the attain binary, but
+# HDF5 when they read its files), with tests/ (support/) on its include path.
 function(attain_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(T "" "" "LINKS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE attain_io attain_single_process GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LINKS} GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-attain_test(models_test models_test.cpp)
-attain_test(engine_test rk4_test.cpp terminal_problem_test.cpp optimizer_test.cpp jet_test.cpp)
-attain_test(cli_test cli_test.cpp)
+attain_test(models_test models_test.cpp LINKS attain_models)
+attain_test(engine_test rk4_test.cpp terminal_problem_test.cpp optimizer_test.cpp jet_test.cpp LINKS attain_models)
+attain_test(cli_test cli_test.cpp LINKS attain_hdf5)
 target_compile_definitions(cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test attain)
-attain_test(sweeps_test time_sweep_test.cpp bracket_test.cpp campaign_test.cpp polish_test.cpp)
+attain_test(sweeps_test time_sweep_test.cpp bracket_test.cpp campaign_test.cpp polish_test.cpp LINKS attain_spec)
 target_compile_definitions(sweeps_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-attain_test(parameter_sweep_test parameter_sweep_test.cpp)
-attain_test(parameter_sweep_cli_test parameter_sweep_cli_test.cpp)
-attain_test(profile_cli_test profile_cli_test.cpp)
+attain_test(parameter_sweep_test parameter_sweep_test.cpp LINKS attain_sweeps)
+attain_test(parameter_sweep_cli_test parameter_sweep_cli_test.cpp LINKS nlohmann_json::nlohmann_json)
+attain_test(profile_cli_test profile_cli_test.cpp LINKS attain_hdf5)
 target_compile_definitions(profile_cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(profile_cli_test attain)
 target_compile_definitions(parameter_sweep_cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(parameter_sweep_cli_test attain)
-attain_test(io_test spec_test.cpp background_writer_test.cpp row_schema_test.cpp h5_chunks_test.cpp seal_test.cpp)
-attain_test(identification_test identification_test.cpp)
-attain_test(dopri5_alloc_test dopri5_alloc_test.cpp)
-attain_test(resume_test resume_test.cpp)
+attain_test(io_test spec_test.cpp background_writer_test.cpp row_schema_test.cpp h5_chunks_test.cpp seal_test.cpp LINKS attain_spec attain_store)
+attain_test(identification_test identification_test.cpp LINKS attain_models)
+attain_test(dopri5_alloc_test dopri5_alloc_test.cpp LINKS attain_models)
+attain_test(resume_test resume_test.cpp LINKS attain_hdf5)
 target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(resume_test attain)
 
@@ -72,12 +76,12 @@ add_test(NAME pypesto_reader
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pypesto_reader_test.py
           --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(pypesto_reader PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
-attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp)
+attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp LINKS attain_spec)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The headline runs against tests/answers/*.out (values with stated tolerances).
-attain_test(trace_test trace_test.cpp)
+attain_test(trace_test trace_test.cpp LINKS attain_spec)
 target_compile_definitions(trace_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-attain_test(answers_test answers_test.cpp)
+attain_test(answers_test answers_test.cpp LINKS attain_store)
 target_compile_definitions(answers_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(answers_test attain)
 
@@ -85,7 +89,7 @@ add_dependencies(answers_test attain)
 # include_walls/ is compiled as an object library outside `all`, with the include
 # path of the library it stands for, by a test that runs the build:
 #   <lib>_includes_<room>: a forbidden include; the build must fail (WILL_FAIL);
-#   <lib>_includes_<room>_seen_from_io: the same source with attain_io's include
+#   <lib>_includes_<room>_seen_from_io: the same source with attain_cli's include
 #     path, which sees everything; must build, so the failure above is the wall's
 #     and not a typo or a broken header;
 #   <lib>_allowed: the library's own include path with allowed includes; must build.
@@ -103,24 +107,28 @@ function(attain_include_wall name library source will_fail)
 endfunction()
 
 foreach(wall engine:engine_includes_sweeps engine:engine_includes_io engine:engine_includes_models
-             sweeps:sweeps_includes_io models:models_includes_sweeps)
+             sweeps:sweeps_includes_io models:models_includes_sweeps store:store_includes_spec
+             store:store_includes_cli spec:spec_includes_store spec:spec_includes_cli)
   string(REPLACE ":" ";" wall ${wall})
   list(GET wall 0 lib)
   list(GET wall 1 name)
   attain_include_wall(${name} attain_${lib} include_walls/${name}.cpp TRUE)
-  attain_include_wall(${name}_seen_from_io attain_io include_walls/${name}.cpp FALSE)
+  attain_include_wall(${name}_seen_from_io attain_cli include_walls/${name}.cpp FALSE)
 endforeach()
-foreach(lib engine models sweeps)
+foreach(lib engine models sweeps store spec)
   attain_include_wall(${lib}_allowed attain_${lib} include_walls/${lib}_allowed.cpp FALSE)
 endforeach()
 
-# Every header of engine/, models/ and sweeps/ compiled on its own with its
-# library's include path: the walls then also hold for a header that no .cpp of
-# its library includes (a model not yet registered, a header-only helper), and
-# each header is self-contained. One generated one-line source per header.
-foreach(lib engine models sweeps)
+# Every header of engine/, models/, sweeps/, io/store/ and io/spec/ compiled on its
+# own with its library's include path: the walls then also hold for a header that no
+# .cpp of its library includes (a model not yet registered, a header-only helper),
+# and each header is self-contained. One generated one-line source per header.
+foreach(entry engine:engine models:models sweeps:sweeps io/store:store io/spec:spec)
+  string(REPLACE ":" ";" entry ${entry})
+  list(GET entry 0 folder)
+  list(GET entry 1 lib)
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
-       ${PROJECT_SOURCE_DIR}/${lib}/*.hpp)
+       ${PROJECT_SOURCE_DIR}/${folder}/*.hpp)
   set(sources)
   foreach(header ${headers})
     string(MAKE_C_IDENTIFIER ${header} id)
@@ -136,9 +144,9 @@ foreach(lib engine models sweeps)
   set_tests_properties(include_wall.${lib}_headers PROPERTIES
                        RESOURCE_LOCK attain_build_tree LABELS include_walls TIMEOUT 600)
 endforeach()
-attain_test(inline_model_test inline_model_test.cpp)
+attain_test(inline_model_test inline_model_test.cpp LINKS attain_models)
 # Models of one's own: `attain build-model`, inline models through the cache, check-model.
-attain_test(model_plugins_test model_plugins_test.cpp)
+attain_test(model_plugins_test model_plugins_test.cpp LINKS attain_store)
 get_target_property(ATTAIN_TEST_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET ATTAIN_TEST_EIGEN_DIRS 0 ATTAIN_TEST_EIGEN_DIR)
 target_compile_definitions(model_plugins_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>"

@@ -16,6 +16,10 @@
 
 namespace attain {
 
+std::string integrator_name(const CvodesOptions& o) {
+  return o.dopri5 ? "dopri5" : o.bdf ? "cvodes_bdf" : "cvodes_adams";
+}
+
 void CvodesOptions::validate() const {
   if (!std::isfinite(rtol) || rtol <= 0.0) throw InputError("cvodes.rtol", format_number(rtol) + " must be positive");
   if (!std::isfinite(atol) || atol <= 0.0) throw InputError("cvodes.atol", format_number(atol) + " must be positive");

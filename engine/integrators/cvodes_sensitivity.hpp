@@ -32,6 +32,9 @@ struct CvodesOptions {
   void validate() const;  // InputError naming "cvodes.rtol", ...
 };
 
+// The integrator as results files name it: "dopri5", "cvodes_bdf" or "cvodes_adams".
+std::string integrator_name(const CvodesOptions& o);
+
 struct IntegrationStatus {
   bool ok = true;
   std::string message;  // why it failed

@@ -79,7 +79,8 @@ void run_identify(const IdentifyOptions& opt) {
   const IdentificationFit fit = compute_fit(s.config.problem, o);
   const SearchScaleView search_scale = search_scale_view(s.config.problem, o);
   run.stamp(s.config.threads, t0, t1);
-  store::write_identify_file(run.temporary_path(), s, run.info(), o, fit, search_scale, opt.pypesto_history);
+  store::write_identify_file(run.temporary_path(), s.config, {s.path, s.text}, s.data_source, run.info(), o, fit,
+                             search_scale, opt.pypesto_history);
 
   int failed = 0;
   for (const auto& r : o.starts) failed += r.status.failed();

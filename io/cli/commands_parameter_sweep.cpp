@@ -42,7 +42,7 @@ void run_parameter_sweep_command(const SweepOptions& opt, const spec::SweepSpec&
   const auto t1 = std::chrono::steady_clock::now();
   const double seconds = std::chrono::duration<double>(t1 - t0).count();
   run.stamp(config.base.threads, t0, t1);
-  store::write_parameter_sweep_file(run.temporary_path(), s, run.info(), outcome);
+  store::write_parameter_sweep_file(run.temporary_path(), config, {s.path, s.text}, run.info(), outcome);
   run.commit();
 
   // The summary is read back from the file, as `attain show` reads it.

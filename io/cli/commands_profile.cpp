@@ -200,7 +200,7 @@ void run_profile(const ProfileOptions& opt) {
           campaign::RemoteSolver<ProfilePoint>* /*one process*/) { return run_profiles(c, sink, previous, stop); });
   run.stamp(s.config.threads, t0, std::chrono::steady_clock::now());
   const store::RunInfo& info = run.info();
-  store::write_profile_file(run.temporary_path(), opt.identification, s, info, c, o);
+  store::write_profile_file(run.temporary_path(), opt.identification, {s.path, s.text}, info, c, o);
   run.commit();
 
   std::ostringstream r;

@@ -194,7 +194,7 @@ void run_sweep(const SweepOptions& opt) {
       polish();
     }
     try {  // nothing may leave an OpenMP region
-      store::write_sweep_file(run.temporary_path(), s, outcome, optimal ? &*optimal : nullptr,
+      store::write_sweep_file(run.temporary_path(), s.config, {s.path, s.text}, outcome, optimal ? &*optimal : nullptr,
                               below ? &*below : nullptr, [&] {
 #pragma omp taskwait
                                 run.stamp(s.config.threads, t0, polish_end);

@@ -19,18 +19,6 @@ int resolve_threads(int requested) {
   return requested;
 }
 
-double parse_number(const std::string& text, const std::string& what) {
-  double v = 0.0;
-  const char* b = text.data();
-  const char* e = b + text.size();
-  while (b < e && *b == ' ') ++b;
-  while (e > b && (e[-1] == ' ' || e[-1] == '\r')) --e;
-  const auto res = std::from_chars(b, e, v);
-  if (res.ec != std::errc() || res.ptr != e) throw InputError(what + ": '" + text + "' is not a number");
-  if (!std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a finite number");
-  return v;
-}
-
 std::vector<double> parameters_with_overrides(const ModelInfo& info, const std::vector<std::string>& overrides) {
   std::vector<double> p = info.default_parameters();
   for (const auto& o : overrides) {

@@ -5,14 +5,15 @@
 #include <vector>
 
 #include "engine/model/model_info.hpp"
+#include "io/spec/toml_reader.hpp"
 
 namespace attain::cli {
 
 // The model's default parameters with NAME=VALUE overrides applied.
 std::vector<double> parameters_with_overrides(const ModelInfo& info, const std::vector<std::string>& overrides);
 
-// A strict number: the whole text must parse and be finite.
-double parse_number(const std::string& text, const std::string& what);
+// A strict number: the whole text must parse and be finite (the spec reader's, for data too).
+using spec::parse_number;
 
 // N rows of m comma-separated numbers (an optional non-numeric header row first).
 std::vector<double> read_controls_csv(const std::string& path, int intervals, int m);

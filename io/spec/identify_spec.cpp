@@ -8,7 +8,6 @@
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
-#include "io/cli/parse_util.hpp"
 #include "io/spec/spec_common.hpp"
 #include "io/spec/toml_reader.hpp"
 
@@ -55,10 +54,6 @@ Observations read_observations_h5(const std::string& path, const std::string& da
 
 }  // namespace
 
-std::string integrator_name(const CvodesOptions& o) {
-  return o.dopri5 ? "dopri5" : o.bdf ? "cvodes_bdf" : "cvodes_adams";
-}
-
 Observations read_observations_csv(const std::string& path, const ModelInfo& info) {
   std::ifstream in(path);
   if (!in) throw InputError("data: cannot read '" + path + "'");
@@ -83,8 +78,8 @@ Observations read_observations_csv(const std::string& path, const ModelInfo& inf
     if (static_cast<int>(cells.size()) != n + 1)
       throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
                        std::to_string(n + 1));
-    o.t.push_back(cli::parse_number(cells[0], where + " t"));
-    for (int i = 0; i < n; ++i) o.y.push_back(cli::parse_number(cells[i + 1], where + " " + info.states[i].name));
+    o.t.push_back(parse_number(cells[0], where + " t"));
+    for (int i = 0; i < n; ++i) o.y.push_back(parse_number(cells[i + 1], where + " " + info.states[i].name));
   }
   return o;
 }

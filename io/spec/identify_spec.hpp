@@ -21,9 +21,8 @@ struct IdentifySpec {
   bool integrator_from_model = false;
 };
 
-// The identification's integrator as a results file names it: "dopri5",
-// "cvodes_bdf" or "cvodes_adams".
-std::string integrator_name(const CvodesOptions& o);
+// The identification's integrator as a results file names it (the engine's name).
+using attain::integrator_name;
 
 IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry);
 // The same from a spec's text (a results file's copy of it), read as if it were at `path`.

@@ -1,5 +1,8 @@
 #include "io/spec/toml_reader.hpp"
 
+#include <charconv>
+#include <cmath>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -346,6 +349,18 @@ InputError SpecFile::located(const InputError& e) const {
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) table += (i ? "." : "") + parts[i];
   return InputError(where + ": " + (table.empty() ? "" : "[" + table + "] ") + parts.back() + suffix + ": " +
                     e.detail());
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  double v = 0.0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  while (b < e && *b == ' ') ++b;
+  while (e > b && (e[-1] == ' ' || e[-1] == '\r')) --e;
+  const auto res = std::from_chars(b, e, v);
+  if (res.ec != std::errc() || res.ptr != e) throw InputError(what + ": '" + text + "' is not a number");
+  if (!std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a finite number");
+  return v;
 }
 
 }  // namespace attain::spec

@@ -91,4 +91,7 @@ class SpecFile {
   toml::value root_;
 };
 
+// A strict number: the whole text must parse and be finite; InputError "what: '...' is not a number".
+double parse_number(const std::string& text, const std::string& what);
+
 }  // namespace attain::spec

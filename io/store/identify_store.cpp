@@ -28,11 +28,11 @@ namespace {
 // and no gradient per iterate (attain keeps only its projected norm). A group per
 // iterate costs about 1.7 kB (the robot's 1000 starts: 18 MB more than the file's
 // own 4 MB), so it is written on request (`attain identify --pypesto-history`).
-void write_pypesto_history(H5::H5File& file, const spec::IdentifySpec& spec, const MultiStartOutcome& o,
+void write_pypesto_history(H5::H5File& file, const MultiStartConfig& config, const MultiStartOutcome& o,
                            double cost_offset) {
-  const auto& est = spec.config.problem.estimated;
+  const auto& est = config.problem.estimated;
   const std::size_t q = est.size(), w = TaskTrace::kFields.size() + q;
-  const bool least_squares = spec.config.method == OptimizerMethod::kProjectedLm;
+  const bool least_squares = config.method == OptimizerMethod::kProjectedLm;
   H5::Group history = file.createGroup("/history");
   auto theta = [&](const double* alpha) {
     std::vector<double> x(q);
@@ -80,11 +80,11 @@ void write_pypesto_history(H5::H5File& file, const spec::IdentifySpec& spec, con
 // plain attributes may be there (not `lb`, `ub` or `dim`: read-only properties).
 // x, x0, grad, hess, lb and ub are on the search scale θ (ln α for a log-scale
 // parameter: pyPESTO's "log"), the scale pyPESTO keeps x on.
-void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, const SearchScaleView& v,
+void write_pypesto_layout(H5::H5File& file, const MultiStartConfig& config, const SearchScaleView& v,
                           const MultiStartOutcome& o, double cost_offset, bool pypesto_history) {
   const auto q = static_cast<hsize_t>(v.lower.size());
   std::vector<std::string> names, scales;
-  for (const auto& e : spec.config.problem.estimated) {
+  for (const auto& e : config.problem.estimated) {
     names.push_back(e.name);
     scales.push_back(e.scale == ParameterScale::kLog ? "log" : "lin");
   }
@@ -96,14 +96,14 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
   h5::write(pr, "x_names", names);
   h5::write(pr, "x_scales", scales);
   h5::write_scalar(pr, "config",
-                   "{'type': 'attain', 'model': '" + spec.config.problem.model->name() + "', 'method': '" +
-                       std::string(to_string(spec.config.method)) + "'}");
+                   "{'type': 'attain', 'model': '" + config.problem.model->name() + "', 'method': '" +
+                       std::string(to_string(config.method)) + "'}");
   h5::attribute(pr, "dim_full", static_cast<long long>(q));
 
   file.createGroup("/optimization");
   H5::Group results = file.createGroup("/optimization/results");
-  const std::string optimizer = "attain " + std::string(to_string(spec.config.method));
-  const bool least_squares = spec.config.method == OptimizerMethod::kProjectedLm;
+  const std::string optimizer = "attain " + std::string(to_string(config.method));
+  const bool least_squares = config.method == OptimizerMethod::kProjectedLm;
   std::vector<int> free_indices(q);
   for (hsize_t j = 0; j < q; ++j) free_indices[j] = static_cast<int>(j);
   for (std::size_t k = 0; k < o.starts.size(); ++k) {
@@ -130,7 +130,7 @@ void write_pypesto_layout(H5::H5File& file, const spec::IdentifySpec& spec, cons
     h5::attribute(g, "message", s.status.text());
     h5::attribute(g, "optimizer", optimizer);
   }
-  if (pypesto_history) write_pypesto_history(file, spec, o, cost_offset);
+  if (pypesto_history) write_pypesto_history(file, config, o, cost_offset);
 }
 
 }  // namespace
@@ -221,11 +221,11 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
   return id;
 }
 
-void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
-                         const MultiStartOutcome& o, const IdentificationFit& fit, const SearchScaleView& search_scale,
-                         bool pypesto_history) {
+void write_identify_file(const std::string& path, const MultiStartConfig& config, const SpecCopy& spec,
+                         const std::string& data_source, const RunInfo& run, const MultiStartOutcome& o,
+                         const IdentificationFit& fit, const SearchScaleView& search_scale, bool pypesto_history) {
   H5::Exception::dontPrint();
-  const IdentificationProblemData& d = spec.config.problem;
+  const IdentificationProblemData& d = config.problem;
   const ModelInfo& info = d.model->info();
   const int n = info.num_states();
   const auto q = static_cast<hsize_t>(d.estimated.size());
@@ -251,16 +251,16 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   a.optima = o.optima;
   a.rank = o.identifiability.rank;
   a.summary = o.identifiability.summary;
-  a.method = std::string(to_string(spec.config.method));
+  a.method = std::string(to_string(config.method));
   // The integrator as resolved (a spec may leave it to the model): what a profile
   // of this file integrates with.
-  a.integrator = spec::integrator_name(d.cvodes);
+  a.integrator = integrator_name(d.cvodes);
   a.integrator_rtol = d.cvodes.rtol;
   a.integrator_atol = d.cvodes.atol;
-  a.trace = trace_setting(spec.config.optimizer.record_trace).second;
-  a.sampler = spec.config.sampler;
-  a.seed = spec.config.seed;
-  a.data_source = spec.data_source;
+  a.trace = trace_setting(config.optimizer.record_trace).second;
+  a.sampler = config.sampler;
+  a.seed = config.seed;
+  a.data_source = data_source;
   write_table(g, schema, o.starts,
               {{"optimum", "int", 1, "the optimum the start belongs to: 0 = the best, -1 = failed"}});
   h5::write(g, "optimum", o.optimum, {S});
@@ -286,7 +286,7 @@ void write_identify_file(const std::string& path, const spec::IdentifySpec& spec
   if (gaussian) a.noise_sigma = d.data.noise.sigma;
   a.cost_offset = problem.cost_offset();
   write_attributes(g, identify_attributes_schema(), a);
-  write_pypesto_layout(file, spec, search_scale, o, problem.cost_offset(), pypesto_history);
+  write_pypesto_layout(file, config, search_scale, o, problem.cost_offset(), pypesto_history);
 
   // The data as used, so that the study can be rerun from this file alone.
   H5::Group data = file.createGroup("/identify/data");

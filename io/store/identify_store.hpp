@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/spec/identify_spec.hpp"
+#include "sweeps/identification/multistart.hpp"
 #include "io/store/sweep_store.hpp"
 
 namespace attain::store {
@@ -24,9 +24,11 @@ int pypesto_exitflag(const TaskStatus& status);
 // identifiability in the outcome, the fitted trajectory, and the starts on the
 // search scale for pyPESTO's layout.
 // pypesto_history: also every start's trace as pyPESTO's /history (large: a group per iterate).
-void write_identify_file(const std::string& path, const spec::IdentifySpec& spec, const RunInfo& run,
-                         const MultiStartOutcome& outcome, const IdentificationFit& fit,
-                         const SearchScaleView& search_scale, bool pypesto_history = false);
+// data_source: where the data came from, in words (a file, or synthesised).
+void write_identify_file(const std::string& path, const MultiStartConfig& config, const SpecCopy& spec,
+                         const std::string& data_source, const RunInfo& run, const MultiStartOutcome& outcome,
+                         const IdentificationFit& fit, const SearchScaleView& search_scale,
+                         bool pypesto_history = false);
 
 // /identify's attributes: the parameters, the outcome in brief, the settings that a
 // profile of the file repeats, and the noise model.

@@ -211,13 +211,13 @@ const AttributeSchema<AxisAttributes>& axis_schema() {
 
 }  // namespace
 
-void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
-                                const ParameterSweepOutcome& outcome) {
+void write_parameter_sweep_file(const std::string& path, const ParameterSweepConfig& config, const SpecCopy& spec,
+                                const RunInfo& run, const ParameterSweepOutcome& outcome) {
   H5::Exception::dontPrint();
-  const ModelInfo& info = spec.config.problem.model->info();
+  const ModelInfo& info = config.base.problem.model->info();
   const int n = info.num_states(), m = info.num_controls();
-  const int N = spec.config.problem.grid.intervals;
-  const ParameterGrid& grid = spec.parameter_sweep->grid;
+  const int N = config.base.problem.grid.intervals;
+  const ParameterGrid& grid = config.grid;
   const int d = static_cast<int>(grid.axes.size());
 
   // The terminal problems' table dominates; the policy table repeats a point's controls.
@@ -228,7 +228,7 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   H5::Group root = file.openGroup("/");
   write_provenance(root, "parameter_sweep", info, spec.text, spec.path, run, attribute_entries(sweep_problem_schema()));
   // The base problem; the grid writes its values in.
-  write_attributes(root, sweep_problem_schema(), sweep_problem_attributes(spec), false);
+  write_attributes(root, sweep_problem_schema(), sweep_problem_attributes(config.base.problem), false);
   std::vector<std::string> names;
   for (const auto& c : info.controls) names.push_back(c.name);
 
@@ -254,11 +254,11 @@ void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& 
   }
   write_table(g, policy_schema({n, m, N}, names, d, switches), entries);
   pa.switch_columns.assign(switches.begin(), switches.end());
-  const TimeSweepConfig& c = spec.config;
+  const TimeSweepConfig& c = config.base;
   for (const PolicyEntry& e : entries) pa.points_reached += e.reached ? 1 : 0, pa.points_failed += e.failed ? 1 : 0;
   pa.points = static_cast<int>(entries.size());
   pa.rounds = outcome.rounds;
-  pa.concurrent_points = spec.parameter_sweep->concurrent_points;
+  pa.concurrent_points = config.concurrent_points;
   pa.settings = sweep_settings(c);
   write_attributes(g, policy_attributes_schema(), pa);
 

@@ -5,7 +5,8 @@
 
 #include <string>
 
-#include "io/spec/sweep_spec.hpp"
+#include "io/store/sweep_store.hpp"
+#include "sweeps/parameter_sweep.hpp"
 #include "io/store/journal.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/row_schema.hpp"
@@ -31,8 +32,8 @@ ParameterSweepJournal::Contents read_parameter_sweep_journal(const std::string& 
 Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::string>& control_names, int axes,
                                   const std::vector<int>& switches);
 
-void write_parameter_sweep_file(const std::string& path, const spec::SweepSpec& spec, const RunInfo& run,
-                                const ParameterSweepOutcome& outcome);
+void write_parameter_sweep_file(const std::string& path, const ParameterSweepConfig& config, const SpecCopy& spec,
+                                const RunInfo& run, const ParameterSweepOutcome& outcome);
 
 // What `attain policy` needs of a results file: the table and the spec that made it.
 struct PolicyFile {

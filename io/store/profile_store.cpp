@@ -140,7 +140,7 @@ ProfileFile read_profile_file(const H5::H5File& f) {
   return p;
 }
 
-void write_profile_file(const std::string& path, const std::string& identification_file, const spec::IdentifySpec& spec,
+void write_profile_file(const std::string& path, const std::string& identification_file, const SpecCopy& spec,
                         const RunInfo& run, const ProfileConfig& config, const ProfileOutcome& o) {
   H5::Exception::dontPrint();
   const IdentificationProblemData& d = config.identification.problem;

@@ -5,7 +5,6 @@
 
 #include <string>
 
-#include "io/spec/identify_spec.hpp"
 #include "io/store/journal.hpp"
 #include "io/store/row_schema.hpp"
 #include "io/store/sweep_store.hpp"
@@ -25,7 +24,7 @@ ProfileJournal::Contents read_profile_journal(const std::string& path);
 
 // identification_file: the file profiled, whose /problem and /optimization are
 // copied so that pyPESTO reads the profiles with their problem.
-void write_profile_file(const std::string& path, const std::string& identification_file, const spec::IdentifySpec& spec,
+void write_profile_file(const std::string& path, const std::string& identification_file, const SpecCopy& spec,
                         const RunInfo& run, const ProfileConfig& config, const ProfileOutcome& outcome);
 
 // /profile's attributes.

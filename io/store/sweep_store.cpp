@@ -104,8 +104,7 @@ const AttributeSchema<SweepProblemAttributes>& sweep_problem_schema() {
   return schema;
 }
 
-SweepProblemAttributes sweep_problem_attributes(const spec::SweepSpec& spec) {
-  const TerminalProblemData& d = spec.config.problem;
+SweepProblemAttributes sweep_problem_attributes(const TerminalProblemData& d) {
   SweepProblemAttributes a;
   for (const auto& c : d.model->info().controls) a.control_names.push_back(c.name), a.control_units.push_back(c.unit);
   a.control_lower = d.lower;
@@ -301,19 +300,19 @@ void write_polished(H5::H5File& file, const PolishResult& p, const ModelInfo& in
 
 }  // namespace
 
-void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const SweepOutcome& outcome,
-                      const OptimalTrajectory* optimal, const OptimalTrajectory* below,
+void write_sweep_file(const std::string& path, const TimeSweepConfig& config, const SpecCopy& spec,
+                      const SweepOutcome& outcome, const OptimalTrajectory* optimal, const OptimalTrajectory* below,
                       const std::function<SweepFileEnd()>& end) {
   H5::Exception::dontPrint();
-  const ModelInfo& info = spec.config.problem.model->info();
+  const ModelInfo& info = config.problem.model->info();
   const int n = info.num_states(), m = info.num_controls();
-  const int N = spec.config.problem.grid.intervals;
+  const int N = config.problem.grid.intervals;
 
   const auto schema = tau_result_schema({n, m, N});
   constexpr std::uintmax_t kTrajectories = 1 << 20;  // about: two trajectories and the polish
   H5::H5File file = create_results_file(path, raw_bytes(schema, outcome.tasks) + kTrajectories);
   H5::Group root = file.openGroup("/");
-  write_attributes(root, sweep_problem_schema(), sweep_problem_attributes(spec), false);
+  write_attributes(root, sweep_problem_schema(), sweep_problem_attributes(config.problem), false);
 
   H5::Group g = file.createGroup("/sweep");
   write_table(g, schema, outcome.tasks);
@@ -327,7 +326,7 @@ void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, cons
   a.bracket_hi = outcome.bracket_hi;
   a.optimal_task = outcome.optimal_task;
   a.message = outcome.message;
-  a.settings = sweep_settings(spec.config);
+  a.settings = sweep_settings(config);
   write_attributes(g, sweep_attributes_schema(), a);
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);

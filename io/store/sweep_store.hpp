@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "io/spec/sweep_spec.hpp"
 #include "io/store/attribute_schema.hpp"
 #include "io/store/seal.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
@@ -18,6 +17,12 @@
 #include "sweeps/time_sweep.hpp"
 
 namespace attain::store {
+
+// What a results file keeps of the spec it was made from: where it was read and its text.
+struct SpecCopy {
+  std::string path;
+  std::string text;
+};
 
 struct RunInfo {
   std::string command;      // the full command line
@@ -41,8 +46,8 @@ struct SweepFileEnd {
 };
 
 // optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null).
-void write_sweep_file(const std::string& path, const spec::SweepSpec& spec, const SweepOutcome& outcome,
-                      const OptimalTrajectory* optimal, const OptimalTrajectory* below,
+void write_sweep_file(const std::string& path, const TimeSweepConfig& config, const SpecCopy& spec,
+                      const SweepOutcome& outcome, const OptimalTrajectory* optimal, const OptimalTrajectory* below,
                       const std::function<SweepFileEnd()>& end);
 
 std::string utc_now_iso8601();
@@ -146,7 +151,7 @@ auto read_results(const std::string& path, bool ignore_checksum, Read read) {
 
 // Beside the provenance, the root attributes of every sweep's file: the controls'
 // names, units and bounds, and the (base) problem's x0, target and weights.
-SweepProblemAttributes sweep_problem_attributes(const spec::SweepSpec& spec);
+SweepProblemAttributes sweep_problem_attributes(const TerminalProblemData& problem);
 
 // The provenance of a run: its attributes and /mpi/task_rank (a run across ranks).
 Provenance provenance_of(const std::string& kind, const ModelInfo& info, const std::string& spec_text,
