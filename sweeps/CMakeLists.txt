@@ -28,4 +28,6 @@ add_library(attain_sweeps
 )
 attain_include_root(attain_sweeps sweeps)
 # models: allowed to sweeps by the layering (none of its files needs it yet).
-target_link_libraries(attain_sweeps PUBLIC attain_engine attain_models PRIVATE OpenMP::OpenMP_CXX)
+# OpenMP is public: the round executor (campaign/round_executor.hpp) is a template whose
+# parallel loop is compiled where it is instantiated.
+target_link_libraries(attain_sweeps PUBLIC attain_engine attain_models OpenMP::OpenMP_CXX)
