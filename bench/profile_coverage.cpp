@@ -49,10 +49,10 @@ int main(int argc, char** argv) {
     const double z = std::sqrt(chi2_quantile_1(level));
     for (const ParameterProfile& prof : r.profiles) {
       const int j = prof.parameter;
-      const bool lo_ok = prof.lower_end != "crossed" || prof.lower <= truth[j];
-      const bool hi_ok = prof.upper_end != "crossed" || prof.upper >= truth[j];
+      const bool lo_ok = prof.lower_end != IntervalEnd::kCrossed || prof.lower <= truth[j];
+      const bool hi_ok = prof.upper_end != IntervalEnd::kCrossed || prof.upper >= truth[j];
       held[j] += lo_ok && hi_ok;
-      closed[j] += prof.lower_end == "crossed" && prof.upper_end == "crossed";
+      closed[j] += prof.lower_end == IntervalEnd::kCrossed && prof.upper_end == IntervalEnd::kCrossed;
       held_hessian[j] += std::abs(c.theta_hat[j] - truth[j]) <= z * std::sqrt(C(j, j));
     }
   }

@@ -38,6 +38,7 @@ add_library(attain_store
   store/result_rows.cpp
   store/table_io.cpp
   store/attribute_schema.cpp
+  store/enumerations.cpp
   store/identify_store.cpp
   store/profile_store.cpp
 )

@@ -388,8 +388,8 @@ TEST(Profiles, BudwormWithKnownNoiseHasFiniteIntervalsAroundTheTruthAndNoThreadD
   ASSERT_EQ(a.profiles.size(), 3u);
   for (const ParameterProfile& prof : a.profiles) {
     const int j = prof.parameter;
-    EXPECT_EQ(prof.lower_end, "crossed") << j;
-    EXPECT_EQ(prof.upper_end, "crossed") << j;
+    EXPECT_EQ(prof.lower_end, IntervalEnd::kCrossed) << j;
+    EXPECT_EQ(prof.upper_end, IntervalEnd::kCrossed) << j;
     EXPECT_LT(prof.lower, c.theta_hat[j]);
     EXPECT_GT(prof.upper, c.theta_hat[j]);
     EXPECT_LE(prof.lower, truth[j]) << "parameter " << j;
@@ -450,8 +450,8 @@ TEST(Profiles, TheRobotsMassProfileIsFlatAcrossItsBounds) {
   // m_l = 8.3 − m_k, m_l·d0 = 1.702 and M_z + M_c + m_l·d0² = 0.99965 held (the
   // combinations the dynamics depend on), M_z + M_c ≥ 0.002 needs m_l ≥ 1.702² /
   // 0.99765 = 2.9036, so the set of equally good parameters ends at m_k = 5.3964.
-  EXPECT_EQ(prof.lower_end, "bound");
-  EXPECT_EQ(prof.upper_end, "crossed");
+  EXPECT_EQ(prof.lower_end, IntervalEnd::kBound);
+  EXPECT_EQ(prof.upper_end, IntervalEnd::kCrossed);
   const double edge = 8.3 - 1.702 * 1.702 / (0.28 + 0.09 + 4.6 * 0.37 * 0.37 - 0.002);
   EXPECT_NEAR(prof.upper, edge, c.step * 9.9 / 16) << "within a sixteenth of a step (0.05 of the range)";
   // Along it J stays at the noise-free optimum's floor and m_k + m_l stays at the truth:
@@ -477,8 +477,8 @@ TEST(Profiles, TheRobotsIdentifiableCombinationHasAFiniteIntervalAroundTheTruth)
   ASSERT_EQ(r.profiles.size(), 1u);
   const ParameterProfile& prof = r.profiles[0];
   EXPECT_EQ(prof.parameter, 5);  // q + 0
-  EXPECT_EQ(prof.lower_end, "crossed");
-  EXPECT_EQ(prof.upper_end, "crossed");
+  EXPECT_EQ(prof.lower_end, IntervalEnd::kCrossed);
+  EXPECT_EQ(prof.upper_end, IntervalEnd::kCrossed);
   EXPECT_LT(prof.lower, 8.3);
   EXPECT_GT(prof.upper, 8.3);
   EXPECT_LT(prof.upper - prof.lower, 1e-3) << "determined by the data, while m_k alone is not";

@@ -637,6 +637,23 @@ class ReaderTest(PlotTestCase):
         # Row 5 is failed by its text, not by its flag: not failed, but a limit was hit.
         np.testing.assert_array_equal(np.flatnonzero(sweep.stopped), [5])
 
+    def test_stop_reasons_are_read_by_the_names_the_file_gives_them(self):
+        # The same file with /enumerations/stop_reason in another order and its codes
+        # written in that order: the reader maps them back by name.
+        path = os.path.join(self.tmp, "sweep_enum.h5")
+        shutil.copy(self.sweep_new, path)
+        names = ("cost_change", "projected_gradient", "cost_floor", "iteration_limit", "evaluation_limit",
+                 "line_search_failure", "numerical_failure")  # attain's, by the codes of older files
+        order = list(reversed(names))
+        with h5py.File(path, "r+") as f:
+            codes = f["sweep/stop_reason"][()]
+            f["sweep/stop_reason"][...] = [order.index(names[c]) if c >= 0 else c for c in codes]
+            f.create_dataset("enumerations/stop_reason", data=np.array(order, dtype=object),
+                             dtype=h5py.string_dtype())
+        sweep = readers.load(path)
+        np.testing.assert_array_equal(sweep.stop_reason, SWEEP_STOP_REASON)
+        np.testing.assert_array_equal(np.flatnonzero(sweep.stopped), [5])
+
     def test_identify_failed_and_stopped_rows_come_from_the_columns(self):
         ident = readers.load(self.identify_new)
         self.assertIsInstance(ident, readers.Identify)

@@ -222,9 +222,12 @@ void run_profile(const ProfileOptions& opt) {
     std::string name = j < q ? est[j].name : c.combinations[j - q].name;
     const double estimate = j < q ? id.alpha_hat[j] : c.combinations[j - q].value(id.alpha_hat);
     r << "  " << std::left << std::setw(8) << name << " estimate " << format_number(estimate) << ": [";
-    r << (p.lower_end == "crossed" ? format_number(natural(j, p.lower)) : "open (" + p.lower_end + ")") << ", ";
-    r << (p.upper_end == "crossed" ? format_number(natural(j, p.upper)) : "open (" + p.upper_end + ")") << "]";
-    if (p.lower_end == "bound" && p.upper_end == "bound") r << "  not identifiable: flat across its bounds";
+    auto end = [&](IntervalEnd e, double theta) {
+      return e == IntervalEnd::kCrossed ? format_number(natural(j, theta)) : "open (" + std::string(to_string(e)) + ")";
+    };
+    r << end(p.lower_end, p.lower) << ", " << end(p.upper_end, p.upper) << "]";
+    if (p.lower_end == IntervalEnd::kBound && p.upper_end == IntervalEnd::kBound)
+      r << "  not identifiable: flat across its bounds";
     r << '\n';
   }
   r << "  results: " << opt.run.output << '\n';

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "io/store/enumerations.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
 #include "io/store/table_io.hpp"
@@ -276,6 +277,8 @@ void write_parameter_sweep_file(const std::string& path, const ParameterSweepCon
     }
   H5::Group tg = file.createGroup("/policy/tasks");
   write_table(tg, point_tau_result_schema({n, m, N}, d, false), rows);
+  write_enumeration(file, "stop_reason", stop_reason_names(),
+                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
 
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/errors.hpp"
+#include "io/store/enumerations.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
 #include "io/store/identify_store.hpp"
@@ -157,6 +158,11 @@ void write_profile_file(const std::string& path, const std::string& identificati
 
   H5::Group g = file.createGroup("/profile");
   write_table(g, schema, o.points);
+  write_enumeration(file, "stop_reason", stop_reason_names(),
+                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
+  write_enumeration(file, "interval_end", interval_end_names(),
+                    "how a profile interval's end came about, by code: the value of /profile/intervals/lower_end_code "
+                    "and upper_end_code");
   std::vector<std::string> names;
   ProfileAttributes a;
   for (const auto& e : d.estimated) {
@@ -220,6 +226,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
   std::vector<int> index;
   std::vector<double> lo, hi, alo, ahi, hlo, hhi;
   std::vector<std::string> lo_end, hi_end, which;
+  std::vector<int> lo_code, hi_code;
   const double z = std::sqrt(chi2_quantile_1(config.level));
   auto natural = [&](int j, double theta) {
     return j < q && d.estimated[j].scale == ParameterScale::kLog ? std::exp(theta) : theta;
@@ -231,8 +238,10 @@ void write_profile_file(const std::string& path, const std::string& identificati
     hi.push_back(p.upper);
     alo.push_back(natural(p.parameter, p.lower));
     ahi.push_back(natural(p.parameter, p.upper));
-    lo_end.push_back(p.lower_end);
-    hi_end.push_back(p.upper_end);
+    lo_end.push_back(to_string(p.lower_end));
+    hi_end.push_back(to_string(p.upper_end));
+    lo_code.push_back(static_cast<int>(p.lower_end));
+    hi_code.push_back(static_cast<int>(p.upper_end));
     hlo.push_back(natural(p.parameter, hat[p.parameter] - z * hess_sd[p.parameter]));
     hhi.push_back(natural(p.parameter, hat[p.parameter] + z * hess_sd[p.parameter]));
   }
@@ -245,6 +254,8 @@ void write_profile_file(const std::string& path, const std::string& identificati
   h5::write(iv, "upper", ahi, {P});
   h5::write(iv, "lower_end", lo_end);
   h5::write(iv, "upper_end", hi_end);
+  h5::write(iv, "lower_end_code", lo_code, {P});
+  h5::write(iv, "upper_end_code", hi_code, {P});
   h5::write(iv, "hessian_lower", hlo, {P});
   h5::write(iv, "hessian_upper", hhi, {P});
 
@@ -304,7 +315,9 @@ void write_profile_file(const std::string& path, const std::string& identificati
     h5::attribute(pg, "n_fval", evaluations);
     h5::attribute(pg, "n_grad", 0LL);
     h5::attribute(pg, "n_hess", 0LL);
-    h5::attribute(pg, "message", "attain profile: lower end " + prof->lower_end + ", upper end " + prof->upper_end);
+    h5::attribute(pg, "message",
+                  "attain profile: lower end " + std::string(to_string(prof->lower_end)) + ", upper end " +
+                      to_string(prof->upper_end));
   }
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();

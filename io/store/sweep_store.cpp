@@ -9,6 +9,7 @@
 
 #include "attain_version.hpp"
 #include "engine/errors.hpp"
+#include "io/store/enumerations.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
 #include "io/store/result_rows.hpp"
@@ -316,6 +317,8 @@ void write_sweep_file(const std::string& path, const TimeSweepConfig& config, co
 
   H5::Group g = file.createGroup("/sweep");
   write_table(g, schema, outcome.tasks);
+  write_enumeration(file, "stop_reason", stop_reason_names(),
+                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
 
   SweepAttributes a;
   a.tau_star = outcome.tau_star;

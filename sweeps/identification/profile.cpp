@@ -75,6 +75,20 @@ double profile_threshold(const ProfileConfig& c) {
   return std::max(0.5 * chi2 * (2.0 * c.best_cost / dof), m.cost_tolerance * std::max(c.best_cost, m.cost_floor));
 }
 
+const char* to_string(IntervalEnd end) {
+  switch (end) {
+    case IntervalEnd::kCrossed:
+      return "crossed";
+    case IntervalEnd::kBound:
+      return "bound";
+    case IntervalEnd::kFailed:
+      return "failed";
+    case IntervalEnd::kSteps:
+      return "steps";
+  }
+  return "failed";
+}
+
 namespace {
 
 struct ProfileTask {
@@ -192,7 +206,7 @@ struct Walk {
   int below = -1;  // its last point under the threshold (−1: the best estimate)
   int above = -1;  // once crossed: the nearest point over it
   int bisections = 0;
-  std::string end;  // why it ended; empty while it goes on
+  std::optional<IntervalEnd> end;  // why it ended; empty while it goes on
 };
 
 // The θ where the walk's profile crosses ΔJ, between its last two points: linear
@@ -301,14 +315,14 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
     std::vector<std::size_t> of_walk;
     for (std::size_t w = 0; w < walks.size(); ++w) {
       Walk& walk = walks[w];
-      if (!walk.end.empty()) continue;
+      if (walk.end) continue;
       const int j = walk.parameter;
       auto value_of = [&](int i) { return i < 0 ? hat[j] : out.points[i].value; };
       const double from = value_of(walk.below);
       double value = walk.above >= 0 ? 0.5 * (from + value_of(walk.above)) : from + walk.direction * walk.h;
       value = std::clamp(value, lo[j], hi[j]);
       if (value == from) {  // at the bound already
-        walk.end = "bound";
+        walk.end = IntervalEnd::kBound;
         continue;
       }
       tasks.push_back({next_id++, j, walk.direction, walk.steps + 1, value,
@@ -328,18 +342,18 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
       const bool over = p.cost - config.best_cost > out.threshold;
       if (walk.above >= 0) {  // closing in on the crossing
         (over || p.status.failed() ? walk.above : walk.below) = index;
-        if (++walk.bisections >= kBisections) walk.end = "crossed";
+        if (++walk.bisections >= kBisections) walk.end = IntervalEnd::kCrossed;
       } else if (p.status.failed()) {
-        walk.end = "failed";
+        walk.end = IntervalEnd::kFailed;
       } else if (over) {
         walk.above = index;
-        if (kBisections == 0) walk.end = "crossed";
+        if (kBisections == 0) walk.end = IntervalEnd::kCrossed;
       } else {
         walk.below = index;
         if (p.value == (walk.direction < 0 ? lo[p.parameter] : hi[p.parameter]))
-          walk.end = "bound";
+          walk.end = IntervalEnd::kBound;
         else if (walk.steps >= config.max_steps)
-          walk.end = "steps";
+          walk.end = IntervalEnd::kSteps;
       }
     }
   }
@@ -358,14 +372,14 @@ ProfileOutcome run_profiles(const ProfileConfig& config, const ProfileSink& sink
     for (const Walk& walk : walks) {
       if (walk.parameter != j) continue;
       double end = std::numeric_limits<double>::quiet_NaN();
-      if (walk.end == "crossed") {
+      if (walk.end == IntervalEnd::kCrossed) {
         const double v0 = walk.below < 0 ? hat[j] : out.points[walk.below].value;
         const double d0 = walk.below < 0 ? 0.0 : out.points[walk.below].cost - config.best_cost;
         const ProfilePoint& a = out.points[walk.above];
         end = a.status.failed() ? v0 : crossing(v0, d0, a.value, a.cost - config.best_cost, out.threshold);
       }
       (walk.direction < 0 ? prof.lower : prof.upper) = end;
-      (walk.direction < 0 ? prof.lower_end : prof.upper_end) = walk.end;
+      (walk.direction < 0 ? prof.lower_end : prof.upper_end) = walk.end.value_or(IntervalEnd::kFailed);
     }
     out.profiles.push_back(std::move(prof));
   }

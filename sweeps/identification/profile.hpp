@@ -77,6 +77,17 @@ struct ProfilePoint : TaskRecord {
   int evaluations = 0;
 };
 
+// How a profile's walk in one direction ended.
+enum class IntervalEnd {
+  kCrossed,  // the threshold was crossed: a finite end
+  kBound,    // flat to the parameter's bound: open
+  kFailed,   // a point failed: open
+  kSteps,    // max_steps reached below the threshold: open
+};
+inline constexpr IntervalEnd kIntervalEnds[] = {IntervalEnd::kCrossed, IntervalEnd::kBound, IntervalEnd::kFailed,
+                                                IntervalEnd::kSteps};
+const char* to_string(IntervalEnd end);  // "crossed", "bound", "failed", "steps"
+
 struct ParameterProfile {
   int parameter = 0;
   std::vector<int> points;  // indices into ProfileOutcome::points, by value (the best estimate is -1)
@@ -85,7 +96,7 @@ struct ParameterProfile {
   // NaN where the walk reached the bound, or failed, without crossing: open.
   double lower = std::numeric_limits<double>::quiet_NaN();
   double upper = std::numeric_limits<double>::quiet_NaN();
-  std::string lower_end, upper_end;  // "crossed", "bound", "failed", "steps" (max_steps reached)
+  IntervalEnd lower_end = IntervalEnd::kFailed, upper_end = IntervalEnd::kFailed;
 };
 
 struct ProfileOutcome {

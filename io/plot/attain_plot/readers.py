@@ -36,6 +36,32 @@ STOP_REASONS = {
 }
 CONVERGED_STOP_REASONS = (0, 1, 2)
 LIMIT_STOP_REASONS = (3, 4, 5)  # "stopped": a limit was hit before convergence
+# The same reasons by attain's names, in the order of the codes above. A file lists its
+# own names by code (/enumerations/stop_reason), and its codes are read through them;
+# a file from before that table has these codes.
+STOP_REASON_NAMES = ("cost_change", "projected_gradient", "cost_floor", "iteration_limit",
+                     "evaluation_limit", "line_search_failure", "numerical_failure")
+
+
+def enumeration(group, name):
+    """The names of the file's /enumerations/<name> by code, or None (older files)."""
+    e = group.file.get("/enumerations/" + name)
+    return [text(v) for v in e[()]] if isinstance(e, h5py.Dataset) else None
+
+
+def reader_stop_reasons(group, codes):
+    """A stop_reason column's codes as this reader's (STOP_REASON_NAMES' order), through
+    the file's own names; a name this reader does not know reads as -1."""
+    names = enumeration(group, "stop_reason")
+    if names is None or codes is None:
+        return codes
+    index = {n: i for i, n in enumerate(STOP_REASON_NAMES)}
+    table = np.array([index.get(n, -1) for n in names], dtype=int)
+    codes = np.asarray(codes)
+    inside = (codes >= 0) & (codes < len(table))
+    out = np.full(codes.shape, -1, dtype=int)
+    out[inside] = table[codes[inside]]
+    return out
 
 
 class InputError(Exception):
@@ -334,7 +360,7 @@ def classify_rows(columns, rows, status):
         failed = flag != 0
     else:
         failed = np.array([st.startswith("failed") for st in status], dtype=bool)
-    stop_reason = columns.ints("stop_reason", rows)
+    stop_reason = reader_stop_reasons(columns.group, columns.ints("stop_reason", rows))
     if stop_reason is not None:
         stopped = np.isin(stop_reason, LIMIT_STOP_REASONS)
     else:
