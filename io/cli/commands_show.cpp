@@ -1,8 +1,6 @@
 // `attain show`: a results file in words (or as one JSON object), read, never recomputed.
-#include <H5Cpp.h>
 
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -15,14 +13,11 @@
 #include "io/cli/run_options.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/cli/trace_report.hpp"
-#include "io/store/h5.hpp"
 #include "io/store/identify_store.hpp"
 #include "io/store/journal.hpp"
 #include "io/store/parameter_sweep_store.hpp"
 #include "io/store/profile_store.hpp"
 #include "io/store/result_rows.hpp"
-#include "io/store/seal.hpp"
-#include "io/store/table_io.hpp"
 
 namespace attain::cli {
 

@@ -194,8 +194,6 @@ class JournaledCommand {
 
   // A worker rank that has served, or an output that is complete (--resume).
   [[nodiscard]] bool nothing_to_do() const { return nothing_to_do_; }
-  // The rows the interrupted run left (taken as done by the engine).
-  [[nodiscard]] const std::vector<Row>& previous_rows() const { return previous_.rows; }
 
   // Runs engine(sink, &previous rows, stop, remote) with the journal and the progress
   // line as its sink; remote is null in one process. expected_tasks: the progress

@@ -87,6 +87,16 @@ Attribute<T> when(Attribute<T> a, Present present) {
   return a;
 }
 
+// An attribute of Inner, the member `member` of Outer, as an attribute of Outer: a
+// struct nested in another whose attributes are written on the same group.
+template <class Outer, class Inner>
+Attribute<Outer> nested(const Attribute<Inner>& a, Inner Outer::*member) {
+  Attribute<Outer> o{a.name, a.type, a.description, [get = a.get, member](const Outer& x) { return get(x.*member); },
+                     [set = a.set, member](Outer& x, const AttributeValue& v) { set(x.*member, v); }};
+  if (a.present) o.present = [present = a.present, member](const Outer& x) { return present(x.*member); };
+  return o;
+}
+
 // The `attributes` table's entries: name, type, width (1, or -1: as many as it holds), description.
 template <class T>
 std::vector<ColumnEntry> attribute_entries(const AttributeSchema<T>& schema) {

@@ -206,10 +206,7 @@ const AttributeSchema<IdentificationFit>& fit_schema() {
 
 IdentifyFile read_identify_file(const H5::H5File& f) {
   IdentifyFile id;
-  id.provenance = read_provenance(f);
-  if (id.provenance.kind != "identify" || !f.nameExists("/identify"))
-    throw InputError("'" + f.getFileName() + "' is not an identification's results file (kind '" + id.provenance.kind +
-                     "'; `attain identify SPEC -o FILE` makes one)");
+  id.provenance = read_provenance(f, "identify", "/identify", "an identification's", "`attain identify SPEC -o FILE`");
   const H5::Group g = f.openGroup("/identify");
   read_attributes(g, identify_attributes_schema(), id.identify);
   id.starts = read_table(g, start_result_schema(static_cast<int>(id.identify.parameter_names.size())));

@@ -185,9 +185,7 @@ const AttributeSchema<PolicyAttributes>& policy_attributes_schema() {
         attr<A>("rounds", "the pooled rounds of the run", &A::rounds),
         attr<A>("concurrent_points", "grid points whose sweeps ran at once", &A::concurrent_points),
     };
-    for (const Attribute<SweepSettings>& a : sweep_settings_schema("tau_points"))
-      s.push_back({a.name, a.type, a.description, [get = a.get](const A& x) { return get(x.settings); },
-                   [set = a.set](A& x, const AttributeValue& v) { set(x.settings, v); }});
+    for (const Attribute<SweepSettings>& a : sweep_settings_schema("tau_points")) s.push_back(nested(a, &A::settings));
     return s;
   }();
   return schema;
@@ -294,10 +292,8 @@ PolicyFile read_policy_file(const std::string& path) {
     throw InputError("cannot open '" + path + "' as an HDF5 results file");
   }
   H5::Group root = file.openGroup("/");
-  const Provenance p = read_provenance(file);
-  if (p.kind != "parameter_sweep" || !file.nameExists("/policy"))
-    throw InputError("'" + path + "' is not a parameter sweep's results file (kind '" + p.kind +
-                     "'; `attain sweep` on a spec with [parameter_sweep] makes one)");
+  const Provenance p = read_provenance(file, "parameter_sweep", "/policy", "a parameter sweep's",
+                                       "`attain sweep` on a spec with [parameter_sweep]");
   f.provenance = p;
   f.model = p.model;
   f.spec_text = p.spec;

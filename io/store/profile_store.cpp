@@ -120,10 +120,7 @@ const AttributeSchema<ProfileAttributes>& profile_attributes_schema() {
 
 ProfileFile read_profile_file(const H5::H5File& f) {
   ProfileFile p;
-  p.provenance = read_provenance(f);
-  if (p.provenance.kind != "profile" || !f.nameExists("/profile"))
-    throw InputError("'" + f.getFileName() + "' is not a profile's results file (kind '" + p.provenance.kind +
-                     "'; `attain profile IDENTIFICATION -o FILE` makes one)");
+  p.provenance = read_provenance(f, "profile", "/profile", "a profile's", "`attain profile IDENTIFICATION -o FILE`");
   const H5::Group g = f.openGroup("/profile");
   read_attributes(g, profile_attributes_schema(), p.profile);
   const H5::Group iv = g.openGroup("intervals");

@@ -91,6 +91,15 @@ Provenance read_provenance(const H5::H5File& f) {
   return p;
 }
 
+Provenance read_provenance(const H5::H5File& f, const std::string& kind, const std::string& group,
+                           const std::string& what, const std::string& made_by) {
+  Provenance p = read_provenance(f);
+  if (p.kind != kind || !f.nameExists(group))
+    throw InputError("'" + f.getFileName() + "' is not " + what + " results file (kind '" + p.kind + "'; " + made_by +
+                     " makes one)");
+  return p;
+}
+
 const AttributeSchema<SweepProblemAttributes>& sweep_problem_schema() {
   using A = SweepProblemAttributes;
   static const AttributeSchema<A> schema = {
@@ -160,9 +169,7 @@ const AttributeSchema<SweepAttributes>& sweep_attributes_schema() {
         attr<A>("message", "the outcome in words", &A::message),
     };
     // The settings, nested: each of their attributes on the same group.
-    for (const Attribute<SweepSettings>& a : sweep_settings_schema("points"))
-      s.push_back({a.name, a.type, a.description, [get = a.get](const A& x) { return get(x.settings); },
-                   [set = a.set](A& x, const AttributeValue& v) { set(x.settings, v); }});
+    for (const Attribute<SweepSettings>& a : sweep_settings_schema("points")) s.push_back(nested(a, &A::settings));
     return s;
   }();
   return schema;
@@ -194,13 +201,9 @@ const AttributeSchema<PolishResult>& polished_schema() {
   const auto polished = [](const P& p) { return p.polished; };
   // A certificate's member, written only for a polished tau*.
   const auto cert = [polished](auto member, std::string name, std::string description) {
-    Attribute<C> a = attr<C>(std::move(name), std::move(description), member);
-    return Attribute<P>{a.name,
-                        a.type,
-                        a.description,
-                        [get = a.get](const P& p) { return get(p.certificate); },
-                        [set = a.set](P& p, const AttributeValue& v) { set(p.certificate, v); },
-                        polished};
+    Attribute<P> a = nested(attr<C>(std::move(name), std::move(description), member), &P::certificate);
+    a.present = polished;
+    return a;
   };
   static const AttributeSchema<P> schema = {
       attr<P>("status", "polished, skipped: <why>, or failed: <why>", &P::status),
@@ -364,10 +367,7 @@ TrajectorySummary read_trajectory(const H5::Group& o, const std::vector<std::str
 
 SweepFile read_sweep_file(const H5::H5File& f) {
   SweepFile s;
-  s.provenance = read_provenance(f);
-  if (s.provenance.kind != "sweep")
-    throw InputError("'" + f.getFileName() + "' is not a sweep's results file (its kind is '" + s.provenance.kind +
-                     "')");
+  s.provenance = read_provenance(f, "sweep", "/sweep", "a sweep's", "`attain sweep SPEC -o FILE`");
   const H5::Group root = f.openGroup("/");
   read_attributes(root, sweep_problem_schema(), s.problem);
   const H5::Group g = f.openGroup("/sweep");

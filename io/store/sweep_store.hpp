@@ -119,6 +119,11 @@ SweepFile read_sweep_file(const H5::H5File& f);
 SweepFile read_sweep_file(const std::string& path, bool ignore_checksum = false);
 // The provenance alone, of a results file of any kind.
 Provenance read_provenance(const H5::H5File& f);
+// The same of a file that must be of `kind` and hold `group`: InputError otherwise,
+// naming the file, what it should have been (`what`: "a sweep's") and the command
+// that makes one (`made_by`).
+Provenance read_provenance(const H5::H5File& f, const std::string& kind, const std::string& group,
+                           const std::string& what, const std::string& made_by);
 
 // What a results file is, before it is read: its kind ("sweep", "identify", "profile",
 // "parameter_sweep"; "" when HDF5 cannot open it as a complete file: why_not then
