@@ -33,14 +33,15 @@ add_library(attain_store
   store/h5.cpp
   store/output_file.cpp
   store/seal.cpp
-  store/sweep_store.cpp
-  store/parameter_sweep_store.cpp
+  store/results_file.cpp
+  store/kinds/sweep.cpp
+  store/kinds/parameter_sweep.cpp
   store/result_rows.cpp
   store/table_io.cpp
   store/attribute_schema.cpp
   store/enumerations.cpp
-  store/identify_store.cpp
-  store/profile_store.cpp
+  store/kinds/identify.cpp
+  store/kinds/profile.cpp
 )
 attain_include_root(attain_store io/store)
 target_include_directories(attain_store PUBLIC ${CMAKE_BINARY_DIR}/generated)

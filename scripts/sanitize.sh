@@ -27,8 +27,11 @@ case "$kind" in
     # Two tests are left out: each runs the robot's parameter sweep several times over and
     # passed its 300 s only in Release (timed out under ASan on 2026-12-20); the same code
     # runs under ASan in the parameter-sweep and resume tests that remain.
-    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery' --timeout 1800 \
-      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad)$'
+    # The include walls, the code's format and the plot package's own unit tests are left
+    # out too: they check the sources and Python, not attain's memory (the Release suite
+    # runs them).
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery|include_walls' --timeout 1800 \
+      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad|code_format|plot_unit)$'
     echo "asan: built and run in $SECONDS s"
     ;;
   tsan)

@@ -17,7 +17,7 @@
 
 #include "engine/validate.hpp"
 #include "io/store/h5.hpp"
-#include "io/store/parameter_sweep_store.hpp"
+#include "io/store/kinds/parameter_sweep.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 

@@ -432,13 +432,16 @@ TEST(Resume, ShowNamesEachKindOfJournalAndTheCommandThatResumesIt) {
   std::ofstream(sweep_spec) << kSpec;
   const std::string grid_spec = (dir / "robot_load.toml").string();
   std::ofstream(grid_spec) << kSpec << "[parameter_sweep]\nm_l = [3.0, 4.6, 6.0]\n";
-  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml");
+  const std::string shipped = std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml";
+  std::ifstream in(shipped);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text.replace(text.find("starts = 100"), 12, "starts = 2000");  // about 1.5 s on 2 threads
+  text.replace(text.find("starts = 100"), 12, "starts = 600");  // about 0.4 s on 2 threads
   const std::string identify_spec = (dir / "robot_id.toml").string();
   std::ofstream(identify_spec) << text;
+  // The profiles' identification: the shipped 100 starts (each resumed run is solved to
+  // its end, which under ASan costs 20 times the Release time).
   const std::string identification = (dir / "robot_id_done.h5").string();
-  ASSERT_EQ(wait_for(start({"identify", identify_spec, "-o", identification, "--threads", "2"})), 0);
+  ASSERT_EQ(wait_for(start({"identify", shipped, "-o", identification, "--threads", "2"})), 0);
 
   struct Case {
     std::vector<std::string> args;  // without -o

@@ -17,7 +17,7 @@
 #include "io/cli/parse_util.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/store/result_rows.hpp"
-#include "io/store/identify_store.hpp"
+#include "io/store/kinds/identify.hpp"
 #include "io/store/output_file.hpp"
 
 namespace attain::cli {

@@ -13,7 +13,7 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/cli/sweep_command.hpp"
-#include "io/store/parameter_sweep_store.hpp"
+#include "io/store/kinds/parameter_sweep.hpp"
 
 namespace attain::cli {
 

@@ -19,7 +19,7 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/spec/sweep_spec.hpp"
-#include "io/store/parameter_sweep_store.hpp"
+#include "io/store/kinds/parameter_sweep.hpp"
 #include "io/store/seal.hpp"
 
 namespace attain::cli {

@@ -20,9 +20,9 @@
 #include "io/cli/parse_util.hpp"
 #include "io/mpi/mpi_run.hpp"
 #include "io/spec/identify_spec.hpp"
-#include "io/store/identify_store.hpp"
+#include "io/store/kinds/identify.hpp"
 #include "io/store/output_file.hpp"
-#include "io/store/profile_store.hpp"
+#include "io/store/kinds/profile.hpp"
 #include "io/store/result_rows.hpp"
 
 namespace attain::cli {

@@ -13,10 +13,10 @@
 #include "io/cli/run_options.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/cli/trace_report.hpp"
-#include "io/store/identify_store.hpp"
+#include "io/store/kinds/identify.hpp"
 #include "io/store/journal.hpp"
-#include "io/store/parameter_sweep_store.hpp"
-#include "io/store/profile_store.hpp"
+#include "io/store/kinds/parameter_sweep.hpp"
+#include "io/store/kinds/profile.hpp"
 #include "io/store/result_rows.hpp"
 
 namespace attain::cli {

@@ -25,7 +25,7 @@
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/result_rows.hpp"
-#include "io/store/sweep_store.hpp"
+#include "io/store/kinds/sweep.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
 #include "sweeps/time_sweep/polish.hpp"
 

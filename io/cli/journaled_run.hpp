@@ -33,7 +33,7 @@
 #include "io/store/journal.hpp"
 #include "io/store/output_file.hpp"
 #include "io/store/seal.hpp"
-#include "io/store/sweep_store.hpp"
+#include "io/store/results_file.hpp"
 
 namespace attain::cli {
 // The rows an interrupted run left for this one, or nullopt when there is nothing

@@ -15,7 +15,7 @@
 
 #include "io/mpi/mpi_run.hpp"
 #include "io/mpi/row_codec.hpp"
-#include "io/store/sweep_store.hpp"
+#include "io/store/results_file.hpp"
 #include "sweeps/campaign/round_executor.hpp"
 
 namespace attain::mpi {

@@ -1,4 +1,4 @@
-#include "io/store/identify_store.hpp"
+#include "io/store/kinds/identify.hpp"
 
 #include <cmath>
 #include <limits>

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sweeps/identification/multistart.hpp"
-#include "io/store/sweep_store.hpp"
+#include "io/store/kinds/sweep.hpp"
 
 namespace attain::store {
 

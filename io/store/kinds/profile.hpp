@@ -7,7 +7,7 @@
 
 #include "io/store/journal.hpp"
 #include "io/store/row_schema.hpp"
-#include "io/store/sweep_store.hpp"
+#include "io/store/kinds/sweep.hpp"
 #include "sweeps/identification/profile.hpp"
 
 namespace attain::store {

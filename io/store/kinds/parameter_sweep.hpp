@@ -5,12 +5,12 @@
 
 #include <string>
 
-#include "io/store/sweep_store.hpp"
+#include "io/store/kinds/sweep.hpp"
 #include "sweeps/parameter_sweep.hpp"
 #include "io/store/journal.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/row_schema.hpp"
-#include "io/store/sweep_store.hpp"
+#include "io/store/kinds/sweep.hpp"
 #include "sweeps/parameter_sweep.hpp"
 #include "sweeps/parameter_sweep/policy_table.hpp"
 

@@ -1,20 +1,17 @@
-// The HDF5 layout of a sweep's results (docs/results.md).
+// What every results file shares, whatever its kind: the spec's copy and the run's
+// provenance (the root attributes), and how a file is opened and told apart before a
+// kind's reader (io/store/kinds/) reads it (docs/results.md).
 #pragma once
 
 #include <H5Cpp.h>
 
-#include <limits>
-
-#include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/errors.hpp"
+#include "engine/model/model_info.hpp"
 #include "io/store/attribute_schema.hpp"
 #include "io/store/seal.hpp"
-#include "sweeps/time_sweep/optimal_trajectory.hpp"
-#include "sweeps/time_sweep/polish.hpp"
-#include "sweeps/time_sweep.hpp"
 
 namespace attain::store {
 
@@ -37,19 +34,6 @@ struct RunInfo {
   std::vector<int> task_rank;  // by task id: the rank that solved it (-1: taken from the journal)
 };
 
-// What a sweep's file ends with, asked for once everything else is written, so that the
-// caller can still be computing it meanwhile (the polish runs beside the writing):
-// the provenance (the run's wall time counts the polish) and the polish, or null.
-struct SweepFileEnd {
-  RunInfo run;
-  const PolishResult* polished = nullptr;  // τ* polished by switching times (/sweep/polished)
-};
-
-// optimal: at τ* (or τ0); below: at the unreached end of the final bracket (or null).
-void write_sweep_file(const std::string& path, const TimeSweepConfig& config, const SpecCopy& spec,
-                      const SweepOutcome& outcome, const OptimalTrajectory* optimal, const OptimalTrajectory* below,
-                      const std::function<SweepFileEnd()>& end);
-
 std::string utc_now_iso8601();
 
 // The root attributes every results file carries (docs/results.md, "provenance").
@@ -66,57 +50,6 @@ struct Provenance {
 };
 const AttributeSchema<Provenance>& provenance_schema();
 
-// A sweep's (and a parameter sweep's base) problem, beside the provenance in the root.
-struct SweepProblemAttributes {
-  std::vector<std::string> control_names, control_units;
-  std::vector<double> control_lower, control_upper, x0, target, weights;
-};
-const AttributeSchema<SweepProblemAttributes>& sweep_problem_schema();
-
-// The sweep's settings. points_name: "points" for a single sweep; a parameter sweep's
-// "points" are its grid points, so it says "tau_points".
-struct SweepSettings {
-  double tau_min = 0, tau_max = 0;
-  int points = 0;
-  double phi_tolerance = 0, refine_to = 0;
-  std::string strategy, method, trace;
-  int full_intervals = 0;
-};
-AttributeSchema<SweepSettings> sweep_settings_schema(const std::string& points_name);
-SweepSettings sweep_settings(const TimeSweepConfig& c);
-
-// What /sweep says of the run besides its rows: how it ended, and its settings.
-struct SweepAttributes {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  double tau_star = kNaN;
-  bool reached = false;
-  double phi_min = kNaN, tau_at_phi_min = kNaN, bracket_lo = kNaN, bracket_hi = kNaN;
-  int optimal_task = -1;
-  std::string message;
-  SweepSettings settings;
-};
-const AttributeSchema<SweepAttributes>& sweep_attributes_schema();
-
-// /sweep/optimal and /sweep/optimal_below in brief: where, the switching times per
-// control, the share on a bound and the sign check.
-struct TrajectorySummary {
-  double tau = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> bang_fraction, sign_agreement;
-  std::vector<std::vector<double>> switching_times;  // per control
-};
-
-// A sweep's results file, read back (attain show; the plots read it from Python).
-struct SweepFile {
-  Provenance provenance;
-  SweepProblemAttributes problem;
-  SweepAttributes sweep;
-  std::vector<TauResult> tasks;
-  std::optional<TrajectorySummary> optimal;
-  std::optional<PolishResult> polished;  // absent in files from before the polish
-};
-// The file's own kind must be "sweep" (InputError otherwise); f is open.
-SweepFile read_sweep_file(const H5::H5File& f);
-SweepFile read_sweep_file(const std::string& path, bool ignore_checksum = false);
 // The provenance alone, of a results file of any kind.
 Provenance read_provenance(const H5::H5File& f);
 // The same of a file that must be of `kind` and hold `group`: InputError otherwise,
@@ -153,10 +86,6 @@ auto read_results(const std::string& path, bool ignore_checksum, Read read) {
     throw InputError("'" + path + "' is not a complete attain results file (" + e.getDetailMsg() + ")");
   }
 }
-
-// Beside the provenance, the root attributes of every sweep's file: the controls'
-// names, units and bounds, and the (base) problem's x0, target and weights.
-SweepProblemAttributes sweep_problem_attributes(const TerminalProblemData& problem);
 
 // The provenance of a run: its attributes and /mpi/task_rank (a run across ranks).
 Provenance provenance_of(const std::string& kind, const ModelInfo& info, const std::string& spec_text,

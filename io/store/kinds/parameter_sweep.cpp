@@ -1,4 +1,4 @@
-#include "io/store/parameter_sweep_store.hpp"
+#include "io/store/kinds/parameter_sweep.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "io/store/profile_store.hpp"
+#include "io/store/kinds/profile.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "io/store/enumerations.hpp"
 #include "io/store/h5.hpp"
 #include "io/store/seal.hpp"
-#include "io/store/identify_store.hpp"
+#include "io/store/kinds/identify.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/table_io.hpp"
 
