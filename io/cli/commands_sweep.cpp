@@ -113,8 +113,10 @@ PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const Sweep
   try {
     return polish_minimum_time(config, outcome);
   } catch (const std::exception& e) {
+    failed.outcome = PolishOutcome::kFailed;
     failed.status = std::string("failed: ") + e.what();
   } catch (...) {
+    failed.outcome = PolishOutcome::kFailed;
     failed.status = "failed: an exception that is not a std::exception";
   }
   return failed;
@@ -177,10 +179,12 @@ void run_sweep(const SweepOptions& opt) {
   PolishResult polished;
   std::chrono::steady_clock::time_point polish_end;
   const auto polish = [&] {
-    if (opt.no_polish)
+    if (opt.no_polish) {
+      polished.outcome = PolishOutcome::kSkipped;
       polished.status = "skipped: --no-polish";
-    else
+    } else {
       polished = polish_keeping_the_sweep(s.config, outcome);
+    }
     polish_end = std::chrono::steady_clock::now();
   };
   std::exception_ptr write_failure;

@@ -13,6 +13,18 @@
 
 namespace attain {
 
+const char* to_string(PolishOutcome outcome) {
+  switch (outcome) {
+    case PolishOutcome::kPolished:
+      return "polished";
+    case PolishOutcome::kSkipped:
+      return "skipped";
+    case PolishOutcome::kFailed:
+      return "failed";
+  }
+  return "failed";
+}
+
 void PolishOptions::validate() const {
   auto positive_small = [](double v, const char* field) {
     if (!(v > 0.0 && v < 1e-3)) throw InputError(field, "must be in (0, 1e-3), got " + std::to_string(v));
@@ -74,6 +86,7 @@ PolishResult polish_structure(const TerminalProblemData& problem_data, const Ban
   const int total = solution.iterations;
   result.iterations = total;
   if (!newton.ok) {
+    result.outcome = PolishOutcome::kFailed;
     result.status = "failed: " + newton.why;
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
@@ -82,10 +95,12 @@ PolishResult polish_structure(const TerminalProblemData& problem_data, const Ban
   const Evaluation final_eval = switching_time::evaluate(problem, seq, tau, true, &x_final);
   result.polished = final_eval.status.ok && final_eval.norm <= 1e3 * tolerance;
   if (!result.polished) {
+    result.outcome = PolishOutcome::kFailed;
     result.status = "failed: " + (final_eval.status.ok ? "the polished control ends " +
                                                              std::to_string(final_eval.norm) + " from the target"
                                                        : final_eval.status.message);
   } else {
+    result.outcome = PolishOutcome::kPolished;
     result.status = "polished";
     result.tau = tau;
     result.control = merge(seq, tau, nullptr);
@@ -101,6 +116,7 @@ PolishResult polish_minimum_time(const TimeSweepConfig& config, const SweepOutco
   PolishResult skipped;
   skipped.grid_tau = outcome.tau_star;
   if (!outcome.reached) {
+    skipped.outcome = PolishOutcome::kSkipped;
     skipped.status = "skipped: the target was not reached (no minimum time to polish)";
     return skipped;
   }
@@ -127,6 +143,7 @@ PolishResult polish_minimum_time(const TimeSweepConfig& config, const SweepOutco
     if (failed.status.empty() || (p.polished && !failed.polished)) failed = p;
   }
   if (!failed.status.empty()) return failed;
+  skipped.outcome = PolishOutcome::kSkipped;
   skipped.status = "skipped: " + (reasons.empty() ? std::string("no solved task to take the structure from") : reasons);
   return skipped;
 }

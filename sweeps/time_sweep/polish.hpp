@@ -57,8 +57,15 @@ BangBangGuess bang_bang_structure(const std::vector<double>& u, int intervals, d
 
 using PolishCertificate = MinimumTimeCertificate;
 
+// How the polish ended (its status says it in words, with the reason).
+enum class PolishOutcome { kPolished, kSkipped, kFailed };
+inline constexpr PolishOutcome kPolishOutcomes[] = {PolishOutcome::kPolished, PolishOutcome::kSkipped,
+                                                    PolishOutcome::kFailed};
+const char* to_string(PolishOutcome outcome);  // "polished", "skipped", "failed"
+
 struct PolishResult {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  PolishOutcome outcome = PolishOutcome::kSkipped;
   // "polished", "skipped: <why>" or "failed: <why>".
   std::string status;
   bool polished = false;

@@ -124,6 +124,10 @@ const AttributeSchema<PolishResult>& polished_schema() {
   };
   static const AttributeSchema<P> schema = {
       attr<P>("status", "polished, skipped: <why>, or failed: <why>", &P::status),
+      Attribute<P>{
+          "outcome", AttributeType::kInt, "how the polish ended, by code (/enumerations/polish_outcome)",
+          [](const P& p) { return AttributeValue(static_cast<long long>(p.outcome)); },
+          [](P& p, const AttributeValue& v) { p.outcome = static_cast<PolishOutcome>(std::get<long long>(v)); }},
       attr<P>("polished", "1 when tau* was polished by switching times", &P::polished),
       attr<P>("tau_star", "the polished tau* (NaN: not polished)", &P::tau),
       attr<P>("grid_tau_star", "the sweep's own tau*", &P::grid_tau),
@@ -256,7 +260,13 @@ void write_sweep_file(const std::string& path, const TimeSweepConfig& config, co
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
   const SweepFileEnd last = end();
   write_provenance(root, "sweep", info, spec.text, spec.path, last.run, attribute_entries(sweep_problem_schema()));
-  if (last.polished != nullptr) write_polished(file, *last.polished, info);
+  if (last.polished != nullptr) {
+    write_polished(file, *last.polished, info);
+    std::vector<std::string> outcomes;
+    for (PolishOutcome o : kPolishOutcomes) outcomes.emplace_back(to_string(o));
+    write_enumeration(file, "polish_outcome", outcomes,
+                      "how the polish of tau* ended, by code: the value of /sweep/polished's attribute outcome");
+  }
   // Flushed, then closed for real with the groups still open (create_results_file
   // closes strongly): a full disk throws here, before the file is renamed into place.
   file.flush(H5F_SCOPE_GLOBAL);
