@@ -78,7 +78,7 @@ attain_include_root(attain_cli io/cli)
 target_link_libraries(attain_cli PUBLIC attain_spec attain_store attain_mpi_headers CLI11::CLI11
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(attain_cli PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
-# Everything of io/, for the programs on top (attain, the tests, the benchmarks).
+# Everything of io/, for the programs on top (attain, the benchmarks, the fuzz targets).
 add_library(attain_io INTERFACE)
 target_link_libraries(attain_io INTERFACE attain_cli)
 
@@ -90,7 +90,7 @@ set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITI
 
 # How a run reaches other ranks is the one thing `attain` and `attain-mpi` do not share:
 # every other object is the same, built once. attain_single_process (no MPI in it,
-# nothing to load at run time) for `attain`, the tests and the benchmarks;
+# nothing to load at run time) for `attain`, the benchmarks and the fuzz targets;
 # attain_mpi_transport (mpi_run.cpp, MPI_Init and the batches) for `attain-mpi`
 # (docs/cluster.md). Object libraries: their objects go into the program itself, so no
 # archive order decides which transport a program gets.
