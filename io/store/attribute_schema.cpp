@@ -50,6 +50,4 @@ void write_attribute_entries(H5::Group& g, const std::vector<ColumnEntry>& entri
   write_entries(g, "attributes", entries);
 }
 
-std::vector<ColumnEntry> read_attribute_entries(const H5::Group& g) { return read_entries(g, "attributes"); }
-
 }  // namespace attain::store

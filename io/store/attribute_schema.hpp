@@ -114,7 +114,6 @@ void write_attribute_value(H5::H5Object& o, const std::string& name, const Attri
 bool read_attribute_value(const H5::H5Object& o, const std::string& name, AttributeType type, AttributeValue& v);
 // The `attributes` table of a group (a compound dataset like `columns`).
 void write_attribute_entries(H5::Group& g, const std::vector<ColumnEntry>& entries);
-std::vector<ColumnEntry> read_attribute_entries(const H5::Group& g);  // empty when the group has none
 
 // t's attributes on `o`, in the schema's order.
 template <class T>

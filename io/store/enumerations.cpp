@@ -3,6 +3,7 @@
 #include "engine/optim/optimizer.hpp"
 #include "io/store/h5.hpp"
 #include "sweeps/identification/profile.hpp"
+#include "sweeps/time_sweep/polish.hpp"
 
 namespace attain::store {
 
@@ -17,6 +18,17 @@ std::vector<std::string> interval_end_names() {
   std::vector<std::string> names;
   for (IntervalEnd e : kIntervalEnds) names.emplace_back(to_string(e));
   return names;
+}
+
+std::vector<std::string> polish_outcome_names() {
+  std::vector<std::string> names;
+  for (PolishOutcome o : kPolishOutcomes) names.emplace_back(to_string(o));
+  return names;
+}
+
+void write_stop_reasons(H5::H5File& file) {
+  write_enumeration(file, "stop_reason", stop_reason_names(),
+                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
 }
 
 void write_enumeration(H5::H5File& file, const std::string& name, const std::vector<std::string>& names,

@@ -13,9 +13,13 @@ namespace attain::store {
 
 // The names of the optimiser's stop reasons (the `stop_reason` column), by code.
 std::vector<std::string> stop_reason_names();
+// The names of the polish's outcomes (/sweep/polished's attribute `outcome`).
+std::vector<std::string> polish_outcome_names();
 // The names of a profile interval's ends (the `lower_end_code`, `upper_end_code` columns).
 std::vector<std::string> interval_end_names();
 
+// /enumerations/stop_reason: what every file with a stop_reason column carries.
+void write_stop_reasons(H5::H5File& file);
 // /enumerations/<name>: names[code]; the group is made when it is not there yet.
 void write_enumeration(H5::H5File& file, const std::string& name, const std::vector<std::string>& names,
                        const std::string& description);

@@ -47,6 +47,9 @@ const AttributeSchema<Provenance>& provenance_schema() {
   return schema;
 }
 
+namespace {
+
+// The provenance of a run (write_provenance adds /mpi/task_rank for a run across ranks).
 Provenance provenance_of(const std::string& kind, const ModelInfo& info, const std::string& spec_text,
                          const std::string& spec_path, const RunInfo& run) {
   Provenance p;
@@ -67,6 +70,8 @@ Provenance provenance_of(const std::string& kind, const ModelInfo& info, const s
   for (const auto& s : info.states) p.state_names.push_back(s.name), p.state_units.push_back(s.unit);
   return p;
 }
+
+}  // namespace
 
 void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info, const std::string& spec_text,
                       const std::string& spec_path, const RunInfo& run, const std::vector<ColumnEntry>& more) {

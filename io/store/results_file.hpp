@@ -87,9 +87,6 @@ auto read_results(const std::string& path, bool ignore_checksum, Read read) {
   }
 }
 
-// The provenance of a run: its attributes and /mpi/task_rank (a run across ranks).
-Provenance provenance_of(const std::string& kind, const ModelInfo& info, const std::string& spec_text,
-                         const std::string& spec_path, const RunInfo& run);
 // Writes the provenance and the root's `attributes` table: the provenance's entries and
 // `more` (what the kind writes in the root besides: a sweep's problem).
 void write_provenance(H5::Group& root, const std::string& kind, const ModelInfo& info, const std::string& spec_text,

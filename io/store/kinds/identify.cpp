@@ -262,8 +262,7 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   write_table(g, schema, o.starts,
               {{"optimum", "int", 1, "the optimum the start belongs to: 0 = the best, -1 = failed"}});
   h5::write(g, "optimum", o.optimum, {S});
-  write_enumeration(file, "stop_reason", stop_reason_names(),
-                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
+  write_stop_reasons(file);
   H5::Group id_group = file.createGroup("/identify/identifiability");
   const IdentifiabilityReport& r = o.identifiability;
   h5::write(id_group, "singular_values", r.singular_values, {static_cast<hsize_t>(r.singular_values.size())});

@@ -275,8 +275,7 @@ void write_parameter_sweep_file(const std::string& path, const ParameterSweepCon
     }
   H5::Group tg = file.createGroup("/policy/tasks");
   write_table(tg, point_tau_result_schema({n, m, N}, d, false), rows);
-  write_enumeration(file, "stop_reason", stop_reason_names(),
-                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
+  write_stop_reasons(file);
 
   file.flush(H5F_SCOPE_GLOBAL);
   file.close();

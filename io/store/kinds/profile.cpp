@@ -155,8 +155,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
 
   H5::Group g = file.createGroup("/profile");
   write_table(g, schema, o.points);
-  write_enumeration(file, "stop_reason", stop_reason_names(),
-                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
+  write_stop_reasons(file);
   write_enumeration(file, "interval_end", interval_end_names(),
                     "how a profile interval's end came about, by code: the value of /profile/intervals/lower_end_code "
                     "and upper_end_code");

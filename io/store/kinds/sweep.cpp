@@ -241,8 +241,7 @@ void write_sweep_file(const std::string& path, const TimeSweepConfig& config, co
 
   H5::Group g = file.createGroup("/sweep");
   write_table(g, schema, outcome.tasks);
-  write_enumeration(file, "stop_reason", stop_reason_names(),
-                    "the optimiser's stop reasons, by code: the value of every stop_reason column");
+  write_stop_reasons(file);
 
   SweepAttributes a;
   a.tau_star = outcome.tau_star;
@@ -262,9 +261,7 @@ void write_sweep_file(const std::string& path, const TimeSweepConfig& config, co
   write_provenance(root, "sweep", info, spec.text, spec.path, last.run, attribute_entries(sweep_problem_schema()));
   if (last.polished != nullptr) {
     write_polished(file, *last.polished, info);
-    std::vector<std::string> outcomes;
-    for (PolishOutcome o : kPolishOutcomes) outcomes.emplace_back(to_string(o));
-    write_enumeration(file, "polish_outcome", outcomes,
+    write_enumeration(file, "polish_outcome", polish_outcome_names(),
                       "how the polish of tau* ended, by code: the value of /sweep/polished's attribute outcome");
   }
   // Flushed, then closed for real with the groups still open (create_results_file
