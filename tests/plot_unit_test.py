@@ -654,6 +654,32 @@ class ReaderTest(PlotTestCase):
         np.testing.assert_array_equal(sweep.stop_reason, SWEEP_STOP_REASON)
         np.testing.assert_array_equal(np.flatnonzero(sweep.stopped), [5])
 
+    def test_attributes_are_read_by_the_names_of_the_files_layout(self):
+        # A group with an `attributes` table: a listed attribute reads, a listed one the
+        # group does not carry gives the default, and a name the table does not list is
+        # the reader's mistake (LayoutError), not a default.
+        path = os.path.join(self.tmp, "layout.h5")
+        entry = np.dtype([("name", h5py.string_dtype()), ("type", h5py.string_dtype()),
+                          ("width", "i4"), ("description", h5py.string_dtype())])
+        with h5py.File(path, "w") as f:
+            g = f.create_group("sweep")
+            g.attrs["tau_star"] = 1.5
+            g.create_dataset("attributes", data=np.array(
+                [("tau_star", "double", 1, "τ*"), ("phi_min", "double", 1, "least φ")], dtype=entry))
+        with h5py.File(path, "r") as f:
+            attrs = readers.Attributes(f["sweep"])
+            self.assertEqual(attrs.number("tau_star"), 1.5)
+            self.assertTrue(math.isnan(attrs.number("phi_min")))
+            self.assertFalse(attrs.has("phi_min"))
+            with self.assertRaises(readers.LayoutError) as e:
+                attrs.number("tau_stat")
+            self.assertIn("tau_stat", str(e.exception))
+            self.assertIn("phi_min, tau_star", str(e.exception))
+            # Without the table (files before the layouts): by name, defaults for the rest.
+            with h5py.File(self.sweep_old, "r") as old:
+                self.assertIsNone(readers.Attributes(old["sweep"]).layout)
+                self.assertTrue(math.isnan(readers.Attributes(old["sweep"]).number("no_such")))
+
     def test_identify_failed_and_stopped_rows_come_from_the_columns(self):
         ident = readers.load(self.identify_new)
         self.assertIsInstance(ident, readers.Identify)
@@ -1110,6 +1136,22 @@ class ProfileReaderTest(PlotTestCase):
         self.assertEqual(c.upper, PR_C_UPPER)
         self.assertTrue(np.isnan(c.hessian_lower) and np.isnan(c.hessian_upper))
         self.assertIsNone(pr.interval(2))
+
+    def test_interval_ends_are_read_by_the_names_the_file_gives_their_codes(self):
+        # The codes through /enumerations/interval_end, listed here in another order
+        # than the words' file had: the names come from the file, not from the reader.
+        path = os.path.join(self.tmp, "profile_codes.h5")
+        shutil.copy(self.profile, path)
+        order = ["steps", "failed", "crossed", "bound"]
+        with h5py.File(path, "r+") as f:
+            iv = f["profile/intervals"]
+            iv["lower_end_code"] = np.array([order.index("bound"), order.index("crossed")], dtype=np.int32)
+            iv["upper_end_code"] = np.array([order.index("steps"), order.index("crossed")], dtype=np.int32)
+            f.create_dataset("enumerations/interval_end", data=np.array(order, dtype=object),
+                             dtype=h5py.string_dtype())
+        c = readers.load(path).interval(1)
+        self.assertEqual((c.lower_end, c.upper_end), ("bound", "steps"))  # the words said "crossed"
+        self.assertFalse(c.crossed("upper"))
         self.assertEqual(pf.end_text(c, "lower"), "open (bound)")
 
     def test_without_profile_is_an_input_error(self):

@@ -2,6 +2,9 @@
 
     readers           load(path) -> Sweep | ParameterSweep | Identify | Profile (plain
                       objects; the file is closed)
+    layout            Attributes(group): a group's attributes by its layout's names
+    legacy            what files of older attain versions lack, and the readers' fall-backs
+    values            HDF5 values as plain str, float arrays, optional datasets
     style             sizes, colours, labels, saving (sets matplotlib's rcParams)
     sweep_figures     phi_figure, controls_figure, states_figure, costates_figure
     parameter_sweep_figures

@@ -6,6 +6,11 @@ the objects hold numpy arrays, lists of str and numbers only, so that a figure c
 drawn from a result read from any file (or built in memory) without HDF5 at hand. The
 layouts are in docs/results.md.
 
+A group's attributes are read through layout.Attributes, by the names the group's
+`attributes` table lists (a name it does not list raises LayoutError); enumerations
+(stop reasons, interval ends) through the names the file gives their codes. What a file
+from an older attain lacks, and what the readers take instead, is in legacy.py.
+
 The per-row columns of /sweep, /identify, /policy, /policy/tasks and /profile are read by
 the group's `columns` table when the file has one (fields name, type, width, description;
 every listed name is a dataset of that group with one row per task, grid point or profile
@@ -22,6 +27,11 @@ from typing import List, Optional
 import h5py
 import numpy as np
 
+from . import legacy
+from .layout import Attributes, LayoutError, enumeration  # noqa: F401 (LayoutError: for callers)
+from .legacy import INTERVAL_ENDS, STOP_REASON_NAMES  # noqa: F401 (the names callers know)
+from .values import dataset, floats, numeric, subgroup, text, texts  # noqa: F401
+
 KINDS = ("sweep", "parameter_sweep", "identify", "profile")
 
 # The optimiser's stop reasons (the `stop_reason` column, pyPESTO's `exitflag`).
@@ -36,17 +46,9 @@ STOP_REASONS = {
 }
 CONVERGED_STOP_REASONS = (0, 1, 2)
 LIMIT_STOP_REASONS = (3, 4, 5)  # "stopped": a limit was hit before convergence
-# The same reasons by attain's names, in the order of the codes above. A file lists its
-# own names by code (/enumerations/stop_reason), and its codes are read through them;
-# a file from before that table has these codes.
-STOP_REASON_NAMES = ("cost_change", "projected_gradient", "cost_floor", "iteration_limit",
-                     "evaluation_limit", "line_search_failure", "numerical_failure")
-
-
-def enumeration(group, name):
-    """The names of the file's /enumerations/<name> by code, or None (older files)."""
-    e = group.file.get("/enumerations/" + name)
-    return [text(v) for v in e[()]] if isinstance(e, h5py.Dataset) else None
+# The same reasons by attain's names are legacy.STOP_REASON_NAMES, in the order of the
+# codes above. A file lists its own names by code (/enumerations/stop_reason), and its
+# codes are read through them; a file from before that table has those codes.
 
 
 def reader_stop_reasons(group, codes):
@@ -67,89 +69,6 @@ def reader_stop_reasons(group, codes):
 class InputError(Exception):
     """The input file is unreadable or is not an attain results file of a kind in KINDS
     (exit 2)."""
-
-
-# ---------------------------------------------------------------------------------------
-# HDF5 values as plain Python/numpy values
-# ---------------------------------------------------------------------------------------
-
-def text(value):
-    """An HDF5 string attribute or element as str (h5py may give bytes or numpy scalars)."""
-    if isinstance(value, (bytes, np.bytes_)):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.ndarray) and value.shape == ():
-        return text(value[()])
-    return str(value)
-
-
-def texts(value, count, default):
-    """A string-array attribute as a list of `count` str, padded with default(i)."""
-    out = []
-    if value is not None:
-        arr = np.atleast_1d(np.asarray(value, dtype=object))
-        out = [text(v) for v in arr]
-    out = out[:count]
-    while len(out) < count:
-        out.append(default(len(out)))
-    return out
-
-
-def floats(value, count):
-    """A numeric attribute as a float array of length count (NaN-padded)."""
-    out = np.full(count, np.nan)
-    if value is not None:
-        try:
-            arr = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
-        except (TypeError, ValueError):
-            arr = np.array([])
-        k = min(count, arr.size)
-        out[:k] = arr[:k]
-    return out
-
-
-def scalar(attrs, name, default=float("nan")):
-    if name not in attrs:
-        return default
-    try:
-        return float(np.asarray(attrs[name]).ravel()[0])
-    except (TypeError, ValueError, IndexError):
-        return default
-
-
-def dataset(group, path, ndim=None):
-    """group[path][()] as a numpy array, or None when missing or not a dataset."""
-    if group is None:
-        return None
-    try:
-        obj = group.get(path)
-    except (KeyError, ValueError, OSError):
-        return None
-    if not isinstance(obj, h5py.Dataset):
-        return None
-    try:
-        arr = obj[()]
-    except (OSError, ValueError, TypeError):
-        return None
-    arr = np.asarray(arr)
-    if ndim == 1:
-        arr = arr.ravel()
-    elif ndim == 2 and arr.ndim == 1:
-        arr = arr.reshape(-1, 1)
-    return arr
-
-
-def numeric(arr):
-    if arr is None:
-        return None
-    try:
-        return np.asarray(arr, dtype=float)
-    except (TypeError, ValueError):
-        return None
-
-
-def subgroup(group, name):
-    obj = group.get(name) if group is not None else None
-    return obj if isinstance(obj, h5py.Group) else None
 
 
 # ---------------------------------------------------------------------------------------
@@ -343,7 +262,7 @@ def read_trace(group, columns, rows):
     if got is None:
         return None
     fields, per_row = got
-    on = text(group.attrs["trace"]).strip() != "off" if "trace" in group.attrs else True
+    on = Attributes(group).text("trace", "on").strip() != "off"
     return Trace(fields=fields, rows=per_row, on=on)
 
 
@@ -359,22 +278,19 @@ def classify_rows(columns, rows, status):
     if flag is not None:
         failed = flag != 0
     else:
-        failed = np.array([st.startswith("failed") for st in status], dtype=bool)
+        failed = legacy.failed_from_status(status)
     stop_reason = reader_stop_reasons(columns.group, columns.ints("stop_reason", rows))
     if stop_reason is not None:
         stopped = np.isin(stop_reason, LIMIT_STOP_REASONS)
     else:
-        stopped = np.array([st.startswith("stopped") for st in status], dtype=bool)
+        stopped = legacy.stopped_from_status(status)
     return failed, stopped & ~failed, stop_reason
 
 
 def read_time_unit(attrs, model):
-    """The root attribute time_unit; files without it: "yr" for the budworm, else "s"."""
-    if "time_unit" in attrs:
-        unit = text(attrs["time_unit"]).strip()
-        if unit:
-            return unit
-    return "yr" if model == "budworm" else "s"
+    """The root attribute time_unit (legacy.time_unit for files without it)."""
+    unit = attrs.text("time_unit").strip()
+    return unit if unit else legacy.time_unit(model)
 
 
 # ---------------------------------------------------------------------------------------
@@ -418,7 +334,7 @@ def read_trajectory(group, control_names, m):
         st = numeric(dataset(sw, name, 1)) if sw is not None else None
         switching_times.append(st[np.isfinite(st)] if st is not None else None)
     return Trajectory(
-        tau=scalar(group.attrs, "tau"),
+        tau=Attributes(group).number("tau"),
         t=numeric(dataset(group, "t", 1)),
         x=numeric(dataset(group, "x", 2)),
         psi=numeric(dataset(group, "psi", 2)),
@@ -426,8 +342,8 @@ def read_trajectory(group, control_names, m):
         u=numeric(dataset(group, "u", 2)),
         switching_function=numeric(dataset(group, "switching_function", 2)),
         switching_times=switching_times,
-        bang_fraction=floats(group.attrs.get("bang_fraction"), m),
-        sign_agreement=floats(group.attrs.get("sign_agreement"), m))
+        bang_fraction=Attributes(group).floats("bang_fraction", m),
+        sign_agreement=Attributes(group).floats("sign_agreement", m))
 
 
 @dataclass
@@ -477,10 +393,9 @@ class Sweep:
         if self.status is None:
             self.status = ["ok"] * T
         if self.failed is None:
-            self.failed = np.array([st.startswith("failed") for st in self.status], dtype=bool)
+            self.failed = legacy.failed_from_status(self.status)
         if self.stopped is None:
-            self.stopped = np.array([st.startswith("stopped") for st in self.status],
-                                    dtype=bool) & ~self.failed
+            self.stopped = legacy.stopped_from_status(self.status) & ~self.failed
         if self.intervals is None:
             self.intervals = np.full(T, np.nan)
 
@@ -540,12 +455,12 @@ class Sweep:
 
 
 def read_sweep(f):
-    a = f.attrs
-    model = text(a["model"]) if "model" in a else "(unknown model)"
+    a = Attributes(f)
+    model = a.text("model", "(unknown model)")
     s = subgroup(f, "sweep")
     if s is None:
         raise InputError("no /sweep group: not a complete attain sweep file")
-    sa = s.attrs
+    sa = Attributes(s)
     columns = RowColumns(s)
     tau = columns.numbers("tau")
     phi = columns.numbers("phi")
@@ -559,8 +474,8 @@ def read_sweep(f):
     # The problem's size: root attributes, else the data.
     final_state = columns.numbers("final_state", T, per_row=True)
     n_guess = final_state.shape[1] if final_state is not None else 0
-    n = len(np.atleast_1d(a["state_names"])) if "state_names" in a else n_guess
-    m = len(np.atleast_1d(a["control_names"])) if "control_names" in a else 0
+    n = (a.count("state_names") if a.has("state_names") else n_guess)
+    m = (a.count("control_names") if a.has("control_names") else 0)
     optimal_group = subgroup(s, "optimal")
     if optimal_group is not None:
         x = dataset(optimal_group, "x", 2)
@@ -569,15 +484,16 @@ def read_sweep(f):
             n = max(n, x.shape[1])
         if u is not None:
             m = max(m, u.shape[1])
-    control_names = texts(a.get("control_names"), m, lambda i: "u%d" % (i + 1))
+    control_names = a.texts("control_names", m, lambda i: "u%d" % (i + 1))
 
-    tau_star = scalar(sa, "tau_star")
+    tau_star = sa.number("tau_star")
     below_group = subgroup(s, "optimal_below")
-    optimal_task = scalar(sa, "optimal_task", -1.0)
+    optimal_task = sa.number("optimal_task", -1.0)
     polished_tau, polished_switches, polished_verdict = float("nan"), None, ""
     polished_group = subgroup(s, "polished")
-    if polished_group is not None and scalar(polished_group.attrs, "polished", 0.0) == 1.0:
-        polished_tau = scalar(polished_group.attrs, "tau_star")
+    polished_attrs = Attributes(polished_group)
+    if polished_group is not None and polished_attrs.number("polished", 0.0) == 1.0:
+        polished_tau = polished_attrs.number("tau_star")
         st = subgroup(polished_group, "switching_times")
         if st is not None:
             polished_switches = []
@@ -585,31 +501,30 @@ def read_sweep(f):
                 v = dataset(st, name)
                 polished_switches.append(np.atleast_1d(np.asarray(v, dtype=float))
                                          if v is not None else np.array([]))
-        if "verdict" in polished_group.attrs:
-            polished_verdict = text(polished_group.attrs["verdict"])
+        polished_verdict = polished_attrs.text("verdict")
     return Sweep(
         tau=tau, phi=phi, model=model,
-        version=text(a["attain_version"]) if "attain_version" in a else "",
+        version=a.text("attain_version", ""),
         time_unit=read_time_unit(a, model),
         round=rnd if rnd is not None else np.zeros(T, dtype=int),
         status=status, failed=failed, stopped=stopped, stop_reason=stop_reason,
         intervals=columns.numbers("intervals", T),
         tau_star=tau_star,
-        reached=bool(scalar(sa, "reached", 0.0) == 1.0) and math.isfinite(tau_star),
-        phi_min=scalar(sa, "phi_min"),
-        tau0=scalar(sa, "tau_at_phi_min"),
-        tol=scalar(sa, "phi_tolerance"),
-        bracket=(scalar(sa, "bracket_lo"), scalar(sa, "bracket_hi")),
-        tau_min=scalar(sa, "tau_min"),
-        tau_max=scalar(sa, "tau_max"),
-        state_names=texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1)),
-        state_units=texts(a.get("state_units"), n, lambda i: ""),
+        reached=bool(sa.number("reached", 0.0) == 1.0) and math.isfinite(tau_star),
+        phi_min=sa.number("phi_min"),
+        tau0=sa.number("tau_at_phi_min"),
+        tol=sa.number("phi_tolerance"),
+        bracket=(sa.number("bracket_lo"), sa.number("bracket_hi")),
+        tau_min=sa.number("tau_min"),
+        tau_max=sa.number("tau_max"),
+        state_names=a.texts("state_names", n, lambda i: "x%d" % (i + 1)),
+        state_units=a.texts("state_units", n, lambda i: ""),
         control_names=control_names,
-        control_units=texts(a.get("control_units"), m, lambda i: ""),
-        lower=floats(a.get("control_lower"), m),
-        upper=floats(a.get("control_upper"), m),
-        x0=floats(a.get("x0"), n),
-        target=floats(a.get("target"), n),
+        control_units=a.texts("control_units", m, lambda i: ""),
+        lower=a.floats("control_lower", m),
+        upper=a.floats("control_upper", m),
+        x0=a.floats("x0", n),
+        target=a.floats("target", n),
         optimal=read_trajectory(optimal_group, control_names, m)
         if optimal_group is not None else None,
         optimal_below=read_trajectory(below_group, control_names, m)
@@ -824,17 +739,17 @@ def read_axes(g, names, values):
     for k, name in enumerate(names):
         obj = axes_group.get(name) if axes_group is not None else None
         vals = numeric(obj[()]).ravel() if isinstance(obj, h5py.Dataset) else None
-        attrs = obj.attrs if isinstance(obj, h5py.Dataset) else {}
+        attrs = Attributes(obj if isinstance(obj, h5py.Dataset) else None)
         if vals is None:
             col = values[:, k] if values is not None and k < values.shape[1] else np.array([])
             _, first = np.unique(col, return_index=True)
             vals = col[np.sort(first)]
         axes.append(SweptAxis(
             name=name, values=vals,
-            quantity=text(attrs["quantity"]) if "quantity" in attrs else "",
-            index=int(scalar(attrs, "index", -1)),
-            spacing=text(attrs["spacing"]).strip() if "spacing" in attrs else "listed",
-            unit=text(attrs["unit"]) if "unit" in attrs else ""))
+            quantity=attrs.text("quantity", ""),
+            index=int(attrs.number("index", -1)),
+            spacing=attrs.text("spacing", "listed").strip(),
+            unit=attrs.text("unit", "")))
     return axes
 
 
@@ -858,12 +773,12 @@ def read_policy_tasks(g):
 
 
 def read_parameter_sweep(f):
-    a = f.attrs
-    model = text(a["model"]) if "model" in a else "(unknown model)"
+    a = Attributes(f)
+    model = a.text("model", "(unknown model)")
     g = subgroup(f, "policy")
     if g is None:
         raise InputError("no /policy group: not a complete attain parameter sweep file")
-    ga = g.attrs
+    ga = Attributes(g)
     columns = RowColumns(g)
     tau_star = columns.numbers("tau_star")
     if tau_star is None:
@@ -873,7 +788,7 @@ def read_parameter_sweep(f):
     if values is None:
         raise InputError("/policy/values is missing or malformed")
     d = values.shape[1]
-    names = [text(v) for v in np.atleast_1d(ga["axes"])] if "axes" in ga else \
+    names = [text(v) for v in np.atleast_1d(ga.get("axes"))] if ga.has("axes") else \
         ["axis%d" % (k + 1) for k in range(d)]
     if len(names) != d or d == 0:
         raise InputError("/policy has %d swept value(s) per grid point but its attribute "
@@ -888,8 +803,8 @@ def read_parameter_sweep(f):
     reached = (reached_flag == 1) if reached_flag is not None else np.isfinite(tau_star)
     reached &= np.isfinite(tau_star) & ~failed
 
-    m = len(np.atleast_1d(a["control_names"])) if "control_names" in a else 0
-    control_names = texts(a.get("control_names"), m, lambda i: "u%d" % (i + 1))
+    m = (a.count("control_names") if a.has("control_names") else 0)
+    control_names = a.texts("control_names", m, lambda i: "u%d" % (i + 1))
     arcs, switches = [], []
     for name in control_names:
         arc = columns.strings("arcs_" + name, P)
@@ -914,11 +829,11 @@ def read_parameter_sweep(f):
         policy_tau=columns.numbers("policy_tau", P),
         policy_phi=columns.numbers("policy_phi", P),
         control_names=control_names,
-        control_units=texts(a.get("control_units"), m, lambda i: ""),
+        control_units=a.texts("control_units", m, lambda i: ""),
         arcs=arcs, switches=switches,
         bang_fraction=per_control("bang_fraction"),
         sign_agreement=per_control("sign_agreement"),
-        tol=scalar(ga, "phi_tolerance"),
+        tol=ga.number("phi_tolerance"),
         tasks=read_policy_tasks(g))
 
 
@@ -1063,12 +978,12 @@ class Identify:
 
 
 def read_identify(f):
-    a = f.attrs
-    model = text(a["model"]) if "model" in a else "(unknown model)"
+    a = Attributes(f)
+    model = a.text("model", "(unknown model)")
     g = subgroup(f, "identify")
     if g is None:
         raise InputError("no /identify group: not a complete attain identification file")
-    ga = g.attrs
+    ga = Attributes(g)
     columns = RowColumns(g)
     cost = columns.numbers("cost")
     estimates = columns.numbers("estimates", per_row=True)
@@ -1082,21 +997,19 @@ def read_identify(f):
     optimum = columns.ints("optimum", S)
     if optimum is not None:
         failed |= optimum < 0
-    else:  # no optimum column: one optimum per distinct cost is too fine; best only
-        fin = cost[~failed]
-        best = fin.min() if fin.size else np.nan
-        optimum = np.where(cost <= best * (1 + 1e-3) + 1e-300, 0, 1)
+    else:
+        optimum = legacy.optimum_from_best_cost(cost, failed)
     optimum[failed] = -1
     stopped &= ~failed
     if start_id is None:
         start_id = np.arange(S)
 
-    names = texts(ga.get("parameter_names"), q, lambda i: "p%d" % (i + 1))
-    best_cost = scalar(ga, "best_cost")
+    names = ga.texts("parameter_names", q, lambda i: "p%d" % (i + 1))
+    best_cost = ga.number("best_cost")
     ok_cost = cost[~failed]
     if not math.isfinite(best_cost) and ok_cost.size:
         best_cost = float(ok_cost.min())
-    best_start = scalar(ga, "best_start")
+    best_start = ga.number("best_start")
     best = None  # row index of the best start
     if math.isfinite(best_start):
         rows = np.flatnonzero(start_id == int(best_start))
@@ -1113,9 +1026,9 @@ def read_identify(f):
         fit = Fit(t=numeric(dataset(fit_group, "t", 1)),
                   x=numeric(dataset(fit_group, "x", 2)),
                   x_at_data=numeric(dataset(fit_group, "x_at_data", 2)),
-                  start=int(scalar(fit_group.attrs, "start"))
-                  if math.isfinite(scalar(fit_group.attrs, "start")) else None)
-    n = len(np.atleast_1d(a["state_names"])) if "state_names" in a else 0
+                  start=int(Attributes(fit_group).number("start"))
+                  if math.isfinite(Attributes(fit_group).number("start")) else None)
+    n = (a.count("state_names") if a.has("state_names") else 0)
     for arr in (y_data, fit.x if fit is not None else None):
         if arr is not None and arr.ndim == 2:
             n = max(n, arr.shape[1])
@@ -1124,14 +1037,14 @@ def read_identify(f):
         cost=cost, estimates=estimates, optimum=optimum, failed=failed, model=model,
         time_unit=read_time_unit(a, model), start_id=start_id, status=status,
         stopped=stopped, stop_reason=stop_reason, names=names,
-        scales=texts(ga.get("parameter_scales"), q, lambda i: "linear"),
-        lower=floats(ga.get("lower"), q), upper=floats(ga.get("upper"), q),
-        rank=int(scalar(ga, "rank", -1)), best_cost=best_cost, best=best,
-        summary=text(ga["summary"]) if "summary" in ga else "",
-        truth=true_parameters(text(a["spec"]) if "spec" in a else "", names),
+        scales=ga.texts("parameter_scales", q, lambda i: "linear"),
+        lower=ga.floats("lower", q), upper=ga.floats("upper", q),
+        rank=int(ga.number("rank", -1)), best_cost=best_cost, best=best,
+        summary=ga.text("summary", ""),
+        truth=true_parameters(a.text("spec", ""), names),
         t_data=t_data, y_data=y_data, fit=fit,
-        state_names=texts(a.get("state_names"), n, lambda i: "x%d" % (i + 1)),
-        state_units=texts(a.get("state_units"), n, lambda i: ""),
+        state_names=a.texts("state_names", n, lambda i: "x%d" % (i + 1)),
+        state_units=a.texts("state_units", n, lambda i: ""),
         trace=read_trace(g, columns, S))
 
 
@@ -1139,7 +1052,6 @@ def read_identify(f):
 # Profile files (kind "profile": profile likelihoods of an identification's parameters)
 # ---------------------------------------------------------------------------------------
 
-INTERVAL_ENDS = ("crossed", "bound", "failed", "steps")
 
 
 def estimate_bounds(spec, names):
@@ -1354,7 +1266,15 @@ def read_profile_intervals(g, names, scales):
             i = int(parameter[k]) if math.isfinite(parameter[k]) else -1
             log = 0 <= i < len(scales) and scales[i] == "log"
             own[k] = math.exp(theta[k]) if log else theta[k]
-    lower_end, upper_end = strs("lower_end"), strs("upper_end")
+    def ends(side):
+        """An end's kind by its code through /enumerations/interval_end; the words
+        (`lower_end`) in files without the codes (legacy)."""
+        codes, names = nums(side + "_end_code"), enumeration(iv, "interval_end")
+        if names is None or not np.all(np.isfinite(codes)):
+            return strs(side + "_end")
+        return [names[int(c)] if 0 <= c < len(names) else "" for c in codes]
+
+    lower_end, upper_end = ends("lower"), ends("upper")
     hl, hu = nums("hessian_lower"), nums("hessian_upper")
     name = strs("name")
     out = []
@@ -1408,12 +1328,12 @@ class _RowSubset:
 
 
 def read_profile(f):
-    a = f.attrs
-    model = text(a["model"]) if "model" in a else "(unknown model)"
+    a = Attributes(f)
+    model = a.text("model", "(unknown model)")
     g = subgroup(f, "profile")
     if g is None:
         raise InputError("no /profile group: not a complete attain profile file")
-    ga = g.attrs
+    ga = Attributes(g)
     columns = RowColumns(g)
     parameter = columns.ints("parameter")
     if parameter is None:
@@ -1432,7 +1352,7 @@ def read_profile(f):
         theta = None
     # Rows of profiled combinations (parameter = q + m, `combination_names`) are not
     # drawn: the figure's panels are per parameter, on its search scale.
-    combos = len(np.atleast_1d(ga["combination_names"])) if "combination_names" in ga else 0
+    combos = (ga.count("combination_names") if ga.has("combination_names") else 0)
     if combos and P:
         keep = parameter < q
         parameter, value, cost = parameter[keep], value[keep], cost[keep]
@@ -1447,32 +1367,30 @@ def read_profile(f):
     failed, stopped, stop_reason = classify_rows(columns, P, status)
     failed |= ~np.isfinite(cost) | ~np.isfinite(value)
     stopped &= ~failed
-    best_cost = scalar(ga, "best_cost")
+    best_cost = ga.number("best_cost")
     if not math.isfinite(best_cost) and (~failed).any():  # no attribute: the lowest J
         best_cost = float(cost[~failed].min())
-    scales = [s.strip() for s in texts(ga.get("parameter_scales"), q, lambda i: "linear")]
-    spec = text(a["spec"]) if "spec" in a else ""
+    scales = [s.strip() for s in ga.texts("parameter_scales", q, lambda i: "linear")]
+    spec = a.text("spec", "")
     lower_bound, upper_bound = estimate_bounds(spec, names)
     return Profile(
         parameter=parameter, value=value, cost=cost, failed=failed,
-        theta_hat=floats(ga.get("theta_hat"), q), model=model,
+        theta_hat=ga.floats("theta_hat", q), model=model,
         time_unit=read_time_unit(a, model), names=names, scales=scales, theta=theta,
         point_id=columns.ints("point_id", P),
         direction=columns.ints("direction", P), step=columns.ints("step", P),
         status=status, stopped=stopped, stop_reason=stop_reason,
-        best_cost=best_cost, cost_offset=scalar(ga, "cost_offset", 0.0),
-        level=scalar(ga, "level"), chi2=scalar(ga, "chi2"),
-        threshold=scalar(ga, "threshold"),
-        noise_model=text(ga["noise_model"]).strip() if "noise_model" in ga else "",
-        threshold_meaning=text(ga["threshold_meaning"]).strip()
-        if "threshold_meaning" in ga else "",
-        step_fraction=scalar(ga, "step"), max_steps=int(scalar(ga, "max_steps", -1)),
-        rounds=int(scalar(ga, "rounds", -1)),
+        best_cost=best_cost, cost_offset=ga.number("cost_offset", 0.0),
+        level=ga.number("level"), chi2=ga.number("chi2"),
+        threshold=ga.number("threshold"),
+        noise_model=ga.text("noise_model", "").strip(),
+        threshold_meaning=ga.text("threshold_meaning", "").strip(),
+        step_fraction=ga.number("step"), max_steps=int(ga.number("max_steps", -1)),
+        rounds=int(ga.number("rounds", -1)),
         intervals=[iv for iv in read_profile_intervals(g, names, scales) if iv.parameter < q],
         lower_bound=lower_bound, upper_bound=upper_bound,
         truth=true_parameters(spec, names),
-        identification_file=text(a["identification_file"])
-        if "identification_file" in a else "",
+        identification_file=a.text("identification_file", ""),
         trace=read_trace(g, columns, P))
 
 
