@@ -18,7 +18,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 option(ATTAIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
-option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan)" OFF)
+option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan, libFuzzer's coverage in io/)" OFF)
 option(ATTAIN_MPI "Also build attain-mpi, the runner across MPI ranks (mpirun -np R attain-mpi sweep|identify ...), when MPI (libopenmpi-dev) is found" ON)
 # A build folder configured before the option had its present name keeps its choice.
 if(DEFINED CACHE{ATTAIN_STATIC_HDF5} AND NOT DEFINED CACHE{ATTAIN_STATIC_LIBS})
@@ -27,16 +27,15 @@ endif()
 option(ATTAIN_STATIC_LIBS "Link HDF5, SUNDIALS, L-BFGS-B (with BLAS, LAPACK and the Fortran runtime), szip and zlib from Debian's static archives: every command starts faster" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-if(ATTAIN_SANITIZE)
+if(ATTAIN_SANITIZE OR ATTAIN_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(ATTAIN_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "ATTAIN_FUZZ needs clang (libFuzzer): cmake --preset fuzz")
-  endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+# libFuzzer's coverage only where the fuzz targets' inputs go (io/: the spec and data
+# readers, show): on the engine's numerics it would slow every test of the tree that the
+# ASan job runs and guide no fuzzer (io/CMakeLists.txt, tests/fuzz).
+if(ATTAIN_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "ATTAIN_FUZZ needs clang (libFuzzer): cmake --preset asan")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

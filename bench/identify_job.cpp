@@ -11,6 +11,7 @@
 #include <cstdlib>
 
 #include "bench/bench_util.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 
 namespace {
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   const int starts = argc > 1 ? std::atoi(argv[1]) : 1000;
   const int per_method = argc > 2 ? std::atoi(argv[2]) : 40;
   const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
-  spec::IdentifySpec s = spec::read_identify_spec(
+  spec::IdentifySpec s = data::read_identify_study(
       std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml", ModelRegistry::builtin());
   MultiStartConfig c = s.config;
   std::printf("CPU: %s; cylindrical robot, 5 parameters, %zu samples, noise-free\n\n", bench::cpu_name().c_str(),

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "bench/bench_util.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "sweeps/identification/profile.hpp"
 
@@ -29,8 +30,8 @@ int main(int argc, char** argv) {
   for (int seed = 1; seed <= draws; ++seed) {
     std::string spec = text;
     spec.replace(spec.find("seed = 7"), 8, "seed = " + std::to_string(1000 + seed));
-    spec::IdentifySpec s = spec::read_identify_spec_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml", spec,
-                                                         ModelRegistry::builtin());
+    spec::IdentifySpec s = data::read_identify_study_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml", spec,
+                                                          ModelRegistry::builtin());
     s.config.starts = 8;
     s.config.threads = 2;
     const MultiStartOutcome o = run_multistart(s.config);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bench/bench_util.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "io/store/result_rows.hpp"
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
   }
   {
     const spec::IdentifySpec s =
-        spec::read_identify_spec(dir + "identify_cylindrical_robot.toml", ModelRegistry::builtin());
+        data::read_identify_study(dir + "identify_cylindrical_robot.toml", ModelRegistry::builtin());
     MultiStartConfig c = s.config;
     c.threads = 2;
     c.starts = starts;

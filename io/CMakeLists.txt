@@ -1,6 +1,9 @@
 # io/ is four libraries behind their own include walls (../CMakeLists.txt):
-#   attain_spec   io/spec, io/models: a spec read into the configs the engine runs
-#                 (and an inline model built for it); never the store or the CLI
+#   attain_spec   io/spec: a spec read into the configs the engine runs; only reads (no
+#                 HDF5, no compiler, no integrator): never the store, the CLI, the data
+#                 or the model builder
+#   attain_data   io/data: an identification's data, loaded after its spec is read
+#   attain_model_build  io/models: model libraries compiled, cached and loaded
 #   attain_store  io/store: journals and results files, written and read by the
 #                 kinds' schemas; never a spec or the CLI
 #   attain_cli    io/cli: the commands, on top of both
@@ -20,14 +23,25 @@ add_library(attain_spec
   spec/sweep_spec.cpp
   spec/parameter_sweep_spec.cpp
   spec/identify_spec.cpp
-  models/model_builder.cpp
 )
 attain_include_root(attain_spec io/spec)
-attain_include_root(attain_spec io/models)
-# HDF5: an identification's data may be a dataset of an HDF5 file (read with the spec).
 target_include_directories(attain_spec PUBLIC ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(attain_spec PUBLIC attain_models attain_sweeps toml11::toml11 attain_hdf5)
+target_link_libraries(attain_spec PUBLIC attain_models attain_sweeps toml11::toml11)
 add_dependencies(attain_spec attain_version_header)
+
+# What a read spec's data are (a CSV or HDF5 file, or a synthesis through CVODES): loaded
+# after reading, by the programs that run an identification.
+add_library(attain_data data/observations.cpp)
+attain_include_root(attain_data io/data)
+target_link_libraries(attain_data PUBLIC attain_spec attain_hdf5)
+
+# Model libraries built with this build's compiler and headers: `attain build-model`, and
+# the cache behind inline models (the CLI's ModelLoader).
+add_library(attain_model_build models/model_builder.cpp)
+attain_include_root(attain_model_build io/models)
+target_include_directories(attain_model_build PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(attain_model_build PUBLIC attain_models)
+add_dependencies(attain_model_build attain_version_header)
 
 add_library(attain_store
   store/h5.cpp
@@ -75,9 +89,14 @@ add_library(attain_cli
   cli/commands_model_tools.cpp
 )
 attain_include_root(attain_cli io/cli)
-target_link_libraries(attain_cli PUBLIC attain_spec attain_store attain_mpi_headers CLI11::CLI11
+target_link_libraries(attain_cli PUBLIC attain_spec attain_data attain_model_build attain_store attain_mpi_headers CLI11::CLI11
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(attain_cli PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
+if(ATTAIN_FUZZ)  # coverage for the fuzz targets (tests/fuzz), in what reads their inputs
+  foreach(library attain_spec attain_data attain_store attain_cli)
+    target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()
 # Everything of io/, for the programs on top (attain, the benchmarks, the fuzz targets).
 add_library(attain_io INTERFACE)
 target_link_libraries(attain_io INTERFACE attain_cli)

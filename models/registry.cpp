@@ -40,6 +40,17 @@ std::vector<std::string> ModelRegistry::names() const {
   return v;
 }
 
+ModelPtr ModelRegistry::load_library(const std::string& library_path) const {
+  if (!loader_.library) throw InputError("model library '" + library_path + "': this program loads no model libraries");
+  return loader_.library(library_path);
+}
+
+ModelPtr ModelRegistry::build_inline(const std::string& source, const std::string& model_name) const {
+  if (!loader_.inline_source)
+    throw InputError("inline model '" + model_name + "': this program builds no inline models");
+  return loader_.inline_source(source, model_name);
+}
+
 namespace {
 template <class M>
 void add_builtin(ModelRegistry& r) {

@@ -14,6 +14,22 @@
 
 namespace attain {
 
+// An inline model's C++ that the compiler refused (its first errors in what()).
+class ModelDoesNotCompile : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// How models that have no registered name are made: a model library a spec names by
+// its path, and an inline model's generated C++. Reading a spec never builds a model
+// itself; a program that can (the CLI: io/models, the compiler and the model cache)
+// gives its registry a loader. Without one both are refused, saying so.
+struct ModelLoader {
+  std::function<ModelPtr(const std::string& library_path)> library;
+  // ModelDoesNotCompile when the compiler refuses the source.
+  std::function<ModelPtr(const std::string& source, const std::string& model_name)> inline_source;
+};
+
 class ModelRegistry {
  public:
   using Factory = std::function<ModelPtr()>;
@@ -34,7 +50,13 @@ class ModelRegistry {
   // The registry holding every model shipped in models/.
   static const ModelRegistry& builtin();
 
+  void set_loader(ModelLoader loader) { loader_ = std::move(loader); }
+  // Through the loader; InputError when this registry has none.
+  [[nodiscard]] ModelPtr load_library(const std::string& library_path) const;
+  [[nodiscard]] ModelPtr build_inline(const std::string& source, const std::string& model_name) const;
+
  private:
+  ModelLoader loader_;
   struct Entry {
     Factory factory;
     std::string origin;

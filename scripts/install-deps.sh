@@ -18,7 +18,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # the optional MPI build (-DATTAIN_MPI=ON), tested by scripts/test.sh
   python3-h5py python3-matplotlib python3-numpy   # `attain plot`, through /usr/bin/python3
-  # pyPESTO's own reader and plots, in tests/pypesto_reader_test.py (third_party/pypesto)
+  # pyPESTO's own reader and plots, in tests/system/pypesto_reader_test.py (third_party/pypesto)
   python3-scipy python3-pandas python3-seaborn python3-tqdm python3-cloudpickle python3-tabulate
   python3-more-itertools
   # the sanitizer and fuzz jobs (scripts/sanitize.sh, tests/fuzz/run.sh): clang's TSan with

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The suite under the sanitizers (CMakePresets.json), for `bash scripts/sanitize.sh asan|tsan`:
-#   asan  GCC with AddressSanitizer + UBSan: every ctest test but the long stress and battery
-#         labels and two parameter-sweep-heavy tests.
+#   asan  clang with AddressSanitizer + UBSan: every ctest test but the long stress and battery
+#         labels and two parameter-sweep-heavy tests; then, from the same tree, the libFuzzer
+#         targets (tests/fuzz/run.sh, ATTAIN_FUZZ_SECONDS each, default 45). One build
+#         serves both: the fuzz job was a second sanitized build of the whole engine.
 #   tsan  clang with ThreadSanitizer and LLVM's libomp, its Archer tool annotating the
 #         OpenMP runtime (GCC's libgomp is not instrumented, so TSan would see its own
 #         barriers as races): the tests that run tasks on the pool and the journal's thread,
@@ -22,17 +24,23 @@ case "$kind" in
     # The battery is left out: under ASan it took over 20 minutes even with one bad input in
     # four (`--every 4`), and its slowest numerical fault passed 600 s (9 s in Release). The
     # Release suite runs all of it; run it here by hand with
-    #   ATTAIN_BATTERY_TIMEOUT=1800 python3 tests/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
+    #   ATTAIN_BATTERY_TIMEOUT=1800 python3 tests/system/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
     export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # Two tests are left out: each runs the robot's parameter sweep several times over and
     # passed its 300 s only in Release (timed out under ASan on 2026-12-20); the same code
     # runs under ASan in the parameter-sweep and resume tests that remain.
-    # The include walls, the code's format and the plot package's own unit tests are left
-    # out too: they check the sources and Python, not attain's memory (the Release suite
-    # runs them).
+    # The include walls, the code's format and the plot package's tests (its unit tests, the
+    # figures, pyPESTO's reader) are left out too: they check the sources and Python, not
+    # attain's memory; the runs that make their files are those of the tests that remain
+    # (the Release suite runs them all).
+    # The OpenMP threads sleep when idle: two tests at a time on 2 cores, each with 2 threads,
+    # spinning waits (libomp's default) took twice the time here.
+    export OMP_WAIT_POLICY=passive
     ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery|include_walls' --timeout 1800 \
-      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad|code_format|plot_unit)$'
-    echo "asan: built and run in $SECONDS s"
+      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad|code_format|plot_unit|plot_figures|pypesto_reader)$'
+    echo "asan: suite run at $SECONDS s"
+    bash tests/fuzz/run.sh "${ATTAIN_FUZZ_SECONDS:-45}"
+    echo "asan: built and run, suite and fuzz targets, in $SECONDS s"
     ;;
   tsan)
     mkdir -p build-tsan

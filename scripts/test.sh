@@ -8,8 +8,9 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 900 -LE mpi
 # build/attain but for the transport. Alone, since their ranks oversubscribe the cores.
 [ -x build/attain-mpi ] || { echo "test: build/attain-mpi was not built (is libopenmpi-dev installed?)"; exit 1; }
 ctest --test-dir build --output-on-failure -L mpi --timeout 900
-# The sanitizer and fuzz jobs (docs/errors.md): the suite under ASan + UBSan, the parallel
-# tests under TSan, each libFuzzer target for 45 s from its seed corpus. Each says its time.
+# The sanitizer jobs (docs/errors.md): the suite under ASan + UBSan and, from the same build,
+# each libFuzzer target for 45 s from its seed corpus; the parallel tests under TSan. Each
+# says its time.
 # CI stops a run at 90 minutes and then nothing lands. So each of these jobs starts only if
 # its estimate (what it took on 2 cores, with a margin) fits before ATTAIN_CI_BUDGET seconds
 # from the start of this script (default 80 min), and is stopped when the budget is spent;
@@ -30,6 +31,5 @@ run_within_budget() {  # name, estimated seconds, command...
   (( rc == 0 )) || exit "$rc"
   echo "$name: built and run in $(( SECONDS - start )) s (at $SECONDS s of the budget's $budget)"
 }
-run_within_budget asan 2700 bash scripts/sanitize.sh asan
+run_within_budget asan 2400 bash scripts/sanitize.sh asan
 run_within_budget tsan 700 bash scripts/sanitize.sh tsan
-run_within_budget fuzz 900 bash tests/fuzz/run.sh 45

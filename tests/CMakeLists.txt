@@ -1,3 +1,7 @@
+# tests/ is laid out as the code is: engine/, models/, sweeps/ and io/ test those libraries
+# (each program links only its library), cli/ runs the attain binary, system/ holds the
+# Python and shell checks of whole runs (the battery, kill -9 stress, MPI, figures,
+# layouts, pyPESTO's reader, comparing two binaries' files); support/ the shared helpers.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -12,44 +16,47 @@ function(attain_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-attain_test(models_test models_test.cpp LINKS attain_models)
-attain_test(engine_test rk4_test.cpp terminal_problem_test.cpp optimizer_test.cpp jet_test.cpp LINKS attain_models)
-attain_test(cli_test cli_test.cpp LINKS attain_hdf5)
+attain_test(models_test models/models_test.cpp LINKS attain_models)
+attain_test(engine_test engine/rk4_test.cpp engine/terminal_problem_test.cpp engine/optimizer_test.cpp engine/jet_test.cpp
+            LINKS attain_models)
+attain_test(cli_test cli/cli_test.cpp LINKS attain_hdf5)
 target_compile_definitions(cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test attain)
-attain_test(sweeps_test time_sweep_test.cpp bracket_test.cpp campaign_test.cpp polish_test.cpp LINKS attain_spec)
+attain_test(sweeps_test sweeps/time_sweep_test.cpp sweeps/bracket_test.cpp sweeps/campaign_test.cpp sweeps/polish_test.cpp
+            LINKS attain_spec)
 target_compile_definitions(sweeps_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-attain_test(parameter_sweep_test parameter_sweep_test.cpp LINKS attain_sweeps)
-attain_test(parameter_sweep_cli_test parameter_sweep_cli_test.cpp LINKS nlohmann_json::nlohmann_json)
-attain_test(profile_cli_test profile_cli_test.cpp LINKS attain_hdf5)
+attain_test(parameter_sweep_test sweeps/parameter_sweep_test.cpp LINKS attain_sweeps)
+attain_test(parameter_sweep_cli_test cli/parameter_sweep_cli_test.cpp LINKS nlohmann_json::nlohmann_json)
+attain_test(profile_cli_test cli/profile_cli_test.cpp LINKS attain_hdf5)
 target_compile_definitions(profile_cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(profile_cli_test attain)
 target_compile_definitions(parameter_sweep_cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(parameter_sweep_cli_test attain)
-attain_test(io_test spec_test.cpp background_writer_test.cpp row_schema_test.cpp h5_chunks_test.cpp seal_test.cpp LINKS attain_spec attain_store)
-attain_test(identification_test identification_test.cpp LINKS attain_models)
-attain_test(dopri5_alloc_test dopri5_alloc_test.cpp LINKS attain_models)
-attain_test(resume_test resume_test.cpp LINKS attain_hdf5)
+attain_test(io_test io/spec_test.cpp io/background_writer_test.cpp io/row_schema_test.cpp io/h5_chunks_test.cpp io/seal_test.cpp
+            LINKS attain_data attain_store)
+attain_test(identification_problem_test engine/identification_problem_test.cpp LINKS attain_models)
+attain_test(dopri5_alloc_test engine/dopri5_alloc_test.cpp LINKS attain_models)
+attain_test(resume_test cli/resume_test.cpp LINKS attain_hdf5)
 target_compile_definitions(resume_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(resume_test attain)
 
 # The bad-input battery (docs/errors.md): a thousand bad inputs and a hundred faults
 # against the CLI; no crash, no hang, no exit 0 on bad input, no file damaged.
 add_test(NAME bad_input_battery
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_battery.py
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/bad_input_battery.py
           --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(bad_input_battery PROPERTIES TIMEOUT 900 LABELS battery)
 
 # kill -9 at 30 seeded moments of the robot's sweep and of a 600-start identification,
 # each resumed to the end and compared with the uninterrupted run (about a minute).
 add_test(NAME kill_stress
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/kill_stress.py
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/kill_stress.py
           --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs --kills 30)
 set_tests_properties(kill_stress PROPERTIES TIMEOUT 900 LABELS stress)
 
 # The figures, through `attain plot`: every PNG exists, opens and is not blank.
 add_test(NAME plot_figures
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py --via-attain
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/plot_test.py --via-attain
           --script ${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
@@ -64,24 +71,25 @@ endif()
 # Every group's `attributes` table against what the group carries, and docs/results.md's
 # attribute tables against the layouts.
 add_test(NAME attribute_layouts
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.py --attain $<TARGET_FILE:attain>
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/layout_test.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs --docs ${PROJECT_SOURCE_DIR}/docs/results.md)
 set_tests_properties(attribute_layouts PROPERTIES TIMEOUT 300)
 # The plot package's readers and figure functions on small synthetic results files.
-add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_unit_test.py)
+add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/plot_unit_test.py)
 set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
 # pyPESTO's own reader and plots on every shipped identification's file (pyPESTO 0.6.0
 # from third_party/pypesto, or PYPESTO_SRC); skipped, visibly, when it cannot be imported.
 add_test(NAME pypesto_reader
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pypesto_reader_test.py
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/pypesto_reader_test.py
           --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(pypesto_reader PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
-attain_test(multistart_test multistart_test.cpp start_sampler_test.cpp identifiability_test.cpp LINKS attain_spec)
+attain_test(multistart_test sweeps/multistart_test.cpp sweeps/noise_and_profile_test.cpp sweeps/start_sampler_test.cpp
+            sweeps/identifiability_test.cpp LINKS attain_data)
 target_compile_definitions(multistart_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The headline runs against tests/answers/*.out (values with stated tolerances).
-attain_test(trace_test trace_test.cpp LINKS attain_spec)
+attain_test(trace_test sweeps/trace_test.cpp LINKS attain_data)
 target_compile_definitions(trace_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-attain_test(answers_test answers_test.cpp LINKS attain_store)
+attain_test(answers_test cli/answers_test.cpp LINKS attain_store)
 target_compile_definitions(answers_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(answers_test attain)
 
@@ -108,7 +116,8 @@ endfunction()
 
 foreach(wall engine:engine_includes_sweeps engine:engine_includes_io engine:engine_includes_models
              sweeps:sweeps_includes_io models:models_includes_sweeps store:store_includes_spec
-             store:store_includes_cli spec:spec_includes_store spec:spec_includes_cli)
+             store:store_includes_cli spec:spec_includes_store spec:spec_includes_cli
+             spec:spec_includes_data spec:spec_includes_model_build)
   string(REPLACE ":" ";" wall ${wall})
   list(GET wall 0 lib)
   list(GET wall 1 name)
@@ -119,11 +128,11 @@ foreach(lib engine models sweeps store spec)
   attain_include_wall(${lib}_allowed attain_${lib} include_walls/${lib}_allowed.cpp FALSE)
 endforeach()
 
-# Every header of engine/, models/, sweeps/, io/store/ and io/spec/ compiled on its
+# Every header of engine/, models/, sweeps/, io/store/, io/spec/ and io/data/ compiled on its
 # own with its library's include path: the walls then also hold for a header that no
 # .cpp of its library includes (a model not yet registered, a header-only helper),
 # and each header is self-contained. One generated one-line source per header.
-foreach(entry engine:engine models:models sweeps:sweeps io/store:store io/spec:spec)
+foreach(entry engine:engine models:models sweeps:sweeps io/store:store io/spec:spec io/data:data)
   string(REPLACE ":" ";" entry ${entry})
   list(GET entry 0 folder)
   list(GET entry 1 lib)
@@ -144,9 +153,9 @@ foreach(entry engine:engine models:models sweeps:sweeps io/store:store io/spec:s
   set_tests_properties(include_wall.${lib}_headers PROPERTIES
                        RESOURCE_LOCK attain_build_tree LABELS include_walls TIMEOUT 600)
 endforeach()
-attain_test(inline_model_test inline_model_test.cpp LINKS attain_models)
+attain_test(inline_model_test models/inline_model_test.cpp LINKS attain_models)
 # Models of one's own: `attain build-model`, inline models through the cache, check-model.
-attain_test(model_plugins_test model_plugins_test.cpp LINKS attain_store)
+attain_test(model_plugins_test cli/model_plugins_test.cpp LINKS attain_store)
 get_target_property(ATTAIN_TEST_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET ATTAIN_TEST_EIGEN_DIRS 0 ATTAIN_TEST_EIGEN_DIR)
 target_compile_definitions(model_plugins_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>"
@@ -156,7 +165,7 @@ add_dependencies(model_plugins_test attain)
 # 3 and 2 ranks give the single-process files, a killed or silent rank, --resume.
 if(TARGET attain-mpi)
   add_test(NAME mpi_runs
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py --attain $<TARGET_FILE:attain-mpi>
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/mpi_test.py --attain $<TARGET_FILE:attain-mpi>
             --specs ${PROJECT_SOURCE_DIR}/specs)
   set_tests_properties(mpi_runs PROPERTIES LABELS mpi TIMEOUT 600)
 endif()

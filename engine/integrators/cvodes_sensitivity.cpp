@@ -264,7 +264,7 @@ IntegrationStatus CvodesSensitivityIntegrator::integrate(const double* p, const 
     check(CVodeSetSensParams(s.mem, nullptr, pbar.data(), nullptr), "CVodeSetSensParams");
     check(CVodeSensEEtolerances(s.mem), "CVodeSensEEtolerances");
     // Steps are chosen by the state's error alone: the sensitivities ride along on
-    // the same steps (accurate to the tolerance: tests/identification_test.cpp checks
+    // the same steps (accurate to the tolerance: tests/engine/identification_problem_test.cpp checks
     // them against finite differences). Measured 20 % faster per start on the robot.
     check(CVodeSetSensErrCon(s.mem, SUNFALSE), "CVodeSetSensErrCon");
   };

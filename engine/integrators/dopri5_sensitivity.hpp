@@ -14,7 +14,7 @@
 // the stages), so the sensitivities are the exact derivative of the computed x(t_k)
 // with the step sizes held (internal numerical differentiation, Bock 1981): the
 // gradient is the gradient of the J the optimiser minimises, to round-off,
-// checked against finite differences in tests/identification_test.cpp.
+// checked against finite differences in tests/engine/identification_problem_test.cpp.
 // All storage is sized at construction: the step loop allocates nothing.
 #pragma once
 

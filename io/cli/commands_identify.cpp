@@ -15,6 +15,7 @@
 #include "io/cli/memory_guard.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/store/result_rows.hpp"
 #include "io/store/kinds/identify.hpp"
@@ -36,7 +37,7 @@ void run_identify(const IdentifyOptions& opt) {
   std::vector<std::string> inputs = opt.run.models;
   inputs.push_back(opt.spec);
   store::refuse_output_over_inputs(opt.run.output, inputs);
-  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
+  spec::IdentifySpec s = data::read_identify_study(opt.spec, command_registry(opt.run.models));
   store::refuse_output_over_inputs(opt.run.output, {s.data_path});
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.run.no_trace;
@@ -66,7 +67,7 @@ void run_identify(const IdentifyOptions& opt) {
   JournaledCommand<StartResult, StartServer> run(opt.run, std::move(kind), s.config, s.config.threads);
   if (run.nothing_to_do()) return;
   if (!s.write_data.empty())
-    spec::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
+    data::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
   const MultiStartOutcome o = run.solve(
       s.config.starts, [](const StartResult& r) { return r.cost; },
       [](const MultiStartOutcome& o) { return o.starts.size(); },

@@ -19,6 +19,7 @@
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/mpi/mpi_run.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/store/kinds/identify.hpp"
 #include "io/store/output_file.hpp"
@@ -51,7 +52,7 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   const store::IdentifyFile file = store::read_identify_file(path, ignore_checksum);
   const store::IdentifyAttributes& a = file.identify;
   Identified id;
-  id.spec = spec::read_identify_spec_text(file.provenance.spec_path, file.provenance.spec, command_registry(models));
+  id.spec = data::read_identify_study_text(file.provenance.spec_path, file.provenance.spec, command_registry(models));
   // The identification's own integrator, as its file names it (the model's
   // default may have changed since). A file from before it was recorded, of a
   // spec that named none, was integrated by CVODES BDF.

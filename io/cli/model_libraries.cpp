@@ -24,6 +24,7 @@ ModelRegistry command_registry(const std::vector<std::string>& libraries) {
   if (const char* path = std::getenv("ATTAIN_MODEL_PATH"); path != nullptr) all = model_libraries_on_path(path);
   all.insert(all.end(), libraries.begin(), libraries.end());
   add_model_libraries(registry, all, model_build::this_build());
+  registry.set_loader(model_build::loader());  // the libraries and inline models specs name
   return registry;
 }
 

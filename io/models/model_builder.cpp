@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <vector>
 
@@ -149,6 +151,27 @@ std::string cached_library(const std::string& source_text, const std::string& mo
   build_library(source.string(), library.string(), source.string() + ".log");
   if (compiled != nullptr) *compiled = true;
   return library.string();
+}
+
+ModelLoader loader() {
+  ModelLoader l;
+  l.library = [](const std::string& path) { return load_model_library(path, this_build()); };
+  l.inline_source = [](const std::string& source, const std::string& model_name) {
+    bool compiled = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string library;
+    try {
+      library = cached_library(source, model_name, &compiled);
+    } catch (const CompileError& e) {
+      throw ModelDoesNotCompile(e.what());
+    }
+    if (compiled)
+      std::cerr << "attain: compiled the inline model '" << model_name << "' in "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s (cached as "
+                << library << ")\n";
+    return load_model_library(library, this_build());
+  };
+  return l;
 }
 
 }  // namespace attain::model_build

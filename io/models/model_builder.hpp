@@ -7,6 +7,7 @@
 #include <string>
 
 #include "models/plugin_loader.hpp"
+#include "models/registry.hpp"
 
 namespace attain::model_build {
 
@@ -35,5 +36,10 @@ std::string cached_library(const std::string& source_text, const std::string& mo
 
 // Where the cache is.
 std::string cache_folder();
+
+// A registry's loader (ModelRegistry::set_loader): a library loaded if this build made
+// it, an inline model's source built through the cache (a line on stderr when it had to
+// be compiled) and loaded; ModelDoesNotCompile when the compiler refuses the source.
+ModelLoader loader();
 
 }  // namespace attain::model_build

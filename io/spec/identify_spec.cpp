@@ -1,10 +1,6 @@
 #include "io/spec/identify_spec.hpp"
 
-#include <H5Cpp.h>
-
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
@@ -15,112 +11,26 @@ namespace attain::spec {
 
 namespace {
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
-    cells.push_back(cell);
-  }
-  return cells;
-}
-
-Observations read_observations_h5(const std::string& path, const std::string& dataset, int n) {
-  H5::Exception::dontPrint();
-  Observations o;
-  try {
-    H5::H5File f(path, H5F_ACC_RDONLY);
-    H5::DataSet ds = f.openDataSet(dataset);
-    hsize_t dims[2] = {0, 0};
-    if (ds.getSpace().getSimpleExtentNdims() != 2)
-      throw InputError("data: '" + dataset + "' in '" + path + "' is not a 2-D table");
-    ds.getSpace().getSimpleExtentDims(dims);
-    if (static_cast<int>(dims[1]) != n + 1)
-      throw InputError("data: '" + dataset + "' has " + std::to_string(dims[1]) + " columns; expected t and " +
-                       std::to_string(n) + " states");
-    std::vector<double> v(dims[0] * dims[1]);
-    ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-    for (hsize_t k = 0; k < dims[0]; ++k) {
-      o.t.push_back(v[k * dims[1]]);
-      for (int i = 0; i < n; ++i) o.y.push_back(v[k * dims[1] + 1 + i]);
-    }
-  } catch (const H5::Exception& e) {
-    throw InputError("data: cannot read dataset '" + dataset + "' from '" + path + "': " + e.getDetailMsg());
-  }
-  return o;
-}
-
-}  // namespace
-
-Observations read_observations_csv(const std::string& path, const ModelInfo& info) {
-  std::ifstream in(path);
-  if (!in) throw InputError("data: cannot read '" + path + "'");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError("data: '" + path + "' is empty");
-  const auto header = split_csv(line);
-  const int n = info.num_states();
-  std::string expected = "t";
-  for (const auto& s : info.states) expected += "," + s.name;
-  bool ok = static_cast<int>(header.size()) == n + 1 && header[0] == "t";
-  for (int i = 0; ok && i < n; ++i) ok = header[i + 1] == info.states[i].name;
-  if (!ok)
-    throw InputError("data: the header of '" + path + "' is '" + line + "'; model '" + info.name + "' needs '" +
-                     expected + "'");
-  Observations o;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty() || line == "\r") continue;
-    const auto cells = split_csv(line);
-    const std::string where = path + ":" + std::to_string(row);
-    if (static_cast<int>(cells.size()) != n + 1)
-      throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
-                       std::to_string(n + 1));
-    o.t.push_back(parse_number(cells[0], where + " t"));
-    for (int i = 0; i < n; ++i) o.y.push_back(parse_number(cells[i + 1], where + " " + info.states[i].name));
-  }
-  return o;
-}
-
-void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info) {
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write the data to '" + path + "'");
-  out << "t";
-  for (const auto& s : info.states) out << ',' << s.name;
-  out << '\n';
-  const int n = info.num_states();
-  for (std::size_t k = 0; k < o.t.size(); ++k) {
-    out << format_number(o.t[k]);
-    for (int i = 0; i < n; ++i) out << ',' << format_number(o.y[k * n + i]);
-    out << '\n';
-  }
-  if (!out) throw InputError("writing the data to '" + path + "' failed");
-}
-
-namespace {
-
-IdentifySpec read(SpecFile& file, const ModelRegistry& registry);
+IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistry& registry);
 
 }  // namespace
 
 IdentifySpec read_identify_spec(const std::string& path, const ModelRegistry& registry) {
-  SpecFile file(path);
-  return read(file, registry);
+  return read(std::make_shared<SpecFile>(path), registry);
 }
 
 IdentifySpec read_identify_spec_text(const std::string& path, std::string text, const ModelRegistry& registry) {
-  SpecFile file(path, std::move(text));
-  return read(file, registry);
+  return read(std::make_shared<SpecFile>(path, std::move(text)), registry);
 }
 
 namespace {
 
-IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
+IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistry& registry) {
+  SpecFile& file = *spec_file;
   const std::string& path = file.path();
   TableReader root = file.root();
   IdentifySpec s;
+  s.file = spec_file;
   s.path = path;
   s.text = file.text();
   const SpecHeader header = read_spec_header(root, registry);
@@ -227,25 +137,27 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
     d.cvodes.bdf = cv->choice("method", {"bdf", "adams"}, "bdf") == "bdf";
     d.cvodes.newton = cv->choice("iteration", {"newton", "fixed_point"}, "newton") == "newton";
     cv->reject_unknown_keys({"rtol", "atol", "method", "iteration"});
-    file.validate([&] { d.cvodes.validate(); });  // before the data are synthesised with it
+    file.validate([&] { d.cvodes.validate(); });
   }
 
-  // The data: a file, or synthesized from true parameters.
+  // The data: a file, or synthesized from true parameters; where they are, here, and
+  // loaded after reading (io/data: load_data).
   auto data = root.table("data");
   if (!data) throw InputError(path + ": the spec has no [data] table (file = … or synthesize = true)");
   const std::string file_name = data->string_or("file", "");
+  DataSource& source = s.data;
   if (!file_name.empty()) {
     // Relative to the spec's folder, so a study moves as one folder.
     std::string full = file_name;
     const auto slash = path.find_last_of('/');
     if (file_name.front() != '/' && slash != std::string::npos) full = path.substr(0, slash + 1) + file_name;
-    const std::string dataset = data->string_or("dataset", "");
-    d.data = dataset.empty() ? read_observations_csv(full, info) : read_observations_h5(full, dataset, n);
-    s.data_source = dataset.empty() ? full : full + ":" + dataset;
+    source.file = full;
+    source.dataset = data->string_or("dataset", "");
+    s.data_source = source.dataset.empty() ? full : full + ":" + source.dataset;
     s.data_path = full;
   } else {
-    std::vector<double> truth = d.parameters;
-    if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, truth);
+    source.true_parameters = d.parameters;
+    if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, source.true_parameters);
     const double t_end = data->number("t_end");
     const int samples = data->integer("samples");
     if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
@@ -254,14 +166,13 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
     if (samples > 10000000)
       throw InputError(data->where("samples") + ": " + std::to_string(samples) +
                        " is more than the 10000000 samples attain synthesises (read larger data from a file)");
-    std::vector<double> sigma = data->numbers_or("noise", {});
-    if (!sigma.empty() && static_cast<int>(sigma.size()) != n)
+    source.noise = data->numbers_or("noise", {});
+    if (!source.noise.empty() && static_cast<int>(source.noise.size()) != n)
       throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
     const int seed = data->integer_or("seed", 1);
+    source.seed = static_cast<std::uint64_t>(seed);
     for (int k = 1; k <= samples; ++k) d.data.t.push_back(t_end * k / samples);
-    file.validate(
-        [&] { d.data.y = synthesize_observations(d, truth, d.data.t, sigma, static_cast<std::uint64_t>(seed)); });
-    s.data_source = sigma.empty()
+    s.data_source = source.noise.empty()
                         ? std::string("synthesized from the true parameters, noise-free")
                         : "synthesized from the true parameters, Gaussian noise (seed " + std::to_string(seed) + ")";
     s.write_data = data->string_or("write", "");
@@ -301,11 +212,9 @@ IdentifySpec read(SpecFile& file, const ModelRegistry& registry) {
     solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
   root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes",
                             "integrator", "data", "noise", "multistart", "solver"});
-  // Every range in one place: the options' own validate(), located in the file here.
-  file.validate([&] {
-    c.validate();
-    (void)IdentificationProblem(d);
-  });
+  // The options' ranges, located in the file here; the problem's, which need the data,
+  // once they are loaded (io/data: load_data).
+  file.validate([&] { c.validate(); });
   return s;
 }
 

@@ -2,15 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cmath>
-#include <iostream>
 
 #include "engine/errors.hpp"
-#include "io/models/model_builder.hpp"
 #include "models/inline/codegen.hpp"
 #include "models/inline/expression.hpp"
-#include "models/plugin_loader.hpp"
 
 namespace attain::spec {
 
@@ -171,19 +167,12 @@ ModelPtr read_inline_model(TableReader& t, const ModelRegistry& registry) {
       if (p.name == e.name()) key = "parameters";
     throw InputError(t.where(key) + ": " + e.what());
   }
-  bool compiled = false;
-  const auto t0 = std::chrono::steady_clock::now();
-  std::string library;
+  // Built by the registry's loader (the CLI's: through the model cache), not here.
   try {
-    library = model_build::cached_library(source, m.name, &compiled);
-  } catch (const model_build::CompileError& e) {
+    return registry.build_inline(source, m.name);
+  } catch (const ModelDoesNotCompile& e) {
     throw InputError(t.where("rhs") + ": the model's equations do not compile: " + e.what());
   }
-  if (compiled)
-    std::cerr << "attain: compiled the inline model '" << m.name << "' in "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s (cached as "
-              << library << ")\n";
-  return load_model_library(library, model_build::this_build());
 }
 
 }  // namespace attain::spec

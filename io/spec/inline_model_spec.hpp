@@ -1,5 +1,6 @@
-// A model written as equations in a spec's [model] table: read, turned into C++
-// (models/inline), built into a library through the cache (io/models) and loaded.
+// A model written as equations in a spec's [model] table: read and turned into C++
+// (models/inline); the registry's loader builds and loads it (the CLI's: through the
+// model cache of io/models).
 #pragma once
 
 #include "io/spec/toml_reader.hpp"

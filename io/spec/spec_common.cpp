@@ -1,9 +1,7 @@
 #include "io/spec/spec_common.hpp"
 
 #include "engine/errors.hpp"
-#include "io/models/model_builder.hpp"
 #include "io/spec/inline_model_spec.hpp"
-#include "models/plugin_loader.hpp"
 
 namespace attain::spec {
 
@@ -19,7 +17,7 @@ ModelPtr load_library_model(const std::string& path, const std::string& spec_pat
   std::string full = path;
   const auto slash = spec_path.find_last_of('/');
   if (path.front() != '/' && slash != std::string::npos) full = spec_path.substr(0, slash + 1) + path;
-  ModelPtr model = load_model_library(full, model_build::this_build());
+  ModelPtr model = registry.load_library(full);
   if (registry.contains(model->name()) && registry.origin(model->name()) == "built-in")
     throw InputError("the library '" + full + "' defines '" + model->name() +
                      "', which is the name of a built-in model: rename it");

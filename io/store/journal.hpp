@@ -282,7 +282,7 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
   for (auto& [k, v] : c.header.sizes) v = read_int_attribute(f, k.c_str());
   const Schema<Row> schema = schema_for(c.header);
   // Every dataset is opened first. One that cannot be (seen once in 60 kill -9s on a
-  // loaded machine, tests/kill_stress.py: its object header caught mid-update; or a
+  // loaded machine, tests/system/kill_stress.py: its object header caught mid-update; or a
   // journal of another attain, with other columns) leaves no row that can be told
   // complete: every one is solved again, as a cut row would be.
   hsize_t listed = 0, rows = 0;

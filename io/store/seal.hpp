@@ -5,7 +5,7 @@
 // it), but the rest of a file in the default format has no checksum, and a
 // flipped bit in the global heap (where variable-length strings live) or in an
 // object header makes the library read out of bounds or free a wild pointer:
-// a crash, not an error (found by tests/bad_input_battery.py). So every results
+// a crash, not an error (found by tests/system/bad_input_battery.py). So every results
 // file attain writes reserves HDF5's user block (bytes HDF5 skips, at the head
 // of the file) and, once complete, records there the file's length and the
 // CRC-32 of everything after the block. Readers verify it first; a file that

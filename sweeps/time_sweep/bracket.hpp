@@ -2,7 +2,7 @@
 // and the k-section rounds put their τ's, how a round narrows the bracket, and
 // how the first minimum of φ is closed in on when the target is never reached.
 // Nothing here solves a terminal problem, so all of it is unit-tested alone
-// (tests/bracket_test.cpp).
+// (tests/sweeps/bracket_test.cpp).
 #pragma once
 
 #include <vector>

@@ -7,6 +7,7 @@
 
 #include "engine/errors.hpp"
 #include "fuzz_input_file.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "models/registry.hpp"
 
@@ -20,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string& path = attain::fuzz::write_input(data, size, ".csv");
   for (const attain::ModelPtr& model : models) {
     try {
-      (void)attain::spec::read_observations_csv(path, model->info());
+      (void)attain::data::read_observations_csv(path, model->info());
     } catch (const attain::InputError&) {
       // The documented answer to bad data (most inputs fit one model's header at most).
     }

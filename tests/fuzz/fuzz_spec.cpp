@@ -3,15 +3,18 @@
 // spec or an InputError; anything else (a crash, another exception, a hang) is a
 // finding. Seed corpus: specs/*.toml (tests/fuzz/run.sh).
 //
-// Left out, because they are slow on purpose rather than fragile: an inline model
-// (compiled by the system's compiler, tests/model_plugins_test.cpp covers it) and
-// data synthesis of 10^4 samples or more (integrated at rtol 1e-12).
+// An inline model's table is read, its expressions parsed and its C++ generated; the
+// built-in registry has no loader, so it is then refused (an InputError) rather than
+// compiled (tests/cli/model_plugins_test.cpp covers the build). Left out, because it is slow
+// on purpose rather than fragile: data synthesis of 10^4 samples or more (integrated at
+// rtol 1e-12).
 #include <cctype>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
 #include "engine/errors.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/spec/sweep_spec.hpp"
 #include "models/registry.hpp"
@@ -19,7 +22,6 @@
 namespace {
 
 bool slow_on_purpose(const std::string& text) {
-  if (text.find("rhs") != std::string::npos) return true;  // an inline model's equations
   // A scan, not a parse: toml11 recurses (the reader checks the nesting first).
   for (std::size_t at = text.find("samples"); at != std::string::npos; at = text.find("samples", at + 1)) {
     std::size_t k = at + 7;
@@ -42,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool identify = text.find("[estimate]") != std::string::npos || text.find("[data]") != std::string::npos;
   try {
     if (identify)
-      (void)attain::spec::read_identify_spec_text("fuzz.toml", text, registry);
+      (void)attain::data::read_identify_study_text("fuzz.toml", text, registry);
     else
       (void)attain::spec::read_sweep_spec_text("fuzz.toml", text, registry);
   } catch (const attain::InputError&) {

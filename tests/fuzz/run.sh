@@ -5,21 +5,24 @@
 #   fuzz_data  the CSV data reader      seeds: tests/fuzz/corpus/data/*.csv, examples/*.csv
 #   fuzz_show  `attain show` (--json)   seeds: results files and a journal made here
 # Every input in tests/fuzz/regressions/<target>/ (what fuzzing once found) runs first.
-# A finding fails the script, its input saved under build-fuzz/findings/.
-# Needs clang and libclang-rt-14-dev (scripts/install-deps.sh) and a Release build/attain
-# (scripts/build.sh) to make the seeds quickly.
+# A finding fails the script, its input saved under build-asan/findings/.
+# The targets are built in the ASan tree (the `asan` preset, beside the suite that
+# scripts/sanitize.sh asan runs there; built here if they are not yet). Needs clang and
+# libclang-rt-14-dev (scripts/install-deps.sh) and a Release build/attain (scripts/build.sh)
+# to make the seeds quickly.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-60}
-mkdir -p build-fuzz
-cmake --preset fuzz > build-fuzz/build.log 2>&1 || { cat build-fuzz/build.log; exit 1; }
-cmake --build --preset fuzz -j"$(nproc)" >> build-fuzz/build.log 2>&1 || { tail -n 60 build-fuzz/build.log; exit 1; }
+tree=build-asan
+mkdir -p $tree
+[ -f $tree/CMakeCache.txt ] || { cmake --preset asan > $tree/build.log 2>&1 || { cat $tree/build.log; exit 1; }; }
+cmake --build --preset fuzz -j"$(nproc)" >> $tree/build.log 2>&1 || { tail -n 60 $tree/build.log; exit 1; }
 attain=build/attain
-[ -x "$attain" ] || attain=build-fuzz/attain
+[ -x "$attain" ] || attain=$tree/attain
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work"/spec "$work"/data "$work"/show build-fuzz/findings
+mkdir -p "$work"/spec "$work"/data "$work"/show $tree/findings
 cp specs/*.toml examples/*.toml "$work"/spec/
 cp tests/fuzz/corpus/data/*.csv examples/*.csv "$work"/data/
 # Results files of each kind, and an interrupted run's journal.
@@ -34,7 +37,7 @@ max_len=$(( $(stat -c %s "$work"/show/* | sort -n | tail -1) + 1024 ))
 
 status=0
 for target in spec data show; do
-  fuzzer=build-fuzz/fuzz_$target
+  fuzzer=$tree/fuzz_$target
   regressions=tests/fuzz/regressions/$target
   if compgen -G "$regressions/*" > /dev/null; then
     echo "fuzz_$target: $(ls "$regressions" | wc -l) regression inputs"
@@ -50,10 +53,10 @@ for target in spec data show; do
   found=""
   # -seed fixes the mutations' sequence; the time bound fixes the cost.
   if ! ASAN_OPTIONS=detect_leaks=$leaks "$fuzzer" "$work"/$target -seed=1 -detect_leaks=$leaks -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
-      -max_len="$len" -artifact_prefix=build-fuzz/findings/$target- -print_final_stats=1 \
+      -max_len="$len" -artifact_prefix=$tree/findings/$target- -print_final_stats=1 \
       > "$work"/fuzz_$target.log 2>&1; then
     tail -n 60 "$work"/fuzz_$target.log
-    echo "fuzz_$target: FOUND a failure; its input is in build-fuzz/findings/ (add it to $regressions)"
+    echo "fuzz_$target: FOUND a failure; its input is in $tree/findings/ (add it to $regressions)"
     status=1; found=" (a finding: see above)"
   fi
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work"/fuzz_$target.log | grep -o '[0-9]*$' || echo "?")

@@ -1,5 +1,5 @@
 // A model that claims to be autonomous but whose right-hand side depends on t:
-// `attain check-model` must catch it (tests/model_plugins_test.cpp).
+// `attain check-model` must catch it (tests/cli/model_plugins_test.cpp).
 #include "models/plugin.hpp"
 
 struct ClaimsAutonomous {

@@ -76,7 +76,7 @@ void write_pypesto_history(H5::H5File& file, const MultiStartConfig& config, con
 // The starts again in pyPESTO's result layout, as pyPESTO 0.6.0's own writers
 // (pypesto/store/save_to_hdf5.py: ProblemHDF5Writer, OptimizationResultHDF5Writer)
 // write it, so that pypesto.store.read_result loads the file and pyPESTO's plots
-// draw from it (tests/pypesto_reader_test.py runs pyPESTO's reader). pyPESTO's
+// draw from it (tests/system/pypesto_reader_test.py runs pyPESTO's reader). pyPESTO's
 // reader sets every dataset and attribute under /problem on a Problem, so only its
 // plain attributes may be there (not `lb`, `ub` or `dim`: read-only properties).
 // x, x0, grad, hess, lb and ub are on the search scale θ (ln α for a log-scale

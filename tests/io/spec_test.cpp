@@ -140,6 +140,7 @@ TEST(SweepSpec, RejectsBytesThatAreNotUtf8AtTheirLineAndColumn) {
 }  // namespace
 }  // namespace attain
 
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "models/inline/codegen.hpp"
 #include "models/registry.hpp"
@@ -172,7 +173,7 @@ void expect_identify_rejected(std::string spec_text, const std::string& csv,
   spec_text.replace(spec_text.find("DATA"), 4, data);
   const std::string path = write_spec(spec_text);
   try {
-    (void)spec::read_identify_spec(path, ModelRegistry::builtin());
+    (void)data::read_identify_study(path, ModelRegistry::builtin());
     ADD_FAILURE() << "accepted:\n" << spec_text << "\n" << csv;
   } catch (const InputError& e) {
     for (const auto& f : fragments)
@@ -187,12 +188,78 @@ TEST(IdentifySpec, ReadsAGoodSpecWithACsvFile) {
   std::string text = kIdentify;
   text.replace(text.find("DATA"), 4, data);
   const std::string path = write_spec(text);
-  const spec::IdentifySpec s = spec::read_identify_spec(path, ModelRegistry::builtin());
+  const spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
   EXPECT_EQ(s.config.problem.data.t, (std::vector<double>{0.5, 1.0, 1.5}));
   EXPECT_EQ(s.config.problem.estimated[0].scale, ParameterScale::kLog);
   EXPECT_EQ(s.config.starts, 4);
   std::filesystem::remove(path);
   std::filesystem::remove(data);
+}
+
+// Reading a spec only says where its data are: no file is opened and nothing is
+// synthesised until load_data, which then names the file; an inline model is built by
+// the registry's loader, and one without a loader (the built-in registry) refuses it.
+TEST(IdentifySpec, ReadingTouchesNoDataAndBuildsNoModel) {
+  std::string text = kIdentify;
+  const std::string missing = (std::filesystem::temp_directory_path() / "attain_no_such_data.csv").string();
+  text.replace(text.find("DATA"), 4, missing);
+  const std::string path = write_spec(text);
+  spec::IdentifySpec s = spec::read_identify_spec(path, ModelRegistry::builtin());
+  EXPECT_EQ(s.data.file, missing);
+  EXPECT_TRUE(s.config.problem.data.t.empty());
+  try {
+    data::load_data(s);
+    ADD_FAILURE() << "loaded a missing file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read '" + missing + "'"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+
+  // Synthesised data: the times are read, the values made by load_data.
+  const std::string synth = write_spec(R"(model = "harmonic_oscillator"
+[problem]
+x0 = [1.0, 0.0]
+[input]
+kind = "constant"
+value = [0.5]
+[data]
+t_end = 2.0
+samples = 4
+[estimate]
+names = ["omega"]
+lower = [0.5]
+upper = [2.0]
+)");
+  spec::IdentifySpec t = spec::read_identify_spec(synth, ModelRegistry::builtin());
+  EXPECT_EQ(t.config.problem.data.t, (std::vector<double>{0.5, 1.0, 1.5, 2.0}));
+  EXPECT_TRUE(t.config.problem.data.y.empty());
+  data::load_data(t);
+  EXPECT_EQ(t.config.problem.data.y.size(), 8u);
+  std::filesystem::remove(synth);
+
+  const std::string inline_spec = write_spec(R"(description = "x' = -k x"
+[model]
+name = "decay_without_loader"
+states = ["x"]
+parameters = {k = 1.0}
+rhs = ["-k * x"]
+[problem]
+x0 = [1.0]
+[data]
+t_end = 1.0
+samples = 2
+[estimate]
+names = ["k"]
+lower = [0.1]
+upper = [2.0]
+)");
+  try {
+    (void)spec::read_identify_spec(inline_spec, ModelRegistry::builtin());
+    ADD_FAILURE() << "built an inline model without a loader";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("this program builds no inline models"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(inline_spec);
 }
 
 TEST(IdentifySpec, RejectsBadData) {
@@ -217,7 +284,7 @@ TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
   std::string text = std::string(kIdentify) + "[cvodes]\nmethod = \"adams\"\niteration = \"fixed_point\"\n";
   text.replace(text.find("DATA"), 4, data);
   const std::string path = write_spec(text);
-  const spec::IdentifySpec good = spec::read_identify_spec(path, ModelRegistry::builtin());
+  const spec::IdentifySpec good = data::read_identify_study(path, ModelRegistry::builtin());
   EXPECT_FALSE(good.config.problem.cvodes.bdf);
   EXPECT_FALSE(good.config.problem.cvodes.newton);
   std::filesystem::remove(path);
@@ -228,7 +295,7 @@ TEST(IdentifySpec, ReadsAndChecksTheIntegratorChoice) {
   std::string d5 = std::string(kIdentify) + "[integrator]\nmethod = \"dopri5\"\nrtol = 1e-9\n";
   d5.replace(d5.find("DATA"), 4, write_spec(kCsv));
   const std::string d5_path = write_spec(d5);
-  const spec::IdentifySpec fast = spec::read_identify_spec(d5_path, ModelRegistry::builtin());
+  const spec::IdentifySpec fast = data::read_identify_study(d5_path, ModelRegistry::builtin());
   EXPECT_TRUE(fast.config.problem.cvodes.dopri5);
   EXPECT_EQ(fast.config.problem.cvodes.rtol, 1e-9);
   std::filesystem::remove(d5_path);
@@ -247,7 +314,7 @@ TEST(IdentifySpec, TheModelChoosesTheIntegratorWhenTheSpecNamesNone) {
   auto read = [](std::string text) {
     text.replace(text.find("DATA"), 4, write_spec(kCsv));
     const std::string path = write_spec(text);
-    spec::IdentifySpec s = spec::read_identify_spec(path, ModelRegistry::builtin());
+    spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
     std::filesystem::remove(path);
     return s;
   };

@@ -2,7 +2,7 @@
 """Checks io/plot/attain_plot.py (what `attain plot` runs) on real sweep and
 identification files.
 
-    /usr/bin/python3 tests/plot_test.py --script io/plot/attain_plot.py \
+    /usr/bin/python3 tests/system/plot_test.py --script io/plot/attain_plot.py \
         --attain build/attain --specs specs [--via-attain] [--keep DIR] [EXTRA.h5 ...]
 
 With --attain and --specs it first runs `attain sweep` on specs/double_integrator.toml

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The bad-input battery: hundreds of bad inputs and faults against the attain CLI.
 
-    /usr/bin/python3 tests/bad_input_battery.py --attain build/attain --specs specs [--keep DIR]
+    /usr/bin/python3 tests/system/bad_input_battery.py --attain build/attain --specs specs [--keep DIR]
 
 Every case is run with a timeout and checked for what docs/errors.md promises:
   - bad input (a spec key misspelt, of the wrong type or length, non-finite or

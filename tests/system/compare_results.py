@@ -4,7 +4,7 @@
 every dataset and attribute of the first must be in the second with the same
 value (the second may hold more: an MPI run's /mpi provenance).
 
-    /usr/bin/python3 tests/compare_results.py A.h5 B.h5     # prints "identical" or the differences
+    /usr/bin/python3 tests/system/compare_results.py A.h5 B.h5     # prints "identical" or the differences
 """
 import sys, h5py, numpy as np
 SKIP = {"wall_seconds", "cpu_seconds", "created_utc", "command", "threads", "host_cores", "attain_version", "spec_path",

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/optim/optimizer.hpp"
+#include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "models/registry.hpp"
 #include "sweeps/identification/multistart.hpp"
@@ -226,8 +227,8 @@ TEST(TaskTrace, ASweepTaskTracesEverySolveItCountsAndEndsAtItsCost) {
 }
 
 TEST(TaskTrace, AnIdentificationStartTracesItsParametersFromTheStartToTheEstimate) {
-  spec::IdentifySpec s = spec::read_identify_spec(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B.toml",
-                                                  ModelRegistry::builtin());
+  spec::IdentifySpec s = data::read_identify_study(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B.toml",
+                                                   ModelRegistry::builtin());
   s.config.starts = 4;
   s.config.threads = 2;
   const int q = static_cast<int>(s.config.problem.estimated.size());

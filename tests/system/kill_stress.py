@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """kill -9 at many seeded moments, each followed by --resume to the end: every resumed
-file must equal the uninterrupted run's (tests/compare_results.py: all datasets and
+file must equal the uninterrupted run's (tests/system/compare_results.py: all datasets and
 attributes but timings and provenance).
 
-    /usr/bin/python3 tests/kill_stress.py --attain build/attain --specs specs [--kills 30]
+    /usr/bin/python3 tests/system/kill_stress.py --attain build/attain --specs specs [--kills 30]
 
 For the robot's sweep (specs/cylindrical_robot.toml) and the robot's identification with
 600 starts: one uninterrupted run on 2 threads, then KILLS runs each killed at a moment

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Two attain binaries on every shipped spec and example, on 1 and 2 threads: the
-# results files must be the same (tests/compare_results.py: every dataset and
+# results files must be the same (tests/system/compare_results.py: every dataset and
 # attribute of the first in the second, timing and provenance aside) and so must
 # what each command prints (its timing masked). For a change that must not change
 # a result, run against the binary from before it:
-#   bash tests/compare_binaries.sh BEFORE/attain AFTER/attain [THREADS...]
+#   bash tests/system/compare_binaries.sh BEFORE/attain AFTER/attain [THREADS...]
 # Prints one line per run and ends with "N passed, N failed"; exit 1 on a difference.
 set -uo pipefail
 before=$1 after=$2; shift 2
 threads=("$@"); [ ${#threads[@]} -gt 0 ] || threads=(1 2)
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export ATTAIN_CACHE_DIR="$tmp/cache"
@@ -29,7 +29,7 @@ check() {  # name, command args (OUT: the output file; DIR: the side's folder)..
   fi
   if [ -z "$why" ] && [ -f "$tmp/a/$name.h5" ]; then
     local cmp
-    cmp=$(/usr/bin/python3 "$root/tests/compare_results.py" "$tmp/a/$name.h5" "$tmp/b/$name.h5" 2>&1) || why="files differ: $(echo "$cmp" | head -5 | tr '\n' ' ')"
+    cmp=$(/usr/bin/python3 "$root/tests/system/compare_results.py" "$tmp/a/$name.h5" "$tmp/b/$name.h5" 2>&1) || why="files differ: $(echo "$cmp" | head -5 | tr '\n' ' ')"
   fi
   if [ -z "$why" ]; then passed=$((passed + 1)); echo "  same  $name"
   else failed=$((failed + 1)); echo "  DIFF  $name: $why"; fi

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """pyPESTO reads attain's identification files: its own reader and plots, not a copy of them.
 
-    /usr/bin/python3 tests/pypesto_reader_test.py --attain build/attain --specs specs
+    /usr/bin/python3 tests/system/pypesto_reader_test.py --attain build/attain --specs specs
 
 Runs `attain identify` on every shipped identification spec (specs/identify_*.toml) and
 loads each file with pyPESTO's `pypesto.store.read_result`, then draws pyPESTO's
@@ -43,7 +43,7 @@ class Results:
 def import_pypesto():
     """pyPESTO as the docstring says, or (None, why)."""
     src = os.environ.get("PYPESTO_SRC")
-    candidates = [src] if src else [None, os.path.join(HERE, "..", "third_party", "pypesto")]
+    candidates = [src] if src else [None, os.path.join(HERE, "..", "..", "third_party", "pypesto")]
     errors = []
     for path in candidates:
         if path is not None:

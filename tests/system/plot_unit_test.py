@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Unit tests of the plot package io/plot/attain_plot/ on small synthetic results files.
 
-    /usr/bin/python3 tests/plot_unit_test.py [-v]
+    /usr/bin/python3 tests/system/plot_unit_test.py [-v]
 
 The files are written with h5py into a temporary folder, in the layout with the row
 groups' `columns` table, the `failed` and `stop_reason` columns and the root attribute
@@ -54,7 +54,7 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.text import Annotation  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io",
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "io",
                                 "plot"))
 
 from attain_plot import cli, identify_figures, readers, sweep_figures  # noqa: E402

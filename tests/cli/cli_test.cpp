@@ -107,7 +107,7 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
   // A flipped bit in HDF5's global heap (where variable-length strings live; no
   // checksum of HDF5's covers it) can crash HDF5 (the battery found SIGSEGV in H5HG_read
   // on an identification file, and free() of a wild pointer at close): the seal now
-  // reports it before HDF5 parses the file (found by tests/bad_input_battery.py).
+  // reports it before HDF5 parses the file (found by tests/system/bad_input_battery.py).
   {
     std::ifstream in(out, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -194,8 +194,8 @@ TEST(CliSweep, ShowTracePrintsATasksIterationsAndNoTraceKeepsNone) {
     EXPECT_EQ(trace, "off");
   }
   // The rest of the results are those of the traced run (compare_results skips the timing).
-  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) + "/tests/compare_results.py " +
-                                  out + " " + bare);
+  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) +
+                                  "/tests/system/compare_results.py " + out + " " + bare);
   EXPECT_NE(same.output.find("/sweep/trace: data differ"), std::string::npos) << same.output;
   EXPECT_EQ(same.output.find("/sweep/J"), std::string::npos) << same.output;
   EXPECT_EQ(same.output.find("/sweep/controls"), std::string::npos) << same.output;
@@ -214,8 +214,8 @@ TEST(CliSweep, TheResultsFileWithItsPolishDoesNotDependOnTheThreadCount) {
   const CliRun b = run("sweep " + spec + " -o " + two + " --overwrite --threads 2");
   ASSERT_EQ(b.status, 0) << b.output;
   for (const CliRun* r : {&a, &b}) EXPECT_NE(r->output.find("polished: tau* = 1.1630"), std::string::npos) << r->output;
-  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) + "/tests/compare_results.py " +
-                                  one + " " + two);
+  const CliRun same = run_command("/usr/bin/python3 " + std::string(ATTAIN_SOURCE_DIR) +
+                                  "/tests/system/compare_results.py " + one + " " + two);
   EXPECT_NE(same.output.find("identical"), std::string::npos) << same.output;
   H5::H5File f(two, H5F_ACC_RDONLY);
   EXPECT_TRUE(f.nameExists("/sweep/polished")) << "the polish is in the file";

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The attribute layouts, as a results file carries them, against the files and the docs:
 
-    /usr/bin/python3 tests/layout_test.py --attain build/attain --specs specs [--docs docs/results.md]
-    /usr/bin/python3 tests/layout_test.py --attain build/attain --specs specs --print-docs
+    /usr/bin/python3 tests/system/layout_test.py --attain build/attain --specs specs [--docs docs/results.md]
+    /usr/bin/python3 tests/system/layout_test.py --attain build/attain --specs specs --print-docs
 
 Makes one results file of each kind (a sweep, a parameter sweep, an identification and
 its profiles), and for every group with an `attributes` table checks that
@@ -77,7 +77,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--attain", required=True)
     ap.add_argument("--specs", required=True)
-    ap.add_argument("--docs", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results.md"))
+    ap.add_argument("--docs", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "results.md"))
     ap.add_argument("--print-docs", action="store_true")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="attain_layout_")

@@ -1,11 +1,11 @@
 #!/usr/bin/python3
 """attain-mpi across MPI ranks, as a user runs it:
 
-    /usr/bin/python3 tests/mpi_test.py --attain build/attain-mpi --specs specs
+    /usr/bin/python3 tests/system/mpi_test.py --attain build/attain-mpi --specs specs
 
 - a sweep, a parameter sweep (its grid points' rounds pooled) and an identification on 3 ranks, and on 2 ranks with
   OMP_NUM_THREADS=1, give the single-process file, dataset for dataset
-  (tests/compare_results.py), with the ranks, threads, hosts and each task's rank
+  (tests/system/compare_results.py), with the ranks, threads, hosts and each task's rank
   recorded;
 - a worker killed with SIGKILL mid-run stops the job with a non-zero exit; the
   journal keeps the finished tasks and --resume on another number of ranks (2)

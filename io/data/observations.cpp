@@ -1,0 +1,131 @@
+#include "io/data/observations.hpp"
+
+#include <H5Cpp.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/validate.hpp"
+#include "io/spec/toml_reader.hpp"
+
+namespace attain::data {
+
+using spec::parse_number;
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+Observations read_observations_h5(const std::string& path, const std::string& dataset, int n) {
+  H5::Exception::dontPrint();
+  Observations o;
+  try {
+    H5::H5File f(path, H5F_ACC_RDONLY);
+    H5::DataSet ds = f.openDataSet(dataset);
+    hsize_t dims[2] = {0, 0};
+    if (ds.getSpace().getSimpleExtentNdims() != 2)
+      throw InputError("data: '" + dataset + "' in '" + path + "' is not a 2-D table");
+    ds.getSpace().getSimpleExtentDims(dims);
+    if (static_cast<int>(dims[1]) != n + 1)
+      throw InputError("data: '" + dataset + "' has " + std::to_string(dims[1]) + " columns; expected t and " +
+                       std::to_string(n) + " states");
+    std::vector<double> v(dims[0] * dims[1]);
+    ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hsize_t k = 0; k < dims[0]; ++k) {
+      o.t.push_back(v[k * dims[1]]);
+      for (int i = 0; i < n; ++i) o.y.push_back(v[k * dims[1] + 1 + i]);
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError("data: cannot read dataset '" + dataset + "' from '" + path + "': " + e.getDetailMsg());
+  }
+  return o;
+}
+
+}  // namespace
+
+Observations read_observations_csv(const std::string& path, const ModelInfo& info) {
+  std::ifstream in(path);
+  if (!in) throw InputError("data: cannot read '" + path + "'");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError("data: '" + path + "' is empty");
+  const auto header = split_csv(line);
+  const int n = info.num_states();
+  std::string expected = "t";
+  for (const auto& s : info.states) expected += "," + s.name;
+  bool ok = static_cast<int>(header.size()) == n + 1 && header[0] == "t";
+  for (int i = 0; ok && i < n; ++i) ok = header[i + 1] == info.states[i].name;
+  if (!ok)
+    throw InputError("data: the header of '" + path + "' is '" + line + "'; model '" + info.name + "' needs '" +
+                     expected + "'");
+  Observations o;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split_csv(line);
+    const std::string where = path + ":" + std::to_string(row);
+    if (static_cast<int>(cells.size()) != n + 1)
+      throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
+                       std::to_string(n + 1));
+    o.t.push_back(parse_number(cells[0], where + " t"));
+    for (int i = 0; i < n; ++i) o.y.push_back(parse_number(cells[i + 1], where + " " + info.states[i].name));
+  }
+  return o;
+}
+
+void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info) {
+  std::ofstream out(path);
+  if (!out) throw InputError("cannot write the data to '" + path + "'");
+  out << "t";
+  for (const auto& s : info.states) out << ',' << s.name;
+  out << '\n';
+  const int n = info.num_states();
+  for (std::size_t k = 0; k < o.t.size(); ++k) {
+    out << format_number(o.t[k]);
+    for (int i = 0; i < n; ++i) out << ',' << format_number(o.y[k * n + i]);
+    out << '\n';
+  }
+  if (!out) throw InputError("writing the data to '" + path + "' failed");
+}
+
+void load_data(spec::IdentifySpec& s) {
+  IdentificationProblemData& d = s.config.problem;
+  const spec::DataSource& source = s.data;
+  if (!source.file.empty()) {
+    Observations o = source.dataset.empty()
+                         ? read_observations_csv(source.file, d.model->info())
+                         : read_observations_h5(source.file, source.dataset, d.model->info().num_states());
+    d.data.t = std::move(o.t);
+    d.data.y = std::move(o.y);
+  } else {
+    s.file->validate(
+        [&] { d.data.y = synthesize_observations(d, source.true_parameters, d.data.t, source.noise, source.seed); });
+  }
+  // Every range in one place: the problem's own constructor, located in the spec here.
+  s.file->validate([&] { (void)IdentificationProblem(d); });
+}
+
+spec::IdentifySpec read_identify_study(const std::string& path, const ModelRegistry& registry) {
+  spec::IdentifySpec s = spec::read_identify_spec(path, registry);
+  load_data(s);
+  return s;
+}
+
+spec::IdentifySpec read_identify_study_text(const std::string& path, std::string text, const ModelRegistry& registry) {
+  spec::IdentifySpec s = spec::read_identify_spec_text(path, std::move(text), registry);
+  load_data(s);
+  return s;
+}
+
+}  // namespace attain::data
