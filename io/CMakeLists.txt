@@ -79,6 +79,7 @@ add_library(attain_cli
   cli/commands_show.cpp
   cli/trace_report.cpp
   cli/commands_identify.cpp
+  cli/identify_report.cpp
   cli/commands_plot.cpp
   cli/parse_util.cpp
   cli/memory_guard.cpp

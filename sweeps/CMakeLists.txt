@@ -20,6 +20,7 @@ add_library(attain_sweeps
   identification/start_sampler.cpp
   identification/identifiability.cpp
   identification/multistart.cpp
+  identification/refined_estimate.cpp
   identification/profile.cpp
   parameter_sweep/parameter_grid.cpp
   parameter_sweep/parameter_sweep.cpp

@@ -16,9 +16,34 @@
 
 namespace attain {
 
-std::string integrator_name(const CvodesOptions& o) {
-  return o.dopri5 ? "dopri5" : o.bdf ? "cvodes_bdf" : "cvodes_adams";
+const char* to_string(IntegratorMethod m) {
+  switch (m) {
+    case IntegratorMethod::kDopri5:
+      return "dopri5";
+    case IntegratorMethod::kCvodesBdf:
+      return "cvodes_bdf";
+    case IntegratorMethod::kCvodesAdams:
+      return "cvodes_adams";
+  }
+  return "?";
 }
+
+std::optional<IntegratorMethod> parse_integrator_method(std::string_view name) {
+  for (IntegratorMethod m : kIntegratorMethods)
+    if (name == to_string(m)) return m;
+  return std::nullopt;
+}
+
+IntegratorMethod integrator_method(const CvodesOptions& o) {
+  return o.dopri5 ? IntegratorMethod::kDopri5 : o.bdf ? IntegratorMethod::kCvodesBdf : IntegratorMethod::kCvodesAdams;
+}
+
+void set_integrator_method(CvodesOptions& o, IntegratorMethod m) {
+  o.dopri5 = m == IntegratorMethod::kDopri5;
+  o.bdf = m == IntegratorMethod::kCvodesBdf;
+}
+
+std::string integrator_name(const CvodesOptions& o) { return to_string(integrator_method(o)); }
 
 void CvodesOptions::validate() const {
   if (!std::isfinite(rtol) || rtol <= 0.0) throw InputError("cvodes.rtol", format_number(rtol) + " must be positive");

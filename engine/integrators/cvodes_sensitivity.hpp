@@ -7,8 +7,11 @@
 // step), anything else a fatal one, reported in the returned status.
 #pragma once
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/integrators/input_signal.hpp"
@@ -32,7 +35,19 @@ struct CvodesOptions {
   void validate() const;  // InputError naming "cvodes.rtol", ...
 };
 
-// The integrator as results files name it: "dopri5", "cvodes_bdf" or "cvodes_adams".
+// Which integrator an identification runs; results files store the code with the names
+// by code in /enumerations/integrator.
+enum class IntegratorMethod { kDopri5 = 0, kCvodesBdf = 1, kCvodesAdams = 2 };
+inline constexpr std::array<IntegratorMethod, 3> kIntegratorMethods = {
+    IntegratorMethod::kDopri5, IntegratorMethod::kCvodesBdf, IntegratorMethod::kCvodesAdams};
+// "dopri5", "cvodes_bdf", "cvodes_adams": the names specs and results files use.
+const char* to_string(IntegratorMethod m);
+std::optional<IntegratorMethod> parse_integrator_method(std::string_view name);
+IntegratorMethod integrator_method(const CvodesOptions& o);
+// Sets the choice of integrator (dopri5, bdf); the iteration and tolerances are left alone.
+void set_integrator_method(CvodesOptions& o, IntegratorMethod m);
+
+// The integrator as results files name it: to_string(integrator_method(o)).
 std::string integrator_name(const CvodesOptions& o);
 
 struct IntegrationStatus {

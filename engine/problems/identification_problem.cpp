@@ -174,16 +174,19 @@ std::vector<double> synthesize_observations(const IdentificationProblemData& set
   if (setup.input.num_controls() != setup.model->num_controls())
     throw InputError("input", "gives " + std::to_string(setup.input.num_controls()) + " controls; " + of_model +
                                   " has " + std::to_string(setup.model->num_controls()));
-  // Independent of the fit's integrator and four orders tighter (CVODES BDF at
-  // rtol 1e-12): the data are the model's solution, not the fit's own discrete
-  // approximation of it, so a noise-free fit's J* sits at the level the fit's
-  // tolerance allows rather than at round-off.
+  // Independent of the fit's integrator and six orders tighter (CVODES BDF at
+  // rtol 1e-14, atol 1e-6 of the fit's): the data are the model's solution, not the
+  // fit's own discrete approximation of it, so a noise-free fit's J* sits at the level
+  // the fit's tolerance allows rather than at round-off, and an estimate refined at
+  // rtol 1e-12 (sweeps/identification/refined_estimate.hpp) is limited by neither: at
+  // rtol 1e-12 here, BDF's global error (some 10× its rtol) held the budworm's β to
+  // 2.4e-8 of the truth, at 1e-14 to 3e-10.
   CvodesOptions synthesis;
   synthesis.dopri5 = false;
   synthesis.bdf = true;
   synthesis.newton = true;
   synthesis.rtol = kSynthesisRtol;
-  synthesis.atol = std::min(setup.cvodes.atol, 1e-10) * 1e-4;
+  synthesis.atol = std::min(setup.cvodes.atol, 1e-10) * 1e-6;
   synthesis.max_steps = std::max(setup.cvodes.max_steps, 1000000L);
   CvodesSensitivityIntegrator integrator(setup.model.dynamics(), {}, synthesis);
   std::vector<double> y(times.size() * n);

@@ -62,7 +62,7 @@ struct IdentificationProblemData {
 // CVODES BDF at rtol kSynthesisRtol whatever the fit's integrator, plus Gaussian
 // noise of standard deviation sigma[i] per state from a generator seeded by `seed`
 // alone (so the data can be regenerated). Row-major K × n.
-inline constexpr double kSynthesisRtol = 1e-12;
+inline constexpr double kSynthesisRtol = 1e-14;
 std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
                                             const std::vector<double>& parameters, const std::vector<double>& times,
                                             const std::vector<double>& sigma, std::uint64_t seed);

@@ -11,6 +11,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/identify_report.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/memory_guard.hpp"
 #include "io/cli/model_libraries.hpp"
@@ -37,8 +38,9 @@ void run_identify(const IdentifyOptions& opt) {
   std::vector<std::string> inputs = opt.run.models;
   inputs.push_back(opt.spec);
   store::refuse_output_over_inputs(opt.run.output, inputs);
-  spec::IdentifySpec s = data::read_identify_study(opt.spec, command_registry(opt.run.models));
-  store::refuse_output_over_inputs(opt.run.output, {s.data_path});
+  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
+  store::refuse_output_over_inputs(opt.run.output, {s.data_path});  // before the data are read or made
+  data::load_data(s);
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.run.no_trace;
   if (opt.pypesto_history && opt.run.no_trace)
@@ -78,10 +80,11 @@ void run_identify(const IdentifyOptions& opt) {
   const auto t1 = std::chrono::steady_clock::now();
   const double seconds = std::chrono::duration<double>(t1 - t0).count();
   const IdentificationFit fit = compute_fit(s.config.problem, o);
+  const RefinedEstimate refined = refine_best_estimate(s.config, o);
   const SearchScaleView search_scale = search_scale_view(s.config.problem, o);
   run.stamp(s.config.threads, t0, t1);
   store::write_identify_file(run.temporary_path(), s.config, {s.path, s.text}, s.data_source, run.info(), o, fit,
-                             search_scale, opt.pypesto_history);
+                             refined, search_scale, opt.pypesto_history);
 
   int failed = 0;
   for (const auto& r : o.starts) failed += r.status.failed();
@@ -101,6 +104,9 @@ void run_identify(const IdentifyOptions& opt) {
     for (std::size_t j = 0; j < e.size(); ++j)
       std_cout << ' ' << e[j].name << " = " << format_number(o.starts[o.best_start].alpha[j]);
     std_cout << '\n';
+    std::vector<std::string> names;
+    for (const auto& p : e) names.push_back(p.name);
+    std_cout << "  " << refined_estimate_line(store::refined_attributes(refined), refined.alpha, names) << '\n';
     std::istringstream lines(o.identifiability.summary);
     std::string line;
     while (std::getline(lines, line)) std_cout << "  " << line << '\n';

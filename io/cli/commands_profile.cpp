@@ -60,11 +60,14 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   if (a.integrator.empty()) {
     if (id.spec.integrator_from_model) cv = CvodesOptions{};
   } else if (a.integrator != spec::integrator_name(cv)) {
-    if (a.integrator != "dopri5" && a.integrator != "cvodes_bdf" && a.integrator != "cvodes_adams")
-      throw InputError("'" + path + "' names the integrator '" + a.integrator +
-                       "', which this attain does not know (dopri5, cvodes_bdf, cvodes_adams)");
-    cv.dopri5 = a.integrator == "dopri5";
-    cv.bdf = a.integrator == "cvodes_bdf";
+    const std::optional<IntegratorMethod> method = parse_integrator_method(a.integrator);
+    if (!method) {
+      std::string known;
+      for (IntegratorMethod m : kIntegratorMethods) known += (known.empty() ? "" : ", ") + std::string(to_string(m));
+      throw InputError("'" + path + "' names the integrator '" + a.integrator + "', which this attain does not know (" +
+                       known + ")");
+    }
+    set_integrator_method(cv, *method);
     cv.newton = cv.bdf;
     cv.rtol = a.integrator_rtol;
     cv.atol = a.integrator_atol;

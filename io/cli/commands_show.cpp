@@ -13,6 +13,7 @@
 #include "io/cli/run_options.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/cli/trace_report.hpp"
+#include "io/cli/identify_report.hpp"
 #include "io/store/kinds/identify.hpp"
 #include "io/store/journal.hpp"
 #include "io/store/kinds/parameter_sweep.hpp"
@@ -194,6 +195,23 @@ json identify_summary(const store::IdentifyFile& file) {
     j["best_estimate"] = b;
   }
   j["singular_values"] = file.singular_values;
+  if (file.has_refined) {
+    const store::RefinedAttributes& r = file.refined;
+    json rj;
+    rj["solved"] = r.solved != 0;
+    rj["status"] = r.status;
+    if (r.solved != 0) {
+      rj["rtol"] = r.rtol;
+      rj["cost"] = r.cost;
+      rj["cost_before"] = r.cost_before;
+      rj["largest_relative_change"] = r.largest_relative_change;
+      json e;
+      for (std::size_t k = 0; k < names.size() && k < file.refined_estimates.size(); ++k)
+        e[names[k]] = file.refined_estimates[k];
+      rj["estimate"] = e;
+    }
+    j["refined"] = rj;
+  }
   return j;
 }
 
@@ -210,6 +228,25 @@ void print_identify(const json& j) {
     std::cout << "  best estimate:";
     for (const auto& [k, v] : j["best_estimate"].items()) std::cout << ' ' << k << " = " << v;
     std::cout << '\n';
+  }
+  if (j.contains("refined")) {
+    const json& rj = j["refined"];
+    store::RefinedAttributes r;
+    r.solved = rj["solved"].get<bool>() ? 1 : 0;
+    r.status = rj["status"].get<std::string>();
+    std::vector<std::string> names;
+    std::vector<double> estimates;
+    if (r.solved != 0) {
+      r.rtol = rj["rtol"].get<double>();
+      r.cost = rj["cost"].get<double>();
+      r.cost_before = rj["cost_before"].get<double>();
+      r.largest_relative_change = rj["largest_relative_change"].get<double>();
+      for (const auto& name : j["parameter_names"]) {
+        names.push_back(name.get<std::string>());
+        estimates.push_back(rj["estimate"].value(names.back(), std::nan("")));
+      }
+    }
+    std::cout << "  " << refined_estimate_line(r, estimates, names) << '\n';
   }
   std::istringstream lines(j["summary"].get<std::string>());
   std::string line;

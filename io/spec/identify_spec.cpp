@@ -110,7 +110,7 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
 
   // No integrator named: the model's stiffness chooses (ModelInfo::stiffness).
   const bool non_stiff = info.stiffness == Stiffness::kNonStiff;
-  const std::string model_default = non_stiff ? "dopri5" : "cvodes_bdf";
+  const std::string model_default = to_string(non_stiff ? IntegratorMethod::kDopri5 : IntegratorMethod::kCvodesBdf);
   d.cvodes.dopri5 = non_stiff;
   s.integrator_from_model = !root.has("integrator") && !root.has("cvodes");
   auto integ = root.table("integrator");
@@ -119,9 +119,9 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
       throw InputError(path +
                        ": [integrator] and [cvodes] both choose the integrator: keep one ([integrator] "
                        "method = \"cvodes_bdf\" is [cvodes] method = \"bdf\")");
-    const std::string method = integ->choice("method", {"dopri5", "cvodes_bdf", "cvodes_adams"}, model_default);
-    d.cvodes.dopri5 = method == "dopri5";
-    d.cvodes.bdf = method == "cvodes_bdf";
+    std::vector<std::string> methods;
+    for (IntegratorMethod m : kIntegratorMethods) methods.emplace_back(to_string(m));
+    set_integrator_method(d.cvodes, *parse_integrator_method(integ->choice("method", methods, model_default)));
     d.cvodes.rtol = integ->number_or("rtol", d.cvodes.rtol);
     d.cvodes.atol = integ->number_or("atol", d.cvodes.atol);
     d.cvodes.newton =
@@ -204,8 +204,9 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     c.cost_floor = ms->number_or("cost_floor", c.cost_floor);
     c.distance_tolerance = ms->number_or("distance_tolerance", c.distance_tolerance);
     c.rank_tolerance = ms->number_or("rank_tolerance", c.rank_tolerance);
-    ms->reject_unknown_keys(
-        {"starts", "sampler", "seed", "cost_tolerance", "cost_floor", "distance_tolerance", "rank_tolerance"});
+    c.refine_rtol = ms->number_or("refine_rtol", c.refine_rtol);
+    ms->reject_unknown_keys({"starts", "sampler", "seed", "cost_tolerance", "cost_floor", "distance_tolerance",
+                             "rank_tolerance", "refine_rtol"});
   }
   c.optimizer.cost_floor = 1e-20;
   if (auto solver = root.table("solver"))

@@ -1,5 +1,6 @@
 #include "io/store/enumerations.hpp"
 
+#include "engine/integrators/cvodes_sensitivity.hpp"
 #include "engine/optim/optimizer.hpp"
 #include "io/store/h5.hpp"
 #include "sweeps/identification/profile.hpp"
@@ -17,6 +18,12 @@ std::vector<std::string> stop_reason_names() {
 std::vector<std::string> interval_end_names() {
   std::vector<std::string> names;
   for (IntervalEnd e : kIntervalEnds) names.emplace_back(to_string(e));
+  return names;
+}
+
+std::vector<std::string> integrator_names() {
+  std::vector<std::string> names;
+  for (IntegratorMethod m : kIntegratorMethods) names.emplace_back(to_string(m));
   return names;
 }
 

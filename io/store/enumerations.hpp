@@ -15,6 +15,8 @@ namespace attain::store {
 std::vector<std::string> stop_reason_names();
 // The names of the polish's outcomes (/sweep/polished's attribute `outcome`).
 std::vector<std::string> polish_outcome_names();
+// The names of the identification's integrators (/identify's attribute `integrator_code`).
+std::vector<std::string> integrator_names();
 // The names of a profile interval's ends (the `lower_end_code`, `upper_end_code` columns).
 std::vector<std::string> interval_end_names();
 

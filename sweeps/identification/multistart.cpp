@@ -25,6 +25,9 @@ void MultiStartConfig::validate() const {
                                                        {rank_tolerance, "multistart.rank_tolerance"}};
   for (const auto& [v, field] : tolerances)
     if (!(v >= 0.0) || !std::isfinite(v)) throw InputError(field, format_number(v) + " must be a non-negative number");
+  if (!(refine_rtol == 0.0 || (refine_rtol >= 1e-15 && refine_rtol < 1.0)))
+    throw InputError("multistart.refine_rtol",
+                     format_number(refine_rtol) + " must be 0 (no refinement) or lie in [1e-15, 1)");
   optimizer.validate("solver");
   problem.cvodes.validate();
 }

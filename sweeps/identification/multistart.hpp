@@ -35,6 +35,8 @@ struct MultiStartConfig {
   double cost_floor = 1e-8;          // below it costs differ by noise: |ΔJ| ≤ tol·max(J, floor)
   double distance_tolerance = 1e-2;  // in the box scaled to [0, 1] per parameter
   double rank_tolerance = 1e-8;      // singular values below this · s_max count as zero
+  // The best estimate re-solved at this integrator rtol (refined_estimate.hpp); 0: not.
+  double refine_rtol = 1e-12;
   int threads = 1;
 
   void validate() const;  // InputError naming the field

@@ -86,8 +86,13 @@ Values identify_values(const std::string& path) {
   const long long best = attr_int(g, "best_start");
   std::vector<char*> names(q);
   a.read(H5::StrType(H5::PredType::C_S1, H5T_VARIABLE), names.data());
+  // The best estimate re-solved at a tight tolerance (/identify/refined), when it was.
+  std::vector<double> refined;
+  if (g.nameExists("refined") && g.openGroup("refined").nameExists("estimates"))
+    refined = h5::read_doubles(g.openGroup("refined"), "estimates");
   for (int j = 0; j < q; ++j) {
     v.emplace_back("estimate_" + std::string(names[j]), rows.at(best).alpha.at(j));
+    if (!refined.empty()) v.emplace_back("refined_" + std::string(names[j]), refined.at(j));
     H5free_memory(names[j]);
   }
   return v;

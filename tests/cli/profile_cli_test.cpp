@@ -96,6 +96,52 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
   fs::remove(prof);
 }
 
+// The identification's integrator as its file names it: by its code through the file's
+// /enumerations/integrator (here reversed, and the word beside it wrong), or, in a file
+// without the codes, by the word, which must then be one attain knows.
+TEST(ProfileCli, TheIntegratorIsReadByItsCodeThroughTheFilesNames) {
+  const std::string id = temp_path("integ.h5"), a = temp_path("integ_a.h5"), b = temp_path("integ_b.h5");
+  ASSERT_EQ(run("identify " + std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B_noise.toml -o " + id +
+                " --threads 2")
+                .status,
+            0);
+  const std::string args = " --parameters a --max-steps 3 --threads 2 --ignore-checksum";
+  const CliRun ra = run("profile " + id + " -o " + a + args);
+  ASSERT_EQ(ra.status, 0) << ra.output;
+  const auto rewrite = [&](bool keep_codes) {
+    H5::H5File f(id, H5F_ACC_RDWR);
+    H5::Group g = f.openGroup("/identify");
+    int code = -1;
+    g.openAttribute("integrator_code").read(H5::PredType::NATIVE_INT, &code);
+    const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+    g.removeAttr("integrator");
+    const std::string word = "no_such_integrator";
+    g.createAttribute("integrator", str, H5::DataSpace(H5S_SCALAR)).write(str, word);
+    H5::Group e = f.openGroup("/enumerations");
+    e.unlink("integrator");
+    if (!keep_codes) return;
+    const std::vector<std::string> reversed{"cvodes_adams", "cvodes_bdf", "dopri5"};  // attain's, backwards
+    std::vector<const char*> names;
+    for (const std::string& n : reversed) names.push_back(n.c_str());
+    const hsize_t n = names.size();
+    e.createDataSet("integrator", str, H5::DataSpace(1, &n)).write(names.data(), str);
+    const int reversed_code = 2 - code;
+    g.openAttribute("integrator_code").write(H5::PredType::NATIVE_INT, &reversed_code);
+  };
+  rewrite(true);
+  const CliRun rb = run("profile " + id + " -o " + b + args);
+  ASSERT_EQ(rb.status, 0) << rb.output;
+  EXPECT_EQ(doubles(a, "/profile/cost"), doubles(b, "/profile/cost"));
+  rewrite(false);
+  const CliRun rc = run("profile " + id + " -o " + temp_path("integ_c.h5") + args);
+  EXPECT_EQ(rc.status, 2) << rc.output;
+  EXPECT_NE(rc.output.find("names the integrator 'no_such_integrator', which this attain does not know (dopri5, "
+                           "cvodes_bdf, cvodes_adams)"),
+            std::string::npos)
+      << rc.output;
+  for (const std::string& p : {id, a, b}) fs::remove(p);
+}
+
 // A parameter held fixed has no profile.
 TEST(ProfileCli, AFixedParameterHasNoProfile) {
   std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B_noise.toml");

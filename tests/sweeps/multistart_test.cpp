@@ -12,6 +12,7 @@
 #include "models/registry.hpp"
 #include "engine/problems/identification_problem.hpp"
 #include "sweeps/identification/multistart.hpp"
+#include "sweeps/identification/refined_estimate.hpp"
 #include "support/identification_runs.hpp"
 #include "support/trace_checks.hpp"
 
@@ -86,6 +87,58 @@ TEST(MultiStart, BudwormCaseBIsRecoveredToTheThesisPrecision) {
   EXPECT_NEAR(a[1], 1e-3, 1e-3 * 1e-4);
   EXPECT_NEAR(a[2], 1.0, 3e-5);  // the thesis: 1.00003
   EXPECT_EQ(o.identifiability.rank, 3);
+}
+
+// Noise-free synthetic data at the spec's defaults: the multistart's best estimate is
+// limited by the fit's integrator (rtol 1e-8), the refined one (rtol 1e-12) by the data:
+// every identifiable quantity within 1e-8 of the truth. The budworm's three rates; the
+// robot's three combinations (its masses alone are not determined).
+TEST(RefinedEstimate, NoiseFreeDataGiveTheTruthToEightDigits) {
+  const auto truth_of = [](const spec::IdentifySpec& s) {
+    std::vector<double> t;
+    for (const auto& e : s.config.problem.estimated) t.push_back(s.data.true_parameters[e.index]);
+    return t;
+  };
+  const auto relative = [](double x, double truth) { return std::abs(x - truth) / std::abs(truth); };
+  {
+    spec::IdentifySpec s = load("identify_budworm_B.toml");
+    s.config.threads = 2;
+    const MultiStartOutcome o = run_multistart(s.config);
+    const RefinedEstimate r = refine_best_estimate(s.config, o);
+    ASSERT_TRUE(r.solved) << r.status.text() << r.skipped;
+    EXPECT_EQ(r.rtol, 1e-12);
+    EXPECT_LT(r.cost, r.cost_before);
+    const std::vector<double> truth = truth_of(s);
+    double best_error = 0.0;
+    for (std::size_t j = 0; j < truth.size(); ++j) {
+      EXPECT_LT(relative(r.alpha[j], truth[j]), 1e-8) << s.config.problem.estimated[j].name;
+      best_error = std::max(best_error, relative(o.starts[o.best_start].alpha[j], truth[j]));
+    }
+    EXPECT_GT(best_error, 1e-7) << "the fit's own tolerance no longer limits it: this test no longer shows why";
+    double moved = 0.0;
+    for (std::size_t j = 0; j < truth.size(); ++j)
+      moved = std::max(moved, relative(r.alpha[j], o.starts[o.best_start].alpha[j]));
+    EXPECT_DOUBLE_EQ(r.largest_relative_change, moved);
+  }
+  {
+    spec::IdentifySpec s = load("identify_cylindrical_robot.toml");
+    s.config.threads = 2;
+    const MultiStartOutcome o = run_multistart(s.config);
+    const RefinedEstimate r = refine_best_estimate(s.config, o);
+    ASSERT_TRUE(r.solved) << r.status.text() << r.skipped;
+    const Eigen::Vector3d got = robot_combinations(r.alpha), want = robot_combinations(truth_of(s));
+    for (int k = 0; k < 3; ++k) EXPECT_LT(relative(got[k], want[k]), 1e-8) << "combination " << k;
+  }
+  // Off, or no tighter than the fit: not solved, and saying why.
+  spec::IdentifySpec s = load("identify_budworm_B.toml");
+  s.config.starts = 4;
+  const MultiStartOutcome o = run_multistart(s.config);
+  s.config.refine_rtol = 0.0;
+  EXPECT_EQ(refine_best_estimate(s.config, o).skipped, "refine_rtol = 0");
+  s.config.refine_rtol = s.config.problem.cvodes.rtol;
+  EXPECT_FALSE(refine_best_estimate(s.config, o).solved);
+  s.config.refine_rtol = 2.0;
+  EXPECT_THROW(s.config.validate(), InputError);
 }
 
 // The data replaced by the fit's own integration at the spec's parameters (the

@@ -152,6 +152,7 @@ const AttributeSchema<IdentifyAttributes>& identify_attributes_schema() {
       attr<A>("summary", "the identifiability in words", &A::summary),
       attr<A>("method", "the local method: lm, lbfgs or cg", &A::method),
       attr<A>("integrator", "dopri5, cvodes_bdf or cvodes_adams, as resolved for the model", &A::integrator),
+      attr<A>("integrator_code", "the same as a code (/enumerations/integrator)", &A::integrator_code),
       attr<A>("integrator_rtol", "its relative tolerance", &A::integrator_rtol),
       attr<A>("integrator_atol", "its absolute tolerance", &A::integrator_atol),
       attr<A>("trace", "on: every start's iterations are kept (trace, trace_offsets)", &A::trace),
@@ -204,11 +205,45 @@ const AttributeSchema<IdentificationFit>& fit_schema() {
 
 }  // namespace
 
+const AttributeSchema<RefinedAttributes>& refined_attributes_schema() {
+  using R = RefinedAttributes;
+  static const AttributeSchema<R> schema = {
+      attr<R>("solved", "1: the best estimate was re-solved (estimates holds the result), 0: not (status says why)",
+              &R::solved),
+      attr<R>("status", "the solve's status, or why it was not solved", &R::status),
+      attr<R>("rtol", "the integrator's relative tolerance it was solved at", &R::rtol),
+      attr<R>("atol", "its absolute tolerance (the fit's, scaled as rtol is)", &R::atol),
+      attr<R>("cost", "J at the refined estimate, at that tolerance", &R::cost),
+      attr<R>("cost_before", "J at the multistart's best estimate, at that tolerance", &R::cost_before),
+      attr<R>("largest_relative_change", "max over the parameters of |refined - best| / |best|",
+              &R::largest_relative_change),
+      attr<R>("iterations", "the local solve's iterations", &R::iterations),
+  };
+  return schema;
+}
+
+RefinedAttributes refined_attributes(const RefinedEstimate& refined) {
+  RefinedAttributes a;
+  a.solved = refined.solved ? 1 : 0;
+  a.status = refined.skipped.empty() ? refined.status.text() : "skipped: " + refined.skipped;
+  a.rtol = refined.rtol;
+  a.atol = refined.atol;
+  a.cost = refined.cost;
+  a.cost_before = refined.cost_before;
+  a.largest_relative_change = refined.largest_relative_change;
+  a.iterations = refined.iterations;
+  return a;
+}
+
 IdentifyFile read_identify_file(const H5::H5File& f) {
   IdentifyFile id;
   id.provenance = read_provenance(f, "identify", "/identify", "an identification's", "`attain identify SPEC -o FILE`");
   const H5::Group g = f.openGroup("/identify");
   read_attributes(g, identify_attributes_schema(), id.identify);
+  // The integrator by its code, named by the file (the word alone in older files).
+  const std::vector<std::string> integrators = read_enumeration(f, "integrator");
+  const int code = id.identify.integrator_code;
+  if (code >= 0 && code < static_cast<int>(integrators.size())) id.identify.integrator = integrators[code];
   id.starts = read_table(g, start_result_schema(static_cast<int>(id.identify.parameter_names.size())));
   if (g.nameExists("identifiability"))
     id.singular_values = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
@@ -216,12 +251,19 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
     id.data_t = h5::read_doubles(f.openGroup("/identify/data"), "t");
     id.data_y = h5::read_doubles(f.openGroup("/identify/data"), "y");
   }
+  if (g.nameExists("refined")) {
+    const H5::Group r = g.openGroup("refined");
+    id.has_refined = true;
+    read_attributes(r, refined_attributes_schema(), id.refined);
+    if (r.nameExists("estimates")) id.refined_estimates = h5::read_doubles(r, "estimates");
+  }
   return id;
 }
 
 void write_identify_file(const std::string& path, const MultiStartConfig& config, const SpecCopy& spec,
                          const std::string& data_source, const RunInfo& run, const MultiStartOutcome& o,
-                         const IdentificationFit& fit, const SearchScaleView& search_scale, bool pypesto_history) {
+                         const IdentificationFit& fit, const RefinedEstimate& refined,
+                         const SearchScaleView& search_scale, bool pypesto_history) {
   H5::Exception::dontPrint();
   const IdentificationProblemData& d = config.problem;
   const ModelInfo& info = d.model->info();
@@ -253,6 +295,7 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   // The integrator as resolved (a spec may leave it to the model): what a profile
   // of this file integrates with.
   a.integrator = integrator_name(d.cvodes);
+  a.integrator_code = static_cast<int>(integrator_method(d.cvodes));
   a.integrator_rtol = d.cvodes.rtol;
   a.integrator_atol = d.cvodes.atol;
   a.trace = trace_setting(config.optimizer.record_trace).second;
@@ -263,6 +306,8 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
               {{"optimum", "int", 1, "the optimum the start belongs to: 0 = the best, -1 = failed"}});
   h5::write(g, "optimum", o.optimum, {S});
   write_stop_reasons(file);
+  write_enumeration(file, "integrator", integrator_names(),
+                    "the identification's integrators, by code: the value of /identify's integrator_code");
   H5::Group id_group = file.createGroup("/identify/identifiability");
   const IdentifiabilityReport& r = o.identifiability;
   h5::write(id_group, "singular_values", r.singular_values, {static_cast<hsize_t>(r.singular_values.size())});
@@ -301,6 +346,12 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
     h5::write(f, "x", fit.x, {static_cast<hsize_t>(fit.t.size()), static_cast<hsize_t>(n)});
     h5::write(f, "x_at_data", fit.x_at_data, {K, static_cast<hsize_t>(n)});
     write_attributes(f, fit_schema(), fit);
+  }
+  // The best estimate re-solved at a tight tolerance, beside the multistart's.
+  {
+    H5::Group r = file.createGroup("/identify/refined");
+    if (refined.solved) h5::write(r, "estimates", refined.alpha, {q});
+    write_attributes(r, refined_attributes_schema(), refined_attributes(refined));
   }
   // Flushed, then closed for real with the groups still open (create_results_file
   // closes strongly): a full disk throws here, before the file is renamed into place.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sweeps/identification/multistart.hpp"
+#include "sweeps/identification/refined_estimate.hpp"
 #include "io/store/kinds/sweep.hpp"
 
 namespace attain::store {
@@ -27,8 +28,8 @@ int pypesto_exitflag(const TaskStatus& status);
 // data_source: where the data came from, in words (a file, or synthesised).
 void write_identify_file(const std::string& path, const MultiStartConfig& config, const SpecCopy& spec,
                          const std::string& data_source, const RunInfo& run, const MultiStartOutcome& outcome,
-                         const IdentificationFit& fit, const SearchScaleView& search_scale,
-                         bool pypesto_history = false);
+                         const IdentificationFit& fit, const RefinedEstimate& refined,
+                         const SearchScaleView& search_scale, bool pypesto_history = false);
 
 // /identify's attributes: the parameters, the outcome in brief, the settings that a
 // profile of the file repeats, and the noise model.
@@ -39,7 +40,10 @@ struct IdentifyAttributes {
   double best_cost = kNaN;
   int best_start = -1, starts_at_best = 0, optima = 0, rank = 0;
   std::string summary, method;
-  std::string integrator;  // "" in a file from before it was recorded
+  // Its name: from the code through the file's /enumerations/integrator, or the word
+  // (files before the code); "" in a file from before either was recorded.
+  std::string integrator;
+  int integrator_code = -1;
   double integrator_rtol = kNaN, integrator_atol = kNaN;
   std::string trace, sampler;
   std::uint64_t seed = 0;
@@ -49,6 +53,18 @@ struct IdentifyAttributes {
 };
 const AttributeSchema<IdentifyAttributes>& identify_attributes_schema();
 
+// /identify/refined: the best estimate re-solved at a tight integrator tolerance
+// (sweeps/identification/refined_estimate.hpp), as the file keeps it.
+struct RefinedAttributes {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  int solved = 0;
+  std::string status;  // the solve's status, or why it was not solved
+  double rtol = kNaN, atol = kNaN, cost = kNaN, cost_before = kNaN, largest_relative_change = kNaN;
+  int iterations = 0;
+};
+const AttributeSchema<RefinedAttributes>& refined_attributes_schema();
+RefinedAttributes refined_attributes(const RefinedEstimate& refined);
+
 // An identification's results file, read back (attain show, attain profile).
 struct IdentifyFile {
   Provenance provenance;
@@ -56,6 +72,9 @@ struct IdentifyFile {
   std::vector<StartResult> starts;
   std::vector<double> singular_values;
   std::vector<double> data_t, data_y;  // the data as the run used them (empty in older files)
+  bool has_refined = false;            // older files have no /identify/refined
+  RefinedAttributes refined;
+  std::vector<double> refined_estimates;  // empty when it was not solved
 };
 // The file's kind must be "identify" (InputError otherwise); f is open.
 IdentifyFile read_identify_file(const H5::H5File& f);

@@ -1,0 +1,17 @@
+// Lines of an identification's report that `identify` prints and `show` prints again
+// from the file: one source for both.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/store/kinds/identify.hpp"
+
+namespace attain::cli {
+
+// "refined at rtol 1e-12: J 2e-23 (4e-15 before); the estimates moved by 3e-06 relative
+// at most: a = 0.5, ..." or "not refined (skipped: ...)".
+std::string refined_estimate_line(const store::RefinedAttributes& refined, const std::vector<double>& estimates,
+                                  const std::vector<std::string>& names);
+
+}  // namespace attain::cli
