@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cctype>
+#include <charconv>
 #include <chrono>
 #include <regex>
 #include <cmath>
@@ -112,7 +113,15 @@ ProfileCombination parse_combination(const std::string& text, const std::vector<
       throw bad("no term of a linear combination (a number times a parameter) at '" + std::string(at, c.name.cend()) +
                 "'");
     const std::string name = m[3];
-    const double weight = (m[1] == "-" ? -1.0 : 1.0) * (m[2].matched ? std::stod(m[2]) : 1.0);
+    double magnitude = 1.0;
+    if (m[2].matched) {
+      // The regex admits only digits, '.', an exponent: from_chars fails only out of range (1e999).
+      const std::string digits = m[2];
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), magnitude);
+      if (ec != std::errc() || end != digits.data() + digits.size() || !std::isfinite(magnitude))
+        throw bad("the weight " + digits + " of '" + name + "' is beyond the range of a double");
+    }
+    const double weight = (m[1] == "-" ? -1.0 : 1.0) * magnitude;
     int j = -1;
     for (std::size_t k = 0; k < est.size(); ++k)
       if (est[k].name == name) j = static_cast<int>(k);

@@ -1,6 +1,7 @@
 // `attain show`: a results file in words (or as one JSON object), read, never recomputed.
 
 #include <cmath>
+#include <limits>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -319,7 +320,9 @@ void print_journal(const json& j) {
 struct ShowOptions {
   std::string path;
   bool as_json = false;
-  int trace = -1;  // a task's id: print its trace instead of the summary
+  // A task's id: print its trace instead of the summary (kNoTrace: not asked).
+  static constexpr int kNoTrace = std::numeric_limits<int>::min();
+  int trace = kNoTrace;
   int every = 1;
   bool ignore_checksum = false;
 };
@@ -329,7 +332,8 @@ void run_show(const ShowOptions& opt) {
   const bool as_json = opt.as_json;
   json j;
   if (opt.every < 1) throw InputError("--every", std::to_string(opt.every) + " must be at least 1");
-  if (opt.trace < -1) throw InputError("--trace", std::to_string(opt.trace) + " is not a task id (ids start at 0)");
+  if (opt.trace != ShowOptions::kNoTrace && opt.trace < 0)
+    throw InputError("--trace", std::to_string(opt.trace) + " is not a task id (ids start at 0)");
   const store::ResultsFileProbe probe = store::probe_results_file(path, opt.ignore_checksum);
   const std::string& kind = probe.kind;
   if (kind.empty()) {

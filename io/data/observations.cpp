@@ -100,6 +100,7 @@ void write_observations_csv(const std::string& path, const Observations& o, cons
 }
 
 void load_data(spec::IdentifySpec& s) {
+  if (!s.file) throw InternalError("load_data: a spec that was not read from a file (no SpecFile to locate errors)");
   IdentificationProblemData& d = s.config.problem;
   const spec::DataSource& source = s.data;
   if (!source.file.empty()) {

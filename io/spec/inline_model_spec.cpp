@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 
 #include "engine/errors.hpp"
 #include "models/inline/codegen.hpp"
@@ -36,6 +37,9 @@ double number_field(const std::string& file, const toml::value& t, const char* k
   else
     fail_at(file, v, what + "." + key, "expected a number");
   if (!std::isfinite(d)) fail_at(file, v, what + "." + key, "is not a finite number");
+  // toml11 reads a literal beyond a double's range (1e999) as ±DBL_MAX, silently.
+  if (std::abs(d) == std::numeric_limits<double>::max())
+    fail_at(file, v, what + "." + key, "is beyond the range of a double (|x| < 1.8e308)");
   return d;
 }
 
@@ -111,6 +115,8 @@ std::vector<Parameter> read_parameters(TableReader& t) {
     else
       fail_at(t.file(), e, "parameters." + k, "expected a number");
     if (!std::isfinite(p.default_value)) fail_at(t.file(), e, "parameters." + k, "is not a finite number");
+    if (std::abs(p.default_value) == std::numeric_limits<double>::max())
+      fail_at(t.file(), e, "parameters." + k, "is beyond the range of a double (|x| < 1.8e308)");
     out.push_back(p);
   }
   return out;

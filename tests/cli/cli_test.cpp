@@ -175,6 +175,9 @@ TEST(CliSweep, ShowTracePrintsATasksIterationsAndNoTraceKeepsNone) {
   EXPECT_EQ(shown.status, 2);
   EXPECT_NE(shown.output.find("--trace: 100000 is not a task_id of this file (0 .. "), std::string::npos)
       << shown.output;
+  shown = run("show " + out + " --trace -1");  // once printed the summary
+  EXPECT_EQ(shown.status, 2);
+  EXPECT_NE(shown.output.find("--trace: -1 is not a task id (ids start at 0)"), std::string::npos) << shown.output;
   shown = run("show " + out + " --trace 1 --every 0");
   EXPECT_EQ(shown.status, 2);
   EXPECT_NE(shown.output.find("--every: 0 must be at least 1"), std::string::npos) << shown.output;

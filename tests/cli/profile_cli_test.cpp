@@ -80,6 +80,8 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
                 "--combination: 'a*beta': no term of a linear combination (a number times a parameter) at '*beta'"},
            Case{"profile " + id + " -o " + out + " --combination a-a", "'a-a' has no parameter with a non-zero weight"},
            Case{"profile " + id + " -o " + out + " --combination 0*a", "the weight of 'a' must be a non-zero number"},
+           Case{"profile " + id + " -o " + out + " --combination '1e999*a'",
+                "the weight 1e999 of 'a' is beyond the range of a double"},
            Case{"profile " + prof + " -o " + out, "is not an identification's results file (kind 'profile'"},
            Case{"profile " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out, "cannot open"},
        }) {

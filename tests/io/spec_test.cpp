@@ -342,6 +342,31 @@ TEST(InlineModelSpec, StiffChoosesTheStiffnessAndNothingElseIsAccepted) {
             std::string::npos);
 }
 
+// A literal beyond a double's range (toml11 reads it as ±DBL_MAX, silently) in an inline
+// model's parameters or control bounds is refused at its key, as in the rest of a spec.
+TEST(InlineModelSpec, NumbersBeyondADoubleAreRefusedAtTheirKey) {
+  const std::string model = R"([model]
+name = "decay_range"
+states = ["x"]
+controls = [{name = "u", lower = LOWER, upper = 1.0}]
+parameters = {k = K}
+rhs = ["-k * x + u"]
+)";
+  const auto rejected = [&](const std::string& lower, const std::string& k, const std::string& where) {
+    std::string text = replace(replace(model, "LOWER", lower), "K", k) + "[sweep]\ntau_min = 0.1\ntau_max = 1.0\n";
+    const std::string path = write_spec(text);
+    try {
+      (void)spec::read_sweep_spec(path, ModelRegistry::builtin());
+      ADD_FAILURE() << "accepted " << lower << ", " << k;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(where + ": is beyond the range of a double"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+  };
+  rejected("-1.0", "1e999", "parameters.k");
+  rejected("-1e999", "1.0", "controls.lower");
+}
+
 // Every range is checked by the options' own validate(), and the reader puts the
 // file, line and key on it: the identification [solver] table too, which once
 // was not range-checked.
