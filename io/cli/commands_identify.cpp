@@ -35,11 +35,12 @@ struct IdentifyOptions {
 
 void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::string> inputs = opt.run.models;
+  std::vector<std::string> inputs = command_model_libraries(opt.run.models);
   inputs.push_back(opt.spec);
   store::refuse_output_over_inputs(opt.run.output, inputs);
   spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
-  store::refuse_output_over_inputs(opt.run.output, {s.data_path});  // before the data are read or made
+  // Before the data are read or made.
+  store::refuse_output_over_inputs(opt.run.output, {s.data_path, s.model_library});
   data::load_data(s);
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.run.no_trace;

@@ -10,6 +10,7 @@
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/model_libraries.hpp"
+#include "io/store/output_file.hpp"
 #include "io/models/model_builder.hpp"
 #include "io/spec/spec_common.hpp"
 #include "models/model_check.hpp"
@@ -20,6 +21,7 @@ namespace attain::cli {
 namespace {
 
 void run_build_model(const std::string& source, const std::string& output) {
+  store::refuse_output_over_inputs(output, {source});
   model_build::build_library(source, output);
   // Load what was built, so that a library attain cannot use is reported now.
   const ModelPtr model = load_model_library(output, model_build::this_build());

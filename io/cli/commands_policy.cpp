@@ -16,6 +16,7 @@
 #include "io/cli/commands.hpp"
 #include "io/cli/run_options.hpp"
 #include "io/cli/model_libraries.hpp"
+#include "io/store/output_file.hpp"
 #include "io/cli/parse_util.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/spec/sweep_spec.hpp"
@@ -114,6 +115,11 @@ std::string values_text(const PolicyTable& t, const std::vector<double>& v) {
 }
 
 void run_policy(const PolicyOptions& o) {
+  if (!o.csv.empty()) {
+    std::vector<std::string> inputs = command_model_libraries(o.models);
+    inputs.push_back(o.file);
+    store::refuse_output_over_inputs(o.csv, inputs, "--csv");
+  }
   store::verify_results_file(o.file, o.ignore_checksum);
   const store::PolicyFile pf = store::read_policy_file(o.file);
   const PolicyTable& table = pf.table;

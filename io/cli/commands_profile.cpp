@@ -148,7 +148,7 @@ void run_profile(const ProfileOptions& opt) {
     throw InputError("attain profile",
                      "runs in one process (a round holds at most two points per parameter, "
                      "for its threads): run it without mpirun");
-  std::vector<std::string> inputs = opt.run.models;
+  std::vector<std::string> inputs = command_model_libraries(opt.run.models);
   inputs.push_back(opt.identification);
   store::refuse_output_over_inputs(opt.run.output, inputs);
   Identified id = read_identification(opt.identification, opt.run.models, opt.ignore_checksum);

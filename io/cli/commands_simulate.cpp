@@ -10,6 +10,7 @@
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/model_libraries.hpp"
+#include "io/store/output_file.hpp"
 #include "io/cli/parse_util.hpp"
 #include "models/registry.hpp"
 
@@ -31,6 +32,11 @@ struct SimulateOptions {
 };
 
 void run_simulate(const SimulateOptions& o) {
+  if (o.output != "-") {
+    std::vector<std::string> inputs = command_model_libraries(o.models);
+    inputs.push_back(o.controls_file);
+    store::refuse_output_over_inputs(o.output, inputs);
+  }
   const ModelPtr model = command_registry(o.models).create(o.model);
   const ModelInfo& info = model->info();
   const int n = info.num_states();

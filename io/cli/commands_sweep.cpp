@@ -124,10 +124,11 @@ PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const Sweep
 
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::string> inputs = opt.run.models;
+  std::vector<std::string> inputs = command_model_libraries(opt.run.models);
   inputs.push_back(opt.spec);
   store::refuse_output_over_inputs(opt.run.output, inputs);
   spec::SweepSpec s = spec::read_sweep_spec(opt.spec, command_registry(opt.run.models));
+  store::refuse_output_over_inputs(opt.run.output, {s.model_library});
   if (!opt.strategy.empty()) s.config.strategy = parse_sweep_strategy(opt.strategy, "--strategy");
   if (!opt.method.empty()) s.config.solve.method = parse_optimizer_method(opt.method, "--method");
   s.config.solve.optimizer.record_trace = !opt.run.no_trace;

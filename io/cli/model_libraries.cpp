@@ -18,12 +18,16 @@ void add_models_option(CLI::App* command, std::vector<std::string>& libraries) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }
 
-ModelRegistry command_registry(const std::vector<std::string>& libraries) {
-  ModelRegistry registry = ModelRegistry::builtin();
+std::vector<std::string> command_model_libraries(const std::vector<std::string>& libraries) {
   std::vector<std::string> all;
   if (const char* path = std::getenv("ATTAIN_MODEL_PATH"); path != nullptr) all = model_libraries_on_path(path);
   all.insert(all.end(), libraries.begin(), libraries.end());
-  add_model_libraries(registry, all, model_build::this_build());
+  return all;
+}
+
+ModelRegistry command_registry(const std::vector<std::string>& libraries) {
+  ModelRegistry registry = ModelRegistry::builtin();
+  add_model_libraries(registry, command_model_libraries(libraries), model_build::this_build());
   registry.set_loader(model_build::loader());  // the libraries and inline models specs name
   return registry;
 }

@@ -16,5 +16,8 @@ void add_models_option(CLI::App* command, std::vector<std::string>& libraries);
 // InputError naming the file for a library that cannot be loaded or whose model's
 // name is taken.
 ModelRegistry command_registry(const std::vector<std::string>& libraries);
+// Every model library such a command loads (ATTAIN_MODEL_PATH's, then --models): inputs
+// that no output of the run may be.
+std::vector<std::string> command_model_libraries(const std::vector<std::string>& libraries);
 
 }  // namespace attain::cli

@@ -36,6 +36,7 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   const SpecHeader header = read_spec_header(root, registry);
   const ModelPtr& model = header.model;
   s.model = model->name();
+  s.model_library = header.model_library;
   const ModelInfo& info = model->info();
   const int n = info.num_states(), m = info.num_controls();
   const std::string of_model = "model '" + info.name + "'";

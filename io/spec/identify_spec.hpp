@@ -31,6 +31,7 @@ struct IdentifySpec {
   std::string path;
   std::string text;  // verbatim, stored in the results file
   std::string model;
+  std::string model_library;  // the library the spec names by path, or empty
   MultiStartConfig config;
   DataSource data;
   std::string data_source;  // "synthesized (seed …)" or the file read

@@ -13,10 +13,12 @@ bool names_a_library(const std::string& model) {
 }
 
 // A library named by a spec, relative to the spec's folder.
-ModelPtr load_library_model(const std::string& path, const std::string& spec_path, const ModelRegistry& registry) {
-  std::string full = path;
+std::string library_path(const std::string& path, const std::string& spec_path) {
   const auto slash = spec_path.find_last_of('/');
-  if (path.front() != '/' && slash != std::string::npos) full = spec_path.substr(0, slash + 1) + path;
+  return path.front() != '/' && slash != std::string::npos ? spec_path.substr(0, slash + 1) + path : path;
+}
+
+ModelPtr load_library_model(const std::string& full, const ModelRegistry& registry) {
   ModelPtr model = registry.load_library(full);
   if (registry.contains(model->name()) && registry.origin(model->name()) == "built-in")
     throw InputError("the library '" + full + "' defines '" + model->name() +
@@ -34,7 +36,12 @@ SpecHeader read_spec_header(TableReader& root, const ModelRegistry& registry) {
   } else {
     const std::string name = root.string("model");
     try {
-      h.model = names_a_library(name) ? load_library_model(name, root.file(), registry) : registry.create(name);
+      if (names_a_library(name)) {
+        h.model_library = library_path(name, root.file());
+        h.model = load_library_model(h.model_library, registry);
+      } else {
+        h.model = registry.create(name);
+      }
     } catch (const InputError& e) {
       throw InputError(root.where("model") + ": " + e.what());
     }

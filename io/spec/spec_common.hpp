@@ -14,6 +14,7 @@ namespace attain::spec {
 // unknown), an optional `description`, and [parameters] overriding the model's defaults.
 struct SpecHeader {
   ModelPtr model;
+  std::string model_library;       // the library `model = "lib.so"` names (full path), or empty
   std::vector<double> parameters;  // the model's full vector
 };
 SpecHeader read_spec_header(TableReader& root, const ModelRegistry& registry);

@@ -45,6 +45,7 @@ SweepSpec read(SpecFile& file, const ModelRegistry& registry) {
   const SpecHeader header = read_spec_header(root, registry);
   const ModelPtr& model = header.model;
   s.model = model->name();
+  s.model_library = header.model_library;
   const ModelInfo& info = model->info();
   const int n = info.num_states();
 

@@ -13,6 +13,7 @@ struct SweepSpec {
   std::string path;
   std::string text;  // verbatim, stored in the results file
   std::string model;
+  std::string model_library;  // the library the spec names by path, or empty
   TimeSweepConfig config;
   // [parameter_sweep]: the sweep above at every point of this grid.
   std::optional<ParameterSweepSection> parameter_sweep;

@@ -16,15 +16,16 @@
 
 namespace attain::store {
 
-void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs) {
+void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs,
+                               const std::string& option) {
   namespace fs = std::filesystem;
   for (const std::string& input : inputs) {
     if (input.empty()) continue;
     for (const std::string& written : {output, output + ".partial"}) {
       std::error_code ec;
       if (fs::equivalent(written, input, ec) && !ec)
-        throw InputError("-o", "'" + output + "'" + (written == output ? "" : "'s journal '" + written + "'") +
-                                   " is '" + input + "', which this run reads: write the results elsewhere");
+        throw InputError(option, "'" + output + "'" + (written == output ? "" : "'s journal '" + written + "'") +
+                                     " is '" + input + "', which this run reads: write the results elsewhere");
     }
   }
 }

@@ -11,7 +11,9 @@ namespace attain::store {
 // Refuses (InputError naming -o) an output whose path, or whose journal's
 // (path + ".partial"), is one of the files the run reads: `-o spec.toml
 // --overwrite` must not replace the spec. Call before anything is written.
-void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs);
+// `option` names the output's option in the error (-o, --csv).
+void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs,
+                               const std::string& option = "-o");
 
 // Holds OUTPUT.lock (flock) for the life of a run that writes OUTPUT: a second
 // run on the same output at once, which would resume from, overwrite or delete the

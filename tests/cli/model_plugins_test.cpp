@@ -117,6 +117,60 @@ TEST_F(ModelPlugins, ACppFileBuildsLoadsChecksAndSweeps) {
   EXPECT_NEAR(std::stod(r.output.substr(at + 26)), 2.0, 1e-6) << r.output;
 }
 
+// No output may be a file the run reads: a model library (named by the spec, by
+// --models or on ATTAIN_MODEL_PATH), a controls file, a model's source, the results
+// file a policy is read from. Each is refused naming the option, the file unchanged.
+TEST_F(ModelPlugins, NoOutputMayBeALibraryOrAnyOtherInputOfTheRun) {
+  const std::string lib = path("libpendulum.so");
+  ASSERT_EQ(attain("build-model " + source("examples/pendulum.cpp") + " -o " + lib).status, 0);
+  std::string spec_text;
+  {
+    std::ifstream in(source("examples/pendulum_sweep.toml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    spec_text = ss.str();
+  }
+  const std::string spec = write("pendulum.toml", spec_text);  // model = "libpendulum.so", beside it
+  std::string cpp_text;
+  {
+    std::ifstream in(source("examples/pendulum.cpp"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    cpp_text = ss.str();
+  }
+  const std::string cpp = write("pendulum_copy.cpp", cpp_text);
+  const std::string controls = write("u.csv", "u\n0.5\n");
+  const std::string grid = path("grid.h5");
+  ASSERT_EQ(attain("sweep " + source("specs/double_integrator_x0_grid.toml") + " -o " + grid).status, 0);
+  const auto contents = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::vector<std::string> inputs{lib, cpp, controls, grid};
+  std::vector<std::string> before;
+  for (const std::string& f : inputs) before.push_back(contents(f));
+  struct Case {
+    std::string args, option;
+    bool on_path = false;
+  };
+  for (const Case& c : {
+           Case{"sweep " + spec + " -o " + lib + " --overwrite", "-o"},
+           Case{"simulate damped_pendulum --models " + lib + " -o " + lib, "-o"},
+           Case{"simulate damped_pendulum --models " + lib + " -N 1 --controls " + controls + " -o " + controls, "-o"},
+           Case{"build-model " + cpp + " -o " + cpp, "-o"},
+           Case{"sweep " + source("specs/double_integrator.toml") + " -o " + lib + " --overwrite", "-o", true},
+           Case{"policy " + grid + " --at x0.x1=1.0 --at x0.x2=0.0 --csv " + grid, "--csv"},
+       }) {
+    if (c.on_path) setenv("ATTAIN_MODEL_PATH", dir_.c_str(), 1);
+    const CliRun r = attain(c.args);
+    if (c.on_path) unsetenv("ATTAIN_MODEL_PATH");
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.option + ": '"), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find("which this run reads"), std::string::npos) << c.args << "\n" << r.output;
+  }
+  for (std::size_t k = 0; k < inputs.size(); ++k) EXPECT_EQ(contents(inputs[k]), before[k]) << inputs[k];
+}
+
 TEST_F(ModelPlugins, EquationsInTheSpecCompileOnceAndGiveTheClosedForm) {
   const std::string spec = write("di.toml", inline_double_integrator());
   CliRun r = attain("sweep " + spec + " -o " + path("di.h5"));
