@@ -56,6 +56,7 @@ add_library(attain_store
   store/enumerations.cpp
   store/kinds/identify.cpp
   store/kinds/profile.cpp
+  store/task_trace_file.cpp
 )
 attain_include_root(attain_store io/store)
 target_include_directories(attain_store PUBLIC ${CMAKE_BINARY_DIR}/generated)

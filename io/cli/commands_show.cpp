@@ -344,7 +344,7 @@ void run_show(const ShowOptions& opt) {
     j = journal_summary(path, probe.why_not);
   } else {
     if (opt.trace >= 0) {
-      const TaskTraceTable t = read_task_trace(path, kind, opt.trace);
+      const TaskTraceTable t = store::read_task_trace(path, kind, opt.trace);
       if (as_json)
         std::cout << task_trace_json(t).dump(2) << '\n';
       else

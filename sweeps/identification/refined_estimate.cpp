@@ -59,18 +59,19 @@ RefinedEstimate refine_best_estimate(const MultiStartConfig& c, const MultiStart
   d.cvodes.max_steps = static_cast<long>(std::min(1e9, d.cvodes.max_steps * std::max(1.0, -std::log10(factor))));
   out.rtol = d.cvodes.rtol;
   out.atol = d.cvodes.atol;
-  const IdentificationProblem problem(d);
-  auto integrator = problem.make_integrator();
-  identification::UnitBoxObjective f(problem, *integrator);
-  const std::vector<double>& best = o.starts[o.best_start].alpha;
-  std::vector<double> v = f.to_unit(problem.theta_from_alpha(best));
   // A Gauss–Newton polish of a converged optimum whatever the starts' method: projected
   // LM converges quadratically there, on the cost relative to its start (above).
   OptimizerOptions options = c.optimizer;
   options.cost_floor = 0.0;
   options.record_trace = false;
   options.record_iterates = false;
+  const std::vector<double>& best = o.starts[o.best_start].alpha;
+  // Trouble here is the refinement's status; the starts' results stand.
   try {
+    const IdentificationProblem problem(d);
+    auto integrator = problem.make_integrator();
+    identification::UnitBoxObjective f(problem, *integrator);
+    std::vector<double> v = f.to_unit(problem.theta_from_alpha(best));
     out.cost_before = f.cost(v.data());
     ScaledLeastSquares scaled(f, problem.num_parameters(), out.cost_before);
     const std::vector<double> lo(v.size(), 0.0), hi(v.size(), 1.0);
