@@ -34,7 +34,9 @@ case "$kind" in
     # attain's memory; the runs that make their files are those of the tests that remain
     # (the Release suite runs them all).
     # The OpenMP threads sleep when idle: two tests at a time on 2 cores, each with 2 threads,
-    # spinning waits (libomp's default) took twice the time here.
+    # would otherwise spin against each other (libomp's default). With spinning waits and
+    # libFuzzer's coverage in every library the suite took 536 s, with neither 249 s (the
+    # two were changed together, so their shares are not separated).
     export OMP_WAIT_POLICY=passive
     ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery|include_walls' --timeout 1800 \
       -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad|code_format|plot_unit|plot_figures|pypesto_reader)$'
