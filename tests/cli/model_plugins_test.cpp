@@ -123,29 +123,16 @@ TEST_F(ModelPlugins, ACppFileBuildsLoadsChecksAndSweeps) {
 TEST_F(ModelPlugins, NoOutputMayBeALibraryOrAnyOtherInputOfTheRun) {
   const std::string lib = path("libpendulum.so");
   ASSERT_EQ(attain("build-model " + source("examples/pendulum.cpp") + " -o " + lib).status, 0);
-  std::string spec_text;
-  {
-    std::ifstream in(source("examples/pendulum_sweep.toml"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    spec_text = ss.str();
-  }
-  const std::string spec = write("pendulum.toml", spec_text);  // model = "libpendulum.so", beside it
-  std::string cpp_text;
-  {
-    std::ifstream in(source("examples/pendulum.cpp"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    cpp_text = ss.str();
-  }
-  const std::string cpp = write("pendulum_copy.cpp", cpp_text);
-  const std::string controls = write("u.csv", "u\n0.5\n");
-  const std::string grid = path("grid.h5");
-  ASSERT_EQ(attain("sweep " + source("specs/double_integrator_x0_grid.toml") + " -o " + grid).status, 0);
   const auto contents = [](const std::string& file) {
     std::ifstream in(file, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
+  // model = "libpendulum.so", beside the spec
+  const std::string spec = write("pendulum.toml", contents(source("examples/pendulum_sweep.toml")));
+  const std::string cpp = write("pendulum_copy.cpp", contents(source("examples/pendulum.cpp")));
+  const std::string controls = write("u.csv", "u\n0.5\n");
+  const std::string grid = path("grid.h5");
+  ASSERT_EQ(attain("sweep " + source("specs/double_integrator_x0_grid.toml") + " -o " + grid).status, 0);
   const std::vector<std::string> inputs{lib, cpp, controls, grid};
   std::vector<std::string> before;
   for (const std::string& f : inputs) before.push_back(contents(f));
