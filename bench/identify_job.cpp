@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_cylindrical_robot.toml", ModelRegistry::builtin());
   MultiStartConfig c = s.config;
   std::printf("CPU: %s; cylindrical robot, 5 parameters, %zu samples, noise-free\n\n", bench::cpu_name().c_str(),
-              c.problem.data.t.size());
+              c.problem.experiments[0].data.t.size());
   c.starts = starts;
   std::vector<double> t1, t2, ratio;
   double converged = 0.0;

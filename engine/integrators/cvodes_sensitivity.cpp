@@ -146,9 +146,10 @@ int sensitivity_callback(int Ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Ve
     for (int j = 0; j < Ns; ++j) {
       const double* sj = N_VGetArrayPointer(yS[j]);
       double* out = N_VGetArrayPointer(ySdot[j]);
-      const double* fpj = s->fp.data() + static_cast<std::size_t>(n) * s->sens[j];
+      const int d = s->sens[j];
+      const double* fpj = is_initial_state_direction(d) ? nullptr : s->fp.data() + static_cast<std::size_t>(n) * d;
       for (int i = 0; i < n; ++i) {
-        double acc = fpj[i];
+        double acc = fpj != nullptr ? fpj[i] : 0.0;
         for (int k = 0; k < n; ++k) acc += s->fx[i + n * k] * sj[k];
         out[i] = acc;
       }
@@ -208,7 +209,9 @@ CvodesSensitivityIntegrator::CvodesSensitivityIntegrator(DynamicsPtr model, std:
   s.m = s.model->num_controls();
   s.np = s.model->num_parameters();
   s.q = static_cast<int>(s.sens.size());
-  for (int j : s.sens) ATTAIN_ASSERT(j >= 0 && j < s.np, "CvodesSensitivityIntegrator: parameter index out of range");
+  for (int j : s.sens)
+    ATTAIN_ASSERT(is_initial_state_direction(j) ? initial_state_of(j) < s.n : j < s.np,
+                  "CvodesSensitivityIntegrator: sensitivity direction out of range");
   s.u.assign(std::max(s.m, 1), 0.0);
   s.fx.resize(static_cast<std::size_t>(s.n) * s.n);
   s.fu.resize(static_cast<std::size_t>(s.n) * std::max(s.m, 1));
@@ -258,7 +261,9 @@ IntegrationStatus CvodesSensitivityIntegrator::integrate(const double* p, const 
   s.piecewise = input.is_piecewise_constant();
   s.error.clear();
   std::vector<double> pbar(q);
-  for (int j = 0; j < q; ++j) pbar[j] = std::max(std::abs(p[s.sens[j]]), 1e-8);
+  // An initial state's sensitivity is O(1) from its start at e_i: scale 1.
+  for (int j = 0; j < q; ++j)
+    pbar[j] = is_initial_state_direction(s.sens[j]) ? 1.0 : std::max(std::abs(p[s.sens[j]]), 1e-8);
 
   // Segments between the input's jumps: the integrator restarts at each one.
   std::vector<double> stops = input.breakpoints();
@@ -293,7 +298,10 @@ IntegrationStatus CvodesSensitivityIntegrator::integrate(const double* p, const 
     // them against finite differences). Measured 20 % faster per start on the robot.
     check(CVodeSetSensErrCon(s.mem, SUNFALSE), "CVodeSetSensErrCon");
   };
-  for (int j = 0; j < q; ++j) N_VConst(0.0, s.yS[j]);
+  for (int j = 0; j < q; ++j) {
+    N_VConst(0.0, s.yS[j]);
+    if (is_initial_state_direction(s.sens[j])) N_VGetArrayPointer(s.yS[j])[initial_state_of(s.sens[j])] = 1.0;
+  }
   restart(t0);
 
   double t = 0.0;

@@ -72,7 +72,15 @@ class SensitivityIntegrator {
                                       const std::vector<double>& times, double* x, double* sens) = 0;
 };
 
-// sens_params: indices into the model's parameter vector. CVODES or Dormand–Prince by options.dopri5.
+// A sensitivity's direction, as the integrators' `sens_params` list them: an entry j ≥ 0 is the
+// model's parameter p_j (ṡ = f_x s + ∂f/∂p_j, s(0) = 0); an entry initial_state_direction(i)
+// is the initial state x0_i (ṡ = f_x s, s(0) = e_i), which an identification estimates
+// like a parameter.
+constexpr int initial_state_direction(int state) { return -1 - state; }
+constexpr bool is_initial_state_direction(int direction) { return direction < 0; }
+constexpr int initial_state_of(int direction) { return -1 - direction; }
+
+// sens_params: directions as above. CVODES or Dormand–Prince by options.dopri5.
 std::unique_ptr<SensitivityIntegrator> make_sensitivity_integrator(DynamicsPtr model, std::vector<int> sens_params,
                                                                    const CvodesOptions& options);
 

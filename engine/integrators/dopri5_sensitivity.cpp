@@ -35,7 +35,9 @@ Dopri5SensitivityIntegrator::Dopri5SensitivityIntegrator(DynamicsPtr model, std:
   m_ = model_->num_controls();
   np_ = model_->num_parameters();
   q_ = static_cast<int>(sens_.size());
-  for (int j : sens_) ATTAIN_ASSERT(j >= 0 && j < np_, "Dopri5SensitivityIntegrator: parameter index out of range");
+  for (int j : sens_)
+    ATTAIN_ASSERT(is_initial_state_direction(j) ? initial_state_of(j) < n_ : j < np_,
+                  "Dopri5SensitivityIntegrator: sensitivity direction out of range");
   const int full = n_ * (1 + q_);
   u_.assign(std::max(m_, 1), 0.0);
   fx_.resize(static_cast<std::size_t>(n_) * n_);
@@ -55,10 +57,11 @@ bool Dopri5SensitivityIntegrator::derivative(double t, const double* z, double* 
   const int n = n_;
   for (int j = 0; j < q_; ++j) {
     const double* sj = z + n * (1 + j);
-    const double* fpj = fp_.data() + static_cast<std::size_t>(n) * sens_[j];
+    const int d = sens_[j];
+    const double* fpj = is_initial_state_direction(d) ? nullptr : fp_.data() + static_cast<std::size_t>(n) * d;
     double* out = dz + n * (1 + j);
     for (int i = 0; i < n; ++i) {
-      double acc = fpj[i];
+      double acc = fpj != nullptr ? fpj[i] : 0.0;
       for (int k = 0; k < n; ++k) acc += fx_[i + n * k] * sj[k];
       out[i] = acc;
     }
@@ -89,6 +92,9 @@ IntegrationStatus Dopri5SensitivityIntegrator::integrate(const double* p, const 
   const int N = size_, n = n_;
   std::fill(z_.begin(), z_.end(), 0.0);
   std::copy_n(x0, n, z_.begin());
+  if (with_sens_)
+    for (int j = 0; j < q_; ++j)
+      if (is_initial_state_direction(sens_[j])) z_[n * (1 + j) + initial_state_of(sens_[j])] = 1.0;
   input.breakpoints_into(stops_);
   const std::vector<double>& stops = stops_;
   const double t_end = times.empty() ? 0.0 : times.back();

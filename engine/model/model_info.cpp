@@ -21,6 +21,12 @@ std::vector<double> ModelInfo::default_upper() const {
   return v;
 }
 
+int ModelInfo::state_index(const std::string& n) const {
+  for (std::size_t i = 0; i < states.size(); ++i)
+    if (states[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
 int ModelInfo::parameter_index(const std::string& n) const {
   for (std::size_t i = 0; i < parameters.size(); ++i)
     if (parameters[i].name == n) return static_cast<int>(i);

@@ -55,6 +55,8 @@ struct ModelInfo {
   [[nodiscard]] std::vector<double> default_upper() const;
   // Index of a parameter by name, or -1.
   [[nodiscard]] int parameter_index(const std::string& name) const;
+  // Index of a state by name, or -1.
+  [[nodiscard]] int state_index(const std::string& name) const;
 };
 
 }  // namespace attain

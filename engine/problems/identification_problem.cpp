@@ -10,6 +10,31 @@
 
 namespace attain {
 
+namespace {
+
+// A field of experiment e as the spec names it: the one-experiment spec's tables
+// ("problem.x0", "data.weights"), or the study's "experiment[e].…".
+std::string field_of(const IdentificationProblemData& d, std::size_t e, const std::string& table,
+                     const std::string& key) {
+  if (d.experiments.size() == 1 && d.experiments[0].name.empty()) return table + "." + key;
+  const std::string in = table == "problem" ? "" : table + ".";
+  return "experiment[" + std::to_string(e) + "]." + in + key;
+}
+
+const char* quantity_word(EstimatedQuantity q) {
+  switch (q) {
+    case EstimatedQuantity::kParameter:
+      return "parameter";
+    case EstimatedQuantity::kInitialState:
+      return "initial state";
+    case EstimatedQuantity::kNoiseSigma:
+      return "noise sigma of state";
+  }
+  return "?";
+}
+
+}  // namespace
+
 IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data_(std::move(d)) {
   if (!data_.model) throw InputError("identification: no model");
   const ModelInfo& info = data_.model->info();
@@ -17,37 +42,27 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
   const std::string of_model = "model '" + info.name + "'";
   if (data_.parameters.empty()) data_.parameters = info.default_parameters();
   require_size("parameters", data_.parameters, info.num_parameters(), of_model + " parameters");
-  // Fields as the identification spec names them, so that its reader can say where they are.
-  require_size("problem.x0", data_.x0, n, of_model + " states");
-  require_finite("problem.x0", data_.x0);
-  if (data_.input.num_controls() != info.num_controls())
-    throw InputError("the input has " + std::to_string(data_.input.num_controls()) + " controls, " + of_model +
-                     " has " + std::to_string(info.num_controls()));
-  Observations& o = data_.data;
-  const std::size_t K = o.t.size();
-  if (K == 0) throw InputError("the data hold no observation");
-  if (o.y.size() != K * n)
-    throw InputError("the data have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) + " times of " +
-                     std::to_string(n) + " states");
-  require_finite("data times", o.t);
-  require_finite("data values", o.y);
-  for (std::size_t k = 0; k < K; ++k) {
-    if (o.t[k] < 0.0) throw InputError("data time " + format_number(o.t[k]) + " is negative");
-    if (k > 0 && !(o.t[k] > o.t[k - 1]))
-      throw InputError("data times must increase: t = " + format_number(o.t[k]) + " follows " +
-                       format_number(o.t[k - 1]) + " (row " + std::to_string(k + 1) + ")");
-  }
-  if (o.weights.empty()) o.weights.assign(n, 1.0);
-  require_size("data.weights", o.weights, n, of_model + " states");
-  require_finite("data.weights", o.weights);
+  if (data_.experiments.empty()) throw InputError("experiment", "the study has no experiment");
+  const int E = num_experiments();
+
+  // The estimated parameters first: what each is, and that no two are the same unknown.
   if (data_.estimated.empty()) throw InputError("estimate.names", "give at least one parameter to estimate");
   for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
     const EstimatedParameter& e = data_.estimated[j];
-    if (e.index < 0 || e.index >= info.num_parameters())
-      throw InputError("estimate.names", of_model + " has no parameter '" + e.name + "'");
-    for (std::size_t k = 0; k < j; ++k)
-      if (data_.estimated[k].index == e.index)
-        throw InputError("estimate.names", "parameter '" + e.name + "' is named twice");
+    const int range = e.quantity == EstimatedQuantity::kParameter ? info.num_parameters() : n;
+    if (e.index < 0 || e.index >= range)
+      throw InputError("estimate.names", of_model + " has no " + quantity_word(e.quantity) + " for '" + e.name + "'");
+    if (e.experiment < -1 || e.experiment >= E)
+      throw InputError("estimate.names", "'" + e.name + "' belongs to experiment " + std::to_string(e.experiment) +
+                                             "; the study has " + std::to_string(E));
+    for (std::size_t k = 0; k < j; ++k) {
+      const EstimatedParameter& o = data_.estimated[k];
+      if (o.quantity == e.quantity && o.index == e.index &&
+          (o.experiment == e.experiment || o.experiment == -1 || e.experiment == -1))
+        throw InputError("estimate.names", o.name == e.name ? "parameter '" + e.name + "' is named twice"
+                                                            : "'" + o.name + "' and '" + e.name +
+                                                                  "' estimate the same unknown in one experiment");
+    }
     if (!std::isfinite(e.lower) || !std::isfinite(e.upper) || e.lower > e.upper)
       throw InputError("estimate.lower", "parameter '" + e.name + "' has lower bound " + format_number(e.lower) +
                                              " above its upper bound " + format_number(e.upper));
@@ -55,38 +70,121 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
       throw InputError("estimate.lower", "parameter '" + e.name +
                                              "' is on a log scale, so its lower bound must be positive (it is " +
                                              format_number(e.lower) + ")");
-    indices_.push_back(e.index);
+    if (e.quantity == EstimatedQuantity::kNoiseSigma && !(e.lower > 0.0))
+      throw InputError("estimate.lower", "'" + e.name +
+                                             "' is a standard deviation, so its lower bound must be "
+                                             "positive (it is " +
+                                             format_number(e.lower) + ")");
   }
-  state_w_ = o.weights;
-  if (o.noise.kind == NoiseKind::kGaussian) {
-    require_size("noise.sigma", o.noise.sigma, n, of_model + " states");
-    for (int i = 0; i < n; ++i) {
-      const double sigma = o.noise.sigma[static_cast<std::size_t>(i)];
-      if (!std::isfinite(sigma) || sigma <= 0.0)
-        throw InputError("noise.sigma[" + std::to_string(i) + "]",
-                         format_number(sigma) + " must be a positive, finite standard deviation");
-      const double w = o.weights[static_cast<std::size_t>(i)];
-      if (w != 0.0 && w != 1.0)
-        throw InputError("data.weights[" + std::to_string(i) + "]",
-                         format_number(w) +
-                             ": with Gaussian noise the weights only say which states are observed "
-                             "(1) or not (0); sigma scales the residuals");
-      if (w == 0.0) continue;
-      state_w_[static_cast<std::size_t>(i)] = 1.0 / sigma;
-      cost_offset_ += static_cast<double>(K) * std::log(std::sqrt(2.0 * M_PI) * sigma);
-    }
-    if (o.integral)
-      throw InputError("data.form",
-                       "'integral' weighs samples by their spacing, which a likelihood does not; "
-                       "use form = \"sum\" with Gaussian noise");
-  }
-  sqrt_w_.assign(K, 1.0);
-  if (o.integral && K > 1)
+
+  layout_.resize(E);
+  int row = 0;
+  std::vector<double> sigma_samples(data_.estimated.size(), 0.0);
+  for (int ex = 0; ex < E; ++ex) {
+    Experiment& x = data_.experiments[ex];
+    ExperimentLayout& L = layout_[ex];
+    const auto field = [&](const std::string& table, const std::string& key) {
+      return field_of(data_, ex, table, key);
+    };
+    if (x.parameters.empty()) x.parameters = data_.parameters;
+    require_size(field("problem", "parameters"), x.parameters, info.num_parameters(), of_model + " parameters");
+    require_size(field("problem", "x0"), x.x0, n, of_model + " states");
+    require_finite(field("problem", "x0"), x.x0);
+    if (x.input.num_controls() != info.num_controls())
+      throw InputError(field("problem", "input"), "gives " + std::to_string(x.input.num_controls()) + " controls, " +
+                                                      of_model + " has " + std::to_string(info.num_controls()));
+    // "the data have …", "data times must increase": an experiment of a study named in each.
+    const std::string of_data = E == 1 ? "the data" : "the data of experiment '" + x.name + "'";
+    const std::string data_word = E == 1 ? "data" : "experiment '" + x.name + "': data";
+    Observations& o = x.data;
+    if (o.noise.kind != data_.noise_kind())
+      throw InputError("noise.model", "the experiments of a study share one noise model (experiment '" + x.name +
+                                          "' has another than the first)");
+    const std::size_t K = o.t.size();
+    if (K == 0) throw InputError(of_data + " hold no observation");
+    if (o.y.size() != K * n)
+      throw InputError(of_data + " have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) +
+                       " times of " + std::to_string(n) + " states");
+    require_finite(data_word + " times", o.t);
+    require_finite(data_word + " values", o.y);
     for (std::size_t k = 0; k < K; ++k) {
-      const double left = k > 0 ? o.t[k] - o.t[k - 1] : 0.0;
-      const double right = k + 1 < K ? o.t[k + 1] - o.t[k] : 0.0;
-      sqrt_w_[k] = std::sqrt(0.5 * (left + right));
+      if (o.t[k] < 0.0) throw InputError(data_word + " time " + format_number(o.t[k]) + " is negative");
+      if (k > 0 && !(o.t[k] > o.t[k - 1]))
+        throw InputError(data_word + " times must increase: t = " + format_number(o.t[k]) + " follows " +
+                         format_number(o.t[k - 1]) + " (row " + std::to_string(k + 1) + ")");
     }
+    if (o.weights.empty()) o.weights.assign(n, 1.0);
+    require_size(field("data", "weights"), o.weights, n, of_model + " states");
+    require_finite(field("data", "weights"), o.weights);
+
+    for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
+      const EstimatedParameter& e = data_.estimated[j];
+      if (!acts_on(static_cast<int>(j), ex) || e.quantity == EstimatedQuantity::kNoiseSigma) continue;
+      L.columns.push_back(static_cast<int>(j));
+      L.directions.push_back(e.quantity == EstimatedQuantity::kParameter ? e.index : initial_state_direction(e.index));
+    }
+    L.state_w = o.weights;
+    L.sigma_of.assign(n, -1);
+    if (o.noise.kind == NoiseKind::kGaussian) {
+      require_size("noise.sigma", o.noise.sigma, n, of_model + " states");
+      for (int i = 0; i < n; ++i) {
+        const double w = o.weights[static_cast<std::size_t>(i)];
+        if (w != 0.0 && w != 1.0)
+          throw InputError(field("data", "weights") + "[" + std::to_string(i) + "]",
+                           format_number(w) +
+                               ": with Gaussian noise the weights only say which states are observed "
+                               "(1) or not (0); sigma scales the residuals");
+        if (w == 0.0) continue;
+        for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
+          const EstimatedParameter& e = data_.estimated[j];
+          if (e.quantity == EstimatedQuantity::kNoiseSigma && e.index == i && acts_on(static_cast<int>(j), ex))
+            L.sigma_of[i] = static_cast<int>(j);
+        }
+        if (L.sigma_of[i] >= 0) {
+          sigma_samples[L.sigma_of[i]] += static_cast<double>(K);
+          continue;
+        }
+        const double sigma = o.noise.sigma[static_cast<std::size_t>(i)];
+        if (!std::isfinite(sigma) || sigma <= 0.0)
+          throw InputError("noise.sigma[" + std::to_string(i) + "]",
+                           format_number(sigma) + " must be a positive, finite standard deviation");
+        L.state_w[static_cast<std::size_t>(i)] = 1.0 / sigma;
+        cost_offset_ += static_cast<double>(K) * std::log(std::sqrt(2.0 * M_PI) * sigma);
+      }
+      if (o.integral)
+        throw InputError(field("data", "form"),
+                         "'integral' weighs samples by their spacing, which a likelihood does not; "
+                         "use form = \"sum\" with Gaussian noise");
+    }
+    L.sqrt_w.assign(K, 1.0);
+    if (o.integral && K > 1)
+      for (std::size_t k = 0; k < K; ++k) {
+        const double left = k > 0 ? o.t[k] - o.t[k - 1] : 0.0;
+        const double right = k + 1 < K ? o.t[k + 1] - o.t[k] : 0.0;
+        L.sqrt_w[k] = std::sqrt(0.5 * (left + right));
+      }
+    L.first_row = row;
+    L.rows = static_cast<int>(K) * n;
+    row += L.rows;
+  }
+  for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
+    const EstimatedParameter& e = data_.estimated[j];
+    if (e.quantity != EstimatedQuantity::kNoiseSigma) continue;
+    if (sigma_samples[j] == 0.0)
+      throw InputError("estimate.names", "'" + e.name +
+                                             "' is the noise of a state no experiment observes with Gaussian noise "
+                                             "([noise] model = \"gaussian\", and the state's weight 1)");
+    // ½ρ² = K ln(σ/σ_lo) + K: −ln L's K ln(√(2π) σ) less the constant K ln(√(2π) σ_lo) − K.
+    const double K = sigma_samples[j];
+    sigma_rows_.push_back({static_cast<int>(j), row++, K, e.lower});
+    cost_offset_ += K * std::log(std::sqrt(2.0 * M_PI) * e.lower) - K;
+  }
+  num_residuals_ = row;
+}
+
+bool IdentificationProblem::acts_on(int j, int e) const {
+  const int own = data_.estimated[static_cast<std::size_t>(j)].experiment;
+  return own < 0 || own == e;
 }
 
 std::vector<double> IdentificationProblem::theta_lower() const {
@@ -115,65 +213,99 @@ std::vector<double> IdentificationProblem::theta_from_alpha(const std::vector<do
   return t;
 }
 
-std::vector<double> IdentificationProblem::full_parameters(const std::vector<double>& alpha) const {
-  std::vector<double> p = data_.parameters;
-  for (std::size_t j = 0; j < alpha.size(); ++j) p[indices_[j]] = alpha[j];
+std::vector<double> IdentificationProblem::full_parameters(const std::vector<double>& alpha, int e) const {
+  std::vector<double> p = data_.experiments[static_cast<std::size_t>(e)].parameters;
+  for (std::size_t j = 0; j < alpha.size(); ++j)
+    if (data_.estimated[j].quantity == EstimatedQuantity::kParameter && acts_on(static_cast<int>(j), e))
+      p[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
   return p;
 }
 
-std::unique_ptr<SensitivityIntegrator> IdentificationProblem::make_integrator() const {
-  return make_sensitivity_integrator(data_.model.dynamics(), indices_, data_.cvodes);
+std::vector<double> IdentificationProblem::initial_state(const std::vector<double>& alpha, int e) const {
+  std::vector<double> x0 = data_.experiments[static_cast<std::size_t>(e)].x0;
+  for (std::size_t j = 0; j < alpha.size(); ++j)
+    if (data_.estimated[j].quantity == EstimatedQuantity::kInitialState && acts_on(static_cast<int>(j), e))
+      x0[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
+  return x0;
 }
 
-double IdentificationProblem::residuals(const double* theta, double* r, double* S, SensitivityIntegrator& integrator,
+std::unique_ptr<IdentificationWorkspace> IdentificationProblem::make_workspace() const {
+  auto w = std::make_unique<IdentificationWorkspace>();
+  for (const ExperimentLayout& L : layout_)
+    w->integrators.push_back(make_sensitivity_integrator(data_.model.dynamics(), L.directions, data_.cvodes));
+  return w;
+}
+
+double IdentificationProblem::residuals(const double* theta, double* r, double* S, IdentificationWorkspace& w,
                                         std::string* why) const {
   const int n = num_states(), q = num_parameters();
-  const std::size_t K = data_.data.t.size();
   const std::vector<double> alpha = alpha_from_theta(std::vector<double>(theta, theta + q));
-  const std::vector<double> p = full_parameters(alpha);
-  thread_local std::vector<double> x, sens;
-  x.resize(K * n);
-  if (S != nullptr) sens.resize(K * n * q);
-  IntegrationStatus st;
-  try {
-    st = integrator.integrate(p.data(), data_.x0.data(), data_.input, data_.data.t, x.data(),
-                              S != nullptr ? sens.data() : nullptr);
-  } catch (const std::exception& e) {
-    st.ok = false;
-    st.message = e.what();
-  }
-  if (!st.ok) {
-    if (why != nullptr) *why = st.message;
-    return std::numeric_limits<double>::infinity();
-  }
+  // ∂α/∂θ: α on a log scale, 1 on a linear one.
+  std::vector<double> chain(q);
+  for (int j = 0; j < q; ++j) chain[j] = data_.estimated[j].scale == ParameterScale::kLog ? alpha[j] : 1.0;
+  if (S != nullptr) std::fill(S, S + static_cast<std::size_t>(num_residuals_) * q, 0.0);
   double J = 0.0;
-  for (std::size_t k = 0; k < K; ++k)
-    for (int i = 0; i < n; ++i) {
-      const double w = sqrt_w_[k] * state_w_[i];
-      const std::size_t row = k * n + i;
-      r[row] = w * (x[row] - data_.data.y[row]);
-      J += 0.5 * r[row] * r[row];
-      if (S != nullptr)
-        for (int j = 0; j < q; ++j) {
-          // ∂α/∂θ = α on a log scale.
-          const double chain = data_.estimated[j].scale == ParameterScale::kLog ? alpha[j] : 1.0;
-          S[row * q + j] = w * sens[row * q + j] * chain;
-        }
+  for (int ex = 0; ex < num_experiments(); ++ex) {
+    const Experiment& x = data_.experiments[ex];
+    const ExperimentLayout& L = layout_[ex];
+    const std::size_t K = x.data.t.size();
+    const int qe = static_cast<int>(L.columns.size());
+    w.p = full_parameters(alpha, ex);
+    w.x0 = initial_state(alpha, ex);
+    w.x.resize(K * n);
+    if (S != nullptr) w.sens.resize(K * n * qe);
+    IntegrationStatus st;
+    try {
+      st = w.integrators[ex]->integrate(w.p.data(), w.x0.data(), x.input, x.data.t, w.x.data(),
+                                        S != nullptr ? w.sens.data() : nullptr);
+    } catch (const std::exception& e) {
+      st.ok = false;
+      st.message = e.what();
     }
+    if (!st.ok) {
+      if (why != nullptr) *why = num_experiments() == 1 ? st.message : "experiment '" + x.name + "': " + st.message;
+      return std::numeric_limits<double>::infinity();
+    }
+    for (std::size_t k = 0; k < K; ++k)
+      for (int i = 0; i < n; ++i) {
+        const int sigma = L.sigma_of[i];
+        const double w_i = sigma >= 0 ? 1.0 / alpha[sigma] : L.state_w[i];
+        const double scale = L.sqrt_w[k] * w_i;
+        const std::size_t local = k * n + i;
+        const std::size_t row = L.first_row + local;
+        r[row] = scale * (w.x[local] - x.data.y[local]);
+        J += 0.5 * r[row] * r[row];
+        if (S == nullptr) continue;
+        double* S_row = S + row * q;
+        for (int c = 0; c < qe; ++c) {
+          const int j = L.columns[c];
+          S_row[j] = scale * w.sens[local * qe + c] * chain[j];
+        }
+        if (sigma >= 0) S_row[sigma] = -r[row] / alpha[sigma] * chain[sigma];  // ∂(e/σ)/∂σ = −(e/σ)/σ
+      }
+  }
+  for (const SigmaRow& s : sigma_rows_) {
+    const double sigma = alpha[s.column];
+    const double rho = std::sqrt(2.0 * s.samples * (std::log(sigma / s.lower) + 1.0));
+    r[s.row] = rho;
+    J += 0.5 * rho * rho;
+    if (S != nullptr) S[static_cast<std::size_t>(s.row) * q + s.column] = s.samples / (sigma * rho) * chain[s.column];
+  }
   return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
 }
 
-std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
-                                            const std::vector<double>& parameters, const std::vector<double>& times,
-                                            const std::vector<double>& sigma, std::uint64_t seed) {
-  const int n = setup.model->num_states();
-  const std::string of_model = "model '" + setup.model->name() + "'";
-  require_size("problem.x0", setup.x0, n, of_model + " states");
-  require_finite("problem.x0", setup.x0);
-  require_size("parameters", parameters, setup.model->num_parameters(), of_model + " parameters");
-  if (setup.input.num_controls() != setup.model->num_controls())
-    throw InputError("input", "gives " + std::to_string(setup.input.num_controls()) + " controls; " + of_model +
-                                  " has " + std::to_string(setup.model->num_controls()));
+std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesOptions& fit_integrator,
+                                            const Experiment& experiment, const std::vector<double>& parameters,
+                                            const std::vector<double>& times, const std::vector<double>& sigma,
+                                            std::uint64_t seed) {
+  const int n = model->num_states();
+  const std::string of_model = "model '" + model->name() + "'";
+  require_size("problem.x0", experiment.x0, n, of_model + " states");
+  require_finite("problem.x0", experiment.x0);
+  require_size("parameters", parameters, model->num_parameters(), of_model + " parameters");
+  if (experiment.input.num_controls() != model->num_controls())
+    throw InputError("input", "gives " + std::to_string(experiment.input.num_controls()) + " controls; " + of_model +
+                                  " has " + std::to_string(model->num_controls()));
   // Independent of the fit's integrator and six orders tighter (CVODES BDF at
   // rtol 1e-14, atol 1e-6 of the fit's): the data are the model's solution, not the
   // fit's own discrete approximation of it, so a noise-free fit's J* sits at the level
@@ -186,12 +318,12 @@ std::vector<double> synthesize_observations(const IdentificationProblemData& set
   synthesis.bdf = true;
   synthesis.newton = true;
   synthesis.rtol = kSynthesisRtol;
-  synthesis.atol = std::min(setup.cvodes.atol, 1e-10) * 1e-6;
-  synthesis.max_steps = std::max(setup.cvodes.max_steps, 1000000L);
-  CvodesSensitivityIntegrator integrator(setup.model.dynamics(), {}, synthesis);
+  synthesis.atol = std::min(fit_integrator.atol, 1e-10) * 1e-6;
+  synthesis.max_steps = std::max(fit_integrator.max_steps, 1000000L);
+  CvodesSensitivityIntegrator integrator(model.dynamics(), {}, synthesis);
   std::vector<double> y(times.size() * n);
   const IntegrationStatus st =
-      integrator.integrate(parameters.data(), setup.x0.data(), setup.input, times, y.data(), nullptr);
+      integrator.integrate(parameters.data(), experiment.x0.data(), experiment.input, times, y.data(), nullptr);
   if (!st.ok) throw InputError("synthesising the data failed: " + st.message);
   if (!sigma.empty()) {
     std::mt19937_64 rng(seed);

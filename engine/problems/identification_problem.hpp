@@ -1,13 +1,15 @@
 // The identification problem of the thesis's chapter IV: find α, a subset of a
 // model's parameters within bounds, minimising
 //   J(α) = ½ Σ_k w_k ‖W (x(t_k; α) − y_k)‖²
-// over observations y_k at times t_k of x from x0 under a known input u(t). With
+// over observations y_k at times t_k of x from x0 under a known input u(t), summed
+// over the experiments of a study (each its own x0, input and data). With
 // w_k = 1 this is the sum form; with the trapezoidal weights of the samples it
 // approximates the thesis's integral form (eq. 4.2). The optimisers work on θ:
 // θ = α for a linear-scale parameter, θ = ln α for a log-scale one.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,20 +21,16 @@ namespace attain {
 
 enum class ParameterScale { kLinear, kLog };
 
-struct EstimatedParameter {
-  std::string name;
-  int index = -1;  // in the model's parameter vector
-  double lower = 0.0, upper = 0.0;
-  ParameterScale scale = ParameterScale::kLinear;
-};
-
 // How the residuals are read. Least squares (the thesis's): J is the weighted sum
 // of squares above, a number without a statistical meaning of its own. Gaussian:
 // y_k,i = x_i(t_k) + ε with ε ~ N(0, σ_i²) independent, so that
 //   −ln L(α) = ½ Σ_k Σ_i ((x_i(t_k) − y_k,i)/σ_i)² + Σ_i K ln(√(2π) σ_i) = J(α) + c,
 // J the least-squares cost with W = diag(1/σ) (a state of weight 0 is not
 // observed and adds nothing); likelihood ratios, profiles and confidence
-// intervals are then in the units statisticians expect.
+// intervals are then in the units statisticians expect. A σ_i estimated with the
+// parameters (EstimatedQuantity::kNoiseSigma) makes the K ln σ_i terms depend on them:
+// −ln L is then J + c with J the sum of squares of the scaled residuals and one more
+// residual per estimated σ (IdentificationProblem::SigmaRow).
 enum class NoiseKind { kLeastSquares, kGaussian };
 
 struct NoiseModel {
@@ -48,24 +46,61 @@ struct Observations {
   NoiseModel noise;
 };
 
-struct IdentificationProblemData {
-  ModelPtr model;
-  std::vector<double> parameters;  // all of them: the fixed values and the starting defaults
+// One experiment of a study: the system started from its x0, driven by its input,
+// observed at its times. The experiments of a study share the model and the estimated
+// parameters; each may hold parameters of its own at other values (its conditions).
+struct Experiment {
+  std::string name;  // how the spec and the reports name it; "" in a one-experiment study
   std::vector<double> x0;
   InputSignal input;
   Observations data;
-  std::vector<EstimatedParameter> estimated;
-  CvodesOptions cvodes;
+  std::vector<double> parameters;  // the model's full vector in this experiment; empty: the study's
 };
 
-// Synthetic data: x(t_k) under `parameters` (all of the model's), integrated by
-// CVODES BDF at rtol kSynthesisRtol whatever the fit's integrator, plus Gaussian
-// noise of standard deviation sigma[i] per state from a generator seeded by `seed`
-// alone (so the data can be regenerated). Row-major K × n.
+// What an estimated parameter is: one of the model's parameters, a component of the
+// initial state (its sensitivities start from e_i), or the noise's standard deviation σ
+// of one observed state (Gaussian noise, with its ln σ terms in −ln L).
+enum class EstimatedQuantity { kParameter, kInitialState, kNoiseSigma };
+
+struct EstimatedParameter {
+  std::string name;
+  int index = -1;  // the model's parameter (kParameter) or state (kInitialState, kNoiseSigma)
+  double lower = 0.0, upper = 0.0;
+  ParameterScale scale = ParameterScale::kLinear;
+  EstimatedQuantity quantity = EstimatedQuantity::kParameter;
+  int experiment = -1;  // the one experiment it belongs to, or -1: shared by every experiment
+};
+
+struct IdentificationProblemData {
+  ModelPtr model;
+  std::vector<double> parameters;  // all of them: the fixed values and the starting defaults
+  std::vector<Experiment> experiments;
+  std::vector<EstimatedParameter> estimated;
+  CvodesOptions cvodes;
+
+  // The study's noise model: every experiment's (the problem refuses a mixture).
+  [[nodiscard]] NoiseKind noise_kind() const {
+    return experiments.empty() ? NoiseKind::kLeastSquares : experiments.front().data.noise.kind;
+  }
+};
+
+// Synthetic data of one experiment: x(t_k) under `parameters` (all of the model's), from
+// the experiment's x0 under its input, integrated by CVODES BDF at rtol kSynthesisRtol
+// whatever the fit's integrator, plus Gaussian noise of standard deviation sigma[i] per
+// state from a generator seeded by `seed` alone (so the data can be regenerated).
+// Row-major K × n.
 inline constexpr double kSynthesisRtol = 1e-14;
-std::vector<double> synthesize_observations(const IdentificationProblemData& setup,
-                                            const std::vector<double>& parameters, const std::vector<double>& times,
-                                            const std::vector<double>& sigma, std::uint64_t seed);
+std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesOptions& fit_integrator,
+                                            const Experiment& experiment, const std::vector<double>& parameters,
+                                            const std::vector<double>& times, const std::vector<double>& sigma,
+                                            std::uint64_t seed);
+
+// One thread's working memory for an identification problem: an integrator per
+// experiment (each with the sensitivity directions of its own parameters) and buffers.
+struct IdentificationWorkspace {
+  std::vector<std::unique_ptr<SensitivityIntegrator>> integrators;
+  std::vector<double> x, sens, p, x0;
+};
 
 class IdentificationProblem {
  public:
@@ -73,32 +108,55 @@ class IdentificationProblem {
 
   [[nodiscard]] const IdentificationProblemData& data() const { return data_; }
   [[nodiscard]] int num_parameters() const { return static_cast<int>(data_.estimated.size()); }
-  [[nodiscard]] int num_residuals() const { return static_cast<int>(data_.data.t.size()) * num_states(); }
+  [[nodiscard]] int num_experiments() const { return static_cast<int>(data_.experiments.size()); }
+  // Every experiment's K·n data residuals in turn, then one per estimated σ.
+  [[nodiscard]] int num_residuals() const { return num_residuals_; }
   [[nodiscard]] int num_states() const { return data_.model->num_states(); }
+  // Experiment e's rows of r: [first, first + count).
+  [[nodiscard]] int first_residual(int e) const { return layout_[e].first_row; }
+  [[nodiscard]] int residual_count(int e) const { return layout_[e].rows; }
+  // Whether estimated parameter j acts on experiment e.
+  [[nodiscard]] bool acts_on(int j, int e) const;
   [[nodiscard]] std::vector<double> theta_lower() const;
   [[nodiscard]] std::vector<double> theta_upper() const;
   [[nodiscard]] std::vector<double> alpha_from_theta(const std::vector<double>& theta) const;
   [[nodiscard]] std::vector<double> theta_from_alpha(const std::vector<double>& alpha) const;
-  // The model's full parameter vector with α put in.
-  [[nodiscard]] std::vector<double> full_parameters(const std::vector<double>& alpha) const;
+  // The model's full parameter vector of experiment e (default 0) with α put in.
+  [[nodiscard]] std::vector<double> full_parameters(const std::vector<double>& alpha, int e = 0) const;
+  // Experiment e's initial state with α put in.
+  [[nodiscard]] std::vector<double> initial_state(const std::vector<double>& alpha, int e = 0) const;
 
-  // r (K·n) and, when S is not null, S = ∂r/∂θ (K·n × q, row-major). Returns J;
-  // +inf when the integration fails (the reason in *why).
-  double residuals(const double* theta, double* r, double* S, SensitivityIntegrator& integrator,
+  // r and, when S is not null, S = ∂r/∂θ (num_residuals × q, row-major). Returns J;
+  // +inf when an integration fails (the reason in *why).
+  double residuals(const double* theta, double* r, double* S, IdentificationWorkspace& workspace,
                    std::string* why = nullptr) const;
 
   // c in −ln L = J + c (Gaussian noise); 0 for least squares, whose J is reported as is.
   [[nodiscard]] double cost_offset() const { return cost_offset_; }
 
-  // An integrator for this problem's sensitivities (one per thread).
-  [[nodiscard]] std::unique_ptr<SensitivityIntegrator> make_integrator() const;
+  // The working memory of one thread.
+  [[nodiscard]] std::unique_ptr<IdentificationWorkspace> make_workspace() const;
 
  private:
+  struct ExperimentLayout {
+    int first_row = 0, rows = 0;
+    std::vector<int> columns;     // the estimated parameters that act on it through x (θ's columns)
+    std::vector<int> directions;  // their sensitivity directions, in the same order
+    std::vector<double> sqrt_w;   // per sample: √(trapezoid weight) or 1
+    std::vector<double> state_w;  // per state: W's diagonal, or 1/σ where observed and σ known
+    std::vector<int> sigma_of;    // per state: the estimated σ's column, or -1
+  };
+  // An estimated σ's extra residual ρ = √(2 K ln(σ/σ_lo) + 2K) adds ½ρ² = K ln σ + const,
+  // the likelihood's K ln σ over the K samples it scales, to a sum of squares.
+  struct SigmaRow {
+    int column = 0, row = 0;
+    double samples = 0.0, lower = 0.0;
+  };
   IdentificationProblemData data_;
-  std::vector<double> sqrt_w_;   // per sample: √(trapezoid weight) or 1
-  std::vector<double> state_w_;  // per state: W's diagonal, or 1/σ where observed (Gaussian)
+  std::vector<ExperimentLayout> layout_;
+  std::vector<SigmaRow> sigma_rows_;
+  int num_residuals_ = 0;
   double cost_offset_ = 0.0;
-  std::vector<int> indices_;
 };
 
 }  // namespace attain

@@ -40,7 +40,9 @@ void run_identify(const IdentifyOptions& opt) {
   store::refuse_output_over_inputs(opt.run.output, inputs);
   spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
   // Before the data are read or made.
-  store::refuse_output_over_inputs(opt.run.output, {s.data_path, s.model_library});
+  std::vector<std::string> read_later = s.data_paths;
+  read_later.push_back(s.model_library);
+  store::refuse_output_over_inputs(opt.run.output, read_later);
   data::load_data(s);
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.run.no_trace;
@@ -51,7 +53,9 @@ void run_identify(const IdentifyOptions& opt) {
   {
     // Kept per start: its parameters, gradient, Hessian and trace (about 60 iterates);
     // per thread: the residuals and their sensitivities, twice (r, S and the optimiser's copy).
-    const double n = s.config.problem.model->num_states(), K = static_cast<double>(s.config.problem.data.t.size());
+    double K = 0.0;
+    for (const Experiment& x : s.config.problem.experiments) K += static_cast<double>(x.data.t.size());
+    const double n = s.config.problem.model->num_states();
     const double per_start = (q * (q + 4.0) + 60.0 * (7.0 + q) + 32.0) * 8.0;
     const double per_thread = 2.0 * K * n * (1.0 + q) * 8.0;
     MemoryEstimate e;
@@ -69,8 +73,10 @@ void run_identify(const IdentifyOptions& opt) {
   kind.header.source = opt.spec;
   JournaledCommand<StartResult, StartServer> run(opt.run, std::move(kind), s.config, s.config.threads);
   if (run.nothing_to_do()) return;
-  if (!s.write_data.empty())
-    data::write_observations_csv(s.write_data, s.config.problem.data, s.config.problem.model->info());
+  for (std::size_t e = 0; e < s.data.size(); ++e)
+    if (!s.data[e].write.empty())
+      data::write_observations_csv(s.data[e].write, s.config.problem.experiments[e].data,
+                                   s.config.problem.model->info());
   const MultiStartOutcome o = run.solve(
       s.config.starts, [](const StartResult& r) { return r.cost; },
       [](const MultiStartOutcome& o) { return o.starts.size(); },
@@ -95,7 +101,7 @@ void run_identify(const IdentifyOptions& opt) {
            << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
   if (o.best_start >= 0) {
     std_cout << "  best cost " << format_number(o.best_cost);
-    if (s.config.problem.data.noise.kind == NoiseKind::kGaussian)
+    if (s.config.problem.noise_kind() == NoiseKind::kGaussian)
       std_cout << " (negative log-likelihood "
                << format_number(o.best_cost + IdentificationProblem(s.config.problem).cost_offset())
                << ", Gaussian noise)";
@@ -111,6 +117,14 @@ void run_identify(const IdentifyOptions& opt) {
     std::istringstream lines(o.identifiability.summary);
     std::string line;
     while (std::getline(lines, line)) std_cout << "  " << line << '\n';
+    std::vector<int> ranks;
+    for (std::size_t e = 0; e < o.experiment_identifiability.size(); ++e) {
+      const IdentifiabilityReport& r = o.experiment_identifiability[e];
+      std_cout << experiment_identifiability_lines(s.config.problem.experiments[e].name, r.rank,
+                                                   static_cast<int>(o.experiment_columns[e].size()), r.summary);
+      ranks.push_back(r.rank);
+    }
+    if (!ranks.empty()) std_cout << design_identifiability_line(o.identifiability.rank, ranks);
   }
   std_cout << "  data: " << s.data_source << "\n  results: " << opt.run.output << '\n';
   run.commit();

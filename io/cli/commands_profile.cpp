@@ -83,9 +83,15 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   id.hessian = rows[best].hessian;
   id.best_cost = rows[best].cost;
   // The data as that run used them (the spec's file may have moved since).
-  if (!file.data_t.empty()) {
-    id.spec.config.problem.data.t = file.data_t;
-    id.spec.config.problem.data.y = file.data_y;
+  std::vector<Experiment>& experiments = id.spec.config.problem.experiments;
+  if (!file.data.empty()) {
+    if (file.data.size() != experiments.size())
+      throw InputError("'" + path + "' holds the data of " + std::to_string(file.data.size()) +
+                       " experiments; its spec has " + std::to_string(experiments.size()));
+    for (std::size_t e = 0; e < experiments.size(); ++e) {
+      experiments[e].data.t = file.data[e].t;
+      experiments[e].data.y = file.data[e].y;
+    }
   }
   return id;
 }
@@ -217,7 +223,7 @@ void run_profile(const ProfileOptions& opt) {
   run.commit();
 
   std::ostringstream r;
-  const bool gaussian = s.config.problem.data.noise.kind == NoiseKind::kGaussian;
+  const bool gaussian = s.config.problem.noise_kind() == NoiseKind::kGaussian;
   r << s.model << ": profiles of " << o.profiles.size() << " parameter(s) or combination(s), " << o.points.size()
     << " points in " << o.rounds << " rounds, " << format_number(std::round(info.wall_seconds * 1000) / 1000)
     << " s on " << s.config.threads << " thread(s)\n";

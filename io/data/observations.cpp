@@ -102,16 +102,23 @@ void write_observations_csv(const std::string& path, const Observations& o, cons
 void load_data(spec::IdentifySpec& s) {
   if (!s.file) throw InternalError("load_data: a spec that was not read from a file (no SpecFile to locate errors)");
   IdentificationProblemData& d = s.config.problem;
-  const spec::DataSource& source = s.data;
-  if (!source.file.empty()) {
-    Observations o = source.dataset.empty()
-                         ? read_observations_csv(source.file, d.model->info())
-                         : read_observations_h5(source.file, source.dataset, d.model->info().num_states());
-    d.data.t = std::move(o.t);
-    d.data.y = std::move(o.y);
-  } else {
-    s.file->validate(
-        [&] { d.data.y = synthesize_observations(d, source.true_parameters, d.data.t, source.noise, source.seed); });
+  if (s.data.size() != d.experiments.size())
+    throw InternalError("load_data: a data source per experiment was not read");
+  for (std::size_t e = 0; e < d.experiments.size(); ++e) {
+    Experiment& x = d.experiments[e];
+    const spec::DataSource& source = s.data[e];
+    if (!source.file.empty()) {
+      Observations o = source.dataset.empty()
+                           ? read_observations_csv(source.file, d.model->info())
+                           : read_observations_h5(source.file, source.dataset, d.model->info().num_states());
+      x.data.t = std::move(o.t);
+      x.data.y = std::move(o.y);
+    } else {
+      s.file->validate([&] {
+        x.data.y =
+            synthesize_observations(d.model, d.cvodes, x, source.true_parameters, x.data.t, source.noise, source.seed);
+      });
+    }
   }
   // Every range in one place: the problem's own constructor, located in the spec here.
   s.file->validate([&] { (void)IdentificationProblem(d); });

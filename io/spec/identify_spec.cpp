@@ -1,6 +1,9 @@
 #include "io/spec/identify_spec.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <optional>
 
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
@@ -25,6 +28,150 @@ IdentifySpec read_identify_spec_text(const std::string& path, std::string text, 
 
 namespace {
 
+// The known input u(t) from `input` (absent: only a model without controls may omit it).
+InputSignal read_input(std::optional<TableReader> input, const ModelInfo& info, const std::string& where_missing) {
+  const int m = info.num_controls();
+  if (m == 0) {
+    if (input) input->reject_unknown_keys({});
+    return InputSignal::constant({});
+  }
+  if (!input) throw InputError(where_missing + " has no input table (the known u(t))");
+  InputSignal signal;
+  const std::string kind = input->choice("kind", {"constant", "piecewise_constant", "sines"}, "piecewise_constant");
+  const std::string table = "[" + input->name() + "] ";
+  try {
+    if (kind == "constant") {
+      signal = InputSignal::constant(input->numbers("value"));
+      input->reject_unknown_keys({"kind", "value"});
+    } else if (kind == "piecewise_constant") {
+      const std::vector<double> times = input->numbers("times");
+      const std::vector<double> flat = input->numbers("values");
+      signal = InputSignal::piecewise_constant(times, flat, m);
+      input->reject_unknown_keys({"kind", "times", "values"});
+    } else if (kind == "sines") {
+      signal = InputSignal::sines(input->numbers("offset"), input->numbers("amplitude"), input->numbers("frequency"),
+                                  input->numbers("phase"));
+      input->reject_unknown_keys({"kind", "offset", "amplitude", "frequency", "phase"});
+    }
+  } catch (const InputError& e) {
+    // Located already ("spec.toml:12: [input] …") or not: the file and table once.
+    const std::string what = e.what();
+    throw InputError(what.rfind(input->file(), 0) == 0 ? what : input->file() + ": " + table + what);
+  }
+  if (signal.num_controls() != m)
+    throw InputError(input->file() + ": " + table + "gives " + std::to_string(signal.num_controls()) +
+                     " controls; model '" + info.name + "' has " + std::to_string(m));
+  return signal;
+}
+
+// An experiment's [data] table: where its data are (the source) and how they are weighed.
+void read_data_table(std::optional<TableReader> data, const ModelInfo& info, const std::string& spec_path,
+                     const std::vector<double>& parameters, const std::string& where_missing, Observations& o,
+                     DataSource& source) {
+  const int n = info.num_states();
+  if (!data) throw InputError(where_missing + " has no data table (file = … or synthesize = true)");
+  const std::string file_name = data->string_or("file", "");
+  if (!file_name.empty()) {
+    // Relative to the spec's folder, so a study moves as one folder.
+    std::string full = file_name;
+    const auto slash = spec_path.find_last_of('/');
+    if (file_name.front() != '/' && slash != std::string::npos) full = spec_path.substr(0, slash + 1) + file_name;
+    source.file = full;
+    source.dataset = data->string_or("dataset", "");
+    source.words = source.dataset.empty() ? full : full + ":" + source.dataset;
+  } else {
+    source.true_parameters = parameters;
+    if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, source.true_parameters);
+    const double t_end = data->number("t_end");
+    const int samples = data->integer("samples");
+    if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
+    if (samples < 1) throw InputError(data->where("samples") + ": must be at least 1");
+    // Synthesised before any memory check could run: 10 million is already 80 MB a state.
+    if (samples > 10000000)
+      throw InputError(data->where("samples") + ": " + std::to_string(samples) +
+                       " is more than the 10000000 samples attain synthesises (read larger data from a file)");
+    source.noise = data->numbers_or("noise", {});
+    if (!source.noise.empty() && static_cast<int>(source.noise.size()) != n)
+      throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
+    const int seed = data->integer_or("seed", 1);
+    source.seed = static_cast<std::uint64_t>(seed);
+    for (int k = 1; k <= samples; ++k) o.t.push_back(t_end * k / samples);
+    source.words = source.noise.empty()
+                       ? std::string("synthesized from the true parameters, noise-free")
+                       : "synthesized from the true parameters, Gaussian noise (seed " + std::to_string(seed) + ")";
+    source.write = data->string_or("write", "");
+  }
+  o.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
+  o.integral = data->choice("form", {"sum", "integral"}, "sum") == "integral";
+  data->reject_unknown_keys(
+      {"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write", "weights", "form"});
+}
+
+// A study's experiment names: letters, digits and '_' (they end parameter names, "k@name").
+void check_experiment_name(TableReader& t, const std::string& name, const std::vector<Experiment>& before) {
+  const bool word = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+  if (!word) throw InputError(t.where("name") + ": '" + name + "' is not a name (letters, digits and _)");
+  for (const Experiment& e : before)
+    if (e.name == name) throw InputError(t.where("name") + ": two experiments are named '" + name + "'");
+}
+
+// An estimated name: "k" (a model parameter), "x0.<state>" (an initial state),
+// "sigma.<state>" (the noise's σ of a state), each optionally "…@<experiment>": the
+// unknown of that experiment alone.
+EstimatedParameter parse_estimated_name(TableReader& est, const std::string& full, const ModelInfo& info,
+                                        const std::vector<Experiment>& experiments) {
+  EstimatedParameter e;
+  e.name = full;
+  std::string name = full;
+  const std::size_t at = full.find('@');
+  if (at != std::string::npos) {
+    name = full.substr(0, at);
+    const std::string experiment = full.substr(at + 1);
+    std::string known;
+    for (std::size_t k = 0; k < experiments.size(); ++k) {
+      known += (known.empty() ? "" : ", ") + experiments[k].name;
+      if (experiments[k].name == experiment) e.experiment = static_cast<int>(k);
+    }
+    if (experiments.size() == 1 && experiments[0].name.empty())
+      throw InputError(est.where("names") + ": '" + full +
+                       "' names an experiment, but the spec has one ([problem]); a study's experiments are "
+                       "[[experiment]] tables");
+    if (e.experiment < 0)
+      throw InputError(est.where("names") + ": '" + full + "': the study has no experiment '" + experiment +
+                       "' (its experiments: " + known + ")");
+  }
+  const auto state_of = [&](const std::string& prefix) {
+    const std::string state = name.substr(prefix.size());
+    const int i = info.state_index(state);
+    if (i < 0) {
+      std::string known;
+      for (const auto& x : info.states) known += (known.empty() ? "" : ", ") + x.name;
+      throw InputError(est.where("names") + ": '" + full + "': model '" + info.name + "' has no state '" + state +
+                       "' (its states: " + known + ")");
+    }
+    return i;
+  };
+  if (name.rfind("x0.", 0) == 0) {
+    e.quantity = EstimatedQuantity::kInitialState;
+    e.index = state_of("x0.");
+  } else if (name.rfind("sigma.", 0) == 0) {
+    e.quantity = EstimatedQuantity::kNoiseSigma;
+    e.index = state_of("sigma.");
+  } else {
+    e.index = info.parameter_index(name);
+    if (e.index < 0) {
+      std::string known;
+      for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
+      throw InputError(est.where("names") + ": model '" + info.name + "' has no parameter '" + name +
+                       "' (its parameters: " + known +
+                       "; an initial state is x0.<state>, a noise level sigma.<state>)");
+    }
+  }
+  return e;
+}
+
 IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistry& registry) {
   SpecFile& file = *spec_file;
   const std::string& path = file.path();
@@ -38,17 +185,46 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   s.model = model->name();
   s.model_library = header.model_library;
   const ModelInfo& info = model->info();
-  const int n = info.num_states(), m = info.num_controls();
-  const std::string of_model = "model '" + info.name + "'";
   MultiStartConfig& c = s.config;
   IdentificationProblemData& d = c.problem;
   d.model = model;
   d.parameters = header.parameters;
 
-  auto problem = root.table("problem");
-  if (!problem) throw InputError(path + ": the spec has no [problem] table (x0)");
-  d.x0 = problem->numbers("x0");  // its length is the problem's to check
-  problem->reject_unknown_keys({"x0"});
+  // One experiment ([problem], [input], [data]) or a study's [[experiment]] tables.
+  std::vector<TableReader> experiments = root.tables("experiment");
+  if (experiments.empty()) {
+    auto problem = root.table("problem");
+    if (!problem) throw InputError(path + ": the spec has no [problem] table (x0), nor [[experiment]] tables");
+    Experiment& x = d.experiments.emplace_back();
+    x.x0 = problem->numbers("x0");  // its length is the problem's to check
+    problem->reject_unknown_keys({"x0"});
+    x.input = read_input(root.table("input"), info, path + ": the spec");
+    read_data_table(root.table("data"), info, path, d.parameters, path + ": the spec", x.data, s.data.emplace_back());
+    s.data_source = s.data.back().words;
+  } else {
+    for (const char* single : {"problem", "input", "data"})
+      if (root.has(single))
+        throw InputError(root.where(single) + ": a study of [[experiment]] tables gives each experiment its own " +
+                         (std::string(single) == "problem" ? std::string("x0") : single) +
+                         " inside its table ([experiment." + (std::string(single) == "problem" ? "…" : single) +
+                         "]), not [" + single + "]");
+    for (TableReader& t : experiments) {
+      Experiment x;
+      x.name = t.string("name");
+      check_experiment_name(t, x.name, d.experiments);
+      x.x0 = t.numbers("x0");
+      x.parameters = d.parameters;
+      if (auto p = t.table("parameters")) read_parameter_overrides(*p, info, x.parameters);
+      const std::string where = path + ": [[experiment]] '" + x.name + "'";
+      x.input = read_input(t.table("input"), info, where);
+      read_data_table(t.table("data"), info, path, x.parameters, where, x.data, s.data.emplace_back());
+      t.reject_unknown_keys({"name", "x0", "parameters", "input", "data"});
+      s.data_source += (s.data_source.empty() ? "" : "; ") + x.name + ": " + s.data.back().words;
+      d.experiments.push_back(std::move(x));
+    }
+  }
+  for (const DataSource& source : s.data)
+    if (!source.file.empty()) s.data_paths.push_back(source.file);
 
   auto est = root.table("estimate");
   if (!est) throw InputError(path + ": the spec has no [estimate] table (names, lower, upper)");
@@ -64,50 +240,15 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   if (scales.size() != names.size())
     throw InputError(est->where("scale") + ": has " + std::to_string(scales.size()) + " values for " +
                      std::to_string(names.size()) + " names");
-  // Bounds, scales and repeated names are the problem's to check (IdentificationProblem, below).
+  // Bounds, scales and repeated names are the problem's to check (IdentificationProblem).
   for (std::size_t j = 0; j < names.size(); ++j) {
-    const int idx = info.parameter_index(names[j]);
-    if (idx < 0) {
-      std::string known;
-      for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
-      throw InputError(est->where("names") + ": " + of_model + " has no parameter '" + names[j] +
-                       "' (its parameters: " + known + ")");
-    }
-    d.estimated.push_back(
-        {names[j], idx, lower[j], upper[j], scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear});
+    EstimatedParameter e = parse_estimated_name(*est, names[j], info, d.experiments);
+    e.lower = lower[j];
+    e.upper = upper[j];
+    e.scale = scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear;
+    d.estimated.push_back(std::move(e));
   }
   est->reject_unknown_keys({"names", "lower", "upper", "scale"});
-
-  // The known input u(t).
-  auto input = root.table("input");
-  if (m == 0) {
-    d.input = InputSignal::constant({});
-  } else {
-    if (!input) throw InputError(path + ": the spec has no [input] table (the known u(t))");
-    const std::string kind = input->choice("kind", {"constant", "piecewise_constant", "sines"}, "piecewise_constant");
-    try {
-      if (kind == "constant") {
-        d.input = InputSignal::constant(input->numbers("value"));
-        input->reject_unknown_keys({"kind", "value"});
-      } else if (kind == "piecewise_constant") {
-        const std::vector<double> times = input->numbers("times");
-        const std::vector<double> flat = input->numbers("values");
-        d.input = InputSignal::piecewise_constant(times, flat, m);
-        input->reject_unknown_keys({"kind", "times", "values"});
-      } else if (kind == "sines") {
-        d.input = InputSignal::sines(input->numbers("offset"), input->numbers("amplitude"), input->numbers("frequency"),
-                                     input->numbers("phase"));
-        input->reject_unknown_keys({"kind", "offset", "amplitude", "frequency", "phase"});
-      }
-    } catch (const InputError& e) {
-      // Located already ("spec.toml:12: [input] …") or not: the file and table once.
-      const std::string what = e.what();
-      throw InputError(what.rfind(path, 0) == 0 ? what : path + ": [input] " + what);
-    }
-    if (d.input.num_controls() != m)
-      throw InputError(path + ": [input] gives " + std::to_string(d.input.num_controls()) + " controls; " + of_model +
-                       " has " + std::to_string(m));
-  }
 
   // No integrator named: the model's stiffness chooses (ModelInfo::stiffness).
   const bool non_stiff = info.stiffness == Stiffness::kNonStiff;
@@ -141,61 +282,28 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     file.validate([&] { d.cvodes.validate(); });
   }
 
-  // The data: a file, or synthesized from true parameters; where they are, here, and
-  // loaded after reading (io/data: load_data).
-  auto data = root.table("data");
-  if (!data) throw InputError(path + ": the spec has no [data] table (file = … or synthesize = true)");
-  const std::string file_name = data->string_or("file", "");
-  DataSource& source = s.data;
-  if (!file_name.empty()) {
-    // Relative to the spec's folder, so a study moves as one folder.
-    std::string full = file_name;
-    const auto slash = path.find_last_of('/');
-    if (file_name.front() != '/' && slash != std::string::npos) full = path.substr(0, slash + 1) + file_name;
-    source.file = full;
-    source.dataset = data->string_or("dataset", "");
-    s.data_source = source.dataset.empty() ? full : full + ":" + source.dataset;
-    s.data_path = full;
-  } else {
-    source.true_parameters = d.parameters;
-    if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, source.true_parameters);
-    const double t_end = data->number("t_end");
-    const int samples = data->integer("samples");
-    if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
-    if (samples < 1) throw InputError(data->where("samples") + ": must be at least 1");
-    // Synthesised before any memory check could run: 10 million is already 80 MB a state.
-    if (samples > 10000000)
-      throw InputError(data->where("samples") + ": " + std::to_string(samples) +
-                       " is more than the 10000000 samples attain synthesises (read larger data from a file)");
-    source.noise = data->numbers_or("noise", {});
-    if (!source.noise.empty() && static_cast<int>(source.noise.size()) != n)
-      throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
-    const int seed = data->integer_or("seed", 1);
-    source.seed = static_cast<std::uint64_t>(seed);
-    for (int k = 1; k <= samples; ++k) d.data.t.push_back(t_end * k / samples);
-    s.data_source = source.noise.empty()
-                        ? std::string("synthesized from the true parameters, noise-free")
-                        : "synthesized from the true parameters, Gaussian noise (seed " + std::to_string(seed) + ")";
-    s.write_data = data->string_or("write", "");
-  }
-  d.data.weights = data->numbers_or("weights", std::vector<double>(n, 1.0));
-  d.data.integral = data->choice("form", {"sum", "integral"}, "sum") == "integral";
-  data->reject_unknown_keys(
-      {"file", "dataset", "true_parameters", "t_end", "samples", "noise", "seed", "write", "weights", "form"});
-
-  // How the residuals are read: plain least squares, or a Gaussian likelihood.
+  // How the residuals are read: plain least squares, or a Gaussian likelihood, in every
+  // experiment alike (the observables are the same states).
   if (auto noise = root.table("noise")) {
     const std::string kind = noise->choice("model", {"least_squares", "gaussian"}, "least_squares");
+    NoiseModel model_of_noise;
     if (kind == "gaussian") {
-      d.data.noise.kind = NoiseKind::kGaussian;
+      model_of_noise.kind = NoiseKind::kGaussian;
       if (!noise->has("sigma"))
-        throw InputError(path + ": [noise] model = \"gaussian\" needs sigma, one standard deviation per state");
-      d.data.noise.sigma = noise->numbers("sigma");
+        throw InputError(path +
+                         ": [noise] model = \"gaussian\" needs sigma, one standard deviation per state "
+                         "(an estimated one, sigma.<state> in [estimate] names, is its starting value)");
+      model_of_noise.sigma = noise->numbers("sigma");
     } else if (noise->has("sigma")) {
       throw InputError(noise->where("sigma") + ": only a Gaussian noise model has a sigma (model = \"gaussian\")");
     }
     noise->reject_unknown_keys({"model", "sigma"});
+    for (Experiment& x : d.experiments) x.data.noise = model_of_noise;
   }
+  for (const EstimatedParameter& e : d.estimated)
+    if (e.quantity == EstimatedQuantity::kNoiseSigma && d.noise_kind() != NoiseKind::kGaussian)
+      throw InputError(est->where("names") + ": '" + e.name +
+                       "' estimates a noise level, which only a likelihood has: add [noise] model = \"gaussian\"");
 
   if (auto ms = root.table("multistart")) {
     c.starts = ms->integer_or("starts", c.starts);
@@ -212,8 +320,8 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   c.optimizer.cost_floor = 1e-20;
   if (auto solver = root.table("solver"))
     solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
-  root.reject_unknown_keys({"model", "description", "parameters", "problem", "estimate", "input", "cvodes",
-                            "integrator", "data", "noise", "multistart", "solver"});
+  root.reject_unknown_keys({"model", "description", "parameters", "problem", "experiment", "estimate", "input",
+                            "cvodes", "integrator", "data", "noise", "multistart", "solver"});
   // The options' ranges, located in the file here; the problem's, which need the data,
   // once they are loaded (io/data: load_data).
   file.validate([&] { c.validate(); });

@@ -12,31 +12,35 @@
 
 namespace attain::spec {
 
-// Where an identification's data are: a file, or a synthesis from true parameters.
+// Where an experiment's data are: a file, or a synthesis from true parameters.
 // Read with the spec; read or made after it (io/data: load_data).
 struct DataSource {
   std::string file;     // the CSV or HDF5 file (relative to the spec's folder), or empty: synthesised
   std::string dataset;  // a 2-D dataset of an HDF5 file (t and the states), or empty: CSV
-  // The synthesis (the times are the problem's data.t already): the model's full
+  // The synthesis (the times are the experiment's data.t already): the model's full
   // parameter vector, σ per state (empty: noise-free) and the noise's seed.
   std::vector<double> true_parameters;
   std::vector<double> noise;
   std::uint64_t seed = 1;
+  std::string words;  // "synthesized (seed …)" or the file read
+  std::string write;  // a CSV to write the (synthesized) data to, or empty
 };
 
-// Read, the spec holds everything but the data's values (config.problem.data has the
-// weights, form, noise model and, when synthesised, the times); io/data's load_data
+// Read, the spec holds everything but the data's values (each experiment's data have
+// the weights, form, noise model and, when synthesised, the times); io/data's load_data
 // adds them and validates the whole problem.
+//
+// A spec holds one experiment ([problem] x0, [input], [data]) or a study of several
+// ([[experiment]] tables, each with a name, x0, input, data and parameters of its own).
 struct IdentifySpec {
   std::string path;
   std::string text;  // verbatim, stored in the results file
   std::string model;
   std::string model_library;  // the library the spec names by path, or empty
   MultiStartConfig config;
-  DataSource data;
-  std::string data_source;  // "synthesized (seed …)" or the file read
-  std::string data_path;    // the data file read, or empty (synthesised)
-  std::string write_data;   // a CSV to write the (synthesized) data to, or empty
+  std::vector<DataSource> data;         // per experiment
+  std::string data_source;              // in words: the one experiment's source, or each experiment's
+  std::vector<std::string> data_paths;  // the data files read (none when synthesised)
   // True when the spec names no integrator and the model's stiffness chose it
   // (Dormand–Prince for a non-stiff model, CVODES BDF otherwise).
   bool integrator_from_model = false;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -180,6 +181,20 @@ std::optional<TableReader> TableReader::table(const std::string& key) {
   return TableReader(v, name_.empty() ? key : name_ + "." + key, file_);
 }
 
+std::vector<TableReader> TableReader::tables(const std::string& key) {
+  std::vector<TableReader> out;
+  if (!has(key)) return out;
+  const toml::value& v = get(key);
+  if (!v.is_array()) fail(v, key, "expected an array of tables ([[" + key + "]]), found " + type_name(v));
+  const std::string prefix = name_.empty() ? key : name_ + "." + key;
+  const auto& items = v.as_array();
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (!items[i].is_table()) fail(items[i], key, "expected an array of tables ([[" + key + "]]), found an array");
+    out.emplace_back(items[i], prefix + "[" + std::to_string(i) + "]", file_);
+  }
+  return out;
+}
+
 std::vector<std::string> TableReader::keys() const {
   std::vector<std::pair<std::size_t, std::string>> keys;  // sorted by line: file order
   for (const auto& [k, v] : table_.as_table()) keys.emplace_back(v.location().line(), k);
@@ -331,22 +346,42 @@ TableReader SpecFile::root() { return TableReader(root_, "", path_); }
 InputError SpecFile::located(const InputError& e) const {
   const std::string& field = e.field();
   if (field.empty()) return InputError(*path_ + ": " + e.what());
-  // "key", "table.key" or "table.sub.key", with an optional "[i]"; the line is the key's.
-  const std::string path = field.substr(0, field.find('['));
-  const std::string suffix = field.substr(std::min(field.size(), field.find('[')));
+  // "key", "table.key" or "table.sub.key", with an optional "[i]" at the end (an
+  // element of the key's value) or after a table's name (an element of an array of
+  // tables: "experiment[1].x0"); the line is the key's.
   std::vector<std::string> parts;
+  std::vector<long> index;  // per part: the array element it names, or -1
+  std::string suffix;
   for (std::size_t begin = 0;;) {
-    const std::size_t dot = path.find('.', begin);
-    parts.push_back(path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+    const std::size_t dot = field.find('.', begin);
+    std::string part = field.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
+    long element = -1;
+    const std::size_t bracket = part.find('[');
+    if (bracket != std::string::npos) {
+      if (dot == std::string::npos) {
+        suffix = part.substr(bracket);
+      } else {
+        element = std::strtol(part.c_str() + bracket + 1, nullptr, 10);
+      }
+      part.resize(bracket);
+    }
+    parts.push_back(part);
+    index.push_back(element);
     if (dot == std::string::npos) break;
     begin = dot + 1;
   }
   const toml::value* v = &root_;
-  for (const std::string& p : parts) v = v != nullptr && v->is_table() && v->contains(p) ? &v->at(p) : nullptr;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    v = v != nullptr && v->is_table() && v->contains(parts[i]) ? &v->at(parts[i]) : nullptr;
+    if (v != nullptr && index[i] >= 0)
+      v = v->is_array() && static_cast<std::size_t>(index[i]) < v->as_array().size() ? &v->as_array()[index[i]]
+                                                                                     : nullptr;
+  }
   std::string where = *path_;
   if (v != nullptr) where += ":" + std::to_string(v->location().line());
   std::string table;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) table += (i ? "." : "") + parts[i];
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+    table += (i ? "." : "") + parts[i] + (index[i] >= 0 ? "[" + std::to_string(index[i]) + "]" : "");
   return InputError(where + ": " + (table.empty() ? "" : "[" + table + "] ") + parts.back() + suffix + ": " +
                     e.detail());
 }

@@ -41,6 +41,8 @@ class TableReader {
   std::vector<std::string> choices(const std::string& key, const std::vector<std::string>& allowed,
                                    std::vector<std::string> fallback);
   std::optional<TableReader> table(const std::string& key);
+  // An array of tables ([[key]] …), each named "key[i]"; empty when the key is absent.
+  std::vector<TableReader> tables(const std::string& key);
   // The table's keys in file order.
   [[nodiscard]] std::vector<std::string> keys() const;
   // Every key of the table as a number, in file order (for [parameters]).
@@ -73,8 +75,9 @@ class SpecFile {
   TableReader root();
 
   // Runs check() — an options struct's validate(), a problem's constructor — and
-  // turns an InputError naming a field ("sweep.tau_min", "solver.starts") into one
-  // naming the file, the line and the key: "spec.toml:12: [sweep] tau_min: ...".
+  // turns an InputError naming a field ("sweep.tau_min", "solver.starts",
+  // "experiment[1].data.weights") into one naming the file, the line and the key:
+  // "spec.toml:12: [sweep] tau_min: ...".
   template <class Check>
   void validate(Check&& check) const {
     try {

@@ -22,7 +22,7 @@ namespace attain::identification {
 
 class HeldCombination final : public ParameterObjective {
  public:
-  HeldCombination(const IdentificationProblem& p, SensitivityIntegrator& integrator, std::vector<double> weights,
+  HeldCombination(const IdentificationProblem& p, IdentificationWorkspace& integrator, std::vector<double> weights,
                   int pivot, double value)
       : ParameterObjective(p, integrator), w_(std::move(weights)), k_(pivot), c_(value) {
     lo_ = p.theta_lower();

@@ -240,6 +240,16 @@ IdentifiabilityReport analyse_identifiability(const Eigen::MatrixXd& S, const st
     for (Eigen::Index j = 0; j < p; ++j)
       (report.null_space.row(j).norm() <= 1e-6 ? alone : not_determined).push_back(names[static_cast<std::size_t>(j)]);
     out << "Determined alone: " << (alone.empty() ? "none" : join(alone, ", ")) << "\n";
+    if (rank > 0) {
+      // The determined combinations, as few parameters per combination as the row space allows.
+      const Eigen::MatrixXd determined = readable_basis(report.identifiable);
+      std::vector<std::string> combinations;
+      for (Eigen::Index r = 0; r < determined.rows(); ++r) {
+        int terms = 0;
+        combinations.push_back(describe_direction(determined.row(r).transpose(), names, &terms));
+      }
+      out << "Determined combinations: " << join(combinations, "; ") << "\n";
+    }
     out << "Not determined: " << join(not_determined, ", ") << "\n";
     const Eigen::MatrixXd directions = readable_basis(report.null_space);
     for (Eigen::Index r = 0; r < directions.rows(); ++r) {

@@ -45,7 +45,7 @@ class StartSolver {
   using Task = StartTask;
   using Part = StartResult;
   using Result = StartResult;
-  using Scratch = std::unique_ptr<SensitivityIntegrator>;  // each thread owns its CVODES memory
+  using Scratch = std::unique_ptr<IdentificationWorkspace>;  // each thread owns its CVODES memory
 
   StartSolver(const IdentificationProblem& problem, const MultiStartConfig& config) : problem_(problem), c_(config) {}
 
@@ -65,7 +65,7 @@ class StartSolver {
     return t;
   }
   [[nodiscard]] int parts(const StartTask&) const { return 1; }
-  [[nodiscard]] Scratch make_scratch() const { return problem_.make_integrator(); }
+  [[nodiscard]] Scratch make_scratch() const { return problem_.make_workspace(); }
   [[nodiscard]] bool settles(const StartResult&) const { return false; }
   [[nodiscard]] StartResult assemble(const StartTask&, std::vector<std::optional<StartResult>>& parts, Scratch&) const {
     return std::move(*parts.front());
@@ -179,7 +179,7 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
   out.best_cost = out.starts[out.best_start].cost;
 
   // S at the best start, with respect to θ, for the rank and the null space.
-  auto integrator = problem.make_integrator();
+  auto integrator = problem.make_workspace();
   const std::vector<double> theta = problem.theta_from_alpha(out.starts[out.best_start].alpha);
   const int R = problem.num_residuals();
   std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
@@ -193,20 +193,45 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
     for (int i = 0; i < c.starts; ++i)
       if (out.optimum[i] == 0) best_estimates.push_back(out.starts[i].alpha);
     out.identifiability = analyse_identifiability(M, names, best_estimates, c.rank_tolerance);
+    // Each experiment alone: its rows, over the parameters that act on it through x.
+    for (int e = 0; problem.num_experiments() > 1 && e < problem.num_experiments(); ++e) {
+      std::vector<int> columns;
+      for (int j = 0; j < q; ++j)
+        if (problem.acts_on(j, e) && problem.data().estimated[j].quantity != EstimatedQuantity::kNoiseSigma)
+          columns.push_back(j);
+      const int rows = problem.residual_count(e), first = problem.first_residual(e);
+      Eigen::MatrixXd Me(rows, static_cast<Eigen::Index>(columns.size()));
+      std::vector<std::string> names_e;
+      for (std::size_t c2 = 0; c2 < columns.size(); ++c2) {
+        names_e.push_back(names[columns[c2]]);
+        for (int i = 0; i < rows; ++i) Me(i, static_cast<Eigen::Index>(c2)) = M(first + i, columns[c2]);
+      }
+      // No spread: the starts fit the study, not this experiment alone.
+      out.experiment_identifiability.push_back(
+          columns.empty() ? IdentifiabilityReport{} : analyse_identifiability(Me, names_e, {}, c.rank_tolerance));
+      out.experiment_columns.push_back(std::move(columns));
+    }
   }
   return out;
 }
 
 IdentificationFit compute_fit(const IdentificationProblemData& d, const MultiStartOutcome& o) {
   IdentificationFit fit;
-  if (o.best_start < 0 || d.data.t.empty()) return fit;
+  if (o.best_start < 0) return fit;
   const IdentificationProblem problem(d);
-  const std::vector<double> p = problem.full_parameters(o.starts[o.best_start].alpha);
-  const double t_end = d.data.t.back();
-  for (int k = 0; k <= 400; ++k) fit.t.push_back(t_end * k / 400.0);
+  const std::vector<double>& alpha = o.starts[o.best_start].alpha;
   try {
-    fit.x = synthesize_observations(d, p, fit.t, {}, 0);
-    fit.x_at_data = synthesize_observations(d, p, d.data.t, {}, 0);
+    for (int e = 0; e < problem.num_experiments(); ++e) {
+      Experiment x = problem.data().experiments[e];
+      x.x0 = problem.initial_state(alpha, e);
+      const std::vector<double> p = problem.full_parameters(alpha, e);
+      ExperimentFit f;
+      const double t_end = x.data.t.back();
+      for (int k = 0; k <= 400; ++k) f.t.push_back(t_end * k / 400.0);
+      f.x = synthesize_observations(d.model, d.cvodes, x, p, f.t, {}, 0);
+      f.x_at_data = synthesize_observations(d.model, d.cvodes, x, p, x.data.t, {}, 0);
+      fit.experiments.push_back(std::move(f));
+    }
     fit.start = o.best_start;
   } catch (const std::exception&) {
     // A best estimate that cannot be re-integrated has no fit; the rest of the results stand.

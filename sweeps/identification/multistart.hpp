@@ -66,15 +66,23 @@ struct MultiStartOutcome {
   int optima = 0;  // how many distinct optima
   int starts_at_best = 0;
   IdentifiabilityReport identifiability;  // at the best start, w.r.t. θ
+  // A study of several experiments: what each alone determines at the best start, over
+  // the parameters that act on it (its model parameters and initial states; not σ), by
+  // experiment. Empty for one experiment, whose report is the study's.
+  std::vector<IdentifiabilityReport> experiment_identifiability;
+  std::vector<std::vector<int>> experiment_columns;  // the estimated parameters each one's report is over
 };
 
-// The model integrated at the best estimate, to draw it against the data: on a
-// fine grid over [0, last data time] and at the data times.
-struct IdentificationFit {
-  int start = -1;         // the start whose estimate it is; -1: none (no best start, or it cannot be integrated)
-  std::vector<double> t;  // the fine grid
-  std::vector<double> x;  // t.size() × n
+// The model integrated at the best estimate, to draw it against the data: per
+// experiment, on a fine grid over [0, its last data time] and at its data times.
+struct ExperimentFit {
+  std::vector<double> t;          // the fine grid
+  std::vector<double> x;          // t.size() × n
   std::vector<double> x_at_data;  // data times × n
+};
+struct IdentificationFit {
+  int start = -1;  // the start whose estimate it is; -1: none (no best start, or it cannot be integrated)
+  std::vector<ExperimentFit> experiments;
 };
 IdentificationFit compute_fit(const IdentificationProblemData& problem, const MultiStartOutcome& outcome);
 

@@ -68,7 +68,7 @@ double chi2_quantile_1(double level) {
 
 double profile_threshold(const ProfileConfig& c) {
   const double chi2 = chi2_quantile_1(c.level);
-  if (c.identification.problem.data.noise.kind == NoiseKind::kGaussian) return 0.5 * chi2;
+  if (c.identification.problem.noise_kind() == NoiseKind::kGaussian) return 0.5 * chi2;
   const IdentificationProblem p(c.identification.problem);
   const int dof = std::max(1, p.num_residuals() - p.num_parameters());
   const MultiStartConfig& m = c.identification;
@@ -103,7 +103,7 @@ class ProfileSolver {
   using Task = ProfileTask;
   using Part = ProfilePoint;
   using Result = ProfilePoint;
-  using Scratch = std::unique_ptr<SensitivityIntegrator>;
+  using Scratch = std::unique_ptr<IdentificationWorkspace>;
 
   ProfileSolver(const IdentificationProblem& problem, const MultiStartConfig& c,
                 const std::vector<ProfileCombination>& combinations)
@@ -111,7 +111,7 @@ class ProfileSolver {
 
   [[nodiscard]] int task_id(const ProfileTask& t) const { return t.id; }
   [[nodiscard]] int parts(const ProfileTask&) const { return 1; }
-  [[nodiscard]] Scratch make_scratch() const { return problem_.make_integrator(); }
+  [[nodiscard]] Scratch make_scratch() const { return problem_.make_workspace(); }
   [[nodiscard]] bool settles(const ProfilePoint&) const { return false; }
   [[nodiscard]] ProfilePoint assemble(const ProfileTask&, std::vector<std::optional<ProfilePoint>>& parts,
                                       Scratch&) const {
@@ -161,7 +161,7 @@ class ProfileSolver {
 
   // The combination's value held: the member eliminated is the one with the most
   // room (|w_j| times its range) whose value from the warm start is in its bounds.
-  ProfilePoint solve_combination(const ProfileTask& t, ProfilePoint r, SensitivityIntegrator& integrator) const {
+  ProfilePoint solve_combination(const ProfileTask& t, ProfilePoint r, IdentificationWorkspace& integrator) const {
     const int q = problem_.num_parameters();
     const std::vector<double>& w = combinations_[t.parameter - q].weights;
     const std::vector<double> alpha = problem_.alpha_from_theta(t.warm);

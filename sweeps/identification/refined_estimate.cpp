@@ -69,7 +69,7 @@ RefinedEstimate refine_best_estimate(const MultiStartConfig& c, const MultiStart
   // Trouble here is the refinement's status; the starts' results stand.
   try {
     const IdentificationProblem problem(d);
-    auto integrator = problem.make_integrator();
+    auto integrator = problem.make_workspace();
     identification::UnitBoxObjective f(problem, *integrator);
     std::vector<double> v = f.to_unit(problem.theta_from_alpha(best));
     out.cost_before = f.cost(v.data());

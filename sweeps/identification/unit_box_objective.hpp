@@ -23,7 +23,7 @@ namespace attain::identification {
 // solve, its status and its trace are the same for every such map.
 class ParameterObjective : public BoxObjective, public BoxLeastSquares {
  public:
-  ParameterObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator)
+  ParameterObjective(const IdentificationProblem& p, IdentificationWorkspace& integrator)
       : p_(p), integrator_(integrator), q_(p.num_parameters()), R_(p.num_residuals()) {}
   [[nodiscard]] int num_residuals() const override { return R_; }
   // θ at the optimiser's v (an accepted iterate, so a feasible one).
@@ -68,7 +68,7 @@ class ParameterObjective : public BoxObjective, public BoxLeastSquares {
 
  protected:
   const IdentificationProblem& p_;
-  SensitivityIntegrator& integrator_;
+  IdentificationWorkspace& integrator_;
   int q_ = 0, R_ = 0;
   std::string why_;  // the integrator's words for the last failed evaluation
 };
@@ -77,10 +77,10 @@ class ParameterObjective : public BoxObjective, public BoxLeastSquares {
 // weigh alike for the optimiser, whatever their units or scales.
 class UnitBoxObjective final : public ParameterObjective {
  public:
-  UnitBoxObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator)
+  UnitBoxObjective(const IdentificationProblem& p, IdentificationWorkspace& integrator)
       : UnitBoxObjective(p, integrator, p.theta_lower(), p.theta_upper()) {}
   // Other bounds on θ (a profile holds one parameter: equal bounds).
-  UnitBoxObjective(const IdentificationProblem& p, SensitivityIntegrator& integrator, std::vector<double> lower,
+  UnitBoxObjective(const IdentificationProblem& p, IdentificationWorkspace& integrator, std::vector<double> lower,
                    std::vector<double> upper)
       : ParameterObjective(p, integrator), lo_(std::move(lower)), hi_(std::move(upper)) {
     theta_.resize(q_);

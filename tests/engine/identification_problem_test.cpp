@@ -21,10 +21,11 @@ InputSignal robot_input() {
 IdentificationProblemData robot_problem() {
   IdentificationProblemData d;
   d.model = ModelRegistry::builtin().create("cylindrical_robot");
-  d.x0 = {0.15, 0.0, 0.0, 0.0};
-  d.input = robot_input();
-  for (int k = 1; k <= 20; ++k) d.data.t.push_back(0.075 * k);
-  d.data.y.assign(20 * 4, 0.1);  // any data: the derivative checks do not care
+  Experiment& x = d.experiments.emplace_back();
+  x.x0 = {0.15, 0.0, 0.0, 0.0};
+  x.input = robot_input();
+  for (int k = 1; k <= 20; ++k) x.data.t.push_back(0.075 * k);
+  x.data.y.assign(20 * 4, 0.1);  // any data: the derivative checks do not care
   const ModelInfo& info = d.model->info();
   for (const char* name : {"m_k", "m_l", "d0", "M_z", "M_c"}) {
     const int i = info.parameter_index(name);
@@ -42,19 +43,20 @@ TEST(Cvodes, MatchesFineRk4UnderAPiecewiseConstantInput) {
     IdentificationProblemData d = robot_problem();
     d.cvodes.dopri5 = dopri5;
     const IdentificationProblem p(d);
-    auto integrator = p.make_integrator();
+    auto workspace = p.make_workspace();
+    const Experiment& ex = p.data().experiments[0];
     const std::vector<double> params = p.data().model->info().default_parameters();
     std::vector<double> x(20 * 4);
     const IntegrationStatus st =
-        integrator->integrate(params.data(), p.data().x0.data(), p.data().input, p.data().data.t, x.data(), nullptr);
+        workspace->integrators[0]->integrate(params.data(), ex.x0.data(), ex.input, ex.data.t, x.data(), nullptr);
     ASSERT_TRUE(st.ok) << st.message;
     // RK4 with the breakpoints on interval boundaries: 1.5 s in 0.0025 s intervals.
     const ModelPtr m = p.data().model;
     const int N = 600;
     std::vector<double> u(N * 2);
-    for (int j = 0; j < N; ++j) p.data().input.eval((j + 0.5) * 0.0025, &u[2 * j]);
+    for (int j = 0; j < N; ++j) ex.input.eval((j + 0.5) * 0.0025, &u[2 * j]);
     Rk4Workspace ws;
-    rk4_simulate(*m, params.data(), p.data().x0.data(), TimeGrid{1.5, N, 4}, u.data(), ws);
+    rk4_simulate(*m, params.data(), ex.x0.data(), TimeGrid{1.5, N, 4}, u.data(), ws);
     for (int k = 0; k < 20; ++k) {
       const int node = (k + 1) * 30 * 4;  // t_k = 0.075 (k+1) = 30 intervals of 4 steps
       for (int i = 0; i < 4; ++i) EXPECT_NEAR(x[k * 4 + i], ws.nodes[node * 4 + i], 1e-7) << k << "," << i;
@@ -69,7 +71,7 @@ TEST(Dopri5, StatesAreTheSameWithAndWithoutSensitivities) {
   d.cvodes.dopri5 = true;
   d.cvodes.rtol = 1e-6;  // loose: many step-size decisions
   const IdentificationProblem p(d);
-  auto integrator = p.make_integrator();
+  auto integrator = p.make_workspace();
   std::vector<double> alpha;
   for (const auto& e : p.data().estimated) alpha.push_back(p.data().parameters[e.index] * 1.3);
   const std::vector<double> theta = p.theta_from_alpha(alpha);
@@ -90,19 +92,20 @@ TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
       d.cvodes.dopri5 = method == 2;
       if (model == "budworm") {
         d.model = ModelRegistry::builtin().create("budworm");
-        d.x0 = {10000.0, 0.2, 3000.0};
-        d.input = InputSignal::sines({0.5}, {0.3}, {2.0}, {0.0});  // smooth input
-        d.data.t.clear();
-        for (int k = 1; k <= 15; ++k) d.data.t.push_back(0.2 * k);
-        d.data.y.assign(15 * 3, 1.0);
-        d.data.weights = {1e-3, 1.0, 1e-3};
+        Experiment& x = d.experiments[0];
+        x.x0 = {10000.0, 0.2, 3000.0};
+        x.input = InputSignal::sines({0.5}, {0.3}, {2.0}, {0.0});  // smooth input
+        x.data.t.clear();
+        for (int k = 1; k <= 15; ++k) x.data.t.push_back(0.2 * k);
+        x.data.y.assign(15 * 3, 1.0);
+        x.data.weights = {1e-3, 1.0, 1e-3};
         d.estimated.clear();
         const ModelInfo& info = d.model->info();
         for (const char* name : {"a", "beta", "gamma"})
           d.estimated.push_back({name, info.parameter_index(name), 1e-4, 10.0, ParameterScale::kLog});
       }
       const IdentificationProblem p(d);
-      auto integrator = p.make_integrator();
+      auto integrator = p.make_workspace();
       std::vector<double> alpha;
       for (const auto& e : p.data().estimated) alpha.push_back(p.data().parameters[e.index] * 1.05);
       const std::vector<double> theta = p.theta_from_alpha(alpha);
@@ -140,13 +143,13 @@ TEST(IdentificationInput, RejectsBadDataAndParameters) {
     }
   };
   auto d = robot_problem();
-  d.data.y[7] = std::nan("");
+  d.experiments[0].data.y[7] = std::nan("");
   expect_error(d, "data values[7]: nan is not a finite number");
   d = robot_problem();
-  d.data.t[3] = d.data.t[2];
+  d.experiments[0].data.t[3] = d.experiments[0].data.t[2];
   expect_error(d, "data times must increase");
   d = robot_problem();
-  d.data.y.pop_back();
+  d.experiments[0].data.y.pop_back();
   expect_error(d, "the data have 79 values");
   d = robot_problem();
   d.estimated[0].lower = 30.0;
@@ -162,5 +165,150 @@ TEST(IdentificationInput, RejectsBadDataAndParameters) {
   expect_error(d, "estimate.names: parameter '" + d.estimated[1].name + "' is named twice");
 }
 
+namespace {
+
+// The robot as a study of two experiments with every kind of estimated unknown: a shared
+// parameter (log scale), one of the second experiment alone, an initial state of the first,
+// a shared initial state, and two noise levels (one on a log scale), under Gaussian noise.
+IdentificationProblemData robot_study() {
+  IdentificationProblemData d = robot_problem();
+  d.experiments[0].name = "radial";
+  Experiment torque = d.experiments[0];
+  torque.name = "torque";
+  torque.input = InputSignal::piecewise_constant({0.0, 0.4, 1.0}, {0, 3, 0, -3, 0, 3}, 2);
+  torque.data.t.clear();
+  for (int k = 1; k <= 12; ++k) torque.data.t.push_back(0.1 * k);
+  torque.data.y.assign(12 * 4, 0.2);
+  torque.data.weights = {0.0, 0.0, 1.0, 1.0};
+  d.experiments[0].data.weights = {1.0, 1.0, 1.0, 0.0};
+  d.experiments.push_back(torque);
+  for (Experiment& x : d.experiments) {
+    x.data.noise.kind = NoiseKind::kGaussian;
+    x.data.noise.sigma = {0.01, 0.02, 0.03, 0.04};
+  }
+  const ModelInfo& info = d.model->info();
+  d.estimated = {
+      {"m_l", info.parameter_index("m_l"), 0.1, 20.0, ParameterScale::kLog},
+      {"d0@torque", info.parameter_index("d0"), 0.01, 2.0, ParameterScale::kLinear, EstimatedQuantity::kParameter, 1},
+      {"x0.d@radial", 0, -1.0, 1.0, ParameterScale::kLinear, EstimatedQuantity::kInitialState, 0},
+      {"x0.theta_dot", 3, -1.0, 1.0, ParameterScale::kLinear, EstimatedQuantity::kInitialState},
+      {"sigma.theta", 2, 1e-3, 1.0, ParameterScale::kLog, EstimatedQuantity::kNoiseSigma},
+      {"sigma.d", 0, 1e-3, 1.0, ParameterScale::kLinear, EstimatedQuantity::kNoiseSigma},
+  };
+  return d;
+}
+
+// −ln L of the study from its definition: Σ over experiments, observed states and samples
+// of ½((x − y)/σ)² + ln(√(2π) σ), x integrated independently of the problem (CVODES at
+// rtol 1e-10 with no sensitivities).
+double negative_log_likelihood(const IdentificationProblemData& d, const std::vector<double>& alpha) {
+  double nll = 0.0;
+  for (std::size_t e = 0; e < d.experiments.size(); ++e) {
+    const Experiment& x = d.experiments[e];
+    std::vector<double> p = d.parameters, x0 = x.x0, sigma = x.data.noise.sigma;
+    p[1] = alpha[0];
+    if (e == 1) p[2] = alpha[1];
+    if (e == 0) x0[0] = alpha[2];
+    x0[3] = alpha[3];
+    sigma[2] = alpha[4];
+    sigma[0] = alpha[5];
+    CvodesSensitivityIntegrator integrator(d.model.dynamics(), {}, d.cvodes);
+    const std::size_t K = x.data.t.size();
+    std::vector<double> traj(K * 4);
+    EXPECT_TRUE(integrator.integrate(p.data(), x0.data(), x.input, x.data.t, traj.data(), nullptr).ok);
+    for (std::size_t k = 0; k < K; ++k)
+      for (int i = 0; i < 4; ++i) {
+        if (x.data.weights[i] == 0.0) continue;
+        const double z = (traj[k * 4 + i] - x.data.y[k * 4 + i]) / sigma[i];
+        nll += 0.5 * z * z + std::log(std::sqrt(2.0 * M_PI) * sigma[i]);
+      }
+  }
+  return nll;
+}
+
+}  // namespace
+
+// J + c is −ln L, estimated σ's ln σ terms included; its gradient Sᵀr agrees with central
+// differences of −ln L; and every column of S (a shared and a per-experiment parameter,
+// initial states, σ) with central differences of r, by each integrator.
+TEST(IdentificationStudy, ResidualJacobianAndLikelihoodGradientAgreeWithCentralDifferences) {
+  for (const bool dopri5 : {false, true}) {
+    SCOPED_TRACE(dopri5 ? "dopri5" : "cvodes");
+    IdentificationProblemData d = robot_study();
+    d.cvodes.dopri5 = dopri5;
+    const IdentificationProblem p(d);
+    ASSERT_EQ(p.num_experiments(), 2);
+    // 20·4 + 12·4 data rows, then one per estimated σ.
+    ASSERT_EQ(p.num_residuals(), 20 * 4 + 12 * 4 + 2);
+    auto workspace = p.make_workspace();
+    const std::vector<double> alpha = {4.0, 0.4, 0.17, 0.3, 0.05, 0.015};
+    const std::vector<double> theta = p.theta_from_alpha(alpha);
+    const int R = p.num_residuals(), q = p.num_parameters();
+    std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
+    const double J = p.residuals(theta.data(), r.data(), S.data(), *workspace);
+    ASSERT_TRUE(std::isfinite(J));
+    EXPECT_NEAR(J + p.cost_offset(), negative_log_likelihood(p.data(), alpha), 1e-6 * std::abs(J));
+    // d0@torque does not act on the radial experiment, x0.d@radial not on the torque one.
+    for (int i = 0; i < p.residual_count(0); ++i) EXPECT_EQ(S[static_cast<std::size_t>(i) * q + 1], 0.0);
+    for (int i = 0; i < p.residual_count(1); ++i)
+      EXPECT_EQ(S[static_cast<std::size_t>(p.first_residual(1) + i) * q + 2], 0.0);
+    std::vector<double> grad(q, 0.0);
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < q; ++j) grad[j] += S[static_cast<std::size_t>(i) * q + j] * r[i];
+    for (int j = 0; j < q; ++j) {
+      const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
+      std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
+      tp[j] += h;
+      tm[j] -= h;
+      const double Jp = p.residuals(tp.data(), rp.data(), nullptr, *workspace);
+      const double Jm = p.residuals(tm.data(), rm.data(), nullptr, *workspace);
+      for (int i = 0; i < R; ++i) {
+        fd[i] = (rp[i] - rm[i]) / (2 * h);
+        col[i] = S[static_cast<std::size_t>(i) * q + j];
+      }
+      EXPECT_LT(testing::relative_error(col, fd), 1e-5) << d.estimated[j].name;
+      // The likelihood's gradient, from −ln L itself.
+      const double nll_p = negative_log_likelihood(p.data(), p.alpha_from_theta(tp));
+      const double nll_m = negative_log_likelihood(p.data(), p.alpha_from_theta(tm));
+      EXPECT_NEAR(grad[j], (nll_p - nll_m) / (2 * h), 1e-4 * std::max(1.0, std::abs(grad[j]))) << d.estimated[j].name;
+      EXPECT_NEAR(grad[j], (Jp - Jm) / (2 * h), 1e-5 * std::max(1.0, std::abs(grad[j]))) << d.estimated[j].name;
+    }
+  }
+}
+
+TEST(IdentificationStudy, RefusesUnknownsThatCollideOrAreNotThere) {
+  auto expect_error = [](IdentificationProblemData d, const std::string& fragment) {
+    try {
+      IdentificationProblem p(std::move(d));
+      ADD_FAILURE() << "accepted; expected '" << fragment << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  IdentificationProblemData d = robot_study();
+  d.estimated.push_back(d.estimated[0]);
+  d.estimated.back().name = "m_l@radial";
+  d.estimated.back().experiment = 0;
+  expect_error(d, "'m_l' and 'm_l@radial' estimate the same unknown");
+  d = robot_study();
+  d.estimated[5].index = 3;  // θ' is observed in neither experiment's likelihood … but in torque's
+  d.experiments[1].data.weights[3] = 0.0;
+  expect_error(d, "'sigma.d' is the noise of a state no experiment observes");
+  d = robot_study();
+  d.estimated[5].lower = 0.0;
+  expect_error(d, "'sigma.d' is a standard deviation, so its lower bound must be positive");
+  d = robot_study();
+  d.experiments[1].data.noise.kind = NoiseKind::kLeastSquares;
+  expect_error(d, "share one noise model");
+  d = robot_study();
+  d.experiments[1].x0.pop_back();
+  expect_error(d, "experiment[1].x0");
+  d = robot_study();
+  d.experiments[1].data.t[4] = 0.0;
+  expect_error(d, "experiment 'torque': data times must increase");
+  d = robot_study();
+  d.estimated[1].experiment = 2;
+  expect_error(d, "'d0@torque' belongs to experiment 2; the study has 2");
+}
 }  // namespace
 }  // namespace attain

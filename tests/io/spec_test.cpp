@@ -189,7 +189,7 @@ TEST(IdentifySpec, ReadsAGoodSpecWithACsvFile) {
   text.replace(text.find("DATA"), 4, data);
   const std::string path = write_spec(text);
   const spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
-  EXPECT_EQ(s.config.problem.data.t, (std::vector<double>{0.5, 1.0, 1.5}));
+  EXPECT_EQ(s.config.problem.experiments[0].data.t, (std::vector<double>{0.5, 1.0, 1.5}));
   EXPECT_EQ(s.config.problem.estimated[0].scale, ParameterScale::kLog);
   EXPECT_EQ(s.config.starts, 4);
   std::filesystem::remove(path);
@@ -205,8 +205,8 @@ TEST(IdentifySpec, ReadingTouchesNoDataAndBuildsNoModel) {
   text.replace(text.find("DATA"), 4, missing);
   const std::string path = write_spec(text);
   spec::IdentifySpec s = spec::read_identify_spec(path, ModelRegistry::builtin());
-  EXPECT_EQ(s.data.file, missing);
-  EXPECT_TRUE(s.config.problem.data.t.empty());
+  EXPECT_EQ(s.data.at(0).file, missing);
+  EXPECT_TRUE(s.config.problem.experiments[0].data.t.empty());
   try {
     data::load_data(s);
     ADD_FAILURE() << "loaded a missing file";
@@ -231,10 +231,10 @@ lower = [0.5]
 upper = [2.0]
 )");
   spec::IdentifySpec t = spec::read_identify_spec(synth, ModelRegistry::builtin());
-  EXPECT_EQ(t.config.problem.data.t, (std::vector<double>{0.5, 1.0, 1.5, 2.0}));
-  EXPECT_TRUE(t.config.problem.data.y.empty());
+  EXPECT_EQ(t.config.problem.experiments[0].data.t, (std::vector<double>{0.5, 1.0, 1.5, 2.0}));
+  EXPECT_TRUE(t.config.problem.experiments[0].data.y.empty());
   data::load_data(t);
-  EXPECT_EQ(t.config.problem.data.y.size(), 8u);
+  EXPECT_EQ(t.config.problem.experiments[0].data.y.size(), 8u);
   std::filesystem::remove(synth);
 
   const std::string inline_spec = write_spec(R"(description = "x' = -k x"

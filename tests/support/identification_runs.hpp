@@ -20,7 +20,7 @@ inline spec::IdentifySpec load(const std::string& name) {
 // J, and ∇J = Sᵀr, at θ, from the problem itself.
 inline double cost_at(const IdentificationProblem& p, const std::vector<double>& theta,
                       std::vector<double>* grad = nullptr) {
-  auto integrator = p.make_integrator();
+  auto integrator = p.make_workspace();
   const int R = p.num_residuals(), q = p.num_parameters();
   std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
   const double J = p.residuals(theta.data(), r.data(), grad ? S.data() : nullptr, *integrator);

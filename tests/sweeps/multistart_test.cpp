@@ -96,7 +96,7 @@ TEST(MultiStart, BudwormCaseBIsRecoveredToTheThesisPrecision) {
 TEST(RefinedEstimate, NoiseFreeDataGiveTheTruthToEightDigits) {
   const auto truth_of = [](const spec::IdentifySpec& s) {
     std::vector<double> t;
-    for (const auto& e : s.config.problem.estimated) t.push_back(s.data.true_parameters[e.index]);
+    for (const auto& e : s.config.problem.estimated) t.push_back(s.data.at(0).true_parameters[e.index]);
     return t;
   };
   const auto relative = [](double x, double truth) { return std::abs(x - truth) / std::abs(truth); };
@@ -147,9 +147,10 @@ TEST(RefinedEstimate, NoiseFreeDataGiveTheTruthToEightDigits) {
 // tolerance's level, J* ≈ 1e-14.)
 void fit_own_integration(spec::IdentifySpec& s) {
   IdentificationProblemData& d = s.config.problem;
-  const auto integrator = IdentificationProblem(d).make_integrator();
-  const IntegrationStatus st =
-      integrator->integrate(d.parameters.data(), d.x0.data(), d.input, d.data.t, d.data.y.data(), nullptr);
+  const auto workspace = IdentificationProblem(d).make_workspace();
+  Experiment& x = d.experiments[0];
+  const IntegrationStatus st = workspace->integrators[0]->integrate(d.parameters.data(), x.x0.data(), x.input, x.data.t,
+                                                                    x.data.y.data(), nullptr);
   ASSERT_TRUE(st.ok) << st.message;
 }
 

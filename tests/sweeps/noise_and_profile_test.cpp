@@ -234,7 +234,7 @@ TEST(Profiles, AHeldCombinationsGradientMatchesFiniteDifferences) {
   // The budworm's log-scale parameters: the chain rule through exp and the elimination.
   const spec::IdentifySpec s = load("identify_budworm_B.toml");
   const IdentificationProblem p(s.config.problem);
-  auto integrator = p.make_integrator();
+  auto integrator = p.make_workspace();
   const std::vector<double> w{2.0, 0.0, -1.0};  // 2a − γ held at its value at α = (0.6, 1.2e-3, 1.3)
   for (int pivot : {0, 2}) {
     identification::HeldCombination f(p, *integrator, w, pivot, 2 * 0.6 - 1.3);

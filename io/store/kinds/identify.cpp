@@ -1,5 +1,6 @@
 #include "io/store/kinds/identify.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -203,6 +204,53 @@ const AttributeSchema<IdentificationFit>& fit_schema() {
   return schema;
 }
 
+// /identify/experiments of a study: its experiments in order, each a group by its name.
+struct ExperimentsAttributes {
+  std::vector<std::string> names;
+};
+const AttributeSchema<ExperimentsAttributes>& experiments_schema() {
+  using E = ExperimentsAttributes;
+  static const AttributeSchema<E> schema = {
+      attr<E>("names", "the study's experiments in order, each a group of this name", &E::names),
+  };
+  return schema;
+}
+
+// /identify/experiments/<name>/identifiability: what the experiment alone determines.
+struct ExperimentIdentifiability {
+  std::vector<std::string> parameter_names;
+  int rank = 0;
+  std::string summary;
+};
+const AttributeSchema<ExperimentIdentifiability>& experiment_identifiability_schema() {
+  using X = ExperimentIdentifiability;
+  static const AttributeSchema<X> schema = {
+      attr<X>("parameter_names", "the estimated parameters that act on this experiment (the columns of its S)",
+              &X::parameter_names),
+      attr<X>("rank", "the rank of this experiment's S alone at the study's best start", &X::rank),
+      attr<X>("summary", "what this experiment alone determines, in words", &X::summary),
+  };
+  return schema;
+}
+
+// An experiment's data as used (t, y, the weights and form) into `parent`/data.
+void write_data_group(H5::Group& parent, const Observations& o, int n) {
+  H5::Group data = parent.createGroup("data");
+  const auto K = static_cast<hsize_t>(o.t.size());
+  h5::write(data, "t", o.t, {K});
+  h5::write(data, "y", o.y, {K, static_cast<hsize_t>(n)}, true, 4096);  // read whole: not a chunk per sample
+  write_attributes(data, data_schema(), DataAttributes{o.weights, o.integral ? "integral" : "sum"});
+}
+
+// An experiment's fitted trajectory at the best estimate into `parent`/fit.
+void write_fit_group(H5::Group& parent, const IdentificationFit& fit, const ExperimentFit& f, std::size_t K, int n) {
+  H5::Group g = parent.createGroup("fit");
+  h5::write(g, "t", f.t, {static_cast<hsize_t>(f.t.size())});
+  h5::write(g, "x", f.x, {static_cast<hsize_t>(f.t.size()), static_cast<hsize_t>(n)});
+  h5::write(g, "x_at_data", f.x_at_data, {static_cast<hsize_t>(K), static_cast<hsize_t>(n)});
+  write_attributes(g, fit_schema(), fit);
+}
+
 }  // namespace
 
 const AttributeSchema<RefinedAttributes>& refined_attributes_schema() {
@@ -248,8 +296,16 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
   if (g.nameExists("identifiability"))
     id.singular_values = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
   if (f.nameExists("/identify/data/t")) {
-    id.data_t = h5::read_doubles(f.openGroup("/identify/data"), "t");
-    id.data_y = h5::read_doubles(f.openGroup("/identify/data"), "y");
+    const H5::Group data = f.openGroup("/identify/data");
+    id.data.push_back({"", h5::read_doubles(data, "t"), h5::read_doubles(data, "y")});
+  } else if (g.nameExists("experiments")) {
+    const H5::Group all = g.openGroup("experiments");
+    ExperimentsAttributes order;
+    read_attributes(all, experiments_schema(), order);
+    for (const std::string& name : order.names) {
+      const H5::Group data = all.openGroup(name).openGroup("data");
+      id.data.push_back({name, h5::read_doubles(data, "t"), h5::read_doubles(data, "y")});
+    }
   }
   if (g.nameExists("refined")) {
     const H5::Group r = g.openGroup("refined");
@@ -323,29 +379,49 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   write_attributes(id_group, identifiability_schema(), r);
 
   const IdentificationProblem problem(d);
-  const bool gaussian = d.data.noise.kind == NoiseKind::kGaussian;
+  const bool gaussian = d.noise_kind() == NoiseKind::kGaussian;
   a.noise_model = gaussian ? "gaussian" : "least_squares";
-  a.objective = gaussian ? "negative log-likelihood -ln L = cost + cost_offset (Gaussian noise, sigma given)"
+  const bool sigma_estimated = std::any_of(d.estimated.begin(), d.estimated.end(), [](const EstimatedParameter& e) {
+    return e.quantity == EstimatedQuantity::kNoiseSigma;
+  });
+  a.objective = gaussian ? std::string("negative log-likelihood -ln L = cost + cost_offset (Gaussian noise, sigma ") +
+                               (sigma_estimated ? "estimated: cost holds its ln sigma terms)" : "given)")
                          : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2";
-  if (gaussian) a.noise_sigma = d.data.noise.sigma;
+  if (gaussian) a.noise_sigma = d.experiments.front().data.noise.sigma;
   a.cost_offset = problem.cost_offset();
   write_attributes(g, identify_attributes_schema(), a);
   write_pypesto_layout(file, config, search_scale, o, problem.cost_offset(), pypesto_history);
 
-  // The data as used, so that the study can be rerun from this file alone.
-  H5::Group data = file.createGroup("/identify/data");
-  const auto K = static_cast<hsize_t>(d.data.t.size());
-  h5::write(data, "t", d.data.t, {K});
-  h5::write(data, "y", d.data.y, {K, static_cast<hsize_t>(n)}, true, 4096);  // read whole: not a chunk per sample
-  write_attributes(data, data_schema(), DataAttributes{d.data.weights, d.data.integral ? "integral" : "sum"});
-
-  // The fitted trajectory at the best estimate, on a fine grid and at the data times.
-  if (fit.start >= 0) {
-    H5::Group f = file.createGroup("/identify/fit");
-    h5::write(f, "t", fit.t, {static_cast<hsize_t>(fit.t.size())});
-    h5::write(f, "x", fit.x, {static_cast<hsize_t>(fit.t.size()), static_cast<hsize_t>(n)});
-    h5::write(f, "x_at_data", fit.x_at_data, {K, static_cast<hsize_t>(n)});
-    write_attributes(f, fit_schema(), fit);
+  // The data as used, so that the study can be rerun from this file alone, and the
+  // fitted trajectory at the best estimate, on a fine grid and at the data times: where
+  // a one-experiment file has always kept them, or per experiment of a study.
+  const bool fitted = fit.start >= 0 && fit.experiments.size() == d.experiments.size();
+  if (d.experiments.size() == 1) {
+    H5::Group identify = file.openGroup("/identify");
+    write_data_group(identify, d.experiments[0].data, n);
+    if (fitted) write_fit_group(identify, fit, fit.experiments[0], d.experiments[0].data.t.size(), n);
+  } else {
+    H5::Group all = file.createGroup("/identify/experiments");
+    ExperimentsAttributes order;
+    for (std::size_t e = 0; e < d.experiments.size(); ++e) {
+      const Experiment& x = d.experiments[e];
+      order.names.push_back(x.name);
+      H5::Group eg = all.createGroup(x.name);
+      h5::write(eg, "x0", x.x0, {static_cast<hsize_t>(n)});
+      write_data_group(eg, x.data, n);
+      if (fitted) write_fit_group(eg, fit, fit.experiments[e], x.data.t.size(), n);
+      if (e < o.experiment_identifiability.size()) {
+        const IdentifiabilityReport& re = o.experiment_identifiability[e];
+        H5::Group ig = eg.createGroup("identifiability");
+        h5::write(ig, "singular_values", re.singular_values, {static_cast<hsize_t>(re.singular_values.size())});
+        ExperimentIdentifiability xa;
+        for (int j : o.experiment_columns[e]) xa.parameter_names.push_back(d.estimated[j].name);
+        xa.rank = re.rank;
+        xa.summary = re.summary;
+        write_attributes(ig, experiment_identifiability_schema(), xa);
+      }
+    }
+    write_attributes(all, experiments_schema(), order);
   }
   // The best estimate re-solved at a tight tolerance, beside the multistart's.
   {

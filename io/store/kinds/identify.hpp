@@ -71,8 +71,14 @@ struct IdentifyFile {
   IdentifyAttributes identify;
   std::vector<StartResult> starts;
   std::vector<double> singular_values;
-  std::vector<double> data_t, data_y;  // the data as the run used them (empty in older files)
-  bool has_refined = false;            // older files have no /identify/refined
+  // The data as the run used them, per experiment (one, named "", in a one-experiment
+  // file; none in older files).
+  struct ExperimentData {
+    std::string name;
+    std::vector<double> t, y;
+  };
+  std::vector<ExperimentData> data;
+  bool has_refined = false;  // older files have no /identify/refined
   RefinedAttributes refined;
   std::vector<double> refined_estimates;  // empty when it was not solved
 };

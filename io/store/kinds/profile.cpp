@@ -166,7 +166,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
     a.parameter_scales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
   }
   a.parameter_names = names;
-  const bool gaussian = d.data.noise.kind == NoiseKind::kGaussian;
+  const bool gaussian = d.noise_kind() == NoiseKind::kGaussian;
   a.theta_hat = config.theta_hat;
   a.best_cost = config.best_cost;
   a.cost_offset = problem.cost_offset();
