@@ -1,10 +1,13 @@
-// How often the profile-likelihood intervals hold the truth: the budworm's case B
-// (specs/identify_budworm_B_noise.toml) on DRAWS data sets of Gaussian noise of
-// known sigma, each identified (its multi-start) and profiled; a 95 % interval
-// should hold the true value in about 95 % of the draws, per parameter. The
-// Hessian's intervals (theta ± z sigma from (SᵀS)⁻¹) are counted beside them.
-// Usage: bench_profile_coverage [DRAWS] [LEVEL]   (default 50 draws, 0.95)
+// How often the profile-likelihood intervals hold the truth: a spec of synthetic Gaussian
+// data (default the budworm's case B of known sigma, specs/identify_budworm_B_noise.toml;
+// specs/identify_budworm_sigma_x0.toml estimates the noise levels and an initial state
+// too) on DRAWS data sets, each identified (its multi-start) and profiled; a 95 % interval
+// should hold the true value in about 95 % of the draws, per parameter. The truth is the
+// spec's own: its true parameters, its x0, its synthetic noise's sigma. The Hessian's
+// intervals (theta ± z sigma from (SᵀS)⁻¹) are counted beside them.
+// Usage: bench_profile_coverage [DRAWS] [LEVEL] [SPEC]   (default 50 draws, 0.95)
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,10 +25,29 @@ int main(int argc, char** argv) {
   using namespace attain;
   const int draws = argc > 1 ? std::atoi(argv[1]) : 50;
   const double level = argc > 2 ? std::atof(argv[2]) : 0.95;
-  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B_noise.toml");
+  const std::string spec_name = argc > 3 ? argv[3] : "identify_budworm_B_noise.toml";
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/" + spec_name);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::vector<double> truth_alpha{0.5, 1e-3, 1.0};
-  std::vector<int> held(3, 0), held_hessian(3, 0), closed(3, 0);
+  if (text.find("seed = 7") == std::string::npos) {
+    std::fprintf(stderr, "%s: its [data] has no 'seed = 7' to vary\n", spec_name.c_str());
+    return 2;
+  }
+  std::vector<double> truth_alpha;
+  std::vector<std::string> names;
+  {
+    const spec::IdentifySpec s = data::read_identify_study_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml",
+                                                                text, ModelRegistry::builtin());
+    for (const EstimatedParameter& e : s.config.problem.estimated) {
+      const int x = std::max(e.experiment, 0);
+      names.push_back(e.name);
+      truth_alpha.push_back(e.quantity == EstimatedQuantity::kParameter ? s.data[x].true_parameters[e.index]
+                            : e.quantity == EstimatedQuantity::kInitialState
+                                ? s.config.problem.experiments[x].x0[e.index]
+                                : s.data[x].noise.at(e.index));
+    }
+  }
+  const std::size_t q = names.size();
+  std::vector<int> held(q, 0), held_hessian(q, 0), closed(q, 0);
   const auto t0 = std::chrono::steady_clock::now();
   for (int seed = 1; seed <= draws; ++seed) {
     std::string spec = text;
@@ -45,8 +67,9 @@ int main(int argc, char** argv) {
     c.level = level;
     const ProfileOutcome r = run_profiles(c);
     const std::vector<double> truth = p.theta_from_alpha(truth_alpha);
-    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> H(c.hessian.data());
-    const Eigen::Matrix3d C = H.inverse();
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> H(
+        c.hessian.data(), static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(q));
+    const Eigen::MatrixXd C = H.inverse();
     const double z = std::sqrt(chi2_quantile_1(level));
     for (const ParameterProfile& prof : r.profiles) {
       const int j = prof.parameter;
@@ -58,14 +81,13 @@ int main(int argc, char** argv) {
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("CPU: %s; budworm case B, Gaussian noise of known sigma, %d draws, level %.2f, %.1f s\n\n",
-              bench::cpu_name().c_str(), draws, level, seconds);
+  std::printf("CPU: %s; %s, %d draws, level %.2f, %.1f s\n\n", bench::cpu_name().c_str(), spec_name.c_str(), draws,
+              level, seconds);
   std::printf(
       "| parameter | profile intervals holding the truth | closed at both ends | Hessian intervals holding it |\n");
   std::printf("|---|---:|---:|---:|\n");
-  const char* names[] = {"a", "beta", "gamma"};
-  for (int j = 0; j < 3; ++j)
-    std::printf("| %s | %d / %d (%.0f %%) | %d | %d / %d (%.0f %%) |\n", names[j], held[j], draws,
+  for (std::size_t j = 0; j < q; ++j)
+    std::printf("| %s | %d / %d (%.0f %%) | %d | %d / %d (%.0f %%) |\n", names[j].c_str(), held[j], draws,
                 100.0 * held[j] / draws, closed[j], held_hessian[j], draws, 100.0 * held_hessian[j] / draws);
   // The binomial spread of the count at the nominal level, for reading the table.
   const double sd = std::sqrt(draws * level * (1 - level));

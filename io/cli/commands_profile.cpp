@@ -96,8 +96,8 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   return id;
 }
 
-// "m_k+m_l", "2*a - 0.5*b": terms of an optional number, '*', and an estimated
-// parameter's name, joined by + or -. InputError naming --combination otherwise.
+// "m_k+m_l", "2*a - 0.5*b", "x0.E - k@radial": terms of an optional number, '*', and an
+// estimated parameter's name, joined by + or -. InputError naming --combination otherwise.
 ProfileCombination parse_combination(const std::string& text, const std::vector<EstimatedParameter>& est) {
   ProfileCombination c;
   c.weights.assign(est.size(), 0.0);
@@ -110,7 +110,7 @@ ProfileCombination parse_combination(const std::string& text, const std::vector<
   };
   // A term: an optional sign, an optional number and '*', a name.
   static const std::regex term(
-      R"(([+-]?)(?:((?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\*)?([A-Za-z_][A-Za-z0-9_]*))");
+      R"(([+-]?)(?:((?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\*)?([A-Za-z_][A-Za-z0-9_.@]*))");
   int terms = 0;
   for (auto at = c.name.cbegin(); at != c.name.cend();) {
     std::smatch m;

@@ -196,6 +196,13 @@ json identify_summary(const store::IdentifyFile& file) {
     j["best_estimate"] = b;
   }
   j["singular_values"] = file.singular_values;
+  if (!file.experiments.empty()) {
+    json all = json::array();
+    for (const auto& x : file.experiments)
+      all.push_back(
+          {{"name", x.name}, {"parameter_names", x.parameter_names}, {"rank", x.rank}, {"summary", x.summary}});
+    j["experiments"] = all;
+  }
   if (file.has_refined) {
     const store::RefinedAttributes& r = file.refined;
     json rj;
@@ -252,6 +259,16 @@ void print_identify(const json& j) {
   std::istringstream lines(j["summary"].get<std::string>());
   std::string line;
   while (std::getline(lines, line)) std::cout << "  " << line << '\n';
+  if (j.contains("experiments")) {
+    std::vector<int> ranks;
+    for (const json& x : j["experiments"]) {
+      std::cout << experiment_identifiability_lines(x["name"].get<std::string>(), x["rank"].get<int>(),
+                                                    static_cast<int>(x["parameter_names"].size()),
+                                                    x["summary"].get<std::string>());
+      ranks.push_back(x["rank"].get<int>());
+    }
+    std::cout << design_identifiability_line(j["rank"].get<int>(), ranks);
+  }
   std::cout << "  data: " << j["data_source"].get<std::string>() << '\n';
 }
 

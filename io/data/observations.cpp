@@ -115,6 +115,10 @@ void load_data(spec::IdentifySpec& s) {
       x.data.y = std::move(o.y);
     } else {
       s.file->validate([&] {
+        // The initial state's length before it is integrated, named as the spec names it.
+        const bool study = d.experiments.size() > 1 || !x.name.empty();
+        require_size(study ? "experiment[" + std::to_string(e) + "].x0" : "problem.x0", x.x0, d.model->num_states(),
+                     "model '" + d.model->name() + "' states");
         x.data.y =
             synthesize_observations(d.model, d.cvodes, x, source.true_parameters, x.data.t, source.noise, source.seed);
       });

@@ -98,6 +98,46 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
   fs::remove(prof);
 }
 
+// A study's file: its experiments' data come back from the file, and the names of a
+// study's unknowns (x0.<state>, sigma.<state>, name@experiment) profile like any parameter.
+TEST(ProfileCli, AStudysUnknownsAndCombinationsProfileFromItsFile) {
+  const std::string id = temp_path("two.h5"), prof = temp_path("two_prof.h5");
+  ASSERT_EQ(run("identify " + std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_robot_two_experiments.toml -o " + id +
+                " --threads 2")
+                .status,
+            0);
+  const CliRun r = run("profile " + id + " -o " + prof + " --threads 2 --parameters m_k --combination m_k+m_l");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<double> lo = doubles(prof, "/profile/intervals/lower"),
+                            hi = doubles(prof, "/profile/intervals/upper");
+  ASSERT_EQ(lo.size(), 2u);
+  EXPECT_LT(lo[1], 8.3);  // m_k + m_l = 3.7 + 4.6, which the design determines
+  EXPECT_GT(hi[1], 8.3);
+  EXPECT_LT(hi[1] - lo[1], 1e-3);
+  EXPECT_FALSE(hi[0] - lo[0] < 1.0) << lo[0] << ", " << hi[0];  // m_k alone is not determined: open (NaN) or wide
+  fs::remove(id);
+  fs::remove(prof);
+
+  // Estimated noise levels and an initial state: each interval holds the truth.
+  ASSERT_EQ(run("identify " + std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_sigma_x0.toml -o " + id +
+                " --threads 2")
+                .status,
+            0);
+  const CliRun s = run("profile " + id + " -o " + prof + " --threads 2 --parameters x0.E,sigma.B --combination " +
+                       "'sigma.S - 300*x0.E'");
+  ASSERT_EQ(s.status, 0) << s.output;
+  const std::vector<double> slo = doubles(prof, "/profile/intervals/lower"),
+                            shi = doubles(prof, "/profile/intervals/upper");
+  ASSERT_EQ(slo.size(), 3u);
+  const std::vector<double> truth{0.2, 100.0, 30.0 - 300 * 0.2};
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_LT(slo[j], truth[j]) << j;
+    EXPECT_GT(shi[j], truth[j]) << j;
+  }
+  fs::remove(id);
+  fs::remove(prof);
+}
+
 // The identification's integrator as its file names it: by its code through the file's
 // /enumerations/integrator (here reversed, and the word beside it wrong), or, in a file
 // without the codes, by the word, which must then be one attain knows.

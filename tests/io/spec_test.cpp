@@ -404,5 +404,101 @@ TEST(IdentifySpec, RejectsAParameterNamedTwiceAndBadTolerances) {
                            {"[multistart] distance_tolerance", "non-negative"});
 }
 
+const char* kStudy = R"(model = "harmonic_oscillator"
+[[experiment]]
+name = "slow"
+x0 = [1.0, 0.0]
+[experiment.input]
+kind = "constant"
+value = [0.0]
+[experiment.data]
+t_end = 2.0
+samples = 4
+[[experiment]]
+name = "pushed"
+x0 = [0.0, 0.5]
+[experiment.parameters]
+omega = 1.5
+[experiment.input]
+kind = "constant"
+value = [0.5]
+[experiment.data]
+t_end = 3.0
+samples = 6
+weights = [1.0, 0.0]
+[noise]
+model = "gaussian"
+sigma = [0.1, 0.1]
+[estimate]
+names = ["omega@slow", "x0.x1@pushed", "sigma.x1"]
+lower = [0.5, -1.0, 0.01]
+upper = [2.0, 1.0, 1.0]
+scale = ["log", "linear", "log"]
+)";
+
+void expect_study_rejected(const std::string& text, const std::vector<std::string>& fragments) {
+  const std::string path = write_spec(text);
+  try {
+    (void)data::read_identify_study(path, ModelRegistry::builtin());
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const InputError& e) {
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "'" << f << "' not in: " << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(IdentifySpec, ReadsAStudyOfExperiments) {
+  const std::string path = write_spec(kStudy);
+  const spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
+  std::filesystem::remove(path);
+  const IdentificationProblemData& d = s.config.problem;
+  ASSERT_EQ(d.experiments.size(), 2u);
+  EXPECT_EQ(d.experiments[1].name, "pushed");
+  EXPECT_EQ(d.experiments[1].x0, (std::vector<double>{0.0, 0.5}));
+  EXPECT_EQ(d.experiments[1].parameters[0], 1.5);  // its own omega
+  EXPECT_EQ(d.experiments[0].parameters[0], d.parameters[0]);
+  EXPECT_EQ(d.experiments[1].data.t.size(), 6u);
+  EXPECT_EQ(d.experiments[1].data.y.size(), 12u);
+  EXPECT_EQ(d.experiments[1].data.weights, (std::vector<double>{1.0, 0.0}));
+  EXPECT_EQ(d.experiments[1].data.noise.kind, NoiseKind::kGaussian);
+  ASSERT_EQ(d.estimated.size(), 3u);
+  EXPECT_EQ(d.estimated[0].experiment, 0);
+  EXPECT_EQ(d.estimated[0].quantity, EstimatedQuantity::kParameter);
+  EXPECT_EQ(d.estimated[1].quantity, EstimatedQuantity::kInitialState);
+  EXPECT_EQ(d.estimated[1].experiment, 1);
+  EXPECT_EQ(d.estimated[2].quantity, EstimatedQuantity::kNoiseSigma);
+  EXPECT_EQ(d.estimated[2].experiment, -1);
+  // The pushed experiment's x(t) under its own omega = 1.5 from its own x0: x1 = 0.5/1.5 sin(1.5 t) + 0.5/1.5² (1 −
+  // cos 1.5 t).
+  const double t = 3.0, w = 1.5;
+  EXPECT_NEAR(d.experiments[1].data.y[5 * 2], 0.5 / w * std::sin(w * t) + 0.5 / (w * w) * (1 - std::cos(w * t)), 1e-9);
+  EXPECT_NE(s.data_source.find("slow: synthesized"), std::string::npos) << s.data_source;
+}
+
+TEST(IdentifySpec, RefusesABadStudyNamingTheKey) {
+  expect_study_rejected(replace(kStudy, "\"omega@slow\"", "\"omega@fast\""),
+                        {"[estimate] names", "'omega@fast': the study has no experiment 'fast'", "slow, pushed"});
+  expect_study_rejected(replace(kStudy, "\"x0.x1@pushed\"", "\"x0.x9@pushed\""),
+                        {"model 'harmonic_oscillator' has no state 'x9'", "its states: x1, x2"});
+  expect_study_rejected(replace(kStudy, "name = \"pushed\"", "name = \"slow\""), {"two experiments are named 'slow'"});
+  expect_study_rejected(replace(kStudy, "name = \"pushed\"", "name = \"pushed on\""), {"'pushed on' is not a name"});
+  expect_study_rejected(replace(kStudy, "[noise]", "[problem]\nx0 = [1.0, 0.0]\n[noise]"),
+                        {"a study of [[experiment]] tables gives each experiment its own x0"});
+  expect_study_rejected(
+      replace(replace(kStudy, "model = \"gaussian\"", "model = \"least_squares\""), "sigma = [0.1, 0.1]", ""),
+      {"'sigma.x1' estimates a noise level", "[noise] model = \"gaussian\""});
+  // Found by the problem after reading, located at the experiment's own line.
+  expect_study_rejected(replace(kStudy, "x0 = [0.0, 0.5]", "x0 = [0.0, 0.5, 1.0]"), {":13:", "[experiment[1]] x0"});
+  expect_study_rejected(replace(kStudy, "samples = 6", "samples = 6\nsample = 7"),
+                        {"[experiment[1].data]", "did you mean 'samples'"});
+  // A one-experiment spec has no experiment to name.
+  const std::string data = write_spec(kCsv);
+  std::string single = replace(kIdentify, "DATA", data);
+  expect_study_rejected(replace(single, "names = [\"omega\"]", "names = [\"omega@a\"]"),
+                        {"names an experiment, but the spec has one ([problem])"});
+  std::filesystem::remove(data);
+}
+
 }  // namespace
 }  // namespace attain

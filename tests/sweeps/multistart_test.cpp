@@ -319,5 +319,55 @@ TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(one.optimum, two.optimum);
 }
 
+// The robot from two experiments (specs/identify_robot_two_experiments.toml): the radial
+// one alone determines one combination (m_k + m_l), the torque one two, the design all
+// three that the dynamics depend on; the refined estimate gives each to 1e-8 of the truth.
+TEST(IdentificationStudy, TwoRobotExperimentsDetermineMoreThanEitherAlone) {
+  spec::IdentifySpec s = load("identify_robot_two_experiments.toml");
+  s.config.starts = 24;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  EXPECT_EQ(o.identifiability.rank, 3);
+  ASSERT_EQ(o.experiment_identifiability.size(), 2u);
+  EXPECT_EQ(o.experiment_identifiability[0].rank, 1);
+  EXPECT_EQ(o.experiment_identifiability[1].rank, 2);
+  EXPECT_NE(o.experiment_identifiability[0].summary.find("Determined combinations: 1·m_k + 1·m_l"), std::string::npos)
+      << o.experiment_identifiability[0].summary;
+  // The radial experiment alone leaves d0, M_z and M_c out of the fit altogether.
+  for (const char* p : {"Does not change the fit at all: 1·d0", "Does not change the fit at all: 1·M_z"})
+    EXPECT_NE(o.experiment_identifiability[0].summary.find(p), std::string::npos) << p;
+  const RefinedEstimate r = refine_best_estimate(s.config, o);
+  ASSERT_TRUE(r.solved) << r.status.text() << r.skipped;
+  const Eigen::Vector3d got = robot_combinations(r.alpha), want = robot_combinations({3.7, 4.6, 0.37, 0.28, 0.09});
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(got[k] - want[k]) / want[k], 1e-8) << "combination " << k;
+  // The same starts spread along the set the design leaves free (m_k against m_l).
+  double lo = 1e300, hi = -1e300;
+  for (std::size_t i = 0; i < o.starts.size(); ++i)
+    if (o.optimum[i] == 0) {
+      lo = std::min(lo, o.starts[i].alpha[0]);
+      hi = std::max(hi, o.starts[i].alpha[0]);
+    }
+  EXPECT_GT(hi - lo, 1.0);
+}
+
+TEST(IdentificationStudy, ResultsDoNotDependOnTheThreadCount) {
+  spec::IdentifySpec s = load("identify_robot_two_experiments.toml");
+  s.config.starts = 6;
+  s.config.threads = 1;
+  const MultiStartOutcome one = run_multistart(s.config);
+  s.config.threads = 2;
+  const MultiStartOutcome two = run_multistart(s.config);
+  ASSERT_EQ(one.starts.size(), two.starts.size());
+  for (std::size_t i = 0; i < one.starts.size(); ++i) {
+    EXPECT_EQ(one.starts[i].alpha, two.starts[i].alpha);
+    EXPECT_EQ(one.starts[i].cost, two.starts[i].cost);
+  }
+  EXPECT_EQ(one.optimum, two.optimum);
+  ASSERT_EQ(one.experiment_identifiability.size(), two.experiment_identifiability.size());
+  for (std::size_t e = 0; e < one.experiment_identifiability.size(); ++e)
+    EXPECT_EQ(one.experiment_identifiability[e].singular_values, two.experiment_identifiability[e].singular_values);
+}
+
 }  // namespace
 }  // namespace attain

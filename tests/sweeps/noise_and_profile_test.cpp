@@ -16,6 +16,7 @@
 #include "sweeps/identification/held_combination.hpp"
 #include "sweeps/identification/multistart.hpp"
 #include "sweeps/identification/profile.hpp"
+#include "sweeps/identification/refined_estimate.hpp"
 
 namespace attain {
 namespace {
@@ -54,6 +55,46 @@ TEST(NoiseModel, AGaussianLikelihoodIsTheLeastSquaresCostInUnitsOfSigmaPlusItsCo
   const std::vector<double> theta = p.theta_from_alpha(best.alpha), truth = p.theta_from_alpha({0.5, 1e-3, 1.0});
   for (int j = 0; j < q; ++j)
     EXPECT_LT(std::abs(theta[j] - truth[j]), 4 * std::sqrt(covariance(j, j))) << "parameter " << j;
+}
+
+// With σ_i estimated, −ln L is stationary in σ_i where σ_i² = RSS_i/K, the mean square of
+// the state's residuals (∂/∂σ of RSS/(2σ²) + K ln σ): the closed form the multi-start's
+// and the refinement's σ must reach, through the extra residual that carries K ln σ.
+TEST(NoiseModel, AnEstimatedSigmaIsTheRootMeanSquareResidualAtTheOptimum) {
+  spec::IdentifySpec s = load("identify_budworm_sigma_x0.toml");
+  s.config.starts = 8;
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  ASSERT_GE(o.best_start, 0);
+  const RefinedEstimate refined = refine_best_estimate(s.config, o);
+  ASSERT_TRUE(refined.solved) << refined.status.text();
+  for (const bool refined_one : {false, true}) {
+    const std::vector<double>& alpha = refined_one ? refined.alpha : o.starts[o.best_start].alpha;
+    const IdentificationProblem p(s.config.problem);
+    const Experiment& x = p.data().experiments[0];
+    const std::vector<double> traj = synthesize_observations(
+        p.data().model, p.data().cvodes,
+        [&] {
+          Experiment e = x;
+          e.x0 = p.initial_state(alpha);
+          return e;
+        }(),
+        p.full_parameters(alpha), x.data.t, {}, 0);
+    const std::size_t K = x.data.t.size();
+    for (std::size_t j = 0; j < alpha.size(); ++j) {
+      const EstimatedParameter& e = p.data().estimated[j];
+      if (e.quantity != EstimatedQuantity::kNoiseSigma) continue;
+      double rss = 0.0;
+      for (std::size_t k = 0; k < K; ++k) {
+        const double d = traj[k * 3 + e.index] - x.data.y[k * 3 + e.index];
+        rss += d * d;
+      }
+      // Measured 1e-7 relative for both: the local solves stop on J's relative decrease, and
+      // J ≈ 1.8e3 changes by K·(δσ/σ)² ≈ 1e-12 of itself there; the σ's statistical spread
+      // (its 95 % interval) is some 7 % of it.
+      EXPECT_NEAR(alpha[j], std::sqrt(rss / K), 1e-6 * alpha[j]) << e.name << (refined_one ? " (refined)" : "");
+    }
+  }
 }
 
 TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {

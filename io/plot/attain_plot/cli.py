@@ -109,7 +109,17 @@ def plot_identify(identify, path, out_dir, written):
     if not write_figure(identify_figures.estimates_figure, identify, out_dir,
                         "estimates.png", written):
         note("skipped estimates.png (no start reached the best optimum)")
-    if identify.fit is None:
+    if identify.experiments:
+        # A study: a fit figure per experiment, named by it.
+        for k, e in enumerate(identify.experiments):
+            name = "fit_%s.png" % e.name
+            if e.fit is None:
+                note("no fit of experiment '%s' in %s: skipped %s" % (e.name, path, name))
+            elif not write_figure(identify_figures.fit_figure,
+                                  identify_figures.experiment_view(identify, k), out_dir, name,
+                                  written):
+                note("skipped %s (its data are missing)" % name)
+    elif identify.fit is None:
         note("no /identify/fit in %s: skipped fit.png" % path)
     elif not write_figure(identify_figures.fit_figure, identify, out_dir, "fit.png",
                           written):

@@ -8,6 +8,7 @@ and fit_axes(identify, i, ax=None) -> Axes draws one state's panel of the fit.
 A figure whose data the result lacks raises style.MissingData before drawing anything.
 """
 
+import dataclasses
 import math
 import textwrap
 
@@ -394,7 +395,10 @@ def fit_axes(identify, i, ax=None):
     name, unit = s.state_names[i], s.state_units[i]
     ax.plot(t, x[:, i], color=C_MAIN, lw=1.5, zorder=3, label="fit at the best estimate")
     title = name
-    if with_data and i < yd.shape[1]:
+    observed = s.weights is None or i >= len(s.weights) or s.weights[i] != 0.0
+    if not observed:
+        title = "%s: not observed" % name
+    if with_data and observed and i < yd.shape[1]:
         ok = np.isfinite(td) & np.isfinite(yd[:, i])
         idx = np.flatnonzero(ok)
         if idx.size:
@@ -443,3 +447,12 @@ def fit_figure(identify, fig=None):
     suptitle(fig, s, "fit at the best estimate (%sJ = %s) against the data" % (
         start, fmt(s.best_cost, 4)))
     return fig
+
+
+def experiment_view(identify, k):
+    """The study's experiment k as an Identify whose data and fit are that experiment's
+    (for fit_figure and fit_axes); its model line names the experiment."""
+    e = identify.experiments[k]
+    return dataclasses.replace(identify, t_data=e.t_data, y_data=e.y_data, weights=e.weights,
+                               fit=e.fit, experiments=[],
+                               model="%s, experiment '%s'" % (identify.model, e.name))

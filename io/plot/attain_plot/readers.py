@@ -872,6 +872,18 @@ class Fit:
 
 
 @dataclass
+class Experiment:
+    """/identify/experiments/<name> of a study: one experiment's data and fit."""
+    name: str
+    t_data: Optional[np.ndarray] = None
+    y_data: Optional[np.ndarray] = None
+    weights: Optional[np.ndarray] = None   # per state: 0 = not observed
+    fit: Optional[Fit] = None
+    rank: int = -1                         # what the experiment alone determines
+    summary: str = ""
+
+
+@dataclass
 class Identify:
     """Everything the identification figures need, with defaults for what is missing.
 
@@ -902,6 +914,8 @@ class Identify:
     state_names: List[str] = field(default_factory=list)
     state_units: List[str] = field(default_factory=list)
     trace: Optional[Trace] = None          # per-iteration traces of the starts, or None
+    weights: Optional[np.ndarray] = None   # per state: 0 = not observed (the data's weights)
+    experiments: List[Experiment] = field(default_factory=list)  # a study's; empty for one
 
     def __post_init__(self):
         S, q = self.estimates.shape
@@ -977,6 +991,26 @@ class Identify:
         return "%d of %d starts failed (%d× %s%s)" % (k, self.S, top[1], top[0], more)
 
 
+def read_data_and_fit(g):
+    """(t, y, weights, Fit) of a group's data and fit subgroups (None where missing):
+    /identify's for one experiment, /identify/experiments/<name>'s for a study's."""
+    data = subgroup(g, "data")
+    t_data = numeric(dataset(data, "t", 1)) if data is not None else None
+    y_data = numeric(dataset(data, "y", 2)) if data is not None else None
+    weights = None
+    if data is not None and Attributes(data).has("weights"):
+        weights = np.asarray(Attributes(data).get("weights"), dtype=float).ravel()
+    fit_group = subgroup(g, "fit")
+    fit = None
+    if fit_group is not None:
+        fa = Attributes(fit_group)
+        fit = Fit(t=numeric(dataset(fit_group, "t", 1)),
+                  x=numeric(dataset(fit_group, "x", 2)),
+                  x_at_data=numeric(dataset(fit_group, "x_at_data", 2)),
+                  start=int(fa.number("start")) if math.isfinite(fa.number("start")) else None)
+    return t_data, y_data, weights, fit
+
+
 def read_identify(f):
     a = Attributes(f)
     model = a.text("model", "(unknown model)")
@@ -1017,19 +1051,25 @@ def read_identify(f):
     if best is None and ok_cost.size:
         best = int(np.flatnonzero(~failed)[np.argmin(ok_cost)])
 
-    data = subgroup(g, "data")
-    t_data = numeric(dataset(data, "t", 1)) if data is not None else None
-    y_data = numeric(dataset(data, "y", 2)) if data is not None else None
-    fit_group = subgroup(g, "fit")
-    fit = None
-    if fit_group is not None:
-        fit = Fit(t=numeric(dataset(fit_group, "t", 1)),
-                  x=numeric(dataset(fit_group, "x", 2)),
-                  x_at_data=numeric(dataset(fit_group, "x_at_data", 2)),
-                  start=int(Attributes(fit_group).number("start"))
-                  if math.isfinite(Attributes(fit_group).number("start")) else None)
+    t_data, y_data, weights, fit = read_data_and_fit(g)
+    experiments = []
+    all_experiments = subgroup(g, "experiments")
+    if all_experiments is not None:
+        for name in Attributes(all_experiments).texts(
+                "names", len(Attributes(all_experiments).get("names", [])), lambda i: ""):
+            eg = subgroup(all_experiments, name)
+            if eg is None:
+                continue
+            et, ey, ew, efit = read_data_and_fit(eg)
+            ig = subgroup(eg, "identifiability")
+            ia = Attributes(ig) if ig is not None else None
+            experiments.append(Experiment(
+                name=name, t_data=et, y_data=ey, weights=ew, fit=efit,
+                rank=ia.integer("rank") if ia is not None else -1,
+                summary=ia.text("summary", "") if ia is not None else ""))
     n = (a.count("state_names") if a.has("state_names") else 0)
-    for arr in (y_data, fit.x if fit is not None else None):
+    for arr in [y_data, fit.x if fit is not None else None] + [
+            e.y_data for e in experiments]:
         if arr is not None and arr.ndim == 2:
             n = max(n, arr.shape[1])
 
@@ -1042,7 +1082,7 @@ def read_identify(f):
         rank=int(ga.number("rank", -1)), best_cost=best_cost, best=best,
         summary=ga.text("summary", ""),
         truth=true_parameters(a.text("spec", ""), names),
-        t_data=t_data, y_data=y_data, fit=fit,
+        t_data=t_data, y_data=y_data, fit=fit, weights=weights, experiments=experiments,
         state_names=a.texts("state_names", n, lambda i: "x%d" % (i + 1)),
         state_units=a.texts("state_units", n, lambda i: ""),
         trace=read_trace(g, columns, S))

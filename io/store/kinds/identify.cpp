@@ -217,11 +217,7 @@ const AttributeSchema<ExperimentsAttributes>& experiments_schema() {
 }
 
 // /identify/experiments/<name>/identifiability: what the experiment alone determines.
-struct ExperimentIdentifiability {
-  std::vector<std::string> parameter_names;
-  int rank = 0;
-  std::string summary;
-};
+using ExperimentIdentifiability = IdentifyFile::ExperimentIdentifiability;
 const AttributeSchema<ExperimentIdentifiability>& experiment_identifiability_schema() {
   using X = ExperimentIdentifiability;
   static const AttributeSchema<X> schema = {
@@ -295,7 +291,7 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
   id.starts = read_table(g, start_result_schema(static_cast<int>(id.identify.parameter_names.size())));
   if (g.nameExists("identifiability"))
     id.singular_values = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
-  if (f.nameExists("/identify/data/t")) {
+  if (g.nameExists("data") && g.openGroup("data").nameExists("t")) {
     const H5::Group data = f.openGroup("/identify/data");
     id.data.push_back({"", h5::read_doubles(data, "t"), h5::read_doubles(data, "y")});
   } else if (g.nameExists("experiments")) {
@@ -303,8 +299,15 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
     ExperimentsAttributes order;
     read_attributes(all, experiments_schema(), order);
     for (const std::string& name : order.names) {
-      const H5::Group data = all.openGroup(name).openGroup("data");
+      const H5::Group experiment = all.openGroup(name);
+      const H5::Group data = experiment.openGroup("data");
       id.data.push_back({name, h5::read_doubles(data, "t"), h5::read_doubles(data, "y")});
+      if (experiment.nameExists("identifiability")) {
+        ExperimentIdentifiability x;
+        read_attributes(experiment.openGroup("identifiability"), experiment_identifiability_schema(), x);
+        x.name = name;
+        id.experiments.push_back(std::move(x));
+      }
     }
   }
   if (g.nameExists("refined")) {
@@ -415,6 +418,7 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
         H5::Group ig = eg.createGroup("identifiability");
         h5::write(ig, "singular_values", re.singular_values, {static_cast<hsize_t>(re.singular_values.size())});
         ExperimentIdentifiability xa;
+        xa.name = x.name;
         for (int j : o.experiment_columns[e]) xa.parameter_names.push_back(d.estimated[j].name);
         xa.rank = re.rank;
         xa.summary = re.summary;

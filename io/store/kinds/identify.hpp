@@ -78,6 +78,14 @@ struct IdentifyFile {
     std::vector<double> t, y;
   };
   std::vector<ExperimentData> data;
+  // A study's experiments alone (none in a one-experiment file): /identify/experiments/<name>/identifiability.
+  struct ExperimentIdentifiability {
+    std::string name;
+    std::vector<std::string> parameter_names;
+    int rank = 0;
+    std::string summary;
+  };
+  std::vector<ExperimentIdentifiability> experiments;
   bool has_refined = false;  // older files have no /identify/refined
   RefinedAttributes refined;
   std::vector<double> refined_estimates;  // empty when it was not solved
