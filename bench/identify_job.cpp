@@ -3,7 +3,9 @@
 // of starts reaching J < 1e-10, and each local method's share and time per start.
 // The thread comparison is the median of REPETITIONS interleaved pairs (1, 2 threads).
 // Then the integrators (Dormand–Prince, CVODES Adams, CVODES BDF) and the local
-// methods (lm, lbfgs, cg), each on 1 and 2 threads.
+// methods (lm, lbfgs, cg), each on 1 and 2 threads. Last, the study of two experiments
+// (specs/identify_robot_two_experiments.toml: two integrations per evaluation) against the
+// one experiment, STARTS starts each on 2 threads, interleaved.
 // Usage: bench_identify_job [STARTS] [STARTS_PER_METHOD] [REPETITIONS]
 #include <algorithm>
 #include <chrono>
@@ -106,6 +108,37 @@ int main(int argc, char** argv) {
                 v.config.starts / bench::median(v.one), v.config.starts / bench::median(v.two), bench::median(v.ratio),
                 100.0 * share_converged(v.last), v.last.best_cost);
   std::printf("\n");
+  {
+    spec::IdentifySpec study = data::read_identify_study(
+        std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_robot_two_experiments.toml", ModelRegistry::builtin());
+    std::vector<Variant> designs{{"one experiment (identify_cylindrical_robot)", s.config, {}, {}, {}, {}},
+                                 {"two experiments (identify_robot_two_experiments)", study.config, {}, {}, {}, {}}};
+    std::vector<double> cost_ratio;
+    for (int r = 0; r < reps; ++r) {
+      double seconds[2];
+      for (int k = 0; k < 2; ++k) {
+        Variant& v = designs[k];
+        v.config.starts = starts;
+        v.config.threads = 2;
+        Run b = run(v.config);
+        v.two.push_back(b.seconds);
+        seconds[k] = b.seconds;
+        v.last = std::move(b.outcome);
+      }
+      cost_ratio.push_back(seconds[1] / seconds[0]);
+    }
+    std::printf(
+        "| design (lm, %d starts, 2 threads; median of %d interleaved) | samples | s | J < 1e-10 | rank |\n"
+        "|---|---:|---:|---:|---:|\n",
+        starts, reps);
+    for (const Variant& v : designs) {
+      std::size_t samples = 0;
+      for (const Experiment& x : v.config.problem.experiments) samples += x.data.t.size();
+      std::printf("| %s | %zu | %.3f | %.1f %% | %d |\n", v.name.c_str(), samples, bench::median(v.two),
+                  100.0 * share_converged(v.last), v.last.identifiability.rank);
+    }
+    std::printf("\nTwo experiments cost %.2fx one (median of the interleaved ratios).\n\n", bench::median(cost_ratio));
+  }
   std::vector<Variant> methods;
   for (OptimizerMethod m : {OptimizerMethod::kProjectedLm, OptimizerMethod::kLbfgsb, OptimizerMethod::kThesisCg}) {
     Variant v{std::string(to_string(m)), s.config, {}, {}, {}, {}};

@@ -163,8 +163,12 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
         const double right = k + 1 < K ? o.t[k + 1] - o.t[k] : 0.0;
         L.sqrt_w[k] = std::sqrt(0.5 * (left + right));
       }
+    for (int i = 0; i < n; ++i)
+      if (o.weights[static_cast<std::size_t>(i)] != 0.0) L.observed.push_back(i);
+    if (L.observed.empty())
+      throw InputError(field("data", "weights"), "every weight is 0: " + of_data + " observe no state");
     L.first_row = row;
-    L.rows = static_cast<int>(K) * n;
+    L.rows = static_cast<int>(K * L.observed.size());
     row += L.rows;
   }
   for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
@@ -266,20 +270,23 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
       if (why != nullptr) *why = num_experiments() == 1 ? st.message : "experiment '" + x.name + "': " + st.message;
       return std::numeric_limits<double>::infinity();
     }
+    const std::size_t m = L.observed.size();
     for (std::size_t k = 0; k < K; ++k)
-      for (int i = 0; i < n; ++i) {
+      for (std::size_t c_i = 0; c_i < m; ++c_i) {
+        const int i = L.observed[c_i];
         const int sigma = L.sigma_of[i];
         const double w_i = sigma >= 0 ? 1.0 / alpha[sigma] : L.state_w[i];
         const double scale = L.sqrt_w[k] * w_i;
         const std::size_t local = k * n + i;
-        const std::size_t row = L.first_row + local;
+        const std::size_t row = L.first_row + k * m + c_i;
         r[row] = scale * (w.x[local] - x.data.y[local]);
         J += 0.5 * r[row] * r[row];
         if (S == nullptr) continue;
         double* S_row = S + row * q;
+        const double* s_local = w.sens.data() + local * qe;
         for (int c = 0; c < qe; ++c) {
           const int j = L.columns[c];
-          S_row[j] = scale * w.sens[local * qe + c] * chain[j];
+          S_row[j] = scale * s_local[c] * chain[j];
         }
         if (sigma >= 0) S_row[sigma] = -r[row] / alpha[sigma] * chain[sigma];  // ∂(e/σ)/∂σ = −(e/σ)/σ
       }

@@ -109,7 +109,8 @@ class IdentificationProblem {
   [[nodiscard]] const IdentificationProblemData& data() const { return data_; }
   [[nodiscard]] int num_parameters() const { return static_cast<int>(data_.estimated.size()); }
   [[nodiscard]] int num_experiments() const { return static_cast<int>(data_.experiments.size()); }
-  // Every experiment's K·n data residuals in turn, then one per estimated σ.
+  // Every experiment's K·m data residuals in turn (its m observed states, weight ≠ 0, at
+  // each of its K times), then one per estimated σ.
   [[nodiscard]] int num_residuals() const { return num_residuals_; }
   [[nodiscard]] int num_states() const { return data_.model->num_states(); }
   // Experiment e's rows of r: [first, first + count).
@@ -145,6 +146,7 @@ class IdentificationProblem {
     std::vector<double> sqrt_w;   // per sample: √(trapezoid weight) or 1
     std::vector<double> state_w;  // per state: W's diagonal, or 1/σ where observed and σ known
     std::vector<int> sigma_of;    // per state: the estimated σ's column, or -1
+    std::vector<int> observed;    // the states of weight ≠ 0: a residual each per sample
   };
   // An estimated σ's extra residual ρ = √(2 K ln(σ/σ_lo) + 2K) adds ½ρ² = K ln σ + const,
   // the likelihood's K ln σ over the K samples it scales, to a sum of squares.

@@ -238,8 +238,8 @@ TEST(IdentificationStudy, ResidualJacobianAndLikelihoodGradientAgreeWithCentralD
     d.cvodes.dopri5 = dopri5;
     const IdentificationProblem p(d);
     ASSERT_EQ(p.num_experiments(), 2);
-    // 20·4 + 12·4 data rows, then one per estimated σ.
-    ASSERT_EQ(p.num_residuals(), 20 * 4 + 12 * 4 + 2);
+    // 20·3 + 12·2 data rows (the observed states at each sample), then one per estimated σ.
+    ASSERT_EQ(p.num_residuals(), 20 * 3 + 12 * 2 + 2);
     auto workspace = p.make_workspace();
     const std::vector<double> alpha = {4.0, 0.4, 0.17, 0.3, 0.05, 0.015};
     const std::vector<double> theta = p.theta_from_alpha(alpha);
