@@ -10,6 +10,18 @@
 
 namespace attain {
 
+const char* to_string(NoiseKind kind) {
+  switch (kind) {
+    case NoiseKind::kLeastSquares:
+      return "least_squares";
+    case NoiseKind::kGaussian:
+      return "gaussian";
+    case NoiseKind::kLaplace:
+      return "laplace";
+  }
+  return "?";
+}
+
 namespace {
 
 // A field of experiment e as the spec names it: the one-experiment spec's tables
@@ -125,14 +137,15 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
     }
     L.state_w = o.weights;
     L.sigma_of.assign(n, -1);
-    if (o.noise.kind == NoiseKind::kGaussian) {
+    const bool laplace = o.noise.kind == NoiseKind::kLaplace;
+    if (is_likelihood(o.noise.kind)) {
       require_size("noise.sigma", o.noise.sigma, n, of_model + " states");
       for (int i = 0; i < n; ++i) {
         const double w = o.weights[static_cast<std::size_t>(i)];
         if (w != 0.0 && w != 1.0)
           throw InputError(field("data", "weights") + "[" + std::to_string(i) + "]",
                            format_number(w) +
-                               ": with Gaussian noise the weights only say which states are observed "
+                               ": with a noise model the weights only say which states are observed "
                                "(1) or not (0); sigma scales the residuals");
         if (w == 0.0) continue;
         for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
@@ -149,12 +162,12 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
           throw InputError("noise.sigma[" + std::to_string(i) + "]",
                            format_number(sigma) + " must be a positive, finite standard deviation");
         L.state_w[static_cast<std::size_t>(i)] = 1.0 / sigma;
-        cost_offset_ += static_cast<double>(K) * std::log(std::sqrt(2.0 * M_PI) * sigma);
+        cost_offset_ += static_cast<double>(K) * std::log((laplace ? 2.0 : std::sqrt(2.0 * M_PI)) * sigma);
       }
       if (o.integral)
         throw InputError(field("data", "form"),
                          "'integral' weighs samples by their spacing, which a likelihood does not; "
-                         "use form = \"sum\" with Gaussian noise");
+                         "use form = \"sum\" with a noise model");
     }
     L.sqrt_w.assign(K, 1.0);
     if (o.integral && K > 1)
@@ -176,12 +189,15 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
     if (e.quantity != EstimatedQuantity::kNoiseSigma) continue;
     if (sigma_samples[j] == 0.0)
       throw InputError("estimate.names", "'" + e.name +
-                                             "' is the noise of a state no experiment observes with Gaussian noise "
-                                             "([noise] model = \"gaussian\", and the state's weight 1)");
-    // ½ρ² = K ln(σ/σ_lo) + K: −ln L's K ln(√(2π) σ) less the constant K ln(√(2π) σ_lo) − K.
+                                             "' is the noise of a state no experiment observes with a noise model "
+                                             "([noise] model = \"gaussian\" or \"laplace\", and the state's weight "
+                                             "1)");
+    // ½ρ² = K ln(σ/σ_lo) + K: −ln L's K ln(√(2π) σ) (Laplace: K ln(2b)) less the constant
+    // K ln(√(2π) σ_lo) − K.
     const double K = sigma_samples[j];
     sigma_rows_.push_back({static_cast<int>(j), row++, K, e.lower});
-    cost_offset_ += K * std::log(std::sqrt(2.0 * M_PI) * e.lower) - K;
+    const double norm = data_.noise_kind() == NoiseKind::kLaplace ? 2.0 : std::sqrt(2.0 * M_PI);
+    cost_offset_ += K * std::log(norm * e.lower) - K;
   }
   num_residuals_ = row;
 }
@@ -271,6 +287,7 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
       return std::numeric_limits<double>::infinity();
     }
     const std::size_t m = L.observed.size();
+    const bool laplace = x.data.noise.kind == NoiseKind::kLaplace;
     for (std::size_t k = 0; k < K; ++k)
       for (std::size_t c_i = 0; c_i < m; ++c_i) {
         const int i = L.observed[c_i];
@@ -279,16 +296,22 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
         const double scale = L.sqrt_w[k] * w_i;
         const std::size_t local = k * n + i;
         const std::size_t row = L.first_row + k * m + c_i;
-        r[row] = scale * (w.x[local] - x.data.y[local]);
-        J += 0.5 * r[row] * r[row];
+        const double e = w.x[local] - x.data.y[local];
+        // Gaussian and least squares: r = scale·e, ∂r/∂x = scale. Laplace: r = √(2|e|/b),
+        // ∂r/∂x = sign(e)/(b r), r held above 1e-75 there so that S's squares stay finite.
+        const double rr = laplace ? std::sqrt(2.0 * std::abs(e) * w_i) : scale * e;
+        r[row] = rr;
+        J += 0.5 * rr * rr;
         if (S == nullptr) continue;
+        const double dr_dx = !laplace ? scale : e == 0.0 ? 0.0 : std::copysign(w_i / std::max(rr, 1e-75), e);
         double* S_row = S + row * q;
         const double* s_local = w.sens.data() + local * qe;
         for (int c = 0; c < qe; ++c) {
           const int j = L.columns[c];
-          S_row[j] = scale * s_local[c] * chain[j];
+          S_row[j] = dr_dx * s_local[c] * chain[j];
         }
-        if (sigma >= 0) S_row[sigma] = -r[row] / alpha[sigma] * chain[sigma];  // ∂(e/σ)/∂σ = −(e/σ)/σ
+        // ∂(e/σ)/∂σ = −(e/σ)/σ; ∂√(2|e|/b)/∂b = −r/(2b).
+        if (sigma >= 0) S_row[sigma] = -(laplace ? 0.5 : 1.0) * rr / alpha[sigma] * chain[sigma];
       }
   }
   for (const SigmaRow& s : sigma_rows_) {

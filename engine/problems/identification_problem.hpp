@@ -31,11 +31,24 @@ enum class ParameterScale { kLinear, kLog };
 // parameters (EstimatedQuantity::kNoiseSigma) makes the K ln σ_i terms depend on them:
 // −ln L is then J + c with J the sum of squares of the scaled residuals and one more
 // residual per estimated σ (IdentificationProblem::SigmaRow).
-enum class NoiseKind { kLeastSquares, kGaussian };
+//
+// Laplace: ε has density exp(−|ε|/b_i)/(2 b_i), so that
+//   −ln L(α) = Σ_k Σ_i |x_i(t_k) − y_k,i|/b_i + Σ_i K ln(2 b_i),
+// the residuals' sum of absolute values, robust to outliers. It is written as the sum of
+// squares of r = √(2|e|/b), whose Gauss–Newton model is iteratively reweighted least
+// squares for the absolute values (weights 1/|e|): LM minimises it unchanged, and
+// ∇J = Sᵀr is the exact gradient Σ sign(e)/b ∂x/∂θ wherever no residual is zero.
+enum class NoiseKind { kLeastSquares, kGaussian, kLaplace };
+// "least_squares", "gaussian", "laplace": as specs and results files name them.
+const char* to_string(NoiseKind kind);
+// Whether the cost is a negative log-likelihood (up to the offset c).
+constexpr bool is_likelihood(NoiseKind kind) { return kind != NoiseKind::kLeastSquares; }
 
 struct NoiseModel {
   NoiseKind kind = NoiseKind::kLeastSquares;
-  std::vector<double> sigma;  // per state (Gaussian), > 0
+  // Per state, > 0: the noise's scale, the standard deviation σ (Gaussian) or the Laplace
+  // scale b (its mean absolute deviation).
+  std::vector<double> sigma;
 };
 
 struct Observations {

@@ -101,10 +101,10 @@ void run_identify(const IdentifyOptions& opt) {
            << format_number(std::round(seconds * 1000) / 1000) << " s on " << s.config.threads << " thread(s)\n";
   if (o.best_start >= 0) {
     std_cout << "  best cost " << format_number(o.best_cost);
-    if (s.config.problem.noise_kind() == NoiseKind::kGaussian)
+    if (is_likelihood(s.config.problem.noise_kind()))
       std_cout << " (negative log-likelihood "
-               << format_number(o.best_cost + IdentificationProblem(s.config.problem).cost_offset())
-               << ", Gaussian noise)";
+               << format_number(o.best_cost + IdentificationProblem(s.config.problem).cost_offset()) << ", "
+               << (s.config.problem.noise_kind() == NoiseKind::kLaplace ? "Laplace" : "Gaussian") << " noise)";
     std_cout << ", reached by " << o.starts_at_best << " start(s); " << o.optima
              << " distinct optima\n  best estimate:";
     const auto& e = s.config.problem.estimated;

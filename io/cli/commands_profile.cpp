@@ -223,14 +223,16 @@ void run_profile(const ProfileOptions& opt) {
   run.commit();
 
   std::ostringstream r;
-  const bool gaussian = s.config.problem.noise_kind() == NoiseKind::kGaussian;
+  const NoiseKind noise = s.config.problem.noise_kind();
+  const bool gaussian = is_likelihood(noise);
   r << s.model << ": profiles of " << o.profiles.size() << " parameter(s) or combination(s), " << o.points.size()
     << " points in " << o.rounds << " rounds, " << format_number(std::round(info.wall_seconds * 1000) / 1000)
     << " s on " << s.config.threads << " thread(s)\n";
   r << "  " << format_number(100 * c.level) << "% intervals where J rises by " << format_number(o.threshold) << " ("
-    << (gaussian ? "likelihood ratio, Gaussian noise"
-                 : "least squares: chi2/2 in units of the fitted residual variance, at least the multistart's "
-                   "'equally good'")
+    << (gaussian
+            ? std::string("likelihood ratio, ") + (noise == NoiseKind::kLaplace ? "Laplace" : "Gaussian") + " noise"
+            : "least squares: chi2/2 in units of the fitted residual variance, at least the multistart's "
+              "'equally good'")
     << ")\n";
   // A combination (index q + m) is profiled on its own value, in natural units already.
   auto natural = [&](int j, double theta) {

@@ -174,7 +174,8 @@ json identify_summary(const store::IdentifyFile& file) {
   j["parameter_names"] = names;
   j["best_cost"] = a.best_cost;
   j["noise_model"] = a.noise_model;
-  if (j["noise_model"] == "gaussian") j["best_negative_log_likelihood"] = a.best_cost + a.cost_offset;
+  if (j["noise_model"] == "gaussian" || j["noise_model"] == "laplace")
+    j["best_negative_log_likelihood"] = a.best_cost + a.cost_offset;
   j["starts_at_best"] = a.starts_at_best;
   j["optima"] = a.optima;
   j["rank"] = a.rank;
@@ -229,7 +230,8 @@ void print_identify(const json& j) {
             << ")\n";
   std::cout << "  " << j["starts"] << " starts (" << j["failed_starts"] << " failed); best cost " << j["best_cost"]
             << (j.contains("best_negative_log_likelihood")
-                    ? " (negative log-likelihood " + j["best_negative_log_likelihood"].dump() + ", Gaussian noise)"
+                    ? " (negative log-likelihood " + j["best_negative_log_likelihood"].dump() + ", " +
+                          (j["noise_model"] == "laplace" ? "Laplace" : "Gaussian") + " noise)"
                     : std::string())
             << ", reached by " << j["starts_at_best"] << " start(s); " << j["optima"] << " distinct optima\n";
   if (j.contains("best_estimate")) {

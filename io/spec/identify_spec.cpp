@@ -282,28 +282,30 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     file.validate([&] { d.cvodes.validate(); });
   }
 
-  // How the residuals are read: plain least squares, or a Gaussian likelihood, in every
-  // experiment alike (the observables are the same states).
+  // How the residuals are read: plain least squares, or a Gaussian or Laplace likelihood,
+  // in every experiment alike (the observables are the same states).
   if (auto noise = root.table("noise")) {
-    const std::string kind = noise->choice("model", {"least_squares", "gaussian"}, "least_squares");
+    const std::string kind = noise->choice("model", {"least_squares", "gaussian", "laplace"}, "least_squares");
     NoiseModel model_of_noise;
-    if (kind == "gaussian") {
-      model_of_noise.kind = NoiseKind::kGaussian;
+    if (kind != "least_squares") {
+      model_of_noise.kind = kind == "gaussian" ? NoiseKind::kGaussian : NoiseKind::kLaplace;
       if (!noise->has("sigma"))
-        throw InputError(path +
-                         ": [noise] model = \"gaussian\" needs sigma, one standard deviation per state "
-                         "(an estimated one, sigma.<state> in [estimate] names, is its starting value)");
+        throw InputError(path + ": [noise] model = \"" + kind + "\" needs sigma, one " +
+                         (kind == "gaussian" ? "standard deviation" : "Laplace scale b") +
+                         " per state (one estimated, sigma.<state> in [estimate] names, only needs its place)");
       model_of_noise.sigma = noise->numbers("sigma");
     } else if (noise->has("sigma")) {
-      throw InputError(noise->where("sigma") + ": only a Gaussian noise model has a sigma (model = \"gaussian\")");
+      throw InputError(noise->where("sigma") +
+                       ": only a noise model has a sigma (model = \"gaussian\" or \"laplace\")");
     }
     noise->reject_unknown_keys({"model", "sigma"});
     for (Experiment& x : d.experiments) x.data.noise = model_of_noise;
   }
   for (const EstimatedParameter& e : d.estimated)
-    if (e.quantity == EstimatedQuantity::kNoiseSigma && d.noise_kind() != NoiseKind::kGaussian)
+    if (e.quantity == EstimatedQuantity::kNoiseSigma && !is_likelihood(d.noise_kind()))
       throw InputError(est->where("names") + ": '" + e.name +
-                       "' estimates a noise level, which only a likelihood has: add [noise] model = \"gaussian\"");
+                       "' estimates a noise level, which only a likelihood has: add [noise] model = \"gaussian\" "
+                       "(or \"laplace\")");
 
   if (auto ms = root.table("multistart")) {
     c.starts = ms->integer_or("starts", c.starts);

@@ -68,7 +68,7 @@ double chi2_quantile_1(double level) {
 
 double profile_threshold(const ProfileConfig& c) {
   const double chi2 = chi2_quantile_1(c.level);
-  if (c.identification.problem.noise_kind() == NoiseKind::kGaussian) return 0.5 * chi2;
+  if (is_likelihood(c.identification.problem.noise_kind())) return 0.5 * chi2;
   const IdentificationProblem p(c.identification.problem);
   const int dof = std::max(1, p.num_residuals() - p.num_parameters());
   const MultiStartConfig& m = c.identification;

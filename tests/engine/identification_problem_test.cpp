@@ -220,7 +220,8 @@ double negative_log_likelihood(const IdentificationProblemData& d, const std::ve
       for (int i = 0; i < 4; ++i) {
         if (x.data.weights[i] == 0.0) continue;
         const double z = (traj[k * 4 + i] - x.data.y[k * 4 + i]) / sigma[i];
-        nll += 0.5 * z * z + std::log(std::sqrt(2.0 * M_PI) * sigma[i]);
+        nll += x.data.noise.kind == NoiseKind::kLaplace ? std::abs(z) + std::log(2.0 * sigma[i])
+                                                        : 0.5 * z * z + std::log(std::sqrt(2.0 * M_PI) * sigma[i]);
       }
   }
   return nll;
@@ -232,10 +233,13 @@ double negative_log_likelihood(const IdentificationProblemData& d, const std::ve
 // differences of −ln L; and every column of S (a shared and a per-experiment parameter,
 // initial states, σ) with central differences of r, by each integrator.
 TEST(IdentificationStudy, ResidualJacobianAndLikelihoodGradientAgreeWithCentralDifferences) {
-  for (const bool dopri5 : {false, true}) {
-    SCOPED_TRACE(dopri5 ? "dopri5" : "cvodes");
+  for (const int variant : {0, 1, 2}) {  // CVODES, Dormand–Prince; Gaussian noise, then Laplace
+    const bool dopri5 = variant != 0, laplace = variant == 2;
+    SCOPED_TRACE(laplace ? "laplace (dopri5)" : dopri5 ? "dopri5" : "cvodes");
     IdentificationProblemData d = robot_study();
     d.cvodes.dopri5 = dopri5;
+    if (laplace)
+      for (Experiment& x : d.experiments) x.data.noise.kind = NoiseKind::kLaplace;
     const IdentificationProblem p(d);
     ASSERT_EQ(p.num_experiments(), 2);
     // 20·3 + 12·2 data rows (the observed states at each sample), then one per estimated σ.

@@ -3,6 +3,7 @@
 // with known noise, the robot's flat and identifiable directions, held combinations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -97,6 +98,58 @@ TEST(NoiseModel, AnEstimatedSigmaIsTheRootMeanSquareResidualAtTheOptimum) {
   }
 }
 
+// A constant observed K = 9 times (the double integrator at rest: x1 ≡ x1(0)), its value
+// and noise level estimated. The maximum-likelihood answers are closed forms: Gaussian,
+// the mean and the RMS deviation from it; Laplace, the median and the mean absolute
+// deviation from it.
+TEST(NoiseModel, ALevelAndItsNoiseHaveTheClosedFormMaximumLikelihoodEstimates) {
+  const std::vector<double> y1 = {1.3, 0.2, 0.9, 1.1, 5.0, 0.7, 1.0, 1.6, 0.4};  // one outlier, 5.0
+  for (const NoiseKind kind : {NoiseKind::kGaussian, NoiseKind::kLaplace}) {
+    SCOPED_TRACE(to_string(kind));
+    MultiStartConfig c;
+    IdentificationProblemData& d = c.problem;
+    d.model = ModelRegistry::builtin().create("double_integrator");
+    Experiment& x = d.experiments.emplace_back();
+    x.x0 = {0.0, 0.0};
+    x.input = InputSignal::constant({0.0});
+    for (std::size_t k = 0; k < y1.size(); ++k) {
+      x.data.t.push_back(0.5 * static_cast<double>(k + 1));
+      x.data.y.insert(x.data.y.end(), {y1[k], 0.0});
+    }
+    x.data.weights = {1.0, 0.0};
+    x.data.noise = {kind, {1.0, 1.0}};
+    d.estimated = {{"x0.x1", 0, -10.0, 10.0, ParameterScale::kLinear, EstimatedQuantity::kInitialState},
+                   {"sigma.x1", 0, 1e-3, 100.0, ParameterScale::kLog, EstimatedQuantity::kNoiseSigma}};
+    d.cvodes.dopri5 = true;
+    c.starts = 6;
+    c.threads = 2;
+    const MultiStartOutcome o = run_multistart(c);
+    ASSERT_GE(o.best_start, 0);
+    const std::vector<double>& a = o.starts[o.best_start].alpha;
+    std::vector<double> sorted = y1;
+    std::sort(sorted.begin(), sorted.end());
+    double level = 0.0, spread = 0.0;
+    if (kind == NoiseKind::kGaussian) {
+      for (double v : y1) level += v / static_cast<double>(y1.size());
+      for (double v : y1) spread += (v - level) * (v - level) / static_cast<double>(y1.size());
+      spread = std::sqrt(spread);
+    } else {
+      level = sorted[y1.size() / 2];
+      for (double v : y1) spread += std::abs(v - level) / static_cast<double>(y1.size());
+    }
+    EXPECT_NEAR(a[0], level, 1e-6) << "the level";
+    // The noise level to 1e-5: LM converges only linearly in it, as the Gauss–Newton model
+    // of −ln L's K ln σ row under-curves (K + K²/ρ² against 2K in ln σ), and stops on J's
+    // relative decrease; measured 9e-8 (Gaussian, 43 iterations) and 1.5e-6 (Laplace, 115).
+    EXPECT_NEAR(a[1], spread, 1e-5 * spread) << "its noise";
+    // −ln L at the optimum from its definition.
+    const double K = static_cast<double>(y1.size());
+    const double nll = kind == NoiseKind::kGaussian ? 0.5 * K + K * std::log(std::sqrt(2.0 * M_PI) * spread)
+                                                    : K + K * std::log(2.0 * spread);
+    EXPECT_NEAR(o.best_cost + IdentificationProblem(d).cost_offset(), nll, 1e-9 * std::abs(nll));
+  }
+}
+
 TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {
   struct Case {
     std::string noise, data_extra, message;
@@ -108,12 +161,14 @@ TEST(NoiseModel, BadNoiseModelsAreRefusedNamingTheKey) {
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, nan, 30.0]\n", "", "sigma"},
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [100.0, 30.0]\n", "", "sigma: has 2 values"},
            Case{"[noise]\nmodel = \"gaussian\"\n", "", "needs sigma"},
-           Case{"[noise]\nmodel = \"gauss\"\n", "", "\"least_squares\" or \"gaussian\""},
-           Case{"[noise]\nsigma = [1.0, 1.0, 1.0]\n", "", "only a Gaussian noise model has a sigma"},
+           Case{"[noise]\nmodel = \"laplace\"\n", "", "needs sigma, one Laplace scale b per state"},
+           Case{"[noise]\nmodel = \"laplace\"\nsigma = [100.0, 0.0, 30.0]\n", "", "sigma[1]: 0 must be a positive"},
+           Case{"[noise]\nmodel = \"gauss\"\n", "", "\"least_squares\", \"gaussian\" or \"laplace\""},
+           Case{"[noise]\nsigma = [1.0, 1.0, 1.0]\n", "", "only a noise model has a sigma"},
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [1.0, 1.0, 1.0]\n", "weights = [1e-4, 1.0, 1e-4]\n",
-                "weights[0]: 1e-04: with Gaussian noise the weights only say which states are observed"},
+                "weights[0]: 1e-04: with a noise model the weights only say which states are observed"},
            Case{"[noise]\nmodel = \"gaussian\"\nsigma = [1.0, 1.0, 1.0]\n", "form = \"integral\"\n",
-                "form = \"sum\" with Gaussian noise"},
+                "form = \"sum\" with a noise model"},
        }) {
     try {
       (void)noisy_budworm(c.noise, c.data_extra);

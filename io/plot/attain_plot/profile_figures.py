@@ -599,7 +599,8 @@ def pretty_meaning(profile):
 
 
 def title_text(profile, k, width_in):
-    noise = {"gaussian": "Gaussian noise", "least_squares": "least squares"}.get(
+    noise = {"gaussian": "Gaussian noise", "laplace": "Laplace noise",
+             "least_squares": "least squares"}.get(
         profile.noise_model, profile.noise_model)
     level = level_text(profile)
     head = "profile likelihoods of %d parameter%s" % (k, "" if k == 1 else "s")

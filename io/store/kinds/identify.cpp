@@ -162,10 +162,13 @@ const AttributeSchema<IdentifyAttributes>& identify_attributes_schema() {
                    [](const A& a) { return AttributeValue(static_cast<long long>(a.seed)); },
                    [](A& a, const AttributeValue& v) { a.seed = static_cast<std::uint64_t>(std::get<long long>(v)); }},
       attr<A>("data_source", "where the data came from (a file, or synthesised)", &A::data_source),
-      attr<A>("noise_model", "gaussian (cost + cost_offset = -ln L) or least_squares", &A::noise_model),
+      attr<A>("noise_model", "gaussian or laplace (cost + cost_offset = -ln L), or least_squares", &A::noise_model),
       attr<A>("objective", "what the cost is, in words", &A::objective),
-      when(attr<A>("noise_sigma", "per state: the noise's standard deviation (Gaussian noise)", &A::noise_sigma),
-           [](const A& a) { return a.noise_model == "gaussian"; }),
+      when(attr<A>("noise_sigma",
+                   "per state: the noise's scale, its standard deviation (gaussian) or Laplace scale b (laplace); "
+                   "an estimated one's is its estimate's place only",
+                   &A::noise_sigma),
+           [](const A& a) { return a.noise_model == "gaussian" || a.noise_model == "laplace"; }),
       attr<A>("cost_offset", "-ln L = cost + cost_offset (0 for least squares)", &A::cost_offset),
   };
   return schema;
@@ -382,12 +385,14 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   write_attributes(id_group, identifiability_schema(), r);
 
   const IdentificationProblem problem(d);
-  const bool gaussian = d.noise_kind() == NoiseKind::kGaussian;
-  a.noise_model = gaussian ? "gaussian" : "least_squares";
+  const bool gaussian = is_likelihood(d.noise_kind());
+  a.noise_model = to_string(d.noise_kind());
   const bool sigma_estimated = std::any_of(d.estimated.begin(), d.estimated.end(), [](const EstimatedParameter& e) {
     return e.quantity == EstimatedQuantity::kNoiseSigma;
   });
-  a.objective = gaussian ? std::string("negative log-likelihood -ln L = cost + cost_offset (Gaussian noise, sigma ") +
+  a.objective = gaussian ? std::string("negative log-likelihood -ln L = cost + cost_offset (") +
+                               (d.noise_kind() == NoiseKind::kLaplace ? "Laplace noise, r = sqrt(2|e|/b), b "
+                                                                      : "Gaussian noise, sigma ") +
                                (sigma_estimated ? "estimated: cost holds its ln sigma terms)" : "given)")
                          : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2";
   if (gaussian) a.noise_sigma = d.experiments.front().data.noise.sigma;

@@ -106,7 +106,7 @@ const AttributeSchema<ProfileAttributes>& profile_attributes_schema() {
       attr<A>("trace", "on: every point's iterations are kept (trace, trace_offsets)", &A::trace),
       attr<A>("chi2", "the chi-square quantile of one degree of freedom at the level", &A::chi2),
       attr<A>("threshold", "the rise of J that ends an interval", &A::threshold),
-      attr<A>("noise_model", "gaussian or least_squares", &A::noise_model),
+      attr<A>("noise_model", "gaussian, laplace or least_squares", &A::noise_model),
       attr<A>("threshold_meaning", "how the threshold is made, in words", &A::threshold_meaning),
       attr<A>("step", "a walk's step, as a fraction of the parameter's range", &A::step),
       attr<A>("max_steps", "steps per direction at most", &A::max_steps),
@@ -166,7 +166,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
     a.parameter_scales.push_back(e.scale == ParameterScale::kLog ? "log" : "linear");
   }
   a.parameter_names = names;
-  const bool gaussian = d.noise_kind() == NoiseKind::kGaussian;
+  const bool gaussian = is_likelihood(d.noise_kind());
   a.theta_hat = config.theta_hat;
   a.best_cost = config.best_cost;
   a.cost_offset = problem.cost_offset();
@@ -174,7 +174,7 @@ void write_profile_file(const std::string& path, const std::string& identificati
   a.trace = trace_setting(config.identification.optimizer.record_trace).second;
   a.chi2 = chi2_quantile_1(config.level);
   a.threshold = o.threshold;
-  a.noise_model = gaussian ? "gaussian" : "least_squares";
+  a.noise_model = to_string(d.noise_kind());
   a.threshold_meaning = gaussian ? "likelihood ratio: J - J* <= chi2_1(level)/2"
                                  : "least squares: J - J* <= chi2_1(level)/2 s^2, s^2 = 2 J*/(N - q) from the fit, "
                                    "and at least the multistart's 'equally good'";
