@@ -85,6 +85,7 @@ def main():
         ("sweep", ["sweep", os.path.join(args.specs, "double_integrator.toml")]),
         ("parameter_sweep", ["sweep", os.path.join(args.specs, "double_integrator_x0_grid.toml")]),
         ("identify", ["identify", os.path.join(args.specs, "identify_budworm_B_noise.toml")]),
+        ("study", ["identify", os.path.join(args.specs, "identify_robot_two_experiments.toml")]),
     ]
     files = {}
     for kind, cmd in runs:
@@ -114,8 +115,10 @@ def main():
             wrong = {n: (t, declared[n]) for n, t in attrs.items() if n in declared and declared[n] != t}
             check(not extra and not wrong, f"{kind} {group}: every attribute is in its layout, with its type",
                   f"not in the layout {extra}, of another type {wrong}")
+            # A study's experiment groups share a layout whatever the experiment's name.
+            generic = re.sub(r"^/identify/experiments/[^/]+/", "/identify/experiments/<name>/", group)
             for n, t, d in entries:
-                merged.setdefault(group, {}).setdefault(n, (t, d))
+                merged.setdefault(generic, {}).setdefault(n, (t, d))
     check(set(merged) >= {"/", "/sweep", "/sweep/optimal", "/sweep/polished", "/policy", "/identify", "/profile"},
           "the layouts cover the groups of every kind", str(sorted(merged)))
     if args.print_docs:
