@@ -124,7 +124,7 @@ void run_identify(const IdentifyOptions& opt) {
                                                    static_cast<int>(o.experiment_columns[e].size()), r.summary);
       ranks.push_back(r.rank);
     }
-    if (!ranks.empty()) std_cout << design_identifiability_line(o.identifiability.rank, ranks);
+    if (!ranks.empty()) std_cout << design_identifiability_line(o.design_rank, ranks);
   }
   std_cout << "  data: " << s.data_source << "\n  results: " << opt.run.output << '\n';
   run.commit();

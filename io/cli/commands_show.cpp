@@ -203,6 +203,7 @@ json identify_summary(const store::IdentifyFile& file) {
       all.push_back(
           {{"name", x.name}, {"parameter_names", x.parameter_names}, {"rank", x.rank}, {"summary", x.summary}});
     j["experiments"] = all;
+    if (file.design_rank >= 0) j["design_rank"] = file.design_rank;
   }
   if (file.has_refined) {
     const store::RefinedAttributes& r = file.refined;
@@ -269,7 +270,7 @@ void print_identify(const json& j) {
                                                     x["summary"].get<std::string>());
       ranks.push_back(x["rank"].get<int>());
     }
-    std::cout << design_identifiability_line(j["rank"].get<int>(), ranks);
+    std::cout << design_identifiability_line(j.value("design_rank", j["rank"].get<int>()), ranks);
   }
   std::cout << "  data: " << j["data_source"].get<std::string>() << '\n';
 }

@@ -193,7 +193,22 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
     for (int i = 0; i < c.starts; ++i)
       if (out.optimum[i] == 0) best_estimates.push_back(out.starts[i].alpha);
     out.identifiability = analyse_identifiability(M, names, best_estimates, c.rank_tolerance);
-    // Each experiment alone: its rows, over the parameters that act on it through x.
+    // The design over the unknowns that act through x, then each experiment alone: its
+    // rows, over the ones that act on it.
+    if (problem.num_experiments() > 1) {
+      std::vector<int> through_x;
+      for (int j = 0; j < q; ++j)
+        if (problem.data().estimated[j].quantity != EstimatedQuantity::kNoiseSigma) through_x.push_back(j);
+      Eigen::MatrixXd Mx(R, static_cast<Eigen::Index>(through_x.size()));
+      std::vector<std::string> names_x;
+      for (std::size_t c2 = 0; c2 < through_x.size(); ++c2) {
+        Mx.col(static_cast<Eigen::Index>(c2)) = M.col(through_x[c2]);
+        names_x.push_back(names[through_x[c2]]);
+      }
+      out.design_rank = through_x.size() == static_cast<std::size_t>(q) ? out.identifiability.rank
+                        : through_x.empty()                             ? 0
+                                            : analyse_identifiability(Mx, names_x, {}, c.rank_tolerance).rank;
+    }
     for (int e = 0; problem.num_experiments() > 1 && e < problem.num_experiments(); ++e) {
       std::vector<int> columns;
       for (int j = 0; j < q; ++j)

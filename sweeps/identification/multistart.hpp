@@ -71,6 +71,9 @@ struct MultiStartOutcome {
   // experiment. Empty for one experiment, whose report is the study's.
   std::vector<IdentifiabilityReport> experiment_identifiability;
   std::vector<std::vector<int>> experiment_columns;  // the estimated parameters each one's report is over
+  // The design's rank over the same unknowns (the noise levels left out, as the experiments'
+  // reports leave them): what the experiments' ranks compare with. -1 for one experiment.
+  int design_rank = -1;
 };
 
 // The model integrated at the best estimate, to draw it against the data: per

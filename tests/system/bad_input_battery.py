@@ -161,8 +161,11 @@ def spec_mutations(name, text):
         if not free:
             # Named as the unknown key, or as the key now missing (with the misspelling as its hint);
             # a misspelt `kind` leaves the default kind, which misses its own keys: the table is named.
+            # A table of an array of tables ([[experiment]]'s [experiment.input]) is named with
+            # its element: [experiment[0].input].
+            named = "[%s]" % table if not table.startswith("experiment.") else ".%s]" % table.split(".", 1)[1]
             out.append((where + ": misspelt", replace_line(text, i, "%sx = %s" % (key, value)),
-                        "[%s]" % table if key == "kind" else key))
+                        named if key == "kind" else key))
         number = re.match(r"^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$", value)
         array = value.startswith("[") and value.endswith("]") and "\"" not in value
         string = value.startswith("\"")

@@ -210,11 +210,16 @@ const AttributeSchema<IdentificationFit>& fit_schema() {
 // /identify/experiments of a study: its experiments in order, each a group by its name.
 struct ExperimentsAttributes {
   std::vector<std::string> names;
+  int design_rank = -1;
 };
 const AttributeSchema<ExperimentsAttributes>& experiments_schema() {
   using E = ExperimentsAttributes;
   static const AttributeSchema<E> schema = {
       attr<E>("names", "the study's experiments in order, each a group of this name", &E::names),
+      attr<E>("design_rank",
+              "the study's rank over the unknowns that act through x (its noise levels left out), which the "
+              "experiments' ranks compare with",
+              &E::design_rank),
   };
   return schema;
 }
@@ -301,6 +306,7 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
     const H5::Group all = g.openGroup("experiments");
     ExperimentsAttributes order;
     read_attributes(all, experiments_schema(), order);
+    id.design_rank = order.design_rank;
     for (const std::string& name : order.names) {
       const H5::Group experiment = all.openGroup(name);
       const H5::Group data = experiment.openGroup("data");
@@ -411,6 +417,7 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   } else {
     H5::Group all = file.createGroup("/identify/experiments");
     ExperimentsAttributes order;
+    order.design_rank = o.design_rank;
     for (std::size_t e = 0; e < d.experiments.size(); ++e) {
       const Experiment& x = d.experiments[e];
       order.names.push_back(x.name);
