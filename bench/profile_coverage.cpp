@@ -28,8 +28,22 @@ int main(int argc, char** argv) {
   const std::string spec_name = argc > 3 ? argv[3] : "identify_budworm_B_noise.toml";
   std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/" + spec_name);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.find("seed = 7") == std::string::npos) {
-    std::fprintf(stderr, "%s: its [data] has no 'seed = 7' to vary\n", spec_name.c_str());
+  // Each draw reseeds every data table's noise ([data] and each [experiment.data]): a
+  // study's experiments all vary, or a fixed one would bias every draw alike.
+  const auto reseeded = [&](int draw) {
+    std::istringstream lines(text);
+    std::string out, line, table;
+    int tables = 0;
+    while (std::getline(lines, line)) {
+      if (!line.empty() && line[0] == '[') table = line.substr(0, line.find(']') + 1);
+      if ((table == "[data]" || table == "[experiment.data]") && line.rfind("seed =", 0) == 0)
+        line = "seed = " + std::to_string(1000 + 10 * draw + tables++);
+      out += line + "\n";
+    }
+    return std::make_pair(out, tables);
+  };
+  if (reseeded(0).second == 0) {
+    std::fprintf(stderr, "%s: no [data] table has a noise seed to vary\n", spec_name.c_str());
     return 2;
   }
   std::vector<double> truth_alpha;
@@ -50,8 +64,7 @@ int main(int argc, char** argv) {
   std::vector<int> held(q, 0), held_hessian(q, 0), closed(q, 0);
   const auto t0 = std::chrono::steady_clock::now();
   for (int seed = 1; seed <= draws; ++seed) {
-    std::string spec = text;
-    spec.replace(spec.find("seed = 7"), 8, "seed = " + std::to_string(1000 + seed));
+    const std::string spec = reseeded(seed).first;
     spec::IdentifySpec s = data::read_identify_study_text(std::string(ATTAIN_SOURCE_DIR) + "/specs/coverage.toml", spec,
                                                           ModelRegistry::builtin());
     s.config.starts = 8;

@@ -10,6 +10,18 @@
 
 namespace attain {
 
+const char* to_string(Transformation t) {
+  switch (t) {
+    case Transformation::kLinear:
+      return "lin";
+    case Transformation::kLog:
+      return "log";
+    case Transformation::kLog10:
+      return "log10";
+  }
+  return "?";
+}
+
 const char* to_string(NoiseKind kind) {
   switch (kind) {
     case NoiseKind::kLeastSquares:
@@ -118,7 +130,11 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
       throw InputError(of_data + " have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) +
                        " times of " + std::to_string(n) + " states");
     require_finite(data_word + " times", o.t);
-    require_finite(data_word + " values", o.y);
+    // NaN is a missing value; an infinite one is not a datum.
+    for (std::size_t v = 0; v < o.y.size(); ++v)
+      if (std::isinf(o.y[v]))
+        throw InputError(data_word + " values[" + std::to_string(v) + "]",
+                         format_number(o.y[v]) + " is not a finite number (a missing value is NaN)");
     for (std::size_t k = 0; k < K; ++k) {
       if (o.t[k] < 0.0) throw InputError(data_word + " time " + format_number(o.t[k]) + " is negative");
       if (k > 0 && !(o.t[k] > o.t[k - 1]))
@@ -135,6 +151,29 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
       L.columns.push_back(static_cast<int>(j));
       L.directions.push_back(e.quantity == EstimatedQuantity::kParameter ? e.index : initial_state_direction(e.index));
     }
+    // Each state's transformation, and the values it observes (weight ≠ 0, not missing).
+    L.transformation = o.noise.transformation;
+    if (L.transformation.empty()) L.transformation.assign(n, Transformation::kLinear);
+    if (static_cast<int>(L.transformation.size()) != n)
+      throw InputError("noise.transformation", "has " + std::to_string(L.transformation.size()) + " entries; " +
+                                                   of_model + " has " + std::to_string(n) + " states");
+    std::vector<double> present(n, 0.0);
+    for (std::size_t k = 0; k < K; ++k)
+      for (int i = 0; i < n; ++i) {
+        const double y = o.y[k * n + i];
+        if (o.weights[static_cast<std::size_t>(i)] == 0.0 || std::isnan(y)) continue;
+        const Transformation tr = L.transformation[i];
+        if (tr != Transformation::kLinear && !(y > 0.0))
+          throw InputError(data_word + " values[" + std::to_string(k * n + i) + "]",
+                           format_number(y) + " (state " + std::to_string(i) + ", row " + std::to_string(k + 1) +
+                               ") is not positive, so it has no " + to_string(tr) +
+                               " (noise.transformation); a missing value is NaN");
+        L.entries.push_back({static_cast<int>(k), i,
+                             tr == Transformation::kLog     ? std::log(y)
+                             : tr == Transformation::kLog10 ? std::log10(y)
+                                                            : y});
+        present[i] += 1.0;
+      }
     L.state_w = o.weights;
     L.sigma_of.assign(n, -1);
     const bool laplace = o.noise.kind == NoiseKind::kLaplace;
@@ -154,7 +193,7 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
             L.sigma_of[i] = static_cast<int>(j);
         }
         if (L.sigma_of[i] >= 0) {
-          sigma_samples[L.sigma_of[i]] += static_cast<double>(K);
+          sigma_samples[L.sigma_of[i]] += present[i];
           continue;
         }
         const double sigma = o.noise.sigma[static_cast<std::size_t>(i)];
@@ -162,7 +201,7 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
           throw InputError("noise.sigma[" + std::to_string(i) + "]",
                            format_number(sigma) + " must be a positive, finite standard deviation");
         L.state_w[static_cast<std::size_t>(i)] = 1.0 / sigma;
-        cost_offset_ += static_cast<double>(K) * std::log((laplace ? 2.0 : std::sqrt(2.0 * M_PI)) * sigma);
+        cost_offset_ += present[i] * std::log((laplace ? 2.0 : std::sqrt(2.0 * M_PI)) * sigma);
       }
       if (o.integral)
         throw InputError(field("data", "form"),
@@ -176,12 +215,11 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
         const double right = k + 1 < K ? o.t[k + 1] - o.t[k] : 0.0;
         L.sqrt_w[k] = std::sqrt(0.5 * (left + right));
       }
-    for (int i = 0; i < n; ++i)
-      if (o.weights[static_cast<std::size_t>(i)] != 0.0) L.observed.push_back(i);
-    if (L.observed.empty())
-      throw InputError(field("data", "weights"), "every weight is 0: " + of_data + " observe no state");
+    if (L.entries.empty())
+      throw InputError(field("data", "weights"),
+                       of_data + " observe nothing: every weight is 0, or every observed value is missing (NaN)");
     L.first_row = row;
-    L.rows = static_cast<int>(K * L.observed.size());
+    L.rows = static_cast<int>(L.entries.size());
     row += L.rows;
   }
   for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
@@ -286,33 +324,40 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
       if (why != nullptr) *why = num_experiments() == 1 ? st.message : "experiment '" + x.name + "': " + st.message;
       return std::numeric_limits<double>::infinity();
     }
-    const std::size_t m = L.observed.size();
     const bool laplace = x.data.noise.kind == NoiseKind::kLaplace;
-    for (std::size_t k = 0; k < K; ++k)
-      for (std::size_t c_i = 0; c_i < m; ++c_i) {
-        const int i = L.observed[c_i];
-        const int sigma = L.sigma_of[i];
-        const double w_i = sigma >= 0 ? 1.0 / alpha[sigma] : L.state_w[i];
-        const double scale = L.sqrt_w[k] * w_i;
-        const std::size_t local = k * n + i;
-        const std::size_t row = L.first_row + k * m + c_i;
-        const double e = w.x[local] - x.data.y[local];
-        // Gaussian and least squares: r = scale·e, ∂r/∂x = scale. Laplace: r = √(2|e|/b),
-        // ∂r/∂x = sign(e)/(b r), r held above 1e-75 there so that S's squares stay finite.
-        const double rr = laplace ? std::sqrt(2.0 * std::abs(e) * w_i) : scale * e;
-        r[row] = rr;
-        J += 0.5 * rr * rr;
-        if (S == nullptr) continue;
-        const double dr_dx = !laplace ? scale : e == 0.0 ? 0.0 : std::copysign(w_i / std::max(rr, 1e-75), e);
-        double* S_row = S + row * q;
-        const double* s_local = w.sens.data() + local * qe;
-        for (int c = 0; c < qe; ++c) {
-          const int j = L.columns[c];
-          S_row[j] = dr_dx * s_local[c] * chain[j];
-        }
-        // ∂(e/σ)/∂σ = −(e/σ)/σ; ∂√(2|e|/b)/∂b = −r/(2b).
-        if (sigma >= 0) S_row[sigma] = -(laplace ? 0.5 : 1.0) * rr / alpha[sigma] * chain[sigma];
+    for (std::size_t row_in = 0; row_in < L.entries.size(); ++row_in) {
+      const ExperimentLayout::Entry& en = L.entries[row_in];
+      const int i = en.i;
+      const int sigma = L.sigma_of[i];
+      const double w_i = sigma >= 0 ? 1.0 / alpha[sigma] : L.state_w[i];
+      const double scale = L.sqrt_w[en.k] * w_i;
+      const std::size_t local = static_cast<std::size_t>(en.k) * n + i;
+      const std::size_t row = L.first_row + row_in;
+      // e = T(x) − T(y), and dT/dx (a state at or below 0 on a log scale: NaN, a failed evaluation).
+      const double xv = w.x[local];
+      const Transformation tr = L.transformation[i];
+      const double tx = tr == Transformation::kLog ? std::log(xv) : tr == Transformation::kLog10 ? std::log10(xv) : xv;
+      const double dt_dx = tr == Transformation::kLog     ? 1.0 / xv
+                           : tr == Transformation::kLog10 ? 1.0 / (xv * M_LN10)
+                                                          : 1.0;
+      const double e = tx - en.ty;
+      // Gaussian and least squares: r = scale·e, ∂r/∂e = scale. Laplace: r = √(2|e|/b),
+      // ∂r/∂e = sign(e)/(b r), r held above 1e-75 there so that S's squares stay finite.
+      const double rr = laplace ? std::sqrt(2.0 * std::abs(e) * w_i) : scale * e;
+      r[row] = rr;
+      J += 0.5 * rr * rr;
+      if (S == nullptr) continue;
+      const double dr_de = !laplace ? scale : e == 0.0 ? 0.0 : std::copysign(w_i / std::max(rr, 1e-75), e);
+      const double dr_dx = dr_de * dt_dx;
+      double* S_row = S + row * q;
+      const double* s_local = w.sens.data() + local * qe;
+      for (int c = 0; c < qe; ++c) {
+        const int j = L.columns[c];
+        S_row[j] = dr_dx * s_local[c] * chain[j];
       }
+      // ∂(e/σ)/∂σ = −(e/σ)/σ; ∂√(2|e|/b)/∂b = −r/(2b).
+      if (sigma >= 0) S_row[sigma] = -(laplace ? 0.5 : 1.0) * rr / alpha[sigma] * chain[sigma];
+    }
   }
   for (const SigmaRow& s : sigma_rows_) {
     const double sigma = alpha[s.column];
@@ -356,10 +401,26 @@ std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesO
       integrator.integrate(parameters.data(), experiment.x0.data(), experiment.input, times, y.data(), nullptr);
   if (!st.ok) throw InputError("synthesising the data failed: " + st.message);
   if (!sigma.empty()) {
+    // The noise is added on each state's transformed scale, T⁻¹(T(x) + σε): multiplicative
+    // for a state observed on a log scale, as the fit will read it.
+    const std::vector<Transformation>& on = experiment.data.noise.transformation;
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal(0.0, 1.0);
     for (std::size_t k = 0; k < times.size(); ++k)
-      for (int i = 0; i < n; ++i) y[k * n + i] += sigma[i] * normal(rng);
+      for (int i = 0; i < n; ++i) {
+        double& v = y[k * n + i];
+        const Transformation tr = static_cast<std::size_t>(i) < on.size() ? on[i] : Transformation::kLinear;
+        const double z = sigma[i] * normal(rng);
+        if (tr == Transformation::kLinear) {
+          v += z;
+          continue;
+        }
+        if (!(v > 0.0))
+          throw InputError("synthesising the data: state " + std::to_string(i) + " is " + format_number(v) +
+                           " at t = " + format_number(times[k]) + ", which has no " + to_string(tr) +
+                           " (noise.transformation)");
+        v = tr == Transformation::kLog ? v * std::exp(z) : v * std::pow(10.0, z);
+      }
   }
   return y;
 }

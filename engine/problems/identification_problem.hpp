@@ -44,8 +44,17 @@ const char* to_string(NoiseKind kind);
 // Whether the cost is a negative log-likelihood (up to the offset c).
 constexpr bool is_likelihood(NoiseKind kind) { return kind != NoiseKind::kLeastSquares; }
 
+// How an observed state is compared with its data: on its own scale, or on its logarithm's
+// (natural or decimal): r = T(x) − T(y), so that noise that is multiplicative on x is
+// additive on T(x), as for concentrations and counts. The data must then be positive.
+enum class Transformation { kLinear, kLog, kLog10 };
+// "lin", "log", "log10": as specs (and PEtab) name them.
+const char* to_string(Transformation t);
+
 struct NoiseModel {
   NoiseKind kind = NoiseKind::kLeastSquares;
+  // Per state (empty: every one linear); σ and the residuals are on the transformed scale.
+  std::vector<Transformation> transformation;
   // Per state, > 0: the noise's scale, the standard deviation σ (Gaussian) or the Laplace
   // scale b (its mean absolute deviation).
   std::vector<double> sigma;
@@ -53,7 +62,7 @@ struct NoiseModel {
 
 struct Observations {
   std::vector<double> t;        // K increasing, ≥ 0
-  std::vector<double> y;        // K × n, row-major
+  std::vector<double> y;        // K × n, row-major; NaN: not observed at that time (missing)
   std::vector<double> weights;  // W's diagonal (n); empty: ones. Gaussian: 1 observed, 0 not
   bool integral = false;        // trapezoidal weights (eq. 4.2) instead of the plain sum
   NoiseModel noise;
@@ -100,8 +109,8 @@ struct IdentificationProblemData {
 // Synthetic data of one experiment: x(t_k) under `parameters` (all of the model's), from
 // the experiment's x0 under its input, integrated by CVODES BDF at rtol kSynthesisRtol
 // whatever the fit's integrator, plus Gaussian noise of standard deviation sigma[i] per
-// state from a generator seeded by `seed` alone (so the data can be regenerated).
-// Row-major K × n.
+// state from a generator seeded by `seed` alone (so the data can be regenerated), added on
+// the scale the experiment's noise.transformation observes each state on. Row-major K × n.
 inline constexpr double kSynthesisRtol = 1e-14;
 std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesOptions& fit_integrator,
                                             const Experiment& experiment, const std::vector<double>& parameters,
@@ -122,8 +131,8 @@ class IdentificationProblem {
   [[nodiscard]] const IdentificationProblemData& data() const { return data_; }
   [[nodiscard]] int num_parameters() const { return static_cast<int>(data_.estimated.size()); }
   [[nodiscard]] int num_experiments() const { return static_cast<int>(data_.experiments.size()); }
-  // Every experiment's K·m data residuals in turn (its m observed states, weight ≠ 0, at
-  // each of its K times), then one per estimated σ.
+  // Every experiment's data residuals in turn (one per observed value: a state of weight
+  // ≠ 0 at a time its data hold a number, not NaN), then one per estimated σ.
   [[nodiscard]] int num_residuals() const { return num_residuals_; }
   [[nodiscard]] int num_states() const { return data_.model->num_states(); }
   // Experiment e's rows of r: [first, first + count).
@@ -159,7 +168,12 @@ class IdentificationProblem {
     std::vector<double> sqrt_w;   // per sample: √(trapezoid weight) or 1
     std::vector<double> state_w;  // per state: W's diagonal, or 1/σ where observed and σ known
     std::vector<int> sigma_of;    // per state: the estimated σ's column, or -1
-    std::vector<int> observed;    // the states of weight ≠ 0: a residual each per sample
+    struct Entry {
+      int k = 0, i = 0;  // the sample and the state
+      double ty = 0.0;   // T(y): the datum on its transformed scale
+    };
+    std::vector<Entry> entries;                  // a residual each, in sample order
+    std::vector<Transformation> transformation;  // per state
   };
   // An estimated σ's extra residual ρ = √(2 K ln(σ/σ_lo) + 2K) adds ½ρ² = K ln σ + const,
   // the likelihood's K ln σ over the K samples it scales, to a sum of squares.

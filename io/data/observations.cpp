@@ -2,6 +2,7 @@
 
 #include <H5Cpp.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -24,7 +25,17 @@ std::vector<std::string> split_csv(const std::string& line) {
     while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
     cells.push_back(cell);
   }
+  // "1.0," ends in an empty (missing) cell, which getline does not return.
+  std::string tail = line;
+  while (!tail.empty() && (tail.back() == '\r' || tail.back() == ' ')) tail.pop_back();
+  if (!tail.empty() && tail.back() == ',') cells.emplace_back();
   return cells;
+}
+
+// A value of the data: a number, or missing (an empty cell, NaN or NA): NaN.
+double parse_value(const std::string& cell, const std::string& what) {
+  if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") return std::nan("");
+  return parse_number(cell, what);
 }
 
 Observations read_observations_h5(const std::string& path, const std::string& dataset, int n) {
@@ -79,7 +90,7 @@ Observations read_observations_csv(const std::string& path, const ModelInfo& inf
       throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
                        std::to_string(n + 1));
     o.t.push_back(parse_number(cells[0], where + " t"));
-    for (int i = 0; i < n; ++i) o.y.push_back(parse_number(cells[i + 1], where + " " + info.states[i].name));
+    for (int i = 0; i < n; ++i) o.y.push_back(parse_value(cells[i + 1], where + " " + info.states[i].name));
   }
   return o;
 }
@@ -93,7 +104,10 @@ void write_observations_csv(const std::string& path, const Observations& o, cons
   const int n = info.num_states();
   for (std::size_t k = 0; k < o.t.size(); ++k) {
     out << format_number(o.t[k]);
-    for (int i = 0; i < n; ++i) out << ',' << format_number(o.y[k * n + i]);
+    for (int i = 0; i < n; ++i) {
+      const double v = o.y[k * n + i];
+      out << ',' << (std::isnan(v) ? std::string() : format_number(v));  // missing: an empty cell
+    }
     out << '\n';
   }
   if (!out) throw InputError("writing the data to '" + path + "' failed");

@@ -298,7 +298,19 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
       throw InputError(noise->where("sigma") +
                        ": only a noise model has a sigma (model = \"gaussian\" or \"laplace\")");
     }
-    noise->reject_unknown_keys({"model", "sigma"});
+    // How each state is compared: on its own scale or its logarithm's (any noise model).
+    if (noise->has("transformation")) {
+      const std::vector<std::string> words =
+          noise->choices("transformation", {"lin", "log", "log10"}, std::vector<std::string>(info.num_states(), "lin"));
+      if (static_cast<int>(words.size()) != info.num_states())
+        throw InputError(noise->where("transformation") + ": has " + std::to_string(words.size()) + " values; model '" +
+                         info.name + "' has " + std::to_string(info.num_states()) + " states");
+      for (const std::string& w : words)
+        model_of_noise.transformation.push_back(w == "log"     ? Transformation::kLog
+                                                : w == "log10" ? Transformation::kLog10
+                                                               : Transformation::kLinear);
+    }
+    noise->reject_unknown_keys({"model", "sigma", "transformation"});
     for (Experiment& x : d.experiments) x.data.noise = model_of_noise;
   }
   for (const EstimatedParameter& e : d.estimated)

@@ -143,8 +143,8 @@ TEST(IdentificationInput, RejectsBadDataAndParameters) {
     }
   };
   auto d = robot_problem();
-  d.experiments[0].data.y[7] = std::nan("");
-  expect_error(d, "data values[7]: nan is not a finite number");
+  d.experiments[0].data.y[7] = INFINITY;
+  expect_error(d, "data values[7]: inf is not a finite number (a missing value is NaN)");
   d = robot_problem();
   d.experiments[0].data.t[3] = d.experiments[0].data.t[2];
   expect_error(d, "data times must increase");
@@ -314,5 +314,74 @@ TEST(IdentificationStudy, RefusesUnknownsThatCollideOrAreNotThere) {
   d.estimated[1].experiment = 2;
   expect_error(d, "'d0@torque' belongs to experiment 2; the study has 2");
 }
+// A missing value (NaN) is no residual; a state observed on a log scale is compared as
+// T(x) − T(y), with S's chain rule dT/dx, checked against central differences, and data at
+// or below 0 refused there.
+TEST(IdentificationInput, MissingValuesAreNoResidualsAndLogDataAreComparedOnTheirScale) {
+  IdentificationProblemData d = robot_problem();
+  d.experiments[0].data.y[5] = std::nan("");
+  d.experiments[0].data.y[10] = std::nan("");
+  EXPECT_EQ(IdentificationProblem(d).num_residuals(), 20 * 4 - 2);
+
+  d.model = ModelRegistry::builtin().create("budworm");
+  Experiment& x = d.experiments[0];
+  x.x0 = {10000.0, 0.2, 3000.0};
+  x.input = InputSignal::sines({0.5}, {0.3}, {2.0}, {0.0});
+  x.data.t.clear();
+  x.data.y.clear();
+  for (int k = 1; k <= 15; ++k) {
+    x.data.t.push_back(0.2 * k);
+    x.data.y.insert(x.data.y.end(), {9000.0 + 50 * k, 0.3, 2500.0});
+  }
+  x.data.y[4] = std::nan("");  // E at the second sample is missing
+  x.data.noise.kind = NoiseKind::kGaussian;
+  x.data.noise.sigma = {0.05, 0.1, 0.02};
+  x.data.noise.transformation = {Transformation::kLog10, Transformation::kLog, Transformation::kLog10};
+  d.estimated.clear();
+  const ModelInfo& info = d.model->info();
+  for (const char* name : {"a", "beta", "gamma"})
+    d.estimated.push_back({name, info.parameter_index(name), 1e-4, 10.0, ParameterScale::kLog});
+  d.estimated.push_back({"x0.E", 1, 0.01, 1.0, ParameterScale::kLinear, EstimatedQuantity::kInitialState});
+  d.cvodes.rtol = 1e-10;
+  d.cvodes.atol = 1e-12;
+  const IdentificationProblem p(d);
+  ASSERT_EQ(p.num_residuals(), 15 * 3 - 1);
+  auto workspace = p.make_workspace();
+  const std::vector<double> theta = p.theta_from_alpha({0.55, 1.1e-3, 0.95, 0.25});
+  const int R = p.num_residuals(), q = p.num_parameters();
+  std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
+  ASSERT_TRUE(std::isfinite(p.residuals(theta.data(), r.data(), S.data(), *workspace)));
+  // The first residual by hand: log10 of B(t_1) against log10 of its datum, over σ.
+  std::vector<double> traj(15 * 3);
+  CvodesSensitivityIntegrator plain(d.model.dynamics(), {}, d.cvodes);
+  const std::vector<double> params = p.full_parameters(p.alpha_from_theta(theta));
+  const std::vector<double> x0 = p.initial_state(p.alpha_from_theta(theta));
+  ASSERT_TRUE(plain.integrate(params.data(), x0.data(), x.input, x.data.t, traj.data(), nullptr).ok);
+  EXPECT_NEAR(r[0], (std::log10(traj[0]) - std::log10(9050.0)) / 0.05, 1e-7);
+  EXPECT_NEAR(r[1], (std::log(traj[1]) - std::log(0.3)) / 0.1, 1e-7);
+  for (int j = 0; j < q; ++j) {
+    const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
+    std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
+    tp[j] += h;
+    tm[j] -= h;
+    p.residuals(tp.data(), rp.data(), nullptr, *workspace);
+    p.residuals(tm.data(), rm.data(), nullptr, *workspace);
+    for (int i = 0; i < R; ++i) {
+      fd[i] = (rp[i] - rm[i]) / (2 * h);
+      col[i] = S[static_cast<std::size_t>(i) * q + j];
+    }
+    EXPECT_LT(testing::relative_error(col, fd), 1e-5) << d.estimated[j].name;
+  }
+  x.data.y[3] = 0.0;  // B's datum at the second sample: no log10
+  try {
+    (void)IdentificationProblem(d);
+    ADD_FAILURE() << "accepted a datum of 0 on a log10 scale";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("data values[3]: 0 (state 0, row 2) is not positive, so it has no log10"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace attain

@@ -263,7 +263,9 @@ upper = [2.0]
 }
 
 TEST(IdentifySpec, RejectsBadData) {
-  expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,nan,-0.4\n", {"x1", "not a finite number"});
+  expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,inf,-0.4\n", {"x1", "not a finite number"});
+  expect_identify_rejected(kIdentify, "t,x1,x2\nnan,0.5,-0.4\n", {" t: 'nan' is not a finite number"});
+  expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,,\n", {"observe nothing", "missing (NaN)"});
   expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,0.9,-0.4\n0.5,0.7,-0.8\n", {"data times must increase"});
   expect_identify_rejected(kIdentify, "t,x1,velocity\n0.5,0.9,-0.4\n", {"header", "needs 't,x1,x2'"});
   expect_identify_rejected(kIdentify, "t,x1,x2\n0.5,0.9\n", {":2:", "2 columns"});
@@ -497,6 +499,44 @@ TEST(IdentifySpec, RefusesABadStudyNamingTheKey) {
   std::string single = replace(kIdentify, "DATA", data);
   expect_study_rejected(replace(single, "names = [\"omega\"]", "names = [\"omega@a\"]"),
                         {"names an experiment, but the spec has one ([problem])"});
+  std::filesystem::remove(data);
+}
+
+// Missing values in a CSV (an empty cell, NA, nan) are NaN, and no residual; a state compared
+// on a log scale is named by [noise] transformation.
+TEST(IdentifySpec, ReadsMissingValuesAndTransformations) {
+  const std::string data = write_spec("t,x1,x2\n0.5,0.9,\n1.0,NA,-0.8\n1.5,0.4,nan\n2.0,0.3,-0.9\n");
+  std::string text = replace(kIdentify, "DATA", data);
+  const std::string path = write_spec(text);
+  const spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
+  const Observations& o = s.config.problem.experiments[0].data;
+  ASSERT_EQ(o.y.size(), 8u);
+  EXPECT_TRUE(std::isnan(o.y[1]) && std::isnan(o.y[2]) && std::isnan(o.y[5]));
+  EXPECT_EQ(o.y[6], 0.3);
+  EXPECT_EQ(IdentificationProblem(s.config.problem).num_residuals(), 5);
+  std::filesystem::remove(path);
+  // Written back, a missing value is an empty cell.
+  const std::string written = write_spec("");
+  data::write_observations_csv(written, o, s.config.problem.model->info());
+  std::ifstream in(written);
+  const std::string back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(back.find("0.5,0.9,\n1,,-0.8\n"), std::string::npos) << back;
+  std::filesystem::remove(written);
+
+  const std::string gauss = replace(text, "[multistart]",
+                                    "[noise]\nmodel = \"gaussian\"\nsigma = [0.1, 0.1]\n"
+                                    "transformation = [\"log10\", \"lin\"]\n[multistart]");
+  const std::string gpath = write_spec(gauss);
+  const spec::IdentifySpec g = data::read_identify_study(gpath, ModelRegistry::builtin());
+  std::filesystem::remove(gpath);
+  EXPECT_EQ(g.config.problem.experiments[0].data.noise.transformation,
+            (std::vector<Transformation>{Transformation::kLog10, Transformation::kLinear}));
+  expect_study_rejected(replace(gauss, "[\"log10\", \"lin\"]", "[\"log10\"]"),
+                        {"[noise] transformation", "has 1 values; model 'harmonic_oscillator' has 2 states"});
+  expect_study_rejected(replace(gauss, "[\"log10\", \"lin\"]", "[\"log2\", \"lin\"]"), {"transformation", "log10"});
+  // x2 is negative: no log of it.
+  expect_study_rejected(replace(gauss, "[\"log10\", \"lin\"]", "[\"lin\", \"log\"]"),
+                        {"is not positive, so it has no log (noise.transformation)"});
   std::filesystem::remove(data);
 }
 

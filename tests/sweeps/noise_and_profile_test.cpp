@@ -117,7 +117,8 @@ TEST(NoiseModel, ALevelAndItsNoiseHaveTheClosedFormMaximumLikelihoodEstimates) {
       x.data.y.insert(x.data.y.end(), {y1[k], 0.0});
     }
     x.data.weights = {1.0, 0.0};
-    x.data.noise = {kind, {1.0, 1.0}};
+    x.data.noise.kind = kind;
+    x.data.noise.sigma = {1.0, 1.0};
     d.estimated = {{"x0.x1", 0, -10.0, 10.0, ParameterScale::kLinear, EstimatedQuantity::kInitialState},
                    {"sigma.x1", 0, 1e-3, 100.0, ParameterScale::kLog, EstimatedQuantity::kNoiseSigma}};
     d.cvodes.dopri5 = true;

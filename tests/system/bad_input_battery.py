@@ -5,7 +5,7 @@
 
 Every case is run with a timeout and checked for what docs/errors.md promises:
   - bad input (a spec key misspelt, of the wrong type or length, non-finite or
-    beyond a double's range; TOML that does not parse; data with NaN, unsorted
+    beyond a double's range; TOML that does not parse; data with inf or a NaN time, unsorted
     times or wrong columns; an output that exists, is a directory, is unwritable or
     is an input; a bad command line): exit 2, a message "attain: error: ..." that
     contains the fragment the case names (the key, value or file), and no output,
@@ -284,7 +284,9 @@ def main():
         out = os.path.join(work, "d_%d.h5" % b.bad)
         b.bad_input("data: " + what, ["identify", spec, "-o", out, "--threads", "2"], fragment, [path, spec], [out])
     head, rows = csv[0], csv[1:]
-    data_case("NaN", [head] + [rows[0].replace(rows[0].split(",")[1], "nan", 1)] + rows[1:], "finite")
+    # NaN (or an empty cell, NA) is a missing value, and fits; inf is no value, nor a NaN time.
+    data_case("inf", [head] + [rows[0].replace(rows[0].split(",")[1], "inf", 1)] + rows[1:], "finite")
+    data_case("a NaN time", [head, "nan" + rows[0][rows[0].index(","):]] + rows[1:], "finite")
     data_case("unsorted times", [head, rows[1], rows[0]] + rows[2:], "increase")
     data_case("a missing column", [",".join(head.split(",")[:-1])] + [",".join(r.split(",")[:-1]) for r in rows], "header")
     data_case("an extra column", [head + ",extra"] + [r + ",1" for r in rows], "header")

@@ -86,7 +86,7 @@ struct IdentifyFile {
     std::string summary;
   };
   std::vector<ExperimentIdentifiability> experiments;
-  int design_rank = -1;  // the study's rank over the unknowns that act through x (-1: one experiment)
+  int design_rank = -1;      // the study's rank over the unknowns that act through x (-1: one experiment)
   bool has_refined = false;  // older files have no /identify/refined
   RefinedAttributes refined;
   std::vector<double> refined_estimates;  // empty when it was not solved
