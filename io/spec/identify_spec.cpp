@@ -113,6 +113,9 @@ void check_experiment_name(TableReader& t, const std::string& name, const std::v
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });
   if (!word) throw InputError(t.where("name") + ": '" + name + "' is not a name (letters, digits and _)");
+  // The results file keeps each experiment as a group of its name beside the layout's own.
+  if (name == "attributes")
+    throw InputError(t.where("name") + ": 'attributes' is the results file's own name here; choose another");
   for (const Experiment& e : before)
     if (e.name == name) throw InputError(t.where("name") + ": two experiments are named '" + name + "'");
 }

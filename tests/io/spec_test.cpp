@@ -485,6 +485,8 @@ TEST(IdentifySpec, RefusesABadStudyNamingTheKey) {
                         {"model 'harmonic_oscillator' has no state 'x9'", "its states: x1, x2"});
   expect_study_rejected(replace(kStudy, "name = \"pushed\"", "name = \"slow\""), {"two experiments are named 'slow'"});
   expect_study_rejected(replace(kStudy, "name = \"pushed\"", "name = \"pushed on\""), {"'pushed on' is not a name"});
+  expect_study_rejected(replace(kStudy, "name = \"pushed\"", "name = \"attributes\""),
+                        {"'attributes' is the results file's own name"});
   expect_study_rejected(replace(kStudy, "[noise]", "[problem]\nx0 = [1.0, 0.0]\n[noise]"),
                         {"a study of [[experiment]] tables gives each experiment its own x0"});
   expect_study_rejected(
