@@ -40,7 +40,8 @@ namespace {
 // ("problem.x0", "data.weights"), or the study's "experiment[e].…".
 std::string field_of(const IdentificationProblemData& d, std::size_t e, const std::string& table,
                      const std::string& key) {
-  if (d.experiments.size() == 1 && d.experiments[0].name.empty()) return table + "." + key;
+  if (d.experiments.size() == 1 && d.experiments[0].name.empty())
+    return table == "problem" && key != "x0" ? key : table + "." + key;  // [parameters], [input]
   const std::string in = table == "problem" ? "" : table + ".";
   return "experiment[" + std::to_string(e) + "]." + in + key;
 }
@@ -103,6 +104,7 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
 
   layout_.resize(E);
   int row = 0;
+  double log_jacobian = 0.0;  // Σ ln T'(y)⁻¹ over the values observed on a log scale
   std::vector<double> sigma_samples(data_.estimated.size(), 0.0);
   for (int ex = 0; ex < E; ++ex) {
     Experiment& x = data_.experiments[ex];
@@ -173,6 +175,10 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
                              : tr == Transformation::kLog10 ? std::log10(y)
                                                             : y});
         present[i] += 1.0;
+        // A likelihood of the data, not of T(y): −ln p(y) = −ln p(T(y)) − ln T'(y), which adds
+        // ln y (log) or ln(y ln 10) (log10), as PEtab's log-normal likelihoods have it.
+        if (is_likelihood(o.noise.kind) && tr != Transformation::kLinear)
+          log_jacobian += tr == Transformation::kLog ? std::log(y) : std::log(y * M_LN10);
       }
     L.state_w = o.weights;
     L.sigma_of.assign(n, -1);
@@ -208,6 +214,10 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
                          "'integral' weighs samples by their spacing, which a likelihood does not; "
                          "use form = \"sum\" with a noise model");
     }
+    if (o.integral && std::any_of(o.y.begin(), o.y.end(), [](double v) { return std::isnan(v); }))
+      throw InputError(field("data", "form"),
+                       "'integral' weighs each sample by the time around it, which a missing value (NaN) leaves "
+                       "without a datum; use form = \"sum\"");
     L.sqrt_w.assign(K, 1.0);
     if (o.integral && K > 1)
       for (std::size_t k = 0; k < K; ++k) {
@@ -237,6 +247,7 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
     const double norm = data_.noise_kind() == NoiseKind::kLaplace ? 2.0 : std::sqrt(2.0 * M_PI);
     cost_offset_ += K * std::log(norm * e.lower) - K;
   }
+  cost_offset_ += log_jacobian;
   num_residuals_ = row;
 }
 

@@ -43,6 +43,17 @@ void run_identify(const IdentifyOptions& opt) {
   std::vector<std::string> read_later = s.data_paths;
   read_later.push_back(s.model_library);
   store::refuse_output_over_inputs(opt.run.output, read_later);
+  // An experiment's `write` may be neither a file the run reads nor another one's `write`.
+  std::vector<std::string> written;
+  for (const spec::DataSource& source : s.data) {
+    if (source.write.empty()) continue;
+    std::vector<std::string> taken = read_later;
+    taken.insert(taken.end(), written.begin(), written.end());
+    taken.push_back(opt.spec);
+    taken.push_back(opt.run.output);
+    store::refuse_output_over_inputs(source.write, taken, "[data] write");
+    written.push_back(source.write);
+  }
   data::load_data(s);
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.run.no_trace;

@@ -25,10 +25,9 @@ std::vector<std::string> split_csv(const std::string& line) {
     while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
     cells.push_back(cell);
   }
-  // "1.0," ends in an empty (missing) cell, which getline does not return.
-  std::string tail = line;
-  while (!tail.empty() && (tail.back() == '\r' || tail.back() == ' ')) tail.pop_back();
-  if (!tail.empty() && tail.back() == ',') cells.emplace_back();
+  // "1.0," ends in an empty (missing) cell, which getline does not return ("1.0,\r" and
+  // "1.0, " do: their last cell is the "\r" or " ", trimmed to empty above).
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
 }
 
@@ -133,6 +132,7 @@ void load_data(spec::IdentifySpec& s) {
         const bool study = d.experiments.size() > 1 || !x.name.empty();
         require_size(study ? "experiment[" + std::to_string(e) + "].x0" : "problem.x0", x.x0, d.model->num_states(),
                      "model '" + d.model->name() + "' states");
+        require_finite(study ? "experiment[" + std::to_string(e) + "].x0" : "problem.x0", x.x0);
         x.data.y =
             synthesize_observations(d.model, d.cvodes, x, source.true_parameters, x.data.t, source.noise, source.seed);
       });

@@ -252,6 +252,16 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     d.estimated.push_back(std::move(e));
   }
   est->reject_unknown_keys({"names", "lower", "upper", "scale"});
+  // A shared estimate would silently replace an experiment's own value of it (while its
+  // synthetic data were made with that value): the experiment's own unknown is name@experiment.
+  for (const EstimatedParameter& e : d.estimated)
+    for (const Experiment& x : d.experiments)
+      if (e.quantity == EstimatedQuantity::kParameter && e.experiment < 0 && !x.name.empty() &&
+          x.parameters[e.index] != d.parameters[e.index])
+        throw InputError(est->where("names") + ": '" + e.name +
+                         "' is estimated for every experiment, but experiment '" + x.name +
+                         "' sets its own value of it ([experiment.parameters]): estimate '" + e.name + "@" + x.name +
+                         "' for that experiment, or leave its value out");
 
   // No integrator named: the model's stiffness chooses (ModelInfo::stiffness).
   const bool non_stiff = info.stiffness == Stiffness::kNonStiff;

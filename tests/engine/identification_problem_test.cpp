@@ -359,6 +359,22 @@ TEST(IdentificationInput, MissingValuesAreNoResidualsAndLogDataAreComparedOnThei
   ASSERT_TRUE(plain.integrate(params.data(), x0.data(), x.input, x.data.t, traj.data(), nullptr).ok);
   EXPECT_NEAR(r[0], (std::log10(traj[0]) - std::log10(9050.0)) / 0.05, 1e-7);
   EXPECT_NEAR(r[1], (std::log(traj[1]) - std::log(0.3)) / 0.1, 1e-7);
+  // J + c is −ln L of the data y (log-normal densities, their ln y and ln(y ln 10) terms in).
+  double nll = 0.0;
+  const std::vector<double> sd = {0.05, 0.1, 0.02};
+  for (int k = 0; k < 15; ++k)
+    for (int i = 0; i < 3; ++i) {
+      const double y = x.data.y[k * 3 + i];
+      if (std::isnan(y)) continue;
+      const bool natural = i == 1;
+      const double z = ((natural ? std::log(traj[k * 3 + i]) : std::log10(traj[k * 3 + i])) -
+                        (natural ? std::log(y) : std::log10(y))) /
+                       sd[i];
+      nll += 0.5 * z * z + std::log(std::sqrt(2.0 * M_PI) * sd[i]) + (natural ? std::log(y) : std::log(y * M_LN10));
+    }
+  double J = 0.0;
+  for (double v : r) J += 0.5 * v * v;
+  EXPECT_NEAR(J + p.cost_offset(), nll, 1e-6 * std::abs(nll));
   for (int j = 0; j < q; ++j) {
     const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
     std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);

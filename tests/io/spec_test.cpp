@@ -496,6 +496,10 @@ TEST(IdentifySpec, RefusesABadStudyNamingTheKey) {
   expect_study_rejected(replace(kStudy, "x0 = [0.0, 0.5]", "x0 = [0.0, 0.5, 1.0]"), {":13:", "[experiment[1]] x0"});
   expect_study_rejected(replace(kStudy, "samples = 6", "samples = 6\nsample = 7"),
                         {"[experiment[1].data]", "did you mean 'samples'"});
+  // A shared estimate would replace the pushed experiment's own omega.
+  expect_study_rejected(replace(kStudy, "\"omega@slow\"", "\"omega\""),
+                        {"'omega' is estimated for every experiment, but experiment 'pushed' sets its own value",
+                         "estimate 'omega@pushed'"});
   // A one-experiment spec has no experiment to name.
   const std::string data = write_spec(kCsv);
   std::string single = replace(kIdentify, "DATA", data);
@@ -507,7 +511,7 @@ TEST(IdentifySpec, RefusesABadStudyNamingTheKey) {
 // Missing values in a CSV (an empty cell, NA, nan) are NaN, and no residual; a state compared
 // on a log scale is named by [noise] transformation.
 TEST(IdentifySpec, ReadsMissingValuesAndTransformations) {
-  const std::string data = write_spec("t,x1,x2\n0.5,0.9,\n1.0,NA,-0.8\n1.5,0.4,nan\n2.0,0.3,-0.9\n");
+  const std::string data = write_spec("t,x1,x2\n0.5,0.9,\r\n1.0,NA,-0.8\n1.5,0.4,nan\n2.0,0.3,-0.9\n");
   std::string text = replace(kIdentify, "DATA", data);
   const std::string path = write_spec(text);
   const spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
