@@ -2,9 +2,11 @@
 // units of σ plus its constant) and the profile likelihoods built on them: the budworm
 // with known noise, the robot's flat and identifiable directions, held combinations.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "engine/errors.hpp"
@@ -28,9 +30,20 @@ spec::IdentifySpec noisy_budworm(const std::string& noise_table, const std::stri
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("weights = [1e-4, 1.0, 1e-4]\n"), 28, "noise = [100.0, 0.01, 30.0]\nseed = 7\n" + data_extra);
   text += noise_table;
-  const std::string path = ::testing::TempDir() + "/noisy_budworm.toml";
+  // A file of its own per call: ctest runs this program's tests in parallel processes,
+  // which would otherwise read each other's specs.
+  static int calls = 0;
+  const std::string path =
+      ::testing::TempDir() + "/noisy_budworm_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".toml";
   std::ofstream(path) << text;
-  return data::read_identify_study(path, ModelRegistry::builtin());
+  try {
+    spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
+    std::remove(path.c_str());
+    return s;
+  } catch (...) {
+    std::remove(path.c_str());
+    throw;
+  }
 }
 
 TEST(NoiseModel, AGaussianLikelihoodIsTheLeastSquaresCostInUnitsOfSigmaPlusItsConstant) {
