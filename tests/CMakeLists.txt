@@ -16,7 +16,7 @@ function(attain_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-attain_test(models_test models/models_test.cpp LINKS attain_models)
+attain_test(models_test models/models_test.cpp models/observables_test.cpp LINKS attain_models)
 attain_test(engine_test engine/rk4_test.cpp engine/terminal_problem_test.cpp engine/optimizer_test.cpp engine/jet_test.cpp
             LINKS attain_models)
 attain_test(cli_test cli/cli_test.cpp LINKS attain_hdf5)

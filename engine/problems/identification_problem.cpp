@@ -53,7 +53,9 @@ const char* quantity_word(EstimatedQuantity q) {
     case EstimatedQuantity::kInitialState:
       return "initial state";
     case EstimatedQuantity::kNoiseSigma:
-      return "noise sigma of state";
+      return "noise sigma of observable";
+    case EstimatedQuantity::kObservationParameter:
+      return "observable parameter";
   }
   return "?";
 }
@@ -69,12 +71,23 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
   require_size("parameters", data_.parameters, info.num_parameters(), of_model + " parameters");
   if (data_.experiments.empty()) throw InputError("experiment", "the study has no experiment");
   const int E = num_experiments();
+  const ObservationFunction* h = data_.observation.get();
+  const int ny = data_.num_observables();
+  const int nq = h != nullptr ? h->num_parameters() : 0;
+  const std::string observables_word = h != nullptr ? " observables" : " states";
+  if (data_.observation_parameters.empty() && h != nullptr)
+    for (const Parameter& q : h->parameters()) data_.observation_parameters.push_back(q.default_value);
+  require_size("observable_parameters", data_.observation_parameters, nq, "the observables' parameters");
+  require_finite("observable_parameters", data_.observation_parameters);
 
   // The estimated parameters first: what each is, and that no two are the same unknown.
   if (data_.estimated.empty()) throw InputError("estimate.names", "give at least one parameter to estimate");
   for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
     const EstimatedParameter& e = data_.estimated[j];
-    const int range = e.quantity == EstimatedQuantity::kParameter ? info.num_parameters() : n;
+    const int range = e.quantity == EstimatedQuantity::kParameter              ? info.num_parameters()
+                      : e.quantity == EstimatedQuantity::kInitialState         ? n
+                      : e.quantity == EstimatedQuantity::kObservationParameter ? nq
+                                                                               : ny;
     if (e.index < 0 || e.index >= range)
       throw InputError("estimate.names", of_model + " has no " + quantity_word(e.quantity) + " for '" + e.name + "'");
     if (e.experiment < -1 || e.experiment >= E)
@@ -114,6 +127,10 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
     };
     if (x.parameters.empty()) x.parameters = data_.parameters;
     require_size(field("problem", "parameters"), x.parameters, info.num_parameters(), of_model + " parameters");
+    if (x.observation_parameters.empty()) x.observation_parameters = data_.observation_parameters;
+    require_size(field("problem", "observable_parameters"), x.observation_parameters, nq,
+                 "the observables' parameters");
+    require_finite(field("problem", "observable_parameters"), x.observation_parameters);
     require_size(field("problem", "x0"), x.x0, n, of_model + " states");
     require_finite(field("problem", "x0"), x.x0);
     if (x.input.num_controls() != info.num_controls())
@@ -128,9 +145,9 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
                                           "' has another than the first)");
     const std::size_t K = o.t.size();
     if (K == 0) throw InputError(of_data + " hold no observation");
-    if (o.y.size() != K * n)
+    if (o.y.size() != K * ny)
       throw InputError(of_data + " have " + std::to_string(o.y.size()) + " values for " + std::to_string(K) +
-                       " times of " + std::to_string(n) + " states");
+                       " times of " + std::to_string(ny) + observables_word);
     require_finite(data_word + " times", o.t);
     // NaN is a missing value; an infinite one is not a datum.
     for (std::size_t v = 0; v < o.y.size(); ++v)
@@ -143,31 +160,35 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
         throw InputError(data_word + " times must increase: t = " + format_number(o.t[k]) + " follows " +
                          format_number(o.t[k - 1]) + " (row " + std::to_string(k + 1) + ")");
     }
-    if (o.weights.empty()) o.weights.assign(n, 1.0);
-    require_size(field("data", "weights"), o.weights, n, of_model + " states");
+    if (o.weights.empty()) o.weights.assign(ny, 1.0);
+    require_size(field("data", "weights"), o.weights, ny, h != nullptr ? "the observables" : of_model + " states");
     require_finite(field("data", "weights"), o.weights);
 
     for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
       const EstimatedParameter& e = data_.estimated[j];
       if (!acts_on(static_cast<int>(j), ex) || e.quantity == EstimatedQuantity::kNoiseSigma) continue;
+      if (h != nullptr && e.quantity != EstimatedQuantity::kInitialState)
+        L.direct.push_back({static_cast<int>(j), e.index, e.quantity == EstimatedQuantity::kObservationParameter});
+      if (e.quantity == EstimatedQuantity::kObservationParameter) continue;
       L.columns.push_back(static_cast<int>(j));
       L.directions.push_back(e.quantity == EstimatedQuantity::kParameter ? e.index : initial_state_direction(e.index));
     }
-    // Each state's transformation, and the values it observes (weight ≠ 0, not missing).
+    // Each observable's transformation, and the values it observes (weight ≠ 0, not missing).
     L.transformation = o.noise.transformation;
-    if (L.transformation.empty()) L.transformation.assign(n, Transformation::kLinear);
-    if (static_cast<int>(L.transformation.size()) != n)
+    if (L.transformation.empty()) L.transformation.assign(ny, Transformation::kLinear);
+    if (static_cast<int>(L.transformation.size()) != ny)
       throw InputError("noise.transformation", "has " + std::to_string(L.transformation.size()) + " entries; " +
-                                                   of_model + " has " + std::to_string(n) + " states");
-    std::vector<double> present(n, 0.0);
+                                                   (h != nullptr ? "the study has " : of_model + " has ") +
+                                                   std::to_string(ny) + observables_word);
+    std::vector<double> present(ny, 0.0);
     for (std::size_t k = 0; k < K; ++k)
-      for (int i = 0; i < n; ++i) {
-        const double y = o.y[k * n + i];
+      for (int i = 0; i < ny; ++i) {
+        const double y = o.y[k * ny + i];
         if (o.weights[static_cast<std::size_t>(i)] == 0.0 || std::isnan(y)) continue;
         const Transformation tr = L.transformation[i];
         if (tr != Transformation::kLinear && !(y > 0.0))
-          throw InputError(data_word + " values[" + std::to_string(k * n + i) + "]",
-                           format_number(y) + " (state " + std::to_string(i) + ", row " + std::to_string(k + 1) +
+          throw InputError(data_word + " values[" + std::to_string(k * ny + i) + "]",
+                           format_number(y) + " (" + data_.observables()[i].name + ", row " + std::to_string(k + 1) +
                                ") is not positive, so it has no " + to_string(tr) +
                                " (noise.transformation); a missing value is NaN");
         L.entries.push_back({static_cast<int>(k), i,
@@ -181,16 +202,16 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
           log_jacobian += tr == Transformation::kLog ? std::log(y) : std::log(y * M_LN10);
       }
     L.state_w = o.weights;
-    L.sigma_of.assign(n, -1);
+    L.sigma_of.assign(ny, -1);
     const bool laplace = o.noise.kind == NoiseKind::kLaplace;
     if (is_likelihood(o.noise.kind)) {
-      require_size("noise.sigma", o.noise.sigma, n, of_model + " states");
-      for (int i = 0; i < n; ++i) {
+      require_size("noise.sigma", o.noise.sigma, ny, h != nullptr ? "the observables" : of_model + " states");
+      for (int i = 0; i < ny; ++i) {
         const double w = o.weights[static_cast<std::size_t>(i)];
         if (w != 0.0 && w != 1.0)
           throw InputError(field("data", "weights") + "[" + std::to_string(i) + "]",
-                           format_number(w) +
-                               ": with a noise model the weights only say which states are observed "
+                           format_number(w) + ": with a noise model the weights only say which" + observables_word +
+                               " are observed "
                                "(1) or not (0); sigma scales the residuals");
         if (w == 0.0) continue;
         for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
@@ -237,9 +258,8 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
     if (e.quantity != EstimatedQuantity::kNoiseSigma) continue;
     if (sigma_samples[j] == 0.0)
       throw InputError("estimate.names", "'" + e.name +
-                                             "' is the noise of a state no experiment observes with a noise model "
-                                             "([noise] model = \"gaussian\" or \"laplace\", and the state's weight "
-                                             "1)");
+                                             "' is the noise of an observable no experiment observes with a noise "
+                                             "model ([noise] model = \"gaussian\" or \"laplace\", and its weight 1)");
     // ½ρ² = K ln(σ/σ_lo) + K: −ln L's K ln(√(2π) σ) (Laplace: K ln(2b)) less the constant
     // K ln(√(2π) σ_lo) − K.
     const double K = sigma_samples[j];
@@ -298,6 +318,14 @@ std::vector<double> IdentificationProblem::initial_state(const std::vector<doubl
   return x0;
 }
 
+std::vector<double> IdentificationProblem::observation_parameters(const std::vector<double>& alpha, int e) const {
+  std::vector<double> q = data_.experiments[static_cast<std::size_t>(e)].observation_parameters;
+  for (std::size_t j = 0; j < alpha.size(); ++j)
+    if (data_.estimated[j].quantity == EstimatedQuantity::kObservationParameter && acts_on(static_cast<int>(j), e))
+      q[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
+  return q;
+}
+
 std::unique_ptr<IdentificationWorkspace> IdentificationProblem::make_workspace() const {
   auto w = std::make_unique<IdentificationWorkspace>();
   for (const ExperimentLayout& L : layout_)
@@ -308,6 +336,7 @@ std::unique_ptr<IdentificationWorkspace> IdentificationProblem::make_workspace()
 double IdentificationProblem::residuals(const double* theta, double* r, double* S, IdentificationWorkspace& w,
                                         std::string* why) const {
   const int n = num_states(), q = num_parameters();
+  const ObservationFunction* h = data_.observation.get();
   const std::vector<double> alpha = alpha_from_theta(std::vector<double>(theta, theta + q));
   // ∂α/∂θ: α on a log scale, 1 on a linear one.
   std::vector<double> chain(q);
@@ -321,6 +350,12 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
     const int qe = static_cast<int>(L.columns.size());
     w.p = full_parameters(alpha, ex);
     w.x0 = initial_state(alpha, ex);
+    if (h != nullptr) {
+      w.q = observation_parameters(alpha, ex);
+      w.hx.resize(n);
+      w.hp.resize(w.p.size());
+      w.hq.resize(w.q.size());
+    }
     w.x.resize(K * n);
     if (S != nullptr) w.sens.resize(K * n * qe);
     IntegrationStatus st;
@@ -342,10 +377,14 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
       const int sigma = L.sigma_of[i];
       const double w_i = sigma >= 0 ? 1.0 / alpha[sigma] : L.state_w[i];
       const double scale = L.sqrt_w[en.k] * w_i;
-      const std::size_t local = static_cast<std::size_t>(en.k) * n + i;
       const std::size_t row = L.first_row + row_in;
-      // e = T(x) − T(y), and dT/dx (a state at or below 0 on a log scale: NaN, a failed evaluation).
-      const double xv = w.x[local];
+      // The observable: the state itself, or h(t_k, x(t_k), p, q) with its gradients.
+      const std::size_t local = static_cast<std::size_t>(en.k) * n;
+      const double xv = h == nullptr ? w.x[local + i]
+                                     : h->evaluate(i, x.data.t[en.k], w.x.data() + local, w.p.data(), w.q.data(),
+                                                   S != nullptr ? w.hx.data() : nullptr, w.hp.data(), w.hq.data());
+      // e = T(y) − T(datum), and dT/dy (an observable at or below 0 on a log scale: NaN, a
+      // failed evaluation).
       const Transformation tr = L.transformation[i];
       const double tx = tr == Transformation::kLog ? std::log(xv) : tr == Transformation::kLog10 ? std::log10(xv) : xv;
       const double dt_dx = tr == Transformation::kLog     ? 1.0 / xv
@@ -361,10 +400,23 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
       const double dr_de = !laplace ? scale : e == 0.0 ? 0.0 : std::copysign(w_i / std::max(rr, 1e-75), e);
       const double dr_dx = dr_de * dt_dx;
       double* S_row = S + row * q;
-      const double* s_local = w.sens.data() + local * qe;
-      for (int c = 0; c < qe; ++c) {
-        const int j = L.columns[c];
-        S_row[j] = dr_dx * s_local[c] * chain[j];
+      if (h == nullptr) {
+        const double* s_local = w.sens.data() + (local + i) * qe;
+        for (int c = 0; c < qe; ++c) {
+          const int j = L.columns[c];
+          S_row[j] = dr_dx * s_local[c] * chain[j];
+        }
+      } else {
+        // ∂h/∂θ = ∂h/∂x ∂x/∂θ, plus ∂h/∂p or ∂h/∂q for the parameters h reads directly.
+        const double* s_k = w.sens.data() + local * qe;
+        for (int c = 0; c < qe; ++c) {
+          double dy = 0.0;
+          for (int s_i = 0; s_i < n; ++s_i) dy += w.hx[s_i] * s_k[s_i * qe + c];
+          const int j = L.columns[c];
+          S_row[j] = dr_dx * dy * chain[j];
+        }
+        for (const ExperimentLayout::Direct& d : L.direct)
+          S_row[d.column] += dr_dx * (d.own ? w.hq[d.index] : w.hp[d.index]) * chain[d.column];
       }
       // ∂(e/σ)/∂σ = −(e/σ)/σ; ∂√(2|e|/b)/∂b = −r/(2b).
       if (sigma >= 0) S_row[sigma] = -(laplace ? 0.5 : 1.0) * rr / alpha[sigma] * chain[sigma];
@@ -380,10 +432,9 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
   return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
 }
 
-std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesOptions& fit_integrator,
-                                            const Experiment& experiment, const std::vector<double>& parameters,
-                                            const std::vector<double>& times, const std::vector<double>& sigma,
-                                            std::uint64_t seed) {
+std::vector<double> simulate_states(const ModelPtr& model, const CvodesOptions& fit_integrator,
+                                    const Experiment& experiment, const std::vector<double>& parameters,
+                                    const std::vector<double>& times) {
   const int n = model->num_states();
   const std::string of_model = "model '" + model->name() + "'";
   require_size("problem.x0", experiment.x0, n, of_model + " states");
@@ -407,19 +458,50 @@ std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesO
   synthesis.atol = std::min(fit_integrator.atol, 1e-10) * 1e-6;
   synthesis.max_steps = std::max(fit_integrator.max_steps, 1000000L);
   CvodesSensitivityIntegrator integrator(model.dynamics(), {}, synthesis);
-  std::vector<double> y(times.size() * n);
+  std::vector<double> x(times.size() * n);
   const IntegrationStatus st =
-      integrator.integrate(parameters.data(), experiment.x0.data(), experiment.input, times, y.data(), nullptr);
+      integrator.integrate(parameters.data(), experiment.x0.data(), experiment.input, times, x.data(), nullptr);
   if (!st.ok) throw InputError("synthesising the data failed: " + st.message);
+  return x;
+}
+
+std::vector<double> observe(const ObservationFunction* observation, const std::vector<double>& times,
+                            const std::vector<double>& states, int n, const std::vector<double>& parameters,
+                            const std::vector<double>& observation_parameters) {
+  if (observation == nullptr) return states;
+  const int ny = observation->num_outputs();
+  require_size("observable_parameters", observation_parameters, observation->num_parameters(),
+               "the observables' parameters");
+  std::vector<double> y(times.size() * ny);
+  for (std::size_t k = 0; k < times.size(); ++k)
+    for (int o = 0; o < ny; ++o)
+      y[k * ny + o] = observation->evaluate(o, times[k], states.data() + k * n, parameters.data(),
+                                            observation_parameters.data(), nullptr, nullptr, nullptr);
+  return y;
+}
+
+std::vector<double> synthesize_observations(const ModelPtr& model, const ObservationFunction* observation,
+                                            const CvodesOptions& fit_integrator, const Experiment& experiment,
+                                            const std::vector<double>& parameters,
+                                            const std::vector<double>& observation_parameters,
+                                            const std::vector<double>& times, const std::vector<double>& sigma,
+                                            std::uint64_t seed) {
+  const int n = model->num_states();
+  std::vector<double> y =
+      observe(observation, times, simulate_states(model, fit_integrator, experiment, parameters, times), n, parameters,
+              observation_parameters);
+  const int ny = observation != nullptr ? observation->num_outputs() : n;
   if (!sigma.empty()) {
-    // The noise is added on each state's transformed scale, T⁻¹(T(x) + σε): multiplicative
-    // for a state observed on a log scale, as the fit will read it.
+    require_size("data.noise", sigma, ny,
+                 observation != nullptr ? "the observables" : "model '" + model->name() + "' states");
+    // The noise is added on each observable's transformed scale, T⁻¹(T(y) + σε):
+    // multiplicative for one observed on a log scale, as the fit will read it.
     const std::vector<Transformation>& on = experiment.data.noise.transformation;
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal(0.0, 1.0);
     for (std::size_t k = 0; k < times.size(); ++k)
-      for (int i = 0; i < n; ++i) {
-        double& v = y[k * n + i];
+      for (int i = 0; i < ny; ++i) {
+        double& v = y[k * ny + i];
         const Transformation tr = static_cast<std::size_t>(i) < on.size() ? on[i] : Transformation::kLinear;
         const double z = sigma[i] * normal(rng);
         if (tr == Transformation::kLinear) {
@@ -427,9 +509,9 @@ std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesO
           continue;
         }
         if (!(v > 0.0))
-          throw InputError("synthesising the data: state " + std::to_string(i) + " is " + format_number(v) +
-                           " at t = " + format_number(times[k]) + ", which has no " + to_string(tr) +
-                           " (noise.transformation)");
+          throw InputError("synthesising the data: " + std::string(observation != nullptr ? "observable " : "state ") +
+                           std::to_string(i) + " is " + format_number(v) + " at t = " + format_number(times[k]) +
+                           ", which has no " + to_string(tr) + " (noise.transformation)");
         v = tr == Transformation::kLog ? v * std::exp(z) : v * std::pow(10.0, z);
       }
   }

@@ -1,8 +1,9 @@
 // The identification problem of the thesis's chapter IV: find α, a subset of a
 // model's parameters within bounds, minimising
-//   J(α) = ½ Σ_k w_k ‖W (x(t_k; α) − y_k)‖²
-// over observations y_k at times t_k of x from x0 under a known input u(t), summed
-// over the experiments of a study (each its own x0, input and data). With
+//   J(α) = ½ Σ_k w_k ‖W (h(t_k, x(t_k; α), α) − y_k)‖²
+// over observations y_k at times t_k of x from x0 under a known input u(t) — of the
+// states (h = x, the thesis's case) or of observables y = h(t, x, p, q) — summed over
+// the experiments of a study (each its own x0, input and data). With
 // w_k = 1 this is the sum form; with the trapezoidal weights of the samples it
 // approximates the thesis's integral form (eq. 4.2). The optimisers work on θ:
 // θ = α for a linear-scale parameter, θ = ln α for a log-scale one.
@@ -16,6 +17,7 @@
 #include "engine/compiled_model.hpp"
 #include "engine/integrators/cvodes_sensitivity.hpp"
 #include "engine/model/model.hpp"
+#include "engine/problems/observation.hpp"
 
 namespace attain {
 
@@ -44,26 +46,28 @@ const char* to_string(NoiseKind kind);
 // Whether the cost is a negative log-likelihood (up to the offset c).
 constexpr bool is_likelihood(NoiseKind kind) { return kind != NoiseKind::kLeastSquares; }
 
-// How an observed state is compared with its data: on its own scale, or on its logarithm's
-// (natural or decimal): r = T(x) − T(y), so that noise that is multiplicative on x is
-// additive on T(x), as for concentrations and counts. The data must then be positive.
+// How an observable (a state, or an observation function's output) is compared with its data: on its own scale, or on
+// its logarithm's (natural or decimal): r = T(x) − T(y), so that noise that is multiplicative on x is additive on T(x),
+// as for concentrations and counts. The data must then be positive.
 enum class Transformation { kLinear, kLog, kLog10 };
 // "lin", "log", "log10": as specs (and PEtab) name them.
 const char* to_string(Transformation t);
 
 struct NoiseModel {
   NoiseKind kind = NoiseKind::kLeastSquares;
-  // Per state (empty: every one linear); σ and the residuals are on the transformed scale.
+  // Per observable (empty: every one linear); σ and the residuals are on the transformed scale.
   std::vector<Transformation> transformation;
-  // Per state, > 0: the noise's scale, the standard deviation σ (Gaussian) or the Laplace
+  // Per observable, > 0: the noise's scale, the standard deviation σ (Gaussian) or the Laplace
   // scale b (its mean absolute deviation).
   std::vector<double> sigma;
 };
 
+// The observables are the states (y = x, n of them) unless the study has an observation
+// function h (IdentificationProblemData::observation), whose outputs they are (ny).
 struct Observations {
   std::vector<double> t;        // K increasing, ≥ 0
-  std::vector<double> y;        // K × n, row-major; NaN: not observed at that time (missing)
-  std::vector<double> weights;  // W's diagonal (n); empty: ones. Gaussian: 1 observed, 0 not
+  std::vector<double> y;        // K × ny, row-major; NaN: not observed at that time (missing)
+  std::vector<double> weights;  // W's diagonal (ny); empty: ones. Gaussian: 1 observed, 0 not
   bool integral = false;        // trapezoidal weights (eq. 4.2) instead of the plain sum
   NoiseModel noise;
 };
@@ -76,17 +80,21 @@ struct Experiment {
   std::vector<double> x0;
   InputSignal input;
   Observations data;
-  std::vector<double> parameters;  // the model's full vector in this experiment; empty: the study's
+  std::vector<double> parameters;              // the model's full vector in this experiment; empty: the study's
+  std::vector<double> observation_parameters;  // h's q in this experiment; empty: the study's
 };
 
 // What an estimated parameter is: one of the model's parameters, a component of the
-// initial state (its sensitivities start from e_i), or the noise's standard deviation σ
-// of one observed state (Gaussian noise, with its ln σ terms in −ln L).
-enum class EstimatedQuantity { kParameter, kInitialState, kNoiseSigma };
+// initial state (its sensitivities start from e_i), the noise's standard deviation σ
+// of one observable (with its ln σ terms in −ln L), or one of the observation
+// function's own parameters (a scale, an offset: it acts on h alone, not on x).
+enum class EstimatedQuantity { kParameter, kInitialState, kNoiseSigma, kObservationParameter };
 
 struct EstimatedParameter {
   std::string name;
-  int index = -1;  // the model's parameter (kParameter) or state (kInitialState, kNoiseSigma)
+  // The model's parameter (kParameter), state (kInitialState), observable (kNoiseSigma) or
+  // the observation function's parameter (kObservationParameter).
+  int index = -1;
   double lower = 0.0, upper = 0.0;
   ParameterScale scale = ParameterScale::kLinear;
   EstimatedQuantity quantity = EstimatedQuantity::kParameter;
@@ -95,7 +103,9 @@ struct EstimatedParameter {
 
 struct IdentificationProblemData {
   ModelPtr model;
-  std::vector<double> parameters;  // all of them: the fixed values and the starting defaults
+  std::vector<double> parameters;              // all of them: the fixed values and the starting defaults
+  ObservationPtr observation;                  // null: the data observe the states
+  std::vector<double> observation_parameters;  // h's q: the fixed values and the starting defaults
   std::vector<Experiment> experiments;
   std::vector<EstimatedParameter> estimated;
   CvodesOptions cvodes;
@@ -104,16 +114,36 @@ struct IdentificationProblemData {
   [[nodiscard]] NoiseKind noise_kind() const {
     return experiments.empty() ? NoiseKind::kLeastSquares : experiments.front().data.noise.kind;
   }
+  // The observables (the data's columns): h's outputs, or the model's states.
+  [[nodiscard]] const std::vector<NamedQuantity>& observables() const {
+    return observation ? observation->outputs() : model->info().states;
+  }
+  [[nodiscard]] int num_observables() const { return static_cast<int>(observables().size()); }
 };
 
-// Synthetic data of one experiment: x(t_k) under `parameters` (all of the model's), from
-// the experiment's x0 under its input, integrated by CVODES BDF at rtol kSynthesisRtol
-// whatever the fit's integrator, plus Gaussian noise of standard deviation sigma[i] per
-// state from a generator seeded by `seed` alone (so the data can be regenerated), added on
-// the scale the experiment's noise.transformation observes each state on. Row-major K × n.
+// The model's solution x(t_k) under `parameters` (all of the model's), from the
+// experiment's x0 under its input, integrated by CVODES BDF at rtol kSynthesisRtol
+// whatever the fit's integrator. Row-major K × n.
 inline constexpr double kSynthesisRtol = 1e-14;
-std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesOptions& fit_integrator,
-                                            const Experiment& experiment, const std::vector<double>& parameters,
+std::vector<double> simulate_states(const ModelPtr& model, const CvodesOptions& fit_integrator,
+                                    const Experiment& experiment, const std::vector<double>& parameters,
+                                    const std::vector<double>& times);
+
+// The observables at the times of `states` (K × n): h(t_k, x_k, p, q), K × ny; the
+// states themselves when observation is null.
+std::vector<double> observe(const ObservationFunction* observation, const std::vector<double>& times,
+                            const std::vector<double>& states, int n, const std::vector<double>& parameters,
+                            const std::vector<double>& observation_parameters);
+
+// Synthetic data of one experiment: the observables of simulate_states (h's outputs under
+// observation_parameters, or the states), plus Gaussian noise of standard deviation
+// sigma[o] per observable from a generator seeded by `seed` alone (so the data can be
+// regenerated), added on the scale the experiment's noise.transformation compares each
+// observable on. Row-major K × ny.
+std::vector<double> synthesize_observations(const ModelPtr& model, const ObservationFunction* observation,
+                                            const CvodesOptions& fit_integrator, const Experiment& experiment,
+                                            const std::vector<double>& parameters,
+                                            const std::vector<double>& observation_parameters,
                                             const std::vector<double>& times, const std::vector<double>& sigma,
                                             std::uint64_t seed);
 
@@ -121,7 +151,8 @@ std::vector<double> synthesize_observations(const ModelPtr& model, const CvodesO
 // experiment (each with the sensitivity directions of its own parameters) and buffers.
 struct IdentificationWorkspace {
   std::vector<std::unique_ptr<SensitivityIntegrator>> integrators;
-  std::vector<double> x, sens, p, x0;
+  std::vector<double> x, sens, p, x0, q;
+  std::vector<double> hx, hp, hq;  // an observable's gradients
 };
 
 class IdentificationProblem {
@@ -131,10 +162,11 @@ class IdentificationProblem {
   [[nodiscard]] const IdentificationProblemData& data() const { return data_; }
   [[nodiscard]] int num_parameters() const { return static_cast<int>(data_.estimated.size()); }
   [[nodiscard]] int num_experiments() const { return static_cast<int>(data_.experiments.size()); }
-  // Every experiment's data residuals in turn (one per observed value: a state of weight
-  // ≠ 0 at a time its data hold a number, not NaN), then one per estimated σ.
+  // Every experiment's data residuals in turn (one per observed value: an observable of
+  // weight ≠ 0 at a time its data hold a number, not NaN), then one per estimated σ.
   [[nodiscard]] int num_residuals() const { return num_residuals_; }
   [[nodiscard]] int num_states() const { return data_.model->num_states(); }
+  [[nodiscard]] int num_observables() const { return data_.num_observables(); }
   // Experiment e's rows of r: [first, first + count).
   [[nodiscard]] int first_residual(int e) const { return layout_[e].first_row; }
   [[nodiscard]] int residual_count(int e) const { return layout_[e].rows; }
@@ -148,6 +180,8 @@ class IdentificationProblem {
   [[nodiscard]] std::vector<double> full_parameters(const std::vector<double>& alpha, int e = 0) const;
   // Experiment e's initial state with α put in.
   [[nodiscard]] std::vector<double> initial_state(const std::vector<double>& alpha, int e = 0) const;
+  // The observation function's q in experiment e with α put in (empty without one).
+  [[nodiscard]] std::vector<double> observation_parameters(const std::vector<double>& alpha, int e = 0) const;
 
   // r and, when S is not null, S = ∂r/∂θ (num_residuals × q, row-major). Returns J;
   // +inf when an integration fails (the reason in *why).
@@ -165,15 +199,22 @@ class IdentificationProblem {
     int first_row = 0, rows = 0;
     std::vector<int> columns;     // the estimated parameters that act on it through x (θ's columns)
     std::vector<int> directions;  // their sensitivity directions, in the same order
+    // With an observation function, the estimated parameters h depends on directly: the
+    // model's (through ∂h/∂p) and h's own (∂h/∂q), with their index in p or q.
+    struct Direct {
+      int column = 0, index = 0;
+      bool own = false;  // h's q, not the model's p
+    };
+    std::vector<Direct> direct;
     std::vector<double> sqrt_w;   // per sample: √(trapezoid weight) or 1
-    std::vector<double> state_w;  // per state: W's diagonal, or 1/σ where observed and σ known
-    std::vector<int> sigma_of;    // per state: the estimated σ's column, or -1
+    std::vector<double> state_w;  // per observable: W's diagonal, or 1/σ where observed and σ known
+    std::vector<int> sigma_of;    // per observable: the estimated σ's column, or -1
     struct Entry {
-      int k = 0, i = 0;  // the sample and the state
+      int k = 0, i = 0;  // the sample and the observable
       double ty = 0.0;   // T(y): the datum on its transformed scale
     };
     std::vector<Entry> entries;                  // a residual each, in sample order
-    std::vector<Transformation> transformation;  // per state
+    std::vector<Transformation> transformation;  // per observable
   };
   // An estimated σ's extra residual ρ = √(2 K ln(σ/σ_lo) + 2K) adds ½ρ² = K ln σ + const,
   // the likelihood's K ln σ over the K samples it scales, to a sum of squares.

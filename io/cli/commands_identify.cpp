@@ -87,7 +87,7 @@ void run_identify(const IdentifyOptions& opt) {
   for (std::size_t e = 0; e < s.data.size(); ++e)
     if (!s.data[e].write.empty())
       data::write_observations_csv(s.data[e].write, s.config.problem.experiments[e].data,
-                                   s.config.problem.model->info());
+                                   s.config.problem.observables());
   const MultiStartOutcome o = run.solve(
       s.config.starts, [](const StartResult& r) { return r.cost; },
       [](const MultiStartOutcome& o) { return o.starts.size(); },

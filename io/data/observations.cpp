@@ -37,7 +37,7 @@ double parse_value(const std::string& cell, const std::string& what) {
   return parse_number(cell, what);
 }
 
-Observations read_observations_h5(const std::string& path, const std::string& dataset, int n) {
+Observations read_observations_h5(const std::string& path, const std::string& dataset, int n, const char* columns) {
   H5::Exception::dontPrint();
   Observations o;
   try {
@@ -49,7 +49,7 @@ Observations read_observations_h5(const std::string& path, const std::string& da
     ds.getSpace().getSimpleExtentDims(dims);
     if (static_cast<int>(dims[1]) != n + 1)
       throw InputError("data: '" + dataset + "' has " + std::to_string(dims[1]) + " columns; expected t and " +
-                       std::to_string(n) + " states");
+                       std::to_string(n) + " " + columns);
     std::vector<double> v(dims[0] * dims[1]);
     ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
     for (hsize_t k = 0; k < dims[0]; ++k) {
@@ -65,19 +65,27 @@ Observations read_observations_h5(const std::string& path, const std::string& da
 }  // namespace
 
 Observations read_observations_csv(const std::string& path, const ModelInfo& info) {
+  return read_observations_csv(path, info.states, "model '" + info.name + "'");
+}
+
+void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info) {
+  write_observations_csv(path, o, info.states);
+}
+
+Observations read_observations_csv(const std::string& path, const std::vector<NamedQuantity>& columns,
+                                   const std::string& whose) {
   std::ifstream in(path);
   if (!in) throw InputError("data: cannot read '" + path + "'");
   std::string line;
   if (!std::getline(in, line)) throw InputError("data: '" + path + "' is empty");
   const auto header = split_csv(line);
-  const int n = info.num_states();
+  const int n = static_cast<int>(columns.size());
   std::string expected = "t";
-  for (const auto& s : info.states) expected += "," + s.name;
+  for (const auto& s : columns) expected += "," + s.name;
   bool ok = static_cast<int>(header.size()) == n + 1 && header[0] == "t";
-  for (int i = 0; ok && i < n; ++i) ok = header[i + 1] == info.states[i].name;
+  for (int i = 0; ok && i < n; ++i) ok = header[i + 1] == columns[i].name;
   if (!ok)
-    throw InputError("data: the header of '" + path + "' is '" + line + "'; model '" + info.name + "' needs '" +
-                     expected + "'");
+    throw InputError("data: the header of '" + path + "' is '" + line + "'; " + whose + " needs '" + expected + "'");
   Observations o;
   int row = 1;
   while (std::getline(in, line)) {
@@ -89,18 +97,18 @@ Observations read_observations_csv(const std::string& path, const ModelInfo& inf
       throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
                        std::to_string(n + 1));
     o.t.push_back(parse_number(cells[0], where + " t"));
-    for (int i = 0; i < n; ++i) o.y.push_back(parse_value(cells[i + 1], where + " " + info.states[i].name));
+    for (int i = 0; i < n; ++i) o.y.push_back(parse_value(cells[i + 1], where + " " + columns[i].name));
   }
   return o;
 }
 
-void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info) {
+void write_observations_csv(const std::string& path, const Observations& o, const std::vector<NamedQuantity>& columns) {
   std::ofstream out(path);
   if (!out) throw InputError("cannot write the data to '" + path + "'");
   out << "t";
-  for (const auto& s : info.states) out << ',' << s.name;
+  for (const auto& s : columns) out << ',' << s.name;
   out << '\n';
-  const int n = info.num_states();
+  const int n = static_cast<int>(columns.size());
   for (std::size_t k = 0; k < o.t.size(); ++k) {
     out << format_number(o.t[k]);
     for (int i = 0; i < n; ++i) {
@@ -121,9 +129,11 @@ void load_data(spec::IdentifySpec& s) {
     Experiment& x = d.experiments[e];
     const spec::DataSource& source = s.data[e];
     if (!source.file.empty()) {
-      Observations o = source.dataset.empty()
-                           ? read_observations_csv(source.file, d.model->info())
-                           : read_observations_h5(source.file, source.dataset, d.model->info().num_states());
+      const std::string whose =
+          d.observation ? std::string("the spec's [observables]") : "model '" + d.model->name() + "'";
+      Observations o = source.dataset.empty() ? read_observations_csv(source.file, d.observables(), whose)
+                                              : read_observations_h5(source.file, source.dataset, d.num_observables(),
+                                                                     d.observation ? "observables" : "states");
       x.data.t = std::move(o.t);
       x.data.y = std::move(o.y);
     } else {
@@ -133,8 +143,8 @@ void load_data(spec::IdentifySpec& s) {
         require_size(study ? "experiment[" + std::to_string(e) + "].x0" : "problem.x0", x.x0, d.model->num_states(),
                      "model '" + d.model->name() + "' states");
         require_finite(study ? "experiment[" + std::to_string(e) + "].x0" : "problem.x0", x.x0);
-        x.data.y =
-            synthesize_observations(d.model, d.cvodes, x, source.true_parameters, x.data.t, source.noise, source.seed);
+        x.data.y = synthesize_observations(d.model, d.observation.get(), d.cvodes, x, source.true_parameters,
+                                           source.true_observation_parameters, x.data.t, source.noise, source.seed);
       });
     }
   }

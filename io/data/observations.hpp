@@ -20,7 +20,12 @@ spec::IdentifySpec read_identify_study(const std::string& path, const ModelRegis
 // The same from a spec's text (a results file's copy), read as if it were at `path`.
 spec::IdentifySpec read_identify_study_text(const std::string& path, std::string text, const ModelRegistry& registry);
 
-// CSV with a header `t,<state names…>` (names must match the model's, in order).
+// CSV with a header `t,<column names…>`: the observables' names, in order (`whose` says
+// whose they are in the message: "model 'budworm'", "the spec's [observables]").
+Observations read_observations_csv(const std::string& path, const std::vector<NamedQuantity>& columns,
+                                   const std::string& whose);
+void write_observations_csv(const std::string& path, const Observations& o, const std::vector<NamedQuantity>& columns);
+// The same with the model's states as the columns.
 Observations read_observations_csv(const std::string& path, const ModelInfo& info);
 void write_observations_csv(const std::string& path, const Observations& o, const ModelInfo& info);
 

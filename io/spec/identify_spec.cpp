@@ -9,6 +9,8 @@
 #include "engine/validate.hpp"
 #include "io/spec/spec_common.hpp"
 #include "io/spec/toml_reader.hpp"
+#include "models/inline/expression.hpp"
+#include "models/inline/observables.hpp"
 
 namespace attain::spec {
 
@@ -64,11 +66,36 @@ InputSignal read_input(std::optional<TableReader> input, const ModelInfo& info, 
   return signal;
 }
 
+// NAME = VALUE overrides of the model's parameters p or, by their names, of the
+// observables' own q.
+void read_overrides(TableReader& table, const ModelInfo& info, const ObservationFunction* h, std::vector<double>& p,
+                    std::vector<double>& q) {
+  for (const auto& [name, value] : table.all_numbers()) {
+    const int own = h != nullptr ? h->parameter_index(name) : -1;
+    if (own >= 0) {
+      q[static_cast<std::size_t>(own)] = value;
+      continue;
+    }
+    const int idx = info.parameter_index(name);
+    if (idx < 0) {
+      std::string known;
+      for (const auto& k : info.parameters) known += (known.empty() ? "" : ", ") + k.name;
+      if (h != nullptr)
+        for (const auto& k : h->parameters()) known += (known.empty() ? "" : ", ") + k.name;
+      throw InputError(table.where(name) + ": model '" + info.name + "' has no such parameter (its parameters" +
+                       (h != nullptr ? " and the observables'" : "") + ": " + (known.empty() ? "none" : known) + ")");
+    }
+    p[static_cast<std::size_t>(idx)] = value;
+  }
+}
+
 // An experiment's [data] table: where its data are (the source) and how they are weighed.
-void read_data_table(std::optional<TableReader> data, const ModelInfo& info, const std::string& spec_path,
-                     const std::vector<double>& parameters, const std::string& where_missing, Observations& o,
-                     DataSource& source) {
-  const int n = info.num_states();
+void read_data_table(std::optional<TableReader> data, const IdentificationProblemData& d, const std::string& spec_path,
+                     const std::vector<double>& parameters, const std::vector<double>& observation_parameters,
+                     const std::string& where_missing, Observations& o, DataSource& source) {
+  const ModelInfo& info = d.model->info();
+  const int n = d.num_observables();
+  const std::string column_word = d.observation ? "observable" : "state";
   if (!data) throw InputError(where_missing + " has no data table (file = … or synthesize = true)");
   const std::string file_name = data->string_or("file", "");
   if (!file_name.empty()) {
@@ -81,7 +108,9 @@ void read_data_table(std::optional<TableReader> data, const ModelInfo& info, con
     source.words = source.dataset.empty() ? full : full + ":" + source.dataset;
   } else {
     source.true_parameters = parameters;
-    if (auto t = data->table("true_parameters")) read_parameter_overrides(*t, info, source.true_parameters);
+    source.true_observation_parameters = observation_parameters;
+    if (auto t = data->table("true_parameters"))
+      read_overrides(*t, info, d.observation.get(), source.true_parameters, source.true_observation_parameters);
     const double t_end = data->number("t_end");
     const int samples = data->integer("samples");
     if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
@@ -92,7 +121,8 @@ void read_data_table(std::optional<TableReader> data, const ModelInfo& info, con
                        " is more than the 10000000 samples attain synthesises (read larger data from a file)");
     source.noise = data->numbers_or("noise", {});
     if (!source.noise.empty() && static_cast<int>(source.noise.size()) != n)
-      throw InputError(data->where("noise") + ": one standard deviation per state (" + std::to_string(n) + ")");
+      throw InputError(data->where("noise") + ": one standard deviation per " + column_word + " (" + std::to_string(n) +
+                       ")");
     const int seed = data->integer_or("seed", 1);
     source.seed = static_cast<std::uint64_t>(seed);
     for (int k = 1; k <= samples; ++k) o.t.push_back(t_end * k / samples);
@@ -120,11 +150,12 @@ void check_experiment_name(TableReader& t, const std::string& name, const std::v
     if (e.name == name) throw InputError(t.where("name") + ": two experiments are named '" + name + "'");
 }
 
-// An estimated name: "k" (a model parameter), "x0.<state>" (an initial state),
-// "sigma.<state>" (the noise's σ of a state), each optionally "…@<experiment>": the
-// unknown of that experiment alone.
-EstimatedParameter parse_estimated_name(TableReader& est, const std::string& full, const ModelInfo& info,
-                                        const std::vector<Experiment>& experiments) {
+// An estimated name: "k" (a model parameter, or an observable's own), "x0.<state>" (an
+// initial state), "sigma.<observable>" (the noise's σ of an observable: a state without
+// [observables]), each optionally "…@<experiment>": the unknown of that experiment alone.
+EstimatedParameter parse_estimated_name(TableReader& est, const std::string& full, const IdentificationProblemData& d) {
+  const ModelInfo& info = d.model->info();
+  const std::vector<Experiment>& experiments = d.experiments;
   EstimatedParameter e;
   e.name = full;
   std::string name = full;
@@ -159,20 +190,84 @@ EstimatedParameter parse_estimated_name(TableReader& est, const std::string& ful
   if (name.rfind("x0.", 0) == 0) {
     e.quantity = EstimatedQuantity::kInitialState;
     e.index = state_of("x0.");
+  } else if (name.rfind("sigma.", 0) == 0 && d.observation) {
+    e.quantity = EstimatedQuantity::kNoiseSigma;
+    const std::string observable = name.substr(6);
+    e.index = d.observation->output_index(observable);
+    if (e.index < 0) {
+      std::string known;
+      for (const auto& y : d.observation->outputs()) known += (known.empty() ? "" : ", ") + y.name;
+      throw InputError(est.where("names") + ": '" + full + "': the spec has no observable '" + observable +
+                       "' (its [observables]: " + known + ")");
+    }
   } else if (name.rfind("sigma.", 0) == 0) {
     e.quantity = EstimatedQuantity::kNoiseSigma;
     e.index = state_of("sigma.");
+  } else if (d.observation && d.observation->parameter_index(name) >= 0) {
+    e.quantity = EstimatedQuantity::kObservationParameter;
+    e.index = d.observation->parameter_index(name);
   } else {
     e.index = info.parameter_index(name);
     if (e.index < 0) {
       std::string known;
       for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
+      if (d.observation)
+        for (const auto& q : d.observation->parameters()) known += (known.empty() ? "" : ", ") + q.name;
       throw InputError(est.where("names") + ": model '" + info.name + "' has no parameter '" + name +
-                       "' (its parameters: " + known +
-                       "; an initial state is x0.<state>, a noise level sigma.<state>)");
+                       "' (its parameters" + (d.observation ? " and the observables'" : "") + ": " + known +
+                       "; an initial state is x0.<state>, a noise level sigma." +
+                       (d.observation ? "<observable>" : "<state>") + ")");
     }
   }
   return e;
+}
+
+// [observables] NAME = "h(t, x, p, q)", in the order of the data's columns, with their own
+// parameters in [observable_parameters] NAME = value: the observation function. Without
+// [observables] the data observe the states.
+void read_observables(TableReader& root, IdentificationProblemData& d) {
+  std::vector<Parameter> own;
+  auto own_table = root.table("observable_parameters");
+  if (own_table) {
+    if (!root.has("observables"))
+      throw InputError(root.where("observable_parameters") +
+                       ": parameters of observables, but the spec has no [observables] (name = \"expression\")");
+    for (const auto& [name, value] : own_table->all_numbers()) {
+      Parameter q;
+      q.name = name;
+      q.unit = "1";
+      q.default_value = value;
+      own.push_back(q);
+    }
+  }
+  auto table = root.table("observables");
+  if (!table) return;
+  std::vector<inline_model::ObservableDefinition> observables;
+  for (const std::string& name : table->keys()) {
+    const toml::value& v = table->value(name);
+    if (!v.is_string()) throw InputError(table->where(name) + ": expected an expression in quotes, h(t, x, p)");
+    // Its name heads a column of the data and names its noise (sigma.<name>): a word.
+    const bool word = std::all_of(name.begin(), name.end(),
+                                  [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+    if (!word) throw InputError(table->where(name) + ": '" + name + "' is not a name (letters, digits and _)");
+    inline_model::ObservableDefinition o;
+    o.output.name = name;
+    o.output.unit = "1";
+    o.output.description = v.as_string().str;  // the formula, as the results file keeps it
+    o.formula = {v.as_string().str, static_cast<int>(v.location().line()), static_cast<int>(v.location().column())};
+    observables.push_back(std::move(o));
+  }
+  if (observables.empty())
+    throw InputError(root.where("observables") + ": names no observable (name = \"expression\")");
+  try {
+    d.observation = inline_model::make_expression_observation(observables, d.model->info(), own, table->file());
+  } catch (const inline_model::InlineModelError&) {
+    throw;  // located already: the file, line and column of the offending token
+  } catch (const inline_model::DeclarationError& e) {
+    const bool own_name = std::any_of(own.begin(), own.end(), [&](const Parameter& q) { return q.name == e.name(); });
+    throw InputError((own_name ? own_table->where(e.name()) : table->where(e.name())) + ": " + e.what());
+  }
+  for (const Parameter& q : own) d.observation_parameters.push_back(q.default_value);
 }
 
 IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistry& registry) {
@@ -192,6 +287,7 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   IdentificationProblemData& d = c.problem;
   d.model = model;
   d.parameters = header.parameters;
+  read_observables(root, d);
 
   // One experiment ([problem], [input], [data]) or a study's [[experiment]] tables.
   std::vector<TableReader> experiments = root.tables("experiment");
@@ -202,7 +298,8 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     x.x0 = problem->numbers("x0");  // its length is the problem's to check
     problem->reject_unknown_keys({"x0"});
     x.input = read_input(root.table("input"), info, path + ": the spec");
-    read_data_table(root.table("data"), info, path, d.parameters, path + ": the spec", x.data, s.data.emplace_back());
+    read_data_table(root.table("data"), d, path, d.parameters, d.observation_parameters, path + ": the spec", x.data,
+                    s.data.emplace_back());
     s.data_source = s.data.back().words;
   } else {
     for (const char* single : {"problem", "input", "data"})
@@ -217,10 +314,13 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
       check_experiment_name(t, x.name, d.experiments);
       x.x0 = t.numbers("x0");
       x.parameters = d.parameters;
-      if (auto p = t.table("parameters")) read_parameter_overrides(*p, info, x.parameters);
+      x.observation_parameters = d.observation_parameters;
+      if (auto p = t.table("parameters"))
+        read_overrides(*p, info, d.observation.get(), x.parameters, x.observation_parameters);
       const std::string where = path + ": [[experiment]] '" + x.name + "'";
       x.input = read_input(t.table("input"), info, where);
-      read_data_table(t.table("data"), info, path, x.parameters, where, x.data, s.data.emplace_back());
+      read_data_table(t.table("data"), d, path, x.parameters, x.observation_parameters, where, x.data,
+                      s.data.emplace_back());
       t.reject_unknown_keys({"name", "x0", "parameters", "input", "data"});
       s.data_source += (s.data_source.empty() ? "" : "; ") + x.name + ": " + s.data.back().words;
       d.experiments.push_back(std::move(x));
@@ -245,7 +345,7 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
                      std::to_string(names.size()) + " names");
   // Bounds, scales and repeated names are the problem's to check (IdentificationProblem).
   for (std::size_t j = 0; j < names.size(); ++j) {
-    EstimatedParameter e = parse_estimated_name(*est, names[j], info, d.experiments);
+    EstimatedParameter e = parse_estimated_name(*est, names[j], d);
     e.lower = lower[j];
     e.upper = upper[j];
     e.scale = scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear;
@@ -256,8 +356,10 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   // synthetic data were made with that value): the experiment's own unknown is name@experiment.
   for (const EstimatedParameter& e : d.estimated)
     for (const Experiment& x : d.experiments)
-      if (e.quantity == EstimatedQuantity::kParameter && e.experiment < 0 && !x.name.empty() &&
-          x.parameters[e.index] != d.parameters[e.index])
+      if (e.experiment < 0 && !x.name.empty() &&
+          ((e.quantity == EstimatedQuantity::kParameter && x.parameters[e.index] != d.parameters[e.index]) ||
+           (e.quantity == EstimatedQuantity::kObservationParameter &&
+            x.observation_parameters[e.index] != d.observation_parameters[e.index])))
         throw InputError(est->where("names") + ": '" + e.name +
                          "' is estimated for every experiment, but experiment '" + x.name +
                          "' sets its own value of it ([experiment.parameters]): estimate '" + e.name + "@" + x.name +
@@ -302,10 +404,11 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     NoiseModel model_of_noise;
     if (kind != "least_squares") {
       model_of_noise.kind = kind == "gaussian" ? NoiseKind::kGaussian : NoiseKind::kLaplace;
+      const std::string per = d.observation ? "observable" : "state";
       if (!noise->has("sigma"))
         throw InputError(path + ": [noise] model = \"" + kind + "\" needs sigma, one " +
-                         (kind == "gaussian" ? "standard deviation" : "Laplace scale b") +
-                         " per state (one estimated, sigma.<state> in [estimate] names, only needs its place)");
+                         (kind == "gaussian" ? "standard deviation" : "Laplace scale b") + " per " + per +
+                         " (one estimated, sigma.<" + per + "> in [estimate] names, only needs its place)");
       model_of_noise.sigma = noise->numbers("sigma");
     } else if (noise->has("sigma")) {
       throw InputError(noise->where("sigma") +
@@ -313,11 +416,13 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     }
     // How each state is compared: on its own scale or its logarithm's (any noise model).
     if (noise->has("transformation")) {
+      const int ny = d.num_observables();
       const std::vector<std::string> words =
-          noise->choices("transformation", {"lin", "log", "log10"}, std::vector<std::string>(info.num_states(), "lin"));
-      if (static_cast<int>(words.size()) != info.num_states())
-        throw InputError(noise->where("transformation") + ": has " + std::to_string(words.size()) + " values; model '" +
-                         info.name + "' has " + std::to_string(info.num_states()) + " states");
+          noise->choices("transformation", {"lin", "log", "log10"}, std::vector<std::string>(ny, "lin"));
+      if (static_cast<int>(words.size()) != ny)
+        throw InputError(noise->where("transformation") + ": has " + std::to_string(words.size()) + " values; " +
+                         (d.observation ? std::string("the spec has ") : "model '" + info.name + "' has ") +
+                         std::to_string(ny) + (d.observation ? " observables" : " states"));
       for (const std::string& w : words)
         model_of_noise.transformation.push_back(w == "log"     ? Transformation::kLog
                                                 : w == "log10" ? Transformation::kLog10
@@ -347,8 +452,9 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   c.optimizer.cost_floor = 1e-20;
   if (auto solver = root.table("solver"))
     solver->reject_unknown_keys(read_solver_table(*solver, c.method, c.optimizer));
-  root.reject_unknown_keys({"model", "description", "parameters", "problem", "experiment", "estimate", "input",
-                            "cvodes", "integrator", "data", "noise", "multistart", "solver"});
+  root.reject_unknown_keys({"model", "description", "parameters", "observables", "observable_parameters", "problem",
+                            "experiment", "estimate", "input", "cvodes", "integrator", "data", "noise", "multistart",
+                            "solver"});
   // The options' ranges, located in the file here; the problem's, which need the data,
   // once they are loaded (io/data: load_data).
   file.validate([&] { c.validate(); });

@@ -18,8 +18,10 @@ struct DataSource {
   std::string file;     // the CSV or HDF5 file (relative to the spec's folder), or empty: synthesised
   std::string dataset;  // a 2-D dataset of an HDF5 file (t and the states), or empty: CSV
   // The synthesis (the times are the experiment's data.t already): the model's full
-  // parameter vector, σ per state (empty: noise-free) and the noise's seed.
+  // parameter vector (and the observables' q), σ per observable (empty: noise-free) and the
+  // noise's seed.
   std::vector<double> true_parameters;
+  std::vector<double> true_observation_parameters;  // the observables' q (none without [observables])
   std::vector<double> noise;
   std::uint64_t seed = 1;
   std::string words;  // "synthesized (seed …)" or the file read

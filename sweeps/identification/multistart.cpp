@@ -240,11 +240,15 @@ IdentificationFit compute_fit(const IdentificationProblemData& d, const MultiSta
       Experiment x = problem.data().experiments[e];
       x.x0 = problem.initial_state(alpha, e);
       const std::vector<double> p = problem.full_parameters(alpha, e);
+      const std::vector<double> q = problem.observation_parameters(alpha, e);
       ExperimentFit f;
       const double t_end = x.data.t.back();
       for (int k = 0; k <= 400; ++k) f.t.push_back(t_end * k / 400.0);
-      f.x = synthesize_observations(d.model, d.cvodes, x, p, f.t, {}, 0);
-      f.x_at_data = synthesize_observations(d.model, d.cvodes, x, p, x.data.t, {}, 0);
+      const int n = d.model->num_states();
+      f.x = simulate_states(d.model, d.cvodes, x, p, f.t);
+      f.x_at_data = simulate_states(d.model, d.cvodes, x, p, x.data.t);
+      f.y = observe(d.observation.get(), f.t, f.x, n, p, q);
+      f.y_at_data = observe(d.observation.get(), x.data.t, f.x_at_data, n, p, q);
       fit.experiments.push_back(std::move(f));
     }
     fit.start = o.best_start;

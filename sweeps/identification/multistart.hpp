@@ -82,6 +82,8 @@ struct ExperimentFit {
   std::vector<double> t;          // the fine grid
   std::vector<double> x;          // t.size() × n
   std::vector<double> x_at_data;  // data times × n
+  std::vector<double> y;          // the observables on the fine grid, t.size() × ny (= x without h)
+  std::vector<double> y_at_data;  // and at the data times
 };
 struct IdentificationFit {
   int start = -1;  // the start whose estimate it is; -1: none (no best start, or it cannot be integrated)

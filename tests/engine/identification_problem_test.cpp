@@ -7,6 +7,7 @@
 #include "engine/errors.hpp"
 #include "engine/integrators/rk4.hpp"
 #include "engine/problems/identification_problem.hpp"
+#include "models/inline/observables.hpp"
 #include "models/registry.hpp"
 #include "support/finite_difference.hpp"
 
@@ -297,7 +298,7 @@ TEST(IdentificationStudy, RefusesUnknownsThatCollideOrAreNotThere) {
   d = robot_study();
   d.estimated[5].index = 3;  // θ' is observed in neither experiment's likelihood … but in torque's
   d.experiments[1].data.weights[3] = 0.0;
-  expect_error(d, "'sigma.d' is the noise of a state no experiment observes");
+  expect_error(d, "'sigma.d' is the noise of an observable no experiment observes");
   d = robot_study();
   d.estimated[5].lower = 0.0;
   expect_error(d, "'sigma.d' is a standard deviation, so its lower bound must be positive");
@@ -393,10 +394,123 @@ TEST(IdentificationInput, MissingValuesAreNoResidualsAndLogDataAreComparedOnThei
     (void)IdentificationProblem(d);
     ADD_FAILURE() << "accepted a datum of 0 on a log10 scale";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("data values[3]: 0 (state 0, row 2) is not positive, so it has no log10"),
+    EXPECT_NE(std::string(e.what()).find("data values[3]: 0 (B, row 2) is not positive, so it has no log10"),
               std::string::npos)
         << e.what();
   }
+}
+
+// Observables y = h(t, x, p, q): the budworm seen through a ratio of states on a log10
+// scale, a calibrated index (its own scale and offset estimated) and an expression that
+// reads a model parameter and t directly, in two experiments with a per-experiment offset
+// and an estimated noise level. J + c against −ln L written out (h by hand), and every
+// column of S (through x, through ∂h/∂p, through ∂h/∂q, σ) against central differences of r.
+TEST(IdentificationObservables, ResidualJacobianAndLikelihoodAgreeWithTheirDefinitions) {
+  IdentificationProblemData d;
+  d.model = ModelRegistry::builtin().create("budworm");
+  const ModelInfo& info = d.model->info();
+  Parameter scale, offset;
+  scale.name = "scale";
+  scale.default_value = 0.8;
+  offset.name = "offset";
+  offset.default_value = 0.1;
+  const auto observable = [](const std::string& name, const std::string& formula) {
+    inline_model::ObservableDefinition o;
+    o.output.name = name;
+    o.formula.expression = formula;
+    return o;
+  };
+  d.observation = inline_model::make_expression_observation(
+      {observable("larvae", "B / S"), observable("greenness", "scale*E + offset"),
+       observable("decaying", "S * exp(-gamma*t) / 1000")},
+      info, {scale, offset}, "spec.toml");
+  for (int e = 0; e < 2; ++e) {
+    Experiment& x = d.experiments.emplace_back();
+    x.name = e == 0 ? "light" : "heavy";
+    x.x0 = {10000.0, e == 0 ? 0.2 : 0.6, 3000.0};
+    x.input = InputSignal::constant({e == 0 ? 0.2 : 0.6});
+    for (int k = 1; k <= 12; ++k) {
+      x.data.t.push_back(0.4 * k);
+      x.data.y.insert(x.data.y.end(), {3.0 - 0.1 * k, 0.3 + 0.01 * k, 2.0 + 0.05 * k});
+    }
+    x.data.y[4] = std::nan("");  // greenness at the second sample is missing
+    x.data.noise.kind = NoiseKind::kGaussian;
+    x.data.noise.sigma = {0.02, 0.01, 0.05};
+    x.data.noise.transformation = {Transformation::kLog10, Transformation::kLinear, Transformation::kLinear};
+  }
+  d.estimated = {
+      {"a", info.parameter_index("a"), 0.05, 5.0, ParameterScale::kLog},
+      {"gamma", info.parameter_index("gamma"), 0.1, 10.0, ParameterScale::kLog},  // in f and in h
+      {"x0.E@heavy", 1, 0.05, 1.0, ParameterScale::kLinear, EstimatedQuantity::kInitialState, 1},
+      {"scale", 0, 0.1, 10.0, ParameterScale::kLog, EstimatedQuantity::kObservationParameter},
+      {"offset@light", 1, -1.0, 1.0, ParameterScale::kLinear, EstimatedQuantity::kObservationParameter, 0},
+      {"sigma.greenness", 1, 1e-3, 1.0, ParameterScale::kLog, EstimatedQuantity::kNoiseSigma},
+  };
+  const std::vector<double> alpha = {0.55, 1.1, 0.5, 0.7, 0.05, 0.02};
+  for (const bool dopri5 : {false, true}) {
+    SCOPED_TRACE(dopri5 ? "dopri5" : "cvodes");
+    d.cvodes.dopri5 = dopri5;
+    d.cvodes.rtol = 1e-10;
+    d.cvodes.atol = 1e-12;
+    const IdentificationProblem p(d);
+    ASSERT_EQ(p.num_residuals(), 2 * (12 * 3 - 1) + 1);
+    auto workspace = p.make_workspace();
+    const std::vector<double> theta = p.theta_from_alpha(alpha);
+    const int R = p.num_residuals(), q = p.num_parameters();
+    std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
+    const double J = p.residuals(theta.data(), r.data(), S.data(), *workspace);
+    ASSERT_TRUE(std::isfinite(J));
+
+    // −ln L from its definition, x integrated without sensitivities and h written out.
+    double nll = 0.0;
+    for (int e = 0; e < 2; ++e) {
+      const Experiment& x = d.experiments[e];
+      std::vector<double> params = d.parameters.empty() ? info.default_parameters() : d.parameters;
+      params[0] = alpha[0];
+      params[6] = alpha[1];
+      std::vector<double> x0 = x.x0;
+      if (e == 1) x0[1] = alpha[2];
+      const double sc = alpha[3], off = e == 0 ? alpha[4] : 0.1;
+      const std::vector<double> sigma = {0.02, alpha[5], 0.05};
+      CvodesSensitivityIntegrator plain(d.model.dynamics(), {}, d.cvodes);
+      std::vector<double> traj(12 * 3);
+      ASSERT_TRUE(plain.integrate(params.data(), x0.data(), x.input, x.data.t, traj.data(), nullptr).ok);
+      for (int k = 0; k < 12; ++k) {
+        const double B = traj[k * 3], E = traj[k * 3 + 1], Sb = traj[k * 3 + 2], t = x.data.t[k];
+        const double h[3] = {std::log10(B / Sb), sc * E + off, Sb * std::exp(-alpha[1] * t) / 1000.0};
+        for (int o = 0; o < 3; ++o) {
+          const double y = x.data.y[k * 3 + o];
+          if (std::isnan(y)) continue;
+          const double z = (h[o] - (o == 0 ? std::log10(y) : y)) / sigma[o];
+          nll += 0.5 * z * z + std::log(std::sqrt(2.0 * M_PI) * sigma[o]) + (o == 0 ? std::log(y * M_LN10) : 0.0);
+        }
+      }
+    }
+    EXPECT_NEAR(J + p.cost_offset(), nll, 1e-7 * std::abs(nll));
+    // offset@light does not act on the heavy experiment.
+    for (int i = 0; i < p.residual_count(1); ++i)
+      EXPECT_EQ(S[static_cast<std::size_t>(p.first_residual(1) + i) * q + 4], 0.0);
+    for (int j = 0; j < q; ++j) {
+      const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
+      std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
+      tp[j] += h;
+      tm[j] -= h;
+      p.residuals(tp.data(), rp.data(), nullptr, *workspace);
+      p.residuals(tm.data(), rm.data(), nullptr, *workspace);
+      for (int i = 0; i < R; ++i) {
+        fd[i] = (rp[i] - rm[i]) / (2 * h);
+        col[i] = S[static_cast<std::size_t>(i) * q + j];
+      }
+      EXPECT_LT(testing::relative_error(col, fd), 1e-5) << d.estimated[j].name;
+    }
+  }
+  // The data's columns are the observables: their count, not the states'.
+  IdentificationProblemData wrong = d;
+  wrong.experiments[0].data.noise.sigma.pop_back();
+  EXPECT_THROW((void)IdentificationProblem(wrong), InputError);
+  wrong = d;
+  wrong.estimated[3].index = 2;  // the observables have two parameters
+  EXPECT_THROW((void)IdentificationProblem(wrong), InputError);
 }
 
 }  // namespace

@@ -86,14 +86,14 @@ TEST(NoiseModel, AnEstimatedSigmaIsTheRootMeanSquareResidualAtTheOptimum) {
     const std::vector<double>& alpha = refined_one ? refined.alpha : o.starts[o.best_start].alpha;
     const IdentificationProblem p(s.config.problem);
     const Experiment& x = p.data().experiments[0];
-    const std::vector<double> traj = synthesize_observations(
+    const std::vector<double> traj = simulate_states(
         p.data().model, p.data().cvodes,
         [&] {
           Experiment e = x;
           e.x0 = p.initial_state(alpha);
           return e;
         }(),
-        p.full_parameters(alpha), x.data.t, {}, 0);
+        p.full_parameters(alpha), x.data.t);
     const std::size_t K = x.data.t.size();
     for (std::size_t j = 0; j < alpha.size(); ++j) {
       const EstimatedParameter& e = p.data().estimated[j];

@@ -189,12 +189,24 @@ const AttributeSchema<IdentifiabilityReport>& identifiability_schema() {
 struct DataAttributes {
   std::vector<double> weights;
   std::string form;
+  std::vector<std::string> observables, formulas;  // with [observables] only
 };
 const AttributeSchema<DataAttributes>& data_schema() {
   using D = DataAttributes;
+  const auto observed = [](const D& d) { return !d.observables.empty(); };
+  const auto only_observed = [observed](Attribute<D> a) {
+    a.present = observed;
+    return a;
+  };
   static const AttributeSchema<D> schema = {
-      attr<D>("weights", "per state: the weights W of the residuals", &D::weights),
+      attr<D>("weights", "per observable (a state, without [observables]): the weights W of the residuals",
+              &D::weights),
       attr<D>("form", "sum (over the samples) or integral (trapezoidal, over time)", &D::form),
+      only_observed(attr<D>("observables",
+                            "the columns of y: the spec's [observables] (written only with them; without, the "
+                            "model's states)",
+                            &D::observables)),
+      only_observed(attr<D>("formulas", "each observable's h(t, x, p, q) as the spec writes it", &D::formulas)),
   };
   return schema;
 }
@@ -238,20 +250,35 @@ const AttributeSchema<ExperimentIdentifiability>& experiment_identifiability_sch
 }
 
 // An experiment's data as used (t, y, the weights and form) into `parent`/data.
-void write_data_group(H5::Group& parent, const Observations& o, int n) {
+void write_data_group(H5::Group& parent, const Observations& o, const IdentificationProblemData& d) {
   H5::Group data = parent.createGroup("data");
   const auto K = static_cast<hsize_t>(o.t.size());
+  const int ny = d.num_observables();
   h5::write(data, "t", o.t, {K});
-  h5::write(data, "y", o.y, {K, static_cast<hsize_t>(n)}, true, 4096);  // read whole: not a chunk per sample
-  write_attributes(data, data_schema(), DataAttributes{o.weights, o.integral ? "integral" : "sum"});
+  h5::write(data, "y", o.y, {K, static_cast<hsize_t>(ny)}, true, 4096);  // read whole: not a chunk per sample
+  DataAttributes a{o.weights, o.integral ? "integral" : "sum", {}, {}};
+  if (d.observation) {
+    for (const NamedQuantity& y : d.observables()) {
+      a.observables.push_back(y.name);
+      a.formulas.push_back(y.description);  // the spec's expression
+    }
+  }
+  write_attributes(data, data_schema(), a);
 }
 
 // An experiment's fitted trajectory at the best estimate into `parent`/fit.
-void write_fit_group(H5::Group& parent, const IdentificationFit& fit, const ExperimentFit& f, std::size_t K, int n) {
+void write_fit_group(H5::Group& parent, const IdentificationFit& fit, const ExperimentFit& f, std::size_t K, int n,
+                     const IdentificationProblemData& d) {
   H5::Group g = parent.createGroup("fit");
   h5::write(g, "t", f.t, {static_cast<hsize_t>(f.t.size())});
   h5::write(g, "x", f.x, {static_cast<hsize_t>(f.t.size()), static_cast<hsize_t>(n)});
   h5::write(g, "x_at_data", f.x_at_data, {static_cast<hsize_t>(K), static_cast<hsize_t>(n)});
+  if (d.observation) {
+    // The observables h at the estimate: what the data are compared with.
+    const auto ny = static_cast<hsize_t>(d.num_observables());
+    h5::write(g, "y", f.y, {static_cast<hsize_t>(f.t.size()), ny});
+    h5::write(g, "y_at_data", f.y_at_data, {static_cast<hsize_t>(K), ny});
+  }
   write_attributes(g, fit_schema(), fit);
 }
 
@@ -400,7 +427,8 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
                                (d.noise_kind() == NoiseKind::kLaplace ? "Laplace noise, r = sqrt(2|e|/b), b "
                                                                       : "Gaussian noise, sigma ") +
                                (sigma_estimated ? "estimated: cost holds its ln sigma terms)" : "given)")
-                         : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2";
+                : d.observation ? "least squares: cost = 1/2 sum_k w_k |W (h(t_k, x(t_k), p, q) - y_k)|^2"
+                                : "least squares: cost = 1/2 sum_k w_k |W (x(t_k) - y_k)|^2";
   if (gaussian) a.noise_sigma = d.experiments.front().data.noise.sigma;
   a.cost_offset = problem.cost_offset();
   write_attributes(g, identify_attributes_schema(), a);
@@ -412,8 +440,8 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   const bool fitted = fit.start >= 0 && fit.experiments.size() == d.experiments.size();
   if (d.experiments.size() == 1) {
     H5::Group identify = file.openGroup("/identify");
-    write_data_group(identify, d.experiments[0].data, n);
-    if (fitted) write_fit_group(identify, fit, fit.experiments[0], d.experiments[0].data.t.size(), n);
+    write_data_group(identify, d.experiments[0].data, d);
+    if (fitted) write_fit_group(identify, fit, fit.experiments[0], d.experiments[0].data.t.size(), n, d);
   } else {
     H5::Group all = file.createGroup("/identify/experiments");
     ExperimentsAttributes order;
@@ -423,8 +451,8 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
       order.names.push_back(x.name);
       H5::Group eg = all.createGroup(x.name);
       h5::write(eg, "x0", x.x0, {static_cast<hsize_t>(n)});
-      write_data_group(eg, x.data, n);
-      if (fitted) write_fit_group(eg, fit, fit.experiments[e], x.data.t.size(), n);
+      write_data_group(eg, x.data, d);
+      if (fitted) write_fit_group(eg, fit, fit.experiments[e], x.data.t.size(), n, d);
       if (e < o.experiment_identifiability.size()) {
         const IdentifiabilityReport& re = o.experiment_identifiability[e];
         H5::Group ig = eg.createGroup("identifiability");
