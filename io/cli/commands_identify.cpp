@@ -137,6 +137,15 @@ void run_identify(const IdentifyOptions& opt) {
     }
     if (!ranks.empty()) std_cout << design_identifiability_line(o.design_rank, ranks);
   }
+  {
+    std::vector<std::string> names, formulas;
+    if (s.config.problem.observation)
+      for (const NamedQuantity& y : s.config.problem.observables()) {
+        names.push_back(y.name);
+        formulas.push_back(y.description);
+      }
+    std_cout << observables_line(names, formulas);
+  }
   std_cout << "  data: " << s.data_source << "\n  results: " << opt.run.output << '\n';
   run.commit();
   run.print(report.str());

@@ -182,6 +182,12 @@ json identify_summary(const store::IdentifyFile& file) {
   j["summary"] = a.summary;
   j["method"] = a.method;
   j["data_source"] = a.data_source;
+  if (!file.observables.empty()) {
+    j["observables"] = json::array();
+    for (std::size_t i = 0; i < file.observables.size(); ++i)
+      j["observables"].push_back(
+          {{"name", file.observables[i]}, {"formula", i < file.formulas.size() ? file.formulas[i] : std::string()}});
+  }
   const std::vector<StartResult>& rows = file.starts;
   j["starts"] = rows.size();
   int failed = 0;
@@ -271,6 +277,14 @@ void print_identify(const json& j) {
       ranks.push_back(x["rank"].get<int>());
     }
     std::cout << design_identifiability_line(j.value("design_rank", j["rank"].get<int>()), ranks);
+  }
+  if (j.contains("observables")) {
+    std::vector<std::string> names, formulas;
+    for (const json& y : j["observables"]) {
+      names.push_back(y["name"].get<std::string>());
+      formulas.push_back(y["formula"].get<std::string>());
+    }
+    std::cout << observables_line(names, formulas);
   }
   std::cout << "  data: " << j["data_source"].get<std::string>() << '\n';
 }

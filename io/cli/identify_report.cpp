@@ -44,4 +44,12 @@ std::string design_identifiability_line(int design_rank, const std::vector<int>&
   return line + "\n";
 }
 
+std::string observables_line(const std::vector<std::string>& names, const std::vector<std::string>& formulas) {
+  if (names.empty()) return "";
+  std::string line = "  observables:";
+  for (std::size_t i = 0; i < names.size(); ++i)
+    line += (i ? "; " : " ") + names[i] + " = " + (i < formulas.size() ? formulas[i] : std::string("?"));
+  return line + "\n";
+}
+
 }  // namespace attain::cli

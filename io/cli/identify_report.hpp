@@ -20,4 +20,8 @@ std::string experiment_identifiability_lines(const std::string& name, int rank, 
                                              const std::string& summary);
 std::string design_identifiability_line(int design_rank, const std::vector<int>& experiment_ranks);
 
+// "  observables: larvae = B / S; greenness = scale * E + offset\n", or "" when the data
+// observe the states.
+std::string observables_line(const std::vector<std::string>& names, const std::vector<std::string>& formulas);
+
 }  // namespace attain::cli

@@ -141,6 +141,36 @@ TEST(RefinedEstimate, NoiseFreeDataGiveTheTruthToEightDigits) {
   EXPECT_THROW(s.config.validate(), InputError);
 }
 
+// The budworm study seen through observables (a ratio of states on a log10 scale, an index
+// with its own scale and offset), its noise taken out: refined, every unknown — the rates,
+// the two initial foliages and the index's calibration — within 1e-8 of the truth.
+TEST(RefinedEstimate, ObservablesOfNoiseFreeDataGiveTheTruthToEightDigits) {
+  std::ifstream in(std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_observables.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  for (int e = 0; e < 2; ++e) replace("noise = [0.02, 0.01]", "");
+  replace("model = \"gaussian\"", "model = \"least_squares\"");
+  replace("sigma = [0.02, 0.01]", "");
+  replace(", \"sigma.larvae\", \"sigma.greenness\"]", "]");
+  replace(", 1e-3, 1e-3]", "]");
+  replace(", 1.0, 1.0]\nscale", "]\nscale");
+  replace(", \"log\", \"log\"]\n\n[multistart]", "]\n\n[multistart]");
+  spec::IdentifySpec s = data::read_identify_study_text(
+      std::string(ATTAIN_SOURCE_DIR) + "/specs/noise_free_observables.toml", text, ModelRegistry::builtin());
+  ASSERT_EQ(s.config.problem.estimated.size(), 7U);
+  s.config.threads = 2;
+  const MultiStartOutcome o = run_multistart(s.config);
+  const RefinedEstimate r = refine_best_estimate(s.config, o);
+  ASSERT_TRUE(r.solved) << r.status.text() << r.skipped;
+  const std::vector<double> truth = {0.5, 1e-3, 1.0, 0.2, 0.6, 0.8, 0.1};
+  for (std::size_t j = 0; j < truth.size(); ++j)
+    EXPECT_LT(std::abs(r.alpha[j] - truth[j]) / truth[j], 1e-8) << s.config.problem.estimated[j].name;
+}
+
 // The data replaced by the fit's own integration at the spec's parameters (the
 // truth): a zero-residual optimum, where SᵀS is the Hessian. (The spec's data,
 // synthesised more tightly by another integrator, leave residuals at the fit

@@ -73,6 +73,30 @@ def docs_tables(path):
     return tables
 
 
+OBSERVABLES_SPEC = """model = "budworm"
+[observables]
+larvae = "B / S"
+greenness = "scale * E + offset"
+[observable_parameters]
+scale = 0.8
+offset = 0.1
+[problem]
+x0 = [10000.0, 0.2, 3000.0]
+[input]
+kind = "constant"
+value = [0.2]
+[data]
+t_end = 5.0
+samples = 20
+[estimate]
+names = ["a", "scale"]
+lower = [0.05, 0.1]
+upper = [5.0, 10.0]
+[multistart]
+starts = 4
+"""
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--attain", required=True)
@@ -86,7 +110,12 @@ def main():
         ("parameter_sweep", ["sweep", os.path.join(args.specs, "double_integrator_x0_grid.toml")]),
         ("identify", ["identify", os.path.join(args.specs, "identify_budworm_B_noise.toml")]),
         ("study", ["identify", os.path.join(args.specs, "identify_robot_two_experiments.toml")]),
+        ("observables study", ["identify", os.path.join(args.specs, "identify_budworm_observables.toml")]),
+        ("observables", ["identify", os.path.join(tmp, "observables.toml")]),
     ]
+    # One experiment seen through [observables], as the study above is in two.
+    with open(os.path.join(tmp, "observables.toml"), "w") as f:
+        f.write(OBSERVABLES_SPEC)
     files = {}
     for kind, cmd in runs:
         files[kind] = os.path.join(tmp, kind + ".h5")

@@ -364,12 +364,22 @@ def estimates_figure(identify, fig=None):
 # fit.png -------------------------------------------------------------------------------
 
 def fit_ready(identify):
-    """(t, x) of /identify/fit, or MissingData."""
+    """(t, curves) of /identify/fit, or MissingData: the observables h at the best
+    estimate when the data observe [observables] (the data's columns), else the states."""
     fit = identify.fit
     t, x = (fit.t, fit.x) if fit is not None else (None, None)
+    if identify.observables and fit is not None:
+        x = fit.y
     if t is None or x is None or x.ndim != 2 or x.shape[0] != t.size or t.size == 0:
         raise MissingData("no fit at the best estimate")
     return t, x
+
+
+def fit_column(identify, i):
+    """(name, unit) of the data's column i: an observable, or a state."""
+    if identify.observables:
+        return identify.observables[i], ""
+    return identify.state_names[i], identify.state_units[i]
 
 
 def have_data(identify):
@@ -382,7 +392,8 @@ def ordinal(k):
 
 
 def fit_axes(identify, i, ax=None):
-    """State i of the fit at the best estimate against its data -> Axes.
+    """Column i (an observable, or a state) of the fit at the best estimate against
+    its data -> Axes.
 
     At most FIT_MARKERS data markers (every k-th sample); the title gives the RMS
     residual when the file has the fit at the data's times.
@@ -390,9 +401,10 @@ def fit_axes(identify, i, ax=None):
     s = identify
     t, x = fit_ready(s)
     ax, own = own_axes(ax, 10.0, 3.5)
-    td, yd, xd = s.t_data, s.y_data, s.fit.x_at_data
+    td, yd = s.t_data, s.y_data
+    xd = s.fit.y_at_data if s.observables else s.fit.x_at_data
     with_data = have_data(s)
-    name, unit = s.state_names[i], s.state_units[i]
+    name, unit = fit_column(s, i)
     ax.plot(t, x[:, i], color=C_MAIN, lw=1.5, zorder=3, label="fit at the best estimate")
     title = name
     observed = s.weights is None or i >= len(s.weights) or s.weights[i] != 0.0
@@ -426,8 +438,8 @@ def fit_axes(identify, i, ax=None):
 
 
 def fit_figure(identify, fig=None):
-    """The trajectory at the best estimate against the data, one panel per state
-    -> Figure (multi-panel)."""
+    """The trajectory at the best estimate against the data, one panel per column of
+    the data (an observable, or a state) -> Figure (multi-panel)."""
     s = identify
     _, x = fit_ready(s)
     n = x.shape[1]
@@ -454,5 +466,5 @@ def experiment_view(identify, k):
     (for fit_figure and fit_axes); its model line names the experiment."""
     e = identify.experiments[k]
     return dataclasses.replace(identify, t_data=e.t_data, y_data=e.y_data, weights=e.weights,
-                               fit=e.fit, experiments=[],
+                               fit=e.fit, experiments=[], observables=e.observables,
                                model="%s, experiment '%s'" % (identify.model, e.name))

@@ -869,6 +869,8 @@ class Fit:
     x: Optional[np.ndarray] = None
     x_at_data: Optional[np.ndarray] = None  # x at the data's times, K x n
     start: Optional[int] = None             # the start it belongs to
+    y: Optional[np.ndarray] = None          # with [observables]: h on the grid, len(t) x ny
+    y_at_data: Optional[np.ndarray] = None  # and at the data's times, K x ny
 
 
 @dataclass
@@ -877,10 +879,11 @@ class Experiment:
     name: str
     t_data: Optional[np.ndarray] = None
     y_data: Optional[np.ndarray] = None
-    weights: Optional[np.ndarray] = None   # per state: 0 = not observed
+    weights: Optional[np.ndarray] = None   # per observable: 0 = not observed
     fit: Optional[Fit] = None
     rank: int = -1                         # what the experiment alone determines
     summary: str = ""
+    observables: List[str] = field(default_factory=list)  # y's columns with [observables]
 
 
 @dataclass
@@ -914,8 +917,10 @@ class Identify:
     state_names: List[str] = field(default_factory=list)
     state_units: List[str] = field(default_factory=list)
     trace: Optional[Trace] = None          # per-iteration traces of the starts, or None
-    weights: Optional[np.ndarray] = None   # per state: 0 = not observed (the data's weights)
+    weights: Optional[np.ndarray] = None   # per observable: 0 = not observed (the data's weights)
     experiments: List[Experiment] = field(default_factory=list)  # a study's; empty for one
+    # The data's columns with [observables] (y = h(t, x, p, q)); empty: the states.
+    observables: List[str] = field(default_factory=list)
 
     def __post_init__(self):
         S, q = self.estimates.shape
@@ -992,14 +997,19 @@ class Identify:
 
 
 def read_data_and_fit(g):
-    """(t, y, weights, Fit) of a group's data and fit subgroups (None where missing):
-    /identify's for one experiment, /identify/experiments/<name>'s for a study's."""
+    """(t, y, weights, Fit, observables) of a group's data and fit subgroups (None where
+    missing; observables [] when y's columns are the states): /identify's for one
+    experiment, /identify/experiments/<name>'s for a study's."""
     data = subgroup(g, "data")
     t_data = numeric(dataset(data, "t", 1)) if data is not None else None
     y_data = numeric(dataset(data, "y", 2)) if data is not None else None
     weights = None
+    observables = []
     if data is not None and Attributes(data).has("weights"):
         weights = np.asarray(Attributes(data).get("weights"), dtype=float).ravel()
+    if data is not None and Attributes(data).has("observables"):
+        da = Attributes(data)
+        observables = da.texts("observables", da.count("observables"), lambda i: "y%d" % (i + 1))
     fit_group = subgroup(g, "fit")
     fit = None
     if fit_group is not None:
@@ -1007,8 +1017,10 @@ def read_data_and_fit(g):
         fit = Fit(t=numeric(dataset(fit_group, "t", 1)),
                   x=numeric(dataset(fit_group, "x", 2)),
                   x_at_data=numeric(dataset(fit_group, "x_at_data", 2)),
-                  start=int(fa.number("start")) if math.isfinite(fa.number("start")) else None)
-    return t_data, y_data, weights, fit
+                  start=int(fa.number("start")) if math.isfinite(fa.number("start")) else None,
+                  y=numeric(dataset(fit_group, "y", 2)),
+                  y_at_data=numeric(dataset(fit_group, "y_at_data", 2)))
+    return t_data, y_data, weights, fit, observables
 
 
 def read_identify(f):
@@ -1051,7 +1063,7 @@ def read_identify(f):
     if best is None and ok_cost.size:
         best = int(np.flatnonzero(~failed)[np.argmin(ok_cost)])
 
-    t_data, y_data, weights, fit = read_data_and_fit(g)
+    t_data, y_data, weights, fit, observables = read_data_and_fit(g)
     experiments = []
     all_experiments = subgroup(g, "experiments")
     if all_experiments is not None:
@@ -1060,16 +1072,16 @@ def read_identify(f):
             eg = subgroup(all_experiments, name)
             if eg is None:
                 continue
-            et, ey, ew, efit = read_data_and_fit(eg)
+            et, ey, ew, efit, eobs = read_data_and_fit(eg)
             ig = subgroup(eg, "identifiability")
             ia = Attributes(ig) if ig is not None else None
             experiments.append(Experiment(
-                name=name, t_data=et, y_data=ey, weights=ew, fit=efit,
+                name=name, t_data=et, y_data=ey, weights=ew, fit=efit, observables=eobs,
                 rank=ia.integer("rank") if ia is not None else -1,
                 summary=ia.text("summary", "") if ia is not None else ""))
     n = (a.count("state_names") if a.has("state_names") else 0)
-    for arr in [y_data, fit.x if fit is not None else None] + [
-            e.y_data for e in experiments]:
+    for arr in [y_data if not observables else None, fit.x if fit is not None else None] + [
+            e.y_data for e in experiments if not e.observables]:
         if arr is not None and arr.ndim == 2:
             n = max(n, arr.shape[1])
 
@@ -1083,6 +1095,7 @@ def read_identify(f):
         summary=ga.text("summary", ""),
         truth=true_parameters(a.text("spec", ""), names),
         t_data=t_data, y_data=y_data, fit=fit, weights=weights, experiments=experiments,
+        observables=observables,
         state_names=a.texts("state_names", n, lambda i: "x%d" % (i + 1)),
         state_units=a.texts("state_units", n, lambda i: ""),
         trace=read_trace(g, columns, S))

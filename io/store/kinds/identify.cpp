@@ -326,9 +326,17 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
   id.starts = read_table(g, start_result_schema(static_cast<int>(id.identify.parameter_names.size())));
   if (g.nameExists("identifiability"))
     id.singular_values = h5::read_doubles(g.openGroup("identifiability"), "singular_values");
+  const auto read_observables = [&id](const H5::Group& data) {
+    if (!id.observables.empty()) return;
+    DataAttributes a;
+    read_attributes(data, data_schema(), a);
+    id.observables = a.observables;
+    id.formulas = a.formulas;
+  };
   if (g.nameExists("data") && g.openGroup("data").nameExists("t")) {
     const H5::Group data = f.openGroup("/identify/data");
     id.data.push_back({"", h5::read_doubles(data, "t"), h5::read_doubles(data, "y")});
+    read_observables(data);
   } else if (g.nameExists("experiments")) {
     const H5::Group all = g.openGroup("experiments");
     ExperimentsAttributes order;
@@ -338,6 +346,7 @@ IdentifyFile read_identify_file(const H5::H5File& f) {
       const H5::Group experiment = all.openGroup(name);
       const H5::Group data = experiment.openGroup("data");
       id.data.push_back({name, h5::read_doubles(data, "t"), h5::read_doubles(data, "y")});
+      read_observables(data);
       if (experiment.nameExists("identifiability")) {
         ExperimentIdentifiability x;
         read_attributes(experiment.openGroup("identifiability"), experiment_identifiability_schema(), x);

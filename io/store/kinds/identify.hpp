@@ -78,6 +78,9 @@ struct IdentifyFile {
     std::vector<double> t, y;
   };
   std::vector<ExperimentData> data;
+  // The data's columns with [observables] (y = h(t, x, p, q)) and their formulas; empty:
+  // the states.
+  std::vector<std::string> observables, formulas;
   // A study's experiments alone (none in a one-experiment file): /identify/experiments/<name>/identifiability.
   struct ExperimentIdentifiability {
     std::string name;
