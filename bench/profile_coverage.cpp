@@ -3,7 +3,8 @@
 // specs/identify_budworm_sigma_x0.toml estimates the noise levels and an initial state
 // too) on DRAWS data sets, each identified (its multi-start) and profiled; a 95 % interval
 // should hold the true value in about 95 % of the draws, per parameter. The truth is the
-// spec's own: its true parameters, its x0, its synthetic noise's sigma. The Hessian's
+// spec's own: its true parameters (the observables' too), its x0, its synthetic noise's
+// sigma. The Hessian's
 // intervals (theta ± z sigma from (SᵀS)⁻¹) are counted beside them.
 // Usage: bench_profile_coverage [DRAWS] [LEVEL] [SPEC]   (default 50 draws, 0.95)
 #include <Eigen/Dense>
@@ -54,10 +55,11 @@ int main(int argc, char** argv) {
     for (const EstimatedParameter& e : s.config.problem.estimated) {
       const int x = std::max(e.experiment, 0);
       names.push_back(e.name);
-      truth_alpha.push_back(e.quantity == EstimatedQuantity::kParameter ? s.data[x].true_parameters[e.index]
-                            : e.quantity == EstimatedQuantity::kInitialState
-                                ? s.config.problem.experiments[x].x0[e.index]
-                                : s.data[x].noise.at(e.index));
+      truth_alpha.push_back(
+          e.quantity == EstimatedQuantity::kParameter              ? s.data[x].true_parameters[e.index]
+          : e.quantity == EstimatedQuantity::kInitialState         ? s.config.problem.experiments[x].x0[e.index]
+          : e.quantity == EstimatedQuantity::kObservationParameter ? s.data[x].true_observation_parameters.at(e.index)
+                                                                   : s.data[x].noise.at(e.index));
     }
   }
   const std::size_t q = names.size();

@@ -867,6 +867,28 @@ class IdentifyFigureTest(PlotTestCase):
                 self.assertTrue(any(draws_something(ax) for ax in fig.axes))
                 self.assertIsInstance(draw(self.ident), Figure)
 
+    def test_observables_are_the_panels_when_the_data_observe_them(self):
+        # The data observe one observable (a ratio of the states), not the two states: the
+        # fit figure has its one panel, drawn from fit/y against data/y, named after it.
+        path = os.path.join(self.tmp, "observables.h5")
+        shutil.copyfile(self.identify_new, path)
+        with h5py.File(path, "a") as f:
+            d, fit = f["identify/data"], f["identify/fit"]
+            td, t = d["t"][()], fit["t"][()]
+            del d["y"]
+            d["y"] = (np.sin(td) / 2.0 + 0.01)[:, None]
+            d.attrs["observables"] = np.array(["ratio"], dtype=object)
+            d.attrs["formulas"] = np.array(["x1 / 2"], dtype=object)
+            fit["y"] = (np.sin(t) / 2.0)[:, None]
+            fit["y_at_data"] = (np.sin(td) / 2.0)[:, None]
+        ident = readers.load(path)
+        self.assertEqual(ident.observables, ["ratio"])
+        fig = identify_figures.fit_figure(ident)
+        drawn = [ax for ax in fig.axes if draws_something(ax)]
+        self.assertEqual(len(drawn), 1)
+        self.assertEqual(drawn[0].get_title(loc="left"), "ratio: RMS residual 0.01")
+        self.assertTrue(np.allclose(drawn[0].lines[0].get_ydata(), np.sin(t) / 2.0))
+
     def test_old_layout_draws_too(self):
         ident = readers.load(self.identify_old)
         self.assertTrue(draws_something(identify_figures.waterfall(ident)))
