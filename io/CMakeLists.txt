@@ -33,7 +33,7 @@ add_dependencies(attain_spec attain_version_header)
 # after reading, by the programs that run an identification.
 add_library(attain_data data/observations.cpp)
 attain_include_root(attain_data io/data)
-target_link_libraries(attain_data PUBLIC attain_spec attain_hdf5)
+target_link_libraries(attain_data PUBLIC attain_spec attain_hdf5 attain_store)
 
 # Model libraries built with this build's compiler and headers: `attain build-model`, and
 # the cache behind inline models (the CLI's ModelLoader).

@@ -9,6 +9,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/spec/toml_reader.hpp"
+#include "io/store/seal.hpp"
 
 namespace attain::data {
 
@@ -40,6 +41,7 @@ double parse_value(const std::string& cell, const std::string& what) {
 Observations read_observations_h5(const std::string& path, const std::string& dataset, int n, const char* columns) {
   H5::Exception::dontPrint();
   Observations o;
+  store::check_global_heaps(path);  // a data file is anyone's: walked before HDF5 reads it
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);
     H5::DataSet ds = f.openDataSet(dataset);

@@ -24,6 +24,7 @@
 #include "io/store/background_writer.hpp"
 #include "engine/errors.hpp"
 #include "io/store/row_schema.hpp"
+#include "io/store/seal.hpp"
 #include "io/store/swmr_rows.hpp"
 
 namespace attain::store {
@@ -246,6 +247,11 @@ class Journal {
 inline std::string journal_kind(const std::string& path) {
   using namespace swmr;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  try {
+    check_global_heaps(path);  // the latest format checksums metadata, not the global heap
+  } catch (const InputError&) {
+    return "";
+  }
   const hid_t fapl = latest_format_fapl();
   H5Pset_metadata_read_attempts(fapl, 2);  // as Journal::read: a damaged block is told at once
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
@@ -261,6 +267,7 @@ typename Journal<Row>::Contents Journal<Row>::read(const std::string& path, cons
                                                    const std::function<Schema<Row>(const JournalHeader&)>& schema_for) {
   using namespace swmr;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  check_global_heaps(path);  // the latest format checksums metadata, not the global heap
   const hid_t fapl = latest_format_fapl();
   // An SWMR reader retries a metadata block whose checksum fails 100 times with
   // growing sleeps, waiting for a writer to finish it: minutes on a damaged or

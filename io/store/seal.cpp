@@ -52,7 +52,96 @@ std::string seal_text(const Content& c) {
   return std::string(text, sizeof text);
 }
 
+// HDF5's sizes of a global heap collection (H5HGpkg.h): headers aligned to 8 bytes.
+constexpr std::uint64_t align8(std::uint64_t x) { return (x + 7) / 8 * 8; }
+
+std::uint64_t decode_le(const unsigned char* p, unsigned bytes) {
+  std::uint64_t v = 0;
+  for (unsigned k = 0; k < bytes; ++k) v |= static_cast<std::uint64_t>(p[k]) << (8 * k);
+  return v;
+}
+
+// The superblock's "size of lengths" (bytes of a length field: 2, 4 or 8), or 0 when
+// the file has no superblock HDF5 would find (at 0, 512, 1024, … bytes).
+unsigned size_of_lengths(std::FILE* f, std::uint64_t file_bytes) {
+  for (std::uint64_t at = 0; at + 16 <= file_bytes; at = at == 0 ? 512 : at * 2) {
+    unsigned char b[16];
+    if (std::fseek(f, static_cast<long>(at), SEEK_SET) != 0 || std::fread(b, 1, sizeof b, f) != sizeof b) return 0;
+    if (std::memcmp(b, kHdf5Signature, sizeof kHdf5Signature) != 0) continue;
+    const unsigned version = b[8];
+    const unsigned lengths = version < 2 ? b[14] : b[10];
+    return lengths == 2 || lengths == 4 || lengths == 8 ? lengths : 0;
+  }
+  return 0;
+}
+
 }  // namespace
+
+// How far past the file's end a collection may reach and still be walked (zeros there).
+constexpr std::uint64_t kBeyondEndOfFile = std::uint64_t{1} << 26;
+
+void check_global_heaps(const std::string& path) {
+  File f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw InputError("cannot read '" + path + "': " + std::strerror(errno));
+  if (std::fseek(f.get(), 0, SEEK_END) != 0) return;
+  const auto file_bytes = static_cast<std::uint64_t>(std::ftell(f.get()));
+  const unsigned L = size_of_lengths(f.get(), file_bytes);
+  if (L == 0) return;  // HDF5 will not open it: its own error says so
+  const std::uint64_t header = align8(4 + 1 + 3 + L), object_header = align8(2 + 2 + 4 + L);
+  // Every "GCOL" in the file, in blocks overlapping by 3 bytes.
+  std::vector<std::uint64_t> collections;
+  {
+    std::vector<unsigned char> block(std::size_t{1} << 16);
+    std::uint64_t base = 0;
+    std::fseek(f.get(), 0, SEEK_SET);
+    std::size_t kept = 0, got = 0;
+    while ((got = std::fread(block.data() + kept, 1, block.size() - kept, f.get())) > 0) {
+      const std::size_t n = kept + got;
+      for (const unsigned char* hit = block.data();
+           (hit = static_cast<const unsigned char*>(memmem(hit, block.data() + n - hit, "GCOL", 4))) != nullptr; ++hit)
+        collections.push_back(base + static_cast<std::uint64_t>(hit - block.data()));
+      kept = std::min<std::size_t>(3, n);
+      std::memmove(block.data(), block.data() + n - kept, kept);
+      base += n - kept;
+    }
+  }
+  const std::string damaged = "'" + path + "' is damaged: ";
+  std::vector<unsigned char> heap;
+  for (const std::uint64_t at : collections) {
+    unsigned char h[16];
+    if (std::fseek(f.get(), static_cast<long>(at), SEEK_SET) != 0 || std::fread(h, 1, 8 + L, f.get()) != 8 + L)
+      continue;
+    if (h[4] != 1) continue;  // HDF5 refuses another version itself
+    const std::uint64_t size = decode_le(h + 8, L);
+    // HDF5 reads a collection that ends past the file's last byte (but not past its end of
+    // allocation) as zeros; a far larger one it refuses (end of allocation) or cannot
+    // allocate, before walking it.
+    if (size < header || size > file_bytes - at + kBeyondEndOfFile) continue;
+    heap.assign(static_cast<std::size_t>(size), 0);
+    if (std::fseek(f.get(), static_cast<long>(at), SEEK_SET) != 0) continue;
+    (void)std::fread(heap.data(), 1, heap.size(), f.get());
+    // H5HG__cache_heap_deserialize's walk: each object moves p forward by its header and
+    // aligned size (the free-space object, index 0, by its size alone) and the last ends
+    // exactly at the collection's end.
+    std::uint64_t p = header;
+    while (p < size) {
+      if (p + object_header > size) {
+        p = size;  // too small for an object header: free space
+        break;
+      }
+      const std::uint64_t index = decode_le(heap.data() + p, 2);
+      const std::uint64_t object_size = decode_le(heap.data() + p + 8, L);
+      const std::uint64_t room = size - p;
+      const bool fits = index > 0 ? object_size <= room && object_header + align8(object_size) <= room
+                                  : object_size > 0 && object_size <= room;
+      if (!fits)
+        throw InputError(damaged + "its global heap collection at byte " + std::to_string(at) + " has an object of " +
+                         std::to_string(object_size) + " bytes at byte " + std::to_string(at + p) +
+                         " that does not fit it (HDF5 would loop or read past it)");
+      p += index > 0 ? object_header + align8(object_size) : object_size;
+    }
+  }
+}
 
 H5::FileCreatPropList sealed_file_properties() {
   H5::FileCreatPropList p;
@@ -119,7 +208,10 @@ SealState verify_results_file(const std::string& path, bool ignore_checksum) {
         std::sscanf(head.data() + sizeof kMagic - 1, "bytes %llu\ncrc32 %lx\n", &stored.bytes, &stored.crc) != 2 ||
         seal_text(stored) != std::string(head.data(), kSealBytes))
       throw InputError(damaged + "its seal (the first " + std::to_string(kSealBytes) + " bytes) is unreadable");
-    if (ignore_checksum) return SealState::kSealed;
+    if (ignore_checksum) {
+      check_global_heaps(path);
+      return SealState::kSealed;
+    }
     const Content now = checksum_after_seal(f.get());
     if (now.bytes != stored.bytes)
       throw InputError(damaged + "attain wrote " + std::to_string(stored.bytes) + " bytes, it has " +
@@ -129,8 +221,12 @@ SealState verify_results_file(const std::string& path, bool ignore_checksum) {
       std::snprintf(numbers, sizeof numbers, "CRC-32 %08lx, attain wrote %08lx", now.crc, stored.crc);
       throw InputError(damaged + "its contents do not match its checksum (" + numbers + ")" + kIfYouChangedIt);
     }
+    check_global_heaps(path);
     return SealState::kSealed;
   }
+  // Unsealed (an earlier attain's, another program's, or none HDF5 finds at 0 or 512):
+  // nothing vouches for it, so its heaps are walked before HDF5 reads them.
+  check_global_heaps(path);
   if (hdf5_at(0)) return SealState::kUnsealed;
   if (hdf5_at(kSealBytes))
     throw InputError(damaged + "its seal (the first " + std::to_string(kSealBytes) + " bytes) is unreadable");

@@ -53,4 +53,12 @@ enum class SealState {
 // (unless `ignore_checksum`, which skips the comparison but not the reading).
 SealState verify_results_file(const std::string& path, bool ignore_checksum = false);
 
+// Walks every global heap collection of an HDF5 file (where variable-length strings
+// live) as HDF5 1.10 decodes it, and throws InputError naming the file and the byte
+// when one does not tile its collection: HDF5 loops forever on an object of size 0
+// (and reads out of bounds past a collection's end). A seal cannot exclude such a file
+// (a CRC can be forged, and unsealed files are read too), so every file attain hands
+// to HDF5 is walked first; a file attain wrote always tiles. verify_results_file calls it.
+void check_global_heaps(const std::string& path);
+
 }  // namespace attain::store

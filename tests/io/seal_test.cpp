@@ -122,6 +122,43 @@ TEST(Seal, AFileWithoutAUserBlockIsUnsealedAndCannotBeSealed) {
   std::filesystem::remove(path);
 }
 
+// A global heap collection HDF5 1.10 would loop on (its free-space object of size 0) or
+// read past (an object larger than what is left of the collection): refused before HDF5
+// reads it, sealed or not, --ignore-checksum too; the intact file's heaps pass.
+TEST(Seal, AGlobalHeapThatDoesNotTileItsCollectionIsRefusedBeforeHdf5ReadsIt) {
+  const std::string path = temp_path("heap.h5");
+  write_small_results_file(path, false);
+  std::string bytes = read_bytes(path);
+  EXPECT_NO_THROW(check_global_heaps(path));
+  const std::size_t gcol = bytes.find("GCOL");
+  ASSERT_NE(gcol, std::string::npos) << "the strings' global heap collection is not where HDF5 1.10 puts it";
+  // The first object: index (2 bytes), references (2), reserved (4), size (8), after the
+  // collection's 16-byte header. Its size set to 2^40 bytes, then the collection's end
+  // moved onto it with index 0 and size 0 (the free-space object HDF5 never steps over).
+  const auto set_u64 = [](std::string& b, std::size_t at, std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) b[at + k] = static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  std::string past = bytes;
+  set_u64(past, gcol + 16 + 8, std::uint64_t{1} << 40);
+  write_bytes(path, past);
+  EXPECT_THROW(check_global_heaps(path), InputError);
+  EXPECT_THROW(verify_results_file(path), InputError);
+  std::string loop = bytes;
+  loop[gcol + 16] = 0;
+  loop[gcol + 17] = 0;
+  set_u64(loop, gcol + 16 + 8, 0);
+  write_bytes(path, loop);
+  try {
+    verify_results_file(path, true);
+    ADD_FAILURE() << "a heap HDF5 loops on passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is damaged: its global heap collection at byte " + std::to_string(gcol)),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 // create_results_file: a small file is built in memory and is on disk, whole, once
 // flushed and closed; a large one (raw data of 1 GiB and more) is written as it
 // goes. Either way it seals and reads back, variable-length strings of any count
