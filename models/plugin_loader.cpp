@@ -1,8 +1,10 @@
 #include "models/plugin_loader.hpp"
 
 #include <dlfcn.h>
+#include <elf.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,14 +17,48 @@ namespace attain {
 
 namespace {
 
-// The first bytes of an ELF file: anything else is refused before dlopen sees it.
-bool looks_like_elf(const std::string& path) {
+// Whether `path` is a whole ELF shared object of this machine's kind, or why not. dlopen
+// maps a library's segments and touches them: a segment that the file ends inside makes
+// that a SIGBUS, not an error (a truncated library, a copy cut short). So the headers are
+// checked against the file's size first: every program header's segment and every
+// section's bytes lie inside the file.
+std::string elf_defect(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  char magic[4] = {};
-  return in.read(magic, 4) && std::memcmp(magic,
-                                          "\x7f"
-                                          "ELF",
-                                          4) == 0;
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
+  in.seekg(0);
+  Elf64_Ehdr eh{};
+  if (!in.read(reinterpret_cast<char*>(&eh), sizeof eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
+    return "is not a shared library";
+  if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB || eh.e_type != ET_DYN)
+    return "is not a 64-bit little-endian shared library";
+  const auto table_fits = [size](std::uint64_t offset, std::uint64_t count, std::uint64_t entry) {
+    return offset <= size && count <= (size - offset) / std::max<std::uint64_t>(entry, 1);
+  };
+  if (eh.e_phentsize != sizeof(Elf64_Phdr) || !table_fits(eh.e_phoff, eh.e_phnum, sizeof(Elf64_Phdr)))
+    return "is cut short or damaged: its program headers lie outside its " + std::to_string(size) + " bytes";
+  if (eh.e_shoff != 0 &&
+      (eh.e_shentsize != sizeof(Elf64_Shdr) || !table_fits(eh.e_shoff, eh.e_shnum, sizeof(Elf64_Shdr))))
+    return "is cut short or damaged: its section headers lie outside its " + std::to_string(size) + " bytes";
+  in.seekg(static_cast<std::streamoff>(eh.e_phoff));
+  for (unsigned k = 0; k < eh.e_phnum; ++k) {
+    Elf64_Phdr ph{};
+    if (!in.read(reinterpret_cast<char*>(&ph), sizeof ph)) return "is cut short";
+    if (ph.p_offset > size || ph.p_filesz > size - ph.p_offset)
+      return "is cut short or damaged: segment " + std::to_string(k) + " ends at byte " +
+             std::to_string(ph.p_offset + ph.p_filesz) + " of a file of " + std::to_string(size);
+  }
+  if (eh.e_shoff != 0) {
+    in.seekg(static_cast<std::streamoff>(eh.e_shoff));
+    for (unsigned k = 0; k < eh.e_shnum; ++k) {
+      Elf64_Shdr sh{};
+      if (!in.read(reinterpret_cast<char*>(&sh), sizeof sh)) return "is cut short";
+      if (sh.sh_type != SHT_NOBITS && (sh.sh_offset > size || sh.sh_size > size - sh.sh_offset))
+        return "is cut short or damaged: section " + std::to_string(k) + " ends at byte " +
+               std::to_string(sh.sh_offset + sh.sh_size) + " of a file of " + std::to_string(size);
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -31,8 +67,10 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError("model library '" + path + "': no such file");
-  if (!looks_like_elf(path))
-    throw InputError("model library '" + path + "' is not a shared library (build one with 'attain build-model')");
+  if (const std::string defect = elf_defect(path); !defect.empty())
+    throw InputError("model library '" + path + "' " + defect +
+                     (defect.rfind("is cut short", 0) == 0 ? " (rebuild it with 'attain build-model')"
+                                                           : " (build one with 'attain build-model')"));
   // RTLD_NOW: a missing symbol is reported here, not as a crash at its first call.
   void* handle = dlopen(fs::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {

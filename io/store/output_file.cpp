@@ -30,9 +30,28 @@ void refuse_output_over_inputs(const std::string& output, const std::vector<std:
   }
 }
 
+namespace {
+
+// A symbolic link where a run writes (the output, its journal, lock or temporary) would
+// have the write land on its target: a planted link to the spec or a results file
+// would destroy it. attain writes none through a link.
+void refuse_symbolic_link(const std::string& path, const std::string& output) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+    throw InputError("-o", "'" + path + "' is a symbolic link, and attain writes '" + output +
+                               "' and its journal, lock and temporary files only as files of their own: "
+                               "remove the link, or write elsewhere");
+}
+
+}  // namespace
+
 OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
+  for (const std::string& written : {output, output + ".partial", output + ".partial.new", path_})
+    refuse_symbolic_link(written, output);
   for (;;) {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    // O_NOFOLLOW: a link planted between the check above and here is not followed either.
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd_ < 0 && errno == ELOOP) refuse_symbolic_link(path_, output);
     if (fd_ < 0) throw InputError("cannot write output file '" + output + "': " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       const int why = errno;
@@ -76,11 +95,17 @@ OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)
   if (fs::exists(path_, ec) && !overwrite)
     throw InputError("output file '" + path_ + "' exists; pass --overwrite to replace it");
   tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  refuse_symbolic_link(path_, path_);
+  refuse_symbolic_link(tmp_, path_);
   // Probe now that the folder takes a file, so a bad path fails before any work;
-  // the temporary itself is written only at the end.
-  FILE* f = std::fopen(tmp_.c_str(), "wb");
-  if (f == nullptr) throw InputError("cannot write output file '" + path_ + "': " + std::strerror(errno));
-  std::fclose(f);
+  // the temporary itself is written only at the end. Exclusive and not through a link:
+  // whatever sits at the temporary's name is not ours to truncate.
+  const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == EEXIST)
+    throw InputError("-o",
+                     "'" + tmp_ + "' exists (left by a run of the same process id?): remove it, or write elsewhere");
+  if (fd < 0) throw InputError("cannot write output file '" + path_ + "': " + std::strerror(errno));
+  ::close(fd);
   std::remove(tmp_.c_str());
 }
 

@@ -1,5 +1,6 @@
 #include "io/store/seal.hpp"
 
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -150,6 +151,10 @@ H5::FileCreatPropList sealed_file_properties() {
 }
 
 H5::H5File create_results_file(const std::string& path, std::uintmax_t raw_bytes) {
+  // The temporary a run writes: HDF5's truncating create follows a link, onto its target.
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+    throw IoError("'" + path + "' became a symbolic link while the run was computing: not written through it");
   constexpr std::uintmax_t kInMemoryBelow = std::uintmax_t{1} << 30;
   constexpr std::size_t kTrackedPageBytes = 64 << 10;
   H5::FileAccPropList access;

@@ -253,6 +253,39 @@ TEST(CliSweep, RefusesToOverwriteAndLeavesTheOldFileAlone) {
   std::filesystem::remove(out);
 }
 
+// A symbolic link planted where a run writes — the output, its lock, its journal or the
+// journal's temporary — is refused before any work, with --overwrite too, and its target
+// (here a copy of the spec) is left as it was: a sweep and an identification.
+TEST(CliStore, APlantedSymbolicLinkWhereARunWritesIsRefusedAndItsTargetKept) {
+  const std::string spec = std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml";
+  const std::string target = temp_path("link_target.toml");
+  std::filesystem::copy_file(spec, target, std::filesystem::copy_options::overwrite_existing);
+  const auto content = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string before = content(target);
+  const std::string out = temp_path("linked.h5");
+  for (const char* command : {"sweep", "identify"}) {
+    const std::string what =
+        std::string(command) == "sweep" ? spec : std::string(ATTAIN_SOURCE_DIR) + "/specs/identify_budworm_B.toml";
+    for (const char* suffix : {"", ".lock", ".partial", ".partial.new"}) {
+      SCOPED_TRACE(std::string(command) + " " + suffix);
+      const std::string link = out + suffix;
+      std::filesystem::remove(out);
+      std::filesystem::remove(link);
+      std::filesystem::create_symlink(target, link);
+      const CliRun r = run(std::string(command) + " " + what + " -o " + out + " --overwrite");
+      EXPECT_EQ(r.status, 2) << r.output;
+      EXPECT_NE(r.output.find("'" + link + "' is a symbolic link"), std::string::npos) << r.output;
+      EXPECT_EQ(content(target), before);
+      EXPECT_TRUE(std::filesystem::is_symlink(link));
+      std::filesystem::remove(link);
+    }
+  }
+  std::filesystem::remove(target);
+}
+
 TEST(CliSweep, ABadSpecWritesNothing) {
   const std::string spec = temp_path("bad.toml");
   std::ofstream(spec) << "model = \"double_integrator\"\n[problem]\nx0 = [1.0]\ntarget = [0.0, 0.0]\n"

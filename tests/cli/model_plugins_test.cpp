@@ -298,6 +298,59 @@ TEST_F(ModelPlugins, LibrariesThatAreNotModelsOrForAnotherBuildAreRefused) {
   EXPECT_NE(r.output.find("that name is taken"), std::string::npos) << r.output;
 }
 
+// A library cut short anywhere (20 offsets, from inside its ELF header to its last byte)
+// is refused naming it, exit 2, before dlopen maps it (a segment past the file's end is a
+// SIGBUS there): through --models, a spec's model = "lib.so", ATTAIN_MODEL_PATH, and a
+// cached inline model.
+TEST_F(ModelPlugins, ALibraryCutShortAnywhereIsRefusedNamingItBeforeItIsLoaded) {
+  const std::string lib = path("libpendulum.so");
+  ASSERT_EQ(attain("build-model " + source("examples/pendulum.cpp") + " -o " + lib).status, 0);
+  std::string whole;
+  {
+    std::ifstream in(lib, std::ios::binary);
+    whole.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(whole.size(), 4096U);
+  const std::string spec_text = [&] {
+    std::ifstream in(source("examples/pendulum_sweep.toml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }();
+  fs::create_directories(path("on_path"));
+  const std::string cut = path("on_path/libcut.so");
+  std::string spec = spec_text;
+  spec.replace(spec.find("model = \"libpendulum.so\""), 24, "model = \"on_path/libcut.so\"");
+  const std::string spec_path = write("cut.toml", spec);
+  for (int k = 0; k < 20; ++k) {
+    // 40 bytes (inside the ELF header) up to the last byte, spread over the file.
+    const std::size_t keep = k == 19 ? whole.size() - 1 : 40 + (whole.size() - 41) * static_cast<std::size_t>(k) / 19;
+    std::ofstream(cut, std::ios::binary | std::ios::trunc) << whole.substr(0, keep);
+    SCOPED_TRACE("cut at byte " + std::to_string(keep) + " of " + std::to_string(whole.size()));
+    for (int way = 0; way < 3; ++way) {
+      if (way == 2) setenv("ATTAIN_MODEL_PATH", path("on_path").c_str(), 1);
+      const CliRun r = way == 0   ? attain("models --models " + cut)
+                       : way == 1 ? attain("sweep " + spec_path + " -o " + path("cut.h5"))
+                                  : attain("sweep " + source("specs/double_integrator.toml") + " -o " + path("cut.h5"));
+      if (way == 2) unsetenv("ATTAIN_MODEL_PATH");
+      EXPECT_EQ(r.status, 2) << "way " << way << "\n" << r.output;
+      EXPECT_NE(r.output.find("model library '"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("libcut.so'"), std::string::npos) << "way " << way << "\n" << r.output;
+    }
+  }
+  // A cached inline model cut short: refused naming the cached library, not loaded.
+  const std::string di = write("di.toml", inline_double_integrator());
+  ASSERT_EQ(attain("sweep " + di + " -o " + path("di.h5")).status, 0);
+  std::string cached;
+  for (const auto& e : fs::recursive_directory_iterator(path("cache")))
+    if (e.path().extension() == ".so") cached = e.path().string();
+  ASSERT_FALSE(cached.empty());
+  fs::resize_file(cached, fs::file_size(cached) / 2);
+  const CliRun r = attain("sweep " + di + " -o " + path("di.h5") + " --overwrite");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(fs::path(cached).filename().string()), std::string::npos) << r.output;
+}
+
 TEST_F(ModelPlugins, CheckModelCatchesAModelThatIsNotWhatItClaims) {
   const std::string lib = path("libclock.so");
   ASSERT_EQ(attain("build-model " + source("tests/plugins/clock_dependent.cpp") + " -o " + lib).status, 0);
