@@ -128,14 +128,15 @@ void run_identify(const IdentifyOptions& opt) {
     std::istringstream lines(o.identifiability.summary);
     std::string line;
     while (std::getline(lines, line)) std_cout << "  " << line << '\n';
-    std::vector<int> ranks;
+    std::vector<store::IdentifyFile::ExperimentIdentifiability> experiments;
     for (std::size_t e = 0; e < o.experiment_identifiability.size(); ++e) {
-      const IdentifiabilityReport& r = o.experiment_identifiability[e];
-      std_cout << experiment_identifiability_lines(s.config.problem.experiments[e].name, r.rank,
-                                                   static_cast<int>(o.experiment_columns[e].size()), r.summary);
-      ranks.push_back(r.rank);
+      auto& x = experiments.emplace_back();
+      x.name = s.config.problem.experiments[e].name;
+      for (int c : o.experiment_columns[e]) x.parameter_names.push_back(names[c]);
+      x.rank = o.experiment_identifiability[e].rank;
+      x.summary = o.experiment_identifiability[e].summary;
     }
-    if (!ranks.empty()) std_cout << design_identifiability_line(o.design_rank, ranks);
+    std_cout << experiments_identifiability_report(experiments, o.design_rank);
   }
   {
     std::vector<std::string> names, formulas;

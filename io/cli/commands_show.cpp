@@ -269,14 +269,11 @@ void print_identify(const json& j) {
   std::string line;
   while (std::getline(lines, line)) std::cout << "  " << line << '\n';
   if (j.contains("experiments")) {
-    std::vector<int> ranks;
-    for (const json& x : j["experiments"]) {
-      std::cout << experiment_identifiability_lines(x["name"].get<std::string>(), x["rank"].get<int>(),
-                                                    static_cast<int>(x["parameter_names"].size()),
-                                                    x["summary"].get<std::string>());
-      ranks.push_back(x["rank"].get<int>());
-    }
-    std::cout << design_identifiability_line(j.value("design_rank", j["rank"].get<int>()), ranks);
+    std::vector<store::IdentifyFile::ExperimentIdentifiability> experiments;
+    for (const json& x : j["experiments"])
+      experiments.push_back({x["name"].get<std::string>(), x["parameter_names"].get<std::vector<std::string>>(),
+                             x["rank"].get<int>(), x["summary"].get<std::string>()});
+    std::cout << experiments_identifiability_report(experiments, j.value("design_rank", j["rank"].get<int>()));
   }
   if (j.contains("observables")) {
     std::vector<std::string> names, formulas;

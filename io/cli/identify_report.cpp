@@ -18,30 +18,28 @@ std::string refined_estimate_line(const store::RefinedAttributes& r, const std::
   return line;
 }
 
-std::string experiment_identifiability_lines(const std::string& name, int rank, int parameters,
-                                             const std::string& summary) {
-  std::string out = "  experiment '" + name + "' alone: rank " + std::to_string(rank) + " of its " +
-                    std::to_string(parameters) + " parameter" + (parameters == 1 ? "" : "s") + "\n";
-  std::istringstream lines(summary);
-  std::string line;
-  // Its first line repeats the rank; the rest say what it determines.
-  for (bool first = true; std::getline(lines, line); first = false)
-    if (!first) out += "    " + line + "\n";
-  return out;
-}
-
-std::string design_identifiability_line(int design_rank, const std::vector<int>& experiment_ranks) {
+std::string experiments_identifiability_report(
+    const std::vector<store::IdentifyFile::ExperimentIdentifiability>& experiments, int design_rank) {
+  if (experiments.empty()) return "";
+  std::string out;
   int best = 0, total = 0;
-  for (int r : experiment_ranks) {
-    best = std::max(best, r);
-    total += r;
+  for (const auto& x : experiments) {
+    const auto parameters = x.parameter_names.size();
+    out += "  experiment '" + x.name + "' alone: rank " + std::to_string(x.rank) + " of its " +
+           std::to_string(parameters) + " parameter" + (parameters == 1 ? "" : "s") + "\n";
+    std::istringstream lines(x.summary);
+    std::string line;
+    // Its first line repeats the rank; the rest say what it determines.
+    for (bool first = true; std::getline(lines, line); first = false)
+      if (!first) out += "    " + line + "\n";
+    best = std::max(best, x.rank);
+    total += x.rank;
   }
-  std::string line = "  the design determines " + std::to_string(design_rank) + " combination" +
-                     (design_rank == 1 ? "" : "s") + "; its best experiment alone " + std::to_string(best);
-  if (design_rank > best)
-    line += ": " + std::to_string(design_rank - best) + " only the experiments together determine";
-  if (design_rank < total) line += " (the experiments' " + std::to_string(total) + " overlap)";
-  return line + "\n";
+  out += "  the design determines " + std::to_string(design_rank) + " combination" + (design_rank == 1 ? "" : "s") +
+         "; its best experiment alone " + std::to_string(best);
+  if (design_rank > best) out += ": " + std::to_string(design_rank - best) + " only the experiments together determine";
+  if (design_rank < total) out += " (the experiments' " + std::to_string(total) + " overlap)";
+  return out + "\n";
 }
 
 std::string observables_line(const std::vector<std::string>& names, const std::vector<std::string>& formulas) {

@@ -14,11 +14,11 @@ namespace attain::cli {
 std::string refined_estimate_line(const store::RefinedAttributes& refined, const std::vector<double>& estimates,
                                   const std::vector<std::string>& names);
 
-// A study's experiment alone: "experiment 'radial' alone: rank 1 of its 5 parameters" and
-// its summary's lines, indented; then, once after the last, what only the design determines.
-std::string experiment_identifiability_lines(const std::string& name, int rank, int parameters,
-                                             const std::string& summary);
-std::string design_identifiability_line(int design_rank, const std::vector<int>& experiment_ranks);
+// A study's experiments alone, each "experiment 'radial' alone: rank 1 of its 5 parameters"
+// and its summary's lines, indented; then what only the design (of rank design_rank over the
+// same unknowns) determines. "" for a one-experiment file (no experiments).
+std::string experiments_identifiability_report(
+    const std::vector<store::IdentifyFile::ExperimentIdentifiability>& experiments, int design_rank);
 
 // "  observables: larvae = B / S; greenness = scale * E + offset\n", or "" when the data
 // observe the states.

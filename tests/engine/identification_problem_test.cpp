@@ -38,6 +38,37 @@ IdentificationProblemData robot_problem() {
   return d;
 }
 
+// Each column of S at θ against central differences of r (step 1e-5·max(1, |θ_j|)),
+// relative error below 1e-5.
+void expect_columns_match_central_differences(const IdentificationProblem& p, const std::vector<double>& theta,
+                                              const std::vector<double>& S, IdentificationWorkspace& workspace,
+                                              const std::string& label) {
+  const int R = p.num_residuals(), q = p.num_parameters();
+  for (int j = 0; j < q; ++j) {
+    const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
+    std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
+    tp[j] += h;
+    tm[j] -= h;
+    p.residuals(tp.data(), rp.data(), nullptr, workspace);
+    p.residuals(tm.data(), rm.data(), nullptr, workspace);
+    for (int i = 0; i < R; ++i) {
+      fd[i] = (rp[i] - rm[i]) / (2 * h);
+      col[i] = S[static_cast<std::size_t>(i) * q + j];
+    }
+    EXPECT_LT(testing::relative_error(col, fd), 1e-5) << label << ": " << p.data().estimated[j].name;
+  }
+}
+
+// The problem's constructor refuses d with a message holding `fragment`.
+void expect_refused(IdentificationProblemData d, const std::string& fragment) {
+  try {
+    IdentificationProblem p(std::move(d));
+    ADD_FAILURE() << "accepted; expected '" << fragment << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
 TEST(Cvodes, MatchesFineRk4UnderAPiecewiseConstantInput) {
   for (const bool dopri5 : {false, true}) {
     SCOPED_TRACE(dopri5 ? "dopri5" : "cvodes");
@@ -116,54 +147,32 @@ TEST(Cvodes, ResidualJacobianMatchesFiniteDifferences) {
                                          : adams_fixed_point ? " (Adams, fixed point)"
                                                              : " (BDF, Newton)");
       ASSERT_TRUE(std::isfinite(p.residuals(theta.data(), r.data(), S.data(), *integrator))) << label;
-      for (int j = 0; j < q; ++j) {
-        std::vector<double> fd(R), col(R);
-        std::vector<double> tp = theta, tm = theta;
-        const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
-        tp[j] += h;
-        tm[j] -= h;
-        std::vector<double> rp(R), rm(R);
-        p.residuals(tp.data(), rp.data(), nullptr, *integrator);
-        p.residuals(tm.data(), rm.data(), nullptr, *integrator);
-        for (int i = 0; i < R; ++i) {
-          fd[i] = (rp[i] - rm[i]) / (2 * h);
-          col[i] = S[i * q + j];
-        }
-        EXPECT_LT(testing::relative_error(col, fd), 1e-5) << label << " parameter " << j;
-      }
+      expect_columns_match_central_differences(p, theta, S, *integrator, label);
     }
 }
 
 TEST(IdentificationInput, RejectsBadDataAndParameters) {
-  auto expect_error = [](IdentificationProblemData d, const std::string& fragment) {
-    try {
-      IdentificationProblem p(std::move(d));
-      ADD_FAILURE() << "accepted; expected '" << fragment << "'";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  };
   auto d = robot_problem();
   d.experiments[0].data.y[7] = INFINITY;
-  expect_error(d, "data values[7]: inf is not a finite number (a missing value is NaN)");
+  expect_refused(d, "data values[7]: inf is not a finite number (a missing value is NaN)");
   d = robot_problem();
   d.experiments[0].data.t[3] = d.experiments[0].data.t[2];
-  expect_error(d, "data times must increase");
+  expect_refused(d, "data times must increase");
   d = robot_problem();
   d.experiments[0].data.y.pop_back();
-  expect_error(d, "the data have 79 values");
+  expect_refused(d, "the data have 79 values");
   d = robot_problem();
   d.estimated[0].lower = 30.0;
-  expect_error(d, "estimate.lower: parameter 'm_k' has lower bound 30 above its upper bound 20");
+  expect_refused(d, "estimate.lower: parameter 'm_k' has lower bound 30 above its upper bound 20");
   d = robot_problem();
   d.estimated[2].lower = 0.0;
-  expect_error(d, "is on a log scale, so its lower bound must be positive");
+  expect_refused(d, "is on a log scale, so its lower bound must be positive");
   d = robot_problem();
   d.estimated.clear();
-  expect_error(d, "estimate.names: give at least one parameter to estimate");
+  expect_refused(d, "estimate.names: give at least one parameter to estimate");
   d = robot_problem();
   d.estimated.push_back(d.estimated[1]);
-  expect_error(d, "estimate.names: parameter '" + d.estimated[1].name + "' is named twice");
+  expect_refused(d, "estimate.names: parameter '" + d.estimated[1].name + "' is named twice");
 }
 
 namespace {
@@ -260,18 +269,14 @@ TEST(IdentificationStudy, ResidualJacobianAndLikelihoodGradientAgreeWithCentralD
     std::vector<double> grad(q, 0.0);
     for (int i = 0; i < R; ++i)
       for (int j = 0; j < q; ++j) grad[j] += S[static_cast<std::size_t>(i) * q + j] * r[i];
+    expect_columns_match_central_differences(p, theta, S, *workspace, "S");
     for (int j = 0; j < q; ++j) {
       const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
-      std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
+      std::vector<double> tp = theta, tm = theta, rp(R), rm(R);
       tp[j] += h;
       tm[j] -= h;
       const double Jp = p.residuals(tp.data(), rp.data(), nullptr, *workspace);
       const double Jm = p.residuals(tm.data(), rm.data(), nullptr, *workspace);
-      for (int i = 0; i < R; ++i) {
-        fd[i] = (rp[i] - rm[i]) / (2 * h);
-        col[i] = S[static_cast<std::size_t>(i) * q + j];
-      }
-      EXPECT_LT(testing::relative_error(col, fd), 1e-5) << d.estimated[j].name;
       // The likelihood's gradient, from −ln L itself.
       const double nll_p = negative_log_likelihood(p.data(), p.alpha_from_theta(tp));
       const double nll_m = negative_log_likelihood(p.data(), p.alpha_from_theta(tm));
@@ -282,38 +287,30 @@ TEST(IdentificationStudy, ResidualJacobianAndLikelihoodGradientAgreeWithCentralD
 }
 
 TEST(IdentificationStudy, RefusesUnknownsThatCollideOrAreNotThere) {
-  auto expect_error = [](IdentificationProblemData d, const std::string& fragment) {
-    try {
-      IdentificationProblem p(std::move(d));
-      ADD_FAILURE() << "accepted; expected '" << fragment << "'";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  };
   IdentificationProblemData d = robot_study();
   d.estimated.push_back(d.estimated[0]);
   d.estimated.back().name = "m_l@radial";
   d.estimated.back().experiment = 0;
-  expect_error(d, "'m_l' and 'm_l@radial' estimate the same unknown");
+  expect_refused(d, "'m_l' and 'm_l@radial' estimate the same unknown");
   d = robot_study();
   d.estimated[5].index = 3;  // θ' is observed in neither experiment's likelihood … but in torque's
   d.experiments[1].data.weights[3] = 0.0;
-  expect_error(d, "'sigma.d' is the noise of an observable no experiment observes");
+  expect_refused(d, "'sigma.d' is the noise of an observable no experiment observes");
   d = robot_study();
   d.estimated[5].lower = 0.0;
-  expect_error(d, "'sigma.d' is a standard deviation, so its lower bound must be positive");
+  expect_refused(d, "'sigma.d' is a standard deviation, so its lower bound must be positive");
   d = robot_study();
   d.experiments[1].data.noise.kind = NoiseKind::kLeastSquares;
-  expect_error(d, "share one noise model");
+  expect_refused(d, "share one noise model");
   d = robot_study();
   d.experiments[1].x0.pop_back();
-  expect_error(d, "experiment[1].x0");
+  expect_refused(d, "experiment[1].x0");
   d = robot_study();
   d.experiments[1].data.t[4] = 0.0;
-  expect_error(d, "experiment 'torque': data times must increase");
+  expect_refused(d, "experiment 'torque': data times must increase");
   d = robot_study();
   d.estimated[1].experiment = 2;
-  expect_error(d, "'d0@torque' belongs to experiment 2; the study has 2");
+  expect_refused(d, "'d0@torque' belongs to experiment 2; the study has 2");
 }
 // A missing value (NaN) is no residual; a state observed on a log scale is compared as
 // T(x) − T(y), with S's chain rule dT/dx, checked against central differences, and data at
@@ -376,19 +373,7 @@ TEST(IdentificationInput, MissingValuesAreNoResidualsAndLogDataAreComparedOnThei
   double J = 0.0;
   for (double v : r) J += 0.5 * v * v;
   EXPECT_NEAR(J + p.cost_offset(), nll, 1e-6 * std::abs(nll));
-  for (int j = 0; j < q; ++j) {
-    const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
-    std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
-    tp[j] += h;
-    tm[j] -= h;
-    p.residuals(tp.data(), rp.data(), nullptr, *workspace);
-    p.residuals(tm.data(), rm.data(), nullptr, *workspace);
-    for (int i = 0; i < R; ++i) {
-      fd[i] = (rp[i] - rm[i]) / (2 * h);
-      col[i] = S[static_cast<std::size_t>(i) * q + j];
-    }
-    EXPECT_LT(testing::relative_error(col, fd), 1e-5) << d.estimated[j].name;
-  }
+  expect_columns_match_central_differences(p, theta, S, *workspace, "log scales, missing values");
   x.data.y[3] = 0.0;  // B's datum at the second sample: no log10
   try {
     (void)IdentificationProblem(d);
@@ -490,27 +475,15 @@ TEST(IdentificationObservables, ResidualJacobianAndLikelihoodAgreeWithTheirDefin
     // offset@light does not act on the heavy experiment.
     for (int i = 0; i < p.residual_count(1); ++i)
       EXPECT_EQ(S[static_cast<std::size_t>(p.first_residual(1) + i) * q + 4], 0.0);
-    for (int j = 0; j < q; ++j) {
-      const double h = 1e-5 * std::max(1.0, std::abs(theta[j]));
-      std::vector<double> tp = theta, tm = theta, rp(R), rm(R), col(R), fd(R);
-      tp[j] += h;
-      tm[j] -= h;
-      p.residuals(tp.data(), rp.data(), nullptr, *workspace);
-      p.residuals(tm.data(), rm.data(), nullptr, *workspace);
-      for (int i = 0; i < R; ++i) {
-        fd[i] = (rp[i] - rm[i]) / (2 * h);
-        col[i] = S[static_cast<std::size_t>(i) * q + j];
-      }
-      EXPECT_LT(testing::relative_error(col, fd), 1e-5) << d.estimated[j].name;
-    }
+    expect_columns_match_central_differences(p, theta, S, *workspace, "observables");
   }
   // The data's columns are the observables: their count, not the states'.
   IdentificationProblemData wrong = d;
   wrong.experiments[0].data.noise.sigma.pop_back();
-  EXPECT_THROW((void)IdentificationProblem(wrong), InputError);
+  expect_refused(wrong, "noise.sigma");
   wrong = d;
   wrong.estimated[3].index = 2;  // the observables have two parameters
-  EXPECT_THROW((void)IdentificationProblem(wrong), InputError);
+  expect_refused(wrong, "has no observable parameter for 'scale'");
 }
 
 }  // namespace

@@ -5,7 +5,11 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
+#include "io/data/observations.hpp"
+#include "io/spec/identify_spec.hpp"
 #include "io/spec/sweep_spec.hpp"
+#include "models/inline/codegen.hpp"
+#include "models/registry.hpp"
 
 namespace attain {
 namespace {
@@ -38,16 +42,30 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   return s.replace(pos, from.size(), to);
 }
 
-void expect_rejected(const std::string& text, const std::vector<std::string>& fragments) {
+// `read` (a spec reader given the spec's path) refuses `text` with a message holding every
+// fragment.
+template <class Read>
+void expect_read_refuses(Read read, const std::string& text, const std::vector<std::string>& fragments) {
   const std::string path = write_spec(text);
   try {
-    (void)spec::read_sweep_spec(path, ModelRegistry::builtin());
+    read(path);
     ADD_FAILURE() << "accepted:\n" << text;
   } catch (const InputError& e) {
     for (const auto& f : fragments)
       EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "'" << f << "' not in: " << e.what();
   }
   std::filesystem::remove(path);
+}
+
+void expect_rejected(const std::string& text, const std::vector<std::string>& fragments) {
+  expect_read_refuses([](const std::string& path) { (void)spec::read_sweep_spec(path, ModelRegistry::builtin()); },
+                      text, fragments);
+}
+
+// An identification spec, read with its data as `attain identify` reads it.
+void expect_study_rejected(const std::string& text, const std::vector<std::string>& fragments) {
+  expect_read_refuses([](const std::string& path) { (void)data::read_identify_study(path, ModelRegistry::builtin()); },
+                      text, fragments);
 }
 
 TEST(SweepSpec, ReadsAGoodSpecWithDefaults) {
@@ -140,11 +158,6 @@ TEST(SweepSpec, RejectsBytesThatAreNotUtf8AtTheirLineAndColumn) {
 }  // namespace
 }  // namespace attain
 
-#include "io/data/observations.hpp"
-#include "io/spec/identify_spec.hpp"
-#include "models/inline/codegen.hpp"
-#include "models/registry.hpp"
-
 namespace attain {
 namespace {
 
@@ -171,15 +184,8 @@ void expect_identify_rejected(std::string spec_text, const std::string& csv,
                               const std::vector<std::string>& fragments) {
   const std::string data = write_spec(csv);
   spec_text.replace(spec_text.find("DATA"), 4, data);
-  const std::string path = write_spec(spec_text);
-  try {
-    (void)data::read_identify_study(path, ModelRegistry::builtin());
-    ADD_FAILURE() << "accepted:\n" << spec_text << "\n" << csv;
-  } catch (const InputError& e) {
-    for (const auto& f : fragments)
-      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "'" << f << "' not in: " << e.what();
-  }
-  std::filesystem::remove(path);
+  SCOPED_TRACE("data:\n" + csv);
+  expect_study_rejected(spec_text, fragments);
   std::filesystem::remove(data);
 }
 
@@ -437,18 +443,6 @@ lower = [0.5, -1.0, 0.01]
 upper = [2.0, 1.0, 1.0]
 scale = ["log", "linear", "log"]
 )";
-
-void expect_study_rejected(const std::string& text, const std::vector<std::string>& fragments) {
-  const std::string path = write_spec(text);
-  try {
-    (void)data::read_identify_study(path, ModelRegistry::builtin());
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const InputError& e) {
-    for (const auto& f : fragments)
-      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "'" << f << "' not in: " << e.what();
-  }
-  std::filesystem::remove(path);
-}
 
 TEST(IdentifySpec, ReadsAStudyOfExperiments) {
   const std::string path = write_spec(kStudy);

@@ -332,13 +332,13 @@ TEST(MultiStart, DormandPrinceFindsWhatCvodesFindsOnEveryShippedSpec) {
   }
 }
 
-TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
-  spec::IdentifySpec s = load("identify_budworm_B.toml");
-  s.config.starts = 8;
-  s.config.threads = 1;
-  const MultiStartOutcome one = run_multistart(s.config);
-  s.config.threads = 2;
-  const MultiStartOutcome two = run_multistart(s.config);
+// The config run on 1 and on 2 threads: every start's point, estimate, cost and trace, the
+// optima, and a study's per-experiment singular values, the same bit for bit.
+void expect_thread_count_independent(MultiStartConfig c) {
+  c.threads = 1;
+  const MultiStartOutcome one = run_multistart(c);
+  c.threads = 2;
+  const MultiStartOutcome two = run_multistart(c);
   ASSERT_EQ(one.starts.size(), two.starts.size());
   for (std::size_t i = 0; i < one.starts.size(); ++i) {
     EXPECT_EQ(one.starts[i].alpha0, two.starts[i].alpha0);
@@ -347,6 +347,15 @@ TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
     testing::expect_same_trace(one.starts[i].trace, two.starts[i].trace, "start " + std::to_string(i));
   }
   EXPECT_EQ(one.optimum, two.optimum);
+  ASSERT_EQ(one.experiment_identifiability.size(), two.experiment_identifiability.size());
+  for (std::size_t e = 0; e < one.experiment_identifiability.size(); ++e)
+    EXPECT_EQ(one.experiment_identifiability[e].singular_values, two.experiment_identifiability[e].singular_values);
+}
+
+TEST(MultiStart, ResultsDoNotDependOnTheThreadCount) {
+  spec::IdentifySpec s = load("identify_budworm_B.toml");
+  s.config.starts = 8;
+  expect_thread_count_independent(s.config);
 }
 
 // The robot from two experiments (specs/identify_robot_two_experiments.toml): the radial
@@ -384,19 +393,8 @@ TEST(IdentificationStudy, TwoRobotExperimentsDetermineMoreThanEitherAlone) {
 TEST(IdentificationStudy, ResultsDoNotDependOnTheThreadCount) {
   spec::IdentifySpec s = load("identify_robot_two_experiments.toml");
   s.config.starts = 6;
-  s.config.threads = 1;
-  const MultiStartOutcome one = run_multistart(s.config);
-  s.config.threads = 2;
-  const MultiStartOutcome two = run_multistart(s.config);
-  ASSERT_EQ(one.starts.size(), two.starts.size());
-  for (std::size_t i = 0; i < one.starts.size(); ++i) {
-    EXPECT_EQ(one.starts[i].alpha, two.starts[i].alpha);
-    EXPECT_EQ(one.starts[i].cost, two.starts[i].cost);
-  }
-  EXPECT_EQ(one.optimum, two.optimum);
-  ASSERT_EQ(one.experiment_identifiability.size(), two.experiment_identifiability.size());
-  for (std::size_t e = 0; e < one.experiment_identifiability.size(); ++e)
-    EXPECT_EQ(one.experiment_identifiability[e].singular_values, two.experiment_identifiability[e].singular_values);
+  expect_thread_count_independent(s.config);
+  EXPECT_EQ(run_multistart(s.config).experiment_identifiability.size(), 2u);
 }
 
 }  // namespace
