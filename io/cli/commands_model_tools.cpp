@@ -82,7 +82,10 @@ void add_model_tools_commands(CLI::App& app) {
       "Exit code 0 when every derivative agrees, 1 otherwise.\nExample:\n  attain check-model two_link_arm\n"
       "  attain check-model damped_pendulum --models libpendulum.so\n  attain check-model examples/rayleigh.toml");
   check->callback([name, libraries, points] {
-    if (*points < 1) throw InputError("--points", std::to_string(*points) + " must be at least 1");
+    // Each point differentiates the model and an RK4 adjoint by finite differences (some
+    // milliseconds): 100000 points are minutes already.
+    if (*points < 1 || *points > 100000)
+      throw InputError("--points", std::to_string(*points) + " must be between 1 and 100000");
     run_check_model(*name, *libraries, *points);
   });
 }

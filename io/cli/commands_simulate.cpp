@@ -9,6 +9,7 @@
 #include "engine/integrators/rk4.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/memory_guard.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/store/output_file.hpp"
 #include "io/cli/parse_util.hpp"
@@ -29,6 +30,7 @@ struct SimulateOptions {
   std::vector<std::string> params;
   std::string output = "-";
   std::vector<std::string> models;  // libraries to load
+  bool allow_large = false;
 };
 
 void run_simulate(const SimulateOptions& o) {
@@ -47,6 +49,16 @@ void run_simulate(const SimulateOptions& o) {
   if (grid.steps_per_interval < 1)
     throw InputError("--steps-per-interval", std::to_string(grid.steps_per_interval) + " must be at least 1");
   validate_grid(grid);
+  {
+    // The trajectory at every RK4 step (states and the four stages' slopes) and its
+    // text, before anything is allocated.
+    const double steps = static_cast<double>(grid.intervals) * grid.steps_per_interval + 1.0;
+    MemoryEstimate e;
+    e.bytes = steps * (n * 5.0 + m) * 8.0 + steps * (n + 1.0) * 25.0;
+    e.made_of = format_number(steps) + " RK4 steps × " + std::to_string(n) + " states (with their stages and text)";
+    e.lower = "--intervals or --steps-per-interval";
+    check_memory(e, o.allow_large);
+  }
 
   std::vector<double> x0 = o.x0.empty() ? info.example.x0 : o.x0;
   require_size("--x0", x0, n, "model '" + info.name + "' states");
@@ -133,6 +145,8 @@ void add_simulate_command(CLI::App& app) {
                   "CSV file with one row of m control values per interval (a header row is allowed)");
   cmd->add_option("--param", o->params, "Parameter override NAME=VALUE (repeatable)");
   cmd->add_option("-o,--output", o->output, "Output CSV file ('-' for standard output)")->capture_default_str();
+  cmd->add_flag("--allow-large", o->allow_large,
+                "Run even when the trajectory needs more than half this machine's memory");
   cmd->footer("Example:\n  attain simulate cylindrical_robot --tau 1.16 --control 15,5 --param m_l=2.0 -o robot.csv");
   add_models_option(cmd, o->models);
   cmd->callback([o] { run_simulate(*o); });

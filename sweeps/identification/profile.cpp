@@ -21,7 +21,10 @@ void ProfileConfig::validate() const {
   const int q = p.num_parameters();
   if (!(level > 0.0 && level < 1.0))
     throw InputError("profile.level", format_number(level) + " must lie in (0, 1), e.g. 0.95");
-  if (!(step > 0.0 && step <= 0.5)) throw InputError("profile.step", format_number(step) + " must lie in (0, 0.5]");
+  // Below 1e-6 of the range a step moves a parameter by less than the optimiser resolves
+  // (and 1e-17 by nothing at all: the walk would end at once, read as a bound).
+  if (!(step >= 1e-6 && step <= 0.5))
+    throw InputError("profile.step", format_number(step) + " must lie in [1e-6, 0.5] (a fraction of the range)");
   if (max_steps < 1 || max_steps > 100000)
     throw InputError("profile.max_steps", std::to_string(max_steps) + " must be between 1 and 100000");
   if (static_cast<int>(theta_hat.size()) != q)

@@ -43,6 +43,9 @@ TEST(Cli, BadInputIsAClearErrorWithExitCode2) {
            Case{"simulate harmonic_oscillator --param omega=abc", "'abc' is not a number"},
            Case{"simulate harmonic_oscillator --param speed=1", "no parameter 'speed'"},
            Case{"models no_such_model", "unknown model"},
+           // Sizes bounded before anything is allocated or run (these hung or ran out of memory).
+           Case{"simulate double_integrator --intervals 1000000000 -o -", "--allow-large: the run needs about"},
+           Case{"check-model double_integrator --points 2000000000", "--points: 2000000000 must be between 1 and"},
        }) {
     const CliRun r = run(c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

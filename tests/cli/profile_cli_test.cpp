@@ -71,7 +71,8 @@ TEST(ProfileCli, IntervalsOfTheNoisyBudwormShowAndBadInput) {
   for (const Case& c : {
            Case{"profile " + id + " -o " + out + " --level 1", "--level: 1 must lie in (0, 1)"},
            Case{"profile " + id + " -o " + out + " --level 0", "--level: 0 must lie in (0, 1)"},
-           Case{"profile " + id + " -o " + out + " --step 0", "--step: 0 must lie in (0, 0.5]"},
+           Case{"profile " + id + " -o " + out + " --step 0", "--step: 0 must lie in [1e-6, 0.5]"},
+           Case{"profile " + id + " -o " + out + " --step 1e-17", "--step: 1e-17 must lie in [1e-6, 0.5]"},
            Case{"profile " + id + " -o " + out + " --max-steps 0", "--max-steps: 0 must be between 1"},
            Case{"profile " + id + " -o " + out + " --parameters delta", "--parameters: 'delta' is not estimated"},
            Case{"profile " + id + " -o " + out + " --combination a+delta",
