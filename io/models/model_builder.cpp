@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -117,6 +118,37 @@ void build_library(const std::string& source, const std::string& output, std::st
   fs::remove(log, ec);
 }
 
+namespace {
+
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string hex64(std::uint64_t v) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+  return text;
+}
+
+// Libraries in the cache are loaded and run: refuse a folder, or a library in it, that
+// someone else owns or may write to (a planted library), as ssh does for its keys —
+// on every use, not only when compiling.
+void require_only_yours(const fs::path& path, const std::string& what) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return;  // not there: nothing to trust yet
+  const bool folder = S_ISDIR(st.st_mode);
+  // A file in a folder only you can enter and write to is safe whatever its own mode (a
+  // umask of 002 makes it group-writable): what matters is that it is yours, and a file.
+  const bool writable_by_others = folder && (st.st_mode & (S_IWGRP | S_IWOTH)) != 0;
+  if ((!folder && !S_ISREG(st.st_mode)) || st.st_uid != getuid() || writable_by_others)
+    throw InputError(what + " '" + path.string() + "' is not a " + (folder ? "folder" : "file") +
+                     " of yours that only you can write to: fix its owner and mode (chmod " + (folder ? "700" : "600") +
+                     "), or set ATTAIN_CACHE_DIR");
+}
+
+}  // namespace
+
 std::string cached_library(const std::string& source_text, const std::string& model_name, bool* compiled) {
   std::string key_text = source_text + '\n' + this_build().engine_build + '\n' + __VERSION__;
   for (const auto& a : compile_command()) key_text += '\n' + a;
@@ -126,19 +158,24 @@ std::string cached_library(const std::string& source_text, const std::string& mo
   const fs::path library = dir / (model_name + "-" + hash + ".so");
   std::error_code ec;
   if (compiled != nullptr) *compiled = false;
-  if (fs::is_regular_file(library, ec)) return library.string();
+  // A cached library is used only when the folder and the file are this user's alone and
+  // its bytes are the ones built (the digest written beside it then): one cut short or
+  // changed since is built again.
+  const fs::path digest = library.string() + ".digest";
+  require_only_yours(dir, "the model cache");
+  if (fs::is_regular_file(library, ec)) {
+    require_only_yours(library, "the cached model library");
+    if (file_bytes(digest) == hex64(fnv1a(file_bytes(library)))) return library.string();
+    std::cerr << "attain: the cached model library '" << library.string()
+              << "' is not what was built (cut short or changed since): building it again\n";
+    fs::remove(library, ec);
+  }
   if (!fs::exists(dir, ec)) {
     fs::create_directories(dir, ec);
     fs::permissions(dir, fs::perms::owner_all, ec);  // 0700: only this user's libraries in it
   }
   if (ec) throw InputError("cannot create the model cache '" + dir.string() + "': " + ec.message());
-  // Libraries in the cache are loaded and run: refuse a folder that someone else
-  // owns or may write to (a planted library), as ssh does for its keys.
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0 || st.st_uid != getuid() || (st.st_mode & (S_IWGRP | S_IWOTH)) != 0)
-    throw InputError("the model cache '" + dir.string() +
-                     "' is not a folder of yours that only you can write to: fix its owner and mode (chmod 700), "
-                     "or set ATTAIN_CACHE_DIR");
+  require_only_yours(dir, "the model cache");  // again, now that it exists
   const fs::path source = dir / (model_name + "-" + hash + ".cpp");
   {
     const std::string tmp = source.string() + "." + std::to_string(getpid());
@@ -149,6 +186,12 @@ std::string cached_library(const std::string& source_text, const std::string& mo
     fs::rename(tmp, source, ec);
   }
   build_library(source.string(), library.string(), source.string() + ".log");
+  {
+    const std::string tmp = digest.string() + "." + std::to_string(getpid());
+    std::ofstream(tmp, std::ios::binary | std::ios::trunc) << hex64(fnv1a(file_bytes(library)));
+    fs::rename(tmp, digest, ec);
+    if (ec) throw IoError("cannot write the digest '" + digest.string() + "': " + ec.message());
+  }
   if (compiled != nullptr) *compiled = true;
   return library.string();
 }

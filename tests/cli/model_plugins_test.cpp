@@ -300,9 +300,9 @@ TEST_F(ModelPlugins, LibrariesThatAreNotModelsOrForAnotherBuildAreRefused) {
 
 // A library cut short anywhere (20 offsets, from inside its ELF header to its last byte)
 // is refused naming it, exit 2, before dlopen maps it (a segment past the file's end is a
-// SIGBUS there): through --models, a spec's model = "lib.so", ATTAIN_MODEL_PATH, and a
-// cached inline model.
-TEST_F(ModelPlugins, ALibraryCutShortAnywhereIsRefusedNamingItBeforeItIsLoaded) {
+// SIGBUS there): through --models, a spec's model = "lib.so" and ATTAIN_MODEL_PATH. A
+// cached inline model is checked against the digest recorded when it was built.
+TEST_F(ModelPlugins, ALibraryCutShortIsRefusedBeforeItIsLoadedAndACachedOneIsBuiltAgain) {
   const std::string lib = path("libpendulum.so");
   ASSERT_EQ(attain("build-model " + source("examples/pendulum.cpp") + " -o " + lib).status, 0);
   std::string whole;
@@ -338,17 +338,35 @@ TEST_F(ModelPlugins, ALibraryCutShortAnywhereIsRefusedNamingItBeforeItIsLoaded) 
       EXPECT_NE(r.output.find("libcut.so'"), std::string::npos) << "way " << way << "\n" << r.output;
     }
   }
-  // A cached inline model cut short: refused naming the cached library, not loaded.
+  // A cached inline model cut short, or changed, is not what was built (its digest says
+  // so): it is built again, named, and the run goes on; never loaded as it is.
   const std::string di = write("di.toml", inline_double_integrator());
   ASSERT_EQ(attain("sweep " + di + " -o " + path("di.h5")).status, 0);
   std::string cached;
   for (const auto& e : fs::recursive_directory_iterator(path("cache")))
     if (e.path().extension() == ".so") cached = e.path().string();
   ASSERT_FALSE(cached.empty());
-  fs::resize_file(cached, fs::file_size(cached) / 2);
+  const auto size = fs::file_size(cached);
+  for (const bool cut : {true, false}) {
+    if (cut) {
+      fs::resize_file(cached, size / 2);
+    } else {
+      std::fstream f(cached, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(static_cast<std::streamoff>(size / 2));
+      f.put('\x5a');
+    }
+    const CliRun r = attain("sweep " + di + " -o " + path("di.h5") + " --overwrite");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("'" + cached + "' is not what was built"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("compiled the inline model"), std::string::npos) << r.output;
+    EXPECT_EQ(fs::file_size(cached), size);
+  }
+  // A cache folder others may write to is refused on every use, not only when compiling.
+  fs::permissions(fs::path(cached).parent_path(), fs::perms::group_write, fs::perm_options::add);
   const CliRun r = attain("sweep " + di + " -o " + path("di.h5") + " --overwrite");
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find(fs::path(cached).filename().string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is not a folder of yours that only you can write to"), std::string::npos) << r.output;
+  fs::permissions(fs::path(cached).parent_path(), fs::perms::group_write, fs::perm_options::remove);
 }
 
 TEST_F(ModelPlugins, CheckModelCatchesAModelThatIsNotWhatItClaims) {
