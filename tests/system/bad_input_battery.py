@@ -463,6 +463,73 @@ def main():
         b.fault("a journal with a flipped byte in row data: --resume", ["sweep", slow, "-o", out, "--resume", "--threads", "2"],
                 [slow], allowed=(0,), check=same_as_reference)
 
+    # 9. What round two added: planted links where a run writes, libraries cut short,
+    # sizes that hung or ran out of memory, a global heap HDF5 loops on, observables.
+    target = write(os.path.join(work, "link_target.toml"), texts["double_integrator.toml"])
+    for command, spec_name in (("sweep", "double_integrator.toml"), ("identify", "identify_budworm_B.toml")):
+        spec = write(os.path.join(work, "link_%s.toml" % command), texts[spec_name])
+        for suffix in ("", ".lock", ".partial", ".partial.new"):
+            out = os.path.join(work, "linked_%s.h5" % command)
+            for f in (out, out + suffix):
+                if os.path.lexists(f):
+                    os.remove(f)
+            os.symlink(target, out + suffix)
+            b.bad_input("%s with a symbolic link planted at OUT.h5%s" % (command, suffix),
+                        [command, spec, "-o", out, "--overwrite"], "is a symbolic link", [target, spec])
+            os.remove(out + suffix)
+    library = os.path.join(work, "libpendulum.so")
+    examples = os.path.join(os.path.dirname(a.specs), "examples")
+    if b.run(["build-model", os.path.join(examples, "pendulum.cpp"), "-o", library])[0] == 0:
+        whole = open(library, "rb").read()
+        for k in range(20):
+            cut = os.path.join(work, "libcut_%d.so" % k)
+            write(cut, whole[: 40 + (len(whole) - 41) * k // 19], "wb")
+            b.bad_input("a model library cut at byte %d of %d" % (40 + (len(whole) - 41) * k // 19, len(whole)),
+                        ["models", "--models", cut], "libcut_%d.so" % k, [cut])
+    else:
+        b.fail("build-model of examples/pendulum.cpp", "did not build")
+    identified = files.get("identify")
+    for what, args, fragment in [
+        ("simulate --intervals 1e9", ["simulate", "double_integrator", "--intervals", "1000000000", "-o", "-"],
+         "--allow-large"),
+        ("check-model --points 2e9", ["check-model", "double_integrator", "--points", "2000000000"], "--points"),
+        ("profile --step 1e-17", ["profile", identified or "missing.h5", "-o", os.path.join(work, "tiny.h5"),
+                                  "--step", "1e-17"], "--step"),
+    ]:
+        b.bad_input(what, args, fragment)
+    heap = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fuzz", "regressions", "show",
+                        "hang_in_hdf5_on_a_global_heap_object_of_size_0")
+    if os.path.exists(heap):
+        crafted = os.path.join(work, "crafted_heap.h5")
+        shutil.copy(heap, crafted)
+        for extra in ([], ["--json"]):
+            b.bad_input("a global heap HDF5 loops on: show %s" % " ".join(extra), ["show", crafted] + extra,
+                        "global heap collection", [crafted])
+        b.bad_input("a global heap HDF5 loops on: profile", ["profile", crafted, "-o", os.path.join(work, "h.h5")],
+                    "global heap collection", [crafted])
+    observed = texts.get("identify_budworm_observables.toml")
+    if observed:
+        for what, old, new, fragment in [
+            ("an unknown name in an observable", 'larvae = "B / S"', 'larvae = "B / Sx"', "unknown name 'Sx'"),
+            ("an observable that is not a string", 'larvae = "B / S"', "larvae = 3", "[observables] larvae"),
+            ("an observable parameter named like a model's", "scale = 1.0", "beta = 1.0", "beta"),
+            ("an observable's name that is not a word", 'larvae = "B / S"', '"lar vae" = "B / S"', "is not a name"),
+            ("sigma of an unknown observable", '"sigma.larvae"', '"sigma.larva"', "no observable 'larva'"),
+            ("a noise level per state, not per observable", "noise = [0.02, 0.01]              # the",
+             "noise = [0.02, 0.01, 0.1]              # the", "one standard deviation per observable"),
+            ("a transformation per state", 'transformation = ["log10", "lin"]',
+             'transformation = ["log10", "lin", "lin"]', "2 observables"),
+            ("observable parameters without observables", '[observables]\nlarvae = "B / S"\ngreenness = "scale * E + offset"\n',
+             "", "no [observables]"),
+            ("an observable whose log10 has no value", 'larvae = "B / S"', 'larvae = "B - S"', "log10"),
+        ]:
+            if old not in observed:
+                b.fail(what, "the shipped observables spec no longer holds %r" % old)
+                continue
+            spec = write(os.path.join(work, "obs_%d.toml" % b.bad), observed.replace(old, new, 1))
+            out = os.path.join(work, "obs_%d.h5" % b.bad)
+            b.bad_input(what, ["identify", spec, "-o", out], fragment, [spec], [out])
+
     if b.every > 1:
         print("one bad input in %d of %d (--every %d)" % (b.every, b.offered, b.every))
     print("bad inputs tried: %d; faults injected: %d; crashes: %d; hangs: %d; exit 0 on bad input: %d; files damaged: %d"
