@@ -106,6 +106,9 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
     is += (is.empty() ? "--" : " --") + key + " " + value;
   }
   if (was != is) throw InputError("cannot resume '" + output + "': it was run with " + was + ", not " + is);
+  // What the resume starts from, so that a user knows how much was kept.
+  std::cerr << "attain: resuming '" << output << "' from its journal: " << previous.rows.size()
+            << " finished task(s) taken as they are, the rest solved now\n";
   return previous;
 }
 
