@@ -23,8 +23,20 @@ namespace {
 void run_build_model(const std::string& source, const std::string& output) {
   store::refuse_output_over_inputs(output, {source});
   model_build::build_library(source, output);
-  // Load what was built, so that a library attain cannot use is reported now.
-  const ModelPtr model = load_model_library(output, model_build::this_build());
+  // Load what was built, so that a library attain cannot use is reported now, and not
+  // left behind: no run could load it.
+  ModelPtr model;
+  try {
+    model = load_model_library(output, model_build::this_build());
+    if (ModelRegistry::builtin().contains(model->name()))
+      throw InputError("model library '" + output + "' defines the model '" + model->name() +
+                       "', which is the name of a built-in model: no run could load it; give the model a name of "
+                       "its own in its info()");
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(output, ec);
+    throw;
+  }
   const ModelInfo& i = model->info();
   std::cout << "built " << output << ": model '" << i.name << "' (" << i.num_states() << " states, " << i.num_controls()
             << " controls, " << i.num_parameters() << " parameters)\n"

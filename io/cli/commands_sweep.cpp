@@ -52,7 +52,8 @@ MemoryEstimate sweep_memory(const TimeSweepConfig& c) {
   e.bytes = tasks * per_task + c.threads * per_thread;
   e.made_of = format_number(tasks) + " terminal problems × " + format_number(N) + " intervals × " + format_number(m) +
               " control(s) × 16 bytes, and " + format_bytes(per_thread) + " per thread";
-  e.lower = "[controls] intervals or [sweep] points";
+  e.lower = c.problem.grid.steps_per_interval > 1 ? "[controls] intervals or steps_per_interval, or [sweep] points"
+                                                  : "[controls] intervals or [sweep] points";
   return e;
 }
 

@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -76,6 +77,8 @@ void write_observations_csv(const std::string& path, const Observations& o, cons
 
 Observations read_observations_csv(const std::string& path, const std::vector<NamedQuantity>& columns,
                                    const std::string& whose) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError("data: '" + path + "' is a folder, not a data file");
   std::ifstream in(path);
   if (!in) throw InputError("data: cannot read '" + path + "'");
   std::string line;

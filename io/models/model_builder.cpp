@@ -102,6 +102,10 @@ std::string cache_folder() {
 void build_library(const std::string& source, const std::string& output, std::string log) {
   std::error_code ec;
   if (!fs::is_regular_file(source, ec)) throw InputError("build-model: no such file '" + source + "'");
+  // Before the compiler runs: its failure to write would read as "cannot run the compiler".
+  const fs::path folder = fs::path(output).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw InputError("-o", "build-model: the folder '" + folder.string() + "' of '" + output + "' does not exist");
   const std::string tmp = output + ".building." + std::to_string(getpid());
   if (log.empty()) log = output + ".log";
   std::vector<std::string> cmd = compile_command();

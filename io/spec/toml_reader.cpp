@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -236,6 +237,9 @@ void TableReader::reject_unknown_keys(const std::vector<std::string>& known_keys
 namespace {
 
 std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("spec file '" + path + "' is a folder, not a spec (a .toml file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read spec file '" + path + "'");
   std::ostringstream ss;

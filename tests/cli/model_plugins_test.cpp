@@ -292,8 +292,15 @@ TEST_F(ModelPlugins, LibrariesThatAreNotModelsOrForAnotherBuildAreRefused) {
   ss << in.rdbuf();
   std::string clash = ss.str();
   clash.replace(clash.find("\"damped_pendulum\""), 17, "\"double_integrator\"");
-  ASSERT_EQ(attain("build-model " + write("clash.cpp", clash) + " -o " + path("libclash.so")).status, 0);
-  r = attain("models --models " + path("libclash.so"));
+  // build-model refuses it (no run could load it) and leaves no library behind.
+  r = attain("build-model " + write("clash.cpp", clash) + " -o " + path("libclash.so"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("which is the name of a built-in model"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("libclash.so")));
+  // Two libraries of one model name: the second is refused where it is loaded.
+  ASSERT_EQ(attain("build-model " + source("examples/pendulum.cpp") + " -o " + path("libp1.so")).status, 0);
+  fs::copy_file(path("libp1.so"), path("libp2.so"));
+  r = attain("models --models " + path("libp1.so") + " --models " + path("libp2.so"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("that name is taken"), std::string::npos) << r.output;
 }

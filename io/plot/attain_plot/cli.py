@@ -13,7 +13,8 @@ written are printed last.
 
 Exit status: 0 on success; 2 when the input is unreadable or not an attain sweep,
 parameter sweep, identification or profile file (one line on stderr starting with
-"attain plot: error:"); 1 on any other failure.
+"attain plot: error:"); 3 when the output folder or a figure cannot be written (attain's
+I/O code); 1 on any other failure.
 """
 
 import argparse
@@ -157,7 +158,7 @@ def main(argv=None):
     try:
         os.makedirs(args.output, exist_ok=True)
     except OSError as e:
-        fail("cannot create the output directory %s: %s" % (args.output, e.strerror), 1)
+        fail("cannot create the output directory %s: %s" % (args.output, e.strerror), 3)
 
     written = []
     try:
@@ -169,6 +170,8 @@ def main(argv=None):
             plot_parameter_sweep(result, args.input, args.output, written)
         else:
             plot_sweep(result, args.input, args.output, written)
+    except OSError as e:  # a figure that cannot be written: a full disk, a folder made read-only
+        fail("cannot write a figure into %s: %s" % (args.output, e.strerror or e), 3)
     except Exception as e:  # noqa: BLE001 - report, never a traceback for the user
         fail("plotting failed: %s: %s" % (type(e).__name__, e), 1)
     for path in written:
