@@ -1,6 +1,7 @@
 #include "io/store/output_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -41,6 +42,27 @@ void refuse_symbolic_link(const std::string& path, const std::string& output) {
     throw InputError("-o", "'" + path + "' is a symbolic link, and attain writes '" + output +
                                "' and its journal, lock and temporary files only as files of their own: "
                                "remove the link, or write elsewhere");
+}
+
+// The temporaries OUT.h5.tmp.PID of runs on this output that died while writing their
+// results (a kill in the final write): their process is gone, and a run on the output
+// holds its lock, so nothing else is writing them. Removed (unlink: a link, not its target).
+void remove_stale_temporaries(const std::string& output) {
+  namespace fs = std::filesystem;
+  const fs::path out(output);
+  const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const std::string prefix = out.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto id = static_cast<pid_t>(std::stol(pid));
+    if (id == ::getpid() || ::kill(id, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code gone;
+    fs::remove(entry.path(), gone);
+  }
 }
 
 }  // namespace
@@ -95,6 +117,7 @@ OutputFile::OutputFile(std::string path, bool overwrite) : path_(std::move(path)
   if (fs::exists(path_, ec) && !overwrite)
     throw InputError("output file '" + path_ + "' exists; pass --overwrite to replace it");
   tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  remove_stale_temporaries(path_);
   refuse_symbolic_link(path_, path_);
   refuse_symbolic_link(tmp_, path_);
   // Probe now that the folder takes a file, so a bad path fails before any work;

@@ -289,6 +289,21 @@ TEST(CliStore, APlantedSymbolicLinkWhereARunWritesIsRefusedAndItsTargetKept) {
   std::filesystem::remove(target);
 }
 
+// The temporary of a run killed in its final write (OUT.h5.tmp.PID, its process gone)
+// is removed by the next run on that output; one of a live process is not.
+TEST(CliStore, AKilledRunsTemporaryIsRemovedByTheNextRun) {
+  const std::string out = temp_path("stale.h5");
+  std::filesystem::remove(out);
+  const std::string dead = out + ".tmp.999999999", alive = out + ".tmp.1";  // pid 1 is init's
+  std::ofstream(dead) << "half-written";
+  std::ofstream(alive) << "another process's";
+  const CliRun r = run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator.toml -o " + out);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(alive));
+  for (const std::string& f : {out, alive}) std::filesystem::remove(f);
+}
+
 TEST(CliSweep, ABadSpecWritesNothing) {
   const std::string spec = temp_path("bad.toml");
   std::ofstream(spec) << "model = \"double_integrator\"\n[problem]\nx0 = [1.0]\ntarget = [0.0, 0.0]\n"
