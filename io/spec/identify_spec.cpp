@@ -247,8 +247,9 @@ void read_observables(TableReader& root, IdentificationProblemData& d) {
     const toml::value& v = table->value(name);
     if (!v.is_string()) throw InputError(table->where(name) + ": expected an expression in quotes, h(t, x, p)");
     // Its name heads a column of the data and names its noise (sigma.<name>): a word.
-    const bool word = std::all_of(name.begin(), name.end(),
-                                  [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+    const bool word = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
     if (!word) throw InputError(table->where(name) + ": '" + name + "' is not a name (letters, digits and _)");
     inline_model::ObservableDefinition o;
     o.output.name = name;
