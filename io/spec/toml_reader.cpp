@@ -333,6 +333,32 @@ void check_nesting(const std::string& text, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// toml11's message quotes the offending line, then a caret line as long: a megabyte line
+// became two megabytes of message. Each line of it is cut to what a terminal shows.
+std::string shortened_lines(const std::string& message) {
+  constexpr std::size_t kShown = 160;
+  std::string out;
+  std::size_t start = 0;
+  while (start <= message.size()) {
+    std::size_t end = message.find('\n', start);
+    if (end == std::string::npos) end = message.size();
+    const std::size_t length = end - start;
+    std::size_t shown = std::min(length, kShown);
+    // Not inside a UTF-8 sequence: back to its first byte.
+    while (shown < length && shown > 0 && (static_cast<unsigned char>(message[start + shown]) & 0xC0) == 0x80) --shown;
+    out += message.substr(start, shown);
+    if (length > kShown) out += " … (" + std::to_string(length) + " characters)";
+    if (end == message.size()) break;
+    out += '\n';
+    start = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
 SpecFile::SpecFile(const std::string& path, std::string text)
     : path_(std::make_shared<const std::string>(path)), text_(std::move(text)) {
   check_utf8(text_, path);
@@ -341,7 +367,7 @@ SpecFile::SpecFile(const std::string& path, std::string text)
     std::istringstream is(text_);
     root_ = toml::parse(is, path);
   } catch (const toml::syntax_error& e) {
-    throw InputError("spec file '" + path + "' is not valid TOML:\n" + e.what());
+    throw InputError("spec file '" + path + "' is not valid TOML:\n" + shortened_lines(e.what()));
   }
 }
 

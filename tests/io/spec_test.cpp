@@ -138,6 +138,22 @@ TEST(SweepSpec, RejectsInvertedBoundsAndBadSyntax) {
   expect_rejected(replace(kGood, "intervals = 50", "intervals = 0"), {"intervals", "at least 1"});
 }
 
+// A megabyte line that is not TOML: its message quotes the line cut to a terminal's width,
+// not the megabyte (twice: the line and its caret line).
+TEST(SweepSpec, AHugeBadLineIsQuotedShort) {
+  const std::string path = write_spec(std::string(1000000, 'x') + "\n");
+  try {
+    (void)spec::read_sweep_spec(path, ModelRegistry::builtin());
+    ADD_FAILURE() << "a line of a million x's was read";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("is not valid TOML"), std::string::npos) << what.substr(0, 300);
+    EXPECT_NE(what.find("… (1000005 characters)"), std::string::npos) << what.substr(0, 600);
+    EXPECT_LT(what.size(), 2000U);
+  }
+  std::filesystem::remove(path);
+}
+
 // toml11 reads past its buffer on malformed UTF-8 in a literal string (found by
 // tests/fuzz/fuzz_spec: a heap overflow under ASan); the bytes are checked first.
 TEST(SweepSpec, RejectsBytesThatAreNotUtf8AtTheirLineAndColumn) {
