@@ -302,28 +302,26 @@ std::vector<double> IdentificationProblem::theta_from_alpha(const std::vector<do
   return t;
 }
 
-std::vector<double> IdentificationProblem::full_parameters(const std::vector<double>& alpha, int e) const {
-  std::vector<double> p = data_.experiments[static_cast<std::size_t>(e)].parameters;
+std::vector<double> IdentificationProblem::with_estimates(std::vector<double> values, EstimatedQuantity quantity,
+                                                          const std::vector<double>& alpha, int e) const {
   for (std::size_t j = 0; j < alpha.size(); ++j)
-    if (data_.estimated[j].quantity == EstimatedQuantity::kParameter && acts_on(static_cast<int>(j), e))
-      p[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
-  return p;
+    if (data_.estimated[j].quantity == quantity && acts_on(static_cast<int>(j), e))
+      values[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
+  return values;
+}
+
+std::vector<double> IdentificationProblem::full_parameters(const std::vector<double>& alpha, int e) const {
+  return with_estimates(data_.experiments[static_cast<std::size_t>(e)].parameters, EstimatedQuantity::kParameter, alpha,
+                        e);
 }
 
 std::vector<double> IdentificationProblem::initial_state(const std::vector<double>& alpha, int e) const {
-  std::vector<double> x0 = data_.experiments[static_cast<std::size_t>(e)].x0;
-  for (std::size_t j = 0; j < alpha.size(); ++j)
-    if (data_.estimated[j].quantity == EstimatedQuantity::kInitialState && acts_on(static_cast<int>(j), e))
-      x0[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
-  return x0;
+  return with_estimates(data_.experiments[static_cast<std::size_t>(e)].x0, EstimatedQuantity::kInitialState, alpha, e);
 }
 
 std::vector<double> IdentificationProblem::observation_parameters(const std::vector<double>& alpha, int e) const {
-  std::vector<double> q = data_.experiments[static_cast<std::size_t>(e)].observation_parameters;
-  for (std::size_t j = 0; j < alpha.size(); ++j)
-    if (data_.estimated[j].quantity == EstimatedQuantity::kObservationParameter && acts_on(static_cast<int>(j), e))
-      q[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
-  return q;
+  return with_estimates(data_.experiments[static_cast<std::size_t>(e)].observation_parameters,
+                        EstimatedQuantity::kObservationParameter, alpha, e);
 }
 
 std::unique_ptr<IdentificationWorkspace> IdentificationProblem::make_workspace() const {

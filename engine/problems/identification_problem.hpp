@@ -222,6 +222,10 @@ class IdentificationProblem {
     int column = 0, row = 0;
     double samples = 0.0, lower = 0.0;
   };
+  // values (experiment e's) with the estimates of `quantity` that act on e put in from α.
+  [[nodiscard]] std::vector<double> with_estimates(std::vector<double> values, EstimatedQuantity quantity,
+                                                   const std::vector<double>& alpha, int e) const;
+
   IdentificationProblemData data_;
   std::vector<ExperimentLayout> layout_;
   std::vector<SigmaRow> sigma_rows_;

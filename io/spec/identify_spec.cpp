@@ -66,29 +66,6 @@ InputSignal read_input(std::optional<TableReader> input, const ModelInfo& info, 
   return signal;
 }
 
-// NAME = VALUE overrides of the model's parameters p or, by their names, of the
-// observables' own q.
-void read_overrides(TableReader& table, const ModelInfo& info, const ObservationFunction* h, std::vector<double>& p,
-                    std::vector<double>& q) {
-  for (const auto& [name, value] : table.all_numbers()) {
-    const int own = h != nullptr ? h->parameter_index(name) : -1;
-    if (own >= 0) {
-      q[static_cast<std::size_t>(own)] = value;
-      continue;
-    }
-    const int idx = info.parameter_index(name);
-    if (idx < 0) {
-      std::string known;
-      for (const auto& k : info.parameters) known += (known.empty() ? "" : ", ") + k.name;
-      if (h != nullptr)
-        for (const auto& k : h->parameters()) known += (known.empty() ? "" : ", ") + k.name;
-      throw InputError(table.where(name) + ": model '" + info.name + "' has no such parameter (its parameters" +
-                       (h != nullptr ? " and the observables'" : "") + ": " + (known.empty() ? "none" : known) + ")");
-    }
-    p[static_cast<std::size_t>(idx)] = value;
-  }
-}
-
 // An experiment's [data] table: where its data are (the source) and how they are weighed.
 void read_data_table(std::optional<TableReader> data, const IdentificationProblemData& d, const std::string& spec_path,
                      const std::vector<double>& parameters, const std::vector<double>& observation_parameters,
@@ -110,7 +87,8 @@ void read_data_table(std::optional<TableReader> data, const IdentificationProble
     source.true_parameters = parameters;
     source.true_observation_parameters = observation_parameters;
     if (auto t = data->table("true_parameters"))
-      read_overrides(*t, info, d.observation.get(), source.true_parameters, source.true_observation_parameters);
+      read_parameter_overrides(*t, info, source.true_parameters, d.observation.get(),
+                               &source.true_observation_parameters);
     const double t_end = data->number("t_end");
     const int samples = data->integer("samples");
     if (!(t_end > 0.0)) throw InputError(data->where("t_end") + ": must be positive");
@@ -317,7 +295,7 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
       x.parameters = d.parameters;
       x.observation_parameters = d.observation_parameters;
       if (auto p = t.table("parameters"))
-        read_overrides(*p, info, d.observation.get(), x.parameters, x.observation_parameters);
+        read_parameter_overrides(*p, info, x.parameters, d.observation.get(), &x.observation_parameters);
       const std::string where = path + ": [[experiment]] '" + x.name + "'";
       x.input = read_input(t.table("input"), info, where);
       read_data_table(t.table("data"), d, path, x.parameters, x.observation_parameters, where, x.data,

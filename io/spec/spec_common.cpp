@@ -70,16 +70,24 @@ std::vector<std::string> read_solver_table(TableReader& solver, OptimizerMethod&
           "cost_floor", "lbfgs_memory"};
 }
 
-void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::vector<double>& p) {
+void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::vector<double>& p,
+                              const ObservationFunction* h, std::vector<double>* q) {
   for (const auto& [name, value] : table.all_numbers()) {
+    const int own = h != nullptr && q != nullptr ? h->parameter_index(name) : -1;
+    if (own >= 0) {
+      (*q)[static_cast<std::size_t>(own)] = value;
+      continue;
+    }
     const int idx = info.parameter_index(name);
     if (idx < 0) {
       std::string known;
-      for (const auto& q : info.parameters) known += (known.empty() ? "" : ", ") + q.name;
-      throw InputError(table.where(name) + ": model '" + info.name +
-                       "' has no such parameter (its parameters: " + (known.empty() ? "none" : known) + ")");
+      for (const auto& k : info.parameters) known += (known.empty() ? "" : ", ") + k.name;
+      if (h != nullptr)
+        for (const auto& k : h->parameters()) known += (known.empty() ? "" : ", ") + k.name;
+      throw InputError(table.where(name) + ": model '" + info.name + "' has no such parameter (its parameters" +
+                       (h != nullptr ? " and the observables'" : "") + ": " + (known.empty() ? "none" : known) + ")");
     }
-    p[idx] = value;
+    p[static_cast<std::size_t>(idx)] = value;
   }
 }
 

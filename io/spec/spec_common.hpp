@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "engine/optim/optimizer.hpp"
+#include "engine/problems/observation.hpp"
 #include "engine/problems/terminal_solve.hpp"
 #include "io/spec/toml_reader.hpp"
 #include "models/registry.hpp"
@@ -27,8 +28,10 @@ ModelPtr read_spec_model(const std::string& path, const ModelRegistry& registry)
 // for reject_unknown_keys together with a spec kind's own.
 std::vector<std::string> read_solver_table(TableReader& solver, OptimizerMethod& method, OptimizerOptions& options);
 
-// NAME = VALUE overrides in `table`, written into p (the model's full vector).
-void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::vector<double>& p);
+// NAME = VALUE overrides in `table`, written into p (the model's full vector) or, for a
+// name of the observation function's own parameters (when h is given), into q.
+void read_parameter_overrides(TableReader& table, const ModelInfo& info, std::vector<double>& p,
+                              const ObservationFunction* h = nullptr, std::vector<double>* q = nullptr);
 
 // InputError at the key's line when v does not have `expected` values ("x0: has 3
 // values, but model 'm' states number 4").
