@@ -10,7 +10,9 @@
 //  * the step: trial steps are doubled or halved from the previous step until they
 //    bracket a minimum of J along s (MINAP), a cubic is interpolated through the
 //    last four trials (POLYN, eq. A.1) and its minimiser (eq. A.2) is tried; the
-//    best point found is taken.
+//    best point found is taken. A trial is accepted only when it lowers J, and
+//    the halving goes on while no trial has (the listing's MINAP stops at the
+//    first rise, which on a curved valley stops above J and ends the search).
 // Added for robustness, not in the thesis: a restart along −g when s is not a
 // descent direction or every n iterations.
 #include <algorithm>
@@ -110,6 +112,7 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
     // Step 5: the conjugate direction, restarted when it is not a descent direction.
     const bool restart = summary.iterations == 0 || since_restart >= static_cast<int>(n);
     const double beta = restart ? 0.0 : gnorm2 / gnorm2_previous;
+    if (restart) since_restart = 0;
     double slope = 0.0, sinf = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       s[i] = -g[i] + beta * s[i];
@@ -137,12 +140,17 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
       return t;
     };
     std::vector<Trial> pts{eval(alpha), eval(2.0 * alpha)};  // ascending in α
-    if (pts[0].cost <= pts[1].cost) {
-      // The minimum lies below 2α: halve until J(α/2) > J(α).
-      for (int k = 0; k < 50; ++k) {
+    double smallest_step = alpha;
+    if (pts[0].cost <= pts[1].cost || !(pts[1].cost < J)) {
+      // The minimum lies below 2α (or 2α does not lower J): halve until a trial
+      // lowers J and the one below it is higher. A rise between two trials that
+      // are both above J is no bracket: s is a descent direction, so J falls
+      // somewhere nearer 0, and the search goes on (MINAP stopped there).
+      for (int k = 0; k < 60; ++k) {
         pts.insert(pts.begin(), eval(0.5 * pts.front().alpha));
-        if (pts[0].cost > pts[1].cost) break;
+        if (pts[0].cost > pts[1].cost && pts[1].cost < J) break;
       }
+      smallest_step = pts.front().alpha;
       if (pts.size() < 4) pts.insert(pts.begin(), Trial{0.0, J});
       pts.resize(4);
     } else {
@@ -158,6 +166,13 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
     if (std::isfinite(a_star) && a_star > pts[0].alpha && a_star < pts[3].alpha) eval(a_star);
     if (!(best.cost < J)) {
       if (just_restarted || restart) {
+        // Steps down to smallest_step lowered nothing: if even the first-order
+        // decrease there is below Step 6.iii's δ, J cannot change by more than δ
+        // along −g, which is that step's convergence (round-off at a minimum).
+        if (-slope * smallest_step <= options.cost_change_tolerance * std::max(std::abs(J), 1.0)) {
+          summary.reason = StopReason::kCostChange;
+          break;
+        }
         summary.reason = StopReason::kLineSearchFailure;
         summary.message = "no trial step along the steepest-descent direction lowered J";
         break;

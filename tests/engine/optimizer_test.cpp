@@ -96,6 +96,67 @@ TEST_P(EveryOptimizer, ReportsANonFiniteStartAsNumericalFailure) {
   EXPECT_EQ(s.reason, StopReason::kNumericalFailure);
 }
 
+// Along −g from x = 0 this cost rises to a ripple's crest at 0.005 and falls to
+// a trough at 0.01 that is still above J(0); only steps below 2e-4 lower it. The
+// CG's first trials are 0.01 and 0.02 (1 % of the gradient, doubled), so a line
+// search that stops at the first rise (J(0.005) > J(0.01)) stops with nothing
+// lower than J(0) and reports failure from a point that is not a minimum.
+TEST(ThesisCg, HalvesOnPastARiseThatLowersNothing) {
+  class Ripple final : public BoxObjective {
+   public:
+    double cost(const double* x) override {
+      const double v = x[0];
+      return (v - 1.0) * (v - 1.0) + 300.0 * v * v + 0.05 * (1.0 - std::cos(2.0 * M_PI * v / 0.01));
+    }
+    double cost_gradient(const double* x, double* g) override {
+      const double v = x[0];
+      g[0] = 2.0 * (v - 1.0) + 600.0 * v + 0.05 * (2.0 * M_PI / 0.01) * std::sin(2.0 * M_PI * v / 0.01);
+      return cost(x);
+    }
+  } f;
+  std::vector<double> x{0.0};
+  const double start = f.cost(x.data());
+  ASSERT_GT(f.cost(std::vector<double>{0.01}.data()), start);  // the trough is above J(0)
+  ASSERT_GT(f.cost(std::vector<double>{0.005}.data()), f.cost(std::vector<double>{0.01}.data()));
+  const auto s = minimize_thesis_cg(f, {-1.0}, {1.0}, x, OptimizerOptions{});
+  EXPECT_TRUE(is_converged(s.reason)) << to_string(s.reason) << " " << s.message;
+  EXPECT_LT(s.cost, start - 5e-5);
+  std::vector<double> g(1);
+  f.cost_gradient(x.data(), g.data());
+  EXPECT_LT(std::abs(g[0]), 1e-4) << "x = " << x[0];
+}
+
+// An ill-conditioned valley (curvatures 1 … 1e4) that is not quadratic: steepest
+// descent needs tens of thousands of iterations, conjugate directions restarted
+// every n iterations a few dozen. Catches a CG that restarts at every iteration
+// once it has restarted once (the restart counter must start again at 0).
+TEST(ThesisCg, KeepsConjugateDirectionsAfterItsRestarts) {
+  class Valley final : public BoxObjective {
+   public:
+    double cost(const double* x) override {
+      double q = 0.0, r2 = 0.0;
+      for (int i = 0; i < 6; ++i) {
+        q += 0.5 * std::pow(10.0, 0.8 * i) * (x[i] - 1.0) * (x[i] - 1.0);
+        r2 += (x[i] - 1.0) * (x[i] - 1.0);
+      }
+      return q + 0.25 * r2 * r2;
+    }
+    double cost_gradient(const double* x, double* g) override {
+      double r2 = 0.0;
+      for (int i = 0; i < 6; ++i) r2 += (x[i] - 1.0) * (x[i] - 1.0);
+      for (int i = 0; i < 6; ++i) g[i] = (std::pow(10.0, 0.8 * i) + r2) * (x[i] - 1.0);
+      return cost(x);
+    }
+  } f;
+  std::vector<double> x(6, 0.0);
+  OptimizerOptions o;
+  o.max_iterations = 2000;
+  const auto s = minimize_thesis_cg(f, std::vector<double>(6, -5.0), std::vector<double>(6, 5.0), x, o);
+  EXPECT_TRUE(is_converged(s.reason)) << to_string(s.reason) << " " << s.message;
+  EXPECT_LT(s.iterations, 200);
+  for (double v : x) EXPECT_NEAR(v, 1.0, 1e-4);
+}
+
 INSTANTIATE_TEST_SUITE_P(Optimizers, EveryOptimizer, ::testing::Values(&minimize_lbfgsb, &minimize_thesis_cg),
                          [](const auto& info) { return info.index == 0 ? "lbfgsb" : "thesis_cg"; });
 
