@@ -1,5 +1,8 @@
 #include "io/cli/commands.hpp"
 
+#include <string>
+#include <vector>
+
 namespace attain::cli {
 
 namespace {
@@ -7,18 +10,34 @@ std::string& stored() {
   static std::string s;
   return s;
 }
+std::vector<std::string>& arguments() {
+  static std::vector<std::string> a;
+  return a;
+}
+std::string joined(const std::vector<std::string>& args) {
+  std::string s;
+  for (const std::string& a : args) {
+    const bool quote = a.find_first_of(" \t\"'$;&|<>()*?") != std::string::npos || a.empty();
+    s += (s.empty() ? "" : " ") + (quote ? "'" + a + "'" : a);
+  }
+  return s;
+}
 }  // namespace
 
 void set_command_line(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool quote = a.find_first_of(" \t\"'") != std::string::npos || a.empty();
-    s += (i ? " " : "") + (quote ? "'" + a + "'" : a);
-  }
-  stored() = s;
+  arguments().assign(argv, argv + argc);
+  stored() = joined(arguments());
 }
 
 const std::string& command_line() { return stored(); }
+
+std::string resume_command_line(int ranks) {
+  std::vector<std::string> args;
+  if (ranks > 1) args = {"mpirun", "-np", std::to_string(ranks)};
+  for (const std::string& a : arguments())
+    if (a != "--overwrite" && a != "--resume") args.push_back(a);
+  args.emplace_back("--resume");
+  return joined(args);
+}
 
 }  // namespace attain::cli

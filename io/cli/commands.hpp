@@ -25,6 +25,9 @@ struct ExitCode {
 // The command line as typed, for the provenance stored in results files.
 void set_command_line(int argc, char** argv);
 const std::string& command_line();
+// The command that continues this run from its journal: the same arguments without
+// --overwrite, with --resume, after `mpirun -np RANKS` when ranks > 1.
+std::string resume_command_line(int ranks);
 
 // Exit codes: 0 success, 1 a computation that could not produce its result,
 // 2 bad input (spec, arguments, data), 3 an I/O or other failure, 4 an internal

@@ -96,8 +96,7 @@ Simulated simulate(const store::PolicyFile& pf, const RecalledPolicy& r, const s
 }
 
 void write_csv(const std::string& path, const PolicyTable& table, const RecalledPolicy& r) {
-  std::ofstream out(path);
-  if (!out) throw InputError("--csv", "cannot write '" + path + "'");
+  std::ostringstream out;
   for (std::size_t c = 0; c < table.control_names.size(); ++c) out << (c ? "," : "") << table.control_names[c];
   out << '\n' << std::setprecision(17);
   const std::size_t m = table.control_names.size();
@@ -105,7 +104,7 @@ void write_csv(const std::string& path, const PolicyTable& table, const Recalled
     for (std::size_t c = 0; c < m; ++c) out << (c ? "," : "") << r.u[static_cast<std::size_t>(j) * m + c];
     out << '\n';
   }
-  if (!out) throw IoError("writing '" + path + "' failed");
+  store::write_text_output(path, out.str(), "--csv");
 }
 
 std::string values_text(const PolicyTable& t, const std::vector<double>& v) {

@@ -91,13 +91,8 @@ void run_simulate(const SimulateOptions& o) {
   Rk4Workspace ws;
   const Rk4Result r = model.rk4().simulate(p.data(), x0.data(), grid, u.data(), ws, false);
 
-  std::ofstream file;
-  std::ostream* os = &std::cout;
-  if (o.output != "-") {
-    file.open(o.output);
-    if (!file) throw IoError("cannot open output file '" + o.output + "' for writing");
-    os = &file;
-  }
+  std::ostringstream file;
+  std::ostream* os = o.output != "-" ? static_cast<std::ostream*>(&file) : &std::cout;
   *os << "t";
   for (const auto& s : info.states) *os << ',' << s.name;
   for (const auto& c : info.controls) *os << ',' << c.name;
@@ -110,10 +105,7 @@ void run_simulate(const SimulateOptions& o) {
     for (int c = 0; c < m; ++c) *os << ',' << format_number(u[static_cast<std::size_t>(j) * m + c]);
     *os << '\n';
   }
-  if (file.is_open()) {
-    file.close();
-    if (!file) throw IoError("writing '" + o.output + "' failed");
-  }
+  if (o.output != "-") store::write_text_output(o.output, file.str(), "-o");
   std::cerr << "simulated " << info.name << " over [0, " << format_number(grid.tau) << "] with " << grid.intervals
             << " control intervals × " << grid.steps_per_interval << " RK4 steps";
   if (!r.finite) {

@@ -6,6 +6,7 @@
 // header and schema, hands the runner its engine call and writes its file.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <algorithm>
 #include <climits>
@@ -112,11 +113,38 @@ std::optional<typename store::Journal<Row>::Contents> previous_run(const std::st
   return previous;
 }
 
+// What a run stopped by a signal says, once: the signal, what the journal holds and
+// the command that continues it; across ranks also which ranks have died (a rank's
+// death reaches rank 0 as mpirun's SIGTERM, a second before its SIGKILL, so this is
+// said as soon as the stop is seen, before the work under way is waited for).
+class InterruptReport {
+ public:
+  InterruptReport(const std::string& journal_path, int ranks) : journal_path_(journal_path), ranks_(ranks) {}
+  // rows_held: the journal's rows now; ranks_gone (said before the run has wound
+  // down, so the rows are a floor): Transport::ranks_gone.
+  void say(std::size_t rows_held, const std::string& ranks_gone = "") {
+    if (said_.exchange(true)) return;
+    const int signal = interrupt_signal();
+    std::cerr << "attain: stopped by " << signal_name(signal);
+    if (ranks_ > 1)
+      std::cerr << " (how mpirun stops every rank when one of them dies or the job is cancelled): " << ranks_gone;
+    std::cerr << "; the journal '" << journal_path_ << "' holds " << (ranks_gone.empty() ? "" : "at least ")
+              << rows_held
+              << " finished task(s) (those under way are solved again); continue with: " << resume_command_line(ranks_)
+              << std::endl;
+  }
+
+ private:
+  std::string journal_path_;
+  int ranks_;
+  std::atomic<bool> said_{false};
+};
+
 // run(sink, stop) calls the engine with that sink and stop request; value_of(row)
 // is what the progress line shows (the row's φ or cost). Closes the journal; when
 // the journal stopped the run, what is thrown is the journal's write error.
 template <class Journal, class ValueOf, class Run>
-auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, Run run) {
+auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, Run run, InterruptReport& report) {
   // Only a journaled run stops cleanly on SIGINT/SIGTERM; every other command keeps
   // the default action (Ctrl-C ends it at once).
   install_interrupt_handlers();
@@ -132,8 +160,7 @@ auto run_journaled(Journal& journal, ProgressLine& progress, ValueOf value_of, R
       progress.finish();
       journal.close();  // throws the write error that stopped the run
       if (const int signal = interrupt_signal(); signal != 0) {
-        std::cerr << "attain: stopped by " << signal_name(signal) << ": the finished tasks are in '" << journal.path()
-                  << "'; continue with --resume\n";
+        report.say(journal.rows());
         throw ExitCode{128 + signal};
       }
       throw;
@@ -211,11 +238,17 @@ class JournaledCommand {
         std::min<std::int64_t>(expected_tasks, INT32_MAX) - static_cast<std::int64_t>(previous_.rows.size());
     ProgressLine progress(static_cast<int>(left), kind_.progress_label, options_.progress);
     if (make_ranks_) make_ranks_();
+    InterruptReport report(journal_path(), mpi::Session::active() ? mpi::Session::size() : 1);
     campaign::RemoteSolver<Row>* remote = nullptr;
-    if constexpr (!std::is_same_v<Server, OneProcessOnly>) remote = ranks_->remote();
-    auto outcome = run_journaled(*journal_, progress, value_of, [&](const auto& sink, const auto& stop) {
-      return engine(sink, &previous_.rows, stop, remote);
-    });
+    if constexpr (!std::is_same_v<Server, OneProcessOnly>) {
+      remote = ranks_->remote();
+      ranks_->set_on_stop([&](const std::string& ranks_gone) {
+        if (interrupt_signal() != 0) report.say(journal_->rows(), ranks_gone);
+      });
+    }
+    auto outcome = run_journaled(
+        *journal_, progress, value_of,
+        [&](const auto& sink, const auto& stop) { return engine(sink, &previous_.rows, stop, remote); }, report);
     if constexpr (!std::is_same_v<Server, OneProcessOnly>)
       ranks_->record(info_, static_cast<std::size_t>(task_count(outcome)));
     progress.finish();

@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
     std::cerr << "attain: " << e.what() << '\n';
     return attain::cli::kExitNumericalError;
   } catch (const attain::mpi::RankFailure& e) {  // a rank died or fell silent: the job cannot finish
-    std::cerr << "attain: error: " << e.what() << '\n';
+    std::cerr << "attain: error: " << e.what()
+              << "; continue with: " << attain::cli::resume_command_line(attain::mpi::Session::size()) << std::endl;
     attain::mpi::Session::abort(attain::cli::kExitIoError);
   } catch (const attain::IoError& e) {  // a file that cannot be written, moved or read back
     std::cerr << "attain: error: " << e.what() << '\n';

@@ -25,6 +25,9 @@ class Transport {
  public:
   Transport();  // collects every worker's hello
   [[nodiscard]] const RunLayout& layout() const { return layout_; }
+  // Which workers on rank 0's host have ended, by their pids ("rank 2 (host h, pid
+  // 123) has died"); ranks on other hosts are listed as not visible from here.
+  [[nodiscard]] std::string ranks_gone() const;
   void send_batch(int rank, const std::vector<std::string>& packed_tasks);
   // Waits for the next answer from any rank: its rank and packed rows. Throws
   // naming a rank that has had work for longer than the timeout without answering
@@ -118,6 +121,10 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
       }
       if (!batch.empty()) transport_.send_batch(rank, batch);
     };
+    // Once a stop is asked, the batches out on other ranks are waited for a moment
+    // and then left (their tasks are solved again on --resume): a rank that has died
+    // never answers, and mpirun kills rank 0 a second after its SIGTERM.
+    std::optional<std::chrono::steady_clock::time_point> stopping_since;
     try {
       for (int rank = 1; rank < layout.ranks; ++rank) feed(rank);
       wake.notify_all();
@@ -125,13 +132,18 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
         // Rows rank 0 has solved meanwhile.
         std::vector<std::pair<std::size_t, Row>> rows;
         bool local_idle = false, nothing_pending = false;
+        const bool stop_asked = stop && stop();
         {
           std::lock_guard lock(mutex);
           rows.swap(local_rows);
           if (local_error) std::rethrow_exception(local_error);
-          if (stop && stop()) pending.clear();
+          if (stop_asked) pending.clear();
           local_idle = !local_busy;
           nothing_pending = pending.empty();
+        }
+        if (stop_asked && !stopping_since) {
+          stopping_since = std::chrono::steady_clock::now();
+          if (on_stop_) on_stop_();
         }
         for (auto& [k, row] : rows) {
           task_rank_.emplace_back(row.id, 0);
@@ -140,6 +152,8 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
         std::vector<int> busy;
         for (int rank = 1; rank < layout.ranks; ++rank)
           if (!in_flight[rank].empty()) busy.push_back(rank);
+        if (stopping_since && std::chrono::steady_clock::now() - *stopping_since > std::chrono::milliseconds(250))
+          busy.clear();
         if (busy.empty() && local_idle && nothing_pending && rows.empty()) {
           std::lock_guard lock(mutex);
           if (local_rows.empty() && !local_busy && pending.empty()) break;
@@ -168,6 +182,9 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
     finish_local();
   }
 
+  // Called once, on the main thread, when the run is first asked to stop.
+  void set_on_stop(std::function<void()> on_stop) { on_stop_ = std::move(on_stop); }
+
   // (task id, rank) of every task solved so far.
   [[nodiscard]] const std::vector<std::pair<int, int>>& task_ranks() const { return task_rank_; }
 
@@ -176,6 +193,7 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
   store::Schema<Row> schema_;
   LocalSolve local_solve_;
   int local_threads_;
+  std::function<void()> on_stop_;
   std::vector<std::pair<int, int>> task_rank_;
 };
 
@@ -205,6 +223,13 @@ class RankedRun {
   }
 
   [[nodiscard]] campaign::RemoteSolver<Row>* remote() { return coordinator_.get(); }
+
+  // on_stop(ranks_gone) once when the run is asked to stop; ranks_gone says which
+  // workers on this host have ended (Transport::ranks_gone).
+  void set_on_stop(std::function<void(const std::string&)> on_stop) {
+    if (!coordinator_) return;
+    coordinator_->set_on_stop([this, on_stop = std::move(on_stop)] { on_stop(transport_->ranks_gone()); });
+  }
 
   // Releases the workers and writes ranks, threads, hosts and each task's rank into `run`.
   void record(store::RunInfo& run, std::size_t tasks) {

@@ -5,7 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 
 #include "engine/errors.hpp"
@@ -106,9 +109,15 @@ void Session::abort(int code) {
 }
 
 void serve(int threads, const std::function<std::string(const std::vector<std::string>&)>& solve_batch) {
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGTERM, &ignore, nullptr);
+  sigaction(SIGINT, &ignore, nullptr);
   campaign::ByteWriter hello;
   hello.i64(threads);
   hello.str(host_name());
+  hello.i64(static_cast<std::int64_t>(getpid()));
   send_bytes(0, kHello, hello.bytes());
   for (;;) {
     MPI_Status status;
@@ -128,6 +137,8 @@ Transport::Transport() {
   layout_.threads.assign(g_size, 0);
   layout_.hosts.assign(g_size, "");
   layout_.hosts[0] = host_name();
+  layout_.pids.assign(g_size, 0);
+  layout_.pids[0] = static_cast<long>(getpid());
   since_.assign(g_size, std::chrono::steady_clock::now());
   for (int k = 1; k < g_size; ++k) {
     MPI_Status status;
@@ -138,7 +149,42 @@ Transport::Transport() {
     campaign::ByteReader r(bytes);
     layout_.threads[status.MPI_SOURCE] = static_cast<int>(r.i64());
     layout_.hosts[status.MPI_SOURCE] = r.str();
+    layout_.pids[status.MPI_SOURCE] = static_cast<long>(r.i64());
   }
+}
+
+namespace {
+// Whether process `pid` of this host has ended (gone, or a zombie not yet reaped).
+bool process_ended(long pid) {
+  if (pid <= 0) return false;
+  if (kill(static_cast<pid_t>(pid), 0) != 0) return errno == ESRCH;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  const std::size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
+}
+}  // namespace
+
+std::string Transport::ranks_gone() const {
+  std::string gone, elsewhere;
+  int dead = 0;
+  for (int r = 1; r < layout_.ranks; ++r) {
+    if (layout_.hosts[r] != layout_.hosts[0]) {
+      elsewhere += (elsewhere.empty() ? "" : ", ") + std::to_string(r) + " (" + layout_.hosts[r] + ")";
+      continue;
+    }
+    if (process_ended(layout_.pids[r]) && ++dead)
+      gone += (gone.empty() ? "" : ", ") + std::string("rank ") + std::to_string(r) + " (host " + layout_.hosts[r] +
+              ", pid " + std::to_string(layout_.pids[r]) + ")";
+  }
+  std::string text;
+  if (!gone.empty())
+    text = gone + (dead == 1 ? " has died" : " have died");
+  else
+    text = "no rank on " + layout_.hosts[0] + " has died";
+  if (!elsewhere.empty()) text += "; ranks on other hosts, not visible from rank 0: " + elsewhere;
+  return text;
 }
 
 void Transport::send_batch(int rank, const std::vector<std::string>& packed_tasks) {
@@ -165,8 +211,7 @@ std::optional<std::pair<int, std::string>> Transport::try_receive(const std::vec
       if (std::chrono::duration<double>(now - since_[rank]).count() > timeout_seconds_)
         throw RankFailure("rank " + std::to_string(rank) + " (host " + layout_.hosts[rank] + ") has not answered for " +
                           std::to_string(static_cast<int>(timeout_seconds_)) +
-                          " s (ATTAIN_RANK_TIMEOUT): stopping; the journal holds every finished task, "
-                          "--resume continues");
+                          " s (ATTAIN_RANK_TIMEOUT): stopping; the journal holds every finished task");
   }
   return std::nullopt;
 }

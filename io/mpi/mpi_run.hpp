@@ -45,11 +45,16 @@ struct RunLayout {
   int ranks = 1;
   std::vector<int> threads;        // per rank
   std::vector<std::string> hosts;  // per rank
+  std::vector<long> pids;          // per rank (0 where not reported)
   std::vector<int> task_rank;      // per task id: the rank that solved it (-1: resumed)
 };
 
-// A worker's life: say hello (threads, host), then solve each batch of packed
-// tasks it is sent with solve_batch (which returns the packed rows) until told to stop.
+// A worker's life: say hello (threads, host, pid), then solve each batch of packed
+// tasks it is sent with solve_batch (which returns the packed rows) until told to
+// stop. A worker outlives SIGTERM and SIGINT (mpirun's way of stopping every rank
+// when one has died): rank 0 stops the run, tells it which ranks on its host are
+// gone (a worker that died with the rest could not be told from the one that died
+// first), then releases it; mpirun's SIGKILL a second later ends it otherwise.
 void serve(int threads, const std::function<std::string(const std::vector<std::string>&)>& solve_batch);
 
 }  // namespace attain::mpi

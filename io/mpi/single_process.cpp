@@ -53,5 +53,6 @@ std::optional<std::pair<int, std::string>> Transport::try_receive(const std::vec
                                                                   double /*wait_seconds*/) {
   no_ranks();
 }
+std::string Transport::ranks_gone() const { no_ranks(); }
 
 }  // namespace attain::mpi

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -51,7 +52,7 @@ template <class Row>
 class Journal {
  public:
   Journal(const std::string& path, JournalHeader header, Schema<Row> schema, const std::vector<Row>& initial)
-      : path_(path), header_(std::move(header)), schema_(std::move(schema)) {
+      : path_(path), header_(std::move(header)), schema_(std::move(schema)), held_(initial.size()) {
     using namespace swmr;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     const std::string tmp = path + ".new";
@@ -92,7 +93,11 @@ class Journal {
   // else finished meanwhile. Never throws (it runs inside OpenMP regions).
   void append(const Row& row) noexcept {
     if (writer_) writer_->push(row);
+    held_.fetch_add(1, std::memory_order_relaxed);
   }
+
+  // The rows it holds: the initial ones and those appended since (queued or written).
+  [[nodiscard]] std::size_t rows() const noexcept { return held_.load(std::memory_order_relaxed); }
 
   [[nodiscard]] const std::string& path() const noexcept { return path_; }
 
@@ -237,7 +242,8 @@ class Journal {
   JournalHeader header_;
   Schema<Row> schema_;
   hid_t file_ = -1;
-  hsize_t rows_ = 0;
+  hsize_t rows_ = 0;                               // written, by the writer thread
+  std::atomic<std::size_t> held_;                  // initial + appended (rows())
   std::map<std::string, hsize_t> items_;           // per ragged column, items written
   std::unique_ptr<BackgroundWriter<Row>> writer_;  // last: its thread uses everything above
 };

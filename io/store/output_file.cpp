@@ -31,6 +31,29 @@ void refuse_output_over_inputs(const std::string& output, const std::vector<std:
   }
 }
 
+void write_text_output(const std::string& path, const std::string& text, const std::string& option) {
+  struct stat st {};
+  const bool link = ::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
+  const int fd = link ? -1 : ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (link || (fd < 0 && errno == ELOOP))
+    throw InputError(option, "'" + path +
+                                 "' is a symbolic link: attain writes no output through a link (its target "
+                                 "is left as it is); remove the link, or write elsewhere");
+  if (fd < 0) throw IoError("cannot open output file '" + path + "' for writing: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = errno;
+      ::close(fd);
+      throw IoError("writing '" + path + "' failed: " + std::strerror(e));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) throw IoError("writing '" + path + "' failed: " + std::strerror(errno));
+}
+
 namespace {
 
 // A symbolic link where a run writes (the output, its journal, lock or temporary) would

@@ -15,6 +15,11 @@ namespace attain::store {
 void refuse_output_over_inputs(const std::string& output, const std::vector<std::string>& inputs,
                                const std::string& option = "-o");
 
+// Writes `text` as the file `path` (a CSV of `policy --csv`, `simulate -o`):
+// created or truncated, never through a symbolic link (refused, InputError naming
+// `option`; O_NOFOLLOW, so a link planted after the check is not followed either).
+void write_text_output(const std::string& path, const std::string& text, const std::string& option);
+
 // Holds OUTPUT.lock (flock) for the life of a run that writes OUTPUT: a second
 // run on the same output at once, which would resume from, overwrite or delete the
 // first one's journal under it, is refused with the holder's process id. The lock

@@ -289,6 +289,44 @@ TEST(CliStore, APlantedSymbolicLinkWhereARunWritesIsRefusedAndItsTargetKept) {
   std::filesystem::remove(target);
 }
 
+// The plain outputs — `simulate -o`, `policy --csv` and a figure of `plot` — never
+// write through a planted link either: refused (exit 2, the link named), target kept.
+TEST(CliStore, APlantedLinkAtAPlainOutputIsRefusedAndItsTargetKept) {
+  const std::string target = temp_path("plain_link_target.txt");
+  std::ofstream(target) << "precious";
+  const auto content = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string grid = temp_path("plain_link_grid.h5");
+  ASSERT_EQ(run("sweep " + std::string(ATTAIN_SOURCE_DIR) + "/specs/double_integrator_x0_grid.toml -o " + grid +
+                " --overwrite")
+                .status,
+            0);
+  const std::string figures = temp_path("plain_link_figures");
+  std::filesystem::create_directories(figures);
+  struct Case {
+    std::string link, command;
+  };
+  const std::string csv = temp_path("plain_link.csv");
+  for (const Case& c : {Case{csv, "simulate double_integrator --tau 2 --intervals 2 --control -1 -o " + csv},
+                        Case{csv, "policy " + grid + " --at x0.x1=1 --at x0.x2=0 --csv " + csv},
+                        Case{figures + "/tau_star.png", "plot " + grid + " -o " + figures}}) {
+    SCOPED_TRACE(c.command);
+    std::filesystem::remove(c.link);
+    std::filesystem::create_symlink(target, c.link);
+    const CliRun r = run(c.command);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(c.link), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("is a symbolic link"), std::string::npos) << r.output;
+    EXPECT_EQ(content(target), "precious");
+    EXPECT_TRUE(std::filesystem::is_symlink(c.link));
+    std::filesystem::remove(c.link);
+  }
+  std::filesystem::remove_all(figures);
+  for (const std::string& f : {target, grid}) std::filesystem::remove(f);
+}
+
 // The temporary of a run killed in its final write (OUT.h5.tmp.PID, its process gone)
 // is removed by the next run on that output; one of a live process is not.
 TEST(CliStore, AKilledRunsTemporaryIsRemovedByTheNextRun) {

@@ -42,7 +42,7 @@ refine_to = 1e-4
 method = "lbfgs"  # 0.6 s instead of lm's 0.1 s, mostly start-up: long enough to be killed mid-way
 )";
 
-pid_t start(const std::vector<std::string>& args) {
+pid_t start(const std::vector<std::string>& args, const std::string& stderr_path = "/dev/null") {
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(ATTAIN_BINARY));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -50,7 +50,7 @@ pid_t start(const std::vector<std::string>& args) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   pid_t pid = 0;
   EXPECT_EQ(posix_spawn(&pid, ATTAIN_BINARY, &fa, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&fa);
@@ -328,7 +328,8 @@ TEST(Resume, SigintAndSigtermStopCleanlyAndTheRunResumes) {
   for (const int sig : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
     const std::string out = (dir / ("stopped_" + std::to_string(sig) + ".h5")).string();
-    const pid_t pid = start({"identify", spec, "-o", out, "--threads", "2"});
+    const std::string said_path = out + ".stderr";
+    const pid_t pid = start({"identify", spec, "-o", out, "--threads", "2", "--overwrite"}, said_path);
     // The handlers are installed when the journaled run starts, before its first row:
     // the signal goes once a row is in (a fixed delay fell before that under ASan).
     int before = 0;
@@ -346,6 +347,16 @@ TEST(Resume, SigintAndSigtermStopCleanlyAndTheRunResumes) {
     const int rows = journal_rows(out + ".partial", "start_id");
     EXPECT_GT(rows, 0);
     EXPECT_LT(rows, 2000) << "the run finished before the signal: the test tested nothing";
+    // What it said: the signal, the journal's rows, and the command that continues
+    // (as typed, --overwrite dropped, --resume added).
+    std::ifstream said_file(said_path);
+    const std::string said((std::istreambuf_iterator<char>(said_file)), std::istreambuf_iterator<char>());
+    const std::string expected =
+        std::string("attain: stopped by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + "; the journal '" + out +
+        ".partial' holds " + std::to_string(rows) +
+        " finished task(s) (those under way are solved again); continue with: " + ATTAIN_BINARY + " identify " + spec +
+        " -o " + out + " --threads 2 --resume\n";
+    EXPECT_NE(said.find(expected), std::string::npos) << said << "\nexpected: " << expected;
     ASSERT_EQ(wait_for(start({"identify", spec, "-o", out, "--threads", "2", "--resume"})), 0);
     H5::H5File fa(reference, H5F_ACC_RDONLY), fb(out, H5F_ACC_RDONLY);
     for (const char* name : {"start_id", "estimates", "cost", "iterations", "optimum"})

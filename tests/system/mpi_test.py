@@ -14,7 +14,7 @@
   seconds and the job ends; --resume (one process) completes it.
 Ends with "N passed, N failed"; exit 1 on any failure.
 """
-import argparse, os, signal, subprocess, sys, tempfile, time
+import argparse, os, re, signal, subprocess, sys, tempfile, time
 
 import h5py
 
@@ -122,14 +122,49 @@ def main():
     so, se = proc.communicate(timeout=120)
     r.check(killed, "killed rank 2 while the run was going")
     r.check(proc.returncode != 0, "the job ends with a non-zero exit", "exit %d" % proc.returncode)
-    r.check("rank 2" in se or "rank 2" in so or "exited on signal 9" in se, "mpirun names the rank that died",
-            se[-400:])
+    # attain's own report, not mpirun's: which rank died, what the journal holds, and
+    # the command that continues the run.
+    said = [l for l in se.splitlines() if l.startswith("attain: stopped by SIGTERM")]
+    r.check(len(said) == 1, "attain reports the stop once", se[-1200:])
+    said = said[0] if said else ""
+    m = re.search(r"rank 2 \(host [^,]+, pid (\d+)\) has died", said)
+    r.check(m is not None and int(m.group(1)) == pids[0], "attain names the rank that died, its host and pid", said)
+    m = re.search(r"the journal '([^']+)' holds at least (\d+) finished task", said)
+    held = int(m.group(2)) if m else -1
+    r.check(m is not None and m.group(1) == out + ".partial" and held > 0, "attain says what the journal holds", said)
     r.check(os.path.exists(out + ".partial") and not os.path.exists(out), "the journal is kept, no results file")
-    p = attain(["identify", job, "-o", out, "--threads", "1", "--resume"], ranks=2)
-    r.check(p.returncode == 0, "--resume on 2 ranks completes", p.stderr[-400:])
-    if p.returncode == 0:
-        ok, diff = same(full, out)
-        r.check(ok, "the resumed file equals the uninterrupted run", diff)
+    with h5py.File(out + ".partial", "r") as j:
+        written = len(j["start_id"])
+    r.check(written >= held > 0, "the journal holds at least the tasks said (%d written, %d said)" % (written, held))
+    m = re.search(r"continue with: (.*)$", said)
+    command = m.group(1).split() if m else []
+    r.check(command[:3] == ["mpirun", "-np", "3"] and command[-1] == "--resume",
+            "the command that continues is mpirun's, with --resume", said)
+    if command[:3] == ["mpirun", "-np", "3"]:
+        command[2] = "2"  # the printed command, on the ranks this machine can spare
+        p = subprocess.run(command, env=ENV, capture_output=True, text=True, timeout=600)
+        r.check(p.returncode == 0, "the printed command (on 2 ranks) completes", p.stderr[-400:])
+        r.check("resuming" in p.stderr and "finished task(s) taken" in p.stderr, "--resume says what it took",
+                p.stderr[-400:])
+        if p.returncode == 0:
+            ok, diff = same(full, out)
+            r.check(ok, "the resumed file equals the uninterrupted run", diff)
+
+    print("the job cancelled from outside (SIGTERM to mpirun)")
+    out = os.path.join(d, "id_cancelled.h5")
+    proc = subprocess.Popen(["mpirun", "-np", "3", a.attain, "identify", job, "-o", out, "--threads", "1"],
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    while not os.path.exists(out + ".partial") and time.time() - t0 < 20:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGTERM)
+    so, se = proc.communicate(timeout=120)
+    said = [l for l in se.splitlines() if l.startswith("attain: stopped by SIGTERM")]
+    r.check(len(said) == 1 and "no rank on" in said[0] and "has died" in said[0] and "--resume" in said[0],
+            "attain says no rank died, and how to continue", se[-800:])
+    r.check(proc.returncode != 0 and os.path.exists(out + ".partial") and not os.path.exists(out),
+            "a non-zero exit, the journal kept, no results file", "exit %s" % proc.returncode)
 
     print("a worker that stops answering")
     out = os.path.join(d, "id_hung.h5")

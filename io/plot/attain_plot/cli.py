@@ -28,7 +28,7 @@ matplotlib.use("Agg")  # files only, never a window
 from . import (identify_figures, parameter_sweep_figures, profile_figures,  # noqa: E402
                sweep_figures, trace_figures)
 from .readers import Identify, InputError, ParameterSweep, Profile, load  # noqa: E402
-from .style import MissingData, save  # noqa: E402
+from .style import LinkRefused, MissingData, save  # noqa: E402
 
 PREFIX = "attain plot: error:"
 
@@ -170,6 +170,8 @@ def main(argv=None):
             plot_parameter_sweep(result, args.input, args.output, written)
         else:
             plot_sweep(result, args.input, args.output, written)
+    except LinkRefused as e:
+        fail(e, 2)
     except OSError as e:  # a figure that cannot be written: a full disk, a folder made read-only
         fail("cannot write a figure into %s: %s" % (args.output, e.strerror or e), 3)
     except Exception as e:  # noqa: BLE001 - report, never a traceback for the user

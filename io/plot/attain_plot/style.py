@@ -4,6 +4,7 @@ Importing this module sets matplotlib's rcParams to the house style (as the sing
 script did), so that every figure of the package looks the same however it is made.
 """
 
+import errno
 import math
 import os
 import re
@@ -103,10 +104,26 @@ def label_bottom_row(axes, count, xlabel):
         axes[-2, -1].xaxis.set_tick_params(labelbottom=True)
 
 
+class LinkRefused(Exception):
+    """A figure's path is a symbolic link: no figure is written through one."""
+
+
 def save(fig, out_dir, name):
-    """Write fig as out_dir/name (PNG); returns the path."""
+    """Write fig as out_dir/name (PNG); returns the path. A symbolic link there is
+    refused (LinkRefused), its target untouched; O_NOFOLLOW, so a link planted after
+    the check is not followed either."""
     path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=DPI, format="png")
+    if os.path.islink(path):
+        raise LinkRefused("%s is a symbolic link: attain writes no figure through a link (its target "
+                          "is left as it is); remove the link, or plot elsewhere" % path)
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            raise LinkRefused("%s is a symbolic link: attain writes no figure through a link" % path) from e
+        raise
+    with os.fdopen(fd, "wb") as f:
+        fig.savefig(f, dpi=DPI, format="png")
     return path
 
 
