@@ -47,11 +47,12 @@ add_test(NAME bad_input_battery
           --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(bad_input_battery PROPERTIES TIMEOUT 900 LABELS battery)
 
-# kill -9 at 30 seeded moments of the robot's sweep and of a 600-start identification,
-# each resumed to the end and compared with the uninterrupted run (about a minute).
+# SIGKILL, SIGINT and SIGTERM at 15 seeded moments of each of four run kinds (a sweep, a
+# 600-start identification, a parameter sweep, a profile), each resumed to the end and
+# compared with the uninterrupted run (about a minute).
 add_test(NAME kill_stress
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/kill_stress.py
-          --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs --kills 30)
+          --attain $<TARGET_FILE:attain> --specs ${PROJECT_SOURCE_DIR}/specs --kills 15)
 set_tests_properties(kill_stress PROPERTIES TIMEOUT 900 LABELS stress)
 
 # The figures, through `attain plot`: every PNG exists, opens and is not blank.
