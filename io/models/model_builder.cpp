@@ -4,7 +4,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -44,11 +47,53 @@ std::vector<std::string> compile_command() {
   return cmd;
 }
 
-// Runs argv with stdout and stderr to `log`; returns the exit status (-1: could not start).
-int run(const std::vector<std::string>& argv, const std::string& log) {
+volatile std::sig_atomic_t g_compile_interrupted = 0;
+extern "C" void on_compile_signal(int signal) { g_compile_interrupted = signal; }
+
+// The compile's time limit: ATTAIN_COMPILE_TIMEOUT seconds, default 600.
+double compile_timeout_seconds() {
+  const char* v = std::getenv("ATTAIN_COMPILE_TIMEOUT");
+  if (v == nullptr || *v == '\0') return 600.0;
+  char* end = nullptr;
+  const double t = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !(t > 0.0) || !std::isfinite(t))
+    throw InputError("ATTAIN_COMPILE_TIMEOUT", "'" + std::string(v) + "' is not a positive number of seconds");
+  return t;
+}
+
+constexpr int kTimedOut = -2;
+
+std::string seconds_text(double s) {
+  std::ostringstream o;
+  o << s;
+  return o.str();
+}
+
+// Runs argv with stdout and stderr to `log`; returns the exit status (-1: could not
+// start; kTimedOut: stopped after timeout_seconds). The compiler runs in a process
+// group of its own, so that the driver's cc1plus goes with it when it is stopped; a
+// SIGINT or SIGTERM to attain meanwhile stops the compile, then attain, as before.
+int run(const std::vector<std::string>& argv, const std::string& log, double timeout_seconds) {
+  struct sigaction catcher {
+  }, old_int{}, old_term{};
+  catcher.sa_handler = on_compile_signal;
+  sigemptyset(&catcher.sa_mask);
+  g_compile_interrupted = 0;
+  sigaction(SIGINT, &catcher, &old_int);
+  sigaction(SIGTERM, &catcher, &old_term);
+  const auto restore = [&] {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  };
   const pid_t pid = fork();
-  if (pid < 0) return -1;
+  if (pid < 0) {
+    restore();
+    return -1;
+  }
   if (pid == 0) {
+    setpgid(0, 0);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
     FILE* out = std::freopen(log.c_str(), "w", stdout);
     if (out == nullptr || dup2(fileno(stdout), STDERR_FILENO) < 0) _exit(127);
     std::vector<char*> args;
@@ -58,8 +103,29 @@ int run(const std::vector<std::string>& argv, const std::string& log) {
     std::fprintf(stderr, "cannot run %s\n", args[0]);
     _exit(127);
   }
+  setpgid(pid, pid);  // also here: whichever of the two runs first
+  const auto t0 = std::chrono::steady_clock::now();
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) {
+      restore();
+      return -1;
+    }
+    const bool late = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_seconds;
+    if (late || g_compile_interrupted != 0) {
+      kill(-pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      restore();
+      if (g_compile_interrupted != 0) raise(g_compile_interrupted);  // attain ends as the signal asks
+      return kTimedOut;
+    }
+    timespec pause{0, 10'000'000};
+    nanosleep(&pause, nullptr);
+  }
+  restore();
+  if (g_compile_interrupted != 0) raise(g_compile_interrupted);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -110,9 +176,13 @@ void build_library(const std::string& source, const std::string& output, std::st
   if (log.empty()) log = output + ".log";
   std::vector<std::string> cmd = compile_command();
   cmd.insert(cmd.end(), {source, "-o", tmp});
-  const int status = run(cmd, log);
+  const double limit = compile_timeout_seconds();
+  const int status = run(cmd, log, limit);
   if (status != 0) {
     fs::remove(tmp, ec);
+    if (status == kTimedOut)
+      throw CompileError("'" + source + "' was still compiling after " + seconds_text(limit) +
+                         " s, the limit (ATTAIN_COMPILE_TIMEOUT): stopped; make the model smaller, or allow longer");
     if (status == 127 || status < 0)
       throw InputError("build-model: cannot run the compiler '" + cmd.front() + "' (set ATTAIN_CXX to one)");
     throw CompileError("'" + source + "' does not compile:" + first_errors(log) + "\n  (the whole log: " + log + ")");
@@ -189,6 +259,8 @@ std::string cached_library(const std::string& source_text, const std::string& mo
     out.close();
     fs::rename(tmp, source, ec);
   }
+  std::cerr << "attain: compiling the model '" << model_name << "' (once; cached after; at most "
+            << seconds_text(compile_timeout_seconds()) << " s: ATTAIN_COMPILE_TIMEOUT)" << std::endl;
   build_library(source.string(), library.string(), source.string() + ".log");
   {
     const std::string tmp = digest.string() + "." + std::to_string(getpid());

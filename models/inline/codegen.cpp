@@ -95,13 +95,29 @@ std::string generate_model_source(const InlineModel& model) {
                                " equations",
                            model.spec_path, 0, 0);
 
+  // Bounded before anything is compiled: the compile of the generated C++ (its AD
+  // Jacobians at -O3) takes about 12 ms per operation and grows with the states, and a
+  // 10⁴-state or 600 kB model would keep the compiler busy for many minutes.
+  if (model.states.size() > static_cast<std::size_t>(kMaxInlineStates))
+    throw InputError(location(model.spec_path, 0, 0) + "[model] states: inline model '" + model.name + "' declares " +
+                     std::to_string(model.states.size()) + " states: at most " + std::to_string(kMaxInlineStates) +
+                     " (its compile would take many minutes)");
   const CppNames names = rhs_argument_names(declared);
   std::vector<std::string> right_hand_sides;
   bool uses_time = false;
+  long operations = 0;
   for (std::size_t i = 0; i < model.rhs.size(); ++i) {
     const Equation& equation = model.rhs[i];
     try {
       const ParsedExpression parsed = parse_expression(equation.expression, declared);
+      operations += count_nodes(parsed.root);
+      if (operations > kMaxInlineOperations)
+        throw InlineModelError(location(model.spec_path, equation.line, equation.column) + "inline model '" +
+                                   model.name + "': its equations up to that of state '" + model.states[i].name +
+                                   "' have " + std::to_string(operations) + " operations: at most " +
+                                   std::to_string(kMaxInlineOperations) +
+                                   " (its compile takes about 12 ms per operation)",
+                               model.spec_path, equation.line, equation.column);
       uses_time = uses_time || parsed.uses_time();
       right_hand_sides.push_back(emit_cpp(parsed.root, names));
     } catch (const ExpressionError& error) {

@@ -487,4 +487,10 @@ std::string emit_cpp(const Node& node, const CppNames& names) {
   return {};
 }
 
+long count_nodes(const Node& node) {
+  long n = 1;
+  for (const Node& a : node.args) n += count_nodes(a);
+  return n;
+}
+
 }  // namespace attain::inline_model

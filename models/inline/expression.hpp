@@ -39,6 +39,10 @@ inline constexpr int kMaxNesting = 200;
 // Taller trees (a+b+c+... is ((a+b)+c)+..., one level per operator) are an error:
 // everything that walks the tree (emission, destruction) recurses once per level.
 inline constexpr int kMaxHeight = 1000;
+// An inline model's size, bounded before it is compiled (the compile of its C++
+// takes about 12 ms per operation at -O3, and grows with the states).
+inline constexpr int kMaxInlineStates = 1000;
+inline constexpr long kMaxInlineOperations = 10000;
 // x^k with a literal integer 0 <= k <= kMaxIntegerPower is emitted as repeated
 // multiplication; other exponents call pow.
 inline constexpr int kMaxIntegerPower = 16;
@@ -85,6 +89,9 @@ struct Node {
   int height = 1;  // 1 + the tallest child's
   std::vector<Node> args;
 };
+
+// The nodes of the tree under `node` (itself included): its numbers, names and operations.
+[[nodiscard]] long count_nodes(const Node& node);
 
 struct ParsedExpression {
   Node root;

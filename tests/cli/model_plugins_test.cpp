@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -248,6 +249,33 @@ TEST_F(ModelPlugins, ACompilerErrorNamesTheSpecLineNotAWallOfOutput) {
   EXPECT_NE(r.output.find("di.toml:5:12: error: no matching function"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("noise 100"), std::string::npos) << "the compiler's whole output reached the user";
   EXPECT_FALSE(fs::exists(path("di.h5")));
+}
+
+// A compile that takes longer than ATTAIN_COMPILE_TIMEOUT is stopped, compiler and
+// all (its process group), said with the limit; nothing is cached, and the next run
+// with time enough compiles it.
+TEST_F(ModelPlugins, ACompileOverItsTimeLimitIsStoppedAndSaysSo) {
+  const std::string spec = write("slow.toml", inline_double_integrator("u + 0*sin(pos)", "slow_compile"));
+  setenv("ATTAIN_COMPILE_TIMEOUT", "0.2", 1);  // an -O3 compile of the AD Jacobians takes seconds
+  const auto t0 = std::chrono::steady_clock::now();
+  CliRun r = attain("sweep " + spec + " -o " + path("slow.h5"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  unsetenv("ATTAIN_COMPILE_TIMEOUT");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("at most 0.2 s: ATTAIN_COMPILE_TIMEOUT"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("was still compiling after 0.2 s, the limit (ATTAIN_COMPILE_TIMEOUT): stopped"),
+            std::string::npos)
+      << r.output;
+  EXPECT_LT(seconds, 5.0);
+  EXPECT_FALSE(fs::exists(path("slow.h5")));
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "cache"))
+    EXPECT_NE(e.path().extension(), ".so") << e.path();
+  const CliRun again = attain("sweep " + spec + " -o " + path("slow.h5"));
+  EXPECT_EQ(again.status, 0) << again.output;
+  setenv("ATTAIN_COMPILE_TIMEOUT", "soon", 1);
+  r = attain("sweep " + spec + " -o " + path("slow2.h5"));
+  unsetenv("ATTAIN_COMPILE_TIMEOUT");
+  EXPECT_EQ(r.status, 0) << r.output;  // cached now: no compile, so no limit read
 }
 
 TEST_F(ModelPlugins, ADivisionByZeroAtRunTimeIsATaskStatusNotACrash) {

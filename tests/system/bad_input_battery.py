@@ -29,9 +29,13 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 # Per case; a sanitizer build runs ten times slower (scripts/sanitize.sh sets 600).
 TIMEOUT = int(os.environ.get("ATTAIN_BATTERY_TIMEOUT", "60"))
+# A refusal answers within this many seconds, or its message names the step that takes
+# longer (a compile of an inline model or a library, with its limit).
+PROMPT = float(os.environ.get("ATTAIN_BATTERY_PROMPT", "2"))
 
 
 class Battery:
@@ -42,6 +46,8 @@ class Battery:
         self.crashes = self.hangs = self.exit0 = self.damaged = 0
         self.failures = []
         self.codes = {}
+        self.times = []  # (seconds, what) per bad input
+        self.slow_named = 0  # refusals slower than PROMPT that name their compile
 
     def run(self, args, cwd=None):
         try:
@@ -61,7 +67,10 @@ class Battery:
             return None
         self.bad += 1
         digests = {f: digest(f) for f in inputs}
+        t0 = time.monotonic()
         rc, out, err = self.run(args)
+        elapsed = time.monotonic() - t0
+        self.times.append((elapsed, what))
         self.codes[rc] = self.codes.get(rc, 0) + 1
         if rc is None:
             self.hangs += 1
@@ -69,6 +78,12 @@ class Battery:
         if rc < 0 or rc >= 128:
             self.crashes += 1
             return self.fail(what, "killed by signal %d" % (-rc if rc < 0 else rc - 128))
+        if elapsed > PROMPT:
+            if "compil" in err:
+                self.slow_named += 1
+            else:
+                self.fail(what, "refused after %.1f s (over %g s) without naming the step that takes longer: %s"
+                          % (elapsed, PROMPT, err.strip()[-200:]))
         if rc == 0:
             self.exit0 += 1
             return self.fail(what, "exit 0 on bad input")
@@ -477,6 +492,38 @@ def main():
             b.bad_input("%s with a symbolic link planted at OUT.h5%s" % (command, suffix),
                         [command, spec, "-o", out, "--overwrite"], "is a symbolic link", [target, spec])
             os.remove(out + suffix)
+    # The plain outputs: simulate's CSV and a figure of plot, through a planted link.
+    csv_link = os.path.join(work, "linked.csv")
+    os.symlink(target, csv_link)
+    b.bad_input("simulate -o a symbolic link", ["simulate", "double_integrator", "--tau", "1", "-o", csv_link],
+                "is a symbolic link", [target])
+    os.remove(csv_link)
+    swept = files.get("sweep")
+    if swept:
+        figures = os.path.join(work, "linked_figures")
+        os.makedirs(figures, exist_ok=True)
+        os.symlink(target, os.path.join(figures, "phi.png"))
+        b.bad_input("plot onto a symbolic link at a figure", ["plot", swept, "-o", figures], "is a symbolic link", [target])
+        shutil.rmtree(figures)
+    # Inline models too large to compile in reasonable time: refused before the compiler runs.
+    def inline_spec(name, states, rhs):
+        quoted = lambda items: ", ".join('"%s"' % v for v in items)
+        return ('[model]\nname = "%s"\nstates = [%s]\ncontrols = [{name = "u", lower = -1, upper = 1}]\n'
+                'rhs = [%s]\n[problem]\nx0 = [%s]\ntarget = [%s]\n[controls]\nintervals = 10\n'
+                '[sweep]\ntau_min = 0.5\ntau_max = 2.0\npoints = 4\n'
+                % (name, quoted(states), quoted(rhs), ", ".join("1.0" for _ in states), ", ".join("0.0" for _ in states)))
+    many = ["x%d" % i for i in range(1001)]
+    spec = write(os.path.join(work, "inline_1001_states.toml"), inline_spec("many", many, ["-%s + u" % x for x in many]))
+    b.bad_input("an inline model of 1001 states", ["sweep", spec, "-o", os.path.join(work, "many.h5")],
+                "at most 1000", [spec], [os.path.join(work, "many.h5")])
+    leaves = ["sin(x1*%d)" % (i % 97) for i in range(6000)]
+    while len(leaves) > 1:
+        leaves = ["(%s + %s)" % (leaves[i], leaves[i + 1]) if i + 1 < len(leaves) else leaves[i]
+                  for i in range(0, len(leaves), 2)]
+    spec = write(os.path.join(work, "inline_long.toml"), inline_spec("long", ["x1", "x2"], ["x2", leaves[0] + " + u"]))
+    b.bad_input("an inline model of 6000 terms (%d kB)" % (len(leaves[0]) // 1000),
+                ["sweep", spec, "-o", os.path.join(work, "long.h5")], "at most 10000", [spec],
+                [os.path.join(work, "long.h5")])
     library = os.path.join(work, "libpendulum.so")
     examples = os.path.join(os.path.dirname(a.specs), "examples")
     if b.run(["build-model", os.path.join(examples, "pendulum.cpp"), "-o", library])[0] == 0:
@@ -535,6 +582,10 @@ def main():
     print("bad inputs tried: %d; faults injected: %d; crashes: %d; hangs: %d; exit 0 on bad input: %d; files damaged: %d"
           % (b.bad, b.faults, b.crashes, b.hangs, b.exit0, b.damaged))
     print("exit codes: %s" % ", ".join("%s: %d" % (k, v) for k, v in sorted(b.codes.items(), key=lambda kv: str(kv[0]))))
+    slowest = sorted(b.times, reverse=True)[:3]
+    print("refusals: median %.3f s; over %g s: %d, each naming its compile; slowest: %s"
+          % (sorted(t for t, _ in b.times)[len(b.times) // 2] if b.times else 0.0, PROMPT, b.slow_named,
+             "; ".join("%.2f s (%s)" % (t, w[:60]) for t, w in slowest)))
     for f in b.failures:
         print("  FAIL  " + f)
     print("%d failed" % len(b.failures))
