@@ -311,7 +311,8 @@ TEST(CliStore, APlantedLinkAtAPlainOutputIsRefusedAndItsTargetKept) {
   const std::string csv = temp_path("plain_link.csv");
   for (const Case& c : {Case{csv, "simulate double_integrator --tau 2 --intervals 2 --control -1 -o " + csv},
                         Case{csv, "policy " + grid + " --at x0.x1=1 --at x0.x2=0 --csv " + csv},
-                        Case{figures + "/tau_star.png", "plot " + grid + " -o " + figures}}) {
+                        Case{figures + "/" + std::filesystem::path(grid).stem().string() + "_tau_star.png",
+                             "plot " + grid + " -o " + figures}}) {
     SCOPED_TRACE(c.command);
     std::filesystem::remove(c.link);
     std::filesystem::create_symlink(target, c.link);

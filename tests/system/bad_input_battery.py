@@ -502,7 +502,7 @@ def main():
     if swept:
         figures = os.path.join(work, "linked_figures")
         os.makedirs(figures, exist_ok=True)
-        os.symlink(target, os.path.join(figures, "phi.png"))
+        os.symlink(target, os.path.join(figures, os.path.basename(swept)[:-3] + "_phi.png"))
         b.bad_input("plot onto a symbolic link at a figure", ["plot", swept, "-o", figures], "is a symbolic link", [target])
         shutil.rmtree(figures)
     # Inline models too large to compile in reasonable time: refused before the compiler runs.

@@ -14,7 +14,8 @@ together), with --threads 2 to get sample files, and the double integrator's swe
 budworm's identification again with --no-trace; EXTRA.h5 files (sweep, parameter sweep,
 identification or profile files made elsewhere, told apart by their root attribute kind)
 are checked as well. For every sweep file the plot script must exit 0 and write exactly
-phi.png, controls.png, states.png, costates.png and traces.png; for every parameter sweep
+<stem>_phi.png (the results file's name without .h5 first), controls, states, costates and
+traces; for every parameter sweep
 file exactly tau_star.png, switching_times.png and phi_curves.png; for every
 identification file exactly waterfall.png, estimates.png, fit.png and traces.png; for
 every profile file exactly profiles.png; each a real PNG (signature, readable by
@@ -132,6 +133,9 @@ def check_sweep_file(res, script, h5, out_dir, expected, edited=False):
     if not res.check(rc == 0, "plot script exits 0", "exit %s; stderr: %s" % (rc, err.strip())):
         return
     res.check(ERROR_PREFIX not in err, "no error on stderr", err.strip())
+    # Each figure is named after its results file: <stem>_<figure>.png.
+    stem = os.path.basename(h5)[:-3] if h5.endswith(".h5") else os.path.basename(h5)
+    expected = [stem + "_" + name for name in expected]
     written = sorted(os.listdir(out_dir)) if os.path.isdir(out_dir) else []
     res.check(written == sorted(expected), "writes exactly %s" % ", ".join(expected),
               "wrote %s" % written)

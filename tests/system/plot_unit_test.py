@@ -1551,9 +1551,43 @@ class CommandLineTest(PlotTestCase):
                 out_dir = os.path.join(self.tmp, "fig_" + os.path.basename(path))
                 code, out, err = self.run_main(path, "-o", out_dir)
                 self.assertEqual(code, 0, err)
+                stem = os.path.basename(path)[:-3]
+                names = [stem + "_" + n for n in names]
                 self.assertEqual(sorted(os.listdir(out_dir)), names)
+                listed = [os.path.basename(l) for l in out.splitlines() if l.endswith(".png")]
+                self.assertEqual(sorted(listed), names)  # and lists them
                 for name in names:
                     check_png(self, os.path.join(out_dir, name))
+
+    def test_figures_of_several_files_share_a_folder(self):
+        # A sweep and an identification into one folder: both traces figures stay.
+        out_dir = os.path.join(self.tmp, "shared")
+        for path in (self.sweep_new, self.identify_new):
+            code, out, err = self.run_main(path, "-o", out_dir)
+            self.assertEqual(code, 0, err)
+        written = os.listdir(out_dir)
+        for path in (self.sweep_new, self.identify_new):
+            self.assertIn(os.path.basename(path)[:-3] + "_traces.png", written)
+
+    def test_format_dpi_and_prefix(self):
+        out_dir = os.path.join(self.tmp, "formats")
+        code, out, err = self.run_main(self.profile, "-o", out_dir, "--format", "svg", "--prefix", "bud")
+        self.assertEqual(code, 0, err)
+        with open(os.path.join(out_dir, "bud_profiles.svg"), "rb") as f:
+            self.assertIn(b"<svg", f.read(2000))
+        code, out, err = self.run_main(self.profile, "-o", out_dir, "--format", "pdf", "--prefix", "bud")
+        self.assertEqual(code, 0, err)
+        with open(os.path.join(out_dir, "bud_profiles.pdf"), "rb") as f:
+            self.assertEqual(f.read(5), b"%PDF-")
+        sizes = {}
+        for dpi in ("55", "220"):
+            code, out, err = self.run_main(self.profile, "-o", out_dir, "--dpi", dpi, "--prefix", "d" + dpi)
+            self.assertEqual(code, 0, err)
+            sizes[dpi] = mpimg.imread(os.path.join(out_dir, "d%s_profiles.png" % dpi)).shape[:2]
+        self.assertLessEqual(abs(sizes["220"][0] - 4 * sizes["55"][0]), 4)
+        code, out, err = self.run_main(self.profile, "-o", out_dir, "--dpi", "5")
+        self.assertEqual(code, 2)
+        self.assertIn("--dpi", err)
 
     def test_traces_left_out_silently_without_entries(self):
         def off(f):  # a --no-trace run: zero entries, attribute trace "off"
@@ -1582,8 +1616,9 @@ class CommandLineTest(PlotTestCase):
                 out_dir = os.path.join(self.tmp, "fig_" + os.path.basename(path))
                 code, out, err = self.run_main(path, "-o", out_dir)
                 self.assertEqual(code, 0, err)
-                self.assertEqual(sorted(os.listdir(out_dir)), names)
-                self.assertNotIn("traces", out)
+                stem = os.path.basename(path)[:-3]
+                self.assertEqual(sorted(os.listdir(out_dir)), [stem + "_" + n for n in names])
+                self.assertNotIn("_traces", out)
 
     def test_traces_skipped_with_a_note_without_converged_starts(self):
         def stop_all(f):
@@ -1592,8 +1627,8 @@ class CommandLineTest(PlotTestCase):
         out_dir = os.path.join(self.tmp, "fig_identify_all_stopped")
         code, out, err = self.run_main(path, "-o", out_dir)
         self.assertEqual(code, 0, err)
-        self.assertNotIn("traces.png", os.listdir(out_dir))
-        self.assertIn("skipped traces.png (no converged start has a trace)", out)
+        self.assertNotIn("identify_all_stopped_traces.png", os.listdir(out_dir))
+        self.assertIn("skipped identify_all_stopped_traces.png (no converged start has a trace)", out)
 
     def test_parameter_sweep_notes(self):
         out_dir = os.path.join(self.tmp, "fig_policy_1d_notes")
@@ -1605,7 +1640,8 @@ class CommandLineTest(PlotTestCase):
         out_dir = os.path.join(self.tmp, "fig_policy_no_tasks")
         code, out, err = self.run_main(path, "-o", out_dir)
         self.assertEqual(code, 0, err)
-        self.assertEqual(sorted(os.listdir(out_dir)), ["switching_times.png", "tau_star.png"])
+        self.assertEqual(sorted(os.listdir(out_dir)),
+                         ["policy_no_tasks_switching_times.png", "policy_no_tasks_tau_star.png"])
         self.assertIn("no /policy/tasks", out)
 
     def test_parameter_sweep_without_policy_exits_2(self):

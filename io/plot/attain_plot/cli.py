@@ -28,7 +28,7 @@ matplotlib.use("Agg")  # files only, never a window
 from . import (identify_figures, parameter_sweep_figures, profile_figures,  # noqa: E402
                sweep_figures, trace_figures)
 from .readers import Identify, InputError, ParameterSweep, Profile, load  # noqa: E402
-from .style import LinkRefused, MissingData, save  # noqa: E402
+from .style import DPI, LinkRefused, MissingData, save  # noqa: E402
 
 PREFIX = "attain plot: error:"
 
@@ -53,13 +53,29 @@ def figure_of(drawn):
     return drawn if hasattr(drawn, "savefig") else drawn.figure
 
 
+class Output:
+    """Where and how the figures go: out_dir/<stem>_<name>.<format>, the stem being the
+    results file's (so that figures of several files share a folder without one
+    replacing another's), at `dpi` for raster formats."""
+    folder = "."
+    stem = ""
+    format = "png"
+    dpi = None
+
+    @classmethod
+    def named(cls, name):
+        """The file name of figure `name` (given as "phi.png")."""
+        base = name[:-4] if name.endswith(".png") else name
+        return "%s_%s.%s" % (cls.stem, base, cls.format) if cls.stem else "%s.%s" % (base, cls.format)
+
+
 def write_figure(function, result, out_dir, name, written):
     """Draw function(result) and save it as out_dir/name; False when its data are missing."""
     try:
         drawn = function(result)
     except MissingData:
         return False
-    written.append(save(figure_of(drawn), out_dir, name))
+    written.append(save(figure_of(drawn), out_dir, Output.named(name), Output.format, Output.dpi))
     return True
 
 
@@ -70,7 +86,7 @@ def plot_traces(result, out_dir, written):
         return
     if not write_figure(trace_figures.traces_figure, result, out_dir, "traces.png",
                         written):
-        note("skipped traces.png (%s)" % (
+        note("skipped %s (%s)" % (Output.named("traces.png"),
             "no converged start has a trace" if isinstance(result, Identify)
             else "the task at tau* has no trace"))
 
@@ -78,28 +94,28 @@ def plot_traces(result, out_dir, written):
 def plot_sweep(sweep, path, out_dir, written):
     write_figure(sweep_figures.phi_figure, sweep, out_dir, "phi.png", written)
     if sweep.optimal is None:
-        note("no /sweep/optimal in %s: only phi.png" % path)
+        note("no /sweep/optimal in %s: only %s" % (path, Output.named("phi.png")))
         return
     for name, function in (("controls.png", sweep_figures.controls_figure),
                            ("states.png", sweep_figures.states_figure),
                            ("costates.png", sweep_figures.costates_figure)):
         if not write_figure(function, sweep, out_dir, name, written):
-            note("skipped %s (its data are missing)" % name)
+            note("skipped %s (its data are missing)" % Output.named(name))
     plot_traces(sweep, out_dir, written)
 
 
 def plot_parameter_sweep(ps, path, out_dir, written):
     figures = parameter_sweep_figures
     if not write_figure(figures.tau_star_figure, ps, out_dir, "tau_star.png", written):
-        note("skipped tau_star.png (no grid points in %s)" % path)
+        note("skipped %s (no grid points in %s)" % (Output.named("tau_star.png"), path))
     if not write_figure(figures.switching_times_figure, ps, out_dir, "switching_times.png",
                         written):
-        note("skipped switching_times.png (no grid point has a policy)")
+        note("skipped %s (no grid point has a policy)" % Output.named("switching_times.png"))
     if ps.tasks is None:
-        note("no /policy/tasks in %s: skipped phi_curves.png" % path)
+        note("no /policy/tasks in %s: skipped %s" % (path, Output.named("phi_curves.png")))
     elif not write_figure(figures.phi_curves_figure, ps, out_dir, "phi_curves.png",
                           written):
-        note("skipped phi_curves.png (no terminal problem has a φ)")
+        note("skipped %s (no terminal problem has a φ)" % Output.named("phi_curves.png"))
     failed = ps.failed_note()
     if failed:
         note(failed)
@@ -109,22 +125,22 @@ def plot_identify(identify, path, out_dir, written):
     write_figure(identify_figures.waterfall, identify, out_dir, "waterfall.png", written)
     if not write_figure(identify_figures.estimates_figure, identify, out_dir,
                         "estimates.png", written):
-        note("skipped estimates.png (no start reached the best optimum)")
+        note("skipped %s (no start reached the best optimum)" % Output.named("estimates.png"))
     if identify.experiments:
         # A study: a fit figure per experiment, named by it.
         for k, e in enumerate(identify.experiments):
             name = "fit_%s.png" % e.name
             if e.fit is None:
-                note("no fit of experiment '%s' in %s: skipped %s" % (e.name, path, name))
+                note("no fit of experiment '%s' in %s: skipped %s" % (e.name, path, Output.named(name)))
             elif not write_figure(identify_figures.fit_figure,
                                   identify_figures.experiment_view(identify, k), out_dir, name,
                                   written):
-                note("skipped %s (its data are missing)" % name)
+                note("skipped %s (its data are missing)" % Output.named(name))
     elif identify.fit is None:
-        note("no /identify/fit in %s: skipped fit.png" % path)
+        note("no /identify/fit in %s: skipped %s" % (path, Output.named("fit.png")))
     elif not write_figure(identify_figures.fit_figure, identify, out_dir, "fit.png",
                           written):
-        note("skipped fit.png (its data are missing)")
+        note("skipped %s (its data are missing)" % Output.named("fit.png"))
     plot_traces(identify, out_dir, written)
     failed = identify.failed_note()
     if failed:
@@ -134,7 +150,7 @@ def plot_identify(identify, path, out_dir, written):
 def plot_profile(profile, path, out_dir, written):
     if not write_figure(profile_figures.profiles_figure, profile, out_dir, "profiles.png",
                         written):
-        note("skipped profiles.png (no profile points in %s)" % path)
+        note("skipped %s (no profile points in %s)" % (Output.named("profiles.png"), path))
     failed = profile.failed_note()
     if failed:
         note(failed)
@@ -143,11 +159,27 @@ def plot_profile(profile, path, out_dir, written):
 def main(argv=None):
     p = Parser(prog="attain plot",
                description="Plot an attain sweep, parameter sweep, identification or "
-                           "profile results file (HDF5) as PNG figures.")
+                           "profile results file (HDF5) as figures (PNG, SVG or PDF), named "
+                           "<prefix>_<figure>.<format>; prints the files it wrote.")
     p.add_argument("input", help="results file written by `attain sweep`, "
                                  "`attain identify` or `attain profile` (HDF5)")
-    p.add_argument("-o", "--output", required=True, help="directory for the PNG files")
+    p.add_argument("-o", "--output", required=True, help="directory for the figures")
+    p.add_argument("--format", default="png", choices=("png", "svg", "pdf"),
+                   help="the figures' file format (default png)")
+    p.add_argument("--dpi", type=int, default=None,
+                   help="resolution of a PNG in dots per inch, 30 to 1200 (default %d)" % DPI)
+    p.add_argument("--prefix", default=None,
+                   help="start of every figure's file name (default: the results file's name "
+                        "without .h5, so that several files can share a folder)")
     args = p.parse_args(argv)
+    if args.dpi is not None and not 30 <= args.dpi <= 1200:
+        fail("--dpi: %d is not between 30 and 1200" % args.dpi, 2)
+    stem = os.path.basename(args.input)
+    stem = stem[:-3] if stem.endswith(".h5") else stem
+    Output.stem = args.prefix if args.prefix is not None else stem
+    if "/" in Output.stem or Output.stem in (".", ".."):
+        fail("--prefix: %r cannot start a file name" % Output.stem, 2)
+    Output.format, Output.dpi = args.format, args.dpi
 
     if not os.path.isfile(args.input):
         fail("cannot read %s: no such file" % args.input, 2)

@@ -108,8 +108,9 @@ class LinkRefused(Exception):
     """A figure's path is a symbolic link: no figure is written through one."""
 
 
-def save(fig, out_dir, name):
-    """Write fig as out_dir/name (PNG); returns the path. A symbolic link there is
+def save(fig, out_dir, name, format="png", dpi=None):
+    """Write fig as out_dir/name (PNG, SVG or PDF; dpi for a PNG, default DPI); returns
+    the path. A symbolic link there is
     refused (LinkRefused), its target untouched; O_NOFOLLOW, so a link planted after
     the check is not followed either."""
     path = os.path.join(out_dir, name)
@@ -123,7 +124,7 @@ def save(fig, out_dir, name):
             raise LinkRefused("%s is a symbolic link: attain writes no figure through a link" % path) from e
         raise
     with os.fdopen(fd, "wb") as f:
-        fig.savefig(f, dpi=DPI, format="png")
+        fig.savefig(f, dpi=dpi or DPI, format=format)
     return path
 
 
