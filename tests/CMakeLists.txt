@@ -19,7 +19,7 @@ endfunction()
 attain_test(models_test models/models_test.cpp models/observables_test.cpp LINKS attain_models)
 attain_test(engine_test engine/rk4_test.cpp engine/terminal_problem_test.cpp engine/optimizer_test.cpp engine/jet_test.cpp
             LINKS attain_models)
-attain_test(cli_test cli/cli_test.cpp LINKS attain_hdf5)
+attain_test(cli_test cli/cli_test.cpp LINKS attain_hdf5 nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE ATTAIN_BINARY="$<TARGET_FILE:attain>" ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test attain)
 attain_test(sweeps_test sweeps/time_sweep_test.cpp sweeps/bracket_test.cpp sweeps/campaign_test.cpp sweeps/polish_test.cpp

@@ -11,6 +11,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/sweep_answer.hpp"
 #include "io/cli/run_options.hpp"
 #include "io/cli/policy_report.hpp"
 #include "io/cli/trace_report.hpp"
@@ -49,7 +50,12 @@ json sweep_summary(const store::SweepFile& file) {
   const store::SweepAttributes& s = file.sweep;
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   j["reached"] = s.reached;
-  j["tau_star"] = num(s.tau_star);
+  // The answer first: the polished τ* where certified, else the grid's (named so).
+  // (From the file's answer attributes; a file older than them: from its polish.)
+  const bool certified = file.polished && file.polished->polished && file.polished->certificate.certified;
+  j["tau_star"] = num(!s.answer.empty() ? s.answer_tau_star : certified ? file.polished->tau : s.tau_star);
+  j["tau_star_source"] = !s.answer.empty() ? s.answer : s.reached ? answer_source(certified) : "not reached";
+  j["grid_tau_star"] = num(s.tau_star);
   j["bracket"] = {num(s.bracket_lo), num(s.bracket_hi)};
   j["phi_min"] = num(s.phi_min);
   j["tau_at_phi_min"] = num(s.tau_at_phi_min);
@@ -113,7 +119,11 @@ void print_sweep(const json& j) {
   std::cout << "sweep of " << j["model"].get<std::string>() << " (" << j["strategy"].get<std::string>() << ", "
             << j["method"].get<std::string>() << "; attain " << j["attain_version"].get<std::string>() << ", "
             << j["created_utc"].get<std::string>() << ")\n";
-  std::cout << "  " << j["message"].get<std::string>() << '\n';
+  const bool certified = j.contains("polished") && j["polished"].value("certified", false);
+  std::cout << "  "
+            << answer_first(j["message"].get<std::string>(), certified,
+                            certified ? j["polished"]["tau_star"].get<double>() : std::nan(""))
+            << '\n';
   if (!j["reached"].get<bool>())
     std::cout << "  m0 = " << j["phi_min"] << " (least distance to the target), at tau0 = " << j["tau_at_phi_min"]
               << '\n';

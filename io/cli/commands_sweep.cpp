@@ -17,6 +17,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/sweep_answer.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/memory_guard.hpp"
 #include "io/cli/model_libraries.hpp"
@@ -87,7 +88,8 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
                    const OptimalTrajectory* below, const PolishResult& polished, double seconds, int threads) {
   const ModelInfo& info = s.config.problem.model->info();
   std::ostream& std_cout = os;
-  std_cout << s.model << ": " << o.message << '\n';
+  std_cout << s.model << ": "
+           << answer_first(o.message, polished.polished && polished.certificate.certified, polished.tau) << '\n';
   if (opt != nullptr) {
     for (int c = 0; c < info.num_controls(); ++c) {
       std_cout << "  " << info.controls[c].name << ": " << opt->switching_times[c].size() << " switch(es)";

@@ -1,6 +1,8 @@
 // The CLI as a user meets it: exit codes and messages for good and bad input.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -148,6 +150,23 @@ TEST(CliSweep, WritesAResultsFileWithTheDocumentedLayout) {
     EXPECT_EQ(certified, 1);
     EXPECT_TRUE(p.nameExists("switching_times/u"));
     EXPECT_NE(r.output.find("polished: tau* = 2.000000000"), std::string::npos) << r.output;
+    // The answer first: the certified τ*, in the summary's first line, the file and
+    // show --json, with the grid's named beside it.
+    double answer = 0;
+    g.openAttribute("answer_tau_star").read(H5::PredType::NATIVE_DOUBLE, &answer);
+    EXPECT_EQ(answer, polished);
+    std::string source;
+    g.openAttribute("answer").read(g.openAttribute("answer").getStrType(), source);
+    EXPECT_EQ(source, "polished and certified");
+    EXPECT_EQ(r.output.rfind("double_integrator: the target is reached: tau* = 2.000000000 (polished and certified; "
+                             "the grid's ",
+                             0),
+              0u)
+        << r.output;
+    const nlohmann::json j = nlohmann::json::parse(attain::test::run_attain("show " + out + " --json", false).output);
+    EXPECT_EQ(j["tau_star"].get<double>(), polished);
+    EXPECT_EQ(j["tau_star_source"], "polished and certified");
+    EXPECT_EQ(j["grid_tau_star"].get<double>(), tau_star);
   }
   H5::DataSet controls = g.openDataSet("controls");
   hsize_t dims[3];

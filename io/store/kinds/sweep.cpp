@@ -84,6 +84,12 @@ const AttributeSchema<SweepAttributes>& sweep_attributes_schema() {
         attr<A>("bracket_hi", "the final bracket's upper end (reached)", &A::bracket_hi),
         attr<A>("optimal_task", "the task at tau* (or tau0), whose control is /sweep/optimal", &A::optimal_task),
         attr<A>("message", "the outcome in words", &A::message),
+        attr<A>("answer_tau_star",
+                "the answer: the polished tau* where its certificate holds, else the grid's tau_star (NaN: not "
+                "reached)",
+                &A::answer_tau_star),
+        attr<A>("answer", "where answer_tau_star comes from: polished and certified, the grid's, or not reached",
+                &A::answer),
     };
     // The settings, nested: each of their attributes on the same group.
     for (const Attribute<SweepSettings>& a : sweep_settings_schema("points")) s.push_back(nested(a, &A::settings));
@@ -253,11 +259,15 @@ void write_sweep_file(const std::string& path, const TimeSweepConfig& config, co
   a.optimal_task = outcome.optimal_task;
   a.message = outcome.message;
   a.settings = sweep_settings(config);
-  write_attributes(g, sweep_attributes_schema(), a);
 
   if (optimal != nullptr) write_trajectory(file, "/sweep/optimal", *optimal, info);
   if (below != nullptr) write_trajectory(file, "/sweep/optimal_below", *below, info);
   const SweepFileEnd last = end();
+  // Written once the polish is known: the answer is its τ* where it is certified.
+  const bool certified = last.polished != nullptr && last.polished->polished && last.polished->certificate.certified;
+  a.answer = !outcome.reached ? "not reached" : certified ? "polished and certified" : "the grid's";
+  a.answer_tau_star = !outcome.reached ? SweepAttributes::kNaN : certified ? last.polished->tau : outcome.tau_star;
+  write_attributes(g, sweep_attributes_schema(), a);
   write_provenance(root, "sweep", info, spec.text, spec.path, last.run, attribute_entries(sweep_problem_schema()));
   if (last.polished != nullptr) {
     write_polished(file, *last.polished, info);

@@ -57,6 +57,9 @@ struct SweepAttributes {
   double phi_min = kNaN, tau_at_phi_min = kNaN, bracket_lo = kNaN, bracket_hi = kNaN;
   int optimal_task = -1;
   std::string message;
+  // The answer: the polished τ* where its certificate holds, else the grid's tau_star.
+  double answer_tau_star = kNaN;
+  std::string answer;  // "polished and certified", "the grid's" or "not reached" ("": an older file)
   SweepSettings settings;
 };
 const AttributeSchema<SweepAttributes>& sweep_attributes_schema();
