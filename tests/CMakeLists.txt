@@ -76,6 +76,11 @@ add_test(NAME attribute_layouts
           --specs ${PROJECT_SOURCE_DIR}/specs --docs ${PROJECT_SOURCE_DIR}/docs/results.md)
 set_tests_properties(attribute_layouts PROPERTIES TIMEOUT 300)
 # The plot package's readers and figure functions on small synthetic results files.
+# Every output block README.md prints (after its "<!-- output of: … -->" marker) is what
+# those commands print now; --write puts the new numbers in.
+add_test(NAME readme_outputs
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/readme_test.py --attain $<TARGET_FILE:attain>)
+set_tests_properties(readme_outputs PROPERTIES TIMEOUT 300)
 add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/plot_unit_test.py)
 set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
 # pyPESTO's own reader and plots on every shipped identification's file (pyPESTO 0.6.0
