@@ -78,6 +78,7 @@ add_library(attain_cli
   cli/commands_policy.cpp
   cli/commands_profile.cpp
   cli/commands_show.cpp
+  cli/commands_export.cpp
   cli/trace_report.cpp
   cli/commands_identify.cpp
   cli/identify_report.cpp

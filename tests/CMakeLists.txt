@@ -81,6 +81,11 @@ set_tests_properties(attribute_layouts PROPERTIES TIMEOUT 300)
 add_test(NAME readme_outputs
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/readme_test.py --attain $<TARGET_FILE:attain>)
 set_tests_properties(readme_outputs PROPERTIES TIMEOUT 300)
+# attain export of a file of each kind: every CSV column equals the dataset it names.
+add_test(NAME export_round_trip
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/export_test.py --attain $<TARGET_FILE:attain>
+          --specs ${PROJECT_SOURCE_DIR}/specs)
+set_tests_properties(export_round_trip PROPERTIES TIMEOUT 300)
 add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/plot_unit_test.py)
 set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
 # pyPESTO's own reader and plots on every shipped identification's file (pyPESTO 0.6.0

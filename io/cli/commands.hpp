@@ -11,6 +11,7 @@ void add_models_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_show_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_policy_command(CLI::App& app);
 void add_profile_command(CLI::App& app);
 void add_plot_command(CLI::App& app);

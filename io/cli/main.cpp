@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   attain::cli::add_sweep_command(app);
   attain::cli::add_identify_command(app);
   attain::cli::add_show_command(app);
+  attain::cli::add_export_command(app);
   attain::cli::add_policy_command(app);
   attain::cli::add_profile_command(app);
   attain::cli::add_plot_command(app);
