@@ -26,7 +26,9 @@ std::vector<double> bang_bang_control(const std::vector<ControlArcs>& controls, 
         const double overlap = std::min(end, t1) - std::max(begin, t0);
         if (overlap > 0.0) sum += overlap * (a.arcs[k] == '+' ? upper[c] : lower[c]);
       }
-      u[static_cast<std::size_t>(j) * m + c] = sum / dt;
+      // The mean of bound values lies between the bounds; clamped, its round-off does
+      // not put it 2e-16 outside them (which `simulate --controls` would report).
+      u[static_cast<std::size_t>(j) * m + c] = std::clamp(sum / dt, lower[c], upper[c]);
     }
   }
   return u;

@@ -107,6 +107,26 @@ TEST_F(ShippedGrid, PolicyInterpolatesWithinOneStructureAndSaysHowCloseItGets) {
   const json nearest = policy("--at x0.x1=1.2 --at x0.x2=0.25 --nearest");
   EXPECT_EQ(nearest["method"], "nearest");
   EXPECT_LT(miss, 0.1 * nearest["simulated"]["phi"].get<double>()) << r.dump() << nearest.dump();
+  // Its control, as --csv writes it, stays within the bounds [-1, 1] (a mean of bound
+  // values over an interval, whose round-off put it 2e-16 outside): simulate takes it
+  // without a warning.
+  const std::string csv = temp_path("interpolated.csv");
+  policy("--at x0.x1=1.2 --at x0.x2=0.25 --csv " + csv);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // the header
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const double u = std::stod(line);
+    EXPECT_LE(std::abs(u), 1.0) << "row " << rows << ": " << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 200);
+  const CliRun sim = run("simulate double_integrator --x0 1.2,0.25 --tau " + std::to_string(r["tau"].get<double>()) +
+                         " -N 200 --controls " + csv + " -o /dev/null");
+  EXPECT_EQ(sim.status, 0) << sim.output;
+  EXPECT_EQ(sim.output.find("outside the model's bounds"), std::string::npos) << sim.output;
+  fs::remove(csv);
 }
 
 TEST_F(ShippedGrid, PolicyRefusesToInterpolateAcrossAChangeOfStructureAndSaysWhere) {
