@@ -139,8 +139,12 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
       }
       return t;
     };
+    // J's resolution (Step 6.iii's δ): a step whose first-order decrease is below it
+    // cannot be told from no step.
+    const double resolution = options.cost_change_tolerance * std::max(std::abs(J), 1.0);
+    const double first_step = alpha;
     std::vector<Trial> pts{eval(alpha), eval(2.0 * alpha)};  // ascending in α
-    double smallest_step = alpha;
+    const double first_cost = pts[0].cost;
     if (pts[0].cost <= pts[1].cost || !(pts[1].cost < J)) {
       // The minimum lies below 2α (or 2α does not lower J): halve until a trial
       // lowers J and the one below it is higher. A rise between two trials that
@@ -149,8 +153,8 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
       for (int k = 0; k < 60; ++k) {
         pts.insert(pts.begin(), eval(0.5 * pts.front().alpha));
         if (pts[0].cost > pts[1].cost && pts[1].cost < J) break;
+        if (!(best.cost < J) && -slope * pts.front().alpha <= resolution) break;  // below J's resolution
       }
-      smallest_step = pts.front().alpha;
       if (pts.size() < 4) pts.insert(pts.begin(), Trial{0.0, J});
       pts.resize(4);
     } else {
@@ -166,10 +170,14 @@ OptimizerSummary minimize_thesis_cg(BoxObjective& objective, const std::vector<d
     if (std::isfinite(a_star) && a_star > pts[0].alpha && a_star < pts[3].alpha) eval(a_star);
     if (!(best.cost < J)) {
       if (just_restarted || restart) {
-        // Steps down to smallest_step lowered nothing: if even the first-order
-        // decrease there is below Step 6.iii's δ, J cannot change by more than δ
-        // along −g, which is that step's convergence (round-off at a minimum).
-        if (-slope * smallest_step <= options.cost_change_tolerance * std::max(std::abs(J), 1.0)) {
+        // No step along −g lowered J. The parabola through J, the slope and the first
+        // trial (a step of the problem's own scale: the previous one, or 1 % of the
+        // largest component) has its curvature c > 0 (the trial did not lower J), and
+        // promises at most slope²/(2c). Within J's resolution, J cannot change by more
+        // than Step 6.iii's δ along −g: that step's convergence, at round-off. Above it,
+        // a gradient that no step follows is a failure (a wrong gradient, a noisy cost).
+        const double curvature = 2.0 * (first_cost - J - slope * first_step) / (first_step * first_step);
+        if (std::isfinite(first_cost) && curvature > 0.0 && slope * slope / (2.0 * curvature) <= resolution) {
           summary.reason = StopReason::kCostChange;
           break;
         }

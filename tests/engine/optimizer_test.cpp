@@ -126,6 +126,23 @@ TEST(ThesisCg, HalvesOnPastARiseThatLowersNothing) {
   EXPECT_LT(std::abs(g[0]), 1e-4) << "x = " << x[0];
 }
 
+// A gradient of the wrong sign: no step along −g lowers J, and that is a failure to
+// report, not the round-off convergence of a search that found nothing to lower.
+TEST(ThesisCg, AGradientNoStepFollowsIsALineSearchFailure) {
+  class Wrong final : public BoxObjective {
+   public:
+    double cost(const double* x) override { return (x[0] - 0.5) * (x[0] - 0.5); }
+    double cost_gradient(const double* x, double* g) override {
+      g[0] = -2.0 * (x[0] - 0.5);  // the sign turned
+      return cost(x);
+    }
+  } f;
+  std::vector<double> x{0.0};
+  const auto s = minimize_thesis_cg(f, {-1.0}, {1.0}, x, OptimizerOptions{});
+  EXPECT_EQ(s.reason, StopReason::kLineSearchFailure) << to_string(s.reason);
+  EXPECT_FALSE(is_converged(s.reason));
+}
+
 // An ill-conditioned valley (curvatures 1 … 1e4) that is not quadratic: steepest
 // descent needs tens of thousands of iterations, conjugate directions restarted
 // every n iterations a few dozen. Catches a CG that restarts at every iteration
