@@ -116,8 +116,8 @@ Table trace_table(const H5::H5File& f, const std::string& kind, const H5::Group&
   if (!ids.empty()) {
     try {
       fields = store::read_task_trace(f, kind, ids.front()).fields;
-    } catch (const std::exception&) {
-      fields.clear();  // the names are a convenience: numbered columns instead
+    } catch (...) {  // an H5::Exception too: the names are a convenience, numbered columns instead
+      fields.clear();
     }
   }
   if (fields.size() != dims[1]) {
@@ -267,6 +267,10 @@ void run_export(const ExportOptions& o) {
     collect(f, probe.kind, "/", tables, left_out);
     return 0;
   });
+  // Names made from group paths can meet (/a_b and /a/b): the later ones are numbered.
+  std::map<std::string, int> seen;
+  for (Table& t : tables)
+    if (const int n = seen[t.name]++; n > 0) t.name += "_" + std::to_string(n + 1);
   if (o.as_json) {
     json j = {{"kind", probe.kind}, {"file", o.file}, {"tables", json::object()}, {"left_out", left_out}};
     for (const Table& t : tables) j["tables"][t.name] = json_of(t);
@@ -285,7 +289,8 @@ void run_export(const ExportOptions& o) {
     std::cout << path << '\n';
   }
   if (!left_out.empty()) {
-    std::cerr << "attain: not exported (more than two dimensions; read them from the HDF5 file):";
+    std::cerr << "attain: not exported (not a column: more than two dimensions, a scalar, or a 2-D or compound "
+                 "type; read them from the HDF5 file):";
     for (const std::string& s : left_out) std::cerr << ' ' << s;
     std::cerr << '\n';
   }

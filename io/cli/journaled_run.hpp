@@ -125,11 +125,11 @@ class InterruptReport {
   void say(std::size_t rows_held, const std::string& ranks_gone = "") {
     if (said_.exchange(true)) return;
     const int signal = interrupt_signal();
+    const bool early = !ranks_gone.empty();  // from the coordinator, before the run wound down
     std::cerr << "attain: stopped by " << signal_name(signal);
-    if (ranks_ > 1)
+    if (ranks_ > 1 && early)
       std::cerr << " (how mpirun stops every rank when one of them dies or the job is cancelled): " << ranks_gone;
-    std::cerr << "; the journal '" << journal_path_ << "' holds " << (ranks_gone.empty() ? "" : "at least ")
-              << rows_held
+    std::cerr << "; the journal '" << journal_path_ << "' holds " << (early ? "at least " : "") << rows_held
               << " finished task(s) (those under way are solved again); continue with: " << resume_command_line(ranks_)
               << std::endl;
   }
@@ -243,7 +243,8 @@ class JournaledCommand {
     if constexpr (!std::is_same_v<Server, OneProcessOnly>) {
       remote = ranks_->remote();
       ranks_->set_on_stop([&](const std::string& ranks_gone) {
-        if (interrupt_signal() != 0) report.say(journal_->rows(), ranks_gone);
+        if (interrupt_signal() != 0)
+          report.say(journal_->rows_flushed(), ranks_gone);  // flushed: mpirun's SIGKILL may come
       });
     }
     auto outcome = run_journaled(

@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
     std::cerr << "attain: error: " << what << "\nRun 'attain --help' (or 'attain COMMAND --help') for the options.\n";
     return attain::cli::kExitInputError;
   } catch (const attain::cli::ExitCode& e) {
+    // A stop that left batches out on other ranks: abort the job (MPI_Finalize would
+    // wait for workers blocked sending rows nobody will receive).
+    if (attain::mpi::Session::work_left_behind()) attain::mpi::Session::abort(e.code);
     return e.code;
   } catch (const attain::InputError& e) {
     std::cerr << "attain: error: " << e.what() << '\n';

@@ -1,5 +1,7 @@
 #include "io/models/model_builder.hpp"
 
+#include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -62,6 +64,7 @@ double compile_timeout_seconds() {
 }
 
 constexpr int kTimedOut = -2;
+constexpr int kInterrupted = -3;
 
 std::string seconds_text(double s) {
   std::ostringstream o;
@@ -70,17 +73,25 @@ std::string seconds_text(double s) {
 }
 
 // Runs argv with stdout and stderr to `log`; returns the exit status (-1: could not
-// start; kTimedOut: stopped after timeout_seconds). The compiler runs in a process
-// group of its own, so that the driver's cc1plus goes with it when it is stopped; a
-// SIGINT or SIGTERM to attain meanwhile stops the compile, then attain, as before.
+// start; kTimedOut: stopped after timeout_seconds; kInterrupted: stopped by a SIGINT or
+// SIGTERM to attain, which then ends attain as the signal's own action does). The
+// compiler runs in a process group of its own, so that the driver's cc1plus goes with
+// it when it is stopped; a signal attain ignores (nohup) stays ignored.
 int run(const std::vector<std::string>& argv, const std::string& log, double timeout_seconds) {
+  // Everything the child needs, made before fork: it may only call async-signal-safe
+  // functions (attain's other threads held locks at the fork).
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   struct sigaction catcher {
   }, old_int{}, old_term{};
   catcher.sa_handler = on_compile_signal;
   sigemptyset(&catcher.sa_mask);
   g_compile_interrupted = 0;
-  sigaction(SIGINT, &catcher, &old_int);
-  sigaction(SIGTERM, &catcher, &old_term);
+  sigaction(SIGINT, nullptr, &old_int);
+  sigaction(SIGTERM, nullptr, &old_term);
+  if (old_int.sa_handler != SIG_IGN) sigaction(SIGINT, &catcher, nullptr);
+  if (old_term.sa_handler != SIG_IGN) sigaction(SIGTERM, &catcher, nullptr);
   const auto restore = [&] {
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
@@ -92,40 +103,41 @@ int run(const std::vector<std::string>& argv, const std::string& log, double tim
   }
   if (pid == 0) {
     setpgid(0, 0);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    FILE* out = std::freopen(log.c_str(), "w", stdout);
-    if (out == nullptr || dup2(fileno(stdout), STDERR_FILENO) < 0) _exit(127);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // attain killed outright: the driver goes too
+    signal(SIGINT, old_int.sa_handler == SIG_IGN ? SIG_IGN : SIG_DFL);
+    signal(SIGTERM, old_term.sa_handler == SIG_IGN ? SIG_IGN : SIG_DFL);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0 || dup2(fd, STDERR_FILENO) < 0) _exit(127);
     execvp(args[0], args.data());
-    std::fprintf(stderr, "cannot run %s\n", args[0]);
     _exit(127);
   }
   setpgid(pid, pid);  // also here: whichever of the two runs first
   const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
+  int status = 0, outcome = 0;
   for (;;) {
     const pid_t done = waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
     if (done < 0 && errno != EINTR) {
-      restore();
-      return -1;
+      outcome = -1;
+      break;
     }
     const bool late = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_seconds;
     if (late || g_compile_interrupted != 0) {
       kill(-pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      restore();
-      if (g_compile_interrupted != 0) raise(g_compile_interrupted);  // attain ends as the signal asks
-      return kTimedOut;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      outcome = g_compile_interrupted != 0 ? kInterrupted : kTimedOut;
+      break;
     }
     timespec pause{0, 10'000'000};
     nanosleep(&pause, nullptr);
   }
   restore();
-  if (g_compile_interrupted != 0) raise(g_compile_interrupted);
+  if (g_compile_interrupted != 0) {
+    raise(g_compile_interrupted);  // the signal's own action, now restored (it ends attain unless handled)
+    return kInterrupted;
+  }
+  if (outcome != 0) return outcome;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -180,6 +192,7 @@ void build_library(const std::string& source, const std::string& output, std::st
   const int status = run(cmd, log, limit);
   if (status != 0) {
     fs::remove(tmp, ec);
+    if (status == kInterrupted) throw CompileError("'" + source + "': the compile was stopped by a signal");
     if (status == kTimedOut)
       throw CompileError("'" + source + "' was still compiling after " + seconds_text(limit) +
                          " s, the limit (ATTAIN_COMPILE_TIMEOUT): stopped; make the model smaller, or allow longer");

@@ -38,6 +38,7 @@ class Transport {
 
  private:
   RunLayout layout_;
+  std::vector<std::string> boots_;  // per rank: its machine's boot id (ranks_gone)
   std::vector<std::chrono::steady_clock::time_point> since_;
   double timeout_seconds_ = 3600.0;
 };
@@ -152,8 +153,11 @@ class Coordinator final : public campaign::RemoteSolver<Row> {
         std::vector<int> busy;
         for (int rank = 1; rank < layout.ranks; ++rank)
           if (!in_flight[rank].empty()) busy.push_back(rank);
-        if (stopping_since && std::chrono::steady_clock::now() - *stopping_since > std::chrono::milliseconds(250))
+        if (stopping_since && !busy.empty() &&
+            std::chrono::steady_clock::now() - *stopping_since > std::chrono::milliseconds(250)) {
           busy.clear();
+          Session::left_work_behind();
+        }
         if (busy.empty() && local_idle && nothing_pending && rows.empty()) {
           std::lock_guard lock(mutex);
           if (local_rows.empty() && !local_busy && pending.empty()) break;

@@ -24,12 +24,22 @@ enum Tag { kHello = 1, kBatch = 2, kRows = 3, kStop = 4 };
 bool g_active = false;
 int g_rank = 0, g_size = 1;
 bool g_released = false;
+bool g_work_left_behind = false;
 
 // Started by a launcher (mpirun, srun) that set up a world of ranks?
 bool launched_by_mpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "SLURM_STEP_ID"})
     if (std::getenv(v) != nullptr) return true;
   return false;
+}
+
+// This boot of this machine: two nodes (containers) may share a host name, and a pid
+// means something only on its own machine.
+std::string boot_id() {
+  std::ifstream in("/proc/sys/kernel/random/boot_id");
+  std::string id;
+  std::getline(in, id);
+  return id;
 }
 
 std::string host_name() {
@@ -103,6 +113,9 @@ void Session::release_workers() {
   for (int r = 1; r < g_size; ++r) send_bytes(r, kStop, "");
 }
 
+void Session::left_work_behind() { g_work_left_behind = true; }
+bool Session::work_left_behind() { return g_work_left_behind; }
+
 void Session::abort(int code) {
   if (g_active) MPI_Abort(MPI_COMM_WORLD, code);
   std::_Exit(code);
@@ -118,6 +131,7 @@ void serve(int threads, const std::function<std::string(const std::vector<std::s
   hello.i64(threads);
   hello.str(host_name());
   hello.i64(static_cast<std::int64_t>(getpid()));
+  hello.str(boot_id());
   send_bytes(0, kHello, hello.bytes());
   for (;;) {
     MPI_Status status;
@@ -139,6 +153,8 @@ Transport::Transport() {
   layout_.hosts[0] = host_name();
   layout_.pids.assign(g_size, 0);
   layout_.pids[0] = static_cast<long>(getpid());
+  boots_.assign(g_size, "");
+  boots_[0] = boot_id();
   since_.assign(g_size, std::chrono::steady_clock::now());
   for (int k = 1; k < g_size; ++k) {
     MPI_Status status;
@@ -150,6 +166,7 @@ Transport::Transport() {
     layout_.threads[status.MPI_SOURCE] = static_cast<int>(r.i64());
     layout_.hosts[status.MPI_SOURCE] = r.str();
     layout_.pids[status.MPI_SOURCE] = static_cast<long>(r.i64());
+    boots_[status.MPI_SOURCE] = r.str();
   }
 }
 
@@ -170,7 +187,7 @@ std::string Transport::ranks_gone() const {
   std::string gone, elsewhere;
   int dead = 0;
   for (int r = 1; r < layout_.ranks; ++r) {
-    if (layout_.hosts[r] != layout_.hosts[0]) {
+    if (layout_.hosts[r] != layout_.hosts[0] || boots_[r] != boots_[0] || boots_[0].empty()) {
       elsewhere += (elsewhere.empty() ? "" : ", ") + std::to_string(r) + " (" + layout_.hosts[r] + ")";
       continue;
     }

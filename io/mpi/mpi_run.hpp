@@ -38,6 +38,11 @@ class Session {
   static void release_workers();
   // Leaves the job at once with this code (a rank that failed or fell silent).
   [[noreturn]] static void abort(int code);
+  // Rank 0 left batches unanswered on other ranks (a stop): their rows may still come,
+  // and a worker blocked sending them never takes its stop, so the job must end by
+  // abort(), not by MPI_Finalize.
+  static void left_work_behind();
+  [[nodiscard]] static bool work_left_behind();
 };
 
 // What rank 0 records of a run across ranks, for the results file.

@@ -41,6 +41,8 @@ int Session::rank() { return 0; }
 int Session::size() { return 1; }
 void Session::release_workers() {}
 void Session::abort(int code) { std::_Exit(code); }
+void Session::left_work_behind() {}
+bool Session::work_left_behind() { return false; }
 
 void serve(int /*threads*/, const std::function<std::string(const std::vector<std::string>&)>& /*solve_batch*/) {
   no_ranks();

@@ -98,6 +98,8 @@ class Journal {
 
   // The rows it holds: the initial ones and those appended since (queued or written).
   [[nodiscard]] std::size_t rows() const noexcept { return held_.load(std::memory_order_relaxed); }
+  // The rows already in the file, flushed: what a kill now would leave. Any thread.
+  [[nodiscard]] std::size_t rows_flushed() const noexcept { return flushed_.load(std::memory_order_acquire); }
 
   [[nodiscard]] const std::string& path() const noexcept { return path_; }
 
@@ -230,6 +232,7 @@ class Journal {
     write_column(schema_.front(), rows, rows_);
     check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the journal");
     rows_ += rows.size();
+    flushed_.store(static_cast<std::size_t>(rows_), std::memory_order_release);
   }
 
   herr_t close_file() {
@@ -244,6 +247,7 @@ class Journal {
   hid_t file_ = -1;
   hsize_t rows_ = 0;                               // written, by the writer thread
   std::atomic<std::size_t> held_;                  // initial + appended (rows())
+  std::atomic<std::size_t> flushed_{0};            // written and flushed (rows_flushed())
   std::map<std::string, hsize_t> items_;           // per ragged column, items written
   std::unique_ptr<BackgroundWriter<Row>> writer_;  // last: its thread uses everything above
 };

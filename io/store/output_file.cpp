@@ -32,9 +32,13 @@ void refuse_output_over_inputs(const std::string& output, const std::vector<std:
 }
 
 void write_text_output(const std::string& path, const std::string& text, const std::string& option) {
-  struct stat st {};
-  const bool link = ::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
-  const int fd = link ? -1 : ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  struct stat st {
+  }, target{};
+  // A link to a terminal, pipe or device (/dev/stdout) is no file to destroy: followed.
+  const bool stream = ::stat(path.c_str(), &target) == 0 && (S_ISCHR(target.st_mode) || S_ISFIFO(target.st_mode));
+  const bool link = !stream && ::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
+  const int fd =
+      link ? -1 : ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | (stream ? 0 : O_NOFOLLOW) | O_CLOEXEC, 0644);
   if (link || (fd < 0 && errno == ELOOP))
     throw InputError(option, "'" + path +
                                  "' is a symbolic link: attain writes no output through a link (its target "

@@ -4,7 +4,8 @@ sweep, an identification, a study of two experiments, a profile): every exported
 column equals the file's dataset it names (read with h5py: its `sources` in --json), bit
 for bit (17 digits), a trace row by row with its task's id; the CSV files equal the JSON;
 every dataset of at most two dimensions outside pyPESTO's groups and the layout tables is
-exported; and --csv onto the results file itself, or neither --csv nor --json, is refused.
+exported; --csv into the folder that holds the results file is fine (no table is named
+like it), and neither --csv nor --json, or a file that is not there, is refused.
 
     /usr/bin/python3 tests/system/export_test.py --attain build/attain --specs specs
 """

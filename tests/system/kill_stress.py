@@ -60,6 +60,7 @@ def main():
         full = time.time() - t0
         with_rows = identical = 0
         sent = {sig: 0 for sig in signals}
+        clean = {}
         problems = []
         for k in range(a.kills):
             sig = signals[k % len(signals)]
@@ -70,6 +71,8 @@ def main():
             p.send_signal(sig)
             _, err = p.communicate()
             sent[sig] += 1
+            if p.returncode == 128 + sig:
+                clean[sig] = clean.get(sig, 0) + 1
             if sig != signal.SIGKILL and p.returncode not in (128 + sig, -sig, 0):
                 problems.append("stop %d (%s): exit %d: %s" % (k, sig.name, p.returncode, err[-300:]))
             if sig != signal.SIGKILL and p.returncode == 128 + sig and "continue with: " not in err:
@@ -86,6 +89,11 @@ def main():
             else:
                 problems.append("stop %d (%s): the resumed file differs: %s" % (k, sig.name, c.stdout[-300:]))
             os.remove(out)
+        # A handled signal must have been seen at least once per signal: a run that
+        # ignored them, or died of them every time, would pass the rest.
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            if not clean.get(sig):
+                problems.append("no stop by %s ended with exit %d (the journaled run's handler)" % (sig.name, 128 + sig))
         ok = not problems and with_rows > 0
         print("%s: %d stops (%s), %d resumed from a journal, %d identical to the uninterrupted run%s"
               % (name, a.kills, ", ".join("%d by %s" % (n, sig.name) for sig, n in sent.items()), with_rows,

@@ -42,7 +42,8 @@ def comparable(line):
     line = TIME.sub("T", line)
     fields = line.split()
     if len(fields) >= 7 and all(NUMBER.fullmatch(f) for f in fields[:6]) and re.match(r"^\s+\d", line):
-        line = line.replace(fields[5], "T", 1)  # iter cost grad step evals [thread s] ...
+        fields[5] = "T"  # iter cost grad step evals [thread s] ...: by position, not by value
+        line = " ".join(fields)
     return line
 
 
