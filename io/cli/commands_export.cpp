@@ -54,6 +54,11 @@ struct Table {
   std::vector<Column> columns;
 };
 
+// The datasets that name a group's rows (its first column, and a trace's task id).
+bool is_row_id(const std::string& name) {
+  return name == "task_id" || name == "start_id" || name == "point_id" || name == "point";
+}
+
 bool skipped_group(const std::string& path) {
   return path == "/optimization" || path == "/problem" || path == "/profiling";
 }
@@ -149,6 +154,7 @@ void collect(const H5::H5File& f, const std::string& kind, const std::string& pa
   if (skipped_group(path)) return;
   const H5::Group g = f.openGroup(path);
   std::map<hsize_t, std::vector<std::string>> by_rows;  // first dimension -> dataset names, in file order
+  std::map<std::string, std::vector<hsize_t>> shape;    // each kept dataset's dimensions
   std::vector<std::string> subgroups;
   const bool traced = g.nameExists("trace") && g.nameExists("trace_offsets");
   for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
@@ -169,7 +175,8 @@ void collect(const H5::H5File& f, const std::string& kind, const std::string& pa
       left_out.push_back(path + (path == "/" ? "" : "/") + name);
       continue;
     }
-    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    std::vector<hsize_t>& dims = shape[name];
+    dims.resize(static_cast<std::size_t>(rank));
     space.getSimpleExtentDims(dims.data());
     by_rows[dims[0]].push_back(name);
   }
@@ -177,27 +184,19 @@ void collect(const H5::H5File& f, const std::string& kind, const std::string& pa
   // each other set adds the shortest of its datasets' names (optimal's `u`: the control).
   const auto is_main = [&](const std::vector<std::string>& names) {
     if (by_rows.size() == 1) return true;
-    for (const char* key : {"t", "task_id", "start_id", "point_id", "point"})
-      if (std::find(names.begin(), names.end(), key) != names.end()) return true;
-    return false;
+    return std::any_of(names.begin(), names.end(), [](const std::string& n) { return n == "t" || is_row_id(n); });
   };
   for (auto& [rows, names] : by_rows) {
     // The rows' id first, the rest in the file's (alphabetical) order.
-    std::stable_partition(names.begin(), names.end(), [](const std::string& n) {
-      return n == "task_id" || n == "start_id" || n == "point_id" || n == "point";
-    });
+    std::stable_partition(names.begin(), names.end(), is_row_id);
     Table t;
     const std::string shortest = *std::min_element(
         names.begin(), names.end(), [](const std::string& a, const std::string& b) { return a.size() < b.size(); });
     t.name = table_name(path) + (is_main(names) ? "" : "_" + shortest);
     t.group = path;
     t.rows = rows;
-    for (const std::string& name : names) {
-      const H5::DataSpace space = g.openDataSet(name).getSpace();
-      std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
-      space.getSimpleExtentDims(dims.data());
-      for (Column& c : columns_of(g, name, dims)) t.columns.push_back(std::move(c));
-    }
+    for (const std::string& name : names)
+      for (Column& c : columns_of(g, name, shape[name])) t.columns.push_back(std::move(c));
     tables.push_back(std::move(t));
   }
   if (traced) tables.push_back(trace_table(f, kind, g, path));
