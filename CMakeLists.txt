@@ -19,6 +19,7 @@ option(ATTAIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ATTAIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ATTAIN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ATTAIN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; with ASan and UBSan, libFuzzer's coverage in io/)" OFF)
+option(ATTAIN_PYTHON "Build attain._core, the Python module's engine (pip install . sets it; python/)" OFF)
 option(ATTAIN_MPI "Also build attain-mpi, the runner across MPI ranks (mpirun -np R attain-mpi sweep|identify ...), when MPI (libopenmpi-dev) is found" ON)
 # A build folder configured before the option had its present name keeps its choice.
 if(DEFINED CACHE{ATTAIN_STATIC_HDF5} AND NOT DEFINED CACHE{ATTAIN_STATIC_LIBS})
@@ -27,6 +28,10 @@ endif()
 option(ATTAIN_STATIC_LIBS "Link HDF5, SUNDIALS, L-BFGS-B (with BLAS, LAPACK and the Fortran runtime), szip and zlib from Debian's static archives: every command starts faster" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Source names in the programs (__FILE__ of internal-error messages) relative to the tree,
+# so that an installation names no folder it was built in (the build folder's map last:
+# it may lie inside the sources, and the last match wins).
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/= -ffile-prefix-map=${CMAKE_BINARY_DIR}/=)
 if(ATTAIN_SANITIZE OR ATTAIN_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -129,8 +134,9 @@ endfunction()
 # Version and git commit, refreshed at every build (not only at configure time).
 add_custom_target(attain_version_header
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/attain_version.hpp
+          -DCMAKE_OUT=${CMAKE_BINARY_DIR}/generated/attainBuild.cmake
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
-  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/attain_version.hpp)
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/attain_version.hpp ${CMAKE_BINARY_DIR}/generated/attainBuild.cmake)
 
 # Include walls. Each library's include path exposes only its own folder, and a
 # library sees another's only by linking it, so the rules are the link graph:
@@ -172,6 +178,10 @@ add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(sweeps)
 add_subdirectory(io)
+if(ATTAIN_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/install.cmake)  # the build tree's layout, cmake --install, the CMake package, CPack
 
 if(ATTAIN_BUILD_TESTS)
   enable_testing()

@@ -37,7 +37,7 @@ target_link_libraries(attain_data PUBLIC attain_spec attain_hdf5 attain_store)
 
 # Model libraries built with this build's compiler and headers: `attain build-model`, and
 # the cache behind inline models (the CLI's ModelLoader).
-add_library(attain_model_build models/model_builder.cpp)
+add_library(attain_model_build models/model_builder.cpp models/installation.cpp)
 attain_include_root(attain_model_build io/models)
 target_include_directories(attain_model_build PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(attain_model_build PUBLIC attain_models)
@@ -69,6 +69,7 @@ attain_include_root(attain_mpi_headers io/mpi)
 target_link_libraries(attain_mpi_headers INTERFACE attain_store)
 
 add_library(attain_cli
+  cli/entry.cpp
   cli/command_line.cpp
   cli/commands_models.cpp
   cli/commands_simulate.cpp
@@ -94,7 +95,6 @@ add_library(attain_cli
 attain_include_root(attain_cli io/cli)
 target_link_libraries(attain_cli PUBLIC attain_spec attain_data attain_model_build attain_store attain_mpi_headers CLI11::CLI11
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-target_compile_definitions(attain_cli PRIVATE ATTAIN_PLOT_SCRIPT_PATH="${PROJECT_SOURCE_DIR}/io/plot/attain_plot.py")
 if(ATTAIN_FUZZ)  # coverage for the fuzz targets (tests/fuzz), in what reads their inputs
   foreach(library attain_spec attain_data attain_store attain_cli)
     target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
@@ -108,7 +108,7 @@ target_link_libraries(attain_io INTERFACE attain_cli)
 get_target_property(ATTAIN_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET ATTAIN_EIGEN_DIRS 0 ATTAIN_EIGEN_DIR)
 set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ATTAIN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER}\";ATTAIN_HEADERS_DIR=\"${PROJECT_SOURCE_DIR}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
+  "ATTAIN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
 
 # How a run reaches other ranks is the one thing `attain` and `attain-mpi` do not share:
 # every other object is the same, built once. attain_single_process (no MPI in it,

@@ -18,6 +18,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # the optional MPI build (-DATTAIN_MPI=ON), tested by scripts/test.sh
   python3-h5py python3-matplotlib python3-numpy   # `attain plot`, through /usr/bin/python3
+  # the Python module (pip install . without the network; tests/system/python_test.sh) and
+  # the Debian package (cpack: dpkg-shlibdeps needs dpkg-dev and file)
+  pybind11-dev python3-dev python3-venv python3-pip python3-setuptools python3-wheel python3-toml
+  python3-pytest dpkg-dev file
   # pyPESTO's own reader and plots, in tests/system/pypesto_reader_test.py (third_party/pypesto)
   python3-scipy python3-pandas python3-seaborn python3-tqdm python3-cloudpickle python3-tabulate
   python3-more-itertools

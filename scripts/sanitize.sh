@@ -26,9 +26,11 @@ case "$kind" in
     # Release suite runs all of it; run it here by hand with
     #   ATTAIN_BATTERY_TIMEOUT=1800 python3 tests/system/bad_input_battery.py --attain build-asan/attain --specs specs --every 4
     export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-    # Two tests are left out: each runs the robot's parameter sweep several times over and
+    # Three tests are left out: each runs the robot's parameter sweep several times over and
     # passed its 300 s only in Release (timed out under ASan on 2026-12-20); the same code
     # runs under ASan in the parameter-sweep and resume tests that remain.
+    # The install and the Python module (labels install, python) build attain again, in
+    # Release, from the sources: nothing of this build is in them.
     # The include walls, the code's format and the plot package's tests (its unit tests, the
     # figures, pyPESTO's reader) are left out too: they check the sources and Python, not
     # attain's memory; the runs that make their files are those of the tests that remain
@@ -38,8 +40,9 @@ case "$kind" in
     # libFuzzer's coverage in every library the suite took 536 s, with neither 249 s (the
     # two were changed together, so their shares are not separated).
     export OMP_WAIT_POLICY=passive
-    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery|include_walls' --timeout 1800 \
-      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad|code_format|plot_unit|plot_figures|pypesto_reader)$'
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE 'stress|battery|include_walls|install|python' \
+      --timeout 1800 \
+      -E '^(Resume\.ParameterSweepKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun|Answers\.CylindricalRobotOverItsLoad|policy_polish|code_format|plot_unit|plot_figures|pypesto_reader)$'
     echo "asan: suite run at $SECONDS s"
     bash tests/fuzz/run.sh "${ATTAIN_FUZZ_SECONDS:-45}"
     echo "asan: built and run, suite and fuzz targets, in $SECONDS s"

@@ -15,6 +15,7 @@
 #include "sweeps/parameter_sweep/parameter_grid.hpp"
 #include "sweeps/parameter_sweep/policy.hpp"
 #include "sweeps/time_sweep.hpp"
+#include "sweeps/time_sweep/polish.hpp"
 
 namespace attain {
 
@@ -34,6 +35,7 @@ struct PointOutcome {
   // their ids are the point's own.
   SweepOutcome sweep;
   std::vector<int> run_ids;  // the run-wide id of each of sweep.tasks
+  PolishResult polish;       // the point's τ* polished and certified (skipped: config.polish off)
   Policy policy;             // the optimal control at τ* (or τ0), its switching structure
 };
 

@@ -65,7 +65,7 @@ set_tests_properties(plot_figures PROPERTIES TIMEOUT 600)
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME code_format
-    COMMAND sh -c "find engine models sweeps io tests bench examples -name '*.cpp' -o -name '*.hpp' | xargs '${CLANG_FORMAT}' --dry-run --Werror"
+    COMMAND sh -c "find engine models sweeps io python tests bench examples -name '*.cpp' -o -name '*.hpp' | xargs '${CLANG_FORMAT}' --dry-run --Werror"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(code_format PROPERTIES TIMEOUT 300)
 endif()
@@ -86,6 +86,28 @@ add_test(NAME export_round_trip
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/export_test.py --attain $<TARGET_FILE:attain>
           --specs ${PROJECT_SOURCE_DIR}/specs)
 set_tests_properties(export_round_trip PROPERTIES TIMEOUT 300)
+# attain outside its tree: a copy of the repository built and installed to a temporary
+# prefix, the copy deleted, then a sweep, an inline model, build-model, plot and an
+# identification from the prefix alone, find_package(attain) building a model library in a
+# separate project, and the .deb (cpack) installed with dpkg, run and removed (as root).
+# Builds attain once more (about 4 minutes on 2 cores).
+add_test(NAME install
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/install_test.py --source ${PROJECT_SOURCE_DIR}
+          --jobs 2)
+set_tests_properties(install PROPERTIES TIMEOUT 1200 LABELS install RUN_SERIAL ON)
+# The Python module: pip install . into a fresh venv (no network), then tests/python with
+# pytest: attain.sweep is the CLI's sweep to the bit, Ctrl-C keeps a journal that resume
+# completes, the figures draw into given Axes. Its CMake build stays in python-module/.
+add_test(NAME python_module
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/python_test.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/python-module $<TARGET_FILE:attain>)
+set_tests_properties(python_module PROPERTIES TIMEOUT 1200 LABELS python RUN_SERIAL ON)
+# The policy table's points polished as single sweeps are: τ* and switching times to 1e-9
+# against single sweeps, a recall at every cell's midpoint within the sweep's tolerance.
+add_test(NAME policy_polish
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/policy_polish_test.py --attain $<TARGET_FILE:attain>
+          --specs ${PROJECT_SOURCE_DIR}/specs)
+set_tests_properties(policy_polish PROPERTIES TIMEOUT 600)
 add_test(NAME plot_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/plot_unit_test.py)
 set_tests_properties(plot_unit PROPERTIES TIMEOUT 120)
 # pyPESTO's own reader and plots on every shipped identification's file (pyPESTO 0.6.0

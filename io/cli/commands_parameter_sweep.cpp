@@ -19,7 +19,8 @@ namespace attain::cli {
 
 void run_parameter_sweep_command(const SweepOptions& opt, const spec::SweepSpec& s,
                                  std::chrono::steady_clock::time_point t0) {
-  const ParameterSweepConfig config = spec::parameter_sweep_config(s, opt.allow_large_grid);
+  ParameterSweepConfig config = spec::parameter_sweep_config(s, opt.allow_large_grid);
+  config.polish = !opt.no_polish;
   config.validate();  // the grid's size, now that --allow-large-grid is known
   const ModelInfo& info = s.config.problem.model->info();
   const store::SweepDims dims{info.num_states(), info.num_controls(), s.config.problem.grid.intervals};

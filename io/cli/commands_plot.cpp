@@ -13,6 +13,7 @@
 #include "engine/errors.hpp"
 #include "io/cli/commands.hpp"
 #include "io/cli/run_options.hpp"
+#include "io/models/installation.hpp"
 #include "io/store/seal.hpp"
 
 extern char** environ;
@@ -28,11 +29,8 @@ std::string python() {
   return env != nullptr && *env != '\0' ? env : "/usr/bin/python3";
 }
 
-// The script: ATTAIN_PLOT_SCRIPT, else the source tree this binary was built from.
-std::string plot_script() {
-  const char* env = std::getenv("ATTAIN_PLOT_SCRIPT");
-  return env != nullptr && *env != '\0' ? env : ATTAIN_PLOT_SCRIPT_PATH;
-}
+// The script: ATTAIN_PLOT_SCRIPT, else the one installed beside this program.
+std::string plot_script() { return installation::plot_script().string(); }
 
 struct PlotOptions {
   std::string file, dir, format = "png", prefix;

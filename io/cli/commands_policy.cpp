@@ -36,6 +36,7 @@ struct PolicyOptions {
   std::string csv;
   std::vector<std::string> models;
   bool ignore_checksum = false;
+  bool no_polish = false;
 };
 
 // One value per axis from NAME=VALUE pairs; an axis of a single value may be left out.
@@ -76,11 +77,18 @@ struct Simulated {
   std::string not_simulated;
 };
 
+// The sweep's problem at the values asked for, from the stored spec; InputError when its
+// model cannot be made here (a library that is not loaded).
+TimeSweepConfig config_at(const store::PolicyFile& pf, const std::vector<double>& at,
+                          const std::vector<std::string>& models) {
+  const spec::SweepSpec spec = spec::read_sweep_spec_text(pf.spec_path, pf.spec_text, command_registry(models));
+  return pf.table.grid.config_with(spec.config, at);
+}
+
 Simulated simulate(const store::PolicyFile& pf, const RecalledPolicy& r, const std::vector<std::string>& models) {
   Simulated s;
   try {
-    const spec::SweepSpec spec = spec::read_sweep_spec_text(pf.spec_path, pf.spec_text, command_registry(models));
-    TimeSweepConfig c = pf.table.grid.config_with(spec.config, r.at);
+    TimeSweepConfig c = config_at(pf, r.at, models);
     c.problem.grid.tau = r.tau;
     c.problem.grid.intervals = r.intervals;
     const TerminalProblem problem(c.problem);
@@ -123,7 +131,20 @@ void run_policy(const PolicyOptions& o) {
   const store::PolicyFile pf = store::read_policy_file(o.file);
   const PolicyTable& table = pf.table;
   const std::vector<double> at = query_values(table, o.at);
-  const RecalledPolicy r = recall_policy(table, at, {o.nearest, o.extrapolate});
+  RecalledPolicy r = recall_policy(table, at, {o.nearest, o.extrapolate});
+  // The table's switching times are interpolated to second order in the grid's step: the
+  // polish at the asked values makes the recall exact (a grid point's polished policy is
+  // already).
+  // --nearest asks for the stored policy as it is.
+  if (!o.no_polish && !o.nearest && r.reached && !(r.method == RecallMethod::kGridPoint && r.polished)) {
+    try {
+      TimeSweepConfig c = config_at(pf, r.at, o.models);
+      c.problem.grid.intervals = r.intervals;
+      r = polish_recall(std::move(r), c.problem);
+    } catch (const InputError& e) {
+      r.polish = std::string("not tried: ") + e.what();
+    }
+  }
   const Simulated sim = simulate(pf, r, o.models);
   if (!o.csv.empty()) write_csv(o.csv, table, r);
   const bool within = std::isfinite(sim.phi) && sim.phi <= table.phi_tolerance;
@@ -140,6 +161,9 @@ void run_policy(const PolicyOptions& o) {
                       {"weight", r.weights[k]}});
     j["grid_points"] = used;
     j["reached"] = r.reached;
+    j["polished"] = r.polished;
+    j["polished_here"] = r.polished_here;
+    j["polish"] = r.polish;
     j["tau"] = r.tau;
     nlohmann::ordered_json controls = nlohmann::ordered_json::object();
     for (std::size_t c = 0; c < r.controls.size(); ++c)
@@ -147,6 +171,13 @@ void run_policy(const PolicyOptions& o) {
     j["controls"] = controls;
     j["intervals"] = r.intervals;
     j["note"] = r.note;
+    if (r.polished_here) {
+      nlohmann::ordered_json recalled = nlohmann::ordered_json::object();
+      for (std::size_t c = 0; c < r.recalled_controls.size(); ++c)
+        recalled[table.control_names[c]] = {{"arcs", r.recalled_controls[c].arcs},
+                                            {"switches", r.recalled_controls[c].switches}};
+      j["recalled"] = {{"tau", r.recalled_tau}, {"controls", recalled}};
+    }
     if (sim.not_simulated.empty())
       j["simulated"] = {{"phi", sim.phi},
                         {"within_tolerance", within},
@@ -179,8 +210,19 @@ void run_policy(const PolicyOptions& o) {
     }
   }
   if (!r.note.empty()) std::cout << "  " << r.note << '\n';
+  const char* whose = r.points.size() > 1 ? "the grid points'" : "the grid point's";
+  if (r.polished_here)
+    std::cout << "  polished at " << values_text(table, at) << " and certified, from " << whose
+              << (r.polished ? " polished" : " grid")
+              << " tau* and switching times (recalled: tau* = " << format_number(r.recalled_tau) << ")\n";
+  else if (!r.polish.empty())
+    std::cout << "  not polished at " << values_text(table, at) << ": " << r.polish << '\n';
   std::cout << "  " << (r.reached ? "tau* = " : "tau0 = ") << format_number(r.tau)
-            << (r.reached ? "" : " (the grid point does not reach the target: its nearest approach)") << '\n';
+            << (!r.reached        ? " (the grid point does not reach the target: its nearest approach)"
+                : r.polished_here ? ""
+                : r.polished      ? std::string(" (") + whose + " polished and certified tau* and switching times)"
+                                  : std::string(" (") + whose + " grid solutions: not every one is polished)")
+            << '\n';
   for (std::size_t c = 0; c < r.controls.size(); ++c) {
     std::cout << "  " << table.control_names[c] << ": " << r.controls[c].arcs;
     if (!r.controls[c].switches.empty()) std::cout << ", switching at";
@@ -207,11 +249,15 @@ void add_policy_command(CLI::App& app) {
       app.add_subcommand("policy",
                          "Recall the time-optimal policy for given parameter values from a parameter sweep's results: "
                          "the nearest grid point, or tau* and the switching times interpolated between neighbours with "
-                         "the same switching structure; simulated to report how close it gets.");
+                         "the same switching structure, then polished by switching times at the asked values and "
+                         "certified; simulated to report how close it gets.");
   cmd->add_option("file", o->file, "Results file of `attain sweep` on a spec with [parameter_sweep]")->required();
   cmd->add_option("--at", o->at, "AXIS=VALUE, one per swept axis (repeatable), e.g. --at m_l=5.2")->required();
-  cmd->add_flag("--nearest", o->nearest, "Take the nearest grid point's policy; never interpolate");
+  cmd->add_flag("--nearest", o->nearest, "Take the nearest grid point's policy as it is; never interpolate or polish");
   cmd->add_flag("--extrapolate", o->extrapolate, "Allow values outside the grid (extrapolated from its edge)");
+  cmd->add_flag("--no-polish", o->no_polish,
+                "Keep the recalled (interpolated) tau* and switching times: do not polish them at the asked values "
+                "(polished and certified there by default)");
   cmd->add_flag("--json", o->as_json, "Print one JSON object instead of text");
   cmd->add_option("--csv", o->csv, "Write the recalled control (N rows, one column per control) to this CSV");
   add_ignore_checksum_option(cmd, o->ignore_checksum);

@@ -109,22 +109,6 @@ void print_summary(std::ostream& os, const spec::SweepSpec& s, const SweepOutcom
            << " s on " << threads << " thread(s)\n";
 }
 
-// The sweep's results are kept whatever happens to their polish: a failure is its status.
-// Nothing leaves: this runs as an OpenMP task.
-PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const SweepOutcome& outcome) noexcept {
-  PolishResult failed;
-  try {
-    return polish_minimum_time(config, outcome);
-  } catch (const std::exception& e) {
-    failed.outcome = PolishOutcome::kFailed;
-    failed.status = std::string("failed: ") + e.what();
-  } catch (...) {
-    failed.outcome = PolishOutcome::kFailed;
-    failed.status = "failed: an exception that is not a std::exception";
-  }
-  return failed;
-}
-
 void run_sweep(const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> inputs = command_model_libraries(opt.run.models);
@@ -236,8 +220,8 @@ void add_sweep_command(CLI::App& app) {
                   "grid (concurrent grid + k-section, default) or thesis (sequential Step 7 search)");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   cmd->add_flag("--no-polish", o->no_polish,
-                "Keep the grid's tau*: do not polish it by switching times (polished and certified by default; "
-                "a parameter sweep's points are not polished)");
+                "Keep the grid's tau*: do not polish it by switching times (polished and certified by default, "
+                "at every point of a parameter sweep too)");
   add_allow_large_option(cmd, o->allow_large, "a sweep");
   cmd->add_flag("--allow-large-grid", o->allow_large_grid,
                 "Run a [parameter_sweep] of more than a million grid points (each is a whole sweep)");

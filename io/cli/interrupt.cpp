@@ -25,6 +25,10 @@ void install_interrupt_handlers() {
 
 int interrupt_signal() noexcept { return g_signal; }
 
+void clear_interrupt() noexcept { g_signal = 0; }
+
+void request_stop(int signal) noexcept { g_signal = signal; }
+
 const char* signal_name(int signal) noexcept {
   return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal";
 }

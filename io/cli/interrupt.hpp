@@ -12,5 +12,9 @@ void install_interrupt_handlers();
 // The signal that asked for the stop, or 0.
 int interrupt_signal() noexcept;
 const char* signal_name(int signal) noexcept;
+// For a host that runs several commands in one process (the Python module): forget an
+// earlier stop before the next command; ask the running one to stop as `signal` does.
+void clear_interrupt() noexcept;
+void request_stop(int signal) noexcept;
 
 }  // namespace attain::cli

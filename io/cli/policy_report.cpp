@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/validate.hpp"
+#include "io/cli/sweep_answer.hpp"
 
 namespace attain::cli {
 
@@ -51,7 +52,11 @@ void print_policy_table(std::ostream& os, const std::string& model, const Policy
       os << std::setw(13) << "failed" << e.message << '\n';
       continue;
     }
-    os << std::setw(13) << (e.reached ? rounded(e.tau_star, 9) : "not reached");
+    const bool polished = e.policy.available && e.policy.polished;
+    os << std::setw(13)
+       << (!e.reached ? "not reached"
+           : polished ? rounded(e.policy.tau, 10)
+                      : rounded(e.tau_star, 7) + " g");
     if (!e.reached) os << "m0 = " << rounded(e.phi_min, 4) << " at tau0 = " << rounded(e.tau_at_phi_min, 6) << "; ";
     for (std::size_t c = 0; c < e.policy.controls.size(); ++c) {
       const ControlArcs& a = e.policy.controls[c];
@@ -61,6 +66,10 @@ void print_policy_table(std::ostream& os, const std::string& model, const Policy
     os << '\n';
   }
   if (points > max_rows) os << "  ... " << points - max_rows << " more grid points (attain show --json lists all)\n";
+  int polished = 0;
+  for (const PolicyEntry& e : table.entries) polished += e.policy.available && e.policy.polished ? 1 : 0;
+  os << "  tau* and the switching times polished and certified at " << polished << " of " << reached
+     << " points that reach the target" << (polished < reached ? " (g: the grid's tau*, where not)" : "") << '\n';
   const auto changes = structure_changes(table);
   if (changes.empty() && reached > 0) {
     os << "  the switching structure is the same at every grid point with a policy\n";
@@ -98,7 +107,12 @@ nlohmann::ordered_json policy_table_json(const PolicyTable& table) {
     p["values"] = e.values;
     p["failed"] = e.failed;
     p["reached"] = e.reached;
-    p["tau_star"] = number(e.tau_star);
+    // The answer first, as `show --json` of a sweep gives it: the polished τ* where certified.
+    const bool polished = e.policy.available && e.policy.polished;
+    p["tau_star"] = number(polished ? e.policy.tau : e.tau_star);
+    p["grid_tau_star"] = number(e.tau_star);
+    p["tau_star_source"] = !e.reached ? "not reached" : answer_source(polished);
+    p["polish"] = e.policy.polish;
     p["bracket"] = {number(e.bracket_lo), number(e.bracket_hi)};
     p["phi_min"] = number(e.phi_min);
     p["tau_at_phi_min"] = number(e.tau_at_phi_min);

@@ -4,9 +4,21 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 
 namespace attain::cli {
+
+// What a progress line shows, for a listener of the host (the Python module's callback).
+struct Progress {
+  int done = 0, expected = 0, failed = 0;
+  double best = 0.0;  // the best φ or cost so far (inf: none yet)
+  double elapsed_seconds = 0.0;
+  bool finished = false;  // the last call of the run
+};
+// Called (from the single-writer sink, never concurrently) at most every 0.1 s, after
+// the first task and at the end; empty: none. Set between commands, not during one.
+void set_progress_listener(std::function<void(const Progress&)> listener);
 
 class ProgressLine {
  public:
@@ -18,6 +30,7 @@ class ProgressLine {
 
  private:
   void draw(bool final_draw);
+  void tell(bool finished);  // to the listener
 
   bool enabled_;
   int expected_;
@@ -25,8 +38,9 @@ class ProgressLine {
   int failed_ = 0;
   double best_;
   std::string label_;
-  std::chrono::steady_clock::time_point start_, last_draw_;
+  std::chrono::steady_clock::time_point start_, last_draw_, last_told_;
   bool drawn_ = false;
+  bool told_final_ = false;
 };
 
 }  // namespace attain::cli

@@ -22,6 +22,7 @@
 
 #include "attain_version.hpp"
 #include "engine/errors.hpp"
+#include "io/models/installation.hpp"
 
 namespace attain::model_build {
 
@@ -43,7 +44,7 @@ std::vector<std::string> compile_command() {
                                "-fPIC",
                                "-shared",
                                "-fvisibility=hidden",
-                               "-I" + env_or("ATTAIN_INCLUDE_DIR", ATTAIN_HEADERS_DIR),
+                               "-I" + installation::headers().string(),
                                "-I" ATTAIN_EIGEN_INCLUDE_DIR,
                                "-DATTAIN_PLUGIN_ENGINE_BUILD=\"" + this_build().engine_build + "\""};
   return cmd;

@@ -62,6 +62,10 @@ struct ParameterSweepConfig {
   // sets how wide each pooled round is, not any result.
   int concurrent_points = 32;
   bool allow_large_grid = false;  // more than kLargeGrid points
+  // Each point's τ* polished by switching times and certified, as a single sweep's is
+  // (sweeps/time_sweep/polish.hpp): the policy then holds the polished τ* and switching
+  // times, which is what a recall interpolates.
+  bool polish = true;
 
   // Checks every field (the base sweep and its problem; the axes: names, indices,
   // finite values, the grid's size); throws InputError naming the offending one.

@@ -164,7 +164,9 @@ class PooledRounds {
         PointOutcome o;
         o.point = point_;
         o.sweep = time_sweep::run_plan(config_, *this);
-        o.policy = make_policy(config_, o.sweep);
+        // Before the tasks' controls go: the polish starts from them.
+        if (pool_.config_.polish) o.polish = polish_keeping_the_sweep(config_, o.sweep);
+        o.policy = make_policy(config_, o.sweep, o.polish);
         // The policy keeps the one control the table needs; the memory of the others goes.
         for (TauResult& t : o.sweep.tasks) std::vector<double>().swap(t.u);
         o.run_ids = run_ids_;

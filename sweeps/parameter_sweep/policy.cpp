@@ -39,7 +39,68 @@ bool Policy::bang_bang() const {
                      [](const ControlArcs& a) { return a.arcs.find('0') == std::string::npos; });
 }
 
-Policy make_policy(const TimeSweepConfig& config, const SweepOutcome& outcome) {
+namespace {
+
+// What a polish result says for the policy table's `polish` column.
+std::string polish_words(const PolishResult& polish) {
+  if (polish.status.empty()) return "not polished (--no-polish)";
+  if (polish.polished && polish.certificate.certified) return "polished and certified";
+  if (polish.polished) return "polished, not certified: " + polish.certificate.verdict;
+  return polish.status;
+}
+
+}  // namespace
+
+std::vector<ControlArcs> arcs_of(const BangBangControl& control, const std::vector<double>& lower,
+                                 const std::vector<double>& upper) {
+  const int m = control.num_controls;
+  std::vector<ControlArcs> out(static_cast<std::size_t>(m));
+  auto sign = [&](int arc, int j) {
+    const double v = control.arc(arc)[j];
+    return std::abs(v - upper[static_cast<std::size_t>(j)]) <= std::abs(v - lower[static_cast<std::size_t>(j)]) ? '+'
+                                                                                                                : '-';
+  };
+  for (int j = 0; j < m; ++j) {
+    ControlArcs& a = out[static_cast<std::size_t>(j)];
+    a.arcs = std::string(1, sign(0, j));
+    a.bang_fraction = 1.0;
+  }
+  for (int k = 0; k < control.num_switches(); ++k) {
+    const int j = control.switch_control[static_cast<std::size_t>(k)];
+    ControlArcs& a = out[static_cast<std::size_t>(j)];
+    a.arcs += sign(k + 1, j);
+    a.switches.push_back(control.switch_times[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
+
+BangBangControl bang_bang_of(const std::vector<ControlArcs>& controls, const std::vector<double>& lower,
+                             const std::vector<double>& upper, double tau) {
+  const int m = static_cast<int>(controls.size());
+  BangBangControl b;
+  b.num_controls = m;
+  b.tau = tau;
+  std::vector<std::pair<double, int>> events;  // (time, control)
+  for (int j = 0; j < m; ++j)
+    for (double t : controls[static_cast<std::size_t>(j)].switches) events.emplace_back(t, j);
+  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::size_t> arc(static_cast<std::size_t>(m), 0);
+  auto value = [&](int j) {
+    const std::string& arcs = controls[static_cast<std::size_t>(j)].arcs;
+    return arcs[arc[static_cast<std::size_t>(j)]] == '+' ? upper[static_cast<std::size_t>(j)]
+                                                         : lower[static_cast<std::size_t>(j)];
+  };
+  for (int j = 0; j < m; ++j) b.arc_values.push_back(value(j));
+  for (const auto& [t, j] : events) {
+    ++arc[static_cast<std::size_t>(j)];
+    for (int i = 0; i < m; ++i) b.arc_values.push_back(value(i));
+    b.switch_control.push_back(j);
+    b.switch_times.push_back(t);
+  }
+  return b;
+}
+
+Policy make_policy(const TimeSweepConfig& config, const SweepOutcome& outcome, const PolishResult& polish) {
   Policy p;
   const int k = outcome.optimal_task;
   if (k < 0 || outcome.tasks[k].status.failed()) return p;
@@ -64,6 +125,24 @@ Policy make_policy(const TimeSweepConfig& config, const SweepOutcome& outcome) {
   d.grid.tau = check.tau;
   d.grid.intervals = check.intervals;
   p.sign_agreement = compute_optimal_trajectory(TerminalProblem(d), check.u).sign_agreement;
+  p.polish = polish_words(polish);
+  if (polish.polished && polish.certificate.certified && outcome.reached &&
+      polish.control.num_controls == static_cast<int>(p.controls.size())) {
+    // The certified τ* and switching times; the stored control is what they give on N
+    // intervals, and its φ and x(τ) are that control's under the grid's RK4.
+    const std::vector<double>& lower = problem.data().lower;
+    const std::vector<double>& upper = problem.data().upper;
+    p.polished = true;
+    p.tau = polish.tau;
+    p.controls = arcs_of(polish.control, lower, upper);
+    p.u = bang_bang_control(p.controls, lower, upper, p.tau, p.intervals);
+    const TerminalProblem at_tau = problem.with_tau(p.tau);
+    Rk4Workspace ws;
+    p.phi = std::sqrt(2.0 * at_tau.cost(p.u.data(), ws));
+    const int n = at_tau.num_states();
+    const auto end = ws.nodes.begin() + static_cast<std::ptrdiff_t>(at_tau.grid().steps() + 1) * n;
+    p.final_state.assign(end - n, end);
+  }
   return p;
 }
 

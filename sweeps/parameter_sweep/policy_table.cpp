@@ -153,6 +153,7 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
     r.points = {nearest};
     r.weights = {1.0};
     r.reached = e.reached;
+    r.polished = e.policy.polished;
     r.tau = e.policy.tau;
     r.controls = e.policy.controls;
     r.intervals = e.policy.intervals;
@@ -200,6 +201,8 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
   r.points = corners;
   r.weights = weights;
   r.reached = true;
+  r.polished = std::all_of(corners.begin(), corners.end(),
+                           [&](int c) { return table.entries[static_cast<std::size_t>(c)].policy.polished; });
   r.intervals = table.intervals;
   r.tau = 0.0;
   r.controls = first.controls;
@@ -223,6 +226,34 @@ RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>
     }
   r.u = bang_bang_control(r.controls, table.lower, table.upper, r.tau, r.intervals);
   for (auto& c : r.controls) c.bang_fraction = 1.0;
+  return r;
+}
+
+RecalledPolicy polish_recall(RecalledPolicy r, const TerminalProblemData& problem, const PolishOptions& options) {
+  if (!r.reached || r.controls.empty()) return r;
+  const TerminalProblemData d = TerminalProblem::validated(problem);
+  bool bang = true;
+  for (const ControlArcs& c : r.controls) bang = bang && !c.arcs.empty() && c.arcs.find('0') == std::string::npos;
+  if (!bang) {
+    r.polish = "skipped: the recalled control has an interior arc";
+    return r;
+  }
+  const PolishResult p = polish_structure(d, bang_bang_of(r.controls, d.lower, d.upper, r.tau), options);
+  if (!p.polished) {
+    r.polish = p.status;
+    return r;
+  }
+  if (!p.certificate.certified) {
+    r.polish = "polished, not certified: " + p.certificate.verdict;
+    return r;
+  }
+  r.recalled_tau = r.tau;
+  r.recalled_controls = r.controls;
+  r.polished_here = true;
+  r.polish = "polished and certified";
+  r.tau = p.tau;
+  r.controls = arcs_of(p.control, d.lower, d.upper);
+  r.u = bang_bang_control(r.controls, d.lower, d.upper, r.tau, r.intervals);
   return r;
 }
 

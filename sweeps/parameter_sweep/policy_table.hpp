@@ -6,6 +6,7 @@
 // where the structure changes and uses the nearest point instead.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -57,16 +58,32 @@ struct RecalledPolicy {
   std::vector<int> points;            // the grid points used
   std::vector<double> weights;        // their weights (interpolation), or {1}
   bool reached = false;               // the points used reach the target
+  bool polished = false;              // their τ* and switching times are all polished and certified
   double tau = 0.0;                   // τ* (or τ0 of the nearest point)
   std::vector<ControlArcs> controls;  // the arcs and switching times
   int intervals = 0;
   std::vector<double> u;  // intervals × m on [0, tau]
   std::string note;       // why the recall is what it is (a change of structure, a failed neighbour)
+  // polish_recall: tau, controls and u are the τ* and switching times polished at `at`
+  // and certified; what the table gave is kept in recalled_tau and recalled_controls.
+  bool polished_here = false;
+  std::string polish;  // how the polish at `at` ended ("": not tried)
+  double recalled_tau = std::numeric_limits<double>::quiet_NaN();
+  std::vector<ControlArcs> recalled_controls;
 };
 
 // `at`: one value per axis. InputError (field "--at <axis>") for a wrong count, a
 // non-finite value, or a value outside the grid without options.extrapolate; and
 // when no grid point near `at` has a policy.
 RecalledPolicy recall_policy(const PolicyTable& table, const std::vector<double>& at, const RecallOptions& options);
+
+// The recalled policy polished at its values: the switching-time problem of `problem` (the
+// problem at r.at, with the table's N) solved from r's τ and switching times, and certified
+// as a sweep's polish is (sweeps/time_sweep/polish.hpp). Interpolating the table's
+// switching times is exact only to second order in the grid's step (the robot-load table
+// misses by φ = 1.6e-3 at m_l = 0.1 kg); the polish removes that. When certified, r's tau,
+// controls and u become the polish's; otherwise r stays as it was and `polish` says why.
+// A recall that does not reach the target is returned as it is.
+RecalledPolicy polish_recall(RecalledPolicy r, const TerminalProblemData& problem, const PolishOptions& options = {});
 
 }  // namespace attain

@@ -148,4 +148,18 @@ PolishResult polish_minimum_time(const TimeSweepConfig& config, const SweepOutco
   return skipped;
 }
 
+PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const SweepOutcome& outcome) noexcept {
+  PolishResult failed;
+  try {
+    return polish_minimum_time(config, outcome);
+  } catch (const std::exception& e) {
+    failed.outcome = PolishOutcome::kFailed;
+    failed.status = std::string("failed: ") + e.what();
+  } catch (...) {
+    failed.outcome = PolishOutcome::kFailed;
+    failed.status = "failed: an exception that is not a std::exception";
+  }
+  return failed;
+}
+
 }  // namespace attain

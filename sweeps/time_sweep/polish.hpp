@@ -86,6 +86,11 @@ struct PolishResult {
 PolishResult polish_minimum_time(const TimeSweepConfig& config, const SweepOutcome& outcome,
                                  const PolishOptions& options = {});
 
+// The same, never throwing: whatever happens to the polish (an exception too) is its
+// result's status, so the sweep's results are kept. Runs as an OpenMP task (a sweep) and
+// on a grid point's driver thread (a parameter sweep).
+PolishResult polish_keeping_the_sweep(const TimeSweepConfig& config, const SweepOutcome& outcome) noexcept;
+
 // The same from a given structure (tests, and the sweep above).
 PolishResult polish_structure(const TerminalProblemData& problem, const BangBangControl& guess,
                               const PolishOptions& options = {});

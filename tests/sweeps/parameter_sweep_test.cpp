@@ -73,9 +73,15 @@ void expect_same_sweep(const SweepOutcome& a, const SweepOutcome& b, const std::
   }
 }
 
-TEST(ParameterSweep, DoubleIntegratorGridMatchesTheClosedFormAtEveryPoint) {
+// With the polish (the default) every point's policy holds the certified τ* (the closed
+// form to 1e-9); without it, the grid's τ* and control (φ within the sweep's tolerance).
+class DoubleIntegratorGrid : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DoubleIntegratorGrid, MatchesTheClosedFormAtEveryPoint) {
   const int N = 200;
-  const ParameterSweepConfig c = x0_grid(N);
+  const bool polish = GetParam();
+  ParameterSweepConfig c = x0_grid(N);
+  c.polish = polish;
   const ParameterSweepOutcome o = run_parameter_sweep(c);
   ASSERT_EQ(o.points.size(), 9u);
   for (int p = 0; p < 9; ++p) {
@@ -86,11 +92,20 @@ TEST(ParameterSweep, DoubleIntegratorGridMatchesTheClosedFormAtEveryPoint) {
     // The sweep's tolerance plus the O(τ/N) of piecewise-constant controls.
     EXPECT_NEAR(po.sweep.tau_star, exact, c.base.refine_to + 2.0 * exact / N) << c.grid.describe(p);
     ASSERT_TRUE(po.policy.available);
-    EXPECT_EQ(po.policy.tau, po.sweep.tau_star);
+    const double s = v[0] + 0.5 * v[1] * std::abs(v[1]);
+    if (!polish) EXPECT_FALSE(po.policy.polished) << c.grid.describe(p);
+    // On the switching curve (x0 = (0.5, −1)) a single arc, τ* alone to polish.
+    if (polish && s != 0.0) EXPECT_TRUE(po.policy.polished) << c.grid.describe(p) << ": " << po.policy.polish;
+    if (po.policy.polished) {
+      EXPECT_NEAR(po.policy.tau, exact, 1e-9) << c.grid.describe(p);
+      EXPECT_EQ(po.policy.tau, po.polish.tau);
+      EXPECT_EQ(po.policy.polish, "polished and certified");
+    } else {
+      EXPECT_EQ(po.policy.tau, po.sweep.tau_star);
+    }
     ASSERT_EQ(po.policy.controls.size(), 1u);
     // Bang-bang with one switch, starting on the side the switching curve says;
     // on the curve itself (x0 = (0.5, −1)) a single arc.
-    const double s = v[0] + 0.5 * v[1] * std::abs(v[1]);
     EXPECT_EQ(po.policy.controls[0].arcs, s > 0.0 ? "-+" : s < 0.0 ? "+-" : "+") << c.grid.describe(p);
     EXPECT_EQ(po.policy.controls[0].switches.size(), s == 0.0 ? 0u : 1u);
     EXPECT_TRUE(po.policy.bang_bang());
@@ -100,9 +115,16 @@ TEST(ParameterSweep, DoubleIntegratorGridMatchesTheClosedFormAtEveryPoint) {
     at.problem.grid.intervals = po.policy.intervals;
     Rk4Workspace ws;
     const double J = TerminalProblem(at.problem).cost(po.policy.u.data(), ws);
-    EXPECT_LE(std::sqrt(2.0 * J), c.base.phi_tolerance) << c.grid.describe(p);
+    EXPECT_DOUBLE_EQ(std::sqrt(2.0 * J), po.policy.phi) << c.grid.describe(p);
+    // The grid's control is within the tolerance; the polished switching time averaged into
+    // its interval of the grid's RK4 misses by the O(Δt²) of that average (2.6e-5 at N = 200:
+    // the exact bang-bang control reaches the target, which the certificate shows).
+    EXPECT_LE(std::sqrt(2.0 * J), po.policy.polished ? 1e-4 : c.base.phi_tolerance) << c.grid.describe(p);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ParameterSweep, DoubleIntegratorGrid, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "Polished" : "GridOnly"; });
 
 TEST(ParameterSweep, ATargetAxisAndAParameterAxisMatchTheirClosedForms) {
   // From rest at the origin to rest at (a, 0): τ* = 2√a.
@@ -140,13 +162,23 @@ TEST(ParameterSweep, EveryGridPointIsTheSingleSweepOfItsValues) {
   for (int p = 0; p < static_cast<int>(c.grid.size()); ++p) {
     const SweepOutcome single = run_time_sweep(c.grid.config_at(c.base, p));
     expect_same_sweep(o.points[p].sweep, single, c.grid.describe(p));
-    // The policy's switches are those `attain sweep` prints for the single sweep.
-    const TauResult& best = single.tasks[single.optimal_task];
-    TimeSweepConfig at = c.grid.config_at(c.base, p);
-    at.problem.grid.tau = best.tau;
-    at.problem.grid.intervals = best.intervals;
-    const OptimalTrajectory t = compute_optimal_trajectory(TerminalProblem(at.problem), best.u);
-    EXPECT_EQ(o.points[p].policy.controls[0].switches, t.switching_times[0]) << c.grid.describe(p);
+    // The policy's τ* and switches are those `attain sweep` polishes for the single sweep.
+    const PolishResult polished = polish_keeping_the_sweep(c.grid.config_at(c.base, p), single);
+    const Policy& policy = o.points[p].policy;
+    if (polished.polished && polished.certificate.certified) {
+      ASSERT_TRUE(policy.polished) << c.grid.describe(p) << ": " << policy.polish;
+      EXPECT_EQ(policy.tau, polished.tau) << c.grid.describe(p);
+      EXPECT_EQ(policy.controls[0].switches, polished.control.times_of(0)) << c.grid.describe(p);
+    } else {
+      // Otherwise those it prints from the grid solution.
+      EXPECT_FALSE(policy.polished) << c.grid.describe(p);
+      const TauResult& best = single.tasks[single.optimal_task];
+      TimeSweepConfig at = c.grid.config_at(c.base, p);
+      at.problem.grid.tau = best.tau;
+      at.problem.grid.intervals = best.intervals;
+      const OptimalTrajectory t = compute_optimal_trajectory(TerminalProblem(at.problem), best.u);
+      EXPECT_EQ(policy.controls[0].switches, t.switching_times[0]) << c.grid.describe(p);
+    }
   }
 }
 

@@ -300,9 +300,12 @@ def tau_star_axes(ps, ax=None):
     n_not, n_failed = 0, 0
     for curve, colour, label in zip(curves, colours, labels):
         rows, x = curve.rows, curve.x
-        ts = ps.tau_star[rows]
+        # The answer: the polished τ* where certified (files from before: the grid's).
+        answer = ps.answer_tau_star if ps.answer_tau_star is not None else ps.tau_star
+        ts = np.where(ps.reached, answer, np.nan)[rows]
+        polished = ps.polished is not None and bool(np.all(ps.polished[rows] | ~ps.reached[rows]))
         h, = ax.plot(x, ts, "-o", color=colour, ms=4.2, lw=1.4, zorder=3,
-                     label=label or "τ* (target reached)")
+                     label=label or ("τ* (polished and certified)" if polished else "τ* (target reached)"))
         handles.append(h)
         ys.append(ts)
         nr = ps.not_reached[rows]

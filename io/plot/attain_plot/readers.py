@@ -385,6 +385,11 @@ class Sweep:
     polished_tau: float = float("nan")          # τ* polished by switching times (/sweep/polished)
     polished_switches: Optional[List[np.ndarray]] = None  # per control, or None
     polished_verdict: str = ""                  # the certificate's words
+    # The answer (/sweep@answer_tau_star): the polished τ* where its certificate holds,
+    # else the grid's tau_star; answer says which ("polished and certified", "the grid's",
+    # "not reached"). NaN / "" for files from before the attribute.
+    answer_tau_star: float = float("nan")
+    answer: str = ""
 
     def __post_init__(self):
         T = self.tau.size
@@ -490,6 +495,9 @@ def read_sweep(f):
     below_group = subgroup(s, "optimal_below")
     optimal_task = sa.number("optimal_task", -1.0)
     polished_tau, polished_switches, polished_verdict = float("nan"), None, ""
+    listed = sa.layout is None or "answer_tau_star" in sa.layout  # files from before it lack it
+    answer_tau_star = sa.number("answer_tau_star") if listed else float("nan")
+    answer = sa.text("answer") if listed else ""
     polished_group = subgroup(s, "polished")
     polished_attrs = Attributes(polished_group)
     if polished_group is not None and polished_attrs.number("polished", 0.0) == 1.0:
@@ -534,7 +542,8 @@ def read_sweep(f):
         optimal_task=int(optimal_task) if math.isfinite(optimal_task) else -1,
         trace=read_trace(s, columns, T),
         polished_tau=polished_tau, polished_switches=polished_switches,
-        polished_verdict=polished_verdict)
+        polished_verdict=polished_verdict,
+        answer_tau_star=answer_tau_star, answer=answer)
 
 
 # ---------------------------------------------------------------------------------------
@@ -618,6 +627,11 @@ class ParameterSweep:
     sign_agreement: Optional[np.ndarray] = None                   # P x m
     tol: float = float("nan")
     tasks: Optional[PolicyTasks] = None
+    # The answer per point: the polished τ* where its certificate holds (polished), else
+    # the grid's tau_star; None for files from before the polish of every point.
+    answer_tau_star: Optional[np.ndarray] = None
+    polished: Optional[np.ndarray] = None       # bool per point
+    polish: Optional[List[str]] = None          # how each point's polish ended
 
     def __post_init__(self):
         P = self.P
@@ -834,7 +848,10 @@ def read_parameter_sweep(f):
         bang_fraction=per_control("bang_fraction"),
         sign_agreement=per_control("sign_agreement"),
         tol=ga.number("phi_tolerance"),
-        tasks=read_policy_tasks(g))
+        tasks=read_policy_tasks(g),
+        answer_tau_star=columns.numbers("answer_tau_star", P),
+        polished=(lambda v: v == 1 if v is not None else None)(columns.ints("polished", P)),
+        polish=columns.strings("polish", P))
 
 
 # ---------------------------------------------------------------------------------------
