@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -116,9 +117,18 @@ class KeptSignalActions {
   struct sigaction saved_[2]{};
 };
 
+// One command at a time in the process (the CLI's state is the process's: the command line,
+// the stop flag, descriptors 1 and 2): a call from a second Python thread waits.
+std::mutex g_one_command;
+
 // Runs one command line; returns (exit code, its stdout, its stderr, the callback's
 // exception or None). A callback that raises stops the run as SIGINT does.
 py::tuple run(const std::vector<std::string>& args, const py::object& progress, bool capture) {
+  std::unique_lock<std::mutex> one(g_one_command, std::defer_lock);
+  {
+    py::gil_scoped_release released;  // the command under way may need the GIL for its callback
+    one.lock();
+  }
   std::vector<std::string> words{"attain"};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;

@@ -80,7 +80,8 @@ def run(args, progress=None, echo=False):
     the thread that writes the results). echo: let the command print to this process's
     stdout and stderr as it runs, instead of returning its stdout (its stderr is then
     not in an Error's message). Error when attain exits non-zero; Interrupted when the
-    run was stopped."""
+    run was stopped. One command runs at a time in a process: a call from another thread
+    waits for the one under way."""
     args = [os.fspath(a) if isinstance(a, os.PathLike) else str(a) for a in args]
     code, out, err, callback_error = _core.run(args, progress, not echo)
     out = out.decode("utf-8", "replace")

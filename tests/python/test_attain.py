@@ -62,6 +62,21 @@ def test_sweep_is_the_command_lines_to_the_bit(tmp_path):
     assert np.array_equal(loaded.phi, sweep.phi)
 
 
+def test_calls_from_two_threads_take_turns(tmp_path):
+    results = {}
+
+    def one(k):
+        results[k] = attain.sweep(ROBOT, tmp_path / ("t%d.h5" % k), polish=False)
+
+    threads = [threading.Thread(target=one, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert np.array_equal(results[0].phi, results[1].phi)
+    assert "t0.h5" in results[0].report and "t1.h5" in results[1].report
+
+
 def test_spec_as_dict_and_text(tmp_path):
     with open(ROBOT, "rb") as f:
         spec = tomllib.load(f)
