@@ -4,7 +4,8 @@ The build folder is ATTAIN_PYTHON_BUILD_DIR, else build-python/ in this tree (ke
 installs, so a second `pip install .` recompiles only what changed). The module goes into
 the package with what it needs beside it, laid out as attain's own files are
 (io/models/installation.hpp): include/attain/{engine,models} (inline models and
-build-model compile against them) and _plot (the figures, attain.plot)."""
+build-model compile against them), share/attain (`attain plot`'s script) and _plot (the
+figures, attain.plot). ATTAIN_PYTHON_BUILD_TYPE: the CMake build type (default Release)."""
 
 import os
 import shutil
@@ -25,9 +26,10 @@ class CMakeExtension(Extension):
 class CMakeBuild(build_ext):
     def build_extension(self, ext):
         build = os.environ.get("ATTAIN_PYTHON_BUILD_DIR") or os.path.join(ROOT, "build-python")
+        build_type = os.environ.get("ATTAIN_PYTHON_BUILD_TYPE") or "Release"
         jobs = os.environ.get("ATTAIN_PYTHON_BUILD_JOBS") or str(os.cpu_count() or 1)
         subprocess.check_call([
-            "cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DATTAIN_PYTHON=ON",
+            "cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=" + build_type, "-DATTAIN_PYTHON=ON",
             "-DATTAIN_STATIC_LIBS=OFF", "-DCMAKE_POSITION_INDEPENDENT_CODE=ON", "-DATTAIN_BUILD_TESTS=OFF",
             "-DATTAIN_BUILD_BENCH=OFF", "-DATTAIN_MPI=OFF", "-DPython3_EXECUTABLE=" + sys.executable])
         subprocess.check_call(["cmake", "--build", build, "--target", "attain_python", "-j", jobs])
@@ -41,6 +43,10 @@ class CMakeBuild(build_ext):
         for room in ("engine", "models"):
             copy_tree(os.path.join(ROOT, room), os.path.join(package, "include", "attain", room), ".hpp")
         copy_tree(os.path.join(ROOT, "io", "plot", "attain_plot"), os.path.join(package, "_plot"), ".py")
+        # `attain.run(["plot", ...])`: the script and its package where the CLI looks for them.
+        share = os.path.join(package, "share", "attain")
+        copy_tree(os.path.join(ROOT, "io", "plot", "attain_plot"), os.path.join(share, "attain_plot"), ".py")
+        shutil.copyfile(os.path.join(ROOT, "io", "plot", "attain_plot.py"), os.path.join(share, "attain_plot.py"))
 
 
 def copy_tree(source, destination, suffix):

@@ -36,7 +36,8 @@ foreach(room engine models)
 endforeach()
 install(FILES io/plot/attain_plot.py DESTINATION share/attain)
 install(DIRECTORY io/plot/attain_plot DESTINATION share/attain FILES_MATCHING PATTERN "*.py")
-install(DIRECTORY specs examples DESTINATION share/attain)
+install(DIRECTORY specs examples DESTINATION share/attain  # not what a developer built or ran there
+        PATTERN "*.so" EXCLUDE PATTERN "*.log" EXCLUDE PATTERN "*.h5" EXCLUDE PATTERN "*.partial" EXCLUDE)
 install(FILES README.md DESTINATION share/doc/attain)
 install(DIRECTORY docs/ DESTINATION share/doc/attain FILES_MATCHING PATTERN "*.md")
 
@@ -64,5 +65,9 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "g++ (>= 4:12), libeigen3-dev (>= 3.4), python3, python3-h5py, python3-matplotlib, python3-numpy")
+# The compiler attain was built with, exactly: model libraries must match its __VERSION__
+# (models/plugin_loader.cpp), and attain runs it by its versioned name (io/CMakeLists.txt).
+string(REGEX MATCH "^[0-9]+" ATTAIN_CXX_MAJOR "${CMAKE_CXX_COMPILER_VERSION}")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "g++-${ATTAIN_CXX_MAJOR}, libeigen3-dev (>= 3.4), python3, python3-h5py, python3-matplotlib, python3-numpy")
 include(CPack)

@@ -104,11 +104,17 @@ endif()
 add_library(attain_io INTERFACE)
 target_link_libraries(attain_io INTERFACE attain_cli)
 
-# What `attain build-model` compiles model libraries with: this build's compiler and headers.
+# What `attain build-model` compiles model libraries with: this build's compiler (by its
+# real, versioned name: /usr/bin/c++ is whichever compiler the alternatives point to) and
+# headers. Only GCC's: clang++ resolves to clang, which would compile as C.
+set(ATTAIN_CXX_REAL "${CMAKE_CXX_COMPILER}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  get_filename_component(ATTAIN_CXX_REAL "${CMAKE_CXX_COMPILER}" REALPATH)
+endif()
 get_target_property(ATTAIN_EIGEN_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(GET ATTAIN_EIGEN_DIRS 0 ATTAIN_EIGEN_DIR)
 set_source_files_properties(models/model_builder.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ATTAIN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
+  "ATTAIN_CXX_COMPILER=\"${ATTAIN_CXX_REAL}\";ATTAIN_EIGEN_INCLUDE_DIR=\"${ATTAIN_EIGEN_DIR}\"")
 
 # How a run reaches other ranks is the one thing `attain` and `attain-mpi` do not share:
 # every other object is the same, built once. attain_single_process (no MPI in it,

@@ -2,12 +2,15 @@
 
 #include <dlfcn.h>
 #include <elf.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -61,6 +64,46 @@ std::string elf_defect(const std::string& path) {
   return "";
 }
 
+// A model library calls into the engine, which must then be in the global scope. The
+// attain program is (it exports its symbols); a shared module that holds the engine (the
+// Python module, loaded RTLD_LOCAL as Python loads every extension) is promoted to it here,
+// when its first model library is loaded, rather than made global when it is imported.
+void make_engine_visible_to_model_libraries() {
+  static const bool promoted = [] {
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<void*>(&make_engine_visible_to_model_libraries), &info) == 0 ||
+        info.dli_fname == nullptr || *info.dli_fname == '\0')
+      return false;
+    // The main program is not found by name (nothing to do: it is global); a module is.
+    return dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL) != nullptr;
+  }();
+  (void)promoted;
+}
+
+// dlopen of a path that is loaded already returns the library as it was then, and
+// libraries stay loaded: in a process that runs several commands (the Python module), one
+// rebuilt under the same path since would run its old code. What each path was when it was
+// loaded, to refuse that.
+std::string file_identity(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return "";
+  return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino) + ":" + std::to_string(st.st_size) + ":" +
+         std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
+}
+std::mutex g_loaded_mutex;
+std::map<std::string, std::string> g_loaded;  // absolute path -> its identity when loaded (and kept)
+
+bool changed_since_loaded(const std::string& absolute_path, const std::string& identity) {
+  std::lock_guard lock(g_loaded_mutex);
+  const auto it = g_loaded.find(absolute_path);
+  return it != g_loaded.end() && it->second != identity;
+}
+
+void remember_loaded(const std::string& absolute_path, const std::string& identity) {
+  std::lock_guard lock(g_loaded_mutex);
+  g_loaded.emplace(absolute_path, identity);
+}
+
 }  // namespace
 
 ModelPtr load_model_library(const std::string& path, const PluginBuild& expected) {
@@ -71,8 +114,15 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
     throw InputError("model library '" + path + "' " + defect +
                      (defect.rfind("is cut short", 0) == 0 ? " (rebuild it with 'attain build-model')"
                                                            : " (build one with 'attain build-model')"));
+  make_engine_visible_to_model_libraries();
+  const std::string absolute = fs::absolute(path).string();
+  const std::string identity = file_identity(absolute);
+  if (changed_since_loaded(absolute, identity))
+    throw InputError("model library '" + path +
+                     "' was rebuilt or replaced since this process loaded it: its old code would run; start a new "
+                     "process, or build it under another name");
   // RTLD_NOW: a missing symbol is reported here, not as a crash at its first call.
-  void* handle = dlopen(fs::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = dlerror();
     throw InputError("model library '" + path + "' cannot be loaded: " + (why != nullptr ? why : "unknown reason"));
@@ -111,6 +161,7 @@ ModelPtr load_model_library(const std::string& path, const PluginBuild& expected
   }
   if (!failure.empty()) refuse("failed to make its model: " + failure);
   if (!model) refuse("made no model");
+  remember_loaded(absolute, identity);
   return model;  // the handle stays open: the model's code is in it
 }
 

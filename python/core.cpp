@@ -12,8 +12,11 @@
 #include <pybind11/stl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <stdexcept>
+#include <thread>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -39,9 +42,13 @@ class KeptDescriptors {
     std::fflush(nullptr);
     for (int k = 0; k < 2; ++k) {
       saved_[k] = ::dup(k + 1);
-      if (capture) {
+      // Redirected only when it can be put back (a failed dup: that stream is not captured).
+      if (capture && saved_[k] >= 0) {
         files_[k] = std::tmpfile();
-        if (files_[k] != nullptr) ::dup2(::fileno(files_[k]), k + 1);
+        if (files_[k] != nullptr && ::dup2(::fileno(files_[k]), k + 1) < 0) {
+          std::fclose(files_[k]);
+          files_[k] = nullptr;
+        }
       }
     }
   }
@@ -58,7 +65,7 @@ class KeptDescriptors {
     int during[2];
     for (int k = 0; k < 2; ++k) {
       during[k] = ::dup(k + 1);
-      if (saved_[k] >= 0) ::dup2(saved_[k], k + 1);
+      if (during[k] >= 0 && saved_[k] >= 0) ::dup2(saved_[k], k + 1);  // only what can be put back
     }
     f();
     std::fflush(nullptr);
@@ -118,12 +125,24 @@ class KeptSignalActions {
 };
 
 // One command at a time in the process (the CLI's state is the process's: the command line,
-// the stop flag, descriptors 1 and 2): a call from a second Python thread waits.
+// the stop flag, descriptors 1 and 2): a call from a second Python thread waits. A call from
+// a progress callback would wait for the command that waits for the callback: refused.
 std::mutex g_one_command;
+std::atomic<std::thread::id> g_callback_thread{};  // the thread inside a progress callback
+
+// The listener is the command's: cleared however the command ends.
+struct ListenerGuard {
+  ListenerGuard() = default;
+  ListenerGuard(const ListenerGuard&) = delete;
+  ListenerGuard& operator=(const ListenerGuard&) = delete;
+  ~ListenerGuard() { attain::cli::set_progress_listener({}); }
+};
 
 // Runs one command line; returns (exit code, its stdout, its stderr, the callback's
 // exception or None). A callback that raises stops the run as SIGINT does.
 py::tuple run(const std::vector<std::string>& args, const py::object& progress, bool capture) {
+  if (g_callback_thread.load() == std::this_thread::get_id())
+    throw std::runtime_error("attain commands cannot be run from a progress callback");
   std::unique_lock<std::mutex> one(g_one_command, std::defer_lock);
   {
     py::gil_scoped_release released;  // the command under way may need the GIL for its callback
@@ -141,6 +160,7 @@ py::tuple run(const std::vector<std::string>& args, const py::object& progress, 
   {
     KeptSignalActions signals;
     KeptDescriptors descriptors(capture);
+    ListenerGuard listener;
     if (!progress.is_none()) {
       attain::cli::set_progress_listener([&](const attain::cli::Progress& p) {
         py::gil_scoped_acquire gil;
@@ -154,10 +174,13 @@ py::tuple run(const std::vector<std::string>& args, const py::object& progress, 
             d["best"] = p.best;
             d["elapsed"] = p.elapsed_seconds;
             d["finished"] = p.finished;
+            g_callback_thread = std::this_thread::get_id();
             progress(d);
+            g_callback_thread = std::thread::id{};
             py::module_::import("sys").attr("stdout").attr("flush")();
             py::module_::import("sys").attr("stderr").attr("flush")();
           } catch (py::error_already_set& e) {
+            g_callback_thread = std::thread::id{};
             callback_error.emplace(std::move(e));
             attain::cli::request_stop(SIGINT);
           }
@@ -169,12 +192,11 @@ py::tuple run(const std::vector<std::string>& args, const py::object& progress, 
       py::gil_scoped_release released;
       outcome = attain::cli::run_command_line(static_cast<int>(words.size()), argv.data());
     }
-    attain::cli::set_progress_listener({});
     text = descriptors.restore();
   }
   py::object error = py::none();
   if (callback_error) error = callback_error->value();
-  return py::make_tuple(outcome.code, py::bytes(text.first), py::bytes(text.second), error);
+  return py::make_tuple(outcome.code, py::bytes(text.first), py::bytes(text.second), error, outcome.skip_hdf5_teardown);
 }
 
 }  // namespace
@@ -183,5 +205,6 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "attain's command line, run in this process (use the functions of the attain package)";
   m.attr("version") = ATTAIN_VERSION;
   m.def("run", &run, py::arg("args"), py::arg("progress") = py::none(), py::arg("capture") = true,
-        "Run `attain ARGS...` here: (exit code, stdout bytes, stderr bytes, the progress callback's exception)");
+        "Run `attain ARGS...` here: (exit code, stdout bytes, stderr bytes, the progress callback's exception, "
+        "whether HDF5 may be left in a bad state)");
 }

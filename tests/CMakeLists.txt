@@ -100,7 +100,7 @@ set_tests_properties(install PROPERTIES TIMEOUT 1200 LABELS install RUN_SERIAL O
 # completes, the figures draw into given Axes. Its CMake build stays in python-module/.
 add_test(NAME python_module
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/python_test.sh ${PROJECT_SOURCE_DIR}
-          ${CMAKE_BINARY_DIR}/python-module $<TARGET_FILE:attain>)
+          ${CMAKE_BINARY_DIR}/python-module $<TARGET_FILE:attain> ${CMAKE_BUILD_TYPE})
 set_tests_properties(python_module PROPERTIES TIMEOUT 1200 LABELS python RUN_SERIAL ON)
 # The policy table's points polished as single sweeps are: τ* and switching times to 1e-9
 # against single sweeps, a recall at every cell's midpoint within the sweep's tolerance.

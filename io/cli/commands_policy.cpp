@@ -143,6 +143,8 @@ void run_policy(const PolicyOptions& o) {
       r = polish_recall(std::move(r), c.problem);
     } catch (const InputError& e) {
       r.polish = std::string("not tried: ") + e.what();
+    } catch (const std::exception& e) {  // the recall stands; its polish failed (CVODES, …)
+      r.polish = std::string("failed: ") + e.what();
     }
   }
   const Simulated sim = simulate(pf, r, o.models);

@@ -1,5 +1,5 @@
 // One command line, run in this process: what `attain`'s main() and the Python module
-// (python/attain/_core.cpp) both call, so both give the same numbers and the same errors.
+// (python/core.cpp) both call, so both give the same numbers and the same errors.
 #pragma once
 
 namespace attain::cli {

@@ -24,6 +24,13 @@ class QuietFortranStdout {
     if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
     if (null >= 0) ::close(null);
   }
+  QuietFortranStdout(const QuietFortranStdout&) = delete;
+  QuietFortranStdout& operator=(const QuietFortranStdout&) = delete;
+  // Descriptor 1 stays on /dev/null (the Fortran runtime's buffer); the copy goes (a host
+  // that runs many commands, the Python module, would run out of descriptors).
+  ~QuietFortranStdout() {
+    if (saved_ >= 0) ::close(saved_);
+  }
   void print(const std::string& text) const {
     const int fd = saved_ >= 0 ? saved_ : STDOUT_FILENO;
     std::size_t done = 0;

@@ -1,6 +1,7 @@
 #include "io/models/installation.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cstdlib>
 #include <vector>
@@ -37,17 +38,23 @@ fs::path first_of(const std::vector<fs::path>& candidates, Holds holds, const st
 fs::path code_folder() {
   Dl_info info{};
   // The address of this function is in the file that holds this code.
-  if (dladdr(reinterpret_cast<void*>(&code_folder), &info) != 0 && info.dli_fname != nullptr &&
-      *info.dli_fname != '\0') {
-    std::error_code ec;
-    // dladdr names the main program by argv[0] as run; /proc/self/exe is its real path.
-    fs::path file = info.dli_fname;
-    if (file.is_relative() || file.filename() == file) file = fs::read_symlink("/proc/self/exe", ec);
-    const fs::path real = fs::canonical(file, ec);
-    if (!ec) return real.parent_path();
-  }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  // The object that holds this function: the main program (its name in dladdr is argv[0]
+  // or empty; /proc/self/exe is its real path), or a shared module, named as it was
+  // opened (a relative name is taken against the present folder).
+  link_map* self = nullptr;
+  link_map* main_program = nullptr;
+  if (void* handle = dlopen(nullptr, RTLD_NOW); handle != nullptr) {
+    dlinfo(handle, RTLD_DI_LINKMAP, &main_program);
+    dlclose(handle);
+  }
+  if (dladdr1(reinterpret_cast<void*>(&code_folder), &info, reinterpret_cast<void**>(&self), RTLD_DL_LINKMAP) != 0 &&
+      self != nullptr && self != main_program && info.dli_fname != nullptr && *info.dli_fname != '\0') {
+    std::error_code e1, e2;
+    const fs::path real = fs::canonical(fs::absolute(info.dli_fname, e1), e2);
+    if (!e1 && !e2) return real.parent_path();
+  }
   if (ec) throw IoError("cannot tell where attain is (/proc/self/exe: " + ec.message() + ")");
   return exe.parent_path();
 }
@@ -56,7 +63,7 @@ fs::path headers() {
   if (const char* dir = env("ATTAIN_INCLUDE_DIR")) return dir;
   const fs::path code = code_folder();
   return first_of(
-      {code.parent_path() / "include" / "attain", code / "include" / "attain"},
+      {code / "include" / "attain", code.parent_path() / "include" / "attain"},
       [](const fs::path& c, std::error_code& ec) { return fs::is_regular_file(c / "models" / "plugin.hpp", ec); },
       "attain's headers (models/plugin.hpp, for model libraries)", "ATTAIN_INCLUDE_DIR");
 }
@@ -65,7 +72,7 @@ fs::path plot_script() {
   if (const char* script = env("ATTAIN_PLOT_SCRIPT")) return script;
   const fs::path code = code_folder();
   return first_of(
-      {code.parent_path() / "share" / "attain" / "attain_plot.py", code / "share" / "attain" / "attain_plot.py"},
+      {code / "share" / "attain" / "attain_plot.py", code.parent_path() / "share" / "attain" / "attain_plot.py"},
       [](const fs::path& c, std::error_code& ec) { return fs::is_regular_file(c, ec); },
       "attain's plot script (attain_plot.py)", "ATTAIN_PLOT_SCRIPT");
 }

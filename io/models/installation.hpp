@@ -24,12 +24,13 @@ namespace attain::installation {
 std::filesystem::path code_folder();
 
 // The headers model libraries are compiled against (the folder that holds engine/ and
-// models/): $ATTAIN_INCLUDE_DIR, else CODE/../include/attain, else CODE/include/attain.
+// models/): $ATTAIN_INCLUDE_DIR, else CODE/include/attain (a build tree, the Python
+// package), else CODE/../include/attain (installed).
 // InputError naming the places looked at when none holds them.
 std::filesystem::path headers();
 
-// The plot script: $ATTAIN_PLOT_SCRIPT, else CODE/../share/attain/attain_plot.py, else
-// CODE/share/attain/attain_plot.py. InputError naming the places when none holds it.
+// The plot script: $ATTAIN_PLOT_SCRIPT, else CODE/share/attain/attain_plot.py, else
+// CODE/../share/attain/attain_plot.py. InputError naming the places when none holds it.
 std::filesystem::path plot_script();
 
 }  // namespace attain::installation

@@ -35,6 +35,8 @@ struct Column {
   std::string description;
   std::size_t string_width = 0;     // kString: the journal's fixed width in bytes, NUL included
   std::vector<std::string> fields;  // kRagged: the name of each of an item's width() values
+  // A column files from before it lack: read_table leaves the row's default when it is missing.
+  bool added_later = false;
 
   std::function<int(const Row&)> get_int;
   std::function<void(Row&, int)> set_int;

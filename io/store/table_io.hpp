@@ -144,6 +144,7 @@ std::vector<Row> read_table(const H5::Group& g, const Schema<Row>& schema) {
   const hsize_t T = h5::rows_of(g, schema.front().name);
   std::vector<Row> rows(T);
   for (const Column<Row>& c : schema) {
+    if (c.added_later && !g.nameExists(c.name)) continue;
     if (c.type == ColumnType::kRagged) {
       read_ragged(g, c, rows);
       continue;

@@ -22,14 +22,10 @@ import pathlib
 import sys
 import tempfile
 
-# Model libraries (inline models, `models=`) call into the engine, which is in _core: its
-# symbols must be visible to libraries loaded after it, as the attain program's are.
-_dlopen_flags = sys.getdlopenflags()
-sys.setdlopenflags(_dlopen_flags | os.RTLD_GLOBAL)
-try:
-    from . import _core
-finally:
-    sys.setdlopenflags(_dlopen_flags)
+# Loaded as every extension is (RTLD_LOCAL); the engine makes itself visible to the model
+# libraries it loads (inline models, models=) when it loads the first one
+# (models/plugin_loader.cpp).
+from . import _core
 
 from . import plot  # noqa: E402  (the figures; plot.readers reads results files)
 
@@ -83,7 +79,7 @@ def run(args, progress=None, echo=False):
     run was stopped. One command runs at a time in a process: a call from another thread
     waits for the one under way."""
     args = [os.fspath(a) if isinstance(a, os.PathLike) else str(a) for a in args]
-    code, out, err, callback_error = _core.run(args, progress, not echo)
+    code, out, err, callback_error, hdf5_unsafe = _core.run(args, progress, not echo)
     out = out.decode("utf-8", "replace")
     err = err.decode("utf-8", "replace")
     if err and code == 0:
@@ -95,7 +91,11 @@ def run(args, progress=None, echo=False):
         journal = output + ".partial" if output else None
         raise Interrupted(err.strip() or "attain: stopped by a signal", journal, code - 128)
     if code != 0:
-        raise Error(code, err.strip() or "attain exited with code %d" % code)
+        message = err.strip() or "attain exited with code %d" % code
+        if hdf5_unsafe:  # the attain program leaves without HDF5's teardown here (io/cli/main.cpp)
+            message += ("\n(after this failure HDF5's own teardown may crash at exit: restart the Python "
+                        "process before relying on it)")
+        raise Error(code, message)
     return out
 
 
@@ -132,10 +132,9 @@ def sweep(spec, output, *, threads=None, overwrite=False, resume=False, trace=Tr
 def parameter_sweep(spec, output, **options):
     """A sweep at every point of the spec's [parameter_sweep] grid (the same command as
     sweep): the ParameterSweep, with its policy table."""
-    result = sweep(spec, output, **options)
-    if not isinstance(result, ParameterSweep):
+    if not _has_parameter_sweep(spec):
         raise Error(INPUT_ERROR, "the spec has no [parameter_sweep] table: use attain.sweep")
-    return result
+    return sweep(spec, output, **options)
 
 
 def identify(spec, output, *, threads=None, overwrite=False, resume=False, trace=True, models=(),
@@ -156,8 +155,8 @@ def profile(identification, output, *, parameters=None, combinations=(), level=N
     identification's best estimate; the Profile (its intervals) with .report."""
     args = ["profile", os.fspath(identification)] + _run_options(output, threads, overwrite, resume, trace, models)
     if parameters:
-        args += ["--parameters"] + list(parameters)
-    for c in combinations:
+        args += ["--parameters"] + _names(parameters)
+    for c in _names(combinations):
         args += ["--combination", c]
     for flag, value in (("--level", level), ("--step", step), ("--max-steps", max_steps)):
         if value is not None:
@@ -177,8 +176,8 @@ def policy(results, at, *, nearest=False, extrapolate=False, models=()):
         args.append("--nearest")
     if extrapolate:
         args.append("--extrapolate")
-    for m in models:
-        args += ["--models", os.fspath(m)]
+    for m in _paths(models):
+        args += ["--models", m]
     return json.loads(run(args))
 
 
@@ -202,11 +201,21 @@ def _run_options(output, threads, overwrite, resume, trace, models):
         args.append("--resume")
     if not trace:
         args.append("--no-trace")
-    if isinstance(models, (str, os.PathLike)):
-        models = [models]
-    for m in models:
-        args += ["--models", os.fspath(m)]
+    for m in _paths(models):
+        args += ["--models", m]
     return args
+
+
+def _paths(paths):
+    """One path or several, as a list of str."""
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    return [os.fspath(p) for p in paths]
+
+
+def _names(names):
+    """One name or several, as a list of str."""
+    return [names] if isinstance(names, str) else [str(n) for n in names]
 
 
 def _run_and_load(args, output, progress, echo):
@@ -214,6 +223,22 @@ def _run_and_load(args, output, progress, echo):
     result = load(output)
     result.report = report
     return result
+
+
+def _has_parameter_sweep(spec):
+    """Whether the spec (a path, TOML text or a dict) has a [parameter_sweep] table; True when
+    it cannot be read here (attain then says what is wrong with it)."""
+    import tomllib
+
+    try:
+        if isinstance(spec, dict):
+            return "parameter_sweep" in spec
+        if isinstance(spec, str) and _looks_like_toml_text(spec):
+            return "parameter_sweep" in tomllib.loads(spec)
+        with open(os.fspath(spec), "rb") as f:
+            return "parameter_sweep" in tomllib.load(f)
+    except (OSError, ValueError, TypeError):
+        return True
 
 
 def _looks_like_toml_text(text):

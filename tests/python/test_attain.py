@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 import tomllib
 
 import h5py
@@ -120,8 +121,41 @@ def test_errors_name_the_input(tmp_path):
     with pytest.raises(attain.Error) as e:
         attain.sweep(spec, tmp_path / "y.h5")
     assert e.value.code == attain.INPUT_ERROR and "pointz" in e.value.message
-    assert not (tmp_path / "y.h5").exists()
-    print("after an error, Python's stdout still works")  # descriptor 1 was put back
+    assert not (tmp_path / "y.h5").exists() and not (tmp_path / "y.h5.partial").exists()
+
+
+def test_descriptors_are_put_back(tmp_path, capfd):
+    attain.sweep(ROBOT, tmp_path / "d.h5", polish=False)  # a journaled run: the Fortran guard moves fd 1
+    with pytest.raises(attain.Error):
+        attain.sweep(tmp_path / "missing.toml", tmp_path / "x.h5")
+    os.write(1, b"fd-1-after\n")
+    os.write(2, b"fd-2-after\n")
+    out, err = capfd.readouterr()
+    assert "fd-1-after" in out and "fd-2-after" in err
+    before = len(os.listdir("/proc/self/fd"))
+    for k in range(5):
+        attain.sweep(ROBOT, tmp_path / ("e%d.h5" % k), polish=False)
+    assert len(os.listdir("/proc/self/fd")) <= before  # no descriptor left behind per command
+
+
+def test_importing_attain_keeps_rcparams():
+    code = ("import matplotlib; before = dict(matplotlib.rcParams); import attain; "
+            "assert dict(matplotlib.rcParams) == before, 'rcParams changed'")
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_an_inline_model_compiles_against_the_packages_headers(tmp_path):
+    examples = os.path.join(os.path.dirname(SPECS), "examples")
+    sweep = attain.sweep(os.path.join(examples, "rayleigh.toml"), tmp_path / "r.h5")
+    assert sweep.answer == "polished and certified"
+    assert sweep.answer_tau_star == pytest.approx(3.66817, abs=2e-4)  # the literature's value
+    assert attain.__file__.startswith(sys.prefix)  # the installed package, not the tree
+
+
+def test_attain_plot_runs_from_the_package(tmp_path):
+    attain.sweep(ROBOT, tmp_path / "p.h5", polish=False)
+    written = attain.run(["plot", tmp_path / "p.h5", "-o", tmp_path / "figures"])
+    assert "p_phi.png" in written and (tmp_path / "figures" / "p_phi.png").exists()
 
 
 def test_ctrl_c_from_a_thread_keeps_the_journal_and_resume_completes(tmp_path, capfd):
@@ -146,8 +180,12 @@ def test_ctrl_c_from_a_thread_keeps_the_journal_and_resume_completes(tmp_path, c
     whole = attain.identify(spec, tmp_path / "whole.h5")
     assert np.array_equal(resumed.estimates, whole.estimates)
     assert np.array_equal(resumed.cost, whole.cost)
-    # Python's own SIGINT handler is back: a Ctrl-C now is a KeyboardInterrupt of Python's.
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own SIGINT handler is back at the OS level (signal.getsignal would only show
+    # Python's record): a SIGINT now is a KeyboardInterrupt, not attain's stop flag.
+    with pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(100):
+            time.sleep(0.01)
 
 
 def test_a_raising_callback_stops_the_run(tmp_path):
@@ -205,6 +243,14 @@ def test_parameter_sweep_and_policy(tmp_path):
     assert table.answer_tau_star[0] < recalled["tau"] < table.answer_tau_star[1]
     with pytest.raises(attain.Error):
         attain.parameter_sweep(ROBOT, tmp_path / "not_a_grid.h5")  # no [parameter_sweep]
+
+
+def test_a_callback_cannot_run_a_command(tmp_path):
+    def progress(p):
+        attain.run(["--version"])
+
+    with pytest.raises(RuntimeError, match="progress callback"):
+        attain.identify(IDENTIFY_ROBOT, tmp_path / "re.h5", progress=progress)
 
 
 def test_policy_and_run(tmp_path):

@@ -4,7 +4,8 @@
 Copies the repository, configures, builds and installs it to a temporary prefix and makes
 the Debian package there (cpack), deletes the copy, and then, from the prefix alone (a
 working folder elsewhere, nothing of the tree on any path):
-  - no installed file names the copy (strings of the programs, the CMake package);
+  - no installed file names the copy or the prefix (the programs, the CMake package); the
+    prefix is then moved, and what follows runs from the moved prefix;
   - a sweep, an inline model (compiled against the installed headers), `build-model` of
     the pendulum example and a sweep with it, `plot` and an identification;
   - find_package(attain) in a separate CMake project builds the pendulum as a model library
@@ -85,16 +86,20 @@ def main():
         shutil.rmtree(copy)
         check(not os.path.exists(copy), "the copy is deleted")
 
-        # Nothing installed refers to the copy (or to the tree this test runs from).
+        # Nothing installed refers to the copy (or to the tree this test runs from), nor to
+        # the prefix itself: the installation is then moved, and everything below runs there.
         named = []
         for folder, _, files in os.walk(prefix):
             for f in files:
                 path = os.path.join(folder, f)
                 with open(path, "rb") as fh:
                     data = fh.read()
-                if copy.encode() in data or args.source.encode() in data:
+                if copy.encode() in data or args.source.encode() in data or prefix.encode() in data:
                     named.append(os.path.relpath(path, prefix))
-        check(not named, "no installed file names the source or build tree (%s)" % named)
+        check(not named, "no installed file names the source tree, the build tree or the prefix (%s)" % named)
+        moved = prefix + "-moved"
+        os.rename(prefix, moved)
+        prefix = moved
 
         env = {k: v for k, v in os.environ.items() if not k.startswith("ATTAIN_")}
         env["PATH"] = os.path.join(prefix, "bin") + os.pathsep + env.get("PATH", "")

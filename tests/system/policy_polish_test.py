@@ -131,6 +131,33 @@ def main():
             check(abs(got - tau) <= 1e-9, "the recall at m_l = %g is the single sweep's τ* %.10f: |Δ| = %.2e"
                   % (mid, tau, abs(got - tau)))
 
+        # A file from before the polish of every point (no answer_tau_star, polished, polish)
+        # is still read: not polished, the grid's τ* its answer.
+        old = os.path.join(work, "old.h5")
+        with open(table, "rb") as src, open(old, "wb") as dst:
+            dst.write(src.read())
+        added = {"answer_tau_star", "polished", "polish"}
+        with h5py.File(old, "r+") as f:
+            g = f["policy"]
+            for name in added:
+                del g[name]
+            listed = g["columns"][()]
+            kept = np.array([r for r in listed if text(r["name"]) not in added], dtype=listed.dtype)
+            del g["columns"]
+            g.create_dataset("columns", data=kept)
+        p = subprocess.run([args.attain, "policy", old, "--at", "m_l=5.1", "--json", "--ignore-checksum"],
+                           capture_output=True, text=True)
+        if check(p.returncode == 0, "a table from before the polish is read (%s)" % p.stderr.strip()[:200]):
+            r = json.loads(p.stdout)
+            check(not r["polished"] and r["polished_here"],
+                  "its recall interpolates the grid's switching times, then polishes them at m_l = 5.1")
+        p = subprocess.run([args.attain, "show", old, "--json", "--ignore-checksum"], capture_output=True, text=True)
+        if check(p.returncode == 0, "and shown"):
+            shown = json.loads(p.stdout)
+            points = shown.get("points") or shown.get("policy", {}).get("points", [])
+            check(bool(points) and all(q["tau_star_source"] == "the grid's" for q in points),
+                  "its points' answer is the grid's τ*")
+
         # --no-polish keeps the grid's τ*.
         unpolished = os.path.join(work, "load_grid.h5")
         subprocess.run([args.attain, "sweep", spec_path, "-o", unpolished, "--no-polish"], check=True,

@@ -110,15 +110,18 @@ Schema<PolicyEntry> policy_schema(const SweepDims& dims, const std::vector<std::
       "not reached)",
       [](const E& e) { return e.policy.available && e.policy.polished ? e.policy.tau : e.tau_star; },
       [](E&, double) {}));
+  s.back().added_later = true;  // with the polish of every point (files before it: not polished)
   s.push_back(int_column<E>(
       "polished",
       "1: policy_tau and the switching times are the polished and certified tau* and switching times (the stored "
       "control is the bang-bang control they give on N intervals); 0: the grid solution's",
       [](const E& e) { return e.policy.available && e.policy.polished ? 1 : 0; },
       [](E& e, int v) { e.policy.polished = v != 0; }));
+  s.back().added_later = true;
   s.push_back(string_column<E>(
       "polish", "how the point's polish ended, in words", kMessageWidth, [](const E& e) { return e.policy.polish; },
       [](E& e, const std::string& v) { e.policy.polish = v; }));
+  s.back().added_later = true;
   s.push_back(double_column<E>(
       "policy_tau", "the final time of the stored control: tau* (reached; polished when polished = 1) or tau0",
       [](const E& e) { return e.policy.available ? e.policy.tau : kNaN; },
