@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -77,18 +78,33 @@ struct Simulated {
   std::string not_simulated;
 };
 
-// The sweep's problem at the values asked for, from the stored spec; InputError when its
-// model cannot be made here (a library that is not loaded).
-TimeSweepConfig config_at(const store::PolicyFile& pf, const std::vector<double>& at,
-                          const std::vector<std::string>& models) {
-  const spec::SweepSpec spec = spec::read_sweep_spec_text(pf.spec_path, pf.spec_text, command_registry(models));
-  return pf.table.grid.config_with(spec.config, at);
+// The sweep's problem at the values asked for, from the stored spec (read once, for the
+// polish and the simulation), or why it cannot be made here (a library that is not loaded).
+struct ProblemAt {
+  std::optional<TimeSweepConfig> config;
+  std::string why;
+};
+
+ProblemAt problem_at(const store::PolicyFile& pf, const std::vector<double>& at,
+                     const std::vector<std::string>& models) {
+  ProblemAt p;
+  try {
+    const spec::SweepSpec spec = spec::read_sweep_spec_text(pf.spec_path, pf.spec_text, command_registry(models));
+    p.config = pf.table.grid.config_with(spec.config, at);
+  } catch (const InputError& e) {
+    p.why = e.what();
+  }
+  return p;
 }
 
-Simulated simulate(const store::PolicyFile& pf, const RecalledPolicy& r, const std::vector<std::string>& models) {
+Simulated simulate(const ProblemAt& here, const RecalledPolicy& r) {
   Simulated s;
+  if (!here.config) {
+    s.not_simulated = here.why;
+    return s;
+  }
   try {
-    TimeSweepConfig c = config_at(pf, r.at, models);
+    TimeSweepConfig c = *here.config;
     c.problem.grid.tau = r.tau;
     c.problem.grid.intervals = r.intervals;
     const TerminalProblem problem(c.problem);
@@ -136,18 +152,23 @@ void run_policy(const PolicyOptions& o) {
   // polish at the asked values makes the recall exact (a grid point's polished policy is
   // already).
   // --nearest asks for the stored policy as it is.
+  const ProblemAt here = problem_at(pf, r.at, o.models);
   if (!o.no_polish && !o.nearest && r.reached && !(r.method == RecallMethod::kGridPoint && r.polished)) {
-    try {
-      TimeSweepConfig c = config_at(pf, r.at, o.models);
-      c.problem.grid.intervals = r.intervals;
-      r = polish_recall(std::move(r), c.problem);
-    } catch (const InputError& e) {
-      r.polish = std::string("not tried: ") + e.what();
-    } catch (const std::exception& e) {  // the recall stands; its polish failed (CVODES, …)
-      r.polish = std::string("failed: ") + e.what();
+    if (!here.config) {
+      r.polish = "not tried: " + here.why;
+    } else {
+      try {
+        TimeSweepConfig c = *here.config;
+        c.problem.grid.intervals = r.intervals;
+        r = polish_recall(r, c.problem);  // a copy: r stands as it is if the polish throws
+      } catch (const InputError& e) {
+        r.polish = std::string("not tried: ") + e.what();
+      } catch (const std::exception& e) {  // the recall stands; its polish failed (CVODES, …)
+        r.polish = std::string("failed: ") + e.what();
+      }
     }
   }
-  const Simulated sim = simulate(pf, r, o.models);
+  const Simulated sim = simulate(here, r);
   if (!o.csv.empty()) write_csv(o.csv, table, r);
   const bool within = std::isfinite(sim.phi) && sim.phi <= table.phi_tolerance;
 

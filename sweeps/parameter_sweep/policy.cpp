@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/errors.hpp"
+#include "engine/problems/switching_time_newton.hpp"
 #include "sweeps/time_sweep/optimal_trajectory.hpp"
 
 namespace attain {
@@ -51,53 +52,28 @@ std::string polish_words(const PolishResult& polish) {
 
 }  // namespace
 
+// Per control, the switching-time problem's own sequences (switching_time::split/merge),
+// the arcs named by the bound each sits on.
 std::vector<ControlArcs> arcs_of(const BangBangControl& control, const std::vector<double>& lower,
                                  const std::vector<double>& upper) {
-  const int m = control.num_controls;
-  std::vector<ControlArcs> out(static_cast<std::size_t>(m));
-  auto sign = [&](int arc, int j) {
-    const double v = control.arc(arc)[j];
-    return std::abs(v - upper[static_cast<std::size_t>(j)]) <= std::abs(v - lower[static_cast<std::size_t>(j)]) ? '+'
-                                                                                                                : '-';
-  };
-  for (int j = 0; j < m; ++j) {
-    ControlArcs& a = out[static_cast<std::size_t>(j)];
-    a.arcs = std::string(1, sign(0, j));
-    a.bang_fraction = 1.0;
-  }
-  for (int k = 0; k < control.num_switches(); ++k) {
-    const int j = control.switch_control[static_cast<std::size_t>(k)];
-    ControlArcs& a = out[static_cast<std::size_t>(j)];
-    a.arcs += sign(k + 1, j);
-    a.switches.push_back(control.switch_times[static_cast<std::size_t>(k)]);
+  const std::vector<switching_time::Sequence> seq = switching_time::split(control);
+  std::vector<ControlArcs> out(seq.size());
+  for (std::size_t j = 0; j < seq.size(); ++j) {
+    for (double v : seq[j].values) out[j].arcs += std::abs(v - upper[j]) <= std::abs(v - lower[j]) ? '+' : '-';
+    out[j].switches = seq[j].times;
+    out[j].bang_fraction = 1.0;
   }
   return out;
 }
 
 BangBangControl bang_bang_of(const std::vector<ControlArcs>& controls, const std::vector<double>& lower,
                              const std::vector<double>& upper, double tau) {
-  const int m = static_cast<int>(controls.size());
-  BangBangControl b;
-  b.num_controls = m;
-  b.tau = tau;
-  std::vector<std::pair<double, int>> events;  // (time, control)
-  for (int j = 0; j < m; ++j)
-    for (double t : controls[static_cast<std::size_t>(j)].switches) events.emplace_back(t, j);
-  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<std::size_t> arc(static_cast<std::size_t>(m), 0);
-  auto value = [&](int j) {
-    const std::string& arcs = controls[static_cast<std::size_t>(j)].arcs;
-    return arcs[arc[static_cast<std::size_t>(j)]] == '+' ? upper[static_cast<std::size_t>(j)]
-                                                         : lower[static_cast<std::size_t>(j)];
-  };
-  for (int j = 0; j < m; ++j) b.arc_values.push_back(value(j));
-  for (const auto& [t, j] : events) {
-    ++arc[static_cast<std::size_t>(j)];
-    for (int i = 0; i < m; ++i) b.arc_values.push_back(value(i));
-    b.switch_control.push_back(j);
-    b.switch_times.push_back(t);
+  std::vector<switching_time::Sequence> seq(controls.size());
+  for (std::size_t j = 0; j < controls.size(); ++j) {
+    for (char arc : controls[j].arcs) seq[j].values.push_back(arc == '+' ? upper[j] : lower[j]);
+    seq[j].times = controls[j].switches;
   }
-  return b;
+  return switching_time::merge(seq, tau, nullptr);
 }
 
 Policy make_policy(const TimeSweepConfig& config, const SweepOutcome& outcome, const PolishResult& polish) {

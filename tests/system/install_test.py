@@ -23,14 +23,7 @@ import subprocess
 import sys
 import tempfile
 
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what, flush=True)
-    if not condition:
-        failures.append(what)
-    return condition
+from checks import check, finish  # noqa: E402 (tests/system/checks.py, beside this script)
 
 
 def run(cmd, cwd=None, env=None, quiet=True):
@@ -165,8 +158,7 @@ def main():
                 check(not os.path.exists("/usr/bin/attain"), "/usr/bin/attain is gone again")
     finally:
         shutil.rmtree(top, ignore_errors=True)
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return finish()
 
 
 if __name__ == "__main__":

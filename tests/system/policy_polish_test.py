@@ -25,14 +25,7 @@ import tempfile
 import h5py
 import numpy as np
 
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what, flush=True)
-    if not condition:
-        failures.append(what)
-    return condition
+from checks import check, finish  # noqa: E402 (tests/system/checks.py, beside this script)
 
 
 def text(v):
@@ -168,8 +161,7 @@ def main():
                   bool(np.array_equal(g["answer_tau_star"][:], g["tau_star"][:], equal_nan=True)),
                   "--no-polish: the grid's τ* is the answer, polished = 0")
             check(all(text(v) == "not polished (--no-polish)" for v in g["polish"][:]), "and says so")
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return finish()
 
 
 if __name__ == "__main__":
