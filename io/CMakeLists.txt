@@ -68,6 +68,13 @@ add_library(attain_mpi_headers INTERFACE)
 attain_include_root(attain_mpi_headers io/mpi)
 target_link_libraries(attain_mpi_headers INTERFACE attain_store)
 
+# PEtab problems: the YAML file and tables read, the SBML model turned into an inline model
+# (libsbml), its formulas into evaluated observables, simulated through CVODES. Only
+# reads and simulates: the CLI builds the model (attain_model_build) and writes the files.
+add_library(attain_petab petab/sbml_model.cpp petab/petab_problem.cpp petab/petab_simulate.cpp)
+attain_include_root(attain_petab io/petab)
+target_link_libraries(attain_petab PUBLIC attain_models PRIVATE ${ATTAIN_SBML_LIBRARIES} ${ATTAIN_YAML_LIBRARIES})
+
 add_library(attain_cli
   cli/entry.cpp
   cli/command_line.cpp
@@ -91,9 +98,10 @@ add_library(attain_cli
   cli/run_options.cpp
   cli/model_libraries.cpp
   cli/commands_model_tools.cpp
+  cli/commands_petab.cpp
 )
 attain_include_root(attain_cli io/cli)
-target_link_libraries(attain_cli PUBLIC attain_spec attain_data attain_model_build attain_store attain_mpi_headers CLI11::CLI11
+target_link_libraries(attain_cli PUBLIC attain_spec attain_data attain_model_build attain_store attain_mpi_headers attain_petab CLI11::CLI11
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 if(ATTAIN_FUZZ)  # coverage for the fuzz targets (tests/fuzz), in what reads their inputs
   foreach(library attain_spec attain_data attain_store attain_cli)

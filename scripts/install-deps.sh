@@ -15,6 +15,7 @@ packages=(
   # the static archives attain links by default (ATTAIN_STATIC_LIBS in CMakeLists.txt)
   libblas-dev liblapack-dev libgfortran-12-dev libaec-dev zlib1g-dev
   nlohmann-json3-dev       # `attain show --json`
+  libsbml5-dev libyaml-cpp-dev   # PEtab problems (io/petab): SBML models, the YAML file
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # the optional MPI build (-DATTAIN_MPI=ON), tested by scripts/test.sh
   python3-h5py python3-matplotlib python3-numpy   # `attain plot`, through /usr/bin/python3

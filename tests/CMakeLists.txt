@@ -202,3 +202,16 @@ if(TARGET attain-mpi)
             --specs ${PROJECT_SOURCE_DIR}/specs)
   set_tests_properties(mpi_runs PROPERTIES LABELS mpi TIMEOUT 600)
 endif()
+
+# PEtab and SBML (io/petab): SBML's features against hand-written equations and central
+# differences; PEtab's own test suite (third_party/petab_test_suite, judged by its own
+# evaluate.py); bad PEtab input refused with file, row and column, nothing compiled.
+attain_test(sbml_model_test petab/sbml_model_test.cpp LINKS attain_petab attain_model_build)
+target_compile_definitions(sbml_model_test PRIVATE ATTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# It loads the models it compiles, which call into the engine: all of the engine, exported.
+set_property(TARGET sbml_model_test PROPERTY LINK_LIBRARY_OVERRIDE_attain_engine WHOLE_ARCHIVE)
+attain_exports_for_model_libraries(sbml_model_test)
+add_test(NAME petab_test_suite
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/petab_suite_test.py $<TARGET_FILE:attain>
+          ${PROJECT_SOURCE_DIR}/third_party/petab_test_suite)
+set_tests_properties(petab_test_suite PROPERTIES TIMEOUT 600 LABELS petab)

@@ -17,6 +17,7 @@ void add_profile_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_identify_command(CLI::App& app);
 void add_model_tools_commands(CLI::App& app);  // build-model, check-model
+void add_petab_command(CLI::App& app);         // petab check, petab simulate
 
 // Thrown by a command that has already reported its error, to exit with `code`.
 struct ExitCode {

@@ -36,6 +36,7 @@ Outcome run_command_line(int argc, char** argv) {
   add_profile_command(app);
   add_plot_command(app);
   add_model_tools_commands(app);
+  add_petab_command(app);
   set_command_line(argc, argv);
   try {
     app.parse(argc, argv);

@@ -177,7 +177,7 @@ std::string generate_model_source(const InlineModel& model) {
       << "                  [[maybe_unused]] const P* p, T* dx) {\n"
       << "    // For Jets, argument-dependent lookup finds attain's Jet overloads instead.\n"
       << "    using std::sin, std::cos, std::tan, std::asin, std::acos, std::exp, std::log, std::sqrt, std::abs,\n"
-      << "        std::tanh, std::sinh, std::cosh;\n";
+      << "        std::tanh, std::sinh, std::cosh, std::log10, std::asinh, std::acosh, std::atanh;\n";
   for (std::size_t i = 0; i < right_hand_sides.size(); ++i) {
     const Equation& equation = model.rhs[i];
     if (equation.line > 0) out << "#line " << equation.line << " " << string_literal(model.spec_path) << "\n";

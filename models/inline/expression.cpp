@@ -16,16 +16,50 @@ namespace {
 
 struct Function {
   std::string_view name;
-  int arity;
-  bool
-      via_helper;  // emitted as ::attain::inline_model::name (functions.hpp), else unqualified after `using std::name;`
+  int min_args, max_args;  // max_args -1: any number from min_args
+  // Emitted as ::attain::inline_model::<cpp> (functions.hpp) when cpp is not empty, else
+  // unqualified after `using std::name;`.
+  std::string_view cpp;
 };
 
+// piecewise(v1, c1, v2, c2, ..., [otherwise]) is SBML's: the value of the first condition
+// that holds (NaN when none does and there is no otherwise). Conditions are numbers, true
+// when not 0, made by the comparisons and logical functions (1 or 0, of no derivative).
 constexpr Function kFunctions[] = {
-    {"sin", 1, false},  {"cos", 1, false},  {"tan", 1, false},  {"asin", 1, false}, {"acos", 1, false},
-    {"atan", 1, true},  {"exp", 1, false},  {"log", 1, false},  {"sqrt", 1, false}, {"abs", 1, false},
-    {"tanh", 1, false}, {"sinh", 1, false}, {"cosh", 1, false}, {"pow", 2, true},   {"atan2", 2, true},
-    {"min", 2, true},   {"max", 2, true},
+    {"sin", 1, 1, ""},
+    {"cos", 1, 1, ""},
+    {"tan", 1, 1, ""},
+    {"asin", 1, 1, ""},
+    {"acos", 1, 1, ""},
+    {"atan", 1, 1, "atan"},
+    {"exp", 1, 1, ""},
+    {"log", 1, 1, ""},
+    {"log10", 1, 1, ""},
+    {"sqrt", 1, 1, ""},
+    {"abs", 1, 1, ""},
+    {"tanh", 1, 1, ""},
+    {"sinh", 1, 1, ""},
+    {"cosh", 1, 1, ""},
+    {"asinh", 1, 1, ""},
+    {"acosh", 1, 1, ""},
+    {"atanh", 1, 1, ""},
+    {"floor", 1, 1, "floor"},
+    {"ceil", 1, 1, "ceil"},
+    {"pow", 2, 2, "pow"},
+    {"atan2", 2, 2, "atan2"},
+    {"min", 2, 2, "min"},
+    {"max", 2, 2, "max"},
+    {"lt", 2, 2, "lt"},
+    {"le", 2, 2, "le"},
+    {"gt", 2, 2, "gt"},
+    {"ge", 2, 2, "ge"},
+    {"eq", 2, 2, "eq"},
+    {"ne", 2, 2, "ne"},
+    {"and", 1, -1, "logical_and"},
+    {"or", 1, -1, "logical_or"},
+    {"xor", 1, -1, "logical_xor"},
+    {"not", 1, 1, "logical_not"},
+    {"piecewise", 1, -1, "select"},
 };
 
 const Function* find_function(std::string_view name) {
@@ -310,11 +344,16 @@ class Parser {
       args.push_back(parse_sum());
     }
     expect_close(open);
-    if (static_cast<int>(args.size()) != function->arity)
-      throw ExpressionError("function '" + name.text + "'" + at_column(name.column) + " takes " +
-                                std::to_string(function->arity) + " argument" + (function->arity == 1 ? "" : "s") +
-                                ", not " + std::to_string(args.size()),
+    const int count = static_cast<int>(args.size());
+    if (count < function->min_args || (function->max_args >= 0 && count > function->max_args)) {
+      const std::string wanted =
+          function->max_args == function->min_args
+              ? std::to_string(function->min_args) + " argument" + (function->min_args == 1 ? "" : "s")
+              : "at least " + std::to_string(function->min_args) + " argument" + (function->min_args == 1 ? "" : "s");
+      throw ExpressionError("function '" + name.text + "'" + at_column(name.column) + " takes " + wanted + ", not " +
+                                std::to_string(count),
                             name.column, name.text);
+    }
     return make(Node::Kind::kCall, name, std::move(args));
   }
 
@@ -476,9 +515,23 @@ std::string emit_cpp(const Node& node, const CppNames& names) {
     }
     case Node::Kind::kCall: {
       const Function* function = find_function(node.text);
-      ATTAIN_ASSERT(function != nullptr && static_cast<int>(node.args.size()) == function->arity,
-                    "call of '" + node.text + "' not checked by the parser");
-      std::string call = (function->via_helper ? "::attain::inline_model::" : "") + node.text + "(";
+      const int count = static_cast<int>(node.args.size());
+      ATTAIN_ASSERT(
+          function != nullptr && count >= function->min_args && (function->max_args < 0 || count <= function->max_args),
+          "call of '" + node.text + "' not checked by the parser");
+      if (node.text == "piecewise") {
+        // select(c1, v1, select(c2, v2, ... otherwise)): every branch is evaluated (none has side
+        // effects) and the first true condition's value returned, with its derivatives.
+        std::string call = count % 2 == 1 ? emit_cpp(node.args.back(), names)
+                                          : std::string("::std::numeric_limits<double>::quiet_NaN()");
+        for (int k = count / 2 - 1; k >= 0; --k)
+          call = "::attain::inline_model::select(" + emit_cpp(node.args[2 * k + 1], names) + ", " +
+                 emit_cpp(node.args[2 * k], names) + ", " + call + ")";
+        return call;
+      }
+      std::string call =
+          (function->cpp.empty() ? std::string(node.text) : "::attain::inline_model::" + std::string(function->cpp)) +
+          "(";
       for (std::size_t k = 0; k < node.args.size(); ++k) call += (k ? ", " : "") + emit_cpp(node.args[k], names);
       return call + ")";
     }

@@ -20,8 +20,12 @@
 //   number  := digits ['.' digits*] [exponent] | '.' digits [exponent]
 //   exponent:= ('e' | 'E') ['+' | '-'] digits
 // Names are the declared states, controls and parameters, and t (time).
-// Functions: sin cos tan asin acos atan exp log sqrt abs tanh sinh cosh (one
-// argument); pow atan2 min max (two).
+// Functions: sin cos tan asin acos atan exp log log10 sqrt abs tanh sinh cosh asinh
+// acosh atanh floor ceil (one argument); pow atan2 min max (two). Conditions, as numbers
+// (1 true, 0 false, of no derivative): lt le gt ge eq ne (two), and or xor (one or
+// more), not (one); piecewise(v1, c1, v2, c2, ..., [otherwise]) is the value of the
+// first condition that is not 0 (SBML's piecewise; NaN when none holds and no
+// otherwise is given).
 #pragma once
 
 #include <map>

@@ -107,4 +107,74 @@ detail::common_t<A, B> max(const A& a, const B& b) {
     return attain::max(a, b);
 }
 
+// The value of a double or a Jet.
+template <class A>
+double value_of(const A& a) {
+  if constexpr (detail::is_jet_v<A>)
+    return a.value();
+  else
+    return static_cast<double>(a);
+}
+
+// floor and ceil: piecewise constant, so of derivative 0 (a Jet of the value).
+template <class A>
+std::remove_cvref_t<A> floor(const A& a) {
+  return std::remove_cvref_t<A>(std::floor(value_of(a)));
+}
+template <class A>
+std::remove_cvref_t<A> ceil(const A& a) {
+  return std::remove_cvref_t<A>(std::ceil(value_of(a)));
+}
+
+// Conditions are doubles, 1 or 0, whatever the arguments: a condition has no derivative.
+template <class A, class B>
+double lt(const A& a, const B& b) {
+  return value_of(a) < value_of(b) ? 1.0 : 0.0;
+}
+template <class A, class B>
+double le(const A& a, const B& b) {
+  return value_of(a) <= value_of(b) ? 1.0 : 0.0;
+}
+template <class A, class B>
+double gt(const A& a, const B& b) {
+  return value_of(a) > value_of(b) ? 1.0 : 0.0;
+}
+template <class A, class B>
+double ge(const A& a, const B& b) {
+  return value_of(a) >= value_of(b) ? 1.0 : 0.0;
+}
+template <class A, class B>
+double eq(const A& a, const B& b) {
+  return value_of(a) == value_of(b) ? 1.0 : 0.0;
+}
+template <class A, class B>
+double ne(const A& a, const B& b) {
+  return value_of(a) != value_of(b) ? 1.0 : 0.0;
+}
+template <class... A>
+double logical_and(const A&... a) {
+  return ((value_of(a) != 0.0) && ...) ? 1.0 : 0.0;
+}
+template <class... A>
+double logical_or(const A&... a) {
+  return ((value_of(a) != 0.0) || ...) ? 1.0 : 0.0;
+}
+template <class... A>
+double logical_xor(const A&... a) {
+  return ((value_of(a) != 0.0) + ...) % 2 == 1 ? 1.0 : 0.0;
+}
+template <class A>
+double logical_not(const A& a) {
+  return value_of(a) != 0.0 ? 0.0 : 1.0;
+}
+
+// condition ? a : b, of the common scalar (the Jet when either is one). Both are evaluated
+// by the caller; only the chosen one's derivatives are returned.
+template <class C, class A, class B>
+detail::common_t<A, B> select(const C& condition, const A& a, const B& b) {
+  detail::check_same_jets<A, B>();
+  using R = detail::common_t<A, B>;
+  return value_of(condition) != 0.0 ? R(a) : R(b);
+}
+
 }  // namespace attain::inline_model

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "engine/model/jet.hpp"
 #include "models/inline/expression.hpp"
@@ -39,11 +40,30 @@ enum class Op : std::uint8_t {
   kAtan2,
   kMin,
   kMax,
+  kLog10,
+  kAsinh,
+  kAcosh,
+  kAtanh,
+  kFloor,
+  kCeil,
+  kLess,
+  kLessEqual,
+  kGreater,
+  kGreaterEqual,
+  kEqual,
+  kNotEqual,
+  kAnd,  // argument: how many operands
+  kOr,
+  kXor,
+  kNot,
+  kSelect,  // condition, then-value, else-value
 };
 
 struct Instruction {
   Op op = Op::kConstant;
-  int argument = 0;  // kInput: the input's index (t, x, p, q in turn); kIntegerPower: the exponent
+  // kInput: the input's index (t, x, p, q in turn); kIntegerPower: the exponent; kAnd, kOr,
+  // kXor: the number of operands.
+  int argument = 0;
   double value = 0.0;
 };
 
@@ -55,10 +75,15 @@ struct Program {
 
 Op function_op(const std::string& name) {
   static const std::pair<const char*, Op> table[] = {
-      {"sin", Op::kSin},   {"cos", Op::kCos},   {"tan", Op::kTan},   {"asin", Op::kAsin}, {"acos", Op::kAcos},
-      {"atan", Op::kAtan}, {"exp", Op::kExp},   {"log", Op::kLog},   {"sqrt", Op::kSqrt}, {"abs", Op::kAbs},
-      {"tanh", Op::kTanh}, {"sinh", Op::kSinh}, {"cosh", Op::kCosh}, {"pow", Op::kPower}, {"atan2", Op::kAtan2},
-      {"min", Op::kMin},   {"max", Op::kMax},
+      {"sin", Op::kSin},      {"cos", Op::kCos},       {"tan", Op::kTan},         {"asin", Op::kAsin},
+      {"acos", Op::kAcos},    {"atan", Op::kAtan},     {"exp", Op::kExp},         {"log", Op::kLog},
+      {"sqrt", Op::kSqrt},    {"abs", Op::kAbs},       {"tanh", Op::kTanh},       {"sinh", Op::kSinh},
+      {"cosh", Op::kCosh},    {"pow", Op::kPower},     {"atan2", Op::kAtan2},     {"min", Op::kMin},
+      {"max", Op::kMax},      {"log10", Op::kLog10},   {"asinh", Op::kAsinh},     {"acosh", Op::kAcosh},
+      {"atanh", Op::kAtanh},  {"floor", Op::kFloor},   {"ceil", Op::kCeil},       {"lt", Op::kLess},
+      {"le", Op::kLessEqual}, {"gt", Op::kGreater},    {"ge", Op::kGreaterEqual}, {"eq", Op::kEqual},
+      {"ne", Op::kNotEqual},  {"and", Op::kAnd},       {"or", Op::kOr},           {"xor", Op::kXor},
+      {"not", Op::kNot},      {"select", Op::kSelect},
   };
   for (const auto& [word, op] : table)
     if (name == word) return op;
@@ -71,6 +96,23 @@ bool is_small_integer(const Node& node) {
   for (const char c : node.text)
     if (c < '0' || c > '9') return false;
   return node.value <= kMaxIntegerPower;
+}
+
+// piecewise(v1, c1, v2, c2, ..., [otherwise]) from its argument `from` on, as the internal
+// select(c1, v1, select(c2, v2, ... otherwise)).
+Node as_selects(const Node& piecewise, std::size_t from) {
+  const std::size_t count = piecewise.args.size();
+  if (from + 1 == count) return piecewise.args[from];
+  if (from == count) {
+    Node nan;
+    nan.value = std::numeric_limits<double>::quiet_NaN();
+    return nan;
+  }
+  Node select;
+  select.kind = Node::Kind::kCall;
+  select.text = "select";
+  select.args = {piecewise.args[from + 1], piecewise.args[from], as_selects(piecewise, from + 2)};
+  return select;
 }
 
 // Appends node's program; returns the stack depth it reaches.
@@ -106,10 +148,11 @@ int flatten(const Node& node, const CppNames& index_of, Program& program) {
       return std::max(left, 1 + right);
     }
     case Node::Kind::kCall: {
+      if (node.text == "piecewise") return flatten(as_selects(node, 0), index_of, program);
       int depth = 0;
       for (std::size_t k = 0; k < node.args.size(); ++k)
         depth = std::max(depth, static_cast<int>(k) + flatten(node.args[k], index_of, program));
-      program.code.push_back({function_op(node.text)});
+      program.code.push_back({function_op(node.text), static_cast<int>(node.args.size())});
       return depth;
     }
   }
@@ -120,7 +163,7 @@ int flatten(const Node& node, const CppNames& index_of, Program& program) {
 template <class S>
 S run(const Program& program, const S* inputs, std::vector<S>& stack) {
   using std::abs, std::acos, std::asin, std::cos, std::cosh, std::exp, std::log, std::sin, std::sinh, std::sqrt,
-      std::tan, std::tanh;
+      std::tan, std::tanh, std::log10, std::asinh, std::acosh, std::atanh;
   stack.resize(static_cast<std::size_t>(program.depth));
   int top = -1;  // the stack's last value
   for (const Instruction& in : program.code) {
@@ -183,6 +226,65 @@ S run(const Program& program, const S* inputs, std::vector<S>& stack) {
         }
         break;
       }
+      case Op::kLess:
+      case Op::kLessEqual:
+      case Op::kGreater:
+      case Op::kGreaterEqual:
+      case Op::kEqual:
+      case Op::kNotEqual: {
+        const double b = value_of(stack[top--]);
+        const double a = value_of(stack[top]);
+        const bool holds = in.op == Op::kLess           ? a < b
+                           : in.op == Op::kLessEqual    ? a <= b
+                           : in.op == Op::kGreater      ? a > b
+                           : in.op == Op::kGreaterEqual ? a >= b
+                           : in.op == Op::kEqual        ? a == b
+                                                        : a != b;
+        stack[top] = S(holds ? 1.0 : 0.0);
+        break;
+      }
+      case Op::kAnd:
+      case Op::kOr:
+      case Op::kXor: {
+        int true_count = 0;
+        for (int k = 0; k < in.argument; ++k) true_count += value_of(stack[top - k]) != 0.0 ? 1 : 0;
+        top -= in.argument - 1;
+        const bool holds = in.op == Op::kAnd  ? true_count == in.argument
+                           : in.op == Op::kOr ? true_count > 0
+                                              : true_count % 2 == 1;
+        stack[top] = S(holds ? 1.0 : 0.0);
+        break;
+      }
+      case Op::kNot:
+        stack[top] = S(value_of(stack[top]) != 0.0 ? 0.0 : 1.0);
+        break;
+      case Op::kSelect: {
+        const S otherwise = stack[top--];
+        const S then = stack[top--];
+        if (value_of(stack[top]) != 0.0)
+          stack[top] = then;
+        else
+          stack[top] = otherwise;
+        break;
+      }
+      case Op::kLog10:
+        stack[top] = log10(stack[top]);
+        break;
+      case Op::kAsinh:
+        stack[top] = asinh(stack[top]);
+        break;
+      case Op::kAcosh:
+        stack[top] = acosh(stack[top]);
+        break;
+      case Op::kAtanh:
+        stack[top] = atanh(stack[top]);
+        break;
+      case Op::kFloor:
+        stack[top] = inline_model::floor(stack[top]);
+        break;
+      case Op::kCeil:
+        stack[top] = inline_model::ceil(stack[top]);
+        break;
       case Op::kSin:
         stack[top] = sin(stack[top]);
         break;

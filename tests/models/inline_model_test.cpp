@@ -92,7 +92,8 @@ struct Rejection {
 
 TEST(InlineExpression, RejectionsNameTheTokenAndColumn) {
   const std::string functions =
-      "sin, cos, tan, asin, acos, atan, exp, log, sqrt, abs, tanh, sinh, cosh, pow, atan2, min, max";
+      "sin, cos, tan, asin, acos, atan, exp, log, log10, sqrt, abs, tanh, sinh, cosh, asinh, acosh, atanh, floor, "
+      "ceil, pow, atan2, min, max, lt, le, gt, ge, eq, ne, and, or, xor, not, piecewise";
   const std::vector<Rejection> rejections = {
       {"a*x1 + omgea", 7, "omgea", "unknown name 'omgea' at column 7 (declared: x1, x2, u, a, b, t)"},
       {"X1", 0, "X1", "unknown name 'X1' at column 0 (declared: x1, x2, u, a, b, t)"},
@@ -341,7 +342,7 @@ struct InlineForcedOscillator {
                   [[maybe_unused]] const P* p, T* dx) {
     // For Jets, argument-dependent lookup finds attain's Jet overloads instead.
     using std::sin, std::cos, std::tan, std::asin, std::acos, std::exp, std::log, std::sqrt, std::abs,
-        std::tanh, std::sinh, std::cosh;
+        std::tanh, std::sinh, std::cosh, std::log10, std::asinh, std::acosh, std::atanh;
 #line 12 "specs/forced.toml"
     dx[0] = x[1];
 #line 13 "specs/forced.toml"

@@ -102,6 +102,54 @@ TEST(ExpressionObservables, GradientsAgreeWithCentralDifferences) {
   }
 }
 
+// SBML's functions (log10, the inverse hyperbolics, floor, ceil) and its conditions:
+// piecewise picks the first condition that holds, with that branch's derivatives; a
+// condition is a number of no derivative.
+TEST(ExpressionObservables, PiecewiseAndConditions) {
+  const ModelInfo info = budworm();
+  const ObservationPtr h = inline_model::make_expression_observation(
+      {observable("pieces", "piecewise(E^2, lt(E, offset), scale*E, and(ge(E, offset), not(gt(B, S))), exp(E))"),
+       observable("no_otherwise", "piecewise(E, eq(t, 1.7))"),
+       observable("logic", "or(ne(E, E), xor(lt(E, 1), lt(E, 2), lt(E, 3))) + le(B, S)*2 + E*gt(S, B)"),
+       observable("functions", "log10(B) + asinh(E) + acosh(1 + E) + atanh(E) + floor(S / 1000) + ceil(E)")},
+      info, own_parameters(), "spec.toml");
+  const std::vector<double> p = info.default_parameters();
+  const std::vector<double> q = {0.8, 0.1};
+  const auto at = [&](int o, double B, double E, double S, double t = 1.7) {
+    const double x[] = {B, E, S};
+    return h->evaluate(o, t, x, p.data(), q.data(), nullptr, nullptr, nullptr);
+  };
+  EXPECT_DOUBLE_EQ(at(0, 9000, 0.05, 2500), 0.05 * 0.05);   // E < offset
+  EXPECT_DOUBLE_EQ(at(0, 2000, 0.3, 2500), 0.8 * 0.3);      // E >= offset and B <= S
+  EXPECT_DOUBLE_EQ(at(0, 9000, 0.3, 2500), std::exp(0.3));  // otherwise
+  EXPECT_DOUBLE_EQ(at(1, 9000, 0.3, 2500), 0.3);
+  EXPECT_TRUE(std::isnan(at(1, 9000, 0.3, 2500, 2.0)));  // no condition holds, no otherwise
+  // xor of three true conditions is true; B > S: le is 0 and gt(S, B) 0.
+  EXPECT_DOUBLE_EQ(at(2, 9000, 0.3, 2500), 1.0);
+  EXPECT_DOUBLE_EQ(at(2, 2000, 1.5, 2500), 0.0 + 2.0 + 1.5);  // xor of false, true, true: false
+  EXPECT_NEAR(at(3, 9000, 0.3, 2500),
+              std::log10(9000.0) + std::asinh(0.3) + std::acosh(1.3) + std::atanh(0.3) + 2.0 + 1.0, 1e-14);
+  // Gradients of every branch against central differences, away from the switches.
+  const int n = 3, np = info.num_parameters();
+  for (const std::vector<double>& x : {std::vector<double>{9000, 0.05, 2500}, std::vector<double>{2000, 0.3, 2500},
+                                       std::vector<double>{9000, 0.3, 2500}}) {
+    for (int o = 0; o < h->num_outputs(); ++o) {
+      std::vector<double> hx(n), hp(np), hq(2);
+      (void)h->evaluate(o, 1.7, x.data(), p.data(), q.data(), hx.data(), hp.data(), hq.data());
+      std::vector<double> all = x;
+      all.insert(all.end(), q.begin(), q.end());
+      const auto f = [&](const std::vector<double>& v) {
+        return h->evaluate(o, 1.7, v.data(), p.data(), v.data() + n, nullptr, nullptr, nullptr);
+      };
+      const std::vector<double> fd = testing::central_gradient(f, all);
+      std::vector<double> ad = hx;
+      ad.insert(ad.end(), hq.begin(), hq.end());
+      for (std::size_t i = 0; i < ad.size(); ++i)
+        EXPECT_NEAR(ad[i], fd[i], 1e-6 * std::max(1.0, std::abs(fd[i])) + 1e-9) << "output " << o << " input " << i;
+    }
+  }
+}
+
 TEST(ExpressionObservables, BadExpressionsAndNamesAreRefusedWhereTheSpecWritesThem) {
   try {
     (void)inline_model::make_expression_observation({observable("larvae", "B / Sx")}, budworm(), own_parameters(),

@@ -1,0 +1,72 @@
+// A PEtab problem's model compiled (the SBML model's inline model, and its formulas as
+// evaluated observation functions), and its simulation at given parameters: each
+// measurement's simulated value and σ, χ² and the log-likelihood as PEtab defines them.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/integrators/cvodes_sensitivity.hpp"
+#include "engine/compiled_model.hpp"
+#include "engine/problems/observation.hpp"
+#include "io/petab/petab_problem.hpp"
+
+namespace attain::petab {
+
+struct PetabModel {
+  ModelPtr model;
+  // Each state's initial value as a function of the parameters (its x is not read).
+  ObservationPtr initial_values;
+  // Two outputs per observable, in the observable table's order: its formula, then its
+  // noise formula (σ, or the Laplace scale b).
+  ObservationPtr formulas;
+  // The PEtab ids of the formulas' own parameters q, in q's order: the placeholders
+  // (observableParameterN_obs, noiseParameterN_obs) and the parameter table's ids that
+  // are not the model's.
+  std::vector<std::string> formula_parameter_ids;
+};
+
+// Compiles the model with `build` (the CLI's: through the inline models' cache) and
+// translates the formulas. InputError naming the table, row and column of a formula
+// that does not parse or names an unknown id.
+PetabModel compile_petab_model(const PetabProblem& problem,
+                               const std::function<ModelPtr(const inline_model::InlineModel&)>& build);
+
+// What `attain petab check` finds without compiling: the model's generated C++ (every
+// equation parsed and bounded) and the formulas translated against its names.
+struct PetabCheck {
+  std::string source;
+  std::vector<std::string> formula_parameters;
+};
+// InputError (as compile_petab_model's) for the first thing that is not supported.
+PetabCheck check_petab(const PetabProblem& problem);
+
+struct MeasurementSimulation {
+  double simulation = 0.0;  // the observable's value (untransformed)
+  double sigma = 0.0;       // the noise formula's
+  double residual = 0.0;    // (T(simulation) − T(measurement)) / σ
+};
+
+struct PetabSimulation {
+  std::vector<MeasurementSimulation> rows;  // one per measurement, in the table's order
+  double chi2 = 0.0;
+  double llh = 0.0;  // ln L
+};
+
+// The integrator PEtab simulations use: CVODES BDF with Newton iterations, tight.
+CvodesOptions petab_integrator();
+
+// Simulates every (pre-equilibration, simulation) condition pair of the measurements.
+// NumericalError when an integration fails or no steady state is reached, naming the
+// condition; InputError for a parameter left without a value.
+PetabSimulation simulate_petab(const PetabProblem& problem, const PetabModel& compiled,
+                               const std::map<std::string, double>& values,
+                               const CvodesOptions& options = petab_integrator());
+
+// The simulation table (PEtab's measurement table with the column `simulation` in place
+// of `measurement`), as TSV text.
+std::string simulation_table(const PetabProblem& problem, const PetabSimulation& simulation);
+
+}  // namespace attain::petab
