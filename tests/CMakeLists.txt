@@ -150,22 +150,23 @@ endfunction()
 foreach(wall engine:engine_includes_sweeps engine:engine_includes_io engine:engine_includes_models
              sweeps:sweeps_includes_io models:models_includes_sweeps store:store_includes_spec
              store:store_includes_cli spec:spec_includes_store spec:spec_includes_cli
-             spec:spec_includes_data spec:spec_includes_model_build)
+             spec:spec_includes_data spec:spec_includes_model_build petab:petab_includes_store
+             petab:petab_includes_sweeps)
   string(REPLACE ":" ";" wall ${wall})
   list(GET wall 0 lib)
   list(GET wall 1 name)
   attain_include_wall(${name} attain_${lib} include_walls/${name}.cpp TRUE)
   attain_include_wall(${name}_seen_from_io attain_cli include_walls/${name}.cpp FALSE)
 endforeach()
-foreach(lib engine models sweeps store spec)
+foreach(lib engine models sweeps store spec petab)
   attain_include_wall(${lib}_allowed attain_${lib} include_walls/${lib}_allowed.cpp FALSE)
 endforeach()
 
-# Every header of engine/, models/, sweeps/, io/store/, io/spec/ and io/data/ compiled on its
+# Every header of engine/, models/, sweeps/, io/store/, io/spec/, io/data/ and io/petab/ compiled on its
 # own with its library's include path: the walls then also hold for a header that no
 # .cpp of its library includes (a model not yet registered, a header-only helper),
 # and each header is self-contained. One generated one-line source per header.
-foreach(entry engine:engine models:models sweeps:sweeps io/store:store io/spec:spec io/data:data)
+foreach(entry engine:engine models:models sweeps:sweeps io/store:store io/spec:spec io/data:data io/petab:petab)
   string(REPLACE ":" ";" entry ${entry})
   list(GET entry 0 folder)
   list(GET entry 1 lib)
@@ -215,3 +216,6 @@ add_test(NAME petab_test_suite
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/petab_suite_test.py $<TARGET_FILE:attain>
           ${PROJECT_SOURCE_DIR}/third_party/petab_test_suite)
 set_tests_properties(petab_test_suite PROPERTIES TIMEOUT 600 LABELS petab)
+add_test(NAME petab_bad_input
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/petab_bad_input_test.py $<TARGET_FILE:attain>)
+set_tests_properties(petab_bad_input PROPERTIES TIMEOUT 300 LABELS petab)

@@ -12,6 +12,7 @@
 #include "io/cli/model_libraries.hpp"
 #include "io/store/output_file.hpp"
 #include "io/models/model_builder.hpp"
+#include "io/petab/petab_problem.hpp"
 #include "io/spec/spec_common.hpp"
 #include "models/model_check.hpp"
 #include "models/plugin_loader.hpp"
@@ -46,9 +47,21 @@ void run_build_model(const std::string& source, const std::string& output) {
 void run_check_model(const std::string& name, const std::vector<std::string>& libraries, int points) {
   const ModelRegistry registry = command_registry(libraries);
   // A spec: the model it names or defines (an inline model is compiled, or taken from the cache).
-  const bool is_spec = name.size() > 5 && name.compare(name.size() - 5, 5, ".toml") == 0;
-  const ModelPtr model = is_spec ? spec::read_spec_model(name, registry) : registry.create(name);
-  const std::string origin = is_spec ? "from " + name : registry.origin(name);
+  const auto ends_with = [&](const std::string& suffix) {
+    return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  const bool is_spec = ends_with(".toml");
+  // An SBML model (or a PEtab problem's): turned into an inline model and compiled as `attain petab` does.
+  const bool is_sbml = ends_with(".xml") || ends_with(".sbml");
+  const bool is_petab = ends_with(".yaml") || ends_with(".yml");
+  ModelPtr model;
+  if (is_sbml || is_petab) {
+    const petab::SbmlModel sbml = is_sbml ? petab::read_sbml(name) : petab::read_petab(name).sbml;
+    model = registry.build_inline(inline_model::generate_model_source(sbml.model), sbml.model.name);
+  } else {
+    model = is_spec ? spec::read_spec_model(name, registry) : registry.create(name);
+  }
+  const std::string origin = is_spec || is_sbml || is_petab ? "from " + name : registry.origin(name);
   const ModelCheckReport report = check_model(model, points);
   std::cout << "derivatives of " << model->name() << " (" << origin << ") against central differences, at " << points
             << " random points; tolerance: 10 x (Richardson truncation estimate + rounding)\n";
@@ -86,13 +99,17 @@ void add_model_tools_commands(CLI::App& app) {
   auto points = std::make_shared<int>(5);
   auto* check = app.add_subcommand(
       "check-model", "Check a model's AD Jacobians and its RK4 adjoint gradient against finite differences.");
-  check->add_option("model", *name, "A model's name (see 'attain models'), or a spec (.toml) whose model to check")
+  check
+      ->add_option("model", *name,
+                   "A model's name (see 'attain models'), a spec (.toml) whose model to check, an SBML model (.xml) "
+                   "or a PEtab problem (.yaml) whose SBML model to check")
       ->required();
   check->add_option("--points", *points, "Random points to check at (default 5)");
   add_models_option(check, *libraries);
   check->footer(
       "Exit code 0 when every derivative agrees, 1 otherwise.\nExample:\n  attain check-model two_link_arm\n"
-      "  attain check-model damped_pendulum --models libpendulum.so\n  attain check-model examples/rayleigh.toml");
+      "  attain check-model damped_pendulum --models libpendulum.so\n  attain check-model examples/rayleigh.toml\n"
+      "  attain check-model tests/petab/sbml_features.xml");
   check->callback([name, libraries, points] {
     // Each point differentiates the model and an RK4 adjoint by finite differences (some
     // milliseconds): 100000 points are minutes already.

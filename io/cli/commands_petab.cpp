@@ -25,6 +25,7 @@ struct PetabOptions {
   std::string parameters = "nominal";
   std::string output;
   bool json = false;
+  double rtol = 0.0, atol = 0.0;  // 0: petab_integrator()'s
 };
 
 std::string count(std::size_t n, const std::string& what) {
@@ -96,7 +97,10 @@ void run_petab_simulate(const PetabOptions& o) {
   const petab::PetabModel compiled = petab::compile_petab_model(problem, [&](const inline_model::InlineModel& model) {
     return registry.build_inline(inline_model::generate_model_source(model), model.name);
   });
-  const petab::PetabSimulation simulation = petab::simulate_petab(problem, compiled, values);
+  CvodesOptions integrator = petab::petab_integrator();
+  if (o.rtol > 0) integrator.rtol = o.rtol;
+  if (o.atol > 0) integrator.atol = o.atol;
+  const petab::PetabSimulation simulation = petab::simulate_petab(problem, compiled, values, integrator);
   const std::string table = petab::simulation_table(problem, simulation);
   if (!o.output.empty()) store::write_text_output(o.output, table, "--output");
   if (o.json) {
@@ -157,6 +161,15 @@ void add_petab_command(CLI::App& app) {
       ->capture_default_str();
   simulate->add_option("--output,-o", options->output, "Write the simulation table (TSV) to this file");
   simulate->add_flag("--json", options->json, "Print chi2, llh and every simulation as JSON");
+  const CvodesOptions defaults = petab::petab_integrator();
+  simulate
+      ->add_option("--rtol", options->rtol,
+                   "CVODES BDF's relative tolerance (default " + std::to_string(defaults.rtol) + ")")
+      ->check(CLI::PositiveNumber);
+  simulate
+      ->add_option("--atol", options->atol,
+                   "CVODES BDF's absolute tolerance (default " + std::to_string(defaults.atol) + ")")
+      ->check(CLI::PositiveNumber);
   simulate->callback([options] { run_petab_simulate(*options); });
 }
 

@@ -68,7 +68,8 @@ std::string trimmed(std::string s) {
 }
 
 Table read_table(const std::string& path, const std::string& what, const std::vector<std::string>& required) {
-  const std::string text = read_text(path, what);
+  std::string text = read_text(path, what);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte-order mark, as spreadsheets write
   Table table;
   table.path = path;
   std::size_t start = 0;
@@ -222,6 +223,8 @@ std::vector<Override> parse_overrides(const std::string& cell, const CellLocatio
   return out;
 }
 
+}  // namespace
+
 // How many placeholders `prefix`N_`observable` a formula has: the largest N (PEtab numbers them from 1).
 int placeholder_count(const std::string& formula, const std::string& prefix, const std::string& observable,
                       const CellLocation& at) {
@@ -247,8 +250,6 @@ int placeholder_count(const std::string& formula, const std::string& prefix, con
   }
   return count;
 }
-
-}  // namespace
 
 std::string CellLocation::text() const {
   std::string s = path;
@@ -364,13 +365,15 @@ PetabProblem read_petab(const std::string& yaml_path) {
       }
       problem.parameters.push_back(q);
     }
-    for (const char* column : {"objectivePriorType", "initializationPriorType"})
-      if (const int c = t.column(column); c >= 0)
-        for (std::size_t r = 0; r < t.rows.size(); ++r)
-          if (!t.cell(r, c).empty() && t.cell(r, c) != "parameterScaleUniform" && t.cell(r, c) != "uniform" &&
-              std::string(column) == "objectivePriorType")
-            fail(t.at(r, c),
-                 "prior " + in_quotes(t.cell(r, c)) + " is not supported (attain fits the likelihood alone)");
+    // Priors are kept for what uses them (an estimation refuses them): a simulation does not.
+    if (const int c = t.column("objectivePriorType"); c >= 0)
+      for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        const std::string prior = t.cell(r, c);
+        if (!prior.empty() && prior != "parameterScaleUniform" && prior != "uniform") {
+          problem.parameters[r].prior = prior;
+          problem.parameters[r].prior_at = t.at(r, c);
+        }
+      }
   }
   const auto require_parameter = [&](const std::string& id, const CellLocation& at) {
     if (problem.parameter(id) == nullptr) fail(at, in_quotes(id) + " is not in the parameter table " + parameter_file);
@@ -488,14 +491,16 @@ PetabProblem read_petab(const std::string& yaml_path) {
           placeholder_count(observable.formula, "observableParameter", observable.id, observable.at);
       const int wanted_noise =
           placeholder_count(observable.noise_formula, "noiseParameter", observable.id, observable.at);
+      const CellLocation observable_cell{t.path, t.lines[r], "observableParameters"};
+      const CellLocation noise_cell{t.path, t.lines[r], "noiseParameters"};
       if (static_cast<int>(m.observable_parameters.size()) != wanted_observable)
-        fail(t.at(r, oc), std::to_string(m.observable_parameters.size()) + " observable parameters for " +
-                              in_quotes(observable.id) + ", whose formula has " + std::to_string(wanted_observable) +
-                              " placeholders");
+        fail(observable_cell, std::to_string(m.observable_parameters.size()) + " observable parameters for " +
+                                  in_quotes(observable.id) + ", whose formula has " +
+                                  std::to_string(wanted_observable) + " placeholders");
       if (static_cast<int>(m.noise_parameters.size()) != wanted_noise)
-        fail(t.at(r, nc), std::to_string(m.noise_parameters.size()) + " noise parameters for " +
-                              in_quotes(observable.id) + ", whose noise formula has " + std::to_string(wanted_noise) +
-                              " placeholders");
+        fail(noise_cell, std::to_string(m.noise_parameters.size()) + " noise parameters for " +
+                             in_quotes(observable.id) + ", whose noise formula has " + std::to_string(wanted_noise) +
+                             " placeholders");
       for (const Override& v : m.observable_parameters)
         if (!v.parameter.empty()) require_parameter(v.parameter, t.at(r, oc));
       for (const Override& v : m.noise_parameters)

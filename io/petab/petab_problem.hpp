@@ -33,7 +33,10 @@ struct PetabParameter {
   double lower = 0.0, upper = 0.0;  // on the linear scale, as PEtab writes them
   double nominal = 0.0;             // linear scale
   bool estimate = false;
-  CellLocation at;
+  // objectivePriorType when it is not uniform (empty: none): a term of the objective that
+  // only an estimation would add.
+  std::string prior;
+  CellLocation at, prior_at;
 };
 
 // A condition's value for one entity: a number, NaN (PEtab's "keep"), or a parameter's id.
@@ -94,6 +97,11 @@ struct PetabProblem {
 // The largest table and cell read: a bigger file or formula is refused before it is parsed.
 inline constexpr long long kMaxTableBytes = 512LL << 20;
 inline constexpr std::size_t kMaxCellBytes = 64 << 10;
+
+// How many placeholders `prefix`N_`observable` (PEtab's observableParameterN_obs and
+// noiseParameterN_obs) a formula names: the largest N. InputError at `at` for N = 0.
+int placeholder_count(const std::string& formula, const std::string& prefix, const std::string& observable,
+                      const CellLocation& at);
 
 // Reads the YAML file, its tables and its model. InputError naming the file, row and
 // column of the first problem found.

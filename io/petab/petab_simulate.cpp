@@ -35,8 +35,13 @@ std::string placeholder(const std::string& prefix, int k, const std::string& id)
   return prefix + std::to_string(k + 1) + "_" + id;
 }
 
+// How many placeholders observable o's formula (or noise formula) has: those the
+// measurements set (every row sets them all), or, for an observable no row measures,
+// those its formula names.
 int count_placeholders(const PetabProblem& problem, int o, bool noise) {
-  int count = 0;
+  const PetabObservable& observable = problem.observables[static_cast<std::size_t>(o)];
+  int count = placeholder_count(noise ? observable.noise_formula : observable.formula,
+                                noise ? "noiseParameter" : "observableParameter", observable.id, observable.at);
   for (const PetabMeasurement& m : problem.measurements)
     if (problem.observable_index(m.observable) == o)
       count = std::max(count, static_cast<int>(noise ? m.noise_parameters.size() : m.observable_parameters.size()));
@@ -197,7 +202,7 @@ void translate_formulas(const PetabProblem& problem, const ModelInfo& info, Peta
     };
     formulas.push_back({{observable.id, "", ""}, {translate(observable.formula, "observableFormula"), 0, 0}});
     formulas.push_back(
-        {{"sigma_" + observable.id, "", ""}, {translate(observable.noise_formula, "noiseFormula"), 0, 0}});
+        {{"noise of " + observable.id, "", ""}, {translate(observable.noise_formula, "noiseFormula"), 0, 0}});
   }
   try {
     compiled.formulas = inline_model::make_expression_observation(formulas, info, own, problem.path);
@@ -305,6 +310,10 @@ PetabSimulation simulate_petab(const PetabProblem& problem, const PetabModel& co
           compiled.formulas->evaluate(2 * o, t, xk, simulation.p.data(), q.data(), nullptr, nullptr, nullptr);
       row.sigma =
           compiled.formulas->evaluate(2 * o + 1, t, xk, simulation.p.data(), q.data(), nullptr, nullptr, nullptr);
+      if (!(row.sigma > 0.0) || !std::isfinite(row.sigma))
+        throw InputError(m.at.text() + ": the noise formula '" + observable.noise_formula + "' of observable " +
+                         in_quotes(observable.id) + " gives sigma = " + shortest(row.sigma) +
+                         " (a noise level must be positive and finite)");
       const auto transform = [&](double v) {
         return observable.transformation == Transformation::kLinear ? v
                : observable.transformation == Transformation::kLog  ? std::log(v)

@@ -9,6 +9,7 @@
 #include <sbml/math/L3ParserSettings.h>
 
 #include <charconv>
+#include <fstream>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -575,6 +576,10 @@ bool is_inline_name(const std::string& name) {
 }
 
 SbmlModel read_sbml(const std::string& path) {
+  {
+    std::ifstream probe(path);
+    if (!probe) throw InputError(path + ": the SBML model cannot be read (no such file, or not readable)");
+  }
   ::SBMLReader reader;
   const std::unique_ptr<::SBMLDocument> document(reader.readSBMLFromFile(path));
   if (document == nullptr) throw InputError(path + ": cannot be read as SBML");

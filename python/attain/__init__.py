@@ -35,7 +35,8 @@ Identify = plot.readers.Identify
 Profile = plot.readers.Profile
 
 __version__ = _core.version
-__all__ = ["sweep", "parameter_sweep", "identify", "profile", "policy", "load", "run", "Error",
+__all__ = ["sweep", "parameter_sweep", "identify", "profile", "policy", "petab_check", "petab_simulate", "load",
+           "run", "Error",
            "Interrupted", "Sweep", "ParameterSweep", "Identify", "Profile", "plot", "__version__"]
 
 # attain's exit codes (io/cli/commands.hpp).
@@ -179,6 +180,45 @@ def policy(results, at, *, nearest=False, extrapolate=False, models=()):
     for m in _paths(models):
         args += ["--models", m]
     return json.loads(run(args))
+
+
+def petab_check(problem):
+    """`attain petab check PROBLEM --json`: what a PEtab v1 problem is made of (a dict), or
+    Error (code 2) naming the first thing attain does not support."""
+    import json
+    return json.loads(run(["petab", "check", os.fspath(problem), "--json"]))
+
+
+def petab_simulate(problem, *, parameters=None, output=None, rtol=None, atol=None):
+    """`attain petab simulate PROBLEM --json`: every measurement of a PEtab v1 problem
+    simulated, as the dict attain prints (chi2, llh, and per row its simulation and sigma).
+
+    parameters: None (the nominal values), a path to a TSV of parameterId and value, or a
+    dict {parameterId: value} (linear scale; the ids it leaves out keep their nominal
+    values). output: also write PEtab's simulation table (TSV) there."""
+    import json
+    args = ["petab", "simulate", os.fspath(problem), "--json"]
+    scratch = None
+    if isinstance(parameters, dict):
+        scratch = tempfile.NamedTemporaryFile("w", suffix=".tsv", delete=False)
+        with scratch:
+            scratch.write("parameterId\tvalue\n")
+            for name, value in parameters.items():
+                scratch.write(f"{name}\t{float(value)!r}\n")
+        args += ["--parameters", scratch.name]
+    elif parameters is not None:
+        args += ["--parameters", os.fspath(parameters)]
+    if output is not None:
+        args += ["--output", os.fspath(output)]
+    if rtol is not None:
+        args += ["--rtol", repr(float(rtol))]
+    if atol is not None:
+        args += ["--atol", repr(float(atol))]
+    try:
+        return json.loads(run(args))
+    finally:
+        if scratch is not None:
+            os.unlink(scratch.name)
 
 
 # ---------------------------------------------------------------------------------------

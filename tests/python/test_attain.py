@@ -3,6 +3,7 @@ virtual environment (tests/system/python_test.sh). ATTAIN_CLI: the attain progra
 same commit; ATTAIN_SPECS: the repository's specs/."""
 
 import os
+import pathlib
 import signal
 import subprocess
 import sys
@@ -257,3 +258,28 @@ def test_policy_and_run(tmp_path):
     assert attain.run(["--version"]).strip() == attain.__version__
     models = attain.run(["models"])
     assert "cylindrical_robot" in models
+
+
+def test_petab_check_and_simulate(tmp_path):
+    """A PEtab test-suite case: the check's summary, and the simulation at the nominal and
+    at given parameters against the case's solution (chi2, llh, the simulation table)."""
+    root = pathlib.Path(SPECS).parent
+    case = root / "third_party" / "petab_test_suite" / "cases" / "v1.0.0" / "sbml" / "0009"
+    summary = attain.petab_check(case / "_0009.yaml")
+    assert summary["supported"] and summary["preequilibration"] and summary["measurements"] == 2
+    solution = {}
+    for line in (case / "_0009_solution.yaml").read_text().splitlines():
+        if ":" in line and not line.startswith(" ") and not line.startswith("-"):
+            key, value = line.split(":", 1)
+            solution[key.strip()] = value.strip()
+    result = attain.petab_simulate(case / "_0009.yaml", output=tmp_path / "sim.tsv")
+    assert abs(result["chi2"] - float(solution["chi2"])) < 1e-6
+    assert abs(result["llh"] - float(solution["llh"])) < 1e-6
+    assert (tmp_path / "sim.tsv").read_text().splitlines()[0].split("\t")[-1] == "simulation"
+    # k2 at another value changes the simulation at t = 10, and a dict names the parameter.
+    other = attain.petab_simulate(case / "_0009.yaml", parameters={"k2": 0.9})
+    assert other["simulations"][1]["simulation"] != result["simulations"][1]["simulation"]
+    assert other["simulations"][0]["sigma"] == result["simulations"][0]["sigma"]
+    with pytest.raises(attain.Error) as error:
+        attain.petab_simulate(case / "_0009.yaml", parameters={"nobody": 1.0})
+    assert error.value.code == 2 and "'nobody' is not a parameter" in str(error.value)
