@@ -84,22 +84,33 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
   if (data_.estimated.empty()) throw InputError("estimate.names", "give at least one parameter to estimate");
   for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
     const EstimatedParameter& e = data_.estimated[j];
-    const int range = e.quantity == EstimatedQuantity::kParameter              ? info.num_parameters()
-                      : e.quantity == EstimatedQuantity::kInitialState         ? n
-                      : e.quantity == EstimatedQuantity::kObservationParameter ? nq
-                                                                               : ny;
-    if (e.index < 0 || e.index >= range)
-      throw InputError("estimate.names", of_model + " has no " + quantity_word(e.quantity) + " for '" + e.name + "'");
-    if (e.experiment < -1 || e.experiment >= E)
-      throw InputError("estimate.names", "'" + e.name + "' belongs to experiment " + std::to_string(e.experiment) +
-                                             "; the study has " + std::to_string(E));
-    for (std::size_t k = 0; k < j; ++k) {
-      const EstimatedParameter& o = data_.estimated[k];
-      if (o.quantity == e.quantity && o.index == e.index &&
-          (o.experiment == e.experiment || o.experiment == -1 || e.experiment == -1))
-        throw InputError("estimate.names", o.name == e.name ? "parameter '" + e.name + "' is named twice"
-                                                            : "'" + o.name + "' and '" + e.name +
-                                                                  "' estimate the same unknown in one experiment");
+    const std::vector<EstimatedTarget> targets = e.targets();
+    for (std::size_t a = 0; a < targets.size(); ++a) {
+      const EstimatedTarget& t = targets[a];
+      const int range = t.quantity == EstimatedQuantity::kParameter              ? info.num_parameters()
+                        : t.quantity == EstimatedQuantity::kInitialState         ? n
+                        : t.quantity == EstimatedQuantity::kObservationParameter ? nq
+                                                                                 : ny;
+      if (t.index < 0 || t.index >= range)
+        throw InputError("estimate.names", of_model + " has no " + quantity_word(t.quantity) + " for '" + e.name + "'");
+      if (t.experiment < -1 || t.experiment >= E)
+        throw InputError("estimate.names", "'" + e.name + "' belongs to experiment " + std::to_string(t.experiment) +
+                                               "; the study has " + std::to_string(E));
+      const auto same = [&](const EstimatedTarget& o) {
+        return o.quantity == t.quantity && o.index == t.index &&
+               (o.experiment == t.experiment || o.experiment == -1 || t.experiment == -1);
+      };
+      for (std::size_t b = 0; b < a; ++b)
+        if (same(targets[b]))
+          throw InputError("estimate.names", "'" + e.name + "' names the same unknown twice in one experiment");
+      for (std::size_t k = 0; k < j; ++k) {
+        const EstimatedParameter& o = data_.estimated[k];
+        for (const EstimatedTarget& ot : o.targets())
+          if (same(ot))
+            throw InputError("estimate.names", o.name == e.name ? "parameter '" + e.name + "' is named twice"
+                                                                : "'" + o.name + "' and '" + e.name +
+                                                                      "' estimate the same unknown in one experiment");
+      }
     }
     if (!std::isfinite(e.lower) || !std::isfinite(e.upper) || e.lower > e.upper)
       throw InputError("estimate.lower", "parameter '" + e.name + "' has lower bound " + format_number(e.lower) +
@@ -108,7 +119,7 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
       throw InputError("estimate.lower", "parameter '" + e.name +
                                              "' is on a log scale, so its lower bound must be positive (it is " +
                                              format_number(e.lower) + ")");
-    if (e.quantity == EstimatedQuantity::kNoiseSigma && !(e.lower > 0.0))
+    if (e.is_noise_level() && !(e.lower > 0.0))
       throw InputError("estimate.lower", "'" + e.name +
                                              "' is a standard deviation, so its lower bound must be "
                                              "positive (it is " +
@@ -164,15 +175,17 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
     require_size(field("data", "weights"), o.weights, ny, h != nullptr ? "the observables" : of_model + " states");
     require_finite(field("data", "weights"), o.weights);
 
-    for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
-      const EstimatedParameter& e = data_.estimated[j];
-      if (!acts_on(static_cast<int>(j), ex) || e.quantity == EstimatedQuantity::kNoiseSigma) continue;
-      if (h != nullptr && e.quantity != EstimatedQuantity::kInitialState)
-        L.direct.push_back({static_cast<int>(j), e.index, e.quantity == EstimatedQuantity::kObservationParameter});
-      if (e.quantity == EstimatedQuantity::kObservationParameter) continue;
-      L.columns.push_back(static_cast<int>(j));
-      L.directions.push_back(e.quantity == EstimatedQuantity::kParameter ? e.index : initial_state_direction(e.index));
-    }
+    // A column may have several directions (an unknown of several places): S sums them.
+    for (std::size_t j = 0; j < data_.estimated.size(); ++j)
+      for (const EstimatedTarget& t : data_.estimated[j].targets()) {
+        if ((t.experiment >= 0 && t.experiment != ex) || t.quantity == EstimatedQuantity::kNoiseSigma) continue;
+        if (h != nullptr && t.quantity != EstimatedQuantity::kInitialState)
+          L.direct.push_back({static_cast<int>(j), t.index, t.quantity == EstimatedQuantity::kObservationParameter});
+        if (t.quantity == EstimatedQuantity::kObservationParameter) continue;
+        L.columns.push_back(static_cast<int>(j));
+        L.directions.push_back(t.quantity == EstimatedQuantity::kParameter ? t.index
+                                                                           : initial_state_direction(t.index));
+      }
     // Each observable's transformation, and the values it observes (weight ≠ 0, not missing).
     L.transformation = o.noise.transformation;
     if (L.transformation.empty()) L.transformation.assign(ny, Transformation::kLinear);
@@ -214,11 +227,11 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
                                " are observed "
                                "(1) or not (0); sigma scales the residuals");
         if (w == 0.0) continue;
-        for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
-          const EstimatedParameter& e = data_.estimated[j];
-          if (e.quantity == EstimatedQuantity::kNoiseSigma && e.index == i && acts_on(static_cast<int>(j), ex))
-            L.sigma_of[i] = static_cast<int>(j);
-        }
+        for (std::size_t j = 0; j < data_.estimated.size(); ++j)
+          for (const EstimatedTarget& t : data_.estimated[j].targets())
+            if (t.quantity == EstimatedQuantity::kNoiseSigma && t.index == i &&
+                (t.experiment < 0 || t.experiment == ex))
+              L.sigma_of[i] = static_cast<int>(j);
         if (L.sigma_of[i] >= 0) {
           sigma_samples[L.sigma_of[i]] += present[i];
           continue;
@@ -255,7 +268,7 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
   }
   for (std::size_t j = 0; j < data_.estimated.size(); ++j) {
     const EstimatedParameter& e = data_.estimated[j];
-    if (e.quantity != EstimatedQuantity::kNoiseSigma) continue;
+    if (!e.is_noise_level()) continue;
     if (sigma_samples[j] == 0.0)
       throw InputError("estimate.names", "'" + e.name +
                                              "' is the noise of an observable no experiment observes with a noise "
@@ -272,8 +285,9 @@ IdentificationProblem::IdentificationProblem(IdentificationProblemData d) : data
 }
 
 bool IdentificationProblem::acts_on(int j, int e) const {
-  const int own = data_.estimated[static_cast<std::size_t>(j)].experiment;
-  return own < 0 || own == e;
+  for (const EstimatedTarget& t : data_.estimated[static_cast<std::size_t>(j)].targets())
+    if (t.experiment < 0 || t.experiment == e) return true;
+  return false;
 }
 
 std::vector<double> IdentificationProblem::theta_lower() const {
@@ -305,8 +319,9 @@ std::vector<double> IdentificationProblem::theta_from_alpha(const std::vector<do
 std::vector<double> IdentificationProblem::with_estimates(std::vector<double> values, EstimatedQuantity quantity,
                                                           const std::vector<double>& alpha, int e) const {
   for (std::size_t j = 0; j < alpha.size(); ++j)
-    if (data_.estimated[j].quantity == quantity && acts_on(static_cast<int>(j), e))
-      values[static_cast<std::size_t>(data_.estimated[j].index)] = alpha[j];
+    for (const EstimatedTarget& t : data_.estimated[j].targets())
+      if (t.quantity == quantity && (t.experiment < 0 || t.experiment == e))
+        values[static_cast<std::size_t>(t.index)] = alpha[j];
   return values;
 }
 
@@ -402,7 +417,7 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
         const double* s_local = w.sens.data() + (local + i) * qe;
         for (int c = 0; c < qe; ++c) {
           const int j = L.columns[c];
-          S_row[j] = dr_dx * s_local[c] * chain[j];
+          S_row[j] += dr_dx * s_local[c] * chain[j];
         }
       } else {
         // ∂h/∂θ = ∂h/∂x ∂x/∂θ, plus ∂h/∂p or ∂h/∂q for the parameters h reads directly.
@@ -411,13 +426,13 @@ double IdentificationProblem::residuals(const double* theta, double* r, double* 
           double dy = 0.0;
           for (int s_i = 0; s_i < n; ++s_i) dy += w.hx[s_i] * s_k[s_i * qe + c];
           const int j = L.columns[c];
-          S_row[j] = dr_dx * dy * chain[j];
+          S_row[j] += dr_dx * dy * chain[j];
         }
         for (const ExperimentLayout::Direct& d : L.direct)
           S_row[d.column] += dr_dx * (d.own ? w.hq[d.index] : w.hp[d.index]) * chain[d.column];
       }
       // ∂(e/σ)/∂σ = −(e/σ)/σ; ∂√(2|e|/b)/∂b = −r/(2b).
-      if (sigma >= 0) S_row[sigma] = -(laplace ? 0.5 : 1.0) * rr / alpha[sigma] * chain[sigma];
+      if (sigma >= 0) S_row[sigma] += -(laplace ? 0.5 : 1.0) * rr / alpha[sigma] * chain[sigma];
     }
   }
   for (const SigmaRow& s : sigma_rows_) {

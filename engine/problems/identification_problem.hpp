@@ -90,6 +90,13 @@ struct Experiment {
 // function's own parameters (a scale, an offset: it acts on h alone, not on x).
 enum class EstimatedQuantity { kParameter, kInitialState, kNoiseSigma, kObservationParameter };
 
+// A place an estimated parameter acts: a quantity of one experiment, or of every one.
+struct EstimatedTarget {
+  EstimatedQuantity quantity = EstimatedQuantity::kParameter;
+  int index = -1;
+  int experiment = -1;
+};
+
 struct EstimatedParameter {
   std::string name;
   // The model's parameter (kParameter), state (kInitialState), observable (kNoiseSigma) or
@@ -99,6 +106,22 @@ struct EstimatedParameter {
   ParameterScale scale = ParameterScale::kLinear;
   EstimatedQuantity quantity = EstimatedQuantity::kParameter;
   int experiment = -1;  // the one experiment it belongs to, or -1: shared by every experiment
+  // More places the same unknown acts (one value, several places): one noise level for two
+  // observables, one initial state for two experiments, a parameter of some experiments
+  // only (PEtab's condition-specific parameters). Empty: it acts where the fields above say.
+  std::vector<EstimatedTarget> also;
+
+  // Where it acts: {quantity, index, experiment}, then `also`.
+  [[nodiscard]] std::vector<EstimatedTarget> targets() const {
+    std::vector<EstimatedTarget> all{{quantity, index, experiment}};
+    all.insert(all.end(), also.begin(), also.end());
+    return all;
+  }
+  [[nodiscard]] bool is_noise_level() const {
+    for (const EstimatedTarget& t : targets())
+      if (t.quantity == EstimatedQuantity::kNoiseSigma) return true;
+    return false;
+  }
 };
 
 struct IdentificationProblemData {

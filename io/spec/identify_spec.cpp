@@ -324,7 +324,29 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
                      std::to_string(names.size()) + " names");
   // Bounds, scales and repeated names are the problem's to check (IdentificationProblem).
   for (std::size_t j = 0; j < names.size(); ++j) {
-    EstimatedParameter e = parse_estimated_name(*est, names[j], d);
+    // "a+b": one unknown in several places (one noise level for two observables, one initial
+    // state for two experiments), each place named as a name of its own would be.
+    EstimatedParameter e;
+    std::size_t from = 0;
+    while (true) {
+      const std::size_t plus = names[j].find('+', from);
+      const std::string part = names[j].substr(from, plus == std::string::npos ? std::string::npos : plus - from);
+      if (part.empty())
+        throw InputError(est->where("names") + ": '" + names[j] +
+                         "': an empty name around '+' (\"a+b\" is one unknown of a and b)");
+      const EstimatedParameter place = parse_estimated_name(*est, part, d);
+      if (from == 0) {
+        e = place;
+      } else {
+        if (place.is_noise_level() != e.is_noise_level())
+          throw InputError(est->where("names") + ": '" + names[j] +
+                           "' joins a noise level with a parameter or state: one unknown is one kind of thing");
+        e.also.push_back({place.quantity, place.index, place.experiment});
+      }
+      if (plus == std::string::npos) break;
+      from = plus + 1;
+    }
+    e.name = names[j];
     e.lower = lower[j];
     e.upper = upper[j];
     e.scale = scales[j] == "log" ? ParameterScale::kLog : ParameterScale::kLinear;
@@ -334,15 +356,16 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
   // A shared estimate would silently replace an experiment's own value of it (while its
   // synthetic data were made with that value): the experiment's own unknown is name@experiment.
   for (const EstimatedParameter& e : d.estimated)
-    for (const Experiment& x : d.experiments)
-      if (e.experiment < 0 && !x.name.empty() &&
-          ((e.quantity == EstimatedQuantity::kParameter && x.parameters[e.index] != d.parameters[e.index]) ||
-           (e.quantity == EstimatedQuantity::kObservationParameter &&
-            x.observation_parameters[e.index] != d.observation_parameters[e.index])))
-        throw InputError(est->where("names") + ": '" + e.name +
-                         "' is estimated for every experiment, but experiment '" + x.name +
-                         "' sets its own value of it ([experiment.parameters]): estimate '" + e.name + "@" + x.name +
-                         "' for that experiment, or leave its value out");
+    for (const EstimatedTarget& t : e.targets())
+      for (const Experiment& x : d.experiments)
+        if (t.experiment < 0 && !x.name.empty() &&
+            ((t.quantity == EstimatedQuantity::kParameter && x.parameters[t.index] != d.parameters[t.index]) ||
+             (t.quantity == EstimatedQuantity::kObservationParameter &&
+              x.observation_parameters[t.index] != d.observation_parameters[t.index])))
+          throw InputError(est->where("names") + ": '" + e.name +
+                           "' is estimated for every experiment, but experiment '" + x.name +
+                           "' sets its own value of it ([experiment.parameters]): estimate '" + e.name + "@" + x.name +
+                           "' for that experiment, or leave its value out");
 
   // No integrator named: the model's stiffness chooses (ModelInfo::stiffness).
   const bool non_stiff = info.stiffness == Stiffness::kNonStiff;
@@ -411,7 +434,7 @@ IdentifySpec read(const std::shared_ptr<SpecFile>& spec_file, const ModelRegistr
     for (Experiment& x : d.experiments) x.data.noise = model_of_noise;
   }
   for (const EstimatedParameter& e : d.estimated)
-    if (e.quantity == EstimatedQuantity::kNoiseSigma && !is_likelihood(d.noise_kind()))
+    if (e.is_noise_level() && !is_likelihood(d.noise_kind()))
       throw InputError(est->where("names") + ": '" + e.name +
                        "' estimates a noise level, which only a likelihood has: add [noise] model = \"gaussian\" "
                        "(or \"laplace\")");

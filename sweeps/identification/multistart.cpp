@@ -198,7 +198,7 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
     if (problem.num_experiments() > 1) {
       std::vector<int> through_x;
       for (int j = 0; j < q; ++j)
-        if (problem.data().estimated[j].quantity != EstimatedQuantity::kNoiseSigma) through_x.push_back(j);
+        if (!problem.data().estimated[j].is_noise_level()) through_x.push_back(j);
       Eigen::MatrixXd Mx(R, static_cast<Eigen::Index>(through_x.size()));
       std::vector<std::string> names_x;
       for (std::size_t c2 = 0; c2 < through_x.size(); ++c2) {
@@ -212,8 +212,7 @@ MultiStartOutcome run_multistart(const MultiStartConfig& c, const StartSink& sin
     for (int e = 0; problem.num_experiments() > 1 && e < problem.num_experiments(); ++e) {
       std::vector<int> columns;
       for (int j = 0; j < q; ++j)
-        if (problem.acts_on(j, e) && problem.data().estimated[j].quantity != EstimatedQuantity::kNoiseSigma)
-          columns.push_back(j);
+        if (problem.acts_on(j, e) && !problem.data().estimated[j].is_noise_level()) columns.push_back(j);
       const int rows = problem.residual_count(e), first = problem.first_residual(e);
       Eigen::MatrixXd Me(rows, static_cast<Eigen::Index>(columns.size()));
       std::vector<std::string> names_e;

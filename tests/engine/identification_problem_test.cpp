@@ -286,6 +286,51 @@ TEST(IdentificationStudy, ResidualJacobianAndLikelihoodGradientAgreeWithCentralD
   }
 }
 
+// One unknown in several places. d0 of both experiments as "d0@torque+d0@radial" is the
+// shared d0, residual for residual and column for column; one noise level for two states
+// has −ln L by its definition with that σ in both places, and S agrees with central
+// differences.
+TEST(IdentificationStudy, AnUnknownOfSeveralPlacesIsOneColumn) {
+  IdentificationProblemData shared = robot_study();
+  shared.estimated[1].name = "d0";
+  shared.estimated[1].experiment = -1;
+  IdentificationProblemData tied = robot_study();
+  tied.estimated[1].name = "d0@torque+d0@radial";
+  tied.estimated[1].also = {{EstimatedQuantity::kParameter, tied.estimated[1].index, 0}};
+  const std::vector<double> alpha = {4.0, 0.4, 0.17, 0.3, 0.05, 0.015};
+  {
+    const IdentificationProblem a(shared), b(tied);
+    ASSERT_EQ(a.num_residuals(), b.num_residuals());
+    const int R = a.num_residuals(), q = a.num_parameters();
+    std::vector<double> ra(R), rb(R), Sa(static_cast<std::size_t>(R) * q), Sb(Sa.size());
+    auto wa = a.make_workspace();
+    auto wb = b.make_workspace();
+    const std::vector<double> theta = a.theta_from_alpha(alpha);
+    EXPECT_EQ(a.residuals(theta.data(), ra.data(), Sa.data(), *wa),
+              b.residuals(theta.data(), rb.data(), Sb.data(), *wb));
+    for (int i = 0; i < R; ++i) EXPECT_EQ(ra[i], rb[i]) << "residual " << i;
+    for (std::size_t i = 0; i < Sa.size(); ++i) EXPECT_EQ(Sa[i], Sb[i]) << "S entry " << i;
+    EXPECT_TRUE(b.acts_on(1, 0) && b.acts_on(1, 1));
+  }
+  IdentificationProblemData one_sigma = robot_study();
+  one_sigma.estimated[4].name = "sigma.theta+sigma.d";
+  one_sigma.estimated[4].also = {{EstimatedQuantity::kNoiseSigma, 0, -1}};
+  one_sigma.estimated.pop_back();
+  const IdentificationProblem p(one_sigma);
+  // One extra residual for the one σ (its ln σ terms over both states' samples).
+  ASSERT_EQ(p.num_residuals(), 20 * 3 + 12 * 2 + 1);
+  const std::vector<double> alpha5 = {4.0, 0.4, 0.17, 0.3, 0.03};
+  const std::vector<double> theta = p.theta_from_alpha(alpha5);
+  const int R = p.num_residuals(), q = p.num_parameters();
+  std::vector<double> r(R), S(static_cast<std::size_t>(R) * q);
+  auto workspace = p.make_workspace();
+  const double J = p.residuals(theta.data(), r.data(), S.data(), *workspace);
+  std::vector<double> both = alpha5;
+  both.push_back(0.03);  // the helper's sigma.d: the same σ
+  EXPECT_NEAR(J + p.cost_offset(), negative_log_likelihood(p.data(), both), 1e-6 * std::abs(J));
+  expect_columns_match_central_differences(p, theta, S, *workspace, "S");
+}
+
 TEST(IdentificationStudy, RefusesUnknownsThatCollideOrAreNotThere) {
   IdentificationProblemData d = robot_study();
   d.estimated.push_back(d.estimated[0]);
@@ -311,6 +356,12 @@ TEST(IdentificationStudy, RefusesUnknownsThatCollideOrAreNotThere) {
   d = robot_study();
   d.estimated[1].experiment = 2;
   expect_refused(d, "'d0@torque' belongs to experiment 2; the study has 2");
+  d = robot_study();
+  d.estimated[1].also = {{EstimatedQuantity::kParameter, d.estimated[1].index, -1}};
+  expect_refused(d, "'d0@torque' names the same unknown twice in one experiment");
+  d = robot_study();
+  d.estimated[4].also = {{EstimatedQuantity::kNoiseSigma, 0, -1}};  // sigma.d is estimated on its own too
+  expect_refused(d, "'sigma.theta' and 'sigma.d' estimate the same unknown");
 }
 // A missing value (NaN) is no residual; a state observed on a log scale is compared as
 // T(x) − T(y), with S's chain rule dT/dx, checked against central differences, and data at

@@ -518,6 +518,32 @@ TEST(IdentifySpec, RefusesABadStudyNamingTheKey) {
   std::filesystem::remove(data);
 }
 
+// "a+b" is one unknown in several places: the first is where it acts, the others `also`.
+TEST(IdentifySpec, ReadsAnUnknownOfSeveralPlaces) {
+  const std::string path =
+      write_spec(replace(kStudy, "names = [\"omega@slow\", \"x0.x1@pushed\", \"sigma.x1\"]",
+                         "names = [\"omega@slow\", \"x0.x1@pushed+x0.x2@slow\", \"sigma.x1+sigma.x2\"]"));
+  const spec::IdentifySpec s = data::read_identify_study(path, ModelRegistry::builtin());
+  std::filesystem::remove(path);
+  const IdentificationProblemData& d = s.config.problem;
+  ASSERT_EQ(d.estimated.size(), 3u);
+  EXPECT_EQ(d.estimated[1].name, "x0.x1@pushed+x0.x2@slow");
+  EXPECT_EQ(d.estimated[1].experiment, 1);
+  ASSERT_EQ(d.estimated[1].also.size(), 1u);
+  EXPECT_EQ(d.estimated[1].also[0].quantity, EstimatedQuantity::kInitialState);
+  EXPECT_EQ(d.estimated[1].also[0].index, 1);
+  EXPECT_EQ(d.estimated[1].also[0].experiment, 0);
+  ASSERT_EQ(d.estimated[2].also.size(), 1u);
+  EXPECT_EQ(d.estimated[2].also[0].quantity, EstimatedQuantity::kNoiseSigma);
+  EXPECT_EQ(d.estimated[2].also[0].index, 1);
+  // A noise level and a state are not one unknown; "a+" names nothing after the '+'.
+  expect_study_rejected(replace(kStudy, "\"sigma.x1\"]", "\"sigma.x1+x0.x2\"]"),
+                        {"'sigma.x1+x0.x2' joins a noise level with a parameter or state"});
+  expect_study_rejected(replace(kStudy, "\"sigma.x1\"]", "\"sigma.x1+\"]"), {"an empty name around '+'"});
+  expect_study_rejected(replace(kStudy, "\"sigma.x1\"]", "\"sigma.x1+sigma.x1\"]"),
+                        {"'sigma.x1+sigma.x1' names the same unknown twice in one experiment"});
+}
+
 // Missing values in a CSV (an empty cell, NA, nan) are NaN, and no residual; a state compared
 // on a log scale is named by [noise] transformation.
 TEST(IdentifySpec, ReadsMissingValuesAndTransformations) {

@@ -429,9 +429,8 @@ void write_identify_file(const std::string& path, const MultiStartConfig& config
   const IdentificationProblem problem(d);
   const bool gaussian = is_likelihood(d.noise_kind());
   a.noise_model = to_string(d.noise_kind());
-  const bool sigma_estimated = std::any_of(d.estimated.begin(), d.estimated.end(), [](const EstimatedParameter& e) {
-    return e.quantity == EstimatedQuantity::kNoiseSigma;
-  });
+  const bool sigma_estimated = std::any_of(d.estimated.begin(), d.estimated.end(),
+                                           [](const EstimatedParameter& e) { return e.is_noise_level(); });
   a.objective = gaussian ? std::string("negative log-likelihood -ln L = cost + cost_offset (") +
                                (d.noise_kind() == NoiseKind::kLaplace ? "Laplace noise, r = sqrt(2|e|/b), b "
                                                                       : "Gaussian noise, sigma ") +
