@@ -71,7 +71,7 @@ target_link_libraries(attain_mpi_headers INTERFACE attain_store)
 # PEtab problems: the YAML file and tables read, the SBML model turned into an inline model
 # (libsbml), its formulas into evaluated observables, simulated through CVODES. Only
 # reads and simulates: the CLI builds the model (attain_model_build) and writes the files.
-add_library(attain_petab petab/sbml_model.cpp petab/petab_problem.cpp petab/petab_simulate.cpp)
+add_library(attain_petab petab/sbml_model.cpp petab/petab_problem.cpp petab/petab_simulate.cpp petab/petab_identify.cpp)
 attain_include_root(attain_petab io/petab)
 target_link_libraries(attain_petab PUBLIC attain_models PRIVATE ${ATTAIN_SBML_LIBRARIES} ${ATTAIN_YAML_LIBRARIES})
 

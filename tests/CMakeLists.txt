@@ -219,3 +219,6 @@ set_tests_properties(petab_test_suite PROPERTIES TIMEOUT 600 LABELS petab)
 add_test(NAME petab_bad_input
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/petab_bad_input_test.py $<TARGET_FILE:attain>)
 set_tests_properties(petab_bad_input PROPERTIES TIMEOUT 300 LABELS petab)
+add_test(NAME petab_identify
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/petab_identify_test.py $<TARGET_FILE:attain>)
+set_tests_properties(petab_identify PROPERTIES TIMEOUT 900 LABELS petab)

@@ -16,6 +16,9 @@
 #include "io/cli/memory_guard.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
+#include "io/cli/petab_study.hpp"
+#include "io/petab/petab_identify.hpp"
+#include "models/inline/codegen.hpp"
 #include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/store/result_rows.hpp"
@@ -31,14 +34,62 @@ struct IdentifyOptions {
   RunOptions run;  // -o, --threads, --overwrite, --resume, --progress, --no-trace, --models
   bool pypesto_history = false;
   bool allow_large = false;
+  int starts = 0;  // a PEtab problem's (0: 100)
+  int seed = 1;
 };
+
+bool is_petab_problem(const std::string& path) {
+  const auto ends_with = [&](const std::string& suffix) {
+    return path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return ends_with(".yaml") || ends_with(".yml");
+}
+
+}  // namespace
+
+spec::IdentifySpec petab_identify_spec(const std::string& path, const ModelRegistry& registry, int starts, int seed) {
+  const petab::PetabProblem problem = petab::read_petab(path);
+  const petab::PetabModel compiled = petab::compile_petab_model(problem, [&](const inline_model::InlineModel& model) {
+    return registry.build_inline(inline_model::generate_model_source(model), model.name);
+  });
+  petab::PetabIdentification identification = petab::petab_identification(problem, compiled);
+  spec::IdentifySpec s;
+  s.path = path;
+  s.text = petab::petab_text(problem);
+  s.model = problem.sbml.model.name;
+  s.data_source = identification.words;
+  s.config.problem = std::move(identification.problem);
+  if (starts < 0) throw InputError("--starts", std::to_string(starts) + " must be at least 1");
+  s.config.starts = starts == 0 ? 100 : starts;
+  s.config.seed = static_cast<std::uint64_t>(seed);
+  // Not refined at rtol 1e-12: for Boehm_JProteomeRes2014 (stiff, BDF) the re-solve took 57 s against
+  // 1.4 s for four starts, to move its flattest direction only.
+  s.config.refine_rtol = 0.0;
+  s.config.validate();
+  (void)IdentificationProblem(s.config.problem);  // every check of the problem, before anything runs
+  return s;
+}
+
+namespace {
 
 void run_identify(const IdentifyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> inputs = command_model_libraries(opt.run.models);
   inputs.push_back(opt.spec);
   store::refuse_output_over_inputs(opt.run.output, inputs);
-  spec::IdentifySpec s = spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
+  const bool petab_problem = is_petab_problem(opt.spec);
+  if (!petab_problem && (opt.starts != 0 || opt.seed != 1))
+    throw InputError(opt.starts != 0 ? "--starts" : "--seed",
+                     "is a PEtab problem's (a spec gives them in [multistart])");
+  spec::IdentifySpec s = petab_problem
+                             ? petab_identify_spec(opt.spec, command_registry(opt.run.models), opt.starts, opt.seed)
+                             : spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
+  if (petab_problem) {
+    petab::PetabProblem tables = petab::read_petab(opt.spec);
+    std::vector<std::string> files = tables.table_paths;
+    files.push_back(tables.sbml_path);
+    store::refuse_output_over_inputs(opt.run.output, files);
+  }
   // Before the data are read or made.
   std::vector<std::string> read_later = s.data_paths;
   read_later.push_back(s.model_library);
@@ -54,7 +105,7 @@ void run_identify(const IdentifyOptions& opt) {
     store::refuse_output_over_inputs(source.write, taken, "[data] write");
     written.push_back(source.write);
   }
-  data::load_data(s);
+  if (!petab_problem) data::load_data(s);
   if (!opt.method.empty()) s.config.method = parse_optimizer_method(opt.method, "--method");
   s.config.optimizer.record_trace = !opt.run.no_trace;
   if (opt.pypesto_history && opt.run.no_trace)
@@ -163,8 +214,11 @@ void add_identify_command(CLI::App& app) {
       app.add_subcommand("identify",
                          "Estimate model parameters from observed trajectories from many starting points at once; "
                          "group the optima and report which parameters the data determine.");
-  cmd->add_option("spec", o->spec, "Identification spec (TOML), e.g. specs/identify_cylindrical_robot.toml")
+  cmd->add_option("spec", o->spec,
+                  "Identification spec (TOML), e.g. specs/identify_cylindrical_robot.toml, or a PEtab problem (YAML)")
       ->required();
+  cmd->add_option("--starts", o->starts, "A PEtab problem's number of starts (default 100)");
+  cmd->add_option("--seed", o->seed, "A PEtab problem's seed of the starts (default 1)");
   add_run_options(cmd, o->run, "Results file (HDF5)", "starts");
   cmd->add_option("--method", o->method, "Override [solver] method: lm (default), lbfgs or cg");
   add_allow_large_option(cmd, o->allow_large, "an identification");

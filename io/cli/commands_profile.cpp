@@ -16,6 +16,7 @@
 #include "engine/errors.hpp"
 #include "engine/validate.hpp"
 #include "io/cli/commands.hpp"
+#include "io/cli/petab_study.hpp"
 #include "io/cli/journaled_run.hpp"
 #include "io/cli/model_libraries.hpp"
 #include "io/cli/parse_util.hpp"
@@ -53,7 +54,18 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   const store::IdentifyFile file = store::read_identify_file(path, ignore_checksum);
   const store::IdentifyAttributes& a = file.identify;
   Identified id;
-  id.spec = data::read_identify_study_text(file.provenance.spec_path, file.provenance.spec, command_registry(models));
+  const std::string& spec_path = file.provenance.spec_path;
+  const bool petab_problem = spec_path.size() > 5 && (spec_path.compare(spec_path.size() - 5, 5, ".yaml") == 0 ||
+                                                      spec_path.compare(spec_path.size() - 4, 4, ".yml") == 0);
+  if (petab_problem) {
+    // A PEtab problem is its files: read again from where they were, and the same as then.
+    id.spec = petab_identify_spec(spec_path, command_registry(models), 0, 1);
+    if (id.spec.text != file.provenance.spec)
+      throw InputError("'" + path + "' is an identification of the PEtab problem " + spec_path +
+                       ", whose files have changed since (or are not there): profile it from the same files");
+  } else {
+    id.spec = data::read_identify_study_text(spec_path, file.provenance.spec, command_registry(models));
+  }
   // The identification's own integrator, as its file names it (the model's
   // default may have changed since). A file from before it was recorded, of a
   // spec that named none, was integrated by CVODES BDF.

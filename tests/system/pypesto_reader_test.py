@@ -87,11 +87,16 @@ def main():
     d = tempfile.mkdtemp(prefix="attain_pypesto_")
     specs = sorted(glob.glob(os.path.join(a.specs, "identify_*.toml")))
     r.check(len(specs) >= 5, "every shipped identification spec is found", str(specs))
+    # A PEtab problem's identification too (its parameter ids are PEtab's).
+    boehm = os.path.join(HERE, "..", "..", "third_party", "benchmark_models", "Boehm_JProteomeRes2014",
+                         "Boehm_JProteomeRes2014.yaml")
+    specs.append(os.path.abspath(boehm))
     failed_starts_seen = 0
     for spec in specs:
-        name = os.path.basename(spec)[:-5]
+        name = os.path.splitext(os.path.basename(spec))[0]
         out = os.path.join(d, name + ".h5")
-        p = subprocess.run([a.attain, "identify", spec, "-o", out, "--threads", "2", "--pypesto-history"],
+        extra = ["--starts", "10"] if spec.endswith(".yaml") else []
+        p = subprocess.run([a.attain, "identify", spec, "-o", out, "--threads", "2", "--pypesto-history"] + extra,
                            capture_output=True, text=True)
         r.check(p.returncode == 0, name + ": attain identify runs", p.stderr[-300:])
         if p.returncode != 0:

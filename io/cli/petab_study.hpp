@@ -1,0 +1,16 @@
+// A PEtab problem read as the identification spec `attain identify` and `attain profile`
+// run: its problem (io/petab/petab_identify.hpp), the model compiled through the cache, the
+// problem's files as the spec's text (petab_text), which a resumed run and a profile compare.
+#pragma once
+
+#include <string>
+
+#include "io/spec/identify_spec.hpp"
+#include "models/registry.hpp"
+
+namespace attain::cli {
+
+// starts 0: 100. InputError naming the table, row and column of what is not supported.
+spec::IdentifySpec petab_identify_spec(const std::string& path, const ModelRegistry& registry, int starts, int seed);
+
+}  // namespace attain::cli
