@@ -272,13 +272,20 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
     x.name = condition.id;
     x.input = InputSignal::constant({});
     x.parameters = d.parameters;
+    // Which estimated PEtab parameter each model parameter is in this experiment ("" none).
+    std::vector<std::string> source(sbml.parameter_ids.size());
+    for (std::size_t j = 0; j < sbml.parameter_ids.size(); ++j)
+      if (estimated(sbml.parameter_ids[j])) source[j] = sbml.parameter_ids[j];
     std::vector<bool> set_by_condition(static_cast<std::size_t>(n), false);
     std::vector<double> state_value(static_cast<std::size_t>(n), NAN);
     for (const auto& [id, value] : condition.values) {
       const bool is_estimated = !value.parameter.empty() && estimated(value.parameter);
       const double number = value.parameter.empty() ? value.number : value_of(value.parameter);
       if (const int j = sbml.parameter_index(id); j >= 0) {
-        if (is_estimated) places[value.parameter].push_back({EstimatedQuantity::kParameter, j, static_cast<int>(e)});
+        if (is_estimated) {
+          places[value.parameter].push_back({EstimatedQuantity::kParameter, j, static_cast<int>(e)});
+          source[static_cast<std::size_t>(j)] = value.parameter;
+        }
         if (!std::isnan(number)) x.parameters[static_cast<std::size_t>(j)] = number;
       } else if (const int i = sbml.state_index(id); i >= 0 && !std::isnan(number)) {
         set_by_condition[static_cast<std::size_t>(i)] = true;
@@ -295,8 +302,8 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
       // supported yet (its sensitivities would start from ∂x0/∂p).
       const std::string& expression = sbml.initial_values[static_cast<std::size_t>(i)].expression;
       for (std::size_t j = 0; j < sbml.parameter_ids.size(); ++j) {
-        const std::string& id = sbml.parameter_ids[j];
-        if (!estimated(id) || !uses_name(expression, sbml.model.parameters[j].name)) continue;
+        const std::string& id = source[j];
+        if (id.empty() || !uses_name(expression, sbml.model.parameters[j].name)) continue;
         std::string bare = expression;
         while (bare.size() > 2 && bare.front() == '(' && bare.back() == ')') bare = bare.substr(1, bare.size() - 2);
         if (bare != sbml.model.parameters[j].name)
