@@ -293,6 +293,9 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
         if (is_estimated) places[value.parameter].push_back({EstimatedQuantity::kInitialState, i, static_cast<int>(e)});
       }
     }
+    // CVODES restarts at the times the rhs jumps (a dose at a condition's time). A switch time that is an
+    // estimated parameter's would stay at its nominal value: not found in the collection's models so far.
+    x.input = switch_input(sbml, x.parameters);
     for (int i = 0; i < n; ++i) {
       if (set_by_condition[static_cast<std::size_t>(i)]) {
         x.x0.push_back(state_value[static_cast<std::size_t>(i)]);

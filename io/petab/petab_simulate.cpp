@@ -133,6 +133,101 @@ std::vector<double> steady_state(const PetabModel& compiled, const CvodesOptions
 
 }  // namespace
 
+namespace {
+
+// A parameter expression's value (numbers, parameters, + - * / ^ and the common functions); NaN
+// when it names a state or t, or a function this does not know.
+double value_of_node(const inline_model::Node& node, const std::map<std::string, double>& parameters) {
+  using Kind = inline_model::Node::Kind;
+  const auto arg = [&](std::size_t k) { return value_of_node(node.args.at(k), parameters); };
+  switch (node.kind) {
+    case Kind::kNumber:
+      return node.value;
+    case Kind::kName: {
+      const auto it = parameters.find(node.text);
+      return it == parameters.end() ? NAN : it->second;
+    }
+    case Kind::kNegate:
+      return -arg(0);
+    case Kind::kPlus:
+      return arg(0);
+    case Kind::kBinary: {
+      const double a = arg(0), b = arg(1);
+      switch (node.text.at(0)) {
+        case '+':
+          return a + b;
+        case '-':
+          return a - b;
+        case '*':
+          return a * b;
+        case '/':
+          return a / b;
+        default:
+          return std::pow(a, b);
+      }
+    }
+    case Kind::kCall: {
+      const std::string& f = node.text;
+      if (node.args.size() == 1) {
+        const double a = arg(0);
+        if (f == "exp") return std::exp(a);
+        if (f == "log") return std::log(a);
+        if (f == "log10") return std::log10(a);
+        if (f == "sqrt") return std::sqrt(a);
+        if (f == "abs") return std::fabs(a);
+      } else if (node.args.size() == 2) {
+        const double a = arg(0), b = arg(1);
+        if (f == "pow") return std::pow(a, b);
+        if (f == "min") return std::min(a, b);
+        if (f == "max") return std::max(a, b);
+      }
+      return NAN;
+    }
+  }
+  return NAN;
+}
+
+void collect_switches(const inline_model::Node& node, const std::map<std::string, double>& parameters,
+                      std::vector<double>& out) {
+  using Kind = inline_model::Node::Kind;
+  if (node.kind == Kind::kCall && node.args.size() == 2 &&
+      (node.text == "lt" || node.text == "le" || node.text == "gt" || node.text == "ge")) {
+    for (int side = 0; side < 2; ++side) {
+      const inline_model::Node& a = node.args[static_cast<std::size_t>(side)];
+      const inline_model::Node& b = node.args[static_cast<std::size_t>(1 - side)];
+      if (a.kind == Kind::kName && a.text == "t") {
+        const double x = value_of_node(b, parameters);
+        if (std::isfinite(x) && x > 0) out.push_back(x);
+      }
+    }
+  }
+  for (const inline_model::Node& a : node.args) collect_switches(a, parameters, out);
+}
+
+}  // namespace
+
+std::vector<double> switch_times(const SbmlModel& sbml, const std::vector<double>& p) {
+  inline_model::Declarations declared;
+  std::map<std::string, double> parameters;
+  for (const NamedQuantity& q : sbml.model.states) declared.states.push_back(q.name);
+  for (std::size_t j = 0; j < sbml.model.parameters.size(); ++j) {
+    declared.parameters.push_back(sbml.model.parameters[j].name);
+    parameters[sbml.model.parameters[j].name] = p.at(j);
+  }
+  std::vector<double> times;
+  for (const inline_model::Equation& equation : sbml.model.rhs)
+    collect_switches(inline_model::parse_expression(equation.expression, declared).root, parameters, times);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+InputSignal switch_input(const SbmlModel& sbml, const std::vector<double>& p) {
+  std::vector<double> breakpoints = {0.0};
+  for (const double t : switch_times(sbml, p)) breakpoints.push_back(t);
+  return InputSignal::piecewise_constant(std::move(breakpoints), {}, 0);
+}
+
 CvodesOptions petab_integrator() {
   CvodesOptions o;
   o.bdf = true;
@@ -282,8 +377,8 @@ PetabSimulation simulate_petab(const PetabProblem& problem, const PetabModel& co
     const std::string which = pre.empty() ? in_quotes(sim) : in_quotes(pre) + " then " + in_quotes(sim);
     if (!times.empty()) {
       CvodesSensitivityIntegrator integrator(compiled.model.dynamics(), {}, options);
-      const IntegrationStatus st =
-          integrator.integrate(simulation.p.data(), x0.data(), InputSignal::constant({}), times, x.data(), nullptr);
+      const IntegrationStatus st = integrator.integrate(
+          simulation.p.data(), x0.data(), switch_input(problem.sbml, simulation.p), times, x.data(), nullptr);
       if (!st.ok) throw NumericalError("condition " + which + ": the integration failed: " + st.message);
     }
     std::vector<double> settled;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/integrators/cvodes_sensitivity.hpp"
+#include "engine/integrators/input_signal.hpp"
 #include "engine/compiled_model.hpp"
 #include "engine/problems/observation.hpp"
 #include "io/petab/petab_problem.hpp"
@@ -54,6 +55,14 @@ struct PetabSimulation {
   double chi2 = 0.0;
   double llh = 0.0;  // ln L
 };
+
+// Where the model's right-hand side jumps in time under parameters p: the thresholds X
+// of its conditions lt/le/gt/ge(t, X) (or X against t), X an expression of the parameters
+// alone, that are positive. An input with these breakpoints (no controls) makes CVODES
+// stop and restart there instead of stepping across the jump (a dose at t = X).
+std::vector<double> switch_times(const SbmlModel& sbml, const std::vector<double>& p);
+// The same as an InputSignal of no controls.
+InputSignal switch_input(const SbmlModel& sbml, const std::vector<double>& p);
 
 // The integrator PEtab simulations use: CVODES BDF with Newton iterations, tight.
 CvodesOptions petab_integrator();

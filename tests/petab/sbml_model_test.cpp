@@ -11,6 +11,7 @@
 
 #include "engine/errors.hpp"
 #include "io/models/model_builder.hpp"
+#include "io/petab/petab_simulate.hpp"
 #include "io/petab/sbml_model.hpp"
 #include "models/inline/observables.hpp"
 #include "models/model_check.hpp"
@@ -91,6 +92,14 @@ TEST(SbmlModel, InitialValuesFollowAmountsConcentrationsAndAssignments) {
     EXPECT_DOUBLE_EQ(at(3), 1.5 + 1.4);   // D = A + k3, k3 = 2 k1
     EXPECT_DOUBLE_EQ(at(4), 0.0);
   }
+}
+
+// The features model switches at t = 5 (its piecewise's lt(t, 5)): where CVODES restarts.
+TEST(SbmlModel, SwitchTimesAreTheConditionsOnTime) {
+  const SbmlModel sbml = read_sbml(kFeatures);
+  const std::vector<double> p = {2.0, 0.5, 0.7, 0.2};
+  EXPECT_EQ(switch_times(sbml, p), (std::vector<double>{5.0}));
+  EXPECT_EQ(switch_input(sbml, p).breakpoints(), (std::vector<double>{5.0}));
 }
 
 // A model made of `body` (listOf... elements) written to a temporary file.
