@@ -18,7 +18,6 @@
 #include "io/cli/parse_util.hpp"
 #include "io/cli/petab_study.hpp"
 #include "io/petab/petab_identify.hpp"
-#include "models/inline/codegen.hpp"
 #include "io/data/observations.hpp"
 #include "io/spec/identify_spec.hpp"
 #include "io/store/result_rows.hpp"
@@ -38,6 +37,8 @@ struct IdentifyOptions {
   int seed = 1;
 };
 
+}  // namespace
+
 bool is_petab_problem(const std::string& path) {
   const auto ends_with = [&](const std::string& suffix) {
     return path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -45,19 +46,19 @@ bool is_petab_problem(const std::string& path) {
   return ends_with(".yaml") || ends_with(".yml");
 }
 
-}  // namespace
-
 spec::IdentifySpec petab_identify_spec(const std::string& path, const ModelRegistry& registry, int starts, int seed) {
   const petab::PetabProblem problem = petab::read_petab(path);
-  const petab::PetabModel compiled = petab::compile_petab_model(problem, [&](const inline_model::InlineModel& model) {
-    return registry.build_inline(inline_model::generate_model_source(model), model.name);
-  });
+  const petab::PetabModel compiled = petab::compile_petab_model(
+      problem, [&](const std::string& source, const std::string& name) { return registry.build_inline(source, name); });
   petab::PetabIdentification identification = petab::petab_identification(problem, compiled);
   spec::IdentifySpec s;
   s.path = path;
   s.text = petab::petab_text(problem);
   s.model = problem.sbml.model.name;
   s.data_source = identification.words;
+  // The files it reads besides the YAML: no output of the run may be one of them.
+  s.data_paths = problem.table_paths;
+  s.data_paths.push_back(problem.sbml_path);
   s.config.problem = std::move(identification.problem);
   if (starts < 0) throw InputError("--starts", std::to_string(starts) + " must be at least 1");
   s.config.starts = starts == 0 ? 100 : starts;
@@ -84,12 +85,6 @@ void run_identify(const IdentifyOptions& opt) {
   spec::IdentifySpec s = petab_problem
                              ? petab_identify_spec(opt.spec, command_registry(opt.run.models), opt.starts, opt.seed)
                              : spec::read_identify_spec(opt.spec, command_registry(opt.run.models));
-  if (petab_problem) {
-    petab::PetabProblem tables = petab::read_petab(opt.spec);
-    std::vector<std::string> files = tables.table_paths;
-    files.push_back(tables.sbml_path);
-    store::refuse_output_over_inputs(opt.run.output, files);
-  }
   // Before the data are read or made.
   std::vector<std::string> read_later = s.data_paths;
   read_later.push_back(s.model_library);

@@ -12,6 +12,7 @@
 #include "io/cli/model_libraries.hpp"
 #include "io/store/output_file.hpp"
 #include "io/models/model_builder.hpp"
+#include "io/cli/petab_study.hpp"
 #include "io/petab/petab_problem.hpp"
 #include "io/spec/spec_common.hpp"
 #include "models/model_check.hpp"
@@ -53,7 +54,7 @@ void run_check_model(const std::string& name, const std::vector<std::string>& li
   const bool is_spec = ends_with(".toml");
   // An SBML model (or a PEtab problem's): turned into an inline model and compiled as `attain petab` does.
   const bool is_sbml = ends_with(".xml") || ends_with(".sbml");
-  const bool is_petab = ends_with(".yaml") || ends_with(".yml");
+  const bool is_petab = is_petab_problem(name);
   ModelPtr model;
   if (is_sbml || is_petab) {
     const petab::SbmlModel sbml = is_sbml ? petab::read_sbml(name) : petab::read_petab(name).sbml;

@@ -94,9 +94,8 @@ void run_petab_simulate(const PetabOptions& o) {
     store::refuse_output_over_inputs(o.output, inputs);
   }
   const ModelRegistry registry = command_registry({});
-  const petab::PetabModel compiled = petab::compile_petab_model(problem, [&](const inline_model::InlineModel& model) {
-    return registry.build_inline(inline_model::generate_model_source(model), model.name);
-  });
+  const petab::PetabModel compiled = petab::compile_petab_model(
+      problem, [&](const std::string& source, const std::string& name) { return registry.build_inline(source, name); });
   CvodesOptions integrator = petab::petab_integrator();
   if (o.rtol > 0) integrator.rtol = o.rtol;
   if (o.atol > 0) integrator.atol = o.atol;

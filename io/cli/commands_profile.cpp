@@ -55,9 +55,7 @@ Identified read_identification(const std::string& path, const std::vector<std::s
   const store::IdentifyAttributes& a = file.identify;
   Identified id;
   const std::string& spec_path = file.provenance.spec_path;
-  const bool petab_problem = spec_path.size() > 5 && (spec_path.compare(spec_path.size() - 5, 5, ".yaml") == 0 ||
-                                                      spec_path.compare(spec_path.size() - 4, 4, ".yml") == 0);
-  if (petab_problem) {
+  if (is_petab_problem(spec_path)) {
     // A PEtab problem is its files: read again from where they were, and the same as then.
     id.spec = petab_identify_spec(spec_path, command_registry(models), 0, 1);
     if (id.spec.text != file.provenance.spec)

@@ -10,6 +10,9 @@
 
 namespace attain::cli {
 
+// Whether `path` names a PEtab problem (its YAML file) rather than a spec.
+bool is_petab_problem(const std::string& path);
+
 // starts 0: 100. InputError naming the table, row and column of what is not supported.
 spec::IdentifySpec petab_identify_spec(const std::string& path, const ModelRegistry& registry, int starts, int seed);
 

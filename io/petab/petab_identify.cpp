@@ -22,13 +22,6 @@ namespace {
 
 std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
-std::string number_literal(double v) {
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, std::fabs(v));
-  const std::string digits = error == std::errc() ? std::string(buffer, end) : std::string("0");
-  return v < 0 ? "(-" + digits + ")" : digits;
-}
-
 bool uses_name(const std::string& expression, const std::string& name) {
   std::size_t from = 0;
   const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
@@ -40,7 +33,15 @@ bool uses_name(const std::string& expression, const std::string& name) {
   return false;
 }
 
-std::string override_text(const Override& o) { return o.parameter.empty() ? number_literal(o.number) : o.parameter; }
+// A parameter's value where the fit has none of its own: its nominal value, or (an estimated one
+// without) the middle of its bounds.
+double nominal_or_middle(const PetabParameter& p) {
+  return std::isnan(p.nominal) ? 0.5 * (p.lower + p.upper) : p.nominal;
+}
+
+std::string override_text(const Override& o, const CellLocation& at) {
+  return o.parameter.empty() ? number_expression(o.number, at.text()) : o.parameter;
+}
 
 // One observable of the identification: a PEtab observable under one row's overrides (and
 // the replicate's copy).
@@ -109,7 +110,7 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
     own_name[p.id] = name;
     Parameter q;
     q.name = name;
-    q.default_value = std::isnan(p.nominal) ? 0.5 * (p.lower + p.upper) : p.nominal;
+    q.default_value = nominal_or_middle(p);
     own.push_back(q);
     own_values.push_back(q.default_value);
     own_ids.push_back(p.id);
@@ -132,8 +133,8 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
       const PetabMeasurement& m = problem.measurements[r];
       Variant v;
       v.observable = problem.observable_index(m.observable);
-      for (const Override& o : m.observable_parameters) v.observable_overrides.push_back(override_text(o));
-      for (const Override& o : m.noise_parameters) v.noise_overrides.push_back(override_text(o));
+      for (const Override& o : m.observable_parameters) v.observable_overrides.push_back(override_text(o, m.at));
+      for (const Override& o : m.noise_parameters) v.noise_overrides.push_back(override_text(o, m.at));
       v.replicate = seen[{m.simulation, m.time, v}]++;
       const auto [it, added] = variant_index.emplace(v, static_cast<int>(variants.size()));
       if (added) variants.push_back(v);
@@ -147,7 +148,7 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
   };
   const auto value_of = [&](const std::string& id) {
     const PetabParameter* p = problem.parameter(id);
-    return std::isnan(p->nominal) ? 0.5 * (p->lower + p->upper) : p->nominal;
+    return nominal_or_middle(*p);
   };
 
   // Every name a formula may use: the model's states and parameters, the formulas' own.
@@ -189,12 +190,7 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
       throw InputError("unknown id " + in_quotes(id));
     };
     const auto translate = [&](const std::string& formula, const char* column) {
-      try {
-        return formula_to_expression(formula, resolve);
-      } catch (const InputError& e) {
-        throw InputError(CellLocation{observable.at.path, observable.at.line, column}.text() + ": observable " +
-                         in_quotes(observable.id) + ": " + e.what());
-      }
+      return observable_expression(observable, formula, column, resolve);
     };
     const int copy = copies[v.observable]++;
     inline_model::ObservableDefinition d;
@@ -238,8 +234,7 @@ PetabIdentification petab_identification(const PetabProblem& problem, const Peta
   d.model = compiled.model;
   d.parameters = info.default_parameters();
   for (std::size_t j = 0; j < sbml.parameter_ids.size(); ++j)
-    if (const PetabParameter* p = problem.parameter(sbml.parameter_ids[j]))
-      d.parameters[j] = std::isnan(p->nominal) ? 0.5 * (p->lower + p->upper) : p->nominal;
+    if (const PetabParameter* p = problem.parameter(sbml.parameter_ids[j])) d.parameters[j] = nominal_or_middle(*p);
   d.observation = inline_model::make_expression_observation(outputs, info, own, problem.path);
   d.observation_parameters = own_values;
   d.cvodes.bdf = true;

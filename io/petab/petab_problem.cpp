@@ -198,6 +198,15 @@ std::string one_file(const YAML::Node& node, const std::string& key, const std::
   return list.front();
 }
 
+// Row r's id in `column`: a PEtab id that no row before it has (`what` names the row's kind).
+std::string unique_id(const Table& table, std::size_t r, const char* column, const char* what,
+                      std::set<std::string>& seen) {
+  const int c = table.column(column);
+  const std::string id = identifier(table, r, c);
+  if (!seen.insert(id).second) fail(table.at(r, c), std::string(what) + " " + in_quotes(id) + " appears twice");
+  return id;
+}
+
 Override parse_override(const std::string& text, const CellLocation& at) {
   Override o;
   if (parse_number(text, o.number)) {
@@ -256,6 +265,16 @@ std::string CellLocation::text() const {
   if (line > 0) s += ":" + std::to_string(line);
   if (!column.empty()) s += ": column " + in_quotes(column);
   return s;
+}
+
+std::string observable_expression(const PetabObservable& observable, const std::string& formula, const char* column,
+                                  const NameResolver& resolve) {
+  try {
+    return formula_to_expression(formula, resolve);
+  } catch (const InputError& e) {
+    throw InputError(CellLocation{observable.at.path, observable.at.line, column}.text() + ": observable " +
+                     in_quotes(observable.id) + ": " + e.what());
+  }
 }
 
 const char* to_string(Scale scale) { return scale == Scale::kLinear ? "lin" : scale == Scale::kLog ? "log" : "log10"; }
@@ -330,9 +349,8 @@ PetabProblem read_petab(const std::string& yaml_path) {
     std::set<std::string> seen;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       PetabParameter q;
-      q.id = identifier(t, r, t.column("parameterId"));
       q.at = t.at(r, t.column("parameterId"));
-      if (!seen.insert(q.id).second) fail(q.at, "parameter " + in_quotes(q.id) + " appears twice");
+      q.id = unique_id(t, r, "parameterId", "parameter", seen);
       if (const auto kind = sbml.kind.find(q.id); kind != sbml.kind.end() && kind->second != EntityKind::kParameter)
         fail(q.at, in_quotes(q.id) + " is a " +
                        (kind->second == EntityKind::kState ? std::string("state") : std::string("rule's target")) +
@@ -385,9 +403,8 @@ PetabProblem read_petab(const std::string& yaml_path) {
     std::set<std::string> seen;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       PetabCondition c;
-      c.id = identifier(t, r, t.column("conditionId"));
       c.at = t.at(r, t.column("conditionId"));
-      if (!seen.insert(c.id).second) fail(c.at, "condition " + in_quotes(c.id) + " appears twice");
+      c.id = unique_id(t, r, "conditionId", "condition", seen);
       for (std::size_t k = 0; k < t.header.size(); ++k) {
         const std::string& column = t.header[k];
         if (column == "conditionId" || column == "conditionName") continue;
@@ -425,9 +442,8 @@ PetabProblem read_petab(const std::string& yaml_path) {
     std::set<std::string> seen;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       PetabObservable o;
-      o.id = identifier(t, r, t.column("observableId"));
       o.at = t.at(r, t.column("observableId"));
-      if (!seen.insert(o.id).second) fail(o.at, "observable " + in_quotes(o.id) + " appears twice");
+      o.id = unique_id(t, r, "observableId", "observable", seen);
       if (sbml.kind.count(o.id) > 0) fail(o.at, in_quotes(o.id) + " is an id of the model too");
       o.formula = t.cell(r, t.column("observableFormula"));
       o.noise_formula = t.cell(r, t.column("noiseFormula"));

@@ -103,6 +103,12 @@ inline constexpr std::size_t kMaxCellBytes = 64 << 10;
 int placeholder_count(const std::string& formula, const std::string& prefix, const std::string& observable,
                       const CellLocation& at);
 
+// One of an observable's formulas (its `column`: observableFormula or noiseFormula) in the
+// inline grammar, names resolved by `resolve`; InputError at the observable table's row and
+// column otherwise.
+std::string observable_expression(const PetabObservable& observable, const std::string& formula, const char* column,
+                                  const NameResolver& resolve);
+
 // Reads the YAML file, its tables and its model. InputError naming the file, row and
 // column of the first problem found.
 PetabProblem read_petab(const std::string& yaml_path);

@@ -288,12 +288,7 @@ void translate_formulas(const PetabProblem& problem, const ModelInfo& info, Peta
                        " (neither the model's, the parameter table's nor a placeholder the measurements set)");
     };
     const auto translate = [&](const std::string& formula, const char* column) {
-      try {
-        return formula_to_expression(formula, resolve);
-      } catch (const InputError& e) {
-        throw InputError(CellLocation{observable.at.path, observable.at.line, column}.text() + ": observable " +
-                         in_quotes(observable.id) + ": " + e.what());
-      }
+      return observable_expression(observable, formula, column, resolve);
     };
     formulas.push_back({{observable.id, "", ""}, {translate(observable.formula, "observableFormula"), 0, 0}});
     formulas.push_back(
@@ -308,27 +303,23 @@ void translate_formulas(const PetabProblem& problem, const ModelInfo& info, Peta
 
 }  // namespace
 
-PetabModel compile_petab_model(const PetabProblem& problem,
-                               const std::function<ModelPtr(const inline_model::InlineModel&)>& build) {
-  // Every formula and equation checked before the compiler runs: bad input compiles nothing.
-  (void)check_petab(problem);
-  PetabModel compiled;
-  compiled.model = build(problem.sbml.model);
-  translate_formulas(problem, compiled.model->info(), compiled);
-  return compiled;
-}
-
 PetabCheck check_petab(const PetabProblem& problem) {
   PetabCheck check;
   check.source = inline_model::generate_model_source(problem.sbml.model);
+  // The compiled model's info has these names and sizes: what the formulas are translated over.
   ModelInfo info;
   info.name = problem.sbml.model.name;
   info.states = problem.sbml.model.states;
   info.parameters = problem.sbml.model.parameters;
-  PetabModel translated;
-  translate_formulas(problem, info, translated);
-  check.formula_parameters = translated.formula_parameter_ids;
+  translate_formulas(problem, info, check.translated);
   return check;
+}
+
+PetabModel compile_petab_model(const PetabProblem& problem, const ModelBuild& build) {
+  PetabCheck check = check_petab(problem);
+  PetabModel compiled = std::move(check.translated);
+  compiled.model = build(check.source, problem.sbml.model.name);
+  return compiled;
 }
 
 PetabSimulation simulate_petab(const PetabProblem& problem, const PetabModel& compiled,

@@ -29,20 +29,20 @@ struct PetabModel {
   std::vector<std::string> formula_parameter_ids;
 };
 
-// Compiles the model with `build` (the CLI's: through the inline models' cache) and
-// translates the formulas. InputError naming the table, row and column of a formula
-// that does not parse or names an unknown id.
-PetabModel compile_petab_model(const PetabProblem& problem,
-                               const std::function<ModelPtr(const inline_model::InlineModel&)>& build);
-
 // What `attain petab check` finds without compiling: the model's generated C++ (every
-// equation parsed and bounded) and the formulas translated against its names.
+// equation parsed and bounded) and the formulas translated against its names (`translated`
+// without its model). InputError naming the table, row and column of a formula that does
+// not parse or names an unknown id, or the SBML model's element.
 struct PetabCheck {
   std::string source;
-  std::vector<std::string> formula_parameters;
+  PetabModel translated;
 };
-// InputError (as compile_petab_model's) for the first thing that is not supported.
 PetabCheck check_petab(const PetabProblem& problem);
+
+// The check's, with the model compiled from its source by `build` (the CLI's: the registry's
+// build_inline, through the inline models' cache). Bad input compiles nothing.
+using ModelBuild = std::function<ModelPtr(const std::string& source, const std::string& model_name)>;
+PetabModel compile_petab_model(const PetabProblem& problem, const ModelBuild& build);
 
 struct MeasurementSimulation {
   double simulation = 0.0;  // the observable's value (untransformed)

@@ -24,17 +24,6 @@ namespace {
 
 using ::ASTNode;
 
-// A number as the inline grammar reads it back to the same double: the shortest
-// round-trip digits, a negative one in parentheses.
-std::string number_text(double value, const std::string& where) {
-  if (!std::isfinite(value)) throw InputError(where + ": the number " + std::to_string(value) + " is not finite");
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, std::fabs(value));
-  ATTAIN_ASSERT(error == std::errc(), "to_chars of a double needs at most 64 characters");
-  const std::string digits(buffer, end);
-  return value < 0 || std::signbit(value) ? "(-" + digits + ")" : digits;
-}
-
 std::string infix(const ASTNode* node) {
   char* text = ::SBML_formulaToL3String(node);
   std::string result = text != nullptr ? text : "?";
@@ -95,16 +84,16 @@ class MathWriter {
         return "(" + child(0) + " ^ " + power + ")";
       }
       case ::AST_INTEGER:
-        return number_text(static_cast<double>(node->getInteger()), where_);
+        return number_expression(static_cast<double>(node->getInteger()), where_);
       case ::AST_REAL:
       case ::AST_REAL_E:
       case ::AST_RATIONAL:
       case ::AST_NAME_AVOGADRO:
-        return number_text(node->getReal(), where_);
+        return number_expression(node->getReal(), where_);
       case ::AST_CONSTANT_E:
-        return number_text(std::exp(1.0), where_);
+        return number_expression(std::exp(1.0), where_);
       case ::AST_CONSTANT_PI:
-        return number_text(M_PI, where_);
+        return number_expression(M_PI, where_);
       case ::AST_CONSTANT_TRUE:
         return "1";
       case ::AST_CONSTANT_FALSE:
@@ -412,7 +401,7 @@ class Importer {
   std::string resolve(const std::string& id, bool initial, const ::KineticLaw* law = nullptr) {
     if (law != nullptr)
       for (unsigned k = 0; k < law->getNumParameters(); ++k)
-        if (law->getParameter(k)->getId() == id) return number_text(law->getParameter(k)->getValue(), id);
+        if (law->getParameter(k)->getId() == id) return number_expression(law->getParameter(k)->getValue(), id);
     const auto it = kind_.find(id);
     if (it == kind_.end()) {
       if (const ::Reaction* reaction = m_.getReaction(id)) {
@@ -484,10 +473,10 @@ class Importer {
     } else if (const ::Species* s = m_.getSpecies(id)) {
       const std::string size = resolve(s->getCompartment(), true);
       if (s->isSetInitialConcentration()) {
-        const std::string c = number_text(s->getInitialConcentration(), path_ + ": species " + in_quotes(id));
+        const std::string c = number_expression(s->getInitialConcentration(), path_ + ": species " + in_quotes(id));
         text = s->getHasOnlySubstanceUnits() ? "(" + c + " * " + size + ")" : c;
       } else if (s->isSetInitialAmount()) {
-        const std::string a = number_text(s->getInitialAmount(), path_ + ": species " + in_quotes(id));
+        const std::string a = number_expression(s->getInitialAmount(), path_ + ": species " + in_quotes(id));
         text = s->getHasOnlySubstanceUnits() ? a : "(" + a + " / " + size + ")";
       } else {
         throw InputError(path_ + ": species " + in_quotes(id) + " has no initial amount, concentration or assignment");
@@ -496,7 +485,7 @@ class Importer {
       const double value = value_.count(id) ? value_[id] : NAN;
       if (std::isnan(value))
         throw InputError(path_ + ": " + in_quotes(id) + " has a rate rule but no initial value or assignment");
-      text = number_text(value, path_ + ": " + in_quotes(id));
+      text = number_expression(value, path_ + ": " + in_quotes(id));
     }
     initial_text_[id] = text;
     return text;
@@ -533,7 +522,7 @@ class Importer {
       const std::string rate = "(" + kinetic_law(*reaction) + ")";
       const std::string term = net == 1.0    ? rate
                                : net == -1.0 ? "(-" + rate + ")"
-                                             : "(" + number_text(net, path_) + " * " + rate + ")";
+                                             : "(" + number_expression(net, path_) + " * " + rate + ")";
       sum += (sum.empty() ? "" : " + ") + term;
     }
     if (sum.empty()) return "0";
@@ -551,6 +540,15 @@ class Importer {
 };
 
 }  // namespace
+
+std::string number_expression(double value, const std::string& where) {
+  if (!std::isfinite(value)) throw InputError(where + ": the number " + std::to_string(value) + " is not finite");
+  char buffer[64];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, std::fabs(value));
+  ATTAIN_ASSERT(error == std::errc(), "to_chars of a double needs at most 64 characters");
+  const std::string digits(buffer, end);
+  return value < 0 || std::signbit(value) ? "(-" + digits + ")" : digits;
+}
 
 int SbmlModel::state_index(const std::string& id) const {
   for (std::size_t i = 0; i < state_ids.size(); ++i)

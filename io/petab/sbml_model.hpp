@@ -66,6 +66,10 @@ using NameResolver = std::function<std::string(const std::string& id)>;
 // or for math the inline grammar cannot say.
 std::string formula_to_expression(const std::string& formula, const NameResolver& resolve);
 
+// A number as the inline grammar reads it back to the same double: the shortest
+// round-trip digits, a negative one in parentheses. InputError at `where` when it is not finite.
+std::string number_expression(double value, const std::string& where);
+
 // Whether `name` may be an inline model's name as it is (an identifier, no C++ keyword,
 // not t nor a function of the grammar).
 bool is_inline_name(const std::string& name);
